@@ -1,0 +1,31 @@
+"""casing: kinematics, manipulability and dynamics of parallel-mechanism machines.
+
+The casing oscillator (Nam, Lee and Park) and the parallel-drive arm (Choi,
+Lee and Jeong, 1989), computed in a Rust core. SI units throughout: metres,
+radians, seconds, kilograms.
+"""
+
+from __future__ import annotations
+
+from casing.geometry import NEUTRAL_POSE, Geometry
+from casing.kinematics import (
+    SINGULAR_RCOND,
+    Constraint,
+    Jacobians,
+    inverse_kinematics,
+    jacobians,
+    rotation,
+)
+
+__all__ = [
+    "NEUTRAL_POSE",
+    "SINGULAR_RCOND",
+    "Constraint",
+    "Geometry",
+    "Jacobians",
+    "inverse_kinematics",
+    "jacobians",
+    "rotation",
+]
+
+__version__ = "0.1.0"

@@ -1,0 +1,206 @@
+"""The casing oscillator's geometry (SPEC 1.2) and its TOML file format.
+
+A geometry file holds four ``[[actuator]]`` tables, in the order l1..l4::
+
+    # casing oscillator geometry; metres and metres per second
+    [[actuator]]
+    name = "l1"                 # optional
+    base = [1.5, 0.0, 0.3]      # B_i, base frame (m)
+    platform = [0.9, 0.6, 0.0]  # b_i, upper-plate frame (m)
+    stroke = [0.65, 1.45]       # [min_length, max_length] (m)
+    max_rate = 0.10             # maximum rate, the weight w_i (m/s)
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real
+
+#: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)`` of SPEC 1.2.
+NEUTRAL_POSE: tuple[float, float, float, float] = (0.8, 0.0, 0.0, 0.0)
+
+_DEFAULT_BASE = ((1.5, 0.0, 0.3), (0.0, 1.1, 0.0), (0.0, -1.1, 0.0), (1.5, 0.0, 0.3))
+_DEFAULT_PLATFORM = ((0.9, 0.6, 0.0), (0.0, 1.1, 0.0), (0.0, -1.1, 0.0), (0.9, -0.6, 0.0))
+_DEFAULT_STROKE = ((0.65, 1.45), (0.45, 1.15), (0.45, 1.15), (0.65, 1.45))
+_DEFAULT_MAX_RATE = (0.10, 0.10, 0.10, 0.10)
+
+_SHAPES = {"base": (4, 3), "platform": (4, 3), "stroke": (4, 2), "max_rate": (4,)}
+
+
+def _frozen(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    arr = np.array(as_real(name, value), dtype=np.float64, copy=True)
+    if arr.shape != _SHAPES[name]:
+        raise ValueError(f"{name} must have shape {_SHAPES[name]}, got {arr.shape}")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Geometry:
+    """A validated oscillator geometry (SPEC 1.2). Immutable.
+
+    Parameters
+    ----------
+    base : array_like, shape (4, 3)
+        Base points ``B_i`` in the base frame (m).
+    platform : array_like, shape (4, 3)
+        Platform points ``b_i`` in the upper-plate frame (m).
+    stroke : array_like, shape (4, 2)
+        ``(min_length, max_length)`` per actuator (m), ``0 <= min < max``.
+    max_rate : array_like, shape (4,)
+        Maximum actuator rates (m/s), positive; the weights ``w_i`` of SPEC 1.5.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, a non-finite value, ``min >= max`` or a
+        non-positive rate; the message names the field and the actuator.
+    TypeError
+        For a non-numeric dtype.
+    """
+
+    base: NDArray[np.float64]
+    platform: NDArray[np.float64]
+    stroke: NDArray[np.float64]
+    max_rate: NDArray[np.float64]
+
+    def __post_init__(self) -> None:
+        for name in _SHAPES:
+            object.__setattr__(self, name, _frozen(name, getattr(self, name)))
+        _casing.validate_geometry(self._arrays())
+
+    @classmethod
+    def default(cls) -> Geometry:
+        """The representative geometry of SPEC 1.2 (casings of about 1.5–2 m)."""
+        return cls(_DEFAULT_BASE, _DEFAULT_PLATFORM, _DEFAULT_STROKE, _DEFAULT_MAX_RATE)
+
+    def _arrays(
+        self,
+    ) -> tuple[
+        NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
+    ]:
+        return (self.base, self.platform, self.stroke, self.max_rate)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Geometry):
+            return NotImplemented
+        return all(np.array_equal(a, b) for a, b in zip(self._arrays(), other._arrays()))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        rows = ", ".join(
+            f"l{i + 1}: B={self.base[i].tolist()} b={self.platform[i].tolist()} "
+            f"stroke={self.stroke[i].tolist()} max_rate={self.max_rate[i]}"
+            for i in range(4)
+        )
+        return f"Geometry({rows})"
+
+    # ----------------------------------------------------------------- TOML
+
+    def to_toml(self) -> str:
+        """The geometry as TOML text (see the module docs); floats round-trip exactly."""
+        out = ["# casing oscillator geometry; metres and metres per second"]
+        for i in range(4):
+            out += [
+                "",
+                "[[actuator]]",
+                f'name = "l{i + 1}"',
+                f"base = {_toml_list(self.base[i])}",
+                f"platform = {_toml_list(self.platform[i])}",
+                f"stroke = {_toml_list(self.stroke[i])}",
+                f"max_rate = {_toml_float(self.max_rate[i])}",
+            ]
+        return "\n".join(out) + "\n"
+
+    def to_file(self, path: str | os.PathLike[str]) -> None:
+        """Writes the geometry to a TOML file."""
+        Path(path).write_text(self.to_toml(), encoding="utf-8")
+
+    @classmethod
+    def from_toml(cls, text: str, *, source: str = "<string>") -> Geometry:
+        """Parses TOML text; errors name ``source`` and the offending key."""
+        try:
+            doc = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError(f"{source}: not valid TOML: {exc}") from None
+        return cls._from_mapping(doc, source)
+
+    @classmethod
+    def from_file(cls, path: str | os.PathLike[str]) -> Geometry:
+        """Reads a TOML geometry file (see the module docs).
+
+        Raises
+        ------
+        ValueError
+            If the file is not valid TOML, or a key is missing or wrong; the
+            message names the file and the key, e.g. ``actuator[2].stroke``.
+        OSError
+            If the file cannot be read.
+        """
+        p = Path(path)
+        return cls.from_toml(p.read_text(encoding="utf-8"), source=str(p))
+
+    @classmethod
+    def _from_mapping(cls, doc: dict[str, Any], source: str) -> Geometry:
+        unknown = sorted(set(doc) - {"actuator"})
+        if unknown:
+            raise ValueError(f"{source}: unknown key {unknown[0]!r} (expected [[actuator]] tables)")
+        acts = doc.get("actuator")
+        if not isinstance(acts, list) or len(acts) != 4:
+            n = len(acts) if isinstance(acts, list) else 0
+            raise ValueError(f"{source}: actuator: expected 4 [[actuator]] tables, got {n}")
+        fields: dict[str, list[Any]] = {k: [] for k in _SHAPES}
+        for i, act in enumerate(acts):
+            extra = sorted(set(act) - {"name", *_SHAPES})
+            if extra:
+                raise ValueError(f"{source}: actuator[{i}].{extra[0]}: unknown key")
+            for key, n in (("base", 3), ("platform", 3), ("stroke", 2), ("max_rate", 0)):
+                where = f"{source}: actuator[{i}].{key}"
+                if key not in act:
+                    raise ValueError(f"{where}: missing")
+                fields[key].append(_number_list(where, act[key], n))
+        try:
+            return cls(**{k: np.array(v, dtype=np.float64) for k, v in fields.items()})
+        except ValueError as exc:
+            raise ValueError(f"{source}: {_toml_key(str(exc))}") from None
+
+
+def _number_list(where: str, value: object, n: int) -> Any:
+    def number(v: object) -> float:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ValueError(f"{where}: expected a number, got {v!r}")
+        return float(v)
+
+    if n == 0:
+        return number(value)
+    if not isinstance(value, list) or len(value) != n:
+        raise ValueError(f"{where}: expected a list of {n} numbers, got {value!r}")
+    return [number(v) for v in value]
+
+
+def _toml_key(message: str) -> str:
+    """Rewrites the core's ``stroke[2]: ...`` as ``actuator[2].stroke: ...``."""
+    for key in _SHAPES:
+        if message.startswith(f"{key}["):
+            idx, _, rest = message[len(key) + 1 :].partition("]")
+            actuator = idx.split(",")[0].strip()
+            return f"actuator[{actuator}].{key}{rest}"
+    return message
+
+
+def _toml_float(x: float) -> str:
+    return repr(float(x))
+
+
+def _toml_list(values: NDArray[np.float64]) -> str:
+    return "[" + ", ".join(_toml_float(v) for v in values) + "]"

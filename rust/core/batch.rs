@@ -1,0 +1,208 @@
+//! Batched, parallel inverse kinematics and Jacobians over a slice of poses,
+//! written into caller-owned row-major buffers (NumPy's layout).
+
+use super::error::{Error, Result};
+use super::geometry::{Geometry, ACTUATORS};
+use super::jacobian::{jacobians_at, Constraint};
+use super::kinematics::{check_lengths, check_pose, legs_of};
+use super::parallel::{for_each_chunk, Rows};
+use super::pose::Pose;
+
+/// Errors name the poses argument so.
+const POSES: &str = "poses";
+
+/// Checks that `buf` holds `width` values for each of `rows` rows.
+pub fn check_len<T>(argument: &'static str, buf: &[T], rows: usize, width: usize) -> Result<()> {
+    if buf.len() == rows * width {
+        Ok(())
+    } else {
+        Err(Error::Shape {
+            argument,
+            expected: format!("{} values ({rows} x {width})", rows * width),
+            got: format!("{} values", buf.len()),
+        })
+    }
+}
+
+struct IkRows<'a> {
+    poses: &'a [[f64; 4]],
+    lengths: &'a mut [f64],
+}
+
+impl Rows for IkRows<'_> {
+    fn rows(&self) -> usize {
+        self.poses.len()
+    }
+    fn split_at_row(self, row: usize) -> (Self, Self) {
+        let (p0, p1) = self.poses.split_at(row);
+        let (l0, l1) = self.lengths.split_at_mut(row * ACTUATORS);
+        (
+            IkRows {
+                poses: p0,
+                lengths: l0,
+            },
+            IkRows {
+                poses: p1,
+                lengths: l1,
+            },
+        )
+    }
+}
+
+/// Actuator lengths for every pose: `lengths[4 i + k] = L_k` of `poses[i]`.
+/// Runs on the current rayon pool.
+pub fn inverse_kinematics_batch(
+    geo: &Geometry,
+    poses: &[[f64; 4]],
+    lengths: &mut [f64],
+    chunk: usize,
+) -> Result<()> {
+    check_len("lengths", lengths, poses.len(), ACTUATORS)?;
+    let rows = IkRows { poses, lengths };
+    for_each_chunk(rows, chunk, &|first, r: IkRows<'_>| {
+        for (k, (p, out)) in r
+            .poses
+            .iter()
+            .zip(r.lengths.chunks_exact_mut(ACTUATORS))
+            .enumerate()
+        {
+            let t = check_pose(POSES, first + k, &Pose::from_array(*p))?;
+            let legs = legs_of(geo, &t);
+            check_lengths(POSES, first + k, &legs.length)?;
+            out.copy_from_slice(&legs.length);
+        }
+        Ok(())
+    })
+}
+
+/// Row-major output buffers of [`jacobians_batch`], `N` poses each.
+pub struct JacobianBuffers<'a> {
+    /// `N × 4 × 6`.
+    pub j_b: &'a mut [f64],
+    /// `N × 6 × 4`.
+    pub g: &'a mut [f64],
+    /// `N × 4 × 4`.
+    pub j_omega: &'a mut [f64],
+    /// `N × 4 × 4`.
+    pub j_v: &'a mut [f64],
+    /// `N × 3 × 4`.
+    pub j_t: &'a mut [f64],
+    /// `N × 3 × 4`.
+    pub j_r: &'a mut [f64],
+    /// `N × 4`.
+    pub lengths: &'a mut [f64],
+    /// `N`.
+    pub rcond: &'a mut [f64],
+    /// `N`.
+    pub singular: &'a mut [bool],
+}
+
+impl JacobianBuffers<'_> {
+    fn check(&self, n: usize) -> Result<()> {
+        check_len("j_b", self.j_b, n, 24)?;
+        check_len("g", self.g, n, 24)?;
+        check_len("j_omega", self.j_omega, n, 16)?;
+        check_len("j_v", self.j_v, n, 16)?;
+        check_len("j_t", self.j_t, n, 12)?;
+        check_len("j_r", self.j_r, n, 12)?;
+        check_len("lengths", self.lengths, n, ACTUATORS)?;
+        check_len("rcond", self.rcond, n, 1)?;
+        check_len("singular", self.singular, n, 1)
+    }
+}
+
+struct JacRows<'a> {
+    poses: &'a [[f64; 4]],
+    out: JacobianBuffers<'a>,
+}
+
+impl Rows for JacRows<'_> {
+    fn rows(&self) -> usize {
+        self.poses.len()
+    }
+    fn split_at_row(self, row: usize) -> (Self, Self) {
+        let (p0, p1) = self.poses.split_at(row);
+        let o = self.out;
+        let (j_b0, j_b1) = o.j_b.split_at_mut(row * 24);
+        let (g0, g1) = o.g.split_at_mut(row * 24);
+        let (jw0, jw1) = o.j_omega.split_at_mut(row * 16);
+        let (jv0, jv1) = o.j_v.split_at_mut(row * 16);
+        let (jt0, jt1) = o.j_t.split_at_mut(row * 12);
+        let (jr0, jr1) = o.j_r.split_at_mut(row * 12);
+        let (l0, l1) = o.lengths.split_at_mut(row * ACTUATORS);
+        let (rc0, rc1) = o.rcond.split_at_mut(row);
+        let (s0, s1) = o.singular.split_at_mut(row);
+        (
+            JacRows {
+                poses: p0,
+                out: JacobianBuffers {
+                    j_b: j_b0,
+                    g: g0,
+                    j_omega: jw0,
+                    j_v: jv0,
+                    j_t: jt0,
+                    j_r: jr0,
+                    lengths: l0,
+                    rcond: rc0,
+                    singular: s0,
+                },
+            },
+            JacRows {
+                poses: p1,
+                out: JacobianBuffers {
+                    j_b: j_b1,
+                    g: g1,
+                    j_omega: jw1,
+                    j_v: jv1,
+                    j_t: jt1,
+                    j_r: jr1,
+                    lengths: l1,
+                    rcond: rc1,
+                    singular: s1,
+                },
+            },
+        )
+    }
+}
+
+/// Copies a column-major nalgebra matrix into a row-major buffer.
+fn write_row_major<R, C, S>(dst: &mut [f64], m: &nalgebra::Matrix<f64, R, C, S>)
+where
+    R: nalgebra::Dim,
+    C: nalgebra::Dim,
+    S: nalgebra::RawStorage<f64, R, C>,
+{
+    let cols = m.ncols();
+    for (k, x) in dst.iter_mut().enumerate() {
+        *x = m[(k / cols, k % cols)];
+    }
+}
+
+/// All Jacobians of SPEC 1.4 for every pose, into `out`. Runs on the current
+/// rayon pool.
+pub fn jacobians_batch(
+    geo: &Geometry,
+    poses: &[[f64; 4]],
+    constraint: Constraint,
+    out: JacobianBuffers<'_>,
+    chunk: usize,
+) -> Result<()> {
+    out.check(poses.len())?;
+    let rows = JacRows { poses, out };
+    for_each_chunk(rows, chunk, &|first, r: JacRows<'_>| {
+        let o = r.out;
+        for (k, p) in r.poses.iter().enumerate() {
+            let j = jacobians_at(geo, &Pose::from_array(*p), constraint, POSES, first + k)?;
+            write_row_major(&mut o.j_b[k * 24..(k + 1) * 24], &j.j_b);
+            write_row_major(&mut o.g[k * 24..(k + 1) * 24], &j.g);
+            write_row_major(&mut o.j_omega[k * 16..(k + 1) * 16], &j.j_omega);
+            write_row_major(&mut o.j_v[k * 16..(k + 1) * 16], &j.j_v);
+            write_row_major(&mut o.j_t[k * 12..(k + 1) * 12], &j.j_t);
+            write_row_major(&mut o.j_r[k * 12..(k + 1) * 12], &j.j_r);
+            o.lengths[k * ACTUATORS..(k + 1) * ACTUATORS].copy_from_slice(&j.lengths);
+            o.rcond[k] = j.rcond;
+            o.singular[k] = j.singular;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,253 @@
+//! The Jacobians of SPEC 1.4.
+//!
+//! With `p_i = C + R b_i` and the task vector `E = [ż, ωx, ωy, ωz]`, both
+//! constraint models give the platform velocity as
+//!
+//! ```text
+//! V = d·ż + M·ω,   M = −[C]× − d·c'ᵀ,   c' = (C_y, −C_x, 0)
+//! ```
+//!
+//! with `d = n / n_z` for the exact model (C stays on the casing line) and
+//! `d = e_z` for the paper's model. So `G = [[d, M], [0, I]]` (6×4) and row
+//! `i` of `J_ω = J_b·G` is `[l_i·d, l_iᵀM + (R b_i × l_i)ᵀ]`; for the paper's
+//! model this is SPEC's corrected formula.
+
+use nalgebra::{Matrix3x4, Matrix4, Matrix4x6, Matrix6x4};
+
+use super::error::{Error, Result};
+use super::geometry::{Geometry, ACTUATORS};
+use super::kinematics::{check_lengths, check_pose, cross, dot, legs_of, Legs, M3, V3};
+use super::linalg::{inverse4, rcond1, M34, M4};
+use super::pose::Pose;
+use super::real::Real;
+
+/// A pose is singular when the reciprocal condition number of `J_ω` in the
+/// 1-norm, `1 / (‖J_ω‖₁ ‖J_ω⁻¹‖₁)`, is below this (or not a number). Its
+/// velocity Jacobians and measures are then NaN and its `singular` flag set.
+pub const SINGULAR_RCOND: f64 = 1e-12;
+
+/// The casing constraint model of SPEC 1.4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Constraint {
+    /// C stays on the casing line through O; the derivative of SPEC 1.1.
+    #[default]
+    Exact,
+    /// The paper's two equations `ẋ = z ωy − y ωz`, `ẏ = x ωz − z ωx`.
+    Paper,
+}
+
+impl Constraint {
+    /// Parses `"exact"` or `"paper"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "exact" => Ok(Self::Exact),
+            "paper" => Ok(Self::Paper),
+            other => Err(Error::Invalid {
+                argument: "constraint",
+                message: format!("unknown constraint {other:?}; expected \"exact\" or \"paper\""),
+            }),
+        }
+    }
+}
+
+/// The task map `V = d·ż + M·ω` of the module docs.
+#[derive(Debug, Clone, Copy)]
+pub struct TaskMap<T> {
+    /// Velocity of C per unit `ż` (ω = 0).
+    pub d: V3<T>,
+    /// Velocity of C per unit ω (ż = 0).
+    pub m: M3<T>,
+}
+
+/// `G`'s velocity rows for the given constraint model.
+#[inline(always)]
+pub fn task_map_of<T: Real>(legs: &Legs<T>, constraint: Constraint) -> TaskMap<T> {
+    let zero = T::splat(0.0);
+    let d = match constraint {
+        Constraint::Exact => {
+            let k = T::splat(1.0) / legs.n[2];
+            [legs.n[0] * k, legs.n[1] * k, T::splat(1.0)]
+        }
+        Constraint::Paper => [zero, zero, T::splat(1.0)],
+    };
+    let [cx, cy, cz] = legs.c;
+    // −[C]× = [[0, Cz, −Cy], [−Cz, 0, Cx], [Cy, −Cx, 0]].
+    let neg_cross = [[zero, cz, -cy], [-cz, zero, cx], [cy, -cx, zero]];
+    let c_prime = [cy, -cx, zero];
+    let mut m = neg_cross;
+    for (row, &dr) in m.iter_mut().zip(&d) {
+        for (x, &cp) in row.iter_mut().zip(&c_prime) {
+            *x = *x - dr * cp;
+        }
+    }
+    TaskMap { d, m }
+}
+
+/// `J_ω = J_b·G` (4×4), row by row as in the module docs.
+#[inline(always)]
+pub fn j_omega_of<T: Real>(legs: &Legs<T>, map: &TaskMap<T>) -> M4<T> {
+    let mut j = [[T::splat(0.0); 4]; 4];
+    for (i, row) in j.iter_mut().enumerate() {
+        let l = &legs.l[i];
+        let moment = cross(&legs.rb[i], l);
+        row[0] = dot(l, &map.d);
+        for k in 0..3 {
+            row[k + 1] = l[0] * map.m[0][k] + l[1] * map.m[1][k] + l[2] * map.m[2][k] + moment[k];
+        }
+    }
+    j
+}
+
+/// `J_v = J_ω⁻¹·J_a` with `J_a = diag(L)`, and the reciprocal condition
+/// number of `J_ω`. Not yet masked: see [`is_singular`].
+#[inline(always)]
+pub fn j_v_of<T: Real>(j_omega: &M4<T>, length: &[T; ACTUATORS]) -> (M4<T>, T) {
+    let (inv, _det) = inverse4(j_omega);
+    let rcond = rcond1(j_omega, &inv);
+    let mut j_v = inv;
+    for row in j_v.iter_mut() {
+        for (x, &l) in row.iter_mut().zip(length) {
+            *x = *x * l;
+        }
+    }
+    (j_v, rcond)
+}
+
+/// True where `rcond` is below [`SINGULAR_RCOND`] or NaN.
+#[inline(always)]
+pub fn is_singular<T: Real>(rcond: T) -> T::Mask {
+    !T::splat(SINGULAR_RCOND).le(rcond)
+}
+
+/// `J_T = G[0:3, :]·J_v = d ⊗ J_v[0, :] + M·J_v[1:4, :]` (3×4).
+#[inline(always)]
+pub fn j_t_of<T: Real>(map: &TaskMap<T>, j_v: &M4<T>) -> M34<T> {
+    let mut out = [[T::splat(0.0); 4]; 3];
+    for (r, row) in out.iter_mut().enumerate() {
+        for (c, x) in row.iter_mut().enumerate() {
+            *x = map.d[r] * j_v[0][c]
+                + map.m[r][0] * j_v[1][c]
+                + map.m[r][1] * j_v[2][c]
+                + map.m[r][2] * j_v[3][c];
+        }
+    }
+    out
+}
+
+/// `J_R = J_v[1:4, :]` (3×4).
+#[inline(always)]
+pub fn j_r_of<T: Real>(j_v: &M4<T>) -> M34<T> {
+    [j_v[1], j_v[2], j_v[3]]
+}
+
+/// All the Jacobians of SPEC 1.4 at one pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Jacobians {
+    /// `J_b` (4×6), row i = `[l_iᵀ, (R b_i × l_i)ᵀ]`.
+    pub j_b: Matrix4x6<f64>,
+    /// `G` (6×4): `[V; ω] = G·E`.
+    pub g: Matrix6x4<f64>,
+    /// `J_ω = J_b·G` (4×4).
+    pub j_omega: Matrix4<f64>,
+    /// `J_v = J_ω⁻¹·J_a` (4×4): `E = J_v·L̇`. NaN when singular.
+    pub j_v: Matrix4<f64>,
+    /// `J_T = G[0:3, :]·J_v` (3×4): `V = J_T·L̇`. NaN when singular.
+    pub j_t: Matrix3x4<f64>,
+    /// `J_R = J_v[1:4, :]` (3×4): `ω = J_R·L̇`. NaN when singular.
+    pub j_r: Matrix3x4<f64>,
+    /// Actuator lengths `L_i` (m), the diagonal of `J_a`.
+    pub lengths: [f64; ACTUATORS],
+    /// Reciprocal condition number of `J_ω` in the 1-norm.
+    pub rcond: f64,
+    /// `rcond < SINGULAR_RCOND` (or NaN).
+    pub singular: bool,
+}
+
+/// The Jacobians of SPEC 1.4 at one validated pose.
+///
+/// `argument` and `index` name the pose in errors.
+pub fn jacobians_at(
+    geo: &Geometry,
+    pose: &Pose,
+    constraint: Constraint,
+    argument: &'static str,
+    index: usize,
+) -> Result<Jacobians> {
+    let t = check_pose(argument, index, pose)?;
+    let legs = legs_of(geo, &t);
+    check_lengths(argument, index, &legs.length)?;
+    let map = task_map_of(&legs, constraint);
+    let j_omega = j_omega_of(&legs, &map);
+    let (j_v, rcond) = j_v_of(&j_omega, &legs.length);
+    let singular = is_singular(rcond);
+    let nan_if = |x: f64| if singular { f64::NAN } else { x };
+    let j_t = j_t_of(&map, &j_v);
+    let j_r = j_r_of(&j_v);
+    let mut g = Matrix6x4::zeros();
+    for r in 0..3 {
+        g[(r, 0)] = map.d[r];
+        for c in 0..3 {
+            g[(r, c + 1)] = map.m[r][c];
+        }
+        // ω passes through: G[3 + r, 1 + r] = 1.
+        g[(r + 3, r + 1)] = 1.0;
+    }
+    Ok(Jacobians {
+        j_b: Matrix4x6::from_fn(|i, k| {
+            if k < 3 {
+                legs.l[i][k]
+            } else {
+                cross(&legs.rb[i], &legs.l[i])[k - 3]
+            }
+        }),
+        g,
+        j_omega: Matrix4::from_fn(|r, c| j_omega[r][c]),
+        j_v: Matrix4::from_fn(|r, c| nan_if(j_v[r][c])),
+        j_t: Matrix3x4::from_fn(|r, c| nan_if(j_t[r][c])),
+        j_r: Matrix3x4::from_fn(|r, c| nan_if(j_r[r][c])),
+        lengths: legs.length,
+        rcond,
+        singular,
+    })
+}
+
+/// The Jacobians at one pose (errors name `"pose"`).
+pub fn jacobians(geo: &Geometry, pose: &Pose, constraint: Constraint) -> Result<Jacobians> {
+    jacobians_at(geo, pose, constraint, "pose", 0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn j_omega_is_j_b_times_g() {
+        let geo = Geometry::default_oscillator();
+        let pose = Pose::new(0.85, 0.05, -0.08, 0.2);
+        for constraint in [Constraint::Exact, Constraint::Paper] {
+            let j = jacobians(&geo, &pose, constraint).unwrap();
+            assert!((j.j_b * j.g - j.j_omega).abs().max() < 1e-14);
+            let ja = Matrix4::from_diagonal(&nalgebra::Vector4::from(j.lengths));
+            assert!(
+                (j.j_omega * j.j_v - ja).abs().max() < 1e-12,
+                "J_ω·J_v = J_a"
+            );
+            assert!(!j.singular);
+        }
+    }
+
+    #[test]
+    fn models_agree_when_level() {
+        let geo = Geometry::default_oscillator();
+        let pose = Pose::new(0.7, 0.0, 0.0, 0.3);
+        let a = jacobians(&geo, &pose, Constraint::Exact).unwrap();
+        let b = jacobians(&geo, &pose, Constraint::Paper).unwrap();
+        assert!((a.j_omega - b.j_omega).abs().max() < 1e-15);
+    }
+
+    #[test]
+    fn unknown_constraint_names_the_argument() {
+        let e = Constraint::parse("exactly").unwrap_err();
+        assert!(e.to_string().starts_with("constraint:"));
+    }
+}

@@ -1,0 +1,273 @@
+//! Small dense linear algebra written over [`Real`], branch-free so that it
+//! runs lane-parallel: a 4×4 inverse, the 1-norm, and a one-sided Jacobi
+//! singular value decomposition of a 3×4 matrix.
+
+use super::real::{Mask, Real};
+
+/// A row-major 4×4 matrix of the kernels: `m[row][col]`.
+pub type M4<T> = [[T; 4]; 4];
+/// A row-major 3×4 matrix of the kernels.
+pub type M34<T> = [[T; 4]; 3];
+
+/// Inverse of a 4×4 matrix by the adjugate (Laplace expansion in 2×2
+/// minors), with its determinant. Entries are inf or NaN when `det == 0`;
+/// callers decide singularity from [`rcond1`].
+#[inline(always)]
+pub fn inverse4<T: Real>(m: &M4<T>) -> (M4<T>, T) {
+    let s0 = m[0][0] * m[1][1] - m[1][0] * m[0][1];
+    let s1 = m[0][0] * m[1][2] - m[1][0] * m[0][2];
+    let s2 = m[0][0] * m[1][3] - m[1][0] * m[0][3];
+    let s3 = m[0][1] * m[1][2] - m[1][1] * m[0][2];
+    let s4 = m[0][1] * m[1][3] - m[1][1] * m[0][3];
+    let s5 = m[0][2] * m[1][3] - m[1][2] * m[0][3];
+    let c5 = m[2][2] * m[3][3] - m[3][2] * m[2][3];
+    let c4 = m[2][1] * m[3][3] - m[3][1] * m[2][3];
+    let c3 = m[2][1] * m[3][2] - m[3][1] * m[2][2];
+    let c2 = m[2][0] * m[3][3] - m[3][0] * m[2][3];
+    let c1 = m[2][0] * m[3][2] - m[3][0] * m[2][2];
+    let c0 = m[2][0] * m[3][1] - m[3][0] * m[2][1];
+    let det = s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
+    let k = T::splat(1.0) / det;
+    let inv = [
+        [
+            (m[1][1] * c5 - m[1][2] * c4 + m[1][3] * c3) * k,
+            (-m[0][1] * c5 + m[0][2] * c4 - m[0][3] * c3) * k,
+            (m[3][1] * s5 - m[3][2] * s4 + m[3][3] * s3) * k,
+            (-m[2][1] * s5 + m[2][2] * s4 - m[2][3] * s3) * k,
+        ],
+        [
+            (-m[1][0] * c5 + m[1][2] * c2 - m[1][3] * c1) * k,
+            (m[0][0] * c5 - m[0][2] * c2 + m[0][3] * c1) * k,
+            (-m[3][0] * s5 + m[3][2] * s2 - m[3][3] * s1) * k,
+            (m[2][0] * s5 - m[2][2] * s2 + m[2][3] * s1) * k,
+        ],
+        [
+            (m[1][0] * c4 - m[1][1] * c2 + m[1][3] * c0) * k,
+            (-m[0][0] * c4 + m[0][1] * c2 - m[0][3] * c0) * k,
+            (m[3][0] * s4 - m[3][1] * s2 + m[3][3] * s0) * k,
+            (-m[2][0] * s4 + m[2][1] * s2 - m[2][3] * s0) * k,
+        ],
+        [
+            (-m[1][0] * c3 + m[1][1] * c1 - m[1][2] * c0) * k,
+            (m[0][0] * c3 - m[0][1] * c1 + m[0][2] * c0) * k,
+            (-m[3][0] * s3 + m[3][1] * s1 - m[3][2] * s0) * k,
+            (m[2][0] * s3 - m[2][1] * s1 + m[2][2] * s0) * k,
+        ],
+    ];
+    (inv, det)
+}
+
+/// `a · b` for a 4×4 pair.
+#[inline(always)]
+pub fn mul4<T: Real>(a: &M4<T>, b: &M4<T>) -> M4<T> {
+    let mut out = [[T::splat(0.0); 4]; 4];
+    for (row, a_row) in out.iter_mut().zip(a) {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = a_row[0] * b[0][j] + a_row[1] * b[1][j] + a_row[2] * b[2][j] + a_row[3] * b[3][j];
+        }
+    }
+    out
+}
+
+/// The matrix 1-norm: the largest column sum of absolute values.
+#[inline(always)]
+pub fn norm1<T: Real, const R: usize, const C: usize>(m: &[[T; C]; R]) -> T {
+    let mut best = T::splat(0.0);
+    for j in 0..C {
+        let mut sum = T::splat(0.0);
+        for row in m {
+            sum = sum + row[j].abs();
+        }
+        best = best.max(sum);
+    }
+    best
+}
+
+/// Reciprocal condition number in the 1-norm, `1 / (‖A‖₁ ‖A⁻¹‖₁)`, from an
+/// already computed inverse. NaN where the inverse is not finite.
+#[inline(always)]
+pub fn rcond1<T: Real>(a: &M4<T>, inv: &M4<T>) -> T {
+    T::splat(1.0) / (norm1(a) * norm1(inv))
+}
+
+/// Relative off-diagonal tolerance of the Jacobi sweeps: a pair of columns
+/// counts as orthogonal when `|a_p·a_q| <= JACOBI_TOL·|a_p||a_q|`.
+pub const JACOBI_TOL: f64 = 4.0 * f64::EPSILON;
+
+/// Upper bound on Jacobi sweeps; 3×3 problems converge in 3–6.
+pub const JACOBI_MAX_SWEEPS: usize = 16;
+
+/// Singular values (descending) of a 3×4 matrix `J`, and optionally its left
+/// singular vectors (the columns of the returned `U`, in the same order).
+///
+/// One-sided (Hestenes) Jacobi on the three columns of `Jᵀ`: backward stable,
+/// so even the smallest singular value is accurate to about `ε·σ_max`
+/// absolute, unlike an eigen-decomposition of `J Jᵀ`. A lane stops changing
+/// once a sweep makes no rotation, so its result does not depend on which
+/// other lanes share the call.
+#[inline(always)]
+pub fn svd34<T: Real, const VECTORS: bool>(j: &M34<T>) -> ([T; 3], [[T; 3]; 3]) {
+    let zero = T::splat(0.0);
+    let one = T::splat(1.0);
+    // Columns of Jᵀ are the rows of J.
+    let mut a = *j;
+    let mut u = [[zero; 3]; 3];
+    if VECTORS {
+        for (k, row) in u.iter_mut().enumerate() {
+            row[k] = one;
+        }
+    }
+    let tol = T::splat(JACOBI_TOL);
+    for _ in 0..JACOBI_MAX_SWEEPS {
+        let mut rotated = <T::Mask as Mask>::splat(false);
+        for (p, q) in [(0usize, 1usize), (0, 2), (1, 2)] {
+            let alpha = dot4(&a[p], &a[p]);
+            let beta = dot4(&a[q], &a[q]);
+            let gamma = dot4(&a[p], &a[q]);
+            let rotate = (tol * (alpha * beta).sqrt()).lt(gamma.abs());
+            rotated = rotated | rotate;
+            // Rutishauser's rotation. Lanes that need none keep their
+            // columns bitwise unchanged (a select, not a multiply by (1, 0)).
+            let g = T::select(rotate, gamma, one);
+            let zeta = (beta - alpha) / (g + g);
+            let sign = T::select(zero.le(zeta), one, -one);
+            let t = sign / (zeta.abs() + (one + zeta * zeta).sqrt());
+            let c = one / (one + t * t).sqrt();
+            let s = c * t;
+            let (ap, aq) = (a[p], a[q]);
+            for k in 0..4 {
+                a[p][k] = T::select(rotate, c * ap[k] - s * aq[k], ap[k]);
+                a[q][k] = T::select(rotate, s * ap[k] + c * aq[k], aq[k]);
+            }
+            if VECTORS {
+                for row in u.iter_mut() {
+                    let (up, uq) = (row[p], row[q]);
+                    row[p] = T::select(rotate, c * up - s * uq, up);
+                    row[q] = T::select(rotate, s * up + c * uq, uq);
+                }
+            }
+        }
+        if !rotated.any() {
+            break;
+        }
+    }
+    let mut sigma = [
+        dot4(&a[0], &a[0]).sqrt(),
+        dot4(&a[1], &a[1]).sqrt(),
+        dot4(&a[2], &a[2]).sqrt(),
+    ];
+    // Sorting network, descending, carrying the vectors along.
+    for (p, q) in [(0usize, 1usize), (1, 2), (0, 1)] {
+        let swap = sigma[p].lt(sigma[q]);
+        let (sp, sq) = (sigma[p], sigma[q]);
+        sigma[p] = T::select(swap, sq, sp);
+        sigma[q] = T::select(swap, sp, sq);
+        if VECTORS {
+            for row in u.iter_mut() {
+                let (up, uq) = (row[p], row[q]);
+                row[p] = T::select(swap, uq, up);
+                row[q] = T::select(swap, up, uq);
+            }
+        }
+    }
+    (sigma, u)
+}
+
+#[inline(always)]
+fn dot4<T: Real>(a: &[T; 4], b: &[T; 4]) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::real::Lanes;
+
+    fn sample() -> M4<f64> {
+        [
+            [2.0, -1.0, 0.5, 3.0],
+            [0.3, 4.0, -2.0, 1.0],
+            [1.0, 0.0, 5.0, -1.5],
+            [-0.7, 2.2, 1.1, 6.0],
+        ]
+    }
+
+    #[test]
+    fn inverse_times_matrix_is_identity() {
+        let a = sample();
+        let (inv, det) = inverse4(&a);
+        let na = nalgebra::Matrix4::from_fn(|i, j| a[i][j]);
+        assert!((det - na.determinant()).abs() < 1e-12 * det.abs());
+        let p = mul4(&inv, &a);
+        for (i, row) in p.iter().enumerate() {
+            for (j, &x) in row.iter().enumerate() {
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((x - want).abs() < 1e-14, "({i},{j}) = {x}");
+            }
+        }
+        assert!(rcond1(&a, &inv) > 0.0 && rcond1(&a, &inv) <= 1.0);
+    }
+
+    #[test]
+    fn svd_matches_nalgebra_and_reconstructs() {
+        let j: M34<f64> = [
+            [1.0, 2.0, -0.5, 0.25],
+            [0.0, -1.5, 3.0, 1.0],
+            [2.5, 0.5, 0.5, -2.0],
+        ];
+        let (s, u) = svd34::<f64, true>(&j);
+        let nj = nalgebra::Matrix3x4::from_fn(|r, c| j[r][c]);
+        let mut want: Vec<f64> = nj.singular_values().iter().copied().collect();
+        want.sort_by(|a, b| b.total_cmp(a));
+        for k in 0..3 {
+            assert!((s[k] - want[k]).abs() < 1e-14 * want[0], "σ{k}");
+        }
+        // Uᵀ J has orthogonal rows of norms σ.
+        let nu = nalgebra::Matrix3::from_fn(|r, c| u[r][c]);
+        assert!(
+            (nu.transpose() * nu - nalgebra::Matrix3::identity())
+                .abs()
+                .max()
+                < 1e-14
+        );
+        let b = nu.transpose() * nj;
+        let gram = b * b.transpose();
+        for r in 0..3 {
+            for c in 0..3 {
+                let want = if r == c { s[r] * s[r] } else { 0.0 };
+                assert!((gram[(r, c)] - want).abs() < 1e-13 * s[0] * s[0]);
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_give_the_scalar_bits() {
+        let base: M34<f64> = [
+            [1.0, 2.0, -0.5, 0.25],
+            [0.0, -1.5, 3.0, 1.0],
+            [2.5, 0.5, 0.5, -2.0],
+        ];
+        // Four different matrices, one per lane, including a rank-deficient one.
+        let scale = [1.0, 1e-3, 7.0, 0.0];
+        let mut lanes = [[Lanes([0.0; 4]); 4]; 3];
+        for r in 0..3 {
+            for c in 0..4 {
+                for k in 0..4 {
+                    let v = if k == 3 && r == 2 { 0.0 } else { base[r][c] };
+                    lanes[r][c].0[k] = v * (1.0 + scale[k] * (r + c) as f64);
+                }
+            }
+        }
+        let (sl, ul) = svd34::<Lanes<4>, true>(&lanes);
+        for k in 0..4 {
+            let one: M34<f64> = std::array::from_fn(|r| std::array::from_fn(|c| lanes[r][c].0[k]));
+            let (s, u) = svd34::<f64, true>(&one);
+            for i in 0..3 {
+                assert_eq!(s[i].to_bits(), sl[i].0[k].to_bits());
+                for j in 0..3 {
+                    assert_eq!(u[i][j].to_bits(), ul[i][j].0[k].to_bits());
+                }
+            }
+        }
+    }
+}

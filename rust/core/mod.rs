@@ -1,0 +1,20 @@
+//! The pure numerical core: no Python types anywhere below this module.
+//!
+//! Part 1 of SPEC.md, the casing oscillator: [`geometry`], [`pose`],
+//! [`kinematics`], [`jacobian`]. Part 2, the parallel-drive arm:
+//! [`parallel_drive`].
+
+pub mod batch;
+pub mod error;
+pub mod geometry;
+pub mod jacobian;
+pub mod kinematics;
+pub mod linalg;
+pub mod parallel;
+pub mod pose;
+pub mod real;
+
+pub use error::{Error, Result};
+pub use geometry::Geometry;
+pub use jacobian::{Constraint, Jacobians};
+pub use pose::Pose;

@@ -1,0 +1,143 @@
+//! Splitting a batch of rows across rayon workers, and thread pools of a
+//! chosen size.
+//!
+//! A batch is a set of output buffers with the same number of rows (poses).
+//! [`for_each_chunk`] splits them in halves with `rayon::join` until chunks
+//! have at most `chunk` rows, and runs the kernel on each. Kernels are pure
+//! per row, so results do not depend on `chunk` or on the thread count; when
+//! several chunks fail, the error of the lowest row wins, so errors do not
+//! either.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+use super::error::{Error, Result};
+
+/// Rows per chunk when the caller does not choose (about 0.1–1 ms of work).
+pub const DEFAULT_CHUNK: usize = 4096;
+
+/// Output buffers that can be cut at a row boundary.
+pub trait Rows: Send + Sized {
+    /// Number of rows.
+    fn rows(&self) -> usize;
+    /// Splits into rows `[0, row)` and `[row, rows)`.
+    fn split_at_row(self, row: usize) -> (Self, Self);
+}
+
+/// Runs `kernel(first_row, chunk)` on chunks of at most `chunk` rows, in
+/// parallel. Returns the error of the lowest failing row, if any.
+pub fn for_each_chunk<O, F>(out: O, chunk: usize, kernel: &F) -> Result<()>
+where
+    O: Rows,
+    F: Fn(usize, O) -> Result<()> + Sync,
+{
+    split(out, 0, chunk.max(1), kernel)
+}
+
+fn split<O, F>(out: O, first: usize, chunk: usize, kernel: &F) -> Result<()>
+where
+    O: Rows,
+    F: Fn(usize, O) -> Result<()> + Sync,
+{
+    let rows = out.rows();
+    if rows <= chunk {
+        return kernel(first, out);
+    }
+    // Cut at a multiple of `chunk`, so chunk boundaries are the same
+    // whatever the recursion order.
+    let mid = rows.div_ceil(chunk) / 2 * chunk;
+    let (left, right) = out.split_at_row(mid);
+    let (a, b) = rayon::join(
+        || split(left, first, chunk, kernel),
+        || split(right, first + mid, chunk, kernel),
+    );
+    a.and(b)
+}
+
+/// Runs `f` on a rayon pool of `threads` workers (`None`: rayon's global
+/// pool, sized by `RAYON_NUM_THREADS` or the number of cores). Pools are
+/// built once per size and kept.
+pub fn with_threads<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R> {
+    let Some(n) = threads else {
+        return Ok(f());
+    };
+    if n == 0 {
+        return Err(Error::Invalid {
+            argument: "threads",
+            message: "must be a positive number of threads".into(),
+        });
+    }
+    Ok(pool(n)?.install(f))
+}
+
+fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>> {
+    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
+    let pools = POOLS.get_or_init(|| Mutex::new(HashMap::new()));
+    let mut pools = pools
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(p) = pools.get(&n) {
+        return Ok(Arc::clone(p));
+    }
+    let p = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| Error::Invalid {
+            argument: "threads",
+            message: format!("could not start {n} threads: {e}"),
+        })?;
+    let p = Arc::new(p);
+    pools.insert(n, Arc::clone(&p));
+    Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Buf<'a>(&'a mut [usize]);
+    impl Rows for Buf<'_> {
+        fn rows(&self) -> usize {
+            self.0.len()
+        }
+        fn split_at_row(self, row: usize) -> (Self, Self) {
+            let (a, b) = self.0.split_at_mut(row);
+            (Buf(a), Buf(b))
+        }
+    }
+
+    #[test]
+    fn every_row_once_and_lowest_error_wins() {
+        for chunk in [1, 3, 7, 100, 1000] {
+            let mut v = vec![0usize; 257];
+            let r = for_each_chunk(Buf(&mut v), chunk, &|first, b: Buf<'_>| {
+                for (k, x) in b.0.iter_mut().enumerate() {
+                    *x = first + k;
+                }
+                if first <= 200 && 200 < first + b.0.len() || first <= 50 && 50 < first + b.0.len()
+                {
+                    return Err(Error::Invalid {
+                        argument: "row",
+                        message: format!("{first}"),
+                    });
+                }
+                Ok(())
+            });
+            assert!(v.iter().enumerate().all(|(i, &x)| i == x), "chunk {chunk}");
+            let first_bad = 50 / chunk * chunk;
+            assert_eq!(
+                r,
+                Err(Error::Invalid {
+                    argument: "row",
+                    message: format!("{first_bad}")
+                })
+            );
+        }
+    }
+
+    #[test]
+    fn zero_threads_is_an_error() {
+        assert!(with_threads(Some(0), || ()).is_err());
+        assert_eq!(with_threads(Some(2), rayon::current_num_threads), Ok(2));
+    }
+}

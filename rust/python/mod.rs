@@ -1,0 +1,8 @@
+//! The PyO3 binding: converts NumPy arrays, validates shapes, releases the
+//! GIL around the core, and maps core errors to Python exceptions. No
+//! numerics here.
+
+mod convert;
+mod errors;
+mod module;
+mod oscillator;
