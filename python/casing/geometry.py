@@ -44,7 +44,7 @@ def _frozen(name: str, value: ArrayLike) -> NDArray[np.float64]:
     return arr
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class Geometry:
     """A validated oscillator geometry (SPEC 1.2). Immutable.
 
@@ -73,9 +73,12 @@ class Geometry:
     stroke: NDArray[np.float64]
     max_rate: NDArray[np.float64]
 
-    def __post_init__(self) -> None:
-        for name in _SHAPES:
-            object.__setattr__(self, name, _frozen(name, getattr(self, name)))
+    def __init__(
+        self, base: ArrayLike, platform: ArrayLike, stroke: ArrayLike, max_rate: ArrayLike
+    ) -> None:
+        given = {"base": base, "platform": platform, "stroke": stroke, "max_rate": max_rate}
+        for name, value in given.items():
+            object.__setattr__(self, name, _frozen(name, value))
         _casing.validate_geometry(self._arrays())
 
     @classmethod
@@ -85,15 +88,15 @@ class Geometry:
 
     def _arrays(
         self,
-    ) -> tuple[
-        NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
-    ]:
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         return (self.base, self.platform, self.stroke, self.max_rate)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Geometry):
             return NotImplemented
-        return all(np.array_equal(a, b) for a, b in zip(self._arrays(), other._arrays()))
+        return all(
+            np.array_equal(a, b) for a, b in zip(self._arrays(), other._arrays(), strict=True)
+        )
 
     __hash__ = None  # type: ignore[assignment]
 

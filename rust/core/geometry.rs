@@ -168,7 +168,9 @@ fn check_finite(argument: &'static str, values: &[f64]) -> Result<()> {
 mod tests {
     use super::*;
 
-    fn default_arrays() -> ([[f64; 3]; 4], [[f64; 3]; 4], [[f64; 2]; 4], [f64; 4]) {
+    type Arrays = ([[f64; 3]; 4], [[f64; 3]; 4], [[f64; 2]; 4], [f64; 4]);
+
+    fn default_arrays() -> Arrays {
         let g = Geometry::default_oscillator();
         (
             g.base().map(|v| [v.x, v.y, v.z]),

@@ -84,10 +84,16 @@ pub fn norm1<T: Real, const R: usize, const C: usize>(m: &[[T; C]; R]) -> T {
 }
 
 /// Reciprocal condition number in the 1-norm, `1 / (‖A‖₁ ‖A⁻¹‖₁)`, from an
-/// already computed inverse. NaN where the inverse is not finite.
+/// already computed inverse; 0 where the inverse is not finite (an exactly
+/// singular `A` gives `0·inf = NaN` entries, which a max would skip).
 #[inline(always)]
 pub fn rcond1<T: Real>(a: &M4<T>, inv: &M4<T>) -> T {
-    T::splat(1.0) / (norm1(a) * norm1(inv))
+    let mut total = T::splat(0.0);
+    for x in inv.iter().flatten() {
+        total = total + x.abs();
+    }
+    let r = T::splat(1.0) / (norm1(a) * norm1(inv));
+    T::select(total.is_finite() & r.is_finite(), r, T::splat(0.0))
 }
 
 /// Relative off-diagonal tolerance of the Jacobi sweeps: a pair of columns
@@ -209,6 +215,26 @@ mod tests {
     }
 
     #[test]
+    fn exactly_singular_has_zero_rcond() {
+        // Small integers: the adjugate is exact and det is exactly 0.
+        let a = [
+            [2.0, -1.0, 3.0, 1.0],
+            [0.0, 4.0, -2.0, 1.0],
+            [1.0, 5.0, 0.0, -1.0],
+            [2.0, -1.0, 3.0, 1.0],
+        ];
+        let (inv, det) = inverse4(&a);
+        assert_eq!(det, 0.0);
+        assert_eq!(rcond1(&a, &inv), 0.0);
+        // Nearly singular in floating point: tiny but positive.
+        let mut b = sample();
+        b[3] = b[0];
+        let (inv, _) = inverse4(&b);
+        assert!(rcond1(&b, &inv) < 1e-12);
+        assert_eq!(rcond1(&[[0.0; 4]; 4], &inverse4(&[[0.0; 4]; 4]).0), 0.0);
+    }
+
+    #[test]
     fn svd_matches_nalgebra_and_reconstructs() {
         let j: M34<f64> = [
             [1.0, 2.0, -0.5, 0.25],
@@ -241,6 +267,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)] // indices name rows, columns and lanes
     fn lanes_give_the_scalar_bits() {
         let base: M34<f64> = [
             [1.0, 2.0, -0.5, 0.25],
