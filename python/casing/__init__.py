@@ -8,6 +8,15 @@ radians, seconds, kilograms.
 from __future__ import annotations
 
 from casing.geometry import NEUTRAL_POSE, Geometry
+from casing.grid import (
+    FIELDS,
+    ManipulabilityGrid,
+    PartGrid,
+    available_memory,
+    default_axes,
+    grid_bytes_per_pose,
+    manipulability_grid,
+)
 from casing.kinematics import (
     SINGULAR_RCOND,
     Constraint,
@@ -16,15 +25,34 @@ from casing.kinematics import (
     jacobians,
     rotation,
 )
+from casing.manipulability import (
+    Ellipsoid,
+    Manipulability,
+    PartMeasures,
+    ellipsoid,
+    manipulability,
+)
 
 __all__ = [
+    "FIELDS",
     "NEUTRAL_POSE",
     "SINGULAR_RCOND",
     "Constraint",
+    "Ellipsoid",
     "Geometry",
     "Jacobians",
+    "Manipulability",
+    "ManipulabilityGrid",
+    "PartGrid",
+    "PartMeasures",
+    "available_memory",
+    "default_axes",
+    "ellipsoid",
+    "grid_bytes_per_pose",
     "inverse_kinematics",
     "jacobians",
+    "manipulability",
+    "manipulability_grid",
     "rotation",
 ]
 

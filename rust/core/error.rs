@@ -50,6 +50,9 @@ pub enum Error {
         argument: &'static str,
         message: String,
     },
+    /// The caller's progress callback asked to stop (Ctrl-C, say).
+    #[error("cancelled")]
+    Cancelled,
     /// The requested outputs would not fit in the memory limit.
     #[error(
         "the grid needs {needed} bytes of output ({poses} poses x {bytes_per_pose} bytes), \

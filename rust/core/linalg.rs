@@ -113,50 +113,88 @@ pub const JACOBI_MAX_SWEEPS: usize = 16;
 /// other lanes share the call.
 #[inline(always)]
 pub fn svd34<T: Real, const VECTORS: bool>(j: &M34<T>) -> ([T; 3], [[T; 3]; 3]) {
+    let [r] = svd34_many::<T, 1, VECTORS>([*j]);
+    r
+}
+
+/// [`svd34`] of `N` independent matrices at once. Each Jacobi rotation is a
+/// long chain of dependent divisions and square roots; interleaving
+/// independent matrices keeps the divider busy. Results are bitwise those of
+/// [`svd34`] on each matrix alone.
+#[inline(always)]
+pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
+    j: [M34<T>; N],
+) -> [([T; 3], [[T; 3]; 3]); N] {
     let zero = T::splat(0.0);
     let one = T::splat(1.0);
+    let identity = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
     // Columns of Jᵀ are the rows of J.
-    let mut a = *j;
-    let mut u = [[zero; 3]; 3];
-    if VECTORS {
-        for (k, row) in u.iter_mut().enumerate() {
-            row[k] = one;
-        }
-    }
-    let tol = T::splat(JACOBI_TOL);
+    let mut a = j;
+    let mut u = [identity; N];
+    let tol2 = T::splat(JACOBI_TOL * JACOBI_TOL);
     for _ in 0..JACOBI_MAX_SWEEPS {
         let mut rotated = <T::Mask as Mask>::splat(false);
         for (p, q) in [(0usize, 1usize), (0, 2), (1, 2)] {
-            let alpha = dot4(&a[p], &a[p]);
-            let beta = dot4(&a[q], &a[q]);
-            let gamma = dot4(&a[p], &a[q]);
-            let rotate = (tol * (alpha * beta).sqrt()).lt(gamma.abs());
-            rotated = rotated | rotate;
-            // Rutishauser's rotation. Lanes that need none keep their
-            // columns bitwise unchanged (a select, not a multiply by (1, 0)).
-            let g = T::select(rotate, gamma, one);
-            let zeta = (beta - alpha) / (g + g);
-            let sign = T::select(zero.le(zeta), one, -one);
-            let t = sign / (zeta.abs() + (one + zeta * zeta).sqrt());
-            let c = one / (one + t * t).sqrt();
-            let s = c * t;
-            let (ap, aq) = (a[p], a[q]);
-            for k in 0..4 {
-                a[p][k] = T::select(rotate, c * ap[k] - s * aq[k], ap[k]);
-                a[q][k] = T::select(rotate, s * ap[k] + c * aq[k], aq[k]);
-            }
-            if VECTORS {
-                for row in u.iter_mut() {
-                    let (up, uq) = (row[p], row[q]);
-                    row[p] = T::select(rotate, c * up - s * uq, up);
-                    row[q] = T::select(rotate, s * up + c * uq, uq);
-                }
+            for (a, u) in a.iter_mut().zip(u.iter_mut()) {
+                rotated = rotated | rotate_pair::<T, VECTORS>(a, u, p, q, tol2);
             }
         }
         if !rotated.any() {
             break;
         }
     }
+    let mut out = [([zero; 3], identity); N];
+    for ((a, u), o) in a.iter().zip(u).zip(out.iter_mut()) {
+        *o = sorted(a, u);
+    }
+    out
+}
+
+/// One Jacobi rotation of columns `p`, `q` of `Jᵀ` (rows of `a`), if they are
+/// not yet orthogonal; returns where it rotated.
+#[inline(always)]
+fn rotate_pair<T: Real, const VECTORS: bool>(
+    a: &mut M34<T>,
+    u: &mut [[T; 3]; 3],
+    p: usize,
+    q: usize,
+    tol2: T,
+) -> T::Mask {
+    let zero = T::splat(0.0);
+    let one = T::splat(1.0);
+    let alpha = dot4(&a[p], &a[p]);
+    let beta = dot4(&a[q], &a[q]);
+    let gamma = dot4(&a[p], &a[q]);
+    // |γ| > tol·√(αβ), without the square root.
+    let rotate = (tol2 * alpha * beta).lt(gamma * gamma);
+    // Rutishauser's rotation, t = sign(ζ) / (|ζ| + √(1 + ζ²)) with
+    // ζ = (β − α) / 2γ, multiplied through by 2|γ| so that it costs one
+    // division and one square root. Lanes that need no rotation keep their
+    // columns bitwise unchanged (a select, not a multiply by (1, 0)).
+    let d = beta - alpha;
+    let two_gamma = gamma + gamma;
+    let signed = T::select(zero.le(d), two_gamma, -two_gamma);
+    let t = signed / (d.abs() + (d * d + two_gamma * two_gamma).sqrt());
+    let c = one / (one + t * t).sqrt();
+    let s = c * t;
+    let (ap, aq) = (a[p], a[q]);
+    for k in 0..4 {
+        a[p][k] = T::select(rotate, c * ap[k] - s * aq[k], ap[k]);
+        a[q][k] = T::select(rotate, s * ap[k] + c * aq[k], aq[k]);
+    }
+    if VECTORS {
+        for row in u.iter_mut() {
+            let (up, uq) = (row[p], row[q]);
+            row[p] = T::select(rotate, c * up - s * uq, up);
+            row[q] = T::select(rotate, s * up + c * uq, uq);
+        }
+    }
+    rotate
+}
+
+/// Column norms of the converged `Jᵀ`, sorted descending with their vectors.
+#[inline(always)]
+fn sorted<T: Real>(a: &M34<T>, mut u: [[T; 3]; 3]) -> ([T; 3], [[T; 3]; 3]) {
     let mut sigma = [
         dot4(&a[0], &a[0]).sqrt(),
         dot4(&a[1], &a[1]).sqrt(),
@@ -168,12 +206,10 @@ pub fn svd34<T: Real, const VECTORS: bool>(j: &M34<T>) -> ([T; 3], [[T; 3]; 3]) 
         let (sp, sq) = (sigma[p], sigma[q]);
         sigma[p] = T::select(swap, sq, sp);
         sigma[q] = T::select(swap, sp, sq);
-        if VECTORS {
-            for row in u.iter_mut() {
-                let (up, uq) = (row[p], row[q]);
-                row[p] = T::select(swap, uq, up);
-                row[q] = T::select(swap, up, uq);
-            }
+        for row in u.iter_mut() {
+            let (up, uq) = (row[p], row[q]);
+            row[p] = T::select(swap, uq, up);
+            row[q] = T::select(swap, up, uq);
         }
     }
     (sigma, u)

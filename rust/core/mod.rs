@@ -2,17 +2,22 @@
 //!
 //! Part 1 of SPEC.md, the casing oscillator: [`geometry`], [`pose`],
 //! [`kinematics`], [`jacobian`]. Part 2, the parallel-drive arm:
-//! [`parallel_drive`].
+//! `parallel_drive`.
 
 pub mod batch;
 pub mod error;
 pub mod geometry;
+pub mod grid;
 pub mod jacobian;
 pub mod kinematics;
 pub mod linalg;
+pub mod measures;
 pub mod parallel;
 pub mod pose;
 pub mod real;
+#[cfg(target_arch = "x86_64")]
+pub mod simd;
+pub mod sweep;
 
 pub use error::{Error, Result};
 pub use geometry::Geometry;

@@ -49,6 +49,18 @@ pub trait Real:
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self;
 }
 
+/// A [`Real`] whose lanes can be loaded from and stored to an array.
+pub trait Pack: Real {
+    /// `[f64; LANES]`.
+    type Array: Copy + AsRef<[f64]> + AsMut<[f64]>;
+    /// Lane `k` from `a[k]`.
+    fn load(a: &Self::Array) -> Self;
+    /// The lanes as an array.
+    fn store(self) -> Self::Array;
+    /// The value of one lane of a mask.
+    fn mask_lane(m: Self::Mask, lane: usize) -> bool;
+}
+
 impl Mask for bool {
     #[inline(always)]
     fn splat(value: bool) -> Self {
@@ -259,6 +271,22 @@ impl<const W: usize> Real for Lanes<W> {
             }
         }
         Lanes(out)
+    }
+}
+
+impl<const W: usize> Pack for Lanes<W> {
+    type Array = [f64; W];
+    #[inline(always)]
+    fn load(a: &[f64; W]) -> Self {
+        Lanes(*a)
+    }
+    #[inline(always)]
+    fn store(self) -> [f64; W] {
+        self.0
+    }
+    #[inline(always)]
+    fn mask_lane(m: LaneMask<W>, lane: usize) -> bool {
+        m.0[lane]
     }
 }
 

@@ -4,5 +4,6 @@
 
 mod convert;
 mod errors;
+mod manipulability;
 mod module;
 mod oscillator;

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::oscillator;
+use super::{manipulability, oscillator};
 use crate::core::jacobian::SINGULAR_RCOND;
 use crate::core::kinematics::ZERO_LENGTH;
 
@@ -14,5 +14,9 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(oscillator::rotation, m)?)?;
     m.add_function(wrap_pyfunction!(oscillator::inverse_kinematics, m)?)?;
     m.add_function(wrap_pyfunction!(oscillator::jacobians, m)?)?;
+    m.add_function(wrap_pyfunction!(manipulability::manipulability, m)?)?;
+    m.add_function(wrap_pyfunction!(manipulability::ellipsoid, m)?)?;
+    m.add_function(wrap_pyfunction!(manipulability::manipulability_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(manipulability::grid_bytes_per_pose, m)?)?;
     Ok(())
 }

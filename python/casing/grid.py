@@ -1,0 +1,343 @@
+"""Manipulability over a grid of poses (SPEC 1.5 and Part 3).
+
+The grid is the Cartesian product ``z × roll × pitch × yaw``; every array has
+shape ``(len(z), len(roll), len(pitch), len(yaw))`` (plus a trailing axis for
+lengths and singular values). It is evaluated in Rust, in parallel, with the
+GIL released, straight into the arrays returned.
+
+Normalisation: over the poses of the normalisation set (``"reachable"``:
+non-singular poses inside every stroke limit; ``"all"``: every non-singular
+pose) and their finite values, ``Π = (Mev − min) / (max − min)``,
+``Ω = (iso − min) / (max − min)`` (1 where ``max == min``) and ``M = Π·Ω``.
+Outside the normalisation set ``Π``, ``Ω`` and ``M`` are NaN.
+
+Memory: each field costs a fixed number of bytes per pose (below); every field
+together is 162 bytes per pose, so 10⁸ poses need 16.2 GB. Ask only for the
+fields you need (``fields=``); a grid whose outputs would not fit in
+``max_bytes`` (default: the memory available now) is refused with
+``MemoryError`` before anything is allocated.
+
+    =========================  =============  ==============================
+    field                      bytes / pose   note
+    =========================  =============  ==============================
+    lengths                    32             (..., 4)
+    reachable, singular        1 each
+    <part>.singular_values     24             (..., 3)
+    <part>.volume, .isotropy   8 each         also needed, temporarily, by
+                                              the normalised fields below
+    <part>.volume_norm (Π)     8
+    <part>.isotropy_norm (Ω)   8
+    <part>.index (M = Π·Ω)     8              with ``normalize_over=
+                                              "reachable"`` also 1 (flags)
+    =========================  =============  ==============================
+
+``<part>`` is ``trans`` or ``rot``.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real, check_option, check_threads
+from casing.geometry import Geometry
+from casing.kinematics import CONSTRAINTS, Constraint, _check_geometry
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
+
+NormalizeOver = Literal["reachable", "all"]
+NORMALIZE_OVER: tuple[str, ...] = ("reachable", "all")
+
+PART_FIELDS: tuple[str, ...] = (
+    "singular_values",
+    "volume",
+    "isotropy",
+    "volume_norm",
+    "isotropy_norm",
+    "index",
+)
+#: Every field name ``manipulability_grid(fields=...)`` accepts.
+FIELDS: tuple[str, ...] = (
+    "lengths",
+    "reachable",
+    "singular",
+    *(f"{part}.{f}" for part in ("trans", "rot") for f in PART_FIELDS),
+)
+
+_DEG = np.pi / 180.0
+
+
+def default_axes() -> dict[str, NDArray[np.float64]]:
+    """SPEC 1.2's default workspace as grid axes: z in [0.6, 1.0] m (9 points),
+    roll and pitch in [−10°, 10°] (21 points), yaw in [−15°, 15°] (31 points)."""
+    return {
+        "z": np.linspace(0.6, 1.0, 9),
+        "roll": np.linspace(-10.0, 10.0, 21) * _DEG,
+        "pitch": np.linspace(-10.0, 10.0, 21) * _DEG,
+        "yaw": np.linspace(-15.0, 15.0, 31) * _DEG,
+    }
+
+
+def available_memory() -> int | None:
+    """Bytes of memory available now (Linux ``MemAvailable``), or None if unknown."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def _fields(fields: Sequence[str] | None) -> list[str]:
+    if fields is None:
+        return list(FIELDS)
+    if isinstance(fields, str):
+        raise TypeError("fields must be a sequence of field names, not a string")
+    out = list(fields)
+    for f in out:
+        if f not in FIELDS:
+            raise ValueError(f"fields: unknown field {f!r}; expected some of {', '.join(FIELDS)}")
+    return out
+
+
+def grid_bytes_per_pose(
+    fields: Sequence[str] | None = None, normalize_over: NormalizeOver = "reachable"
+) -> int:
+    """Bytes per pose that ``manipulability_grid`` needs for ``fields`` (all if None)."""
+    check_option("normalize_over", normalize_over, NORMALIZE_OVER)
+    return int(_casing.grid_bytes_per_pose(_fields(fields), normalize_over))
+
+
+@dataclass(frozen=True)
+class PartGrid:
+    """One part's grid arrays; a field not asked for is None.
+
+    Attributes
+    ----------
+    volume, isotropy : ndarray or None
+        ``Mev`` and ``σ3/σ1`` (NaN where singular).
+    volume_norm, isotropy_norm, index : ndarray or None
+        ``Π``, ``Ω`` and ``M = Π·Ω`` (NaN outside the normalisation set).
+    singular_values : ndarray or None, shape (..., 3)
+    volume_range, isotropy_range : (float, float) or None
+        The ``(min, max)`` used for ``Π`` and ``Ω`` (None if no pose qualified
+        or the field was not computed).
+    """
+
+    volume: NDArray[np.float64] | None = None
+    isotropy: NDArray[np.float64] | None = None
+    volume_norm: NDArray[np.float64] | None = None
+    isotropy_norm: NDArray[np.float64] | None = None
+    index: NDArray[np.float64] | None = None
+    singular_values: NDArray[np.float64] | None = None
+    volume_range: tuple[float, float] | None = None
+    isotropy_range: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class ManipulabilityGrid:
+    """Manipulability over the grid ``z × roll × pitch × yaw``.
+
+    Attributes
+    ----------
+    z, roll, pitch, yaw : ndarray, 1-D
+        The axes as given (m, rad); scalars become length 1.
+    trans, rot : PartGrid
+    lengths : ndarray or None, shape (nz, nr, np, ny, 4)
+    reachable, singular : ndarray of bool or None, shape (nz, nr, np, ny)
+    constraint, normalize_over : str
+        The options the grid was computed with.
+    """
+
+    z: NDArray[np.float64]
+    roll: NDArray[np.float64]
+    pitch: NDArray[np.float64]
+    yaw: NDArray[np.float64]
+    trans: PartGrid
+    rot: PartGrid
+    lengths: NDArray[np.float64] | None
+    reachable: NDArray[np.bool_] | None
+    singular: NDArray[np.bool_] | None
+    constraint: str
+    normalize_over: str
+
+    @property
+    def shape(self) -> tuple[int, int, int, int]:
+        """``(len(z), len(roll), len(pitch), len(yaw))``."""
+        return (len(self.z), len(self.roll), len(self.pitch), len(self.yaw))
+
+    def pose(self, index: tuple[int, int, int, int]) -> NDArray[np.float64]:
+        """The pose ``(z, roll, pitch, yaw)`` at a grid multi-index."""
+        iz, ir, ip, iy = index
+        return np.array([self.z[iz], self.roll[ir], self.pitch[ip], self.yaw[iy]])
+
+    def to_xarray(self) -> xarray.Dataset:
+        """The grid as an ``xarray.Dataset`` with dims ``("z", "roll", "pitch", "yaw")``.
+
+        Variables are named ``lengths``, ``reachable``, ``singular`` and
+        ``<part>_<field>`` (e.g. ``trans_index``); angles stay in radians.
+        Needs the optional dependency xarray (``pip install "casing[xarray]"``).
+        """
+        try:
+            import xarray as xr
+        except ImportError:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "to_xarray() needs xarray: pip install 'casing[xarray]' (or pip install xarray)"
+            ) from None
+        dims = ("z", "roll", "pitch", "yaw")
+        data: dict[str, Any] = {}
+        if self.lengths is not None:
+            data["lengths"] = ((*dims, "actuator"), self.lengths, {"units": "m"})
+        if self.reachable is not None:
+            data["reachable"] = (dims, self.reachable)
+        if self.singular is not None:
+            data["singular"] = (dims, self.singular)
+        attrs: dict[str, Any] = {
+            "constraint": self.constraint,
+            "normalize_over": self.normalize_over,
+            "source": "casing.manipulability_grid",
+        }
+        for name in ("trans", "rot"):
+            part: PartGrid = getattr(self, name)
+            for f in PART_FIELDS:
+                v = getattr(part, f)
+                if v is None:
+                    continue
+                vdims = (*dims, "sigma") if f == "singular_values" else dims
+                data[f"{name}_{f}"] = (vdims, v)
+            for r in ("volume_range", "isotropy_range"):
+                rng = getattr(part, r)
+                if rng is not None:
+                    attrs[f"{name}_{r}"] = list(rng)
+        coords: dict[str, Any] = {
+            "z": ("z", self.z, {"units": "m"}),
+            "roll": ("roll", self.roll, {"units": "rad"}),
+            "pitch": ("pitch", self.pitch, {"units": "rad"}),
+            "yaw": ("yaw", self.yaw, {"units": "rad"}),
+        }
+        if self.lengths is not None:
+            coords["actuator"] = ("actuator", np.array(["l1", "l2", "l3", "l4"]))
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    a = as_real(name, value)
+    if a.ndim > 1:
+        raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {a.shape}")
+    out = np.array(np.atleast_1d(a), dtype=np.float64)
+    out.setflags(write=False)
+    return out
+
+
+def manipulability_grid(
+    geometry: Geometry,
+    *,
+    z: ArrayLike | None = None,
+    roll: ArrayLike | None = None,
+    pitch: ArrayLike | None = None,
+    yaw: ArrayLike | None = None,
+    constraint: Constraint = "exact",
+    normalize_over: NormalizeOver = "reachable",
+    fields: Sequence[str] | None = None,
+    threads: int | None = None,
+    chunk: int | None = None,
+    max_bytes: int | None | Literal["available"] = "available",
+    progress: Callable[[int, int], object] | None = None,
+) -> ManipulabilityGrid:
+    """Manipulability over the Cartesian product of four axes.
+
+    Parameters
+    ----------
+    geometry : Geometry
+    z, roll, pitch, yaw : array_like, scalar or 1-D, optional
+        Grid axes in metres and radians (roll and pitch within ±90°). An axis
+        left out is SPEC's default workspace axis (see ``default_axes``).
+    constraint : {"exact", "paper"}
+    normalize_over : {"reachable", "all"}
+        Poses over which ``Π`` and ``Ω`` take min and max.
+    fields : sequence of str, optional
+        Fields to compute and return (see ``FIELDS`` and the module docs for
+        their sizes); default every field. Others are None in the result.
+    threads : int, optional
+        Worker threads (default: all cores, or ``RAYON_NUM_THREADS``). Results
+        do not depend on it.
+    chunk : int, optional
+        Poses per parallel task (default 4096). Results do not depend on it.
+    max_bytes : int, None or "available"
+        Refuse a grid needing more memory than this; ``"available"`` (default)
+        is the memory available now, None disables the check.
+    progress : callable(done, total), optional
+        Called between slabs of about a million poses. Ctrl-C interrupts the
+        computation there (``KeyboardInterrupt``); an exception raised by
+        ``progress`` stops it and propagates.
+
+    Returns
+    -------
+    ManipulabilityGrid
+
+    Raises
+    ------
+    ValueError
+        Bad axes (non-finite, not 1-D, tilt of 90° or more), a zero-length
+        actuator at a grid point, an unknown option or field.
+    MemoryError
+        The outputs would not fit in ``max_bytes``.
+    """
+    geo = _check_geometry(geometry)
+    check_option("constraint", constraint, CONSTRAINTS)
+    check_option("normalize_over", normalize_over, NORMALIZE_OVER)
+    defaults = default_axes()
+    axes = {
+        name: _axis(name, defaults[name] if value is None else value)
+        for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
+    }
+    if chunk is not None and (
+        isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1
+    ):
+        raise ValueError(f"chunk must be a positive integer, got {chunk!r}")
+    if max_bytes == "available":
+        limit = available_memory()
+    elif max_bytes is None or (isinstance(max_bytes, (int, np.integer)) and max_bytes >= 0):
+        limit = None if max_bytes is None else int(max_bytes)
+    else:
+        raise ValueError(
+            f"max_bytes must be a non-negative int, None or 'available', got {max_bytes!r}"
+        )
+    if progress is not None and not callable(progress):
+        raise TypeError("progress must be callable as progress(done, total)")
+    d = _casing.manipulability_grid(
+        geo._arrays(),
+        axes["z"],
+        axes["roll"],
+        axes["pitch"],
+        axes["yaw"],
+        constraint,
+        normalize_over,
+        _fields(fields),
+        check_threads(threads),
+        None if chunk is None else int(chunk),
+        limit,
+        progress,
+    )
+    return ManipulabilityGrid(
+        **axes,
+        trans=PartGrid(**d["trans"]),
+        rot=PartGrid(**d["rot"]),
+        lengths=d.get("lengths"),
+        reachable=d.get("reachable"),
+        singular=d.get("singular"),
+        constraint=constraint,
+        normalize_over=normalize_over,
+    )

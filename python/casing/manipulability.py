@@ -1,0 +1,175 @@
+"""Manipulability measures and ellipsoids of the casing oscillator (SPEC 1.5).
+
+The weighted Jacobians are ``J'_T = J_T W`` and ``J'_R = J_R W`` with
+``W = diag(max_rate)``, so the unit ball of normalised inputs ``q'`` is the
+set of actuator rates within each actuator's limit. Their singular values
+``σ1 ≥ σ2 ≥ σ3`` are the semi-axes of the manipulability ellipsoid
+``{J' q' : |q'| ≤ 1}``; its volume is ``Mev = (4π/3) σ1 σ2 σ3`` and its
+isotropy ``σ3 / σ1``.
+
+References
+----------
+T. Yoshikawa, "Manipulability of robotic mechanisms", Int. J. Robot. Res. 4(2), 1985.
+C. A. Klein and B. E. Blaho, "Dexterity measures for the design and control of
+kinematically redundant manipulators", Int. J. Robot. Res. 6(2), 1987.
+Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator" (seed paper 001).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real, check_option, check_threads
+from casing.geometry import Geometry
+from casing.kinematics import CONSTRAINTS, Constraint, _check_geometry
+
+#: Which weighted Jacobian: translational ``J'_T`` (m/s) or rotational ``J'_R`` (rad/s).
+Part = Literal["trans", "rot"]
+PARTS: tuple[str, ...] = ("trans", "rot")
+
+
+@dataclass(frozen=True)
+class PartMeasures:
+    """Measures of one weighted Jacobian over poses of leading shape ``...``.
+
+    NaN where the pose is singular.
+
+    Attributes
+    ----------
+    singular_values : ndarray, shape (..., 3)
+        ``σ1 ≥ σ2 ≥ σ3`` of ``J'`` (m/s for ``trans``, rad/s for ``rot``, per
+        unit normalised input).
+    volume : ndarray, shape (...)
+        Ellipsoid volume ``Mev = (4π/3) σ1 σ2 σ3``.
+    isotropy : ndarray, shape (...)
+        ``σ3 / σ1`` in [0, 1] (the paper's ``σ_kl``).
+    """
+
+    singular_values: NDArray[np.float64]
+    volume: NDArray[np.float64]
+    isotropy: NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Manipulability:
+    """Measures at a batch of poses (leading shape ``...``).
+
+    Attributes
+    ----------
+    trans, rot : PartMeasures
+        Translational (``J'_T``) and rotational (``J'_R``) measures.
+    lengths : ndarray, shape (..., 4)
+        Actuator lengths (m).
+    reachable : ndarray of bool, shape (...)
+        Every length within its stroke limits (inclusive).
+    singular : ndarray of bool, shape (...)
+        ``J_omega`` singular (see ``casing.SINGULAR_RCOND``); measures are NaN.
+    """
+
+    trans: PartMeasures
+    rot: PartMeasures
+    lengths: NDArray[np.float64]
+    reachable: NDArray[np.bool_]
+    singular: NDArray[np.bool_]
+
+
+def manipulability(
+    geometry: Geometry,
+    poses: ArrayLike,
+    constraint: Constraint = "exact",
+    *,
+    threads: int | None = None,
+) -> Manipulability:
+    """Manipulability measures at every pose (SPEC 1.5).
+
+    Parameters
+    ----------
+    geometry : Geometry
+    poses : array_like, shape (..., 4)
+        ``(z, roll, pitch, yaw)`` in metres and radians.
+    constraint : {"exact", "paper"}
+        The casing constraint model (see ``casing.jacobians``).
+    threads : int, optional
+        Worker threads (default: all cores).
+
+    Returns
+    -------
+    Manipulability
+        Arrays with the leading shape of ``poses``; bitwise equal to the
+        corresponding entries of ``manipulability_grid`` on the same poses.
+    """
+    geo = _check_geometry(geometry)
+    check_option("constraint", constraint, CONSTRAINTS)
+    d = _casing.manipulability(
+        geo._arrays(), as_real("poses", poses), constraint, check_threads(threads)
+    )
+    return Manipulability(
+        trans=PartMeasures(**d["trans"]),
+        rot=PartMeasures(**d["rot"]),
+        lengths=d["lengths"],
+        reachable=d["reachable"],
+        singular=d["singular"],
+    )
+
+
+@dataclass(frozen=True)
+class Ellipsoid:
+    """A manipulability ellipsoid ``{J' q' : |q'| ≤ 1}`` at one pose.
+
+    Attributes
+    ----------
+    centre : ndarray, shape (3,)
+        Where to draw it: the centre C of the upper plate (m, base frame).
+    semi_axes : ndarray, shape (3,)
+        ``σ1 ≥ σ2 ≥ σ3`` (m/s for ``trans``, rad/s for ``rot``).
+    directions : ndarray, shape (3, 3)
+        Unit directions of the semi-axes as columns (left singular vectors of ``J'``).
+    singular : bool
+        The pose is singular; semi-axes and directions are NaN.
+    """
+
+    centre: NDArray[np.float64]
+    semi_axes: NDArray[np.float64]
+    directions: NDArray[np.float64]
+    singular: bool
+
+    def surface(self, n: int = 24) -> tuple[NDArray[np.float64], ...]:
+        """Points ``(x, y, z)``, each of shape ``(n, n)``, on the ellipsoid's
+        surface around the origin (add ``centre`` to place it)."""
+        u, v = np.meshgrid(np.linspace(0, 2 * np.pi, n), np.linspace(0, np.pi, n))
+        sphere = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
+        pts = np.einsum("ij,j,jkl->ikl", self.directions, self.semi_axes, sphere)
+        return pts[0], pts[1], pts[2]
+
+
+def ellipsoid(
+    geometry: Geometry,
+    pose: ArrayLike,
+    part: Part = "trans",
+    constraint: Constraint = "exact",
+) -> Ellipsoid:
+    """The manipulability ellipsoid of ``part`` at one pose.
+
+    Parameters
+    ----------
+    geometry : Geometry
+    pose : array_like, shape (4,)
+        ``(z, roll, pitch, yaw)`` in metres and radians.
+    part : {"trans", "rot"}
+        ``J'_T`` (velocity of C) or ``J'_R`` (angular velocity).
+    constraint : {"exact", "paper"}
+
+    Returns
+    -------
+    Ellipsoid
+    """
+    geo = _check_geometry(geometry)
+    check_option("part", part, PARTS)
+    check_option("constraint", constraint, CONSTRAINTS)
+    d: dict[str, Any] = _casing.ellipsoid(geo._arrays(), as_real("pose", pose), part, constraint)
+    return Ellipsoid(**d)

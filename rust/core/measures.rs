@@ -1,0 +1,259 @@
+//! Weighted Jacobians and manipulability measures (SPEC 1.5) at one pose.
+//!
+//! [`pose_measures_of`] is the per-pose kernel of every batch and grid,
+//! generic over [`Real`] so that it runs one pose (`f64`) or several in SIMD
+//! lanes with bitwise-identical results.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::error::{Error, Result};
+use super::geometry::{Geometry, ACTUATORS};
+use super::jacobian::{is_singular, j_omega_of, j_r_of, j_t_of, task_map_of, Constraint};
+use super::kinematics::{check_lengths, check_pose, legs_of, ZERO_LENGTH};
+use super::linalg::{inverse4, rcond1, svd34, svd34_many, M34};
+use super::pose::{Pose, Trig};
+use super::real::{Mask, Real};
+
+/// Volume of the unit ball in `k` dimensions, `C_k` of SPEC 1.5:
+/// `(2π)^(k/2) / (2·4⋯k)` for even `k`, `2 (2π)^((k−1)/2) / (1·3⋯k)` for odd
+/// `k` (the paper's `(2π)^(k−1)` for even `k` is a typo). `C_0 = 1`.
+pub fn unit_ball_volume(k: usize) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let double_factorial = |start: usize| (start..=k).step_by(2).map(|j| j as f64).product::<f64>();
+    if k.is_multiple_of(2) {
+        two_pi.powi((k / 2) as i32) / double_factorial(2)
+    } else {
+        2.0 * two_pi.powi(((k - 1) / 2) as i32) / double_factorial(1)
+    }
+}
+
+/// `C_3 = 4π/3`, the constant of both ellipsoids here (k = 3).
+const C3: f64 = 4.0 * std::f64::consts::PI / 3.0;
+
+/// Which weighted Jacobian: translational `J'_T` or rotational `J'_R`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Part {
+    /// `V = J_T L̇`: translation of C.
+    Trans,
+    /// `ω = J_R L̇`: rotation of the upper plate.
+    Rot,
+}
+
+impl Part {
+    /// Parses `"trans"` or `"rot"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "trans" => Ok(Self::Trans),
+            "rot" => Ok(Self::Rot),
+            other => Err(Error::Invalid {
+                argument: "part",
+                message: format!("unknown part {other:?}; expected \"trans\" or \"rot\""),
+            }),
+        }
+    }
+}
+
+/// Measures of one weighted Jacobian `J' = J W` (3×4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartMeasures<T> {
+    /// `σ_1 ≥ σ_2 ≥ σ_3`: the ellipsoid's semi-axes (m/s or rad/s per unit
+    /// normalised input).
+    pub singular_values: [T; 3],
+    /// `Mev = C_3 σ_1 σ_2 σ_3`.
+    pub volume: T,
+    /// `σ_3 / σ_1`, in [0, 1].
+    pub isotropy: T,
+}
+
+/// Everything a grid stores about one pose.
+#[derive(Debug, Clone, Copy)]
+pub struct PoseMeasures<T: Real> {
+    /// Actuator lengths (m).
+    pub lengths: [T; ACTUATORS],
+    /// Every length within its stroke limits.
+    pub reachable: T::Mask,
+    /// `J_ω` singular (see [`super::jacobian::SINGULAR_RCOND`]); measures are NaN.
+    pub singular: T::Mask,
+    /// Some actuator is shorter than [`ZERO_LENGTH`]: the pose is invalid.
+    pub zero_length: T::Mask,
+    /// Measures of `J'_T`.
+    pub trans: PartMeasures<T>,
+    /// Measures of `J'_R`.
+    pub rot: PartMeasures<T>,
+}
+
+/// `J'_T` and `J'_R` at a pose, zero where singular, and the flags.
+struct Weighted<T: Real> {
+    trans: M34<T>,
+    rot: M34<T>,
+    singular: T::Mask,
+    legs_length: [T; ACTUATORS],
+    centre: [T; 3],
+}
+
+#[inline(always)]
+fn weighted_of<T: Real>(geo: &Geometry, t: &Trig<T>, constraint: Constraint) -> Weighted<T> {
+    let legs = legs_of(geo, t);
+    let map = task_map_of(&legs, constraint);
+    let j_omega = j_omega_of(&legs, &map);
+    let (inv, _det) = inverse4(&j_omega);
+    let singular = is_singular(rcond1(&j_omega, &inv));
+    // J_v W = J_ω⁻¹ diag(L ∘ w). Singular lanes get zeros, so that the SVD
+    // sees finite numbers; their results are replaced by NaN afterwards.
+    let zero = T::splat(0.0);
+    let mut scale = [zero; ACTUATORS];
+    for (s, (&l, &w)) in scale.iter_mut().zip(legs.length.iter().zip(geo.max_rate())) {
+        *s = l * T::splat(w);
+    }
+    let mut jv_w = inv;
+    for row in jv_w.iter_mut() {
+        for (x, &s) in row.iter_mut().zip(&scale) {
+            *x = T::select(singular, zero, *x * s);
+        }
+    }
+    Weighted {
+        trans: j_t_of(&map, &jv_w),
+        rot: j_r_of(&jv_w),
+        singular,
+        legs_length: legs.length,
+        centre: legs.c,
+    }
+}
+
+#[inline(always)]
+fn part_of<T: Real>(s: [T; 3], singular: T::Mask) -> PartMeasures<T> {
+    let nan = T::splat(f64::NAN);
+    PartMeasures {
+        singular_values: s.map(|x| T::select(singular, nan, x)),
+        volume: T::select(singular, nan, T::splat(C3) * s[0] * s[1] * s[2]),
+        isotropy: T::select(singular, nan, s[2] / s[0]),
+    }
+}
+
+/// The per-pose kernel: lengths, flags and both parts' measures. Requires
+/// a pose with `n_z > 0`; zero-length actuators are reported in the result.
+#[inline(always)]
+pub fn pose_measures_of<T: Real>(
+    geo: &Geometry,
+    t: &Trig<T>,
+    constraint: Constraint,
+) -> PoseMeasures<T> {
+    let w = weighted_of(geo, t, constraint);
+    let [(trans, _), (rot, _)] = svd34_many::<T, 2, false>([w.trans, w.rot]);
+    let mut reachable = <T::Mask as Mask>::splat(true);
+    let mut zero_length = <T::Mask as Mask>::splat(false);
+    for (&l, &[lo, hi]) in w.legs_length.iter().zip(geo.stroke()) {
+        reachable = reachable & T::splat(lo).le(l) & l.le(T::splat(hi));
+        zero_length = zero_length | l.lt(T::splat(ZERO_LENGTH));
+    }
+    PoseMeasures {
+        lengths: w.legs_length,
+        reachable,
+        singular: w.singular,
+        zero_length,
+        trans: part_of(trans, w.singular),
+        rot: part_of(rot, w.singular),
+    }
+}
+
+/// The measures at one pose (errors name `"pose"`).
+pub fn manipulability(
+    geo: &Geometry,
+    pose: &Pose,
+    constraint: Constraint,
+) -> Result<PoseMeasures<f64>> {
+    let t = check_pose("pose", 0, pose)?;
+    let m = pose_measures_of(geo, &t, constraint);
+    check_lengths("pose", 0, &m.lengths)?;
+    Ok(m)
+}
+
+/// The manipulability ellipsoid `{ J' q' : |q'| ≤ 1 }` of one part at a pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ellipsoid {
+    /// Where to draw it: the centre C of the upper plate (m, base frame).
+    pub centre: Vector3<f64>,
+    /// Semi-axes `σ_1 ≥ σ_2 ≥ σ_3` (m/s or rad/s).
+    pub semi_axes: Vector3<f64>,
+    /// Unit directions of the semi-axes: column `j` is the left singular
+    /// vector `U_j` of `J'`.
+    pub directions: Matrix3<f64>,
+    /// `J_ω` singular: semi-axes and directions are NaN.
+    pub singular: bool,
+}
+
+/// The ellipsoid of `part` at one pose (errors name `"pose"`).
+pub fn ellipsoid(
+    geo: &Geometry,
+    pose: &Pose,
+    part: Part,
+    constraint: Constraint,
+) -> Result<Ellipsoid> {
+    let t = check_pose("pose", 0, pose)?;
+    let w = weighted_of(geo, &t, constraint);
+    check_lengths("pose", 0, &w.legs_length)?;
+    let j = match part {
+        Part::Trans => &w.trans,
+        Part::Rot => &w.rot,
+    };
+    let (s, u) = svd34::<f64, true>(j);
+    let nan_if = |x: f64| if w.singular { f64::NAN } else { x };
+    Ok(Ellipsoid {
+        centre: Vector3::from(w.centre),
+        semi_axes: Vector3::from(s.map(nan_if)),
+        directions: Matrix3::from_fn(|r, c| nan_if(u[r][c])),
+        singular: w.singular,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::jacobian::jacobians;
+
+    #[test]
+    fn unit_ball_volumes_match_the_gamma_formula() {
+        // π^(k/2) / Γ(k/2 + 1), with Γ(1/2) = √π and Γ(x + 1) = x Γ(x).
+        let pi = std::f64::consts::PI;
+        let gamma_half = |m: usize| {
+            // Γ(m/2) for m ≥ 1
+            let mut g = if m.is_multiple_of(2) { 1.0 } else { pi.sqrt() };
+            let mut x = if m.is_multiple_of(2) { 1.0 } else { 0.5 };
+            while x < m as f64 / 2.0 {
+                g *= x;
+                x += 1.0;
+            }
+            g
+        };
+        for k in 1..=6 {
+            let want = pi.powf(k as f64 / 2.0) / gamma_half(k + 2);
+            let got = unit_ball_volume(k);
+            assert!(
+                (got - want).abs() < 1e-14 * want,
+                "k = {k}: {got} vs {want}"
+            );
+        }
+        assert!((unit_ball_volume(3) - C3).abs() < 1e-15);
+        assert_eq!(unit_ball_volume(0), 1.0);
+    }
+
+    #[test]
+    fn measures_agree_with_the_jacobians() {
+        let geo = Geometry::default_oscillator();
+        let pose = Pose::new(0.75, 0.04, -0.06, 0.2);
+        let j = jacobians(&geo, &pose, Constraint::Exact).unwrap();
+        let m = manipulability(&geo, &pose, Constraint::Exact).unwrap();
+        let w = nalgebra::Matrix4::from_diagonal(&nalgebra::Vector4::from(*geo.max_rate()));
+        let sv = (j.j_t * w).singular_values();
+        let mut sv: Vec<f64> = sv.iter().copied().collect();
+        sv.sort_by(|a, b| b.total_cmp(a));
+        for k in 0..3 {
+            assert!((m.trans.singular_values[k] - sv[k]).abs() < 1e-13 * sv[0]);
+        }
+        assert!((m.trans.volume - C3 * sv[0] * sv[1] * sv[2]).abs() < 1e-12 * m.trans.volume);
+        let e = ellipsoid(&geo, &pose, Part::Trans, Constraint::Exact).unwrap();
+        assert_eq!(e.semi_axes[0], m.trans.singular_values[0]);
+        let d = e.directions;
+        assert!((d.transpose() * d - Matrix3::identity()).abs().max() < 1e-14);
+    }
+}

@@ -1,0 +1,326 @@
+//! Explicit SIMD implementations of [`Real`] for x86-64: eight lanes with
+//! AVX-512F ([`F64x8`]) and four with AVX ([`F64x4`]).
+//!
+//! Every operation is the IEEE-754 one the scalar `f64` code performs (add,
+//! sub, mul, div, sqrt are correctly rounded in both; negation flips the sign
+//! bit; comparisons are ordered), so lane `k` gives exactly the bits of the
+//! scalar kernel on pose `k`.
+//!
+//! Soundness: the methods call AVX-512F (or AVX) intrinsics. Values of these
+//! types are only created inside functions compiled with
+//! `#[target_feature(enable = "avx512f")]` (or `"avx"`) and only called after
+//! `is_x86_feature_detected!` confirmed the feature (see `sweep.rs`); the
+//! types are not exported outside the crate's core.
+
+#![allow(unsafe_code)]
+
+use std::arch::x86_64::*;
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+use super::real::{Mask, Pack, Real};
+
+/// Eight `f64` lanes in an AVX-512 register.
+#[derive(Clone, Copy, Debug)]
+pub struct F64x8(__m512d);
+
+/// A bit per lane of [`F64x8`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct M8(u8);
+
+impl BitAnd for M8 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        M8(self.0 & o.0)
+    }
+}
+impl BitOr for M8 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        M8(self.0 | o.0)
+    }
+}
+impl Not for M8 {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        M8(!self.0)
+    }
+}
+impl Mask for M8 {
+    #[inline(always)]
+    fn splat(value: bool) -> Self {
+        M8(if value { 0xff } else { 0 })
+    }
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.0 != 0
+    }
+}
+
+macro_rules! binop8 {
+    ($trait:ident, $method:ident, $intr:ident) => {
+        impl $trait for F64x8 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                // SAFETY: see the module docs.
+                F64x8(unsafe { $intr(self.0, o.0) })
+            }
+        }
+    };
+}
+binop8!(Add, add, _mm512_add_pd);
+binop8!(Sub, sub, _mm512_sub_pd);
+binop8!(Mul, mul, _mm512_mul_pd);
+binop8!(Div, div, _mm512_div_pd);
+
+impl Neg for F64x8 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        // SAFETY: see the module docs.
+        unsafe {
+            let sign = _mm512_set1_epi64(i64::MIN);
+            F64x8(_mm512_castsi512_pd(_mm512_xor_si512(
+                _mm512_castpd_si512(self.0),
+                sign,
+            )))
+        }
+    }
+}
+
+impl F64x8 {
+    #[inline(always)]
+    fn is_nan(self) -> M8 {
+        // SAFETY: see the module docs.
+        M8(unsafe { _mm512_cmp_pd_mask::<_CMP_UNORD_Q>(self.0, self.0) })
+    }
+}
+
+impl Real for F64x8 {
+    type Mask = M8;
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        // SAFETY: see the module docs.
+        F64x8(unsafe { _mm512_set1_pd(value) })
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        // SAFETY: see the module docs.
+        F64x8(unsafe { _mm512_sqrt_pd(self.0) })
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        // SAFETY: see the module docs.
+        F64x8(unsafe { _mm512_abs_pd(self.0) })
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        // vmaxpd returns its second operand when either is NaN; f64::max
+        // returns the non-NaN one.
+        // SAFETY: see the module docs.
+        let m = F64x8(unsafe { _mm512_max_pd(self.0, o.0) });
+        Self::select(o.is_nan(), self, m)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        // SAFETY: see the module docs.
+        let m = F64x8(unsafe { _mm512_min_pd(self.0, o.0) });
+        Self::select(o.is_nan(), self, m)
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> M8 {
+        // SAFETY: see the module docs.
+        M8(unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> M8 {
+        // SAFETY: see the module docs.
+        M8(unsafe { _mm512_cmp_pd_mask::<_CMP_LE_OQ>(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn is_finite(self) -> M8 {
+        self.abs().lt(Self::splat(f64::INFINITY))
+    }
+    #[inline(always)]
+    fn select(mask: M8, a: Self, b: Self) -> Self {
+        // SAFETY: see the module docs.
+        F64x8(unsafe { _mm512_mask_blend_pd(mask.0, b.0, a.0) })
+    }
+}
+
+impl Pack for F64x8 {
+    type Array = [f64; 8];
+    #[inline(always)]
+    fn load(a: &[f64; 8]) -> Self {
+        // SAFETY: `a` holds 8 f64; see the module docs.
+        F64x8(unsafe { _mm512_loadu_pd(a.as_ptr()) })
+    }
+    #[inline(always)]
+    fn store(self) -> [f64; 8] {
+        let mut a = [0.0; 8];
+        // SAFETY: `a` holds 8 f64; see the module docs.
+        unsafe { _mm512_storeu_pd(a.as_mut_ptr(), self.0) };
+        a
+    }
+    #[inline(always)]
+    fn mask_lane(m: M8, lane: usize) -> bool {
+        (m.0 >> lane) & 1 == 1
+    }
+}
+
+/// Four `f64` lanes in an AVX register.
+#[derive(Clone, Copy, Debug)]
+pub struct F64x4(__m256d);
+
+/// All-ones or all-zeros per lane of [`F64x4`].
+#[derive(Clone, Copy, Debug)]
+pub struct M4(__m256d);
+
+impl M4 {
+    #[inline(always)]
+    fn bits(self) -> i32 {
+        // SAFETY: see the module docs.
+        unsafe { _mm256_movemask_pd(self.0) }
+    }
+}
+
+impl BitAnd for M4 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        // SAFETY: see the module docs.
+        M4(unsafe { _mm256_and_pd(self.0, o.0) })
+    }
+}
+impl BitOr for M4 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        // SAFETY: see the module docs.
+        M4(unsafe { _mm256_or_pd(self.0, o.0) })
+    }
+}
+impl Not for M4 {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        // SAFETY: see the module docs.
+        M4(unsafe { _mm256_xor_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))) })
+    }
+}
+impl Mask for M4 {
+    #[inline(always)]
+    fn splat(value: bool) -> Self {
+        // SAFETY: see the module docs.
+        M4(unsafe { _mm256_castsi256_pd(_mm256_set1_epi64x(if value { -1 } else { 0 })) })
+    }
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.bits() != 0
+    }
+}
+
+macro_rules! binop4 {
+    ($trait:ident, $method:ident, $intr:ident) => {
+        impl $trait for F64x4 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                // SAFETY: see the module docs.
+                F64x4(unsafe { $intr(self.0, o.0) })
+            }
+        }
+    };
+}
+binop4!(Add, add, _mm256_add_pd);
+binop4!(Sub, sub, _mm256_sub_pd);
+binop4!(Mul, mul, _mm256_mul_pd);
+binop4!(Div, div, _mm256_div_pd);
+
+impl Neg for F64x4 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        // SAFETY: see the module docs.
+        F64x4(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+    }
+}
+
+impl F64x4 {
+    #[inline(always)]
+    fn cmp<const OP: i32>(self, o: Self) -> M4 {
+        // SAFETY: see the module docs.
+        M4(unsafe { _mm256_cmp_pd::<OP>(self.0, o.0) })
+    }
+}
+
+impl Real for F64x4 {
+    type Mask = M4;
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        // SAFETY: see the module docs.
+        F64x4(unsafe { _mm256_set1_pd(value) })
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        // SAFETY: see the module docs.
+        F64x4(unsafe { _mm256_sqrt_pd(self.0) })
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        // SAFETY: see the module docs.
+        F64x4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        // SAFETY: see the module docs.
+        let m = F64x4(unsafe { _mm256_max_pd(self.0, o.0) });
+        Self::select(o.cmp::<_CMP_UNORD_Q>(o), self, m)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        // SAFETY: see the module docs.
+        let m = F64x4(unsafe { _mm256_min_pd(self.0, o.0) });
+        Self::select(o.cmp::<_CMP_UNORD_Q>(o), self, m)
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> M4 {
+        self.cmp::<_CMP_LT_OQ>(o)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> M4 {
+        self.cmp::<_CMP_LE_OQ>(o)
+    }
+    #[inline(always)]
+    fn is_finite(self) -> M4 {
+        self.abs().lt(Self::splat(f64::INFINITY))
+    }
+    #[inline(always)]
+    fn select(mask: M4, a: Self, b: Self) -> Self {
+        // SAFETY: see the module docs.
+        F64x4(unsafe { _mm256_blendv_pd(b.0, a.0, mask.0) })
+    }
+}
+
+impl Pack for F64x4 {
+    type Array = [f64; 4];
+    #[inline(always)]
+    fn load(a: &[f64; 4]) -> Self {
+        // SAFETY: `a` holds 4 f64; see the module docs.
+        F64x4(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+    }
+    #[inline(always)]
+    fn store(self) -> [f64; 4] {
+        let mut a = [0.0; 4];
+        // SAFETY: `a` holds 4 f64; see the module docs.
+        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
+        a
+    }
+    #[inline(always)]
+    fn mask_lane(m: M4, lane: usize) -> bool {
+        (m.bits() >> lane) & 1 == 1
+    }
+}

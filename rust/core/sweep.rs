@@ -1,0 +1,432 @@
+//! Evaluating the per-pose kernel over many poses: a pose source, output
+//! buffers (each field optional), chunks across rayon workers, and blocks of
+//! SIMD lanes inside a chunk.
+//!
+//! Poses are packed `LANES` at a time into [`Lanes`] and the kernel of
+//! [`super::measures`] runs on all of them at once. The widest instruction
+//! set the CPU has is picked at run time (AVX-512, AVX2, or the baseline);
+//! lanes never interact and no operation is contracted into a fused
+//! multiply-add, so every path, chunk size and thread count gives the same
+//! bits as [`super::measures::manipulability`] on the pose alone.
+
+use super::error::{Error, Result};
+use super::geometry::{Geometry, ACTUATORS};
+use super::jacobian::Constraint;
+use super::kinematics::check_pose;
+use super::measures::{pose_measures_of, PartMeasures, PoseMeasures};
+use super::parallel::{for_each_chunk, Rows};
+use super::pose::{Pose, Trig};
+use super::real::{Lanes, Mask, Pack};
+#[cfg(target_arch = "x86_64")]
+use super::simd::{F64x4, F64x8};
+
+/// Where poses come from: a list, or the Cartesian product of grid axes.
+pub trait PoseSource: Sync {
+    /// Name used in errors (`"poses"`, `"grid"`).
+    fn argument(&self) -> &'static str;
+    /// Number of poses.
+    fn len(&self) -> usize;
+    /// True when there are no poses.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Validated trigonometry of poses `first .. first + out.len()`.
+    fn fill(&self, first: usize, out: &mut [Trig<f64>]) -> Result<()>;
+}
+
+/// A slice of `(z, roll, pitch, yaw)` poses, validated as they are read.
+pub struct PoseList<'a>(pub &'a [[f64; 4]]);
+
+impl PoseSource for PoseList<'_> {
+    fn argument(&self) -> &'static str {
+        "poses"
+    }
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    fn fill(&self, first: usize, out: &mut [Trig<f64>]) -> Result<()> {
+        for (k, (t, p)) in out.iter_mut().zip(&self.0[first..]).enumerate() {
+            *t = check_pose("poses", first + k, &Pose::from_array(*p))?;
+        }
+        Ok(())
+    }
+}
+
+/// Output buffers of one part (trans or rot), `N` poses, row-major.
+#[derive(Default)]
+pub struct PartBuffers<'a> {
+    /// `N × 3`.
+    pub singular_values: Option<&'a mut [f64]>,
+    /// `N`.
+    pub volume: Option<&'a mut [f64]>,
+    /// `N`.
+    pub isotropy: Option<&'a mut [f64]>,
+}
+
+/// Output buffers of a sweep; fields left `None` are not stored.
+#[derive(Default)]
+pub struct MeasureBuffers<'a> {
+    /// `N × 4`.
+    pub lengths: Option<&'a mut [f64]>,
+    /// `N`.
+    pub reachable: Option<&'a mut [bool]>,
+    /// `N`.
+    pub singular: Option<&'a mut [bool]>,
+    /// Translational part.
+    pub trans: PartBuffers<'a>,
+    /// Rotational part.
+    pub rot: PartBuffers<'a>,
+}
+
+type Halves<'a, T> = (Option<&'a mut [T]>, Option<&'a mut [T]>);
+
+fn split_opt<T>(buf: Option<&mut [T]>, at: usize) -> Halves<'_, T> {
+    match buf {
+        Some(b) => {
+            let (x, y) = b.split_at_mut(at);
+            (Some(x), Some(y))
+        }
+        None => (None, None),
+    }
+}
+
+fn check_opt<T>(name: &'static str, buf: &Option<&mut [T]>, n: usize, width: usize) -> Result<()> {
+    match buf {
+        Some(b) => super::batch::check_len(name, b, n, width),
+        None => Ok(()),
+    }
+}
+
+impl<'a> PartBuffers<'a> {
+    fn split(self, row: usize) -> (Self, Self) {
+        let (s0, s1) = split_opt(self.singular_values, 3 * row);
+        let (v0, v1) = split_opt(self.volume, row);
+        let (i0, i1) = split_opt(self.isotropy, row);
+        (
+            PartBuffers {
+                singular_values: s0,
+                volume: v0,
+                isotropy: i0,
+            },
+            PartBuffers {
+                singular_values: s1,
+                volume: v1,
+                isotropy: i1,
+            },
+        )
+    }
+
+    fn check(&self, n: usize) -> Result<()> {
+        check_opt("singular_values", &self.singular_values, n, 3)?;
+        check_opt("volume", &self.volume, n, 1)?;
+        check_opt("isotropy", &self.isotropy, n, 1)
+    }
+
+    /// Stores lanes `0..m` of `p` at rows `row..row + m`.
+    #[inline(always)]
+    fn store<P: Pack>(&mut self, row: usize, m: usize, p: &PartMeasures<P>) {
+        if let Some(b) = self.singular_values.as_deref_mut() {
+            let s = p.singular_values.map(|x| x.store());
+            for lane in 0..m {
+                for (j, sj) in s.iter().enumerate() {
+                    b[3 * (row + lane) + j] = sj.as_ref()[lane];
+                }
+            }
+        }
+        if let Some(b) = self.volume.as_deref_mut() {
+            b[row..row + m].copy_from_slice(&p.volume.store().as_ref()[..m]);
+        }
+        if let Some(b) = self.isotropy.as_deref_mut() {
+            b[row..row + m].copy_from_slice(&p.isotropy.store().as_ref()[..m]);
+        }
+    }
+}
+
+impl MeasureBuffers<'_> {
+    /// Checks every present buffer against `n` poses.
+    pub fn check(&self, n: usize) -> Result<()> {
+        check_opt("lengths", &self.lengths, n, ACTUATORS)?;
+        check_opt("reachable", &self.reachable, n, 1)?;
+        check_opt("singular", &self.singular, n, 1)?;
+        self.trans.check(n)?;
+        self.rot.check(n)
+    }
+
+    /// Stores lanes `0..m` of `p` at rows `row..row + m`.
+    #[inline(always)]
+    fn store<P: Pack>(&mut self, row: usize, m: usize, p: &PoseMeasures<P>) {
+        if let Some(b) = self.lengths.as_deref_mut() {
+            let l = p.lengths.map(|x| x.store());
+            for lane in 0..m {
+                for (j, lj) in l.iter().enumerate() {
+                    b[ACTUATORS * (row + lane) + j] = lj.as_ref()[lane];
+                }
+            }
+        }
+        if let Some(b) = self.reachable.as_deref_mut() {
+            for (lane, x) in b[row..row + m].iter_mut().enumerate() {
+                *x = P::mask_lane(p.reachable, lane);
+            }
+        }
+        if let Some(b) = self.singular.as_deref_mut() {
+            for (lane, x) in b[row..row + m].iter_mut().enumerate() {
+                *x = P::mask_lane(p.singular, lane);
+            }
+        }
+        self.trans.store(row, m, &p.trans);
+        self.rot.store(row, m, &p.rot);
+    }
+}
+
+struct Chunked<'a> {
+    rows: usize,
+    out: MeasureBuffers<'a>,
+}
+
+impl Rows for Chunked<'_> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn split_at_row(self, row: usize) -> (Self, Self) {
+        let o = self.out;
+        let (l0, l1) = split_opt(o.lengths, ACTUATORS * row);
+        let (r0, r1) = split_opt(o.reachable, row);
+        let (s0, s1) = split_opt(o.singular, row);
+        let (t0, t1) = o.trans.split(row);
+        let (q0, q1) = o.rot.split(row);
+        (
+            Chunked {
+                rows: row,
+                out: MeasureBuffers {
+                    lengths: l0,
+                    reachable: r0,
+                    singular: s0,
+                    trans: t0,
+                    rot: q0,
+                },
+            },
+            Chunked {
+                rows: self.rows - row,
+                out: MeasureBuffers {
+                    lengths: l1,
+                    reachable: r1,
+                    singular: s1,
+                    trans: t1,
+                    rot: q1,
+                },
+            },
+        )
+    }
+}
+
+/// Evaluates poses `first .. first + n` of `src` into `out` (buffers of `n`
+/// rows), in parallel on the current rayon pool, `chunk` poses per task.
+pub fn sweep<S: PoseSource>(
+    geo: &Geometry,
+    src: &S,
+    constraint: Constraint,
+    first: usize,
+    n: usize,
+    out: MeasureBuffers<'_>,
+    chunk: usize,
+) -> Result<()> {
+    if first.checked_add(n).is_none_or(|end| end > src.len()) {
+        return Err(Error::Invalid {
+            argument: "first",
+            message: format!("poses {first}..{first}+{n} are outside 0..{}", src.len()),
+        });
+    }
+    out.check(n)?;
+    let rows = Chunked { rows: n, out };
+    for_each_chunk(rows, chunk, &|start, mut c: Chunked<'_>| {
+        chunk_dispatch(geo, src, constraint, first + start, c.rows, &mut c.out)
+    })
+}
+
+fn chunk_dispatch<S: PoseSource>(
+    geo: &Geometry,
+    src: &S,
+    constraint: Constraint,
+    first: usize,
+    n: usize,
+    out: &mut MeasureBuffers<'_>,
+) -> Result<()> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            return unsafe { chunk_avx512(geo, src, constraint, first, n, out) };
+        }
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX, checked just above.
+            return unsafe { chunk_avx(geo, src, constraint, first, n, out) };
+        }
+    }
+    chunk_packed::<Lanes<4>, S>(geo, src, constraint, first, n, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn chunk_avx512<S: PoseSource>(
+    geo: &Geometry,
+    src: &S,
+    constraint: Constraint,
+    first: usize,
+    n: usize,
+    out: &mut MeasureBuffers<'_>,
+) -> Result<()> {
+    chunk_packed::<F64x8, S>(geo, src, constraint, first, n, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn chunk_avx<S: PoseSource>(
+    geo: &Geometry,
+    src: &S,
+    constraint: Constraint,
+    first: usize,
+    n: usize,
+    out: &mut MeasureBuffers<'_>,
+) -> Result<()> {
+    chunk_packed::<F64x4, S>(geo, src, constraint, first, n, out)
+}
+
+/// One chunk, `P`'s lane count of poses at a time; the last block is padded
+/// with copies of its last pose, whose results are dropped.
+#[inline(always)]
+fn chunk_packed<P: Pack, S: PoseSource>(
+    geo: &Geometry,
+    src: &S,
+    constraint: Constraint,
+    first: usize,
+    n: usize,
+    out: &mut MeasureBuffers<'_>,
+) -> Result<()> {
+    let width = P::splat(0.0).store().as_ref().len();
+    let level = Pose::new(0.0, 0.0, 0.0, 0.0).trig();
+    let mut trig = [level; MAX_LANES];
+    let mut done = 0;
+    while done < n {
+        let m = width.min(n - done);
+        src.fill(first + done, &mut trig[..m])?;
+        let last = trig[m - 1];
+        for t in trig[m..width].iter_mut() {
+            *t = last;
+        }
+        let lanes = |f: fn(&Trig<f64>) -> f64| {
+            let mut a = P::splat(0.0).store();
+            for (x, t) in a.as_mut().iter_mut().zip(&trig) {
+                *x = f(t);
+            }
+            P::load(&a)
+        };
+        let t = Trig {
+            z: lanes(|t| t.z),
+            sr: lanes(|t| t.sr),
+            cr: lanes(|t| t.cr),
+            sp: lanes(|t| t.sp),
+            cp: lanes(|t| t.cp),
+            sy: lanes(|t| t.sy),
+            cy: lanes(|t| t.cy),
+        };
+        let r = pose_measures_of(geo, &t, constraint);
+        if r.zero_length.any() {
+            let lengths = r.lengths.map(|l| l.store());
+            for lane in 0..m {
+                if P::mask_lane(r.zero_length, lane) {
+                    let (actuator, length) = (0..ACTUATORS)
+                        .map(|i| (i, lengths[i].as_ref()[lane]))
+                        .fold((0, f64::INFINITY), |b, x| if x.1 < b.1 { x } else { b });
+                    return Err(Error::ZeroLength {
+                        argument: src.argument(),
+                        index: first + done + lane,
+                        actuator,
+                        length,
+                    });
+                }
+            }
+        }
+        out.store(done, m, &r);
+        done += m;
+    }
+    Ok(())
+}
+
+/// The widest SIMD block (AVX-512: 8 lanes).
+const MAX_LANES: usize = 8;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::measures::manipulability;
+
+    fn poses(n: usize) -> Vec<[f64; 4]> {
+        (0..n)
+            .map(|i| {
+                let x = i as f64;
+                [
+                    0.6 + 0.4 * (x * 0.37).sin().abs(),
+                    0.17 * (x * 1.3).sin(),
+                    0.17 * (x * 0.7).cos(),
+                    0.26 * (x * 0.11).sin(),
+                ]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lanes_match_one_pose_at_a_time_bitwise() {
+        let geo = Geometry::default_oscillator();
+        let p = poses(37);
+        let n = p.len();
+        let mut lengths = vec![0.0; 4 * n];
+        let mut sv = vec![0.0; 3 * n];
+        let mut vol = vec![0.0; n];
+        let mut iso = vec![0.0; n];
+        let mut reach = vec![false; n];
+        let out = MeasureBuffers {
+            lengths: Some(&mut lengths),
+            reachable: Some(&mut reach),
+            trans: PartBuffers {
+                singular_values: Some(&mut sv),
+                volume: Some(&mut vol),
+                ..Default::default()
+            },
+            rot: PartBuffers {
+                isotropy: Some(&mut iso),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        sweep(&geo, &PoseList(&p), Constraint::Exact, 0, n, out, 5).unwrap();
+        for (i, q) in p.iter().enumerate() {
+            let m = manipulability(&geo, &Pose::from_array(*q), Constraint::Exact).unwrap();
+            assert_eq!(vol[i].to_bits(), m.trans.volume.to_bits(), "pose {i}");
+            assert_eq!(iso[i].to_bits(), m.rot.isotropy.to_bits(), "pose {i}");
+            assert_eq!(
+                sv[3 * i + 2].to_bits(),
+                m.trans.singular_values[2].to_bits()
+            );
+            assert_eq!(lengths[4 * i + 1].to_bits(), m.lengths[1].to_bits());
+            assert_eq!(reach[i], m.reachable);
+        }
+    }
+
+    #[test]
+    fn errors_name_the_first_bad_pose() {
+        let geo = Geometry::default_oscillator();
+        let mut p = poses(100);
+        p[61][2] = 2.0; // tilted
+        p[80][0] = f64::NAN;
+        let mut vol = vec![0.0; 100];
+        let out = MeasureBuffers {
+            trans: PartBuffers {
+                volume: Some(&mut vol),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let e = sweep(&geo, &PoseList(&p), Constraint::Exact, 0, 100, out, 8).unwrap_err();
+        assert!(matches!(e, Error::Tilted { index: 61, .. }), "{e:?}");
+    }
+}
