@@ -6,10 +6,11 @@ use std::ops::ControlFlow;
 
 use rayon::prelude::*;
 
+use super::buffers::{zeroed, Zeroed};
 use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
-use super::parallel::with_threads;
+use super::parallel::{for_each_chunk, split_opt, with_threads, Rows};
 use super::pose::Trig;
 use super::sweep::{sweep, MeasureBuffers, PartBuffers, PoseSource};
 
@@ -285,8 +286,8 @@ pub struct GridOptions {
     pub threads: Option<usize>,
 }
 
-fn alloc<T: Clone>(on: bool, n: usize, fill: T) -> Option<Vec<T>> {
-    on.then(|| vec![fill; n])
+fn alloc<T: Zeroed>(on: bool, n: usize) -> Option<Vec<T>> {
+    on.then(|| zeroed(n))
 }
 
 fn opt_slice<T>(v: &mut Option<Vec<T>>, range: std::ops::Range<usize>) -> Option<&mut [T]> {
@@ -318,14 +319,14 @@ pub fn evaluate_grid(
         }
     }
     let reach_needed = f.needs_reachable(opts.normalize_over);
-    let mut lengths = alloc(f.lengths, ACTUATORS * n, 0.0);
-    let mut reachable = alloc(reach_needed, n, false);
-    let mut singular = alloc(f.singular, n, false);
+    let mut lengths = alloc(f.lengths, ACTUATORS * n);
+    let mut reachable = alloc(reach_needed, n);
+    let mut singular = alloc(f.singular, n);
     let mut part_bufs = [f.trans, f.rot].map(|p| {
         (
-            alloc(p.singular_values, 3 * n, 0.0),
-            alloc(p.needs_volume(), n, 0.0),
-            alloc(p.needs_isotropy(), n, 0.0),
+            alloc(p.singular_values, 3 * n),
+            alloc(p.needs_volume(), n),
+            alloc(p.needs_isotropy(), n),
         )
     });
     let chunk = opts.chunk.max(1);
@@ -386,27 +387,48 @@ fn finish_part(
     isotropy: Option<Vec<f64>>,
     include: Option<&[bool]>,
 ) -> PartGrid {
-    let volume_range = volume.as_deref().and_then(|v| finite_range(v, include));
-    let isotropy_range = isotropy.as_deref().and_then(|v| finite_range(v, include));
-    let norm = |on: bool, v: &Option<Vec<f64>>, range: Range| -> Option<Vec<f64>> {
-        match (on, v) {
-            (true, Some(v)) => Some(normalise(v, include, range)),
-            _ => None,
-        }
+    let (volume_range, isotropy_range) = match (&volume, &isotropy) {
+        (Some(v), Some(s)) => finite_ranges(v, s, include),
+        (Some(v), None) => (finite_range(v, include), None),
+        (None, Some(s)) => (None, finite_range(s, include)),
+        (None, None) => (None, None),
     };
-    let volume_norm = norm(f.volume_norm, &volume, volume_range);
-    let isotropy_norm = norm(f.isotropy_norm, &isotropy, isotropy_range);
-    let index = match (f.index, &volume, &isotropy) {
-        (true, Some(v), Some(s)) => {
-            let mut out = vec![0.0; v.len()];
-            out.par_iter_mut().enumerate().for_each(|(i, o)| {
-                let inc = include.is_none_or(|m| m[i]);
-                *o = normalised(v[i], inc, volume_range) * normalised(s[i], inc, isotropy_range);
-            });
-            Some(out)
-        }
-        _ => None,
+    let n = volume.as_ref().or(isotropy.as_ref()).map_or(0, Vec::len);
+    let mut volume_norm = alloc(f.volume_norm, n);
+    let mut isotropy_norm = alloc(f.isotropy_norm, n);
+    let mut index = alloc(f.index, n);
+    let out = NormRows {
+        volume_norm: volume_norm.as_deref_mut(),
+        isotropy_norm: isotropy_norm.as_deref_mut(),
+        index: index.as_deref_mut(),
+        rows: n,
     };
+    let kernel = |first: usize, mut o: NormRows<'_>| -> Result<()> {
+        for k in 0..o.rows {
+            let i = first + k;
+            let inc = include.is_none_or(|m| m[i]);
+            let pi = volume
+                .as_ref()
+                .map_or(f64::NAN, |v| normalised(v[i], inc, volume_range));
+            let omega = isotropy
+                .as_ref()
+                .map_or(f64::NAN, |s| normalised(s[i], inc, isotropy_range));
+            if let Some(b) = o.volume_norm.as_deref_mut() {
+                b[k] = pi;
+            }
+            if let Some(b) = o.isotropy_norm.as_deref_mut() {
+                b[k] = omega;
+            }
+            if let Some(b) = o.index.as_deref_mut() {
+                b[k] = pi * omega;
+            }
+        }
+        Ok(())
+    };
+    if f.normalised() {
+        // The kernel cannot fail; `for_each_chunk` is shared with the sweeps.
+        let _ = for_each_chunk(out, 1 << 16, &kernel);
+    }
     PartGrid {
         singular_values,
         volume: if f.volume { volume } else { None },
@@ -419,21 +441,80 @@ fn finish_part(
     }
 }
 
+/// The normalised outputs of one part, cut into row chunks.
+struct NormRows<'a> {
+    volume_norm: Option<&'a mut [f64]>,
+    isotropy_norm: Option<&'a mut [f64]>,
+    index: Option<&'a mut [f64]>,
+    rows: usize,
+}
+
+impl Rows for NormRows<'_> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn split_at_row(self, row: usize) -> (Self, Self) {
+        let (v0, v1) = split_opt(self.volume_norm, row);
+        let (i0, i1) = split_opt(self.isotropy_norm, row);
+        let (x0, x1) = split_opt(self.index, row);
+        (
+            NormRows {
+                volume_norm: v0,
+                isotropy_norm: i0,
+                index: x0,
+                rows: row,
+            },
+            NormRows {
+                volume_norm: v1,
+                isotropy_norm: i1,
+                index: x1,
+                rows: self.rows - row,
+            },
+        )
+    }
+}
+
+fn merge(a: Range, b: Range) -> Range {
+    match (a, b) {
+        (Some((l0, h0)), Some((l1, h1))) => Some((l0.min(l1), h0.max(h1))),
+        (a, None) => a,
+        (None, b) => b,
+    }
+}
+
+fn widen(r: Range, x: f64, included: bool) -> Range {
+    if included && x.is_finite() {
+        merge(r, Some((x, x)))
+    } else {
+        r
+    }
+}
+
 /// Min and max over the finite values of `v` where `include` (all if `None`).
 /// Exact and order-independent, so parallel reduction is deterministic.
 pub fn finite_range(v: &[f64], include: Option<&[bool]>) -> Range {
     v.par_iter()
         .enumerate()
-        .filter(|&(i, x)| x.is_finite() && include.is_none_or(|m| m[i]))
-        .map(|(_, &x)| Some((x, x)))
-        .reduce(
+        .fold(
             || None,
-            |a, b| match (a, b) {
-                (Some((l0, h0)), Some((l1, h1))) => Some((l0.min(l1), h0.max(h1))),
-                (a, None) => a,
-                (None, b) => b,
+            |r, (i, &x)| widen(r, x, include.is_none_or(|m| m[i])),
+        )
+        .reduce(|| None, merge)
+}
+
+/// [`finite_range`] of two buffers in one pass.
+pub fn finite_ranges(v: &[f64], s: &[f64], include: Option<&[bool]>) -> (Range, Range) {
+    v.par_iter()
+        .zip(s.par_iter())
+        .enumerate()
+        .fold(
+            || (None, None),
+            |(rv, rs), (i, (&x, &y))| {
+                let inc = include.is_none_or(|m| m[i]);
+                (widen(rv, x, inc), widen(rs, y, inc))
             },
         )
+        .reduce(|| (None, None), |a, b| (merge(a.0, b.0), merge(a.1, b.1)))
 }
 
 /// SPEC 1.5's normalisation of one value: `(x − min) / (max − min)`, 1 when

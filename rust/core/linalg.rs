@@ -128,9 +128,13 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
     let zero = T::splat(0.0);
     let one = T::splat(1.0);
     let identity = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
-    // Columns of Jᵀ are the rows of J.
+    // Columns of Jᵀ are the rows of J; sorting them by decreasing norm first
+    // saves about one sweep in twenty.
     let mut a = j;
     let mut u = [identity; N];
+    for (a, u) in a.iter_mut().zip(u.iter_mut()) {
+        presort::<T, VECTORS>(a, u);
+    }
     let tol2 = T::splat(JACOBI_TOL * JACOBI_TOL);
     for _ in 0..JACOBI_MAX_SWEEPS {
         let mut rotated = <T::Mask as Mask>::splat(false);
@@ -148,6 +152,31 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
         *o = sorted(a, u);
     }
     out
+}
+
+/// Orders the rows of `a` by decreasing squared norm (a sorting network of
+/// selects), permuting the columns of `u` alike.
+#[inline(always)]
+fn presort<T: Real, const VECTORS: bool>(a: &mut M34<T>, u: &mut [[T; 3]; 3]) {
+    let mut norm = [dot4(&a[0], &a[0]), dot4(&a[1], &a[1]), dot4(&a[2], &a[2])];
+    for (p, q) in [(0usize, 1usize), (1, 2), (0, 1)] {
+        let swap = norm[p].lt(norm[q]);
+        let (np, nq) = (norm[p], norm[q]);
+        norm[p] = T::select(swap, nq, np);
+        norm[q] = T::select(swap, np, nq);
+        let (ap, aq) = (a[p], a[q]);
+        for k in 0..4 {
+            a[p][k] = T::select(swap, aq[k], ap[k]);
+            a[q][k] = T::select(swap, ap[k], aq[k]);
+        }
+        if VECTORS {
+            for row in u.iter_mut() {
+                let (up, uq) = (row[p], row[q]);
+                row[p] = T::select(swap, uq, up);
+                row[q] = T::select(swap, up, uq);
+            }
+        }
+    }
 }
 
 /// One Jacobi rotation of columns `p`, `q` of `Jᵀ` (rows of `a`), if they are
@@ -168,15 +197,17 @@ fn rotate_pair<T: Real, const VECTORS: bool>(
     // |γ| > tol·√(αβ), without the square root.
     let rotate = (tol2 * alpha * beta).lt(gamma * gamma);
     // Rutishauser's rotation, t = sign(ζ) / (|ζ| + √(1 + ζ²)) with
-    // ζ = (β − α) / 2γ, multiplied through by 2|γ| so that it costs one
-    // division and one square root. Lanes that need no rotation keep their
-    // columns bitwise unchanged (a select, not a multiply by (1, 0)).
+    // ζ = (β − α) / 2γ. With r = √(d² + 4γ²), d = β − α and m = |d| + r,
+    // t = ±2γ / m and c = 1/√(1 + t²) = m / √(2 r m): two square roots and
+    // one division, the rotation's whole cost on the divider. Lanes that need
+    // no rotation keep their columns bitwise unchanged (a select).
     let d = beta - alpha;
     let two_gamma = gamma + gamma;
-    let signed = T::select(zero.le(d), two_gamma, -two_gamma);
-    let t = signed / (d.abs() + (d * d + two_gamma * two_gamma).sqrt());
-    let c = one / (one + t * t).sqrt();
-    let s = c * t;
+    let r = (d * d + two_gamma * two_gamma).sqrt();
+    let m = d.abs() + r;
+    let k = one / ((r + r) * m).sqrt();
+    let c = m * k;
+    let s = T::select(zero.le(d), two_gamma, -two_gamma) * k;
     let (ap, aq) = (a[p], a[q]);
     for k in 0..4 {
         a[p][k] = T::select(rotate, c * ap[k] - s * aq[k], ap[k]);

@@ -124,7 +124,13 @@ fn weighted_of<T: Real>(geo: &Geometry, t: &Trig<T>, constraint: Constraint) -> 
 fn part_of<T: Real>(s: [T; 3], singular: T::Mask) -> PartMeasures<T> {
     let nan = T::splat(f64::NAN);
     PartMeasures {
-        singular_values: s.map(|x| T::select(singular, nan, x)),
+        // Explicit elements, not `array::map`: a closure left out of line
+        // would lose the caller's SIMD target features.
+        singular_values: [
+            T::select(singular, nan, s[0]),
+            T::select(singular, nan, s[1]),
+            T::select(singular, nan, s[2]),
+        ],
         volume: T::select(singular, nan, T::splat(C3) * s[0] * s[1] * s[2]),
         isotropy: T::select(singular, nan, s[2] / s[0]),
     }

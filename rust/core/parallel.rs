@@ -91,6 +91,20 @@ fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>> {
     Ok(p)
 }
 
+/// The two halves of an optional buffer cut at `at`.
+pub type Halves<'a, T> = (Option<&'a mut [T]>, Option<&'a mut [T]>);
+
+/// Cuts an optional buffer at element `at` (both halves `None` if it is).
+pub fn split_opt<T>(buf: Option<&mut [T]>, at: usize) -> Halves<'_, T> {
+    match buf {
+        Some(b) => {
+            let (x, y) = b.split_at_mut(at);
+            (Some(x), Some(y))
+        }
+        None => (None, None),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -324,3 +324,146 @@ impl Pack for F64x4 {
         (m.bits() >> lane) & 1 == 1
     }
 }
+
+/// Two independent [`F64x8`] blocks (16 poses): straight-line code over both
+/// halves gives the out-of-order core two dependency chains to overlap.
+#[derive(Clone, Copy, Debug)]
+pub struct F64x16(F64x8, F64x8);
+
+/// Mask of [`F64x16`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct M16(M8, M8);
+
+impl BitAnd for M16 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        M16(self.0 & o.0, self.1 & o.1)
+    }
+}
+impl BitOr for M16 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        M16(self.0 | o.0, self.1 | o.1)
+    }
+}
+impl Not for M16 {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        M16(!self.0, !self.1)
+    }
+}
+impl Mask for M16 {
+    #[inline(always)]
+    fn splat(value: bool) -> Self {
+        M16(M8::splat(value), M8::splat(value))
+    }
+    #[inline(always)]
+    fn any(self) -> bool {
+        (self.0 | self.1).any()
+    }
+}
+
+macro_rules! binop16 {
+    ($trait:ident, $method:ident) => {
+        impl $trait for F64x16 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                F64x16(self.0.$method(o.0), self.1.$method(o.1))
+            }
+        }
+    };
+}
+binop16!(Add, add);
+binop16!(Sub, sub);
+binop16!(Mul, mul);
+binop16!(Div, div);
+
+impl Neg for F64x16 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        F64x16(-self.0, -self.1)
+    }
+}
+
+impl Real for F64x16 {
+    type Mask = M16;
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        F64x16(F64x8::splat(value), F64x8::splat(value))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        F64x16(self.0.sqrt(), self.1.sqrt())
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        F64x16(self.0.abs(), self.1.abs())
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        F64x16(self.0.max(o.0), self.1.max(o.1))
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        F64x16(self.0.min(o.0), self.1.min(o.1))
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> M16 {
+        M16(self.0.lt(o.0), self.1.lt(o.1))
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> M16 {
+        M16(self.0.le(o.0), self.1.le(o.1))
+    }
+    #[inline(always)]
+    fn is_finite(self) -> M16 {
+        M16(self.0.is_finite(), self.1.is_finite())
+    }
+    #[inline(always)]
+    fn select(mask: M16, a: Self, b: Self) -> Self {
+        F64x16(
+            F64x8::select(mask.0, a.0, b.0),
+            F64x8::select(mask.1, a.1, b.1),
+        )
+    }
+}
+
+/// 16 lanes as two halves.
+#[derive(Clone, Copy, Debug)]
+pub struct Array16([[f64; 8]; 2]);
+
+impl AsRef<[f64]> for Array16 {
+    fn as_ref(&self) -> &[f64] {
+        self.0.as_flattened()
+    }
+}
+impl AsMut<[f64]> for Array16 {
+    fn as_mut(&mut self) -> &mut [f64] {
+        self.0.as_flattened_mut()
+    }
+}
+
+impl Pack for F64x16 {
+    type Array = Array16;
+    #[inline(always)]
+    fn load(a: &Array16) -> Self {
+        F64x16(F64x8::load(&a.0[0]), F64x8::load(&a.0[1]))
+    }
+    #[inline(always)]
+    fn store(self) -> Array16 {
+        Array16([self.0.store(), self.1.store()])
+    }
+    #[inline(always)]
+    fn mask_lane(m: M16, lane: usize) -> bool {
+        if lane < 8 {
+            F64x8::mask_lane(m.0, lane)
+        } else {
+            F64x8::mask_lane(m.1, lane - 8)
+        }
+    }
+}

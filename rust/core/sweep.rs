@@ -14,11 +14,11 @@ use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::kinematics::check_pose;
 use super::measures::{pose_measures_of, PartMeasures, PoseMeasures};
-use super::parallel::{for_each_chunk, Rows};
+use super::parallel::{for_each_chunk, split_opt, Rows};
 use super::pose::{Pose, Trig};
 use super::real::{Lanes, Mask, Pack};
 #[cfg(target_arch = "x86_64")]
-use super::simd::{F64x4, F64x8};
+use super::simd::{F64x16, F64x4};
 
 /// Where poses come from: a list, or the Cartesian product of grid axes.
 pub trait PoseSource: Sync {
@@ -78,18 +78,6 @@ pub struct MeasureBuffers<'a> {
     pub rot: PartBuffers<'a>,
 }
 
-type Halves<'a, T> = (Option<&'a mut [T]>, Option<&'a mut [T]>);
-
-fn split_opt<T>(buf: Option<&mut [T]>, at: usize) -> Halves<'_, T> {
-    match buf {
-        Some(b) => {
-            let (x, y) = b.split_at_mut(at);
-            (Some(x), Some(y))
-        }
-        None => (None, None),
-    }
-}
-
 fn check_opt<T>(name: &'static str, buf: &Option<&mut [T]>, n: usize, width: usize) -> Result<()> {
     match buf {
         Some(b) => super::batch::check_len(name, b, n, width),
@@ -126,7 +114,7 @@ impl<'a> PartBuffers<'a> {
     #[inline(always)]
     fn store<P: Pack>(&mut self, row: usize, m: usize, p: &PartMeasures<P>) {
         if let Some(b) = self.singular_values.as_deref_mut() {
-            let s = p.singular_values.map(|x| x.store());
+            let s = stored(&p.singular_values);
             for lane in 0..m {
                 for (j, sj) in s.iter().enumerate() {
                     b[3 * (row + lane) + j] = sj.as_ref()[lane];
@@ -156,7 +144,7 @@ impl MeasureBuffers<'_> {
     #[inline(always)]
     fn store<P: Pack>(&mut self, row: usize, m: usize, p: &PoseMeasures<P>) {
         if let Some(b) = self.lengths.as_deref_mut() {
-            let l = p.lengths.map(|x| x.store());
+            let l = stored(&p.lengths);
             for lane in 0..m {
                 for (j, lj) in l.iter().enumerate() {
                     b[ACTUATORS * (row + lane) + j] = lj.as_ref()[lane];
@@ -176,6 +164,17 @@ impl MeasureBuffers<'_> {
         self.trans.store(row, m, &p.trans);
         self.rot.store(row, m, &p.rot);
     }
+}
+
+/// The lanes of each element (a loop, not `array::map`, whose closure may be
+/// compiled out of line, without the caller's SIMD target features).
+#[inline(always)]
+fn stored<P: Pack, const K: usize>(v: &[P; K]) -> [P::Array; K] {
+    let mut out = [v[0].store(); K];
+    for (o, x) in out.iter_mut().zip(v) {
+        *o = x.store();
+    }
+    out
 }
 
 struct Chunked<'a> {
@@ -275,7 +274,7 @@ fn chunk_avx512<S: PoseSource>(
     n: usize,
     out: &mut MeasureBuffers<'_>,
 ) -> Result<()> {
-    chunk_packed::<F64x8, S>(geo, src, constraint, first, n, out)
+    chunk_packed::<F64x16, S>(geo, src, constraint, first, n, out)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -331,7 +330,7 @@ fn chunk_packed<P: Pack, S: PoseSource>(
         };
         let r = pose_measures_of(geo, &t, constraint);
         if r.zero_length.any() {
-            let lengths = r.lengths.map(|l| l.store());
+            let lengths = stored(&r.lengths);
             for lane in 0..m {
                 if P::mask_lane(r.zero_length, lane) {
                     let (actuator, length) = (0..ACTUATORS)
@@ -352,8 +351,8 @@ fn chunk_packed<P: Pack, S: PoseSource>(
     Ok(())
 }
 
-/// The widest SIMD block (AVX-512: 8 lanes).
-const MAX_LANES: usize = 8;
+/// The widest SIMD block (AVX-512: two blocks of 8 lanes).
+const MAX_LANES: usize = 16;
 
 #[cfg(test)]
 mod tests {
