@@ -155,7 +155,9 @@ def unit_ball_volume(k):
 def part_measures(j, max_rate):
     """Singular values, volume and isotropy of J' = J W for J (..., 3, 4)."""
     jw = j * max_rate
-    sv = np.linalg.svd(jw, compute_uv=False)
+    ok = np.all(np.isfinite(jw), axis=(-2, -1))
+    sv = np.full(jw.shape[:-2] + (3,), np.nan)
+    sv[ok] = np.linalg.svd(jw[ok], compute_uv=False)
     volume = unit_ball_volume(3) * np.prod(sv, axis=-1)
     isotropy = sv[..., -1] / sv[..., 0]
     return sv, volume, isotropy

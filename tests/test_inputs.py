@@ -29,6 +29,7 @@ def call(fn, *args, **kwargs):
 FUNCS = {
     "inverse_kinematics": lambda p: casing.inverse_kinematics(GEO, p),
     "jacobians": lambda p: casing.jacobians(GEO, p).J_v,
+    "manipulability": lambda p: casing.manipulability(GEO, p).trans.singular_values,
 }
 
 

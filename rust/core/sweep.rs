@@ -411,6 +411,59 @@ mod tests {
         }
     }
 
+    /// Every instruction-set path gives the bits of the one-pose kernel,
+    /// including a tail block shorter than the lane count.
+    #[test]
+    fn every_simd_path_matches_the_scalar_kernel() {
+        let geo = Geometry::default_oscillator();
+        let p = poses(29);
+        let n = p.len();
+        let run = |path: &dyn Fn(&mut MeasureBuffers<'_>) -> Result<()>| {
+            let mut vol = vec![0.0; n];
+            let mut sv = vec![0.0; 3 * n];
+            let mut out = MeasureBuffers {
+                trans: PartBuffers {
+                    volume: Some(&mut vol),
+                    ..Default::default()
+                },
+                rot: PartBuffers {
+                    singular_values: Some(&mut sv),
+                    ..Default::default()
+                },
+                ..Default::default()
+            };
+            path(&mut out).unwrap();
+            (vol, sv)
+        };
+        let src = PoseList(&p);
+        let c = Constraint::Paper;
+        let mut results = vec![run(&|o| {
+            chunk_packed::<Lanes<4>, _>(&geo, &src, c, 0, n, o)
+        })];
+        results.push(run(&|o| chunk_packed::<f64x1, _>(&geo, &src, c, 0, n, o)));
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: AVX detected just above.
+                results.push(run(&|o| unsafe { chunk_avx(&geo, &src, c, 0, n, o) }));
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: AVX-512F detected just above.
+                results.push(run(&|o| unsafe { chunk_avx512(&geo, &src, c, 0, n, o) }));
+            }
+        }
+        for (i, q) in p.iter().enumerate() {
+            let m = manipulability(&geo, &Pose::from_array(*q), c).unwrap();
+            for (vol, sv) in &results {
+                assert_eq!(vol[i].to_bits(), m.trans.volume.to_bits(), "pose {i}");
+                assert_eq!(sv[3 * i].to_bits(), m.rot.singular_values[0].to_bits());
+            }
+        }
+    }
+
+    #[allow(non_camel_case_types)]
+    type f64x1 = Lanes<1>;
+
     #[test]
     fn errors_name_the_first_bad_pose() {
         let geo = Geometry::default_oscillator();
