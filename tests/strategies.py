@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-import casing
 import numpy as np
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+
+import casing
 
 
 def floats(lo: float, hi: float) -> st.SearchStrategy[float]:

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import casing
 import numpy as np
 import pytest
 from hypothesis import given
 from strategies import geometries
+
+import casing
 
 
 @given(geometries())

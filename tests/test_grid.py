@@ -6,13 +6,14 @@ import subprocess
 import sys
 import textwrap
 
-import casing
 import numpy as np
 import pytest
 import reference as ref
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from strategies import geometries
+
+import casing
 
 DEG = np.pi / 180
 GEO = casing.Geometry.default()

@@ -6,9 +6,10 @@ ValueError or TypeError naming the argument; nothing raises PanicException.
 
 from __future__ import annotations
 
-import casing
 import numpy as np
 import pytest
+
+import casing
 
 GEO = casing.Geometry.default()
 POSES = np.array(

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-import casing
 import numpy as np
 import pytest
 import reference as ref
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from strategies import assert_close_normwise, floats, geometries, poses
+
+import casing
 
 
 def well_conditioned(geo, p, constraint="exact", limit=1e6):

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import math
 
-import casing
 import numpy as np
 import pytest
 import reference as ref
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from strategies import geometries, poses
+
+import casing
 
 
 def well_conditioned(geo, p, constraint, limit=1e6):

@@ -136,14 +136,23 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
         presort::<T, VECTORS>(a, u);
     }
     let tol2 = T::splat(JACOBI_TOL * JACOBI_TOL);
+    // A matrix whose last sweep rotated no lane is finished: further sweeps
+    // would leave it bitwise unchanged, so they are skipped.
+    let mut active = [true; N];
     for _ in 0..JACOBI_MAX_SWEEPS {
-        let mut rotated = <T::Mask as Mask>::splat(false);
+        let mut rotated = [<T::Mask as Mask>::splat(false); N];
         for (p, q) in [(0usize, 1usize), (0, 2), (1, 2)] {
-            for (a, u) in a.iter_mut().zip(u.iter_mut()) {
-                rotated = rotated | rotate_pair::<T, VECTORS>(a, u, p, q, tol2);
+            for i in 0..N {
+                if active[i] {
+                    let r = rotate_pair::<T, VECTORS>(&mut a[i], &mut u[i], p, q, tol2);
+                    rotated[i] = rotated[i] | r;
+                }
             }
         }
-        if !rotated.any() {
+        for (on, r) in active.iter_mut().zip(rotated) {
+            *on = *on && r.any();
+        }
+        if !active.iter().any(|&on| on) {
             break;
         }
     }

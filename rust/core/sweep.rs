@@ -264,6 +264,10 @@ fn chunk_dispatch<S: PoseSource>(
     chunk_packed::<Lanes<4>, S>(geo, src, constraint, first, n, out)
 }
 
+/// AVX-512: two blocks of eight lanes at once. The Jacobi rotations are
+/// bound by the divider's throughput and latency; four independent chains
+/// (two blocks × two parts) keep it busy. Measured 92 ns per pose and core
+/// against 108 ns with one block of eight.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn chunk_avx512<S: PoseSource>(

@@ -1,0 +1,116 @@
+"""Poses per second: casing against the NumPy reference and a per-pose loop.
+
+Run from the repository root after installing the package::
+
+    python benches/compare.py            # 10^6-pose grid, every field
+    python benches/compare.py --quick    # a smaller grid, for a smoke test
+
+It times, in one run and on the same machine, ``casing.manipulability_grid``
+(the Rust core), the vectorised NumPy implementation in ``tests/reference.py``
+and a plain Python loop calling that reference one pose at a time, checks
+that they agree, and prints the rates and the ratios. Best of ``--repeat``
+runs for each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import casing
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+import reference as ref  # noqa: E402
+
+DEG = np.pi / 180
+
+
+def best_of(repeat: int, fn: Callable[[], Any]) -> tuple[float, Any]:
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def grid_axes(shape: tuple[int, int, int, int]) -> dict[str, np.ndarray]:
+    nz, nr, npitch, ny = shape
+    return {
+        "z": np.linspace(0.6, 1.0, nz),
+        "roll": np.linspace(-10, 10, nr) * DEG,
+        "pitch": np.linspace(-10, 10, npitch) * DEG,
+        "yaw": np.linspace(-15, 15, ny) * DEG,
+    }
+
+
+def reference_grid(geo: casing.Geometry, axes: dict[str, np.ndarray]) -> dict[str, Any]:
+    return ref.manipulability_grid(
+        geo.base, geo.platform, geo.stroke, geo.max_rate, **axes, normalize_over="reachable"
+    )
+
+
+def per_pose_loop(geo: casing.Geometry, poses: np.ndarray) -> list[Any]:
+    """What a user would write without casing: one pose at a time."""
+    return [
+        ref.manipulability(geo.base, geo.platform, geo.stroke, geo.max_rate, p[None, :])
+        for p in poses
+    ]
+
+
+def oscillator(args: argparse.Namespace) -> None:
+    geo = casing.Geometry.default()
+    shape = (4, 10, 25, 50) if args.quick else (10, 20, 50, 100)
+    axes = grid_axes(shape)
+    n = int(np.prod(shape))
+    threads = args.threads
+    label = f"{threads} thread(s)" if threads else f"all {os.cpu_count()} cores"
+    print(f"casing oscillator grid: {n:,} poses {shape}, every field, {label}")
+
+    t_casing, g = best_of(
+        args.repeat, lambda: casing.manipulability_grid(geo, **axes, threads=threads)
+    )
+    t_numpy, want = best_of(max(1, args.repeat // 2), lambda: reference_grid(geo, axes))
+    # agreement (the test suite checks this properly; here a sanity check)
+    err = np.nanmax(np.abs(g.trans.index - want["trans"]["index"]))
+    assert err < 1e-6, err
+
+    loop_n = 200 if args.quick else 2000
+    poses = ref.grid_poses(**axes).reshape(-1, 4)[:: max(1, n // loop_n)][:loop_n]
+    t_loop, _ = best_of(1, lambda: per_pose_loop(geo, poses))
+
+    rate_c, rate_n, rate_l = n / t_casing, n / t_numpy, len(poses) / t_loop
+    rows = [
+        ("casing.manipulability_grid", rate_c, 1.0),
+        ("NumPy reference, vectorised", rate_n, rate_c / rate_n),
+        ("NumPy reference, per-pose loop", rate_l, rate_c / rate_l),
+    ]
+    print(f"  {'':32s} {'poses/s':>14s} {'casing is':>12s}")
+    for name, rate, ratio in rows:
+        print(f"  {name:32s} {rate:14,.0f} {ratio:10.1f}x")
+    print(f"  (max |ΔM_T| against the reference: {err:.1e})")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--quick", action="store_true", help="smaller problems")
+    parser.add_argument("--threads", type=int, default=None, help="worker threads for casing")
+    parser.add_argument("--repeat", type=int, default=5, help="runs per measurement (best of)")
+    args = parser.parse_args()
+    print(
+        f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+        f"Python {platform.python_version()}, NumPy {np.__version__}, casing {casing.__version__}"
+    )
+    oscillator(args)
+
+
+if __name__ == "__main__":
+    main()
