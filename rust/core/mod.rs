@@ -5,7 +5,6 @@
 //! `parallel_drive`.
 
 pub mod batch;
-pub mod buffers;
 pub mod error;
 pub mod geometry;
 pub mod grid;
