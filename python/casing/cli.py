@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 
 #: subcommand -> module implementing it
 SUBCOMMANDS: dict[str, str] = {
     "info": "casing.cli_info",
+    "report": "casing.report.cli",
 }
 
 
@@ -34,9 +36,31 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def attach_negative_values(argv: Sequence[str]) -> list[str]:
+    """Joins ``--flag -10:10:41`` into ``--flag=-10:10:41``.
+
+    argparse takes a token that starts with ``-`` for an option unless it is a
+    plain negative number, so ``--roll -10:10:41`` would fail; no option name
+    starts with a digit or a dot, so such a token after a long flag is its value.
+    """
+    out: list[str] = []
+    for token in argv:
+        prev = out[-1] if out else ""
+        if (
+            re.match(r"-[\d.]", token)
+            and prev.startswith("--")
+            and "=" not in prev
+            and prev != "--"
+        ):
+            out[-1] = f"{prev}={token}"
+        else:
+            out.append(token)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(attach_negative_values(sys.argv[1:] if argv is None else argv))
     module = importlib.import_module(SUBCOMMANDS[args.command])
     try:
         status: int = module.run(args)

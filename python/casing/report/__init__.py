@@ -1,0 +1,200 @@
+"""``casing report``: where in its workspace an oscillator is good, and where poor.
+
+``write_report`` computes the manipulability grid of a geometry over a
+workspace and writes into one folder (names in ``casing.report.files``):
+
+- the four maps of the paper's Fig. 2 (M_R and M_T over roll × yaw at pitch 0
+  and over pitch × yaw at roll 0, at the neutral height), PNG;
+- the translational and rotational ellipsoids at the neutral pose and at the
+  best and worst pose, PNG;
+- ``summary.json`` and ``summary.md`` (see ``casing.report.summary``);
+- ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
+- ``geometry.toml``, the geometry used.
+
+Needs the optional dependencies matplotlib, xarray and netCDF4
+(``pip install "casing[report]"``); they are imported only when a report is
+written, so ``import casing`` does not need them.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from casing.geometry import Geometry
+from casing.grid import ManipulabilityGrid, NormalizeOver, manipulability_grid
+from casing.kinematics import Constraint
+from casing.report import files
+from casing.report.slices import GridIndex, choose_slices
+from casing.report.summary import extreme, summarize
+from casing.report.workspace import AxisSpec, Workspace, parse_axis
+
+__all__ = [
+    "REQUIRES",
+    "AxisSpec",
+    "GridError",
+    "Report",
+    "Workspace",
+    "parse_axis",
+    "write_report",
+]
+
+#: Import names of the optional dependencies a report needs.
+REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4")
+
+
+class GridError(ValueError):
+    """``manipulability_grid`` refused the geometry and workspace (its message says why)."""
+
+
+@dataclass(frozen=True)
+class Report:
+    """A written report.
+
+    Attributes
+    ----------
+    out : Path
+        The folder.
+    files : tuple of str
+        The files written, relative to ``out``.
+    summary : dict
+        The contents of ``summary.json``.
+    grid : ManipulabilityGrid
+        The grid the report is made from.
+    """
+
+    out: Path
+    files: tuple[str, ...]
+    summary: dict[str, Any]
+    grid: ManipulabilityGrid
+
+
+def _panels(grid: ManipulabilityGrid, part: str, neutral: GridIndex) -> list[Any]:
+    from casing.report.ellipsoids import Panel
+
+    index = np.asarray(getattr(grid, part).index)
+    symbol = "$M_T$" if part == "trans" else "$M_R$"
+
+    def panel(title: str, at: GridIndex | None) -> Panel:
+        if at is None:
+            return Panel(title, None, None)
+        m = float(index[at])
+        return Panel(title, grid.pose(at), m if np.isfinite(m) else None)
+
+    return [
+        panel("neutral pose", neutral),
+        panel(f"best {symbol}", extreme(grid, part, "max")),
+        panel(f"worst {symbol}", extreme(grid, part, "min")),
+    ]
+
+
+def write_report(
+    out: str | os.PathLike[str],
+    geometry: Geometry | None = None,
+    workspace: Workspace | None = None,
+    *,
+    geometry_source: str | None = None,
+    constraint: Constraint = "exact",
+    normalize_over: NormalizeOver = "reachable",
+    threads: int | None = None,
+    progress: Callable[[int, int], object] | None = None,
+) -> Report:
+    """Computes the grid and writes the report into the folder ``out``.
+
+    Parameters
+    ----------
+    out : path
+        The folder; created if missing. Files of an earlier report there are
+        overwritten, other files are left alone.
+    geometry : Geometry, optional
+        Default ``Geometry.default()``.
+    workspace : Workspace, optional
+        Default ``Workspace.default()`` (SPEC 1.2's, as ``casing.default_axes()``).
+    geometry_source : str, optional
+        How the summary names the geometry (default ``"default"`` for the
+        default geometry, else ``"custom"``); the CLI passes the file name.
+    constraint : {"exact", "paper"}
+    normalize_over : {"reachable", "all"}
+        See ``casing.manipulability_grid``.
+    threads : int, optional
+        Worker threads for the grid (default: all cores).
+    progress : callable(done, total), optional
+        Passed to ``manipulability_grid``.
+
+    Returns
+    -------
+    Report
+
+    Raises
+    ------
+    GridError
+        A ``ValueError`` of ``manipulability_grid`` (e.g. a zero-length
+        actuator at a grid pose, an unknown option).
+    MemoryError
+        The grid would not fit in the memory available.
+    OSError
+        If the folder or a file cannot be written.
+    """
+    from casing.report.dataset import report_dataset, write_netcdf
+    from casing.report.ellipsoids import plot_ellipsoids
+    from casing.report.maps import plot_maps
+    from casing.report.markdown import to_markdown
+
+    t0 = time.perf_counter()
+    geo = Geometry.default() if geometry is None else geometry
+    ws = Workspace.default() if workspace is None else workspace
+    if geometry_source is None:
+        geometry_source = "default" if geo == Geometry.default() else "custom"
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+
+    axes = ws.axes()
+    try:
+        grid = manipulability_grid(
+            geo,
+            z=axes["z"],
+            roll=axes["roll"],
+            pitch=axes["pitch"],
+            yaw=axes["yaw"],
+            constraint=constraint,
+            normalize_over=normalize_over,
+            threads=threads,
+            progress=progress,
+        )
+    except ValueError as exc:
+        raise GridError(str(exc)) from exc
+    t_grid = time.perf_counter() - t0
+    slices = choose_slices(grid)
+
+    written = plot_maps(grid, slices, folder)
+    for part, name in files.ELLIPSOIDS.items():
+        panels = _panels(grid, part, slices.neutral)
+        plot_ellipsoids(geo, part, panels, folder / name, constraint=constraint)
+        written.append(name)
+    geo.to_file(folder / files.GEOMETRY_TOML)
+    written.append(files.GEOMETRY_TOML)
+    ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
+    write_netcdf(ds, folder / files.GRID_NC)
+    written.append(files.GRID_NC)
+    written += [files.SUMMARY_JSON, files.SUMMARY_MD]
+
+    summary = summarize(
+        grid,
+        geo,
+        geometry_source=geometry_source,
+        workspace=ws,
+        slices=slices,
+        files=written,
+        seconds={"grid": t_grid, "total": time.perf_counter() - t0},
+    )
+    text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
+    (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
+    (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
+    return Report(out=folder, files=tuple(written), summary=summary, grid=grid)

@@ -1,0 +1,140 @@
+"""``casing report``: the command line of ``casing.report.write_report``.
+
+Angles on the command line are degrees, z is metres; an axis is
+``START:STOP:COUNT`` or a single value (``--pitch 0``). A negative value may
+follow its flag directly (``--roll -10:10:41``). Exit status 0 on success, 2 on
+a bad flag or geometry file (the message names the flag or the TOML key), 1
+if the optional dependencies are missing, 130 on Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+from pathlib import Path
+from typing import Any
+
+from casing.grid import NORMALIZE_OVER
+from casing.kinematics import CONSTRAINTS
+
+DEFAULT_OUT = "casing-report"
+
+_AXIS_HELP = {
+    "z": ("START:STOP:COUNT", "height of C, m", "0.6:1.0:9"),
+    "roll": ("START:STOP:COUNT", "roll, degrees", "-10:10:21"),
+    "pitch": ("START:STOP:COUNT", "pitch, degrees", "-10:10:21"),
+    "yaw": ("START:STOP:COUNT", "yaw, degrees", "-15:15:31"),
+}
+
+
+def add_parser(sub: Any) -> None:
+    """Adds ``report`` to the ``casing`` subcommands."""
+    p = sub.add_parser(
+        "report",
+        help="manipulability report: Fig. 2 maps, ellipsoids, summary, NetCDF grid",
+        description=(
+            "Computes the manipulability grid of a geometry over a workspace and writes "
+            "the paper's Fig. 2 maps, ellipsoid pictures, a summary (JSON and Markdown) "
+            "and the whole grid (NetCDF) into a folder. Each axis is START:STOP:COUNT "
+            "(COUNT evenly spaced values, both ends included) or a single value."
+        ),
+    )
+    p.add_argument("--geometry", metavar="FILE.toml", help="geometry file (default: SPEC's)")
+    for name, (metavar, what, default) in _AXIS_HELP.items():
+        p.add_argument(
+            f"--{name}", metavar=metavar, default=default, help=f"{what} (default {default})"
+        )
+    p.add_argument(
+        "--constraint", choices=CONSTRAINTS, default="exact", help="casing constraint model"
+    )
+    p.add_argument(
+        "--normalize-over",
+        choices=NORMALIZE_OVER,
+        default="reachable",
+        help="poses over which Π and Ω take min and max (default reachable)",
+    )
+    p.add_argument(
+        "--out", metavar="DIR", default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})"
+    )
+    p.add_argument("--threads", metavar="N", type=int, help="worker threads (default: all cores)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+
+
+def _pose(rec: dict[str, Any] | None) -> str:
+    if rec is None:
+        return "n/a"
+    return (
+        f"{rec['index']:.3g} at z {rec['z_m']:.3g} m, roll {rec['roll_deg']:.3g}°, "
+        f"pitch {rec['pitch_deg']:.3g}°, yaw {rec['yaw_deg']:.3g}°"
+    )
+
+
+def _print_summary(s: dict[str, Any], out: Path) -> None:
+    shape = " × ".join(str(n) for n in s["workspace"]["shape"])
+    print(
+        f"casing report: {s['poses']:,} poses ({shape}), "
+        f"{100 * s['reachable_fraction']:.1f} % reachable, {s['singular_count']:,} singular; "
+        f"grid {s['seconds']['grid']:.2f} s, report {s['seconds']['total']:.1f} s"
+    )
+    for part, label in (("trans", "M_T"), ("rot", "M_R")):
+        p = s[part]
+        gci = "n/a" if p["gci"] is None else f"{p['gci']:.3g}"
+        print(f"  {label} best {_pose(p['best'])}; worst {_pose(p['worst'])}; GCI {gci}")
+    for note in s["maps"]["notes"]:
+        print(f"  note: {note}")
+    print(f"wrote {len(s['files'])} files to {out}/ (read {out / 'summary.md'})")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Runs ``casing report``; see the module docs for the exit status."""
+    from casing.cli import UsageError
+    from casing.cli_info import load_geometry
+    from casing.report import REQUIRES, GridError, Workspace, write_report
+    from casing.report.progress import ProgressBar
+
+    missing = [m for m in REQUIRES if importlib.util.find_spec(m) is None]
+    if missing:
+        print(
+            f"casing report: error: needs {', '.join(missing)}: pip install 'casing[report]'",
+            file=sys.stderr,
+        )
+        return 1
+    try:
+        ws = Workspace.parse(z=args.z, roll=args.roll, pitch=args.pitch, yaw=args.yaw)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if args.threads is not None and args.threads < 1:
+        raise UsageError(f"--threads: must be a positive integer, got {args.threads}")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out: {out} exists and is not a folder")
+    geo = load_geometry(args.geometry)
+    bar = None if args.quiet else ProgressBar(label="casing report: grid")
+    try:
+        report = write_report(
+            out,
+            geo,
+            ws,
+            geometry_source="default" if args.geometry is None else str(args.geometry),
+            constraint=args.constraint,
+            normalize_over=args.normalize_over,
+            threads=args.threads,
+            progress=bar,
+        )
+    except GridError as exc:
+        raise UsageError(f"workspace {ws.flags()}: {exc}") from None
+    except MemoryError as exc:
+        raise UsageError(f"workspace {ws.flags()} is too large: {exc}") from None
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.close()
+        print("casing report: interrupted", file=sys.stderr)
+        return 130
+    except OSError as exc:
+        raise UsageError(f"--out: cannot write {out}: {exc}") from None
+    if bar is not None:
+        bar.close()
+    if not args.quiet:
+        _print_summary(report.summary, out)
+    return 0

@@ -1,0 +1,146 @@
+"""The report's workspace: grid axes given on the command line.
+
+An axis is ``start:stop:count`` (``count`` evenly spaced values from
+``start`` to ``stop``, both included) or a single value. z is in metres;
+roll, pitch and yaw are in degrees on the command line and become radians
+here, as ``numpy.deg2rad(numpy.linspace(start, stop, count))``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+#: The grid axes, in the order of the grid's dimensions.
+AXES: tuple[str, ...] = ("z", "roll", "pitch", "yaw")
+#: Unit of each axis on the command line.
+UNITS: dict[str, str] = {"z": "m", "roll": "deg", "pitch": "deg", "yaw": "deg"}
+
+
+@dataclass(frozen=True)
+class AxisSpec:
+    """One axis as given: ``count`` values from ``start`` to ``stop``.
+
+    Attributes
+    ----------
+    start, stop : float
+        First and last value, in the command-line unit (m or degrees).
+    count : int
+        Number of values (1 for a single value, then ``start == stop``).
+    unit : {"m", "deg"}
+    """
+
+    start: float
+    stop: float
+    count: int
+    unit: str
+
+    def values(self) -> NDArray[np.float64]:
+        """The axis in SI units (metres or radians), shape ``(count,)``."""
+        v = np.linspace(self.start, self.stop, self.count)
+        return np.deg2rad(v) if self.unit == "deg" else v
+
+    def text(self) -> str:
+        """The axis as a flag value, ``start:stop:count`` or a single value."""
+        if self.count == 1:
+            return _fmt(self.start)
+        return f"{_fmt(self.start)}:{_fmt(self.stop)}:{self.count}"
+
+
+def _fmt(x: float) -> str:
+    short = f"{x:g}"
+    return short if float(short) == x else repr(x)
+
+
+def parse_axis(text: str, unit: str) -> AxisSpec:
+    """Parses ``start:stop:count`` or a single value.
+
+    Parameters
+    ----------
+    text : str
+        The flag value, e.g. ``"-10:10:41"`` or ``"0"``.
+    unit : {"m", "deg"}
+
+    Returns
+    -------
+    AxisSpec
+
+    Raises
+    ------
+    ValueError
+        For anything else: a non-number, a non-finite value, a count that is
+        not a positive integer, or ``count == 1`` with ``start != stop``.
+    """
+    parts = text.split(":")
+    if len(parts) not in (1, 3):
+        raise ValueError(f"expected start:stop:count or a single value, got {text!r}")
+    nums = [_number(p, text) for p in parts[:2]]
+    if len(parts) == 1:
+        return AxisSpec(nums[0], nums[0], 1, unit)
+    try:
+        count = int(parts[2])
+    except ValueError:
+        raise ValueError(f"count must be a positive integer, got {parts[2]!r}") from None
+    if count < 1:
+        raise ValueError(f"count must be a positive integer, got {count}")
+    start, stop = nums
+    if count == 1 and start != stop:
+        raise ValueError(f"count 1 needs start == stop (or give a single value), got {text!r}")
+    return AxisSpec(start, stop, count, unit)
+
+
+def _number(s: str, text: str) -> float:
+    try:
+        x = float(s)
+    except ValueError:
+        raise ValueError(f"not a number: {s!r} in {text!r}") from None
+    if not math.isfinite(x):
+        raise ValueError(f"not a finite number: {s!r} in {text!r}")
+    return x
+
+
+@dataclass(frozen=True)
+class Workspace:
+    """The four axes of a report's grid (see ``AXES``)."""
+
+    z: AxisSpec
+    roll: AxisSpec
+    pitch: AxisSpec
+    yaw: AxisSpec
+
+    @classmethod
+    def default(cls) -> Workspace:
+        """SPEC 1.2's default workspace, the same as ``casing.default_axes()``:
+        ``--z 0.6:1.0:9 --roll -10:10:21 --pitch -10:10:21 --yaw -15:15:31``."""
+        return cls.parse(z="0.6:1.0:9", roll="-10:10:21", pitch="-10:10:21", yaw="-15:15:31")
+
+    @classmethod
+    def parse(cls, **flags: str) -> Workspace:
+        """Parses one flag value per axis; errors name the flag (``--roll: ...``)."""
+        specs = {}
+        for name in AXES:
+            try:
+                specs[name] = parse_axis(flags[name], UNITS[name])
+            except ValueError as exc:
+                raise ValueError(f"--{name}: {exc}") from None
+        for name in ("roll", "pitch"):
+            s = specs[name]
+            if max(abs(s.start), abs(s.stop)) >= 90.0:
+                raise ValueError(f"--{name}: must lie strictly within ±90 degrees, got {s.text()}")
+        return cls(**specs)
+
+    def axes(self) -> dict[str, NDArray[np.float64]]:
+        """The grid axes in SI units, keyed ``z``, ``roll``, ``pitch``, ``yaw``."""
+        return {name: getattr(self, name).values() for name in AXES}
+
+    @property
+    def shape(self) -> tuple[int, int, int, int]:
+        """The grid's shape ``(len(z), len(roll), len(pitch), len(yaw))``."""
+        return (self.z.count, self.roll.count, self.pitch.count, self.yaw.count)
+
+    def flags(self) -> str:
+        """The workspace as command-line flags."""
+        return " ".join(f"--{name}={getattr(self, name).text()}" for name in AXES)
