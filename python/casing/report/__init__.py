@@ -26,14 +26,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid, NormalizeOver, manipulability_grid
 from casing.kinematics import Constraint
 from casing.report import files
-from casing.report.slices import GridIndex, choose_slices
-from casing.report.summary import extreme, summarize
+from casing.report.dataset import report_dataset, write_netcdf
+from casing.report.ellipsoids import panels, plot_ellipsoids
+from casing.report.maps import plot_maps
+from casing.report.markdown import to_markdown
+from casing.report.slices import choose_slices
+from casing.report.summary import summarize
 from casing.report.workspace import AxisSpec, Workspace, parse_axis
 
 __all__ = [
@@ -74,25 +76,6 @@ class Report:
     files: tuple[str, ...]
     summary: dict[str, Any]
     grid: ManipulabilityGrid
-
-
-def _panels(grid: ManipulabilityGrid, part: str, neutral: GridIndex) -> list[Any]:
-    from casing.report.ellipsoids import Panel
-
-    index = np.asarray(getattr(grid, part).index)
-    symbol = "$M_T$" if part == "trans" else "$M_R$"
-
-    def panel(title: str, at: GridIndex | None) -> Panel:
-        if at is None:
-            return Panel(title, None, None)
-        m = float(index[at])
-        return Panel(title, grid.pose(at), m if np.isfinite(m) else None)
-
-    return [
-        panel("neutral pose", neutral),
-        panel(f"best {symbol}", extreme(grid, part, "max")),
-        panel(f"worst {symbol}", extreme(grid, part, "min")),
-    ]
 
 
 def write_report(
@@ -142,11 +125,6 @@ def write_report(
     OSError
         If the folder or a file cannot be written.
     """
-    from casing.report.dataset import report_dataset, write_netcdf
-    from casing.report.ellipsoids import plot_ellipsoids
-    from casing.report.maps import plot_maps
-    from casing.report.markdown import to_markdown
-
     t0 = time.perf_counter()
     geo = Geometry.default() if geometry is None else geometry
     ws = Workspace.default() if workspace is None else workspace
@@ -175,8 +153,8 @@ def write_report(
 
     written = plot_maps(grid, slices, folder)
     for part, name in files.ELLIPSOIDS.items():
-        panels = _panels(grid, part, slices.neutral)
-        plot_ellipsoids(geo, part, panels, folder / name, constraint=constraint)
+        shown = panels(grid, part, slices.neutral)
+        plot_ellipsoids(geo, part, shown, folder / name, constraint=constraint)
         written.append(name)
     geo.to_file(folder / files.GEOMETRY_TOML)
     written.append(files.GEOMETRY_TOML)

@@ -7,8 +7,8 @@ pose. The three panels share their axis limits, so sizes compare; each
 ellipsoid is drawn about the origin of its velocity space with its principal
 axes (``σ_j U_j``).
 
-matplotlib is imported here, so import this module only to draw; figures are
-drawn on the Agg canvas without pyplot, leaving the caller's backend alone.
+matplotlib is imported only inside the drawing functions. Figures are drawn on
+matplotlib's Agg canvas without pyplot, so the caller's backend is left alone.
 """
 
 from __future__ import annotations
@@ -21,8 +21,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from casing.geometry import Geometry
+from casing.grid import ManipulabilityGrid
 from casing.kinematics import Constraint
 from casing.manipulability import Ellipsoid, Part, ellipsoid
+from casing.report.slices import GridIndex
+from casing.report.summary import extreme
 
 _COLOUR = {"trans": "tab:blue", "rot": "tab:orange"}
 _SYMBOL = {"trans": "$M_T$", "rot": "$M_R$"}
@@ -45,6 +48,25 @@ class Panel:
     title: str
     pose: NDArray[np.float64] | None
     index: float | None
+
+
+def panels(grid: ManipulabilityGrid, part: Part, neutral: GridIndex) -> list[Panel]:
+    """The neutral, best and worst panels of ``part`` (best and worst as in the summary)."""
+    index = np.asarray(getattr(grid, part).index)
+    symbol = _SYMBOL[part]
+
+    def panel(title: str, at: GridIndex | None) -> Panel:
+        if at is None:
+            return Panel(title, None, None)
+        m = float(index[at])
+        return Panel(title, grid.pose(at), m if np.isfinite(m) else None)
+
+    reachable = bool(np.asarray(grid.reachable)[neutral])
+    return [
+        panel("neutral pose" if reachable else "neutral pose (outside a stroke limit)", neutral),
+        panel(f"best {symbol}", extreme(grid, part, "max")),
+        panel(f"worst {symbol}", extreme(grid, part, "min")),
+    ]
 
 
 def _pose_text(pose: NDArray[np.float64]) -> str:

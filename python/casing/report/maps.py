@@ -12,8 +12,8 @@ Poses outside a stroke limit are hatched grey (with ``normalize_over="all"``
 their colour shows through the hatching); singular poses are red. The legend
 counts both in the slice.
 
-matplotlib is imported here, so import this module only to draw; figures are
-drawn on the Agg canvas without pyplot, leaving the caller's backend alone.
+matplotlib is imported only inside the drawing functions. Figures are drawn on
+matplotlib's Agg canvas without pyplot, so the caller's backend is left alone.
 """
 
 from __future__ import annotations
