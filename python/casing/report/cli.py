@@ -17,14 +17,15 @@ from typing import Any
 
 from casing.grid import NORMALIZE_OVER
 from casing.kinematics import CONSTRAINTS
+from casing.report.workspace import DEFAULT_FLAGS
 
 DEFAULT_OUT = "casing-report"
 
 _AXIS_HELP = {
-    "z": ("START:STOP:COUNT", "height of C, m", "0.6:1.0:9"),
-    "roll": ("START:STOP:COUNT", "roll, degrees", "-10:10:21"),
-    "pitch": ("START:STOP:COUNT", "pitch, degrees", "-10:10:21"),
-    "yaw": ("START:STOP:COUNT", "yaw, degrees", "-15:15:31"),
+    "z": "height of C, m",
+    "roll": "roll, degrees",
+    "pitch": "pitch, degrees",
+    "yaw": "yaw, degrees",
 }
 
 
@@ -41,9 +42,13 @@ def add_parser(sub: Any) -> None:
         ),
     )
     p.add_argument("--geometry", metavar="FILE.toml", help="geometry file (default: SPEC's)")
-    for name, (metavar, what, default) in _AXIS_HELP.items():
+    for name, what in _AXIS_HELP.items():
+        default = DEFAULT_FLAGS[name]
         p.add_argument(
-            f"--{name}", metavar=metavar, default=default, help=f"{what} (default {default})"
+            f"--{name}",
+            metavar="START:STOP:COUNT",
+            default=default,
+            help=f"{what} (default {default})",
         )
     p.add_argument(
         "--constraint", choices=CONSTRAINTS, default="exact", help="casing constraint model"

@@ -18,6 +18,13 @@ from numpy.typing import NDArray
 AXES: tuple[str, ...] = ("z", "roll", "pitch", "yaw")
 #: Unit of each axis on the command line.
 UNITS: dict[str, str] = {"z": "m", "roll": "deg", "pitch": "deg", "yaw": "deg"}
+#: SPEC 1.2's default workspace as flag values (``casing.default_axes()``).
+DEFAULT_FLAGS: dict[str, str] = {
+    "z": "0.6:1.0:9",
+    "roll": "-10:10:21",
+    "pitch": "-10:10:21",
+    "yaw": "-15:15:31",
+}
 
 
 @dataclass(frozen=True)
@@ -113,13 +120,28 @@ class Workspace:
 
     @classmethod
     def default(cls) -> Workspace:
-        """SPEC 1.2's default workspace, the same as ``casing.default_axes()``:
-        ``--z 0.6:1.0:9 --roll -10:10:21 --pitch -10:10:21 --yaw -15:15:31``."""
-        return cls.parse(z="0.6:1.0:9", roll="-10:10:21", pitch="-10:10:21", yaw="-15:15:31")
+        """SPEC 1.2's default workspace, the same as ``casing.default_axes()``
+        (``DEFAULT_FLAGS``)."""
+        return cls.parse()
 
     @classmethod
-    def parse(cls, **flags: str) -> Workspace:
-        """Parses one flag value per axis; errors name the flag (``--roll: ...``)."""
+    def parse(
+        cls,
+        *,
+        z: str = DEFAULT_FLAGS["z"],
+        roll: str = DEFAULT_FLAGS["roll"],
+        pitch: str = DEFAULT_FLAGS["pitch"],
+        yaw: str = DEFAULT_FLAGS["yaw"],
+    ) -> Workspace:
+        """Parses one flag value per axis (default ``DEFAULT_FLAGS``).
+
+        Raises
+        ------
+        ValueError
+            A bad value (see ``parse_axis``), or roll or pitch reaching ±90°;
+            the message names the flag, e.g. ``--roll: ...``.
+        """
+        flags = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
         specs = {}
         for name in AXES:
             try:
