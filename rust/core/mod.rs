@@ -4,6 +4,8 @@
 //! [`kinematics`], [`jacobian`]. Part 2, the parallel-drive arm:
 //! `parallel_drive`.
 
+#[cfg(test)]
+mod alloc_count;
 pub mod batch;
 pub mod error;
 pub mod geometry;

@@ -468,6 +468,40 @@ mod tests {
     #[allow(non_camel_case_types)]
     type f64x1 = Lanes<1>;
 
+    /// The kernel allocates nothing per pose: a chunk of 4096 poses makes no
+    /// allocation at all once its output buffers exist.
+    #[test]
+    fn chunks_do_not_allocate() {
+        let geo = Geometry::default_oscillator();
+        let p = poses(4096);
+        let n = p.len();
+        let mut lengths = vec![0.0; 4 * n];
+        let mut sv = vec![0.0; 3 * n];
+        let mut vol = vec![0.0; n];
+        let mut flags = vec![false; n];
+        let mut out = MeasureBuffers {
+            lengths: Some(&mut lengths),
+            singular: Some(&mut flags),
+            trans: PartBuffers {
+                singular_values: Some(&mut sv),
+                volume: Some(&mut vol),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let src = PoseList(&p);
+        let before = crate::core::alloc_count::allocations();
+        chunk_dispatch(&geo, &src, Constraint::Exact, 0, n, &mut out).unwrap();
+        assert_eq!(crate::core::alloc_count::allocations(), before);
+        let _probe = std::hint::black_box(vec![0u8; 16]);
+        assert_eq!(
+            crate::core::alloc_count::allocations(),
+            before + 1,
+            "the counter counts"
+        );
+        assert!(vol.iter().all(|v| v.is_finite() && *v > 0.0));
+    }
+
     #[test]
     fn errors_name_the_first_bad_pose() {
         let geo = Geometry::default_oscillator();
