@@ -8,9 +8,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-import casing
 import numpy as np
 import pytest
+
+import casing
 from casing.cli import main
 from casing.report.files import FILES, MAPS
 from casing.report.summary import PART_KEYS, POSE_KEYS, SUMMARY_KEYS

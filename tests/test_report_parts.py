@@ -5,9 +5,10 @@ from __future__ import annotations
 import dataclasses
 import io
 
-import casing
 import numpy as np
 import pytest
+
+import casing
 from casing.cli import attach_negative_values
 from casing.report.files import MAPS
 from casing.report.progress import ProgressBar
