@@ -97,6 +97,13 @@ def oscillator(args: argparse.Namespace) -> None:
     for name, rate, ratio in rows:
         print(f"  {name:32s} {rate:14,.0f} {ratio:10.1f}x")
     print(f"  (max |ΔM_T| against the reference: {err:.1e})")
+    for fields in (["trans.index", "rot.index"], ["singular"]):
+        t, _ = best_of(
+            args.repeat,
+            lambda f=fields: casing.manipulability_grid(geo, **axes, threads=threads, fields=f),
+        )
+        size = casing.grid_bytes_per_pose(fields)
+        print(f"  casing with fields={fields} ({size} B/pose): {n / t:,.0f} poses/s")
 
 
 def main() -> None:
