@@ -4,12 +4,11 @@
 
 use std::ops::ControlFlow;
 
-use rayon::prelude::*;
-
 use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
-use super::parallel::{for_each_chunk, split_opt, with_threads, Rows};
+use super::normalize::finish_part;
+use super::parallel::with_threads;
 use super::pose::Trig;
 use super::sweep::{sweep, MeasureBuffers, PartBuffers, PoseSource};
 
@@ -177,15 +176,15 @@ impl PartFields {
         index: true,
     };
 
-    fn needs_volume(&self) -> bool {
+    pub(crate) fn needs_volume(&self) -> bool {
         self.volume || self.volume_norm || self.index
     }
 
-    fn needs_isotropy(&self) -> bool {
+    pub(crate) fn needs_isotropy(&self) -> bool {
         self.isotropy || self.isotropy_norm || self.index
     }
 
-    fn normalised(&self) -> bool {
+    pub(crate) fn normalised(&self) -> bool {
         self.volume_norm || self.isotropy_norm || self.index
     }
 
@@ -289,7 +288,7 @@ pub struct GridOptions {
 /// sizes without writing them. (Transparent huge pages were tried: they
 /// halved page faults on 10⁶-pose grids but made 10⁷–10⁸-pose grids two to
 /// three times slower through compaction, so they are not requested.)
-fn alloc<T: Clone + Default>(on: bool, n: usize) -> Option<Vec<T>> {
+pub(crate) fn alloc<T: Clone + Default>(on: bool, n: usize) -> Option<Vec<T>> {
     on.then(|| vec![T::default(); n])
 }
 
@@ -383,187 +382,9 @@ pub fn evaluate_grid(
     })
 }
 
-fn finish_part(
-    f: PartFields,
-    singular_values: Option<Vec<f64>>,
-    volume: Option<Vec<f64>>,
-    isotropy: Option<Vec<f64>>,
-    include: Option<&[bool]>,
-) -> PartGrid {
-    let (volume_range, isotropy_range) = match (&volume, &isotropy) {
-        (Some(v), Some(s)) => finite_ranges(v, s, include),
-        (Some(v), None) => (finite_range(v, include), None),
-        (None, Some(s)) => (None, finite_range(s, include)),
-        (None, None) => (None, None),
-    };
-    let n = volume.as_ref().or(isotropy.as_ref()).map_or(0, Vec::len);
-    let mut volume_norm = alloc(f.volume_norm, n);
-    let mut isotropy_norm = alloc(f.isotropy_norm, n);
-    let mut index = alloc(f.index, n);
-    let out = NormRows {
-        volume_norm: volume_norm.as_deref_mut(),
-        isotropy_norm: isotropy_norm.as_deref_mut(),
-        index: index.as_deref_mut(),
-        rows: n,
-    };
-    let kernel = |first: usize, mut o: NormRows<'_>| -> Result<()> {
-        for k in 0..o.rows {
-            let i = first + k;
-            let inc = include.is_none_or(|m| m[i]);
-            let pi = volume
-                .as_ref()
-                .map_or(f64::NAN, |v| normalised(v[i], inc, volume_range));
-            let omega = isotropy
-                .as_ref()
-                .map_or(f64::NAN, |s| normalised(s[i], inc, isotropy_range));
-            if let Some(b) = o.volume_norm.as_deref_mut() {
-                b[k] = pi;
-            }
-            if let Some(b) = o.isotropy_norm.as_deref_mut() {
-                b[k] = omega;
-            }
-            if let Some(b) = o.index.as_deref_mut() {
-                b[k] = pi * omega;
-            }
-        }
-        Ok(())
-    };
-    if f.normalised() {
-        // The kernel cannot fail; `for_each_chunk` is shared with the sweeps.
-        let _ = for_each_chunk(out, 1 << 16, &kernel);
-    }
-    PartGrid {
-        singular_values,
-        volume: if f.volume { volume } else { None },
-        isotropy: if f.isotropy { isotropy } else { None },
-        volume_norm,
-        isotropy_norm,
-        index,
-        volume_range,
-        isotropy_range,
-    }
-}
-
-/// The normalised outputs of one part, cut into row chunks.
-struct NormRows<'a> {
-    volume_norm: Option<&'a mut [f64]>,
-    isotropy_norm: Option<&'a mut [f64]>,
-    index: Option<&'a mut [f64]>,
-    rows: usize,
-}
-
-impl Rows for NormRows<'_> {
-    fn rows(&self) -> usize {
-        self.rows
-    }
-    fn split_at_row(self, row: usize) -> (Self, Self) {
-        let (v0, v1) = split_opt(self.volume_norm, row);
-        let (i0, i1) = split_opt(self.isotropy_norm, row);
-        let (x0, x1) = split_opt(self.index, row);
-        (
-            NormRows {
-                volume_norm: v0,
-                isotropy_norm: i0,
-                index: x0,
-                rows: row,
-            },
-            NormRows {
-                volume_norm: v1,
-                isotropy_norm: i1,
-                index: x1,
-                rows: self.rows - row,
-            },
-        )
-    }
-}
-
-fn merge(a: Range, b: Range) -> Range {
-    match (a, b) {
-        (Some((l0, h0)), Some((l1, h1))) => Some((l0.min(l1), h0.max(h1))),
-        (a, None) => a,
-        (None, b) => b,
-    }
-}
-
-fn widen(r: Range, x: f64, included: bool) -> Range {
-    if included && x.is_finite() {
-        merge(r, Some((x, x)))
-    } else {
-        r
-    }
-}
-
-/// Min and max over the finite values of `v` where `include` (all if `None`).
-/// Exact and order-independent, so parallel reduction is deterministic.
-pub fn finite_range(v: &[f64], include: Option<&[bool]>) -> Range {
-    v.par_iter()
-        .enumerate()
-        .fold(
-            || None,
-            |r, (i, &x)| widen(r, x, include.is_none_or(|m| m[i])),
-        )
-        .reduce(|| None, merge)
-}
-
-/// [`finite_range`] of two buffers in one pass.
-pub fn finite_ranges(v: &[f64], s: &[f64], include: Option<&[bool]>) -> (Range, Range) {
-    v.par_iter()
-        .zip(s.par_iter())
-        .enumerate()
-        .fold(
-            || (None, None),
-            |(rv, rs), (i, (&x, &y))| {
-                let inc = include.is_none_or(|m| m[i]);
-                (widen(rv, x, inc), widen(rs, y, inc))
-            },
-        )
-        .reduce(|| (None, None), |a, b| (merge(a.0, b.0), merge(a.1, b.1)))
-}
-
-/// SPEC 1.5's normalisation of one value: `(x − min) / (max − min)`, 1 when
-/// `max == min`, NaN outside the normalisation set or for a non-finite `x`.
-#[inline]
-pub fn normalised(x: f64, included: bool, range: Range) -> f64 {
-    match range {
-        Some((lo, hi)) if included && x.is_finite() => {
-            if hi == lo {
-                1.0
-            } else {
-                (x - lo) / (hi - lo)
-            }
-        }
-        _ => f64::NAN,
-    }
-}
-
-/// [`normalised`] over a buffer, in parallel.
-pub fn normalise(v: &[f64], include: Option<&[bool]>, range: Range) -> Vec<f64> {
-    let mut out = vec![0.0; v.len()];
-    out.par_iter_mut()
-        .enumerate()
-        .for_each(|(i, o)| *o = normalised(v[i], include.is_none_or(|m| m[i]), range));
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn normalisation_properties() {
-        let v = [3.0, 1.0, f64::NAN, 2.0, 5.0];
-        let inc = [true, true, true, true, false];
-        let r = finite_range(&v, Some(&inc));
-        assert_eq!(r, Some((1.0, 3.0)));
-        let n = normalise(&v, Some(&inc), r);
-        assert_eq!(n[0], 1.0);
-        assert_eq!(n[1], 0.0);
-        assert!(n[2].is_nan() && n[4].is_nan());
-        assert_eq!(n[3], 0.5);
-        let constant = normalise(&[2.0, 2.0], None, finite_range(&[2.0, 2.0], None));
-        assert_eq!(constant, vec![1.0, 1.0]);
-        assert!(finite_range(&[f64::NAN], None).is_none());
-    }
 
     #[test]
     fn grid_source_walks_in_c_order() {

@@ -57,18 +57,6 @@ pub fn inverse4<T: Real>(m: &M4<T>) -> (M4<T>, T) {
     (inv, det)
 }
 
-/// `a · b` for a 4×4 pair.
-#[inline(always)]
-pub fn mul4<T: Real>(a: &M4<T>, b: &M4<T>) -> M4<T> {
-    let mut out = [[T::splat(0.0); 4]; 4];
-    for (row, a_row) in out.iter_mut().zip(a) {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = a_row[0] * b[0][j] + a_row[1] * b[1][j] + a_row[2] * b[2][j] + a_row[3] * b[3][j];
-        }
-    }
-    out
-}
-
 /// The matrix 1-norm: the largest column sum of absolute values.
 #[inline(always)]
 pub fn norm1<T: Real, const R: usize, const C: usize>(m: &[[T; C]; R]) -> T {
@@ -264,6 +252,20 @@ fn dot4<T: Real>(a: &[T; 4], b: &[T; 4]) -> T {
 mod tests {
     use super::*;
     use crate::core::real::Lanes;
+
+    /// `a · b` for a 4×4 pair.
+    fn mul4<T: Real>(a: &M4<T>, b: &M4<T>) -> M4<T> {
+        let mut out = [[T::splat(0.0); 4]; 4];
+        for (row, a_row) in out.iter_mut().zip(a) {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = a_row[0] * b[0][j]
+                    + a_row[1] * b[1][j]
+                    + a_row[2] * b[2][j]
+                    + a_row[3] * b[3][j];
+            }
+        }
+        out
+    }
 
     fn sample() -> M4<f64> {
         [

@@ -14,6 +14,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod linalg;
 pub mod measures;
+pub mod normalize;
 pub mod parallel;
 pub mod pose;
 pub mod real;
