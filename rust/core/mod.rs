@@ -11,6 +11,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod linalg;
 pub mod parallel;
+pub mod parallel_drive;
 pub mod pose;
 pub mod real;
 

@@ -1,0 +1,216 @@
+//! Forward-mode dual numbers, for the derivatives of the six-axis mass
+//! matrix that the Christoffel symbols need.
+//!
+//! `Dual<N>` carries a value and its `N` partial derivatives. It implements
+//! [`Real`], so the link-kinematics code written once over [`Angle`] runs
+//! with `f64` (values) and with `Dual<N>` (values and exact gradients).
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use crate::core::real::Real;
+
+/// A [`Real`] with sine and cosine.
+pub trait Angle: Real {
+    /// `(sin x, cos x)`.
+    fn sin_cos(self) -> (Self, Self);
+}
+
+impl Angle for f64 {
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        f64::sin_cos(self)
+    }
+}
+
+/// A value with `N` partial derivatives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dual<const N: usize> {
+    /// The value.
+    pub re: f64,
+    /// `∂/∂x_k` of the value, `k < N`.
+    pub eps: [f64; N],
+}
+
+impl<const N: usize> Dual<N> {
+    /// A constant (zero derivatives).
+    #[inline(always)]
+    pub const fn constant(re: f64) -> Self {
+        Dual { re, eps: [0.0; N] }
+    }
+
+    /// The independent variable `x_k` with value `re`.
+    #[inline(always)]
+    pub fn variable(re: f64, k: usize) -> Self {
+        let mut eps = [0.0; N];
+        if let Some(e) = eps.get_mut(k) {
+            *e = 1.0;
+        }
+        Dual { re, eps }
+    }
+
+    /// `f(self)` given `f(re)` and `f'(re)` (the chain rule).
+    #[inline(always)]
+    fn chain(self, value: f64, slope: f64) -> Self {
+        Dual {
+            re: value,
+            eps: self.eps.map(|e| e * slope),
+        }
+    }
+}
+
+impl<const N: usize> Add for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, d) in eps.iter_mut().zip(o.eps) {
+            *e += d;
+        }
+        Dual {
+            re: self.re + o.re,
+            eps,
+        }
+    }
+}
+
+impl<const N: usize> Sub for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, d) in eps.iter_mut().zip(o.eps) {
+            *e -= d;
+        }
+        Dual {
+            re: self.re - o.re,
+            eps,
+        }
+    }
+}
+
+impl<const N: usize> Mul for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, d) in eps.iter_mut().zip(o.eps) {
+            *e = *e * o.re + self.re * d;
+        }
+        Dual {
+            re: self.re * o.re,
+            eps,
+        }
+    }
+}
+
+impl<const N: usize> Div for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let re = self.re / o.re;
+        let mut eps = self.eps;
+        for (e, d) in eps.iter_mut().zip(o.eps) {
+            *e = (*e - re * d) / o.re;
+        }
+        Dual { re, eps }
+    }
+}
+
+impl<const N: usize> Neg for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Dual {
+            re: -self.re,
+            eps: self.eps.map(|e| -e),
+        }
+    }
+}
+
+impl<const N: usize> Real for Dual<N> {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        Dual::constant(value)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let r = self.re.sqrt();
+        self.chain(r, 0.5 / r)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        if self.re < 0.0 {
+            -self
+        } else {
+            self
+        }
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        if self.re.is_nan() || other.re > self.re {
+            other
+        } else {
+            self
+        }
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        if self.re.is_nan() || other.re < self.re {
+            other
+        } else {
+            self
+        }
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self.re < other.re
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> bool {
+        self.re <= other.re
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        self.re.is_finite() && self.eps.iter().all(|e| e.is_finite())
+    }
+    #[inline(always)]
+    fn select(mask: bool, a: Self, b: Self) -> Self {
+        if mask {
+            a
+        } else {
+            b
+        }
+    }
+}
+
+impl<const N: usize> Angle for Dual<N> {
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.re.sin_cos();
+        (self.chain(s, c), self.chain(c, -s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_follow_the_rules_of_calculus() {
+        let x = Dual::<2>::variable(0.7, 0);
+        let y = Dual::<2>::variable(-1.3, 1);
+        let (s, c) = (x * y).sin_cos();
+        let f = s * c / (x + Dual::constant(2.0)) - y.sqrt().abs().max(x);
+        // f = sin(xy)cos(xy)/(x+2) − x   (sqrt of a negative is NaN, and max skips it)
+        let (xv, yv) = (0.7_f64, -1.3_f64);
+        let g = |x: f64, y: f64| (x * y).sin() * (x * y).cos() / (x + 2.0) - x;
+        assert!((f.re - g(xv, yv)).abs() < 1e-15);
+        let h = 1e-6;
+        let dx = (g(xv + h, yv) - g(xv - h, yv)) / (2.0 * h);
+        let dy = (g(xv, yv + h) - g(xv, yv - h)) / (2.0 * h);
+        assert!((f.eps[0] - dx).abs() < 1e-8, "{} vs {dx}", f.eps[0]);
+        assert!((f.eps[1] - dy).abs() < 1e-8, "{} vs {dy}", f.eps[1]);
+        assert_eq!(Dual::<3>::variable(1.0, 7).eps, [0.0; 3]);
+    }
+}
