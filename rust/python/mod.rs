@@ -6,3 +6,4 @@ mod convert;
 mod errors;
 mod module;
 mod oscillator;
+mod parallel_drive;

@@ -14,5 +14,6 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(oscillator::rotation, m)?)?;
     m.add_function(wrap_pyfunction!(oscillator::inverse_kinematics, m)?)?;
     m.add_function(wrap_pyfunction!(oscillator::jacobians, m)?)?;
+    super::parallel_drive::register(m)?;
     Ok(())
 }

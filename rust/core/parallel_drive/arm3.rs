@@ -20,6 +20,10 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::params::Params;
+use super::trig::{sin_cos, sin_cos_lanes};
+
+/// Samples per block of [`Arm3::inverse_dynamics_rows`] (SIMD lanes).
+pub const BLOCK: usize = 8;
 
 /// The 3-DOF model as constants: with `s2 = sin q2`, `c3 = cos q3`,
 ///
@@ -124,8 +128,8 @@ struct Trig {
 impl Trig {
     #[inline(always)]
     fn of(q: &[f64; 3]) -> Self {
-        let (s2, c2) = q[1].sin_cos();
-        let (s3, c3) = q[2].sin_cos();
+        let (s2, c2) = sin_cos(q[1]);
+        let (s3, c3) = sin_cos(q[2]);
         Trig { s2, c2, s3, c3 }
     }
     /// `sin(q2 + q3)`, `cos(q2 + q3)`.
@@ -236,17 +240,59 @@ impl Arm3 {
     /// Joint torques `τ = D q̈ + C q̇ + ∂P/∂q` (N·m), in closed form.
     #[inline(always)]
     pub fn inverse_dynamics(&self, q: &[f64; 3], qd: &[f64; 3], qdd: &[f64; 3]) -> [f64; 3] {
-        let t = Trig::of(q);
+        self.torques(&Trig::of(q), qd, qdd)
+    }
+
+    /// [`Self::inverse_dynamics`] of every sample into `out` (3 values per
+    /// sample), [`BLOCK`] samples at a time so that the sines and cosines
+    /// run in SIMD lanes; bitwise the same as one sample at a time.
+    /// `qd`, `qdd` and `out` must hold as many samples as `q`.
+    pub fn inverse_dynamics_rows(
+        &self,
+        q: &[[f64; 3]],
+        qd: &[[f64; 3]],
+        qdd: &[[f64; 3]],
+        out: &mut [f64],
+    ) {
+        let mut out = out.chunks_exact_mut(3 * BLOCK);
+        let mut q = q.chunks_exact(BLOCK);
+        let mut qd = qd.chunks_exact(BLOCK);
+        let mut qdd = qdd.chunks_exact(BLOCK);
+        for (((o, q), qd), qdd) in (&mut out).zip(&mut q).zip(&mut qd).zip(&mut qdd) {
+            let (s2, c2) = sin_cos_lanes(&std::array::from_fn::<_, BLOCK, _>(|k| q[k][1]));
+            let (s3, c3) = sin_cos_lanes(&std::array::from_fn::<_, BLOCK, _>(|k| q[k][2]));
+            for (k, o) in o.chunks_exact_mut(3).enumerate() {
+                let t = Trig {
+                    s2: s2[k],
+                    c2: c2[k],
+                    s3: s3[k],
+                    c3: c3[k],
+                };
+                o.copy_from_slice(&self.torques(&t, &qd[k], &qdd[k]));
+            }
+        }
+        let rest = out.into_remainder().chunks_exact_mut(3);
+        for (((o, q), qd), qdd) in rest
+            .zip(q.remainder())
+            .zip(qd.remainder())
+            .zip(qdd.remainder())
+        {
+            o.copy_from_slice(&self.inverse_dynamics(q, qd, qdd));
+        }
+    }
+
+    #[inline(always)]
+    fn torques(&self, t: &Trig, qd: &[f64; 3], qdd: &[f64; 3]) -> [f64; 3] {
         let k = &self.k;
         let g = self.params.g;
         let (s23, c23) = t.sum23();
-        let (d2, d3, _) = self.slopes(&t);
+        let (d2, d3, _) = self.slopes(t);
         let d23 = k.a23 * s23;
         let e = k.a23 * c23;
         let [w1, w2, w3] = *qd;
         let [a1, a2, a3] = *qdd;
         [
-            self.d11(&t) * a1 + (d2 * w2 + d3 * w3) * w1,
+            self.d11(t) * a1 + (d2 * w2 + d3 * w3) * w1,
             k.d22 * a2 + d23 * a3 - 0.5 * d2 * w1 * w1 + e * w3 * w3 - g * k.p2 * t.s2,
             k.d33 * a3 + d23 * a2 - 0.5 * d3 * w1 * w1 + e * w2 * w2 + g * k.p3 * t.c3,
         ]

@@ -21,6 +21,19 @@ pub trait Model<const N: usize>: Sync {
     fn potential_energy(&self, q: &[f64; N]) -> f64;
     /// `D q̈ + C q̇ + ∂P/∂q` (N·m).
     fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N];
+    /// [`Model::inverse_dynamics`] of every sample into `out` (`N` values per
+    /// sample, row-major), for finite inputs of one length.
+    fn inverse_dynamics_rows(
+        &self,
+        q: &[[f64; N]],
+        qd: &[[f64; N]],
+        qdd: &[[f64; N]],
+        out: &mut [f64],
+    ) {
+        for (((o, q), qd), qdd) in out.chunks_exact_mut(N).zip(q).zip(qd).zip(qdd) {
+            o.copy_from_slice(&self.inverse_dynamics(q, qd, qdd));
+        }
+    }
 }
 
 impl Model<3> for Arm3 {
@@ -39,6 +52,15 @@ impl Model<3> for Arm3 {
     #[inline(always)]
     fn inverse_dynamics(&self, q: &[f64; 3], qd: &[f64; 3], qdd: &[f64; 3]) -> [f64; 3] {
         Arm3::inverse_dynamics(self, q, qd, qdd)
+    }
+    fn inverse_dynamics_rows(
+        &self,
+        q: &[[f64; 3]],
+        qd: &[[f64; 3]],
+        qdd: &[[f64; 3]],
+        out: &mut [f64],
+    ) {
+        Arm3::inverse_dynamics_rows(self, q, qd, qdd, out)
     }
 }
 
@@ -122,16 +144,30 @@ impl Rows for Out<'_> {
     }
 }
 
-#[inline(always)]
-fn check_finite<const N: usize>(argument: &'static str, row: usize, x: &[f64; N]) -> Result<()> {
-    match x.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(k) => Err(Error::NonFinite {
-            argument,
-            index: row * N + k,
-            value: x[k],
-        }),
+/// The first non-finite input value, by row and then in the order `q`,
+/// `qd`, `qdd`, of rows `first..` of `inputs`, as an error.
+fn check_finite<const N: usize>(first: usize, inputs: [&[[f64; N]]; 3]) -> Result<()> {
+    let finite = |row: &[f64; N]| row.iter().all(|v| v.is_finite());
+    let bad_row = inputs
+        .iter()
+        .filter_map(|x| x.iter().position(|r| !finite(r)))
+        .min();
+    let Some(row) = bad_row else {
+        return Ok(());
+    };
+    for (argument, x) in INPUTS.iter().zip(inputs) {
+        if let Some(k) = x
+            .get(row)
+            .and_then(|r| r.iter().position(|v| !v.is_finite()))
+        {
+            return Err(Error::NonFinite {
+                argument,
+                index: (first + row) * N + k,
+                value: x[row][k],
+            });
+        }
     }
+    Ok(())
 }
 
 #[inline(always)]
@@ -174,25 +210,29 @@ pub fn evaluate<const N: usize, M: Model<N>>(
     let qd = inputs.get(1).copied().unwrap_or(empty);
     let qdd = inputs.get(2).copied().unwrap_or(empty);
     for_each_chunk(Out { buf: out, width }, chunk, &|first, o: Out<'_>| {
+        let rows = first..first + o.rows();
+        let (q, qd, qdd) = (&q[rows.clone()], part(qd, &rows), part(qdd, &rows));
+        check_finite(first, [q, qd, qdd])?;
+        if quantity == Quantity::InverseDynamics {
+            model.inverse_dynamics_rows(q, qd, qdd, o.buf);
+            return Ok(());
+        }
         for (k, row) in o.buf.chunks_exact_mut(width).enumerate() {
-            let i = first + k;
-            let qi = &q[i];
-            check_finite(INPUTS[0], i, qi)?;
             match quantity {
-                Quantity::MassMatrix => write_matrix(&model.mass_matrix(qi), row),
-                Quantity::Coriolis => {
-                    check_finite(INPUTS[1], i, &qd[i])?;
-                    write_matrix(&model.coriolis(qi, &qd[i]), row);
-                }
-                Quantity::Gravity => row.copy_from_slice(model.gravity(qi).as_slice()),
-                Quantity::PotentialEnergy => row[0] = model.potential_energy(qi),
+                Quantity::MassMatrix => write_matrix(&model.mass_matrix(&q[k]), row),
+                Quantity::Coriolis => write_matrix(&model.coriolis(&q[k], &qd[k]), row),
+                Quantity::Gravity => row.copy_from_slice(model.gravity(&q[k]).as_slice()),
+                Quantity::PotentialEnergy => row[0] = model.potential_energy(&q[k]),
                 Quantity::InverseDynamics => {
-                    check_finite(INPUTS[1], i, &qd[i])?;
-                    check_finite(INPUTS[2], i, &qdd[i])?;
-                    row.copy_from_slice(&model.inverse_dynamics(qi, &qd[i], &qdd[i]));
+                    row.copy_from_slice(&model.inverse_dynamics(&q[k], &qd[k], &qdd[k]))
                 }
             }
         }
         Ok(())
     })
+}
+
+/// Rows `rows` of an input, or nothing for an input the quantity lacks.
+fn part<'a, const N: usize>(x: &'a [[f64; N]], rows: &std::ops::Range<usize>) -> &'a [[f64; N]] {
+    x.get(rows.clone()).unwrap_or(&[])
 }

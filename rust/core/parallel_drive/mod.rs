@@ -16,6 +16,7 @@ pub mod design;
 pub mod dual;
 pub mod params;
 pub mod six_axis;
+pub mod trig;
 
 pub use arm3::Arm3;
 pub use params::{Link, Params, STANDARD_GRAVITY};

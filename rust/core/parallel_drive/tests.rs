@@ -313,3 +313,65 @@ fn designed_six_axis_arm_has_the_corrected_eq29() {
         }
     }
 }
+
+#[test]
+fn blocks_of_lanes_equal_one_sample_at_a_time_bitwise() {
+    let arm = table1();
+    let mut rng = Rng(8);
+    let mut q: Vec<[f64; 3]> = (0..37).map(|_| rng.angles()).collect();
+    q[3][1] = 2e6; // beyond the polynomial reduction: the standard library
+    q[4][2] = -1e300;
+    let qd: Vec<[f64; 3]> = (0..37).map(|_| rng.angles()).collect();
+    let qdd: Vec<[f64; 3]> = (0..37).map(|_| rng.angles()).collect();
+    let mut out = vec![0.0; 3 * 37];
+    arm.inverse_dynamics_rows(&q, &qd, &qdd, &mut out);
+    for (i, row) in out.chunks_exact(3).enumerate() {
+        let one = arm.inverse_dynamics(&q[i], &qd[i], &qdd[i]);
+        assert_eq!(
+            row.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            one.map(f64::to_bits)
+        );
+    }
+}
+
+#[test]
+fn the_first_bad_value_wins_whatever_the_chunk() {
+    let arm = table1();
+    let q = vec![[0.1; 3]; 100];
+    let mut qd = q.clone();
+    let mut qdd = q.clone();
+    qd[40][2] = f64::NAN;
+    qdd[40][0] = f64::NAN;
+    qdd[10][1] = f64::INFINITY;
+    for chunk in [1, 7, 64, 4096] {
+        let mut out = vec![0.0; 300];
+        match evaluate(
+            &arm,
+            Quantity::InverseDynamics,
+            &[&q, &qd, &qdd],
+            &mut out,
+            chunk,
+        ) {
+            Err(Error::NonFinite {
+                argument, index, ..
+            }) => {
+                assert_eq!((argument, index), ("qdd", 31), "chunk {chunk}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    qdd[10][1] = 0.0;
+    let mut out = vec![0.0; 300];
+    match evaluate(
+        &arm,
+        Quantity::InverseDynamics,
+        &[&q, &qd, &qdd],
+        &mut out,
+        7,
+    ) {
+        Err(Error::NonFinite {
+            argument, index, ..
+        }) => assert_eq!((argument, index), ("qd", 122)),
+        other => panic!("{other:?}"),
+    }
+}
