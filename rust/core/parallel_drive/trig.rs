@@ -14,26 +14,27 @@
 pub const REDUCTION_LIMIT: f64 = 823_549.6;
 
 // π/2 = PIO2_1 + PIO2_2 + PIO2_3 + O(1e-31), the first two 33 bits long
-// (fdlibm's pio2_1, pio2_2, pio2_3).
-const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
-const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+// (fdlibm's pio2_1, pio2_2, pio2_3; bit patterns 0x3FF921FB54400000,
+// 0x3DD0B4611A600000, 0x3BA3198A2E000000).
+const PIO2_1: f64 = 1.570_796_326_734_125_6;
+const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+const PIO2_3: f64 = 2.022_266_248_711_166_5e-21;
 const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
 /// 1.5·2⁵²: adding it rounds to an integer held in the low mantissa bits.
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
-const S1: f64 = -1.666_666_666_666_663_243_48e-01;
-const S2: f64 = 8.333_333_333_322_489_461_24e-03;
-const S3: f64 = -1.984_126_982_985_794_931_34e-04;
-const S4: f64 = 2.755_731_370_707_006_767_89e-06;
-const S5: f64 = -2.505_076_025_340_686_341_95e-08;
-const S6: f64 = 1.589_690_995_211_550_102_21e-10;
-const C1: f64 = 4.166_666_666_666_660_190_37e-02;
-const C2: f64 = -1.388_888_888_887_410_957_49e-03;
-const C3: f64 = 2.480_158_728_947_672_941_78e-05;
-const C4: f64 = -2.755_731_435_139_066_330_35e-07;
-const C5: f64 = 2.087_572_321_298_174_827_90e-09;
-const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+const S1: f64 = -0.166_666_666_666_666_32;
+const S2: f64 = 0.008_333_333_333_322_49;
+const S3: f64 = -0.000_198_412_698_298_579_5;
+const S4: f64 = 2.755_731_370_707_006_8e-6;
+const S5: f64 = -2.505_076_025_340_686_3e-8;
+const S6: f64 = 1.589_690_995_211_55e-10;
+const C1: f64 = 0.041_666_666_666_666_6;
+const C2: f64 = -0.001_388_888_888_887_411;
+const C3: f64 = 2.480_158_728_947_673e-5;
+const C4: f64 = -2.755_731_435_139_066_3e-7;
+const C5: f64 = 2.087_572_321_298_175e-9;
+const C6: f64 = -1.135_964_755_778_819_5e-11;
 
 /// `(sin x, cos x)` for |x| <= [`REDUCTION_LIMIT`] (garbage beyond).
 #[inline(always)]
@@ -108,7 +109,7 @@ mod tests {
             x += 0.000_731;
         }
         assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
-        for x in [0.3, 1.0, -2.5, 3.1, 0.7853981633974483] {
+        for x in [0.3, 1.0, -2.5, 3.1, std::f64::consts::FRAC_PI_4] {
             let (s, c) = sin_cos(x);
             assert!(ulps(s, x.sin()) <= 1.0 && ulps(c, x.cos()) <= 1.0, "{x}");
         }
@@ -118,6 +119,19 @@ mod tests {
             assert!(s.to_bits() == s0.to_bits() && c.to_bits() == c0.to_bits());
         }
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        // The constants are fdlibm's, bit for bit.
+        let bits = [
+            (PIO2_1, 0x3FF9_21FB_5440_0000_u64),
+            (PIO2_2, 0x3DD0_B461_1A60_0000),
+            (PIO2_3, 0x3BA3_198A_2E00_0000),
+            (S1, 0xBFC5_5555_5555_5549),
+            (S6, 0x3DE5_D93A_5ACF_D57C),
+            (C1, 0x3FA5_5555_5555_554C),
+            (C6, 0xBDA8_FAE9_BE88_38D4),
+        ];
+        for (x, b) in bits {
+            assert_eq!(x.to_bits(), b);
+        }
         let lanes = [0.1, -7.0, 2e6, f64::NAN];
         let (s, c) = sin_cos_lanes(&lanes);
         for k in 0..4 {
