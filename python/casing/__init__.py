@@ -7,6 +7,7 @@ radians, seconds, kilograms.
 
 from __future__ import annotations
 
+from casing import parallel_drive
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.kinematics import (
     SINGULAR_RCOND,
@@ -16,15 +17,19 @@ from casing.kinematics import (
     jacobians,
     rotation,
 )
+from casing.parallel_drive import ParallelDriveArm, SixAxisArm
 
 __all__ = [
     "NEUTRAL_POSE",
+    "ParallelDriveArm",
     "SINGULAR_RCOND",
+    "SixAxisArm",
     "Constraint",
     "Geometry",
     "Jacobians",
     "inverse_kinematics",
     "jacobians",
+    "parallel_drive",
     "rotation",
 ]
 

@@ -1,0 +1,53 @@
+"""Type stubs for the native module ``casing._casing`` (the Rust core's binding).
+
+The public API is in the ``casing`` package; these functions take plain
+float64 arrays and are called by it.
+"""
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+_F64 = NDArray[np.float64]
+_GeometryArrays = tuple[_F64, _F64, _F64, _F64]
+
+SINGULAR_RCOND: float
+ZERO_LENGTH: float
+
+def validate_geometry(geometry_arrays: _GeometryArrays) -> None: ...
+def rotation(roll: _F64, pitch: _F64, yaw: _F64) -> _F64: ...
+def inverse_kinematics(
+    geometry_arrays: _GeometryArrays, poses: _F64, threads: int | None = None
+) -> _F64: ...
+def jacobians(
+    geometry_arrays: _GeometryArrays,
+    poses: _F64,
+    constraint: str = "exact",
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+
+# --- parallel-drive arm (rust/python/parallel_drive.rs) ---------------------
+# `table` is (4, 6) for the 3-DOF arm (links 2-5) or (7, 6) for the six-axis
+# arm (links 2-8), columns I_a, I_t1, I_t2, m, rho, a.
+
+STANDARD_GRAVITY: float
+TABLE1: list[list[float]]
+TABLE1_I1A: float
+
+def arm_check(table: _F64, i1a: float, g: float) -> list[str]: ...
+def arm_dynamics(
+    table: _F64,
+    i1a: float,
+    g: float,
+    quantity: str,
+    q: _F64,
+    qd: _F64 | None = None,
+    qdd: _F64 | None = None,
+    threads: int | None = None,
+) -> _F64: ...
+def arm_design_residuals(table: _F64, i1a: float, g: float) -> list[tuple[str, float, str]]: ...
+def arm_balance(
+    table: _F64, i1a: float, g: float, rho5: float | None = None, rho4: float | None = None
+) -> list[float]: ...
+def arm_linearized_inertias(table: _F64, i1a: float, g: float) -> list[float]: ...

@@ -1,0 +1,467 @@
+"""Dynamics of the parallel-drive arm and its linearising design (SPEC Part 2).
+
+Two arms, both computed in the Rust core from their link kinematics:
+
+- :class:`ParallelDriveArm`, the 3-DOF arm of the paper's Fig. 1: joint 1
+  turns about the vertical, links 2 and 3 pivot at the shoulder O and are
+  driven independently, link 4 is parallel to link 2 (hinged at P, the end
+  of link 3) and link 5 parallel to link 3 (hinged at Q, the end of link 2).
+- :class:`SixAxisArm`, the paper's Fig. 4: the same plus wrist links 6, 7
+  and 8 (see ``docs/parallel_drive.md`` for the wrist's convention).
+
+Joint angles follow SPEC Part 2: in the arm plane, with coordinates
+(radial, height), ``u2 = (sin q2, cos q2)`` and ``u3 = (cos q3, sin q3)``.
+The paper's θ3 is ``π − q3``; that one substitution turns its energies
+(6), (7), (A1), (A2) into this convention, and flips the sign of the terms
+odd in θ3 (its ``S_{2−3}`` becomes ``−sin(q2 + q3)``).
+
+Every dynamics method is vectorised: joint arrays have shape ``(..., n)``
+with n = 3 or 6 and results keep the leading shape. SI units throughout.
+
+References
+----------
+C. T. Choi, B. R. Lee and K. W. Jeong, "A Design of Linearized and
+Simplified Arm Dynamics for the Manipulator with a Parallel Drive
+Mechanism", Trans. KSME, 1989 (the seed paper 000); SPEC.md Part 2 corrects
+its typos.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import ClassVar, Self
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real, check_threads
+
+#: Standard gravity (m/s²), the default ``g``.
+STANDARD_GRAVITY: float = _casing.STANDARD_GRAVITY
+
+#: Table 1 gives no ``I1a``; :meth:`ParallelDriveArm.table1` uses this value
+#: (kg·m²): a solid cylinder of 40 kg and 0.3 m radius about its axis, a
+#: turret sized to the 93 kg of links 2–5. It only adds to D11.
+TABLE1_I1A: float = _casing.TABLE1_I1A
+
+#: The columns of a link table, in the order of the paper's Table 1.
+COLUMNS: tuple[str, ...] = ("I_a", "I_t1", "I_t2", "m", "rho", "a")
+
+#: Units of the design residuals, by name.
+RESIDUAL_UNITS: Mapping[str, str] = {
+    "eq9": "kg*m^2",
+    "eq11": "kg*m^2",
+    "eq12": "kg*m^2",
+    "eq14": "kg*m",
+    "eq15": "kg*m",
+    "eq19": "kg*m^2",
+    "eq20": "kg*m^2",
+    "eq21": "kg*m^2",
+    "eq22": "kg*m^2",
+    "eq23": "kg*m^2",
+    "eq24": "kg*m",
+    "eq25": "m",
+    "eq26": "m",
+    "eq27": "kg*m",
+    "eq28": "kg*m",
+    "link8_axisymmetric": "kg*m^2",
+}
+
+_F64 = NDArray[np.float64]
+
+
+class NonPhysicalInertiaWarning(UserWarning):
+    """A link's principal moments cannot belong to a rigid body.
+
+    About its centre of mass a body's principal moments are non-negative
+    and obey the triangle inequality ``I_i <= I_j + I_k``. Table 1's link 4
+    breaks it (SPEC Part 2); so do its links 2 and 3 once their moments,
+    given about O, are moved to the centre of mass (``I_t − m ρ²``). Such
+    arms are accepted, since they are the paper's example.
+    """
+
+
+def _scalar(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    return float(value)
+
+
+def _broadcast(**arrays: ArrayLike) -> list[_F64]:
+    real = [as_real(name, a) for name, a in arrays.items()]
+    try:
+        return list(np.broadcast_arrays(*real))
+    except ValueError:
+        shapes = ", ".join(f"{n} {a.shape}" for n, a in zip(arrays, real, strict=True))
+        raise ValueError(f"{' and '.join(arrays)} do not broadcast: {shapes}") from None
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class _Arm:
+    """Link parameters and the vectorised dynamics shared by both arms."""
+
+    I_a: _F64
+    I_t1: _F64
+    I_t2: _F64
+    m: _F64
+    rho: _F64
+    a: _F64
+    I1a: float
+    g: float
+
+    #: Number of links from link 2 on.
+    LINKS: ClassVar[int]
+    #: Degrees of freedom.
+    DOF: ClassVar[int]
+
+    def __init__(
+        self,
+        I_a: ArrayLike,
+        I_t1: ArrayLike,
+        I_t2: ArrayLike,
+        m: ArrayLike,
+        rho: ArrayLike,
+        a: ArrayLike,
+        I1a: float,
+        g: float = STANDARD_GRAVITY,
+    ) -> None:
+        columns = dict(zip(COLUMNS, (I_a, I_t1, I_t2, m, rho, a), strict=True))
+        for name, value in columns.items():
+            arr = np.array(as_real(name, value), dtype=np.float64, copy=True)
+            if arr.shape != (self.LINKS,):
+                raise ValueError(
+                    f"{name} must have shape ({self.LINKS},) (links 2-{self.LINKS + 1}), "
+                    f"got {arr.shape}"
+                )
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        object.__setattr__(self, "I1a", _scalar("I1a", I1a))
+        object.__setattr__(self, "g", _scalar("g", g))
+        problems = _casing.arm_check(self.table(), self.I1a, self.g)
+        if problems:
+            warnings.warn("; ".join(problems), NonPhysicalInertiaWarning, stacklevel=2)
+
+    @classmethod
+    def from_table(cls, table: ArrayLike, I1a: float, g: float = STANDARD_GRAVITY) -> Self:
+        """An arm from a link table, rows links 2, 3, …, columns :data:`COLUMNS`."""
+        t = as_real("table", table)
+        if t.shape != (cls.LINKS, len(COLUMNS)):
+            raise ValueError(f"table must have shape ({cls.LINKS}, 6), got {t.shape}")
+        return cls(t[:, 0], t[:, 1], t[:, 2], t[:, 3], t[:, 4], t[:, 5], I1a=I1a, g=g)
+
+    def table(self) -> _F64:
+        """The link table, shape ``(LINKS, 6)``: rows links 2, 3, …, columns :data:`COLUMNS`."""
+        return np.stack([getattr(self, name) for name in COLUMNS], axis=1)
+
+    def _native(self) -> tuple[_F64, float, float]:
+        return self.table(), self.I1a, self.g
+
+    def mass_matrix(self, q: ArrayLike, *, threads: int | None = None) -> _F64:
+        """The mass matrix D(q), ``2K = q̇ᵀ D q̇`` (kg·m²).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint angles (rad).
+        threads : int, optional
+            Worker threads (default: all cores, or ``RAYON_NUM_THREADS``).
+
+        Returns
+        -------
+        ndarray, shape (..., n, n)
+            Symmetric positive definite for physical parameters.
+
+        Raises
+        ------
+        ValueError
+            For a wrong last axis or a non-finite angle; the message names
+            ``q`` and the first bad index.
+        """
+        return _casing.arm_dynamics(
+            *self._native(), "mass_matrix", as_real("q", q), threads=check_threads(threads)
+        )
+
+    def coriolis(self, q: ArrayLike, qd: ArrayLike, *, threads: int | None = None) -> _F64:
+        """The Coriolis matrix from the Christoffel symbols (N·m·s).
+
+        ``C_ij = Σ_k Γ_ijk q̇_k`` with ``Γ_ijk = ½(∂D_ij/∂q_k + ∂D_ik/∂q_j −
+        ∂D_jk/∂q_i)``; with it ``Ḋ − 2C`` is skew-symmetric.
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (..., n)
+            Joint angles (rad) and rates (rad/s), broadcast together.
+        threads : int, optional
+
+        Returns
+        -------
+        ndarray, shape (..., n, n)
+        """
+        q_, qd_ = _broadcast(q=q, qd=qd)
+        return _casing.arm_dynamics(
+            *self._native(), "coriolis", q_, qd_, threads=check_threads(threads)
+        )
+
+    def gravity(self, q: ArrayLike, *, threads: int | None = None) -> _F64:
+        """The gravity torque ``∂P/∂q`` (N·m), shape ``(..., n)``."""
+        return _casing.arm_dynamics(
+            *self._native(), "gravity", as_real("q", q), threads=check_threads(threads)
+        )
+
+    def potential_energy(self, q: ArrayLike, *, threads: int | None = None) -> _F64:
+        """The potential energy P(q) (J), shape ``(...)``.
+
+        Zero with every centre of mass at the height of O; gravity acts
+        along −z with magnitude ``g``.
+        """
+        return _casing.arm_dynamics(
+            *self._native(), "potential_energy", as_real("q", q), threads=check_threads(threads)
+        )
+
+    def inverse_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, threads: int | None = None
+    ) -> _F64:
+        """Joint torques ``τ = D(q) q̈ + C(q, q̇) q̇ + ∂P/∂q`` (N·m).
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, shape (..., n)
+            Joint angles (rad), rates (rad/s) and accelerations (rad/s²),
+            broadcast together.
+        threads : int, optional
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+
+        Raises
+        ------
+        ValueError
+            For a wrong last axis, arrays that do not broadcast, or a
+            non-finite value (the message names the array and the index).
+        """
+        q_, qd_, qdd_ = _broadcast(q=q, qd=qd, qdd=qdd)
+        return _casing.arm_dynamics(
+            *self._native(), "inverse_dynamics", q_, qd_, qdd_, threads=check_threads(threads)
+        )
+
+    def design_residuals(self) -> dict[str, float]:
+        """``left − right`` of each of the paper's design conditions, by name.
+
+        Units are in :data:`RESIDUAL_UNITS` (kg·m² for inertia conditions,
+        kg·m for mass balance, m for (25) and (26)); a condition holds when
+        its residual is zero.
+        """
+        return {name: value for name, value, _ in _casing.arm_design_residuals(*self._native())}
+
+    def balance(self, *, rho5: float | None = None, rho4: float | None = None) -> Self:
+        """The arm with its centres of mass moved so that it is mass-balanced.
+
+        Keeps ``rho5`` (or ``rho4``) at the given value, by default the
+        arm's own ρ5, and solves the paper's balance conditions for the other
+        centres of mass; moments and masses are kept.
+
+        Parameters
+        ----------
+        rho5, rho4 : float, optional
+            The centre of mass to keep (m); give at most one.
+
+        Raises
+        ------
+        ValueError
+            When both are given, or a condition cannot be solved (a zero
+            mass or length in its denominator).
+        """
+        if rho5 is not None and rho4 is not None:
+            raise ValueError("give at most one of rho5 and rho4")
+        if rho5 is None and rho4 is None:
+            rho5 = float(self.rho[3])
+        rho = _casing.arm_balance(
+            *self._native(),
+            rho5=None if rho5 is None else _scalar("rho5", rho5),
+            rho4=None if rho4 is None else _scalar("rho4", rho4),
+        )
+        return dataclasses.replace(self, rho=np.array(rho))
+
+    def linearized_inertias(self) -> _F64:
+        """The constant joint inertias of the linearised arm (kg·m²), shape ``(n,)``."""
+        return np.array(_casing.arm_linearized_inertias(*self._native()))
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class ParallelDriveArm(_Arm):
+    """The 3-DOF parallel-drive arm (SPEC Part 2; the paper's Fig. 1).
+
+    Parameters
+    ----------
+    I_a, I_t1, I_t2 : array_like, shape (4,)
+        Principal moments of links 2–5 (kg·m²): along the link, about the
+        joint axis, in-plane transverse. Links 2 and 3 about O (the paper's
+        choice), links 4 and 5 about their centres of mass.
+    m : array_like, shape (4,)
+        Masses (kg).
+    rho : array_like, shape (4,)
+        Centres of mass (m): link 2 at ``ρ2 u2`` and link 3 at ``ρ3 u3``
+        from O, link 4 at ``P + ρ4 u2``, link 5 at ``Q − ρ5 u3``.
+    a : array_like, shape (4,)
+        Link lengths (m); ``a4 = a2`` (a parallelogram), ``a5`` from Q to
+        the end of link 5.
+    I1a : float
+        Moment of inertia of joint 1 about the vertical (kg·m²).
+    g : float, optional
+        Gravitational acceleration (m/s²), along −z.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, a non-finite value, a negative moment, mass,
+        length or ``I1a``, or ``a4 != a2``; the message names the field and
+        the element (element k is link k + 2).
+
+    Warns
+    -----
+    NonPhysicalInertiaWarning
+        When a link's moments cannot belong to a rigid body (Table 1 does).
+
+    Notes
+    -----
+    The model is ``τ = D q̈ + C q̇ + ∂P/∂q`` with
+
+    - ``D11 = I1a + Σ I_a + c2·sin²q2 + c3·cos²q3 − 2A·sin q2·cos q3``,
+      ``c2``, ``c3`` the residuals of (11), (12);
+    - ``D22 = I2t1 + I4t1 + m4 ρ4² + m5 a2²``,
+      ``D33 = I3t1 + I5t1 + m4 a3² + m5 ρ5²``;
+    - ``D23 = A·sin(q2 + q3)``, ``A = m5 a2 ρ5 − m4 a3 ρ4`` (the residual of
+      (9)), ``D12 = D13 = 0``;
+    - ``P = g·(B2 cos q2 + B3 sin q3)``, B2, B3 the residuals of (14), (15).
+
+    This is the paper's (10) and (13) with θ3 = π − q3; the printed (6) and
+    (8) have typos (``θ̇2`` for ``θ̇1``, ``I4t2`` for ``I4t1`` in D22).
+    """
+
+    LINKS: ClassVar[int] = 4
+    DOF: ClassVar[int] = 3
+
+    @classmethod
+    def table1(cls, I1a: float = TABLE1_I1A, g: float = STANDARD_GRAVITY) -> ParallelDriveArm:
+        """The paper's Table 1 arm, with :data:`TABLE1_I1A` for the missing ``I1a``.
+
+        Warns
+        -----
+        NonPhysicalInertiaWarning
+            Always: links 2, 3 and 4 of the table are not rigid bodies.
+        """
+        return ParallelDriveArm.from_table(np.array(_casing.TABLE1), I1a=I1a, g=g)
+
+    def design_residuals(self) -> dict[str, float]:
+        """Residuals of (9), (11), (12), (14), (15) (``left − right``), by name.
+
+        ``eq9``: ``m5 a2 ρ5 − m4 a3 ρ4`` (kg·m², the amplitude A of D23);
+        ``eq11``: ``I2t2 + I4t2 + m4 ρ4² + m5 a2² − I2a − I4a`` and
+        ``eq12``: ``I3t2 + I5t2 + m4 a3² + m5 ρ5² − I3a − I5a`` (kg·m², the
+        coefficients of sin²q2 and cos²q3 in D11); ``eq14``:
+        ``m2 ρ2 + m4 ρ4 + m5 a2`` and ``eq15``: ``m3 ρ3 + m4 a3 − m5 ρ5``
+        (kg·m, the first moments of mass in P).
+        """
+        return super().design_residuals()
+
+    def balance(self, *, rho5: float | None = None, rho4: float | None = None) -> Self:
+        """The arm with (9), (14), (15) solved for ρ2, ρ3, ρ4 (or ρ5).
+
+        As the paper's section 3: ``ρ4 = m5 a2 ρ5 / (m4 a3)``,
+        ``ρ2 = −(m4 ρ4 + m5 a2) / m2``, ``ρ3 = (m5 ρ5 − m4 a3) / m3``; given
+        ρ4 instead, ``ρ5 = m4 a3 ρ4 / (m5 a2)``. Then D is diagonal and
+        gravity vanishes; D11 is constant only if (11) and (12) hold too.
+
+        Parameters
+        ----------
+        rho5, rho4 : float, optional
+            The centre of mass to keep (m); give at most one (default: the
+            arm's ρ5).
+        """
+        return super().balance(rho5=rho5, rho4=rho4)
+
+    def linearized_inertias(self) -> _F64:
+        """The constants of eq. (18) (kg·m²), shape ``(3,)``.
+
+        ``I1a + I2a + I3a + I4a + I5a``, ``I2t1 + I4t1 + I2a + I4a − I2t2 −
+        I4t2``, ``I3t1 + I5t1 + I3a + I5a − I3t2 − I5t2``: the diagonal of D
+        when (9), (11), (12) hold, and then ``τ = diag(...) q̈`` once (14),
+        (15) hold too.
+        """
+        return super().linearized_inertias()
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class SixAxisArm(_Arm):
+    """The six-axis parallel-drive arm (the paper's Fig. 4, appendix A1–A2).
+
+    The 3-DOF arm plus wrist links 6, 7, 8. Link 6 starts at the end
+    ``R = Q − a5 u3`` of link 5 and turns in the arm plane by q4 relative
+    to link 5 (direction ``−(cos(q3+q4), sin(q3+q4))``); link 7's joint, at
+    ``a6`` along link 6, turns it by q5 about link 6's in-plane transverse
+    axis; link 8, at ``a7`` along link 7, turns by q6 about link 7's axis.
+    Centres of mass at ``ρ6``, ``ρ7``, ``a7 + ρ8`` along those links.
+
+    Parameters
+    ----------
+    I_a, I_t1, I_t2, m, rho, a : array_like, shape (7,)
+        Links 2–8, as for :class:`ParallelDriveArm`; the wrist's moments are
+        about each link's centre of mass (``I_t1`` about the joint axis).
+    I1a : float
+    g : float, optional
+
+    Notes
+    -----
+    With (19)–(28) and ``I8t1 = I8t2`` (which the appendix assumes when it
+    writes link 8's transverse moments on link 7's axes) gravity vanishes
+    and the diagonal of D is :meth:`linearized_inertias`; what remains of
+    the coupling is, in this convention (``φ = q3 + q4``),
+    ``D34 = D44``, ``D16 = −I8a sin φ cos q5``, ``D36 = D46 = −I8a sin q5``
+    and ``D15 = −(I7t1 + I8t1) cos φ``. The paper's eq. (29) omits the last
+    (A1's own ``I7t1 (C_{4−3} θ̇1 + θ̇5)²`` contains it) and prints ``m8 a8²``
+    for ``m8 a6²``; see ``docs/parallel_drive.md``.
+    """
+
+    LINKS: ClassVar[int] = 7
+    DOF: ClassVar[int] = 6
+
+    def design_residuals(self) -> dict[str, float]:
+        """Residuals of (19)–(28) and of ``link8_axisymmetric`` (``I8t1 − I8t2``), by name.
+
+        Names ``eq19`` … ``eq28`` (``left − right`` as printed, units in
+        :data:`RESIDUAL_UNITS`). ``link8_axisymmetric`` is not in the paper:
+        link 8 turns with q6 about its own axis, so unless its transverse
+        moments are equal D depends on q6.
+        """
+        return super().design_residuals()
+
+    def balance(self, *, rho5: float | None = None, rho4: float | None = None) -> Self:
+        """The arm with the mass-balance conditions (23)–(28) solved.
+
+        ``ρ6 = −(m7 + m8) a6 / m6``, ``ρ7 = 0``, ``ρ8 = −a7``; ρ4 (or ρ5) from
+        (23), ρ2 from (27), ρ3 from (28). Then gravity vanishes; the inertia
+        conditions (19)–(22) are not touched.
+
+        Parameters
+        ----------
+        rho5, rho4 : float, optional
+            The centre of mass to keep (m); give at most one (default: the
+            arm's ρ5).
+        """
+        return super().balance(rho5=rho5, rho4=rho4)
+
+    def linearized_inertias(self) -> _F64:
+        """The constant diagonal of the simplified D, eq. (29) (kg·m²), shape ``(6,)``.
+
+        ``I1a + Σ_{2..8} I_a``; ``I2t1 + I4t1 + I2a + I4a − I2t2 − I4t2``;
+        ``I3a + I5a + I3t1 + I5t1 − I3t2 − I5t2 + D44``;
+        ``D44 = I6a + 2 I7a + 2 I8a + I6t1 − I7t1 − I8t1 − I6t2``;
+        ``I7t1 + I8t1``; ``I8a``. The diagonal of D at every q when (19)–(28)
+        and ``I8t1 = I8t2`` hold.
+        """
+        return super().linearized_inertias()
