@@ -15,6 +15,7 @@ from collections.abc import Sequence
 #: subcommand -> module implementing it
 SUBCOMMANDS: dict[str, str] = {
     "info": "casing.cli_info",
+    "dynamics": "casing.cli_dynamics",
 }
 
 

@@ -94,12 +94,14 @@ fn rows<const N: usize>(
         )));
     }
     let lead = shape[..shape.len() - 1].to_vec();
-    let out = match a.as_slice() {
-        Ok(flat) => flat
+    // ndarray's `as_slice` is `Some` only in C order (numpy's `as_slice`
+    // also accepts Fortran order, whose flat order is not the rows').
+    let out = match v.as_slice() {
+        Some(flat) => flat
             .chunks_exact(N)
             .map(|c| <[f64; N]>::try_from(c).unwrap_or([f64::NAN; N]))
             .collect(),
-        Err(_) => {
+        None => {
             let mut out = vec![[0.0; N]; lead.iter().product()];
             for (k, x) in v.iter().enumerate() {
                 out[k / N][k % N] = *x;
