@@ -8,6 +8,7 @@
 use numpy::{PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use rayon::prelude::*;
 
 use super::convert::{array, fixed, shape_str, with_tail};
 use super::errors::{to_py, ArgShape};
@@ -19,6 +20,9 @@ use crate::core::parallel_drive::design::{
 use crate::core::parallel_drive::params::{Params, COLUMNS, STANDARD_GRAVITY};
 use crate::core::parallel_drive::{Arm3, SixAxisArm, TABLE1, TABLE1_I1A};
 use crate::core::Error;
+
+/// Rows per task of the parallel input copy.
+const COPY_CHUNK: usize = 16_384;
 
 /// Either arm's validated parameters.
 enum Arm {
@@ -84,6 +88,7 @@ fn quantity(name: &str) -> PyResult<Quantity> {
 fn rows<const N: usize>(
     name: &str,
     a: &PyReadonlyArrayDyn<'_, f64>,
+    threads: Option<usize>,
 ) -> PyResult<(Vec<usize>, Vec<[f64; N]>)> {
     let v = a.as_array();
     let shape = v.shape();
@@ -97,10 +102,22 @@ fn rows<const N: usize>(
     // ndarray's `as_slice` is `Some` only in C order (numpy's `as_slice`
     // also accepts Fortran order, whose flat order is not the rows').
     let out = match v.as_slice() {
-        Some(flat) => flat
-            .chunks_exact(N)
-            .map(|c| <[f64; N]>::try_from(c).unwrap_or([f64::NAN; N]))
-            .collect(),
+        Some(flat) => {
+            // Copied on the rayon pool: the GIL is held, but the workers
+            // only read this slice, and the copy is most of the cost.
+            let mut out = vec![[0.0; N]; flat.len() / N];
+            with_threads(threads, || {
+                out.par_chunks_mut(COPY_CHUNK)
+                    .zip(flat.par_chunks(COPY_CHUNK * N))
+                    .for_each(|(dst, src)| {
+                        for (d, s) in dst.iter_mut().zip(src.chunks_exact(N)) {
+                            d.copy_from_slice(s);
+                        }
+                    })
+            })
+            .map_err(|e| to_py(e, &[]))?;
+            out
+        }
         None => {
             let mut out = vec![[0.0; N]; lead.iter().product()];
             for (k, x) in v.iter().enumerate() {
@@ -122,7 +139,7 @@ fn run<'py, const N: usize, M: Model<N> + Send>(
     let mut lead = Vec::new();
     let mut data = Vec::with_capacity(inputs.len());
     for (name, a) in INPUTS.iter().zip(inputs) {
-        let (l, rows) = rows::<N>(name, a)?;
+        let (l, rows) = rows::<N>(name, a, threads)?;
         if !data.is_empty() && l != lead {
             return Err(PyValueError::new_err(format!(
                 "{name} has shape {}, but q has shape {} (broadcast them first)",
