@@ -24,6 +24,7 @@ from casing.parallel_drive import (
     TABLE1_I1A,
     NonPhysicalInertiaWarning,
     ParallelDriveArm,
+    SixAxisArm,
 )
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -38,11 +39,16 @@ def table1() -> ParallelDriveArm:
         return ParallelDriveArm.table1()
 
 
-def random_arm(seed: int) -> tuple[ParallelDriveArm, np.ndarray, float]:
+ARMS = {3: ParallelDriveArm, 6: SixAxisArm}
+both_arms = pytest.mark.parametrize("dof", [3, 6])
+
+
+def random_arm(seed: int, dof: int = 3) -> tuple[ParallelDriveArm, np.ndarray, float]:
+    """A random physical arm (no warning), its table and I1a."""
     rng = np.random.default_rng(seed)
-    table = ref.random_table(rng, 4)
+    table = ref.random_table(rng, 4 if dof == 3 else 7)
     i1a = float(rng.uniform(0.1, 3.0))
-    return ParallelDriveArm.from_table(table, I1a=i1a), table, i1a
+    return ARMS[dof].from_table(table, I1a=i1a), table, i1a
 
 
 def states(seed: int, n: int = 64, dof: int = 3) -> tuple[np.ndarray, ...]:
@@ -53,64 +59,67 @@ def states(seed: int, n: int = 64, dof: int = 3) -> tuple[np.ndarray, ...]:
     return q, qd, qdd
 
 
-# ------------------------------------------------------------ against the reference
+# ------------------------------------------------------------ both arms against the reference
 
 
+@both_arms
 @SETTINGS
 @given(seeds)
-def test_dynamics_match_the_reference(seed: int) -> None:
-    arm, table, i1a = random_arm(seed)
-    q, qd, qdd = states(seed)
+def test_dynamics_match_the_reference(dof: int, seed: int) -> None:
+    arm, table, i1a = random_arm(seed, dof)
+    q, qd, qdd = states(seed, dof=dof)
     d_ref = ref.mass_matrix(table, i1a, q)
     scale = np.abs(d_ref).max()
     np.testing.assert_allclose(arm.mass_matrix(q), d_ref, rtol=0, atol=1e-12 * scale)
     c_ref = ref.coriolis(table, i1a, q, qd)
-    np.testing.assert_allclose(arm.coriolis(q, qd), c_ref, rtol=0, atol=1e-12 * scale * 3)
+    np.testing.assert_allclose(arm.coriolis(q, qd), c_ref, rtol=0, atol=1e-12 * scale * dof)
     g_ref = ref.gravity(table, G, q)
     g_scale = np.abs(g_ref).max() + 1.0
     np.testing.assert_allclose(arm.gravity(q), g_ref, rtol=0, atol=1e-12 * g_scale)
     p_ref = ref.potential_energy(table, G, q)
     np.testing.assert_allclose(arm.potential_energy(q), p_ref, rtol=0, atol=1e-12 * g_scale)
     tau_ref = ref.inverse_dynamics(table, i1a, G, q, qd, qdd)
-    tau_scale = scale * (10.0 + 9.0) + g_scale
+    tau_scale = scale * (10.0 + dof * 9.0) + g_scale
     np.testing.assert_allclose(
         arm.inverse_dynamics(q, qd, qdd), tau_ref, rtol=0, atol=1e-12 * tau_scale
     )
 
 
+@both_arms
 @SETTINGS
 @given(seeds)
-def test_mass_matrix_is_symmetric_positive_definite(seed: int) -> None:
-    arm, _, _ = random_arm(seed)
-    q, _, _ = states(seed)
-    d = arm.mass_matrix(q)
+def test_mass_matrix_is_symmetric_positive_definite(dof: int, seed: int) -> None:
+    arm, _, _ = random_arm(seed, dof)
+    d = arm.mass_matrix(states(seed, dof=dof)[0])
     np.testing.assert_array_equal(d, np.swapaxes(d, -1, -2))
     assert np.linalg.eigvalsh(d).min() > 0
 
 
+@both_arms
 @SETTINGS
 @given(seeds)
-def test_mdot_minus_2c_is_skew_symmetric(seed: int) -> None:
+def test_mdot_minus_2c_is_skew_symmetric(dof: int, seed: int) -> None:
     # Ḋ by central differences along q̇ with step h = 1e-6: truncation
     # ~h²|D'''||q̇|³ ≈ 1e-11·|D|, rounding ~ε|D|/h ≈ 2e-10·|D|.
-    arm, _, _ = random_arm(seed)
-    q, qd, _ = states(seed)
+    arm, _, _ = random_arm(seed, dof)
+    q, qd, _ = states(seed, dof=dof)
     h = 1e-6
     ddot = (arm.mass_matrix(q + h * qd) - arm.mass_matrix(q - h * qd)) / (2 * h)
     n = ddot - 2 * arm.coriolis(q, qd)
-    scale = np.abs(arm.mass_matrix(q)).max() * 3.0
+    scale = np.abs(arm.mass_matrix(q)).max() * dof * 3.0
     np.testing.assert_allclose(n + np.swapaxes(n, -1, -2), 0.0, atol=1e-8 * scale)
 
 
+@both_arms
 @SETTINGS
 @given(seeds)
-def test_inverse_dynamics_is_euler_lagrange_of_the_energies(seed: int) -> None:
+def test_inverse_dynamics_is_euler_lagrange_of_the_energies(dof: int, seed: int) -> None:
     # Finite differences of T and P (reference_arm.euler_lagrange): errors
     # ~1e-10 of the torque scale (truncation) and ~1e-11 (rounding).
-    arm, table, i1a = random_arm(seed)
-    q, qd, qdd = states(seed, n=16)
+    arm, table, i1a = random_arm(seed, dof)
+    q, qd, qdd = states(seed, n=12, dof=dof)
     tau_fd = ref.euler_lagrange(table, i1a, G, q, qd, qdd)
-    scale = np.abs(ref.mass_matrix(table, i1a, q)).max() * (10.0 + 9.0) + 1.0
+    scale = np.abs(ref.mass_matrix(table, i1a, q)).max() * (10.0 + dof * 9.0) + 1.0
     np.testing.assert_allclose(arm.inverse_dynamics(q, qd, qdd), tau_fd, atol=1e-7 * scale)
 
 

@@ -127,62 +127,9 @@ def eq29(t: np.ndarray, i1a: float, q: np.ndarray, a8_for_a6: bool = False) -> n
     return d
 
 
-# ------------------------------------------------------------ against the reference
-
-
-@SETTINGS
-@given(seeds)
-def test_dynamics_match_the_reference(seed: int) -> None:
-    arm, table, i1a = random_arm(seed)
-    q, qd, qdd = states(seed)
-    d_ref = ref.mass_matrix(table, i1a, q)
-    scale = np.abs(d_ref).max()
-    np.testing.assert_allclose(arm.mass_matrix(q), d_ref, rtol=0, atol=1e-12 * scale)
-    c_ref = ref.coriolis(table, i1a, q, qd)
-    np.testing.assert_allclose(arm.coriolis(q, qd), c_ref, rtol=0, atol=1e-12 * scale * 6)
-    g_ref = ref.gravity(table, G, q)
-    g_scale = np.abs(g_ref).max() + 1.0
-    np.testing.assert_allclose(arm.gravity(q), g_ref, rtol=0, atol=1e-12 * g_scale)
-    p_ref = ref.potential_energy(table, G, q)
-    np.testing.assert_allclose(arm.potential_energy(q), p_ref, rtol=0, atol=1e-12 * g_scale)
-    tau_ref = ref.inverse_dynamics(table, i1a, G, q, qd, qdd)
-    tau_scale = scale * (10.0 + 6 * 9.0) + g_scale
-    np.testing.assert_allclose(
-        arm.inverse_dynamics(q, qd, qdd), tau_ref, rtol=0, atol=1e-12 * tau_scale
-    )
-
-
-@SETTINGS
-@given(seeds)
-def test_mass_matrix_is_symmetric_positive_definite(seed: int) -> None:
-    arm, _, _ = random_arm(seed)
-    d = arm.mass_matrix(states(seed)[0])
-    np.testing.assert_array_equal(d, np.swapaxes(d, -1, -2))
-    assert np.linalg.eigvalsh(d).min() > 0
-
-
-@SETTINGS
-@given(seeds)
-def test_mdot_minus_2c_is_skew_symmetric(seed: int) -> None:
-    # As for the 3-DOF arm: central differences, h = 1e-6, errors ~2e-10·|D|.
-    arm, _, _ = random_arm(seed)
-    q, qd, _ = states(seed)
-    h = 1e-6
-    ddot = (arm.mass_matrix(q + h * qd) - arm.mass_matrix(q - h * qd)) / (2 * h)
-    n = ddot - 2 * arm.coriolis(q, qd)
-    scale = np.abs(arm.mass_matrix(q)).max() * 6 * 3.0
-    np.testing.assert_allclose(n + np.swapaxes(n, -1, -2), 0.0, atol=1e-8 * scale)
-
-
-@SETTINGS
-@given(seeds)
-def test_inverse_dynamics_is_euler_lagrange_of_the_energies(seed: int) -> None:
-    # Finite differences of T and P: errors ~1e-10 of the torque scale.
-    arm, table, i1a = random_arm(seed)
-    q, qd, qdd = states(seed, n=12)
-    tau_fd = ref.euler_lagrange(table, i1a, G, q, qd, qdd)
-    scale = np.abs(ref.mass_matrix(table, i1a, q)).max() * (10.0 + 6 * 9.0) + 1.0
-    np.testing.assert_allclose(arm.inverse_dynamics(q, qd, qdd), tau_fd, atol=1e-7 * scale)
+# ------------------------------------------------------------ against the 3-DOF arm
+# (the reference, SPD, skew-symmetry and Euler-Lagrange checks of both arms are
+# in test_parallel_drive.py)
 
 
 def test_a_massless_wrist_leaves_the_3dof_arm() -> None:
