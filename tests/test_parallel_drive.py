@@ -425,7 +425,7 @@ def _with(column: int, row: int, value: float) -> np.ndarray:
         (_with(4, 1, np.nan), 1.0, r"rho\[1\] is NaN; it must be finite"),
         (_with(0, 3, np.inf), 1.0, r"I_a\[3\] is inf"),
         (_with(5, 2, 0.123), 1.0, r"a4 = a2"),
-        (_with(0, 0, 1.0), -1.0, r"I1a: is -1; a moment of inertia cannot be negative"),
+        (_with(0, 0, 1.0), -1.0, r"I1a: must be >= 0 \(a moment of inertia\), got -1"),
         (_with(0, 0, 1.0), np.nan, r"I1a is NaN"),
     ],
 )

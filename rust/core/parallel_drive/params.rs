@@ -210,7 +210,7 @@ fn check_scalar(argument: &'static str, value: f64, non_negative: bool) -> Resul
     if non_negative && value < 0.0 {
         return Err(Error::Invalid {
             argument,
-            message: format!("is {value}; a moment of inertia cannot be negative"),
+            message: format!("must be >= 0 (a moment of inertia), got {value}"),
         });
     }
     Ok(())
