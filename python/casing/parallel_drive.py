@@ -93,6 +93,8 @@ def _scalar(name: str, value: object) -> float:
 
 def _broadcast(**arrays: ArrayLike) -> list[_F64]:
     real = [as_real(name, a) for name, a in arrays.items()]
+    if all(a.shape == real[0].shape for a in real):
+        return real
     try:
         return list(np.broadcast_arrays(*real))
     except ValueError:
@@ -112,6 +114,7 @@ class _Arm:
     a: _F64
     I1a: float
     g: float
+    _params: tuple[_F64, float, float] = dataclasses.field(init=False, repr=False)
 
     #: Number of links from link 2 on.
     LINKS: ClassVar[int]
@@ -141,7 +144,10 @@ class _Arm:
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "I1a", _scalar("I1a", I1a))
         object.__setattr__(self, "g", _scalar("g", g))
-        problems = _casing.arm_check(self.table(), self.I1a, self.g)
+        table = self.table()
+        table.setflags(write=False)
+        object.__setattr__(self, "_params", (table, self.I1a, self.g))
+        problems = _casing.arm_check(table, self.I1a, self.g)
         if problems:
             warnings.warn("; ".join(problems), NonPhysicalInertiaWarning, stacklevel=2)
 
@@ -158,7 +164,7 @@ class _Arm:
         return np.stack([getattr(self, name) for name in COLUMNS], axis=1)
 
     def _native(self) -> tuple[_F64, float, float]:
-        return self.table(), self.I1a, self.g
+        return self._params
 
     def mass_matrix(self, q: ArrayLike, *, threads: int | None = None) -> _F64:
         """The mass matrix D(q), ``2K = q̇ᵀ D q̇`` (kg·m²).

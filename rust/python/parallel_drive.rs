@@ -5,6 +5,8 @@
 //! `(7, 6)`: the six-axis arm, links 2–8; columns `I_a, I_t1, I_t2, m, rho,
 //! a`), `I1a` and `g`; the table's shape picks the arm.
 
+use std::sync::Mutex;
+
 use numpy::{PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -84,12 +86,71 @@ fn quantity(name: &str) -> PyResult<Quantity> {
     })
 }
 
+/// A joint-state row that has a pool of recycled input buffers.
+///
+/// Copying an input into fresh memory costs more in page faults than in
+/// the copy itself (about 3x on this machine's VM), so input buffers are
+/// kept between calls: at most [`POOL_BUFFERS`] per row type, each at most
+/// [`POOL_BYTES`]. Larger batches use fresh memory and drop it.
+trait Row: Copy + Send + Sync + 'static {
+    const ZERO: Self;
+    fn pool() -> &'static Mutex<Vec<Vec<Self>>>;
+}
+
+impl Row for [f64; 3] {
+    const ZERO: Self = [0.0; 3];
+    fn pool() -> &'static Mutex<Vec<Vec<Self>>> {
+        static POOL: Mutex<Vec<Vec<[f64; 3]>>> = Mutex::new(Vec::new());
+        &POOL
+    }
+}
+
+impl Row for [f64; 6] {
+    const ZERO: Self = [0.0; 6];
+    fn pool() -> &'static Mutex<Vec<Vec<Self>>> {
+        static POOL: Mutex<Vec<Vec<[f64; 6]>>> = Mutex::new(Vec::new());
+        &POOL
+    }
+}
+
+/// Buffers kept per row type: one per input of the inverse dynamics.
+const POOL_BUFFERS: usize = 3;
+/// Largest buffer kept (bytes).
+const POOL_BYTES: usize = 64 << 20;
+
+fn locked<R: Row>() -> std::sync::MutexGuard<'static, Vec<Vec<R>>> {
+    R::pool()
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// `n` rows of [`Row::ZERO`], in a recycled buffer when one is free.
+fn take<R: Row>(n: usize) -> Vec<R> {
+    let mut buf = locked::<R>().pop().unwrap_or_default();
+    buf.clear();
+    buf.resize(n, R::ZERO);
+    buf
+}
+
+/// Returns `buf` to the pool unless the pool is full or `buf` is large.
+fn give<R: Row>(buf: Vec<R>) {
+    if buf.capacity() * std::mem::size_of::<R>() <= POOL_BYTES {
+        let mut pool = locked::<R>();
+        if pool.len() < POOL_BUFFERS {
+            pool.push(buf);
+        }
+    }
+}
+
 /// The rows of an array of shape `(..., N)` in C order (any strides).
 fn rows<const N: usize>(
     name: &str,
     a: &PyReadonlyArrayDyn<'_, f64>,
     threads: Option<usize>,
-) -> PyResult<(Vec<usize>, Vec<[f64; N]>)> {
+) -> PyResult<(Vec<usize>, Vec<[f64; N]>)>
+where
+    [f64; N]: Row,
+{
     let v = a.as_array();
     let shape = v.shape();
     if shape.last() != Some(&N) {
@@ -99,13 +160,13 @@ fn rows<const N: usize>(
         )));
     }
     let lead = shape[..shape.len() - 1].to_vec();
+    let mut out = take::<[f64; N]>(lead.iter().product());
     // ndarray's `as_slice` is `Some` only in C order (numpy's `as_slice`
     // also accepts Fortran order, whose flat order is not the rows').
-    let out = match v.as_slice() {
+    match v.as_slice() {
         Some(flat) => {
             // Copied on the rayon pool: the GIL is held, but the workers
             // only read this slice, and the copy is most of the cost.
-            let mut out = vec![[0.0; N]; flat.len() / N];
             with_threads(threads, || {
                 out.par_chunks_mut(COPY_CHUNK)
                     .zip(flat.par_chunks(COPY_CHUNK * N))
@@ -116,16 +177,13 @@ fn rows<const N: usize>(
                     })
             })
             .map_err(|e| to_py(e, &[]))?;
-            out
         }
         None => {
-            let mut out = vec![[0.0; N]; lead.iter().product()];
             for (k, x) in v.iter().enumerate() {
                 out[k / N][k % N] = *x;
             }
-            out
         }
-    };
+    }
     Ok((lead, out))
 }
 
@@ -135,7 +193,10 @@ fn run<'py, const N: usize, M: Model<N> + Send>(
     quantity: Quantity,
     inputs: &[&PyReadonlyArrayDyn<'py, f64>],
     threads: Option<usize>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+where
+    [f64; N]: Row,
+{
     let mut lead = Vec::new();
     let mut data = Vec::with_capacity(inputs.len());
     for (name, a) in INPUTS.iter().zip(inputs) {
@@ -155,11 +216,13 @@ fn run<'py, const N: usize, M: Model<N> + Send>(
     let result = py.detach(move || {
         let slices: Vec<&[[f64; N]]> = data.iter().map(Vec::as_slice).collect();
         let mut out = vec![0.0; n * width];
-        with_threads(threads, || {
+        let result = with_threads(threads, || {
             evaluate(&model, quantity, &slices, &mut out, DEFAULT_CHUNK)
         })
         .and_then(|r| r)
-        .map(|()| out)
+        .map(|()| out);
+        data.into_iter().for_each(give);
+        result
     });
     let full = with_tail(&lead, &[N]);
     let out = result.map_err(|e| {
