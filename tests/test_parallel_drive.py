@@ -462,3 +462,17 @@ def test_arms_are_immutable_and_exported() -> None:
         arm.m[0] = 1.0
     assert casing.ParallelDriveArm is ParallelDriveArm
     assert casing.parallel_drive.ParallelDriveArm is ParallelDriveArm
+
+
+def test_recycled_input_buffers_never_leak_between_calls() -> None:
+    # The binding reuses input buffers across calls; sizes, layouts and arms
+    # change here between calls, and every result must be the fresh one.
+    arm, table, i1a = random_arm(13)
+    six, table6, i1a6 = random_arm(13, dof=6)
+    for n, dof in [(1000, 3), (10, 3), (1000, 6), (3, 3), (2000, 3), (5, 6)]:
+        q, qd, qdd = states(n, n=n, dof=dof)
+        model, t, i = (arm, table, i1a) if dof == 3 else (six, table6, i1a6)
+        want = ref.inverse_dynamics(t, i, G, q, qd, qdd)
+        scale = np.abs(want).max()
+        got = model.inverse_dynamics(q, np.asfortranarray(qd), qdd[::-1][::-1])
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
