@@ -1,8 +1,9 @@
 """Inverse dynamics of the 3-DOF parallel-drive arm (Table 1), samples per
 second: casing over 10⁶ samples, the vectorised NumPy reference of
-``tests/reference_arm.py`` (in chunks, its einsum intermediates are large),
-and a per-sample Python loop calling casing, printed side by side with the
-ratios.
+``tests/reference_arm.py`` (general link Jacobians; in chunks, its einsum
+intermediates are large), the closed form of docs/parallel_drive.md written
+in vectorised NumPy, and a per-sample Python loop calling casing, printed
+side by side with the ratios.
 
 Run from the repository root: ``python benches/compare_arm.py``
 (``--samples N`` to change 10⁶, ``--threads T`` to pin casing's workers).
@@ -35,6 +36,43 @@ def best_rate(run: Callable[[], object], samples: int, repeat: int) -> float:
         run()
         best = min(best, time.perf_counter() - start)
     return samples / best
+
+
+def closed_form(
+    table: np.ndarray, i1a: float, g: float, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+) -> np.ndarray:
+    """τ = D q̈ + C q̇ + ∂P/∂q of the 3-DOF arm in closed form, vectorised."""
+    ia, it1, it2, m, rho, a = table.T
+    big_a = m[3] * a[0] * rho[3] - m[2] * a[1] * rho[2]
+    c2 = it2[0] + it2[2] + m[2] * rho[2] ** 2 + m[3] * a[0] ** 2 - ia[0] - ia[2]
+    c3 = it2[1] + it2[3] + m[2] * a[1] ** 2 + m[3] * rho[3] ** 2 - ia[1] - ia[3]
+    d22 = it1[0] + it1[2] + m[2] * rho[2] ** 2 + m[3] * a[0] ** 2
+    d33 = it1[1] + it1[3] + m[2] * a[1] ** 2 + m[3] * rho[3] ** 2
+    b2 = m[0] * rho[0] + m[2] * rho[2] + m[3] * a[0]
+    b3 = m[1] * rho[1] + m[2] * a[1] - m[3] * rho[3]
+    s2, c2_, s3, c3_ = np.sin(q[:, 1]), np.cos(q[:, 1]), np.sin(q[:, 2]), np.cos(q[:, 2])
+    s23, c23 = np.sin(q[:, 1] + q[:, 2]), np.cos(q[:, 1] + q[:, 2])
+    d11 = i1a + ia.sum() + c2 * s2**2 + c3 * c3_**2 - 2 * big_a * s2 * c3_
+    d11_2 = (2 * c2 * s2 - 2 * big_a * c3_) * c2_
+    d11_3 = (-2 * c3 * c3_ + 2 * big_a * s2) * s3
+    w1, w2, w3 = qd.T
+    tau = np.empty_like(q)
+    tau[:, 0] = d11 * qdd[:, 0] + (d11_2 * w2 + d11_3 * w3) * w1
+    tau[:, 1] = (
+        d22 * qdd[:, 1]
+        + big_a * s23 * qdd[:, 2]
+        - 0.5 * d11_2 * w1**2
+        + big_a * c23 * w3**2
+        - g * b2 * s2
+    )
+    tau[:, 2] = (
+        d33 * qdd[:, 2]
+        + big_a * s23 * qdd[:, 1]
+        - 0.5 * d11_3 * w1**2
+        + big_a * c23 * w2**2
+        + g * b3 * c3_
+    )
+    return tau
 
 
 def main() -> None:
@@ -70,6 +108,8 @@ def main() -> None:
             ref.inverse_dynamics(table, i1a, g, q[sl], qd[sl], qdd[sl])
 
     rate_ref = best_rate(reference, n_ref, max(1, args.repeat // 2))
+    error_cf = np.abs(closed_form(table, i1a, g, q, qd, qdd) - tau).max()
+    rate_cf = best_rate(lambda: closed_form(table, i1a, g, q, qd, qdd), n, args.repeat)
     n_loop = min(n, 20_000)
 
     def loop() -> None:
@@ -84,11 +124,12 @@ def main() -> None:
     )
     print(
         f"inverse dynamics, Table 1 arm; max |casing - reference| = {error:.1e} N*m "
-        f"on {check.stop} samples"
+        f"on {check.stop} samples; max |casing - NumPy closed form| = {error_cf:.1e} N*m"
     )
     rows = [
         (f"casing, {n} samples (threads={args.threads or 'all'})", rate_casing),
         (f"NumPy reference, vectorised ({n_ref} samples, chunks of {chunk})", rate_ref),
+        (f"NumPy closed form, vectorised ({n} samples)", rate_cf),
         (f"per-sample Python loop calling casing ({n_loop} samples)", rate_loop),
     ]
     for label, rate in rows:
