@@ -1,14 +1,18 @@
 //! The parallel-drive arm of Choi, Lee and Jeong (1989), SPEC Part 2:
-//! dynamics of the 3-DOF arm ([`arm3`]) and of the six-axis arm
-//! ([`six_axis`]) from their link kinematics, and the paper's linearising
-//! design conditions ([`design`]).
+//! dynamics of the 3-DOF arm ([`arm3`], closed form) and of the six-axis
+//! arm ([`six_axis`], summed over link Jacobians, with exact derivatives from
+//! [`dual`] numbers) from their link kinematics; the paper's linearising
+//! design conditions ([`design`]); validated link tables ([`params`]); and
+//! batched parallel evaluation ([`batch`], with the SIMD-friendly
+//! `sin_cos` of [`trig`]).
 //!
 //! Joint angles are SPEC's: in the arm plane (radial, height),
-//! `u2 = (sin q2, cos q2)`, `u3 = (cos q3, sin q3)`; the paper's θ3 is
-//! `π − q3` (the substitution turns its energies (6), (7), (A1), (A2) into
-//! this convention, and flips the sign of every term odd in θ3: its
-//! `S_{2−3}` becomes `−sin(q2 + q3)`, its `S2 C3` in (10) becomes
-//! `−sin q2 cos q3`).
+//! `u2 = (sin q2, cos q2)`, `u3 = (cos q3, sin q3)`. The paper's θ3 is
+//! `π − q3`: the substitution turns its energies (6), (7), (A1), (A2) into
+//! this convention, and since `dθ3/dq3 = −1` it flips the sign of every
+//! term odd in θ3 — its coupling `A S_{2−3} θ̇2 θ̇3` becomes
+//! `A sin(q2 + q3) q̇2 q̇3`, its `2A S2 C3` in (10) becomes
+//! `−2A sin q2 cos q3`.
 
 pub mod arm3;
 pub mod batch;
