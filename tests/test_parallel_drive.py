@@ -476,3 +476,12 @@ def test_recycled_input_buffers_never_leak_between_calls() -> None:
         scale = np.abs(want).max()
         got = model.inverse_dynamics(q, np.asfortranarray(qd), qdd[::-1][::-1])
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
+
+
+def test_a_batch_too_large_to_allocate_is_a_memory_error() -> None:
+    # 2**40 broadcast rows would need 26 TB of input copies: a MemoryError,
+    # not an aborted interpreter.
+    arm, _, _ = random_arm(14)
+    huge = np.broadcast_to(np.zeros(3), (2**40, 3))
+    with pytest.raises(MemoryError, match="cannot allocate an input copy"):
+        arm.gravity(huge)

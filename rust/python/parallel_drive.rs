@@ -8,7 +8,7 @@
 use std::sync::Mutex;
 
 use numpy::{PyArrayDyn, PyReadonlyArrayDyn};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
@@ -125,11 +125,32 @@ fn locked<R: Row>() -> std::sync::MutexGuard<'static, Vec<Vec<R>>> {
 }
 
 /// `n` rows of [`Row::ZERO`], in a recycled buffer when one is free.
-fn take<R: Row>(n: usize) -> Vec<R> {
+/// `MemoryError` for a batch whose buffers cannot be allocated (the
+/// allocator would otherwise abort the interpreter).
+fn too_large(what: &str, values: usize) -> PyErr {
+    PyMemoryError::new_err(format!(
+        "cannot allocate {what} of {values} values ({:.3e} bytes)",
+        values as f64 * 8.0
+    ))
+}
+
+fn take<R: Row>(n: usize) -> PyResult<Vec<R>> {
     let mut buf = locked::<R>().pop().unwrap_or_default();
     buf.clear();
+    let values = n.saturating_mul(std::mem::size_of::<R>() / 8);
+    buf.try_reserve_exact(n)
+        .map_err(|_| too_large("an input copy", values))?;
     buf.resize(n, R::ZERO);
-    buf
+    Ok(buf)
+}
+
+/// A zeroed output buffer of `len` values, zeroed on the rayon pool (its
+/// pages are touched for the first time there, in parallel).
+fn output(len: usize) -> Option<Vec<f64>> {
+    let mut out = Vec::new();
+    out.try_reserve_exact(len).ok()?;
+    out.par_extend(rayon::iter::repeat_n(0.0, len));
+    Some(out)
 }
 
 /// Returns `buf` to the pool unless the pool is full or `buf` is large.
@@ -160,7 +181,7 @@ where
         )));
     }
     let lead = shape[..shape.len() - 1].to_vec();
-    let mut out = take::<[f64; N]>(lead.iter().product());
+    let mut out = take::<[f64; N]>(lead.iter().product())?;
     // ndarray's `as_slice` is `Some` only in C order (numpy's `as_slice`
     // also accepts Fortran order, whose flat order is not the rows').
     match v.as_slice() {
@@ -213,17 +234,23 @@ where
     }
     let width = quantity.width(N);
     let n = data.first().map_or(0, Vec::len);
+    let len = n
+        .checked_mul(width)
+        .ok_or_else(|| too_large("the output", usize::MAX))?;
     let result = py.detach(move || {
         let slices: Vec<&[[f64; N]]> = data.iter().map(Vec::as_slice).collect();
-        let mut out = vec![0.0; n * width];
         let result = with_threads(threads, || {
-            evaluate(&model, quantity, &slices, &mut out, DEFAULT_CHUNK)
-        })
-        .and_then(|r| r)
-        .map(|()| out);
+            let mut out = output(len)?;
+            Some(evaluate(&model, quantity, &slices, &mut out, DEFAULT_CHUNK).map(|()| out))
+        });
         data.into_iter().for_each(give);
         result
     });
+    let result = match result {
+        Ok(Some(r)) => r,
+        Ok(None) => return Err(too_large("the output", len)),
+        Err(e) => Err(e),
+    };
     let full = with_tail(&lead, &[N]);
     let out = result.map_err(|e| {
         let shapes = INPUTS.map(|name| ArgShape {
