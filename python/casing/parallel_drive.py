@@ -417,7 +417,10 @@ class SixAxisArm(_Arm):
     ----------
     I_a, I_t1, I_t2, m, rho, a : array_like, shape (7,)
         Links 2–8, as for :class:`ParallelDriveArm`; the wrist's moments are
-        about each link's centre of mass (``I_t1`` about the joint axis).
+        about each link's centre of mass. ``I_t1`` is about the joint axis:
+        joint 4's (the plane normal) for link 6, joint 5's for link 7, and
+        for link 8 the axis that is joint 5's at q6 = 0 (link 8 rolls about
+        its own axis, so its ``I_a`` meets q̇6); ``I_t2`` is the third axis.
     I1a : float
     g : float, optional
 
