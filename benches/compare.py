@@ -2,14 +2,15 @@
 
 Run from the repository root after installing the package::
 
-    python benches/compare.py            # 10^6-pose grid, every field
-    python benches/compare.py --quick    # a smaller grid, for a smoke test
+    python benches/compare.py            # 10^6-pose grid, and 10^6 arm samples
+    python benches/compare.py --quick    # smaller problems, for a smoke test
 
 It times, in one run and on the same machine, ``casing.manipulability_grid``
 (the Rust core), the vectorised NumPy implementation in ``tests/reference.py``
 and a plain Python loop calling that reference one pose at a time, checks
-that they agree, and prints the rates and the ratios. Best of ``--repeat``
-runs for each.
+that they agree, and prints the rates and the ratios; then the same for the
+parallel-drive arm's inverse dynamics (``benches/compare_arm.py``). Best of
+``--repeat`` runs for each.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import numpy as np
 import casing
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 import reference as ref  # noqa: E402
 
 DEG = np.pi / 180
@@ -117,6 +119,13 @@ def main() -> None:
         f"Python {platform.python_version()}, NumPy {np.__version__}, casing {casing.__version__}"
     )
     oscillator(args)
+    import compare_arm
+
+    compare_arm.run(
+        argparse.Namespace(
+            samples=100_000 if args.quick else 1_000_000, threads=args.threads, repeat=args.repeat
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import re
+import warnings
 from pathlib import Path
+
+import casing
 
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text(encoding="utf-8")
@@ -22,6 +25,12 @@ def test_exactly_two_setup_commands_and_ci_runs_the_second():
     assert "pytest" in commands[1]
 
 
-def test_python_example_runs():
-    (example,) = blocks("python")
-    exec(compile(example, "README.md", "exec"), {})
+def test_python_examples_run():
+    examples = blocks("python")
+    assert len(examples) >= 2
+    for example in examples:
+        # Table 1's links are not physical rigid bodies; casing says so with a
+        # NonPhysicalInertiaWarning, which the example may show (not under test here).
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", casing.parallel_drive.NonPhysicalInertiaWarning)
+            exec(compile(example, "README.md", "exec"), {})

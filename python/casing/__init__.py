@@ -7,6 +7,7 @@ radians, seconds, kilograms.
 
 from __future__ import annotations
 
+from casing import parallel_drive
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.grid import (
     FIELDS,
@@ -32,11 +33,14 @@ from casing.manipulability import (
     ellipsoid,
     manipulability,
 )
+from casing.parallel_drive import ParallelDriveArm, SixAxisArm
 
 __all__ = [
     "FIELDS",
     "NEUTRAL_POSE",
+    "ParallelDriveArm",
     "SINGULAR_RCOND",
+    "SixAxisArm",
     "Constraint",
     "Ellipsoid",
     "Geometry",
@@ -53,6 +57,7 @@ __all__ = [
     "jacobians",
     "manipulability",
     "manipulability_grid",
+    "parallel_drive",
     "rotation",
 ]
 

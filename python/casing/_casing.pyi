@@ -24,6 +24,14 @@ __all__ = [
     "manipulability_grid",
     "rotation",
     "validate_geometry",
+    "STANDARD_GRAVITY",
+    "TABLE1",
+    "TABLE1_I1A",
+    "arm_balance",
+    "arm_check",
+    "arm_design_residuals",
+    "arm_dynamics",
+    "arm_linearized_inertias",
 ]
 
 SINGULAR_RCOND: float
@@ -67,3 +75,28 @@ def manipulability_grid(
     max_bytes: int | None = None,
     progress: Callable[[int, int], object] | None = None,
 ) -> dict[str, Any]: ...
+
+# --- parallel-drive arm (rust/python/parallel_drive.rs) ---------------------
+# `table` is (4, 6) for the 3-DOF arm (links 2-5) or (7, 6) for the six-axis
+# arm (links 2-8), columns I_a, I_t1, I_t2, m, rho, a.
+
+STANDARD_GRAVITY: float
+TABLE1: list[list[float]]
+TABLE1_I1A: float
+
+def arm_check(table: _F64, i1a: float, g: float) -> list[str]: ...
+def arm_dynamics(
+    table: _F64,
+    i1a: float,
+    g: float,
+    quantity: str,
+    q: _F64,
+    qd: _F64 | None = None,
+    qdd: _F64 | None = None,
+    threads: int | None = None,
+) -> _F64: ...
+def arm_design_residuals(table: _F64, i1a: float, g: float) -> list[tuple[str, float, str]]: ...
+def arm_balance(
+    table: _F64, i1a: float, g: float, rho5: float | None = None, rho4: float | None = None
+) -> list[float]: ...
+def arm_linearized_inertias(table: _F64, i1a: float, g: float) -> list[float]: ...

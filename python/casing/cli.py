@@ -18,6 +18,7 @@ from collections.abc import Sequence
 SUBCOMMANDS: dict[str, str] = {
     "info": "casing.cli_info",
     "report": "casing.report.cli",
+    "dynamics": "casing.cli_dynamics",
 }
 
 

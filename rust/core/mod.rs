@@ -2,7 +2,7 @@
 //!
 //! Part 1 of SPEC.md, the casing oscillator: [`geometry`], [`pose`],
 //! [`kinematics`], [`jacobian`]. Part 2, the parallel-drive arm:
-//! `parallel_drive`.
+//! [`parallel_drive`].
 
 #[cfg(test)]
 mod alloc_count;
@@ -16,6 +16,7 @@ pub mod linalg;
 pub mod measures;
 pub mod normalize;
 pub mod parallel;
+pub mod parallel_drive;
 pub mod pose;
 pub mod real;
 #[cfg(target_arch = "x86_64")]

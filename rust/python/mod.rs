@@ -7,3 +7,4 @@ mod errors;
 mod manipulability;
 mod module;
 mod oscillator;
+mod parallel_drive;

@@ -18,5 +18,6 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(manipulability::ellipsoid, m)?)?;
     m.add_function(wrap_pyfunction!(manipulability::manipulability_grid, m)?)?;
     m.add_function(wrap_pyfunction!(manipulability::grid_bytes_per_pose, m)?)?;
+    super::parallel_drive::register(m)?;
     Ok(())
 }
