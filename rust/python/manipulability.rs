@@ -137,63 +137,39 @@ pub fn ellipsoid<'py>(
 fn parse_fields(names: &[String]) -> PyResult<Fields> {
     let mut f = Fields::default();
     for name in names {
-        let (part, field) = match name.split_once('.') {
-            Some((p, x)) => (Some(p), x),
-            None => (None, name.as_str()),
+        let flag = match name.split_once('.') {
+            None => match name.as_str() {
+                "lengths" => Some(&mut f.lengths),
+                "reachable" => Some(&mut f.reachable),
+                "singular" => Some(&mut f.singular),
+                _ => None,
+            },
+            Some((part, field)) => {
+                let p = match part {
+                    "trans" => &mut f.trans,
+                    "rot" => &mut f.rot,
+                    other => return Err(PyValueError::new_err(format!(
+                        "fields: unknown part {other:?} in {name:?}; expected \"trans\" or \"rot\""
+                    ))),
+                };
+                match field {
+                    "singular_values" => Some(&mut p.singular_values),
+                    "volume" => Some(&mut p.volume),
+                    "isotropy" => Some(&mut p.isotropy),
+                    "volume_norm" => Some(&mut p.volume_norm),
+                    "isotropy_norm" => Some(&mut p.isotropy_norm),
+                    "index" => Some(&mut p.index),
+                    _ => None,
+                }
+            }
         };
-        let target = match part {
-            None => None,
-            Some("trans") => Some(&mut f.trans),
-            Some("rot") => Some(&mut f.rot),
-            Some(other) => {
+        match flag {
+            Some(on) => *on = true,
+            None => {
                 return Err(PyValueError::new_err(format!(
-                    "fields: unknown part {other:?} in {name:?}; expected \"trans\" or \"rot\""
+                    "fields: unknown field {name:?}"
                 )))
             }
-        };
-        let ok = match (target, field) {
-            (None, "lengths") => {
-                f.lengths = true;
-                true
-            }
-            (None, "reachable") => {
-                f.reachable = true;
-                true
-            }
-            (None, "singular") => {
-                f.singular = true;
-                true
-            }
-            (Some(p), "singular_values") => {
-                p.singular_values = true;
-                true
-            }
-            (Some(p), "volume") => {
-                p.volume = true;
-                true
-            }
-            (Some(p), "isotropy") => {
-                p.isotropy = true;
-                true
-            }
-            (Some(p), "volume_norm") => {
-                p.volume_norm = true;
-                true
-            }
-            (Some(p), "isotropy_norm") => {
-                p.isotropy_norm = true;
-                true
-            }
-            (Some(p), "index") => {
-                p.index = true;
-                true
-            }
-            _ => false,
-        };
-        if !ok {
-            return Err(PyValueError::new_err(format!(
-                "fields: unknown field {name:?}"
-            )));
         }
     }
     Ok(f)
