@@ -133,6 +133,12 @@ pub fn ellipsoid<'py>(
     Ok(d)
 }
 
+fn unknown_part(part: &str, name: &str) -> PyErr {
+    PyValueError::new_err(format!(
+        "fields: unknown part {part:?} in {name:?}; expected \"trans\" or \"rot\""
+    ))
+}
+
 /// Parses field names such as `"lengths"`, `"trans.index"`.
 fn parse_fields(names: &[String]) -> PyResult<Fields> {
     let mut f = Fields::default();
@@ -148,9 +154,7 @@ fn parse_fields(names: &[String]) -> PyResult<Fields> {
                 let p = match part {
                     "trans" => &mut f.trans,
                     "rot" => &mut f.rot,
-                    other => return Err(PyValueError::new_err(format!(
-                        "fields: unknown part {other:?} in {name:?}; expected \"trans\" or \"rot\""
-                    ))),
+                    other => return Err(unknown_part(other, name)),
                 };
                 match field {
                     "singular_values" => Some(&mut p.singular_values),
