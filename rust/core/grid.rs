@@ -4,6 +4,8 @@
 
 use std::ops::ControlFlow;
 
+use rayon::prelude::*;
+
 use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
@@ -284,12 +286,21 @@ pub struct GridOptions {
     pub threads: Option<usize>,
 }
 
-/// A zeroed buffer if `on`. `vec![zero; n]` maps fresh zero pages for large
-/// sizes without writing them. (Transparent huge pages were tried: they
-/// halved page faults on 10⁶-pose grids but made 10⁷–10⁸-pose grids two to
-/// three times slower through compaction, so they are not requested.)
-pub(crate) fn alloc<T: Clone + Default>(on: bool, n: usize) -> Option<Vec<T>> {
-    on.then(|| vec![T::default(); n])
+/// A zeroed buffer if `on`, zeroed in parallel on the current rayon pool.
+///
+/// `vec![0; n]` would ask the allocator for zeroed memory; once large blocks
+/// have been freed and come back from the heap, that is a `memset` on the
+/// calling thread, which left one of two cores idle for a tenth of a grid.
+/// Writing the zeros from the workers also takes the first-touch page
+/// faults in parallel. (Transparent huge pages were tried too: fewer page
+/// faults on 10⁶-pose grids, but 10⁷–10⁸-pose grids ran two to three times
+/// slower through compaction, so they are not requested.)
+pub(crate) fn alloc<T: Clone + Default + Send + Sync>(on: bool, n: usize) -> Option<Vec<T>> {
+    on.then(|| {
+        let mut v = Vec::with_capacity(n);
+        v.par_extend(rayon::iter::repeat_n(T::default(), n));
+        v
+    })
 }
 
 fn opt_slice<T>(v: &mut Option<Vec<T>>, range: std::ops::Range<usize>) -> Option<&mut [T]> {
@@ -321,16 +332,21 @@ pub fn evaluate_grid(
         }
     }
     let reach_needed = f.needs_reachable(opts.normalize_over);
-    let mut lengths = alloc(f.lengths, ACTUATORS * n);
-    let mut reachable = alloc(reach_needed, n);
-    let mut singular = alloc(f.singular, n);
-    let mut part_bufs = [f.trans, f.rot].map(|p| {
-        (
-            alloc(p.singular_values, 3 * n),
-            alloc(p.needs_volume(), n),
-            alloc(p.needs_isotropy(), n),
-        )
-    });
+    let (mut lengths, mut reachable, mut singular, mut part_bufs) =
+        with_threads(opts.threads, || {
+            (
+                alloc(f.lengths, ACTUATORS * n),
+                alloc(reach_needed, n),
+                alloc(f.singular, n),
+                [f.trans, f.rot].map(|p| {
+                    (
+                        alloc(p.singular_values, 3 * n),
+                        alloc(p.needs_volume(), n),
+                        alloc(p.needs_isotropy(), n),
+                    )
+                }),
+            )
+        })?;
     let chunk = opts.chunk.max(1);
     let slab = SLAB.div_ceil(chunk) * chunk;
     let mut first = 0;
