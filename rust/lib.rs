@@ -4,6 +4,29 @@
 //! (the `python` feature) that only converts arrays, validates, releases the
 //! GIL and maps errors. Everything numerical lives in [`core`] and is usable
 //! without a Python interpreter.
+//!
+//! ```
+//! use casing::core::geometry::{Geometry, NEUTRAL_POSE};
+//! use casing::core::measures::manipulability;
+//! use casing::core::sweep::{sweep, MeasureBuffers, PartBuffers, PoseList};
+//! use casing::core::{Constraint, Pose};
+//!
+//! let geo = Geometry::default_oscillator();
+//! // One pose.
+//! let m = manipulability(&geo, &Pose::from_array(NEUTRAL_POSE), Constraint::Exact)?;
+//! assert!(m.reachable && !m.singular);
+//!
+//! // Many poses, in parallel, into buffers the caller owns.
+//! let poses = [[0.8, 0.0, 0.0, 0.0], [0.9, 0.05, -0.03, 0.1]];
+//! let mut volume = vec![0.0; poses.len()];
+//! let out = MeasureBuffers {
+//!     trans: PartBuffers { volume: Some(&mut volume), ..Default::default() },
+//!     ..Default::default()
+//! };
+//! sweep(&geo, &PoseList(&poses), Constraint::Exact, 0, poses.len(), out, 4096)?;
+//! assert_eq!(volume[0], m.trans.volume);
+//! # Ok::<(), casing::core::Error>(())
+//! ```
 
 pub mod core;
 
