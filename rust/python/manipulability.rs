@@ -9,6 +9,7 @@ use pyo3::types::PyDict;
 
 use super::convert::{array, geometry, rows, values, with_tail, GeometryArrays};
 use super::errors::{to_py, ArgShape};
+use super::oscillator::map_pose_error;
 use crate::core::grid::{evaluate_grid, Fields, GridAxes, GridOptions, NormalizeOver, PartGrid};
 use crate::core::measures::{ellipsoid as ellipsoid_at, Part};
 use crate::core::parallel::{with_threads, DEFAULT_CHUNK};
@@ -60,17 +61,7 @@ pub fn manipulability<'py>(
         .and_then(|r| r)
         .map(|()| (lengths, reachable, singular, parts))
     });
-    let (lengths, reachable, singular, parts) = result.map_err(|e| {
-        let full = with_tail(&lead, &[4]);
-        to_py(
-            e,
-            &[ArgShape {
-                name: "poses",
-                shape: &full,
-                row: 4,
-            }],
-        )
-    })?;
+    let (lengths, reachable, singular, parts) = result.map_err(|e| map_pose_error(e, &lead))?;
     let d = PyDict::new(py);
     d.set_item("lengths", array(py, lengths, &with_tail(&lead, &[4]))?)?;
     d.set_item("reachable", array(py, reachable, &lead)?)?;

@@ -16,7 +16,8 @@ fn pose_shapes(lead: &[usize]) -> (Vec<usize>, &'static str) {
     (with_tail(lead, &[4]), "poses")
 }
 
-fn map_pose_error(e: Error, lead: &[usize]) -> PyErr {
+/// A core error about `poses` of leading shape `lead`, as a Python exception.
+pub(super) fn map_pose_error(e: Error, lead: &[usize]) -> PyErr {
     let (full, name) = pose_shapes(lead);
     to_py(
         e,
