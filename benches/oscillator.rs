@@ -4,11 +4,11 @@
 use std::hint::black_box;
 use std::ops::ControlFlow;
 
-use casing::core::geometry::Geometry;
-use casing::core::grid::{evaluate_grid, Fields, GridAxes, GridOptions, NormalizeOver};
-use casing::core::measures::manipulability;
-use casing::core::parallel::DEFAULT_CHUNK;
-use casing::core::{Constraint, Pose};
+use casing::core::batch::rows::DEFAULT_CHUNK;
+use casing::core::oscillator::fields::{Fields, NormalizeOver};
+use casing::core::oscillator::grid::{evaluate_grid, GridAxes, GridOptions};
+use casing::core::oscillator::measures::manipulability;
+use casing::core::oscillator::{Constraint, Geometry, Pose};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {

@@ -6,10 +6,10 @@
 //! without a Python interpreter.
 //!
 //! ```
-//! use casing::core::geometry::{Geometry, NEUTRAL_POSE};
-//! use casing::core::measures::manipulability;
-//! use casing::core::sweep::{sweep, MeasureBuffers, PartBuffers, PoseList};
-//! use casing::core::{Constraint, Pose};
+//! use casing::core::oscillator::geometry::NEUTRAL_POSE;
+//! use casing::core::oscillator::measures::manipulability;
+//! use casing::core::oscillator::sweep::{sweep, MeasureBuffers, PartBuffers, PoseList};
+//! use casing::core::oscillator::{Constraint, Geometry, Pose};
 //!
 //! let geo = Geometry::default_oscillator();
 //! // One pose.

@@ -16,7 +16,7 @@ def test_round_trip_is_exact(tmp_path_factory, geo):
     geo.to_file(path)
     back = casing.Geometry.from_file(path)
     assert back == geo
-    for a, b in zip(back._arrays(), geo._arrays(), strict=True):
+    for a, b in zip(back.arrays(), geo.arrays(), strict=True):
         assert np.array_equal(a.view(np.uint64), b.view(np.uint64))  # bitwise
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from casing.cli import main
-from casing.cli_dynamics import DURATION, trajectory
+from casing.cli.dynamics import DURATION, trajectory
 
 
 def test_dynamics_prints_the_table1_check_and_writes_the_plot(

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import casing
-from casing.cli import attach_negative_values
+from casing.cli.argv import attach_negative_values
 from casing.report.files import MAPS
 from casing.report.progress import ProgressBar
 from casing.report.slices import choose_slices, nearest

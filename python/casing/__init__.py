@@ -2,12 +2,13 @@
 
 The casing oscillator (Nam, Lee and Park) and the parallel-drive arm (Choi,
 Lee and Jeong, 1989), computed in a Rust core. SI units throughout: metres,
-radians, seconds, kilograms.
+radians, seconds, kilograms. The models are in docs/model.md and
+docs/parallel_drive.md.
 """
 
 from __future__ import annotations
 
-from casing import parallel_drive
+from casing import _casing, parallel_drive
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.grid import (
     FIELDS,
@@ -61,4 +62,4 @@ __all__ = [
     "rotation",
 ]
 
-__version__ = "0.1.0"
+__version__: str = _casing.__version__

@@ -1,4 +1,8 @@
-"""Input coercion shared by the public functions: real dtype, float64."""
+"""Input coercion shared by the public functions: real dtype, float64.
+
+Named options, thread counts and grid field names are checked once, by the
+native module, with one message each.
+"""
 
 from __future__ import annotations
 
@@ -23,20 +27,3 @@ def as_real(name: str, value: ArrayLike) -> NDArray[np.float64]:
     if kind not in "biuf":
         raise TypeError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
     return arr.astype(np.float64, copy=False)
-
-
-def check_option(name: str, value: object, allowed: tuple[str, ...]) -> str:
-    """``value`` if it is one of ``allowed``, else a ``ValueError`` naming ``name``."""
-    if not isinstance(value, str) or value not in allowed:
-        choices = ", ".join(repr(a) for a in allowed)
-        raise ValueError(f"{name} must be one of {choices}, got {value!r}")
-    return value
-
-
-def check_threads(threads: int | None) -> int | None:
-    """A positive thread count or ``None`` (all cores)."""
-    if threads is None:
-        return None
-    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
-        raise ValueError(f"threads must be a positive integer or None, got {threads!r}")
-    return int(threads)

@@ -1,10 +1,12 @@
 """Type stubs for the native module ``casing._casing`` (the Rust core's binding).
 
 The public API is in the ``casing`` package; these functions take plain
-float64 arrays and are called by it.
+float64 arrays and are called by it. Named options (``constraint``,
+``part``, ``normalize_over``, ``quantity``), thread counts, chunk sizes and
+grid field names are checked here, once, with one message each.
 """
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -14,6 +16,15 @@ _F64 = NDArray[np.float64]
 _GeometryArrays = tuple[_F64, _F64, _F64, _F64]
 
 __all__ = [
+    "__version__",
+    "CONSTRAINTS",
+    "DEFAULT_AXES",
+    "DEFAULT_GEOMETRY",
+    "FIELDS",
+    "MAX_THREADS",
+    "NEUTRAL_POSE",
+    "NORMALIZE_OVER",
+    "PARTS",
     "SINGULAR_RCOND",
     "ZERO_LENGTH",
     "ellipsoid",
@@ -24,6 +35,9 @@ __all__ = [
     "manipulability_grid",
     "rotation",
     "validate_geometry",
+    "COLUMNS",
+    "QUANTITIES",
+    "RESIDUAL_UNITS",
     "STANDARD_GRAVITY",
     "TABLE1",
     "TABLE1_I1A",
@@ -34,8 +48,20 @@ __all__ = [
     "arm_linearized_inertias",
 ]
 
+__version__: str
+MAX_THREADS: int
+
+# --- casing oscillator (rust/python/oscillator.rs) ----------------------------
+
 SINGULAR_RCOND: float
 ZERO_LENGTH: float
+DEFAULT_GEOMETRY: dict[str, list[list[float]] | list[float]]
+DEFAULT_AXES: list[tuple[str, float, float, int, str]]
+NEUTRAL_POSE: tuple[float, float, float, float]
+FIELDS: list[str]
+CONSTRAINTS: list[str]
+PARTS: list[str]
+NORMALIZE_OVER: list[str]
 
 def validate_geometry(geometry_arrays: _GeometryArrays) -> None: ...
 def rotation(roll: _F64, pitch: _F64, yaw: _F64) -> _F64: ...
@@ -45,44 +71,47 @@ def inverse_kinematics(
 def jacobians(
     geometry_arrays: _GeometryArrays,
     poses: _F64,
-    constraint: str = "exact",
+    constraint: str = ...,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def manipulability(
     geometry_arrays: _GeometryArrays,
     poses: _F64,
-    constraint: str = "exact",
+    constraint: str = ...,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def ellipsoid(
     geometry_arrays: _GeometryArrays,
     pose: _F64,
-    part: str = "trans",
-    constraint: str = "exact",
+    part: str = ...,
+    constraint: str = ...,
 ) -> dict[str, Any]: ...
-def grid_bytes_per_pose(fields: list[str], normalize_over: str = "reachable") -> int: ...
+def grid_bytes_per_pose(fields: Sequence[str], normalize_over: str = ...) -> int: ...
 def manipulability_grid(
     geometry_arrays: _GeometryArrays,
     z: _F64,
     roll: _F64,
     pitch: _F64,
     yaw: _F64,
-    constraint: str = "exact",
-    normalize_over: str = "reachable",
-    fields: list[str] | None = None,
+    constraint: str = ...,
+    normalize_over: str = ...,
+    fields: Sequence[str] | None = None,
     threads: int | None = None,
     chunk: int | None = None,
     max_bytes: int | None = None,
     progress: Callable[[int, int], object] | None = None,
 ) -> dict[str, Any]: ...
 
-# --- parallel-drive arm (rust/python/parallel_drive.rs) ---------------------
+# --- parallel-drive arm (rust/python/parallel_drive.rs) -----------------------
 # `table` is (4, 6) for the 3-DOF arm (links 2-5) or (7, 6) for the six-axis
 # arm (links 2-8), columns I_a, I_t1, I_t2, m, rho, a.
 
 STANDARD_GRAVITY: float
 TABLE1: list[list[float]]
 TABLE1_I1A: float
+COLUMNS: list[str]
+RESIDUAL_UNITS: list[tuple[str, str]]
+QUANTITIES: list[str]
 
 def arm_check(table: _F64, i1a: float, g: float) -> list[str]: ...
 def arm_dynamics(

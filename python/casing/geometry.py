@@ -1,4 +1,4 @@
-"""The casing oscillator's geometry (SPEC 1.2) and its TOML file format.
+"""The casing oscillator's geometry (docs/model.md) and its TOML file format.
 
 A geometry file holds four ``[[actuator]]`` tables, in the order l1..l4::
 
@@ -25,13 +25,9 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real
 
-#: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)`` of SPEC 1.2.
-NEUTRAL_POSE: tuple[float, float, float, float] = (0.8, 0.0, 0.0, 0.0)
-
-_DEFAULT_BASE = ((1.5, 0.0, 0.3), (0.0, 1.1, 0.0), (0.0, -1.1, 0.0), (1.5, 0.0, 0.3))
-_DEFAULT_PLATFORM = ((0.9, 0.6, 0.0), (0.0, 1.1, 0.0), (0.0, -1.1, 0.0), (0.9, -0.6, 0.0))
-_DEFAULT_STROKE = ((0.65, 1.45), (0.45, 1.15), (0.45, 1.15), (0.65, 1.45))
-_DEFAULT_MAX_RATE = (0.10, 0.10, 0.10, 0.10)
+#: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)``, the middle
+#: of the default workspace (defined in the Rust core).
+NEUTRAL_POSE: tuple[float, float, float, float] = _casing.NEUTRAL_POSE
 
 _SHAPES = {"base": (4, 3), "platform": (4, 3), "stroke": (4, 2), "max_rate": (4,)}
 
@@ -46,7 +42,7 @@ def _frozen(name: str, value: ArrayLike) -> NDArray[np.float64]:
 
 @dataclass(frozen=True, eq=False, init=False)
 class Geometry:
-    """A validated oscillator geometry (SPEC 1.2). Immutable.
+    """A validated oscillator geometry (docs/model.md). Immutable.
 
     Parameters
     ----------
@@ -57,7 +53,8 @@ class Geometry:
     stroke : array_like, shape (4, 2)
         ``(min_length, max_length)`` per actuator (m), ``0 <= min < max``.
     max_rate : array_like, shape (4,)
-        Maximum actuator rates (m/s), positive; the weights ``w_i`` of SPEC 1.5.
+        Maximum actuator rates (m/s), positive; the weights ``w_i`` of the
+        manipulability measures.
 
     Raises
     ------
@@ -79,24 +76,24 @@ class Geometry:
         given = {"base": base, "platform": platform, "stroke": stroke, "max_rate": max_rate}
         for name, value in given.items():
             object.__setattr__(self, name, _frozen(name, value))
-        _casing.validate_geometry(self._arrays())
+        _casing.validate_geometry(self.arrays())
 
     @classmethod
     def default(cls) -> Geometry:
-        """The representative geometry of SPEC 1.2 (casings of about 1.5–2 m)."""
-        return cls(_DEFAULT_BASE, _DEFAULT_PLATFORM, _DEFAULT_STROKE, _DEFAULT_MAX_RATE)
+        """The representative default geometry (casings of about 1.5–2 m; the
+        table is in docs/model.md and defined once, in the Rust core)."""
+        return cls(**_casing.DEFAULT_GEOMETRY)
 
-    def _arrays(
+    def arrays(
         self,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """``(base, platform, stroke, max_rate)``, the arrays the native functions take."""
         return (self.base, self.platform, self.stroke, self.max_rate)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Geometry):
             return NotImplemented
-        return all(
-            np.array_equal(a, b) for a, b in zip(self._arrays(), other._arrays(), strict=True)
-        )
+        return all(np.array_equal(a, b) for a, b in zip(self.arrays(), other.arrays(), strict=True))
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -207,3 +204,10 @@ def _toml_float(x: float) -> str:
 
 def _toml_list(values: NDArray[np.float64]) -> str:
     return "[" + ", ".join(_toml_float(v) for v in values) + "]"
+
+
+def check_geometry(geometry: object) -> Geometry:
+    """``geometry`` if it is a :class:`Geometry`, else a ``TypeError``."""
+    if not isinstance(geometry, Geometry):
+        raise TypeError(f"geometry must be a casing.Geometry, got {type(geometry).__name__}")
+    return geometry

@@ -1,4 +1,4 @@
-"""Manipulability over a grid of poses (SPEC 1.5 and Part 3).
+"""Manipulability over a grid of poses (docs/model.md).
 
 The grid is the Cartesian product ``z × roll × pitch × yaw``; every array has
 shape ``(len(z), len(roll), len(pitch), len(yaw))`` (plus a trailing axis for
@@ -45,44 +45,38 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, check_option, check_threads
-from casing.geometry import Geometry
-from casing.kinematics import CONSTRAINTS, Constraint, _check_geometry
+from casing._arrays import as_real
+from casing.geometry import Geometry, check_geometry
+from casing.kinematics import Constraint
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
 
 NormalizeOver = Literal["reachable", "all"]
-NORMALIZE_OVER: tuple[str, ...] = ("reachable", "all")
+NORMALIZE_OVER: tuple[str, ...] = tuple(_casing.NORMALIZE_OVER)
 
-PART_FIELDS: tuple[str, ...] = (
-    "singular_values",
-    "volume",
-    "isotropy",
-    "volume_norm",
-    "isotropy_norm",
-    "index",
-)
 #: Every field name ``manipulability_grid(fields=...)`` accepts.
-FIELDS: tuple[str, ...] = (
-    "lengths",
-    "reachable",
-    "singular",
-    *(f"{part}.{f}" for part in ("trans", "rot") for f in PART_FIELDS),
-)
+FIELDS: tuple[str, ...] = tuple(_casing.FIELDS)
+#: The fields of one part (``trans.<field>``, ``rot.<field>``).
+PART_FIELDS: tuple[str, ...] = tuple(f.split(".")[1] for f in FIELDS if f.startswith("trans."))
 
-_DEG = np.pi / 180.0
+#: The default workspace as ``(name, start, stop, count, unit)`` per axis,
+#: unit ``"m"`` or ``"deg"`` (defined once, in the Rust core).
+DEFAULT_AXES: tuple[tuple[str, float, float, int, str], ...] = tuple(_casing.DEFAULT_AXES)
+
+
+def axis_values(start: float, stop: float, count: int, unit: str) -> NDArray[np.float64]:
+    """``count`` evenly spaced values from ``start`` to ``stop`` (both
+    included), in SI units: metres as given, degrees converted to radians."""
+    v = np.linspace(start, stop, count)
+    return np.deg2rad(v) if unit == "deg" else v
 
 
 def default_axes() -> dict[str, NDArray[np.float64]]:
-    """SPEC 1.2's default workspace as grid axes: z in [0.6, 1.0] m (9 points),
-    roll and pitch in [−10°, 10°] (21 points), yaw in [−15°, 15°] (31 points)."""
-    return {
-        "z": np.linspace(0.6, 1.0, 9),
-        "roll": np.linspace(-10.0, 10.0, 21) * _DEG,
-        "pitch": np.linspace(-10.0, 10.0, 21) * _DEG,
-        "yaw": np.linspace(-15.0, 15.0, 31) * _DEG,
-    }
+    """The default workspace as grid axes (docs/model.md): z in [0.6, 1.0] m
+    (9 points), roll and pitch in [−10°, 10°] (21 points), yaw in
+    [−15°, 15°] (31 points); angles in radians."""
+    return {name: axis_values(start, stop, n, unit) for name, start, stop, n, unit in DEFAULT_AXES}
 
 
 def available_memory() -> int | None:
@@ -100,24 +94,11 @@ def available_memory() -> int | None:
         return None
 
 
-def _fields(fields: Sequence[str] | None) -> list[str]:
-    if fields is None:
-        return list(FIELDS)
-    if isinstance(fields, str):
-        raise TypeError("fields must be a sequence of field names, not a string")
-    out = list(fields)
-    for f in out:
-        if f not in FIELDS:
-            raise ValueError(f"fields: unknown field {f!r}; expected some of {', '.join(FIELDS)}")
-    return out
-
-
 def grid_bytes_per_pose(
     fields: Sequence[str] | None = None, normalize_over: NormalizeOver = "reachable"
 ) -> int:
     """Bytes per pose that ``manipulability_grid`` needs for ``fields`` (all if None)."""
-    check_option("normalize_over", normalize_over, NORMALIZE_OVER)
-    return int(_casing.grid_bytes_per_pose(_fields(fields), normalize_over))
+    return int(_casing.grid_bytes_per_pose(FIELDS if fields is None else fields, normalize_over))
 
 
 @dataclass(frozen=True)
@@ -263,7 +244,7 @@ def manipulability_grid(
     geometry : Geometry
     z, roll, pitch, yaw : array_like, scalar or 1-D, optional
         Grid axes in metres and radians (roll and pitch within ±90°). An axis
-        left out is SPEC's default workspace axis (see ``default_axes``).
+        left out is the default workspace's (see ``default_axes``).
     constraint : {"exact", "paper"}
     normalize_over : {"reachable", "all"}
         Poses over which ``Π`` and ``Ω`` take min and max.
@@ -295,18 +276,12 @@ def manipulability_grid(
     MemoryError
         The outputs would not fit in ``max_bytes``.
     """
-    geo = _check_geometry(geometry)
-    check_option("constraint", constraint, CONSTRAINTS)
-    check_option("normalize_over", normalize_over, NORMALIZE_OVER)
+    geo = check_geometry(geometry)
     defaults = default_axes()
     axes = {
         name: _axis(name, defaults[name] if value is None else value)
         for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
     }
-    if chunk is not None and (
-        isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1
-    ):
-        raise ValueError(f"chunk must be a positive integer, got {chunk!r}")
     if max_bytes == "available":
         limit = available_memory()
     elif max_bytes is None or (isinstance(max_bytes, (int, np.integer)) and max_bytes >= 0):
@@ -318,16 +293,16 @@ def manipulability_grid(
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")
     d = _casing.manipulability_grid(
-        geo._arrays(),
+        geo.arrays(),
         axes["z"],
         axes["roll"],
         axes["pitch"],
         axes["yaw"],
         constraint,
         normalize_over,
-        _fields(fields),
-        check_threads(threads),
-        None if chunk is None else int(chunk),
+        fields,
+        threads,
+        chunk,
         limit,
         progress,
     )

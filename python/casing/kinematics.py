@@ -1,9 +1,11 @@
-"""Rotation, inverse kinematics and Jacobians of the casing oscillator (SPEC 1.1–1.4).
+"""Rotation, inverse kinematics and Jacobians of the casing oscillator.
+
+The model, its conventions and the corrections to the paper's printed
+equations are in docs/model.md.
 
 References
 ----------
-Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator"
-(the seed paper 001); SPEC.md corrects its typos.
+Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator".
 """
 
 from __future__ import annotations
@@ -15,13 +17,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, check_option, check_threads
-from casing.geometry import Geometry
+from casing._arrays import as_real
+from casing.geometry import Geometry, check_geometry
 
 #: The casing constraint model: ``"exact"`` (C on the casing line; agrees with
 #: finite differences) or ``"paper"`` (the paper's two velocity equations).
 Constraint = Literal["exact", "paper"]
-CONSTRAINTS: tuple[str, ...] = ("exact", "paper")
+CONSTRAINTS: tuple[str, ...] = tuple(_casing.CONSTRAINTS)
 
 #: A pose is singular when the reciprocal condition number of ``J_omega`` in
 #: the 1-norm is below this value: its velocity Jacobians and measures are
@@ -29,14 +31,8 @@ CONSTRAINTS: tuple[str, ...] = ("exact", "paper")
 SINGULAR_RCOND: float = _casing.SINGULAR_RCOND
 
 
-def _check_geometry(geometry: object) -> Geometry:
-    if not isinstance(geometry, Geometry):
-        raise TypeError(f"geometry must be a casing.Geometry, got {type(geometry).__name__}")
-    return geometry
-
-
 def rotation(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> NDArray[np.float64]:
-    """The rotation matrix ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)`` (SPEC 1.1).
+    """The rotation matrix ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)``.
 
     Parameters
     ----------
@@ -60,7 +56,7 @@ def rotation(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> NDArray[np.fl
 def inverse_kinematics(
     geometry: Geometry, poses: ArrayLike, *, threads: int | None = None
 ) -> NDArray[np.float64]:
-    """Actuator lengths ``L_i = |C + R b_i - B_i|`` (SPEC 1.3).
+    """Actuator lengths ``L_i = |C + R b_i - B_i|``.
 
     Parameters
     ----------
@@ -82,15 +78,13 @@ def inverse_kinematics(
         (``cos(roll)·cos(pitch) <= 0``) or a zero-length actuator; the
         message names ``poses`` and the first bad index.
     """
-    geo = _check_geometry(geometry)
-    return _casing.inverse_kinematics(
-        geo._arrays(), as_real("poses", poses), check_threads(threads)
-    )
+    geo = check_geometry(geometry)
+    return _casing.inverse_kinematics(geo.arrays(), as_real("poses", poses), threads)
 
 
 @dataclass(frozen=True)
 class Jacobians:
-    """The Jacobians of SPEC 1.4 for a batch of poses of leading shape ``...``.
+    """The Jacobians (docs/model.md) for a batch of poses of leading shape ``...``.
 
     ``E = [ż, ωx, ωy, ωz]`` is the task velocity, ``L̇`` the actuator rates.
     ``J_v``, ``J_T`` and ``J_R`` are NaN where ``singular``; ``J_b``, ``G``
@@ -136,7 +130,7 @@ def jacobians(
     *,
     threads: int | None = None,
 ) -> Jacobians:
-    """The Jacobians of SPEC 1.4 at every pose.
+    """The Jacobians (docs/model.md) at every pose.
 
     Parameters
     ----------
@@ -155,9 +149,6 @@ def jacobians(
     Jacobians
         Arrays with the leading shape of ``poses``.
     """
-    geo = _check_geometry(geometry)
-    check_option("constraint", constraint, CONSTRAINTS)
-    d = _casing.jacobians(
-        geo._arrays(), as_real("poses", poses), constraint, check_threads(threads)
-    )
+    geo = check_geometry(geometry)
+    d = _casing.jacobians(geo.arrays(), as_real("poses", poses), constraint, threads)
     return Jacobians(**d)

@@ -1,4 +1,4 @@
-"""Manipulability measures and ellipsoids of the casing oscillator (SPEC 1.5).
+"""Manipulability measures and ellipsoids of the casing oscillator (docs/model.md).
 
 The weighted Jacobians are ``J'_T = J_T W`` and ``J'_R = J_R W`` with
 ``W = diag(max_rate)``, so the unit ball of normalised inputs ``q'`` is the
@@ -12,7 +12,7 @@ References
 T. Yoshikawa, "Manipulability of robotic mechanisms", Int. J. Robot. Res. 4(2), 1985.
 C. A. Klein and B. E. Blaho, "Dexterity measures for the design and control of
 kinematically redundant manipulators", Int. J. Robot. Res. 6(2), 1987.
-Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator" (seed paper 001).
+Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator".
 """
 
 from __future__ import annotations
@@ -24,13 +24,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, check_option, check_threads
-from casing.geometry import Geometry
-from casing.kinematics import CONSTRAINTS, Constraint, _check_geometry
+from casing._arrays import as_real
+from casing.geometry import Geometry, check_geometry
+from casing.kinematics import Constraint
 
 #: Which weighted Jacobian: translational ``J'_T`` (m/s) or rotational ``J'_R`` (rad/s).
 Part = Literal["trans", "rot"]
-PARTS: tuple[str, ...] = ("trans", "rot")
+PARTS: tuple[str, ...] = tuple(_casing.PARTS)
 
 
 @dataclass(frozen=True)
@@ -85,7 +85,7 @@ def manipulability(
     *,
     threads: int | None = None,
 ) -> Manipulability:
-    """Manipulability measures at every pose (SPEC 1.5).
+    """Manipulability measures at every pose (docs/model.md).
 
     Parameters
     ----------
@@ -103,11 +103,8 @@ def manipulability(
         Arrays with the leading shape of ``poses``; bitwise equal to the
         corresponding entries of ``manipulability_grid`` on the same poses.
     """
-    geo = _check_geometry(geometry)
-    check_option("constraint", constraint, CONSTRAINTS)
-    d = _casing.manipulability(
-        geo._arrays(), as_real("poses", poses), constraint, check_threads(threads)
-    )
+    geo = check_geometry(geometry)
+    d = _casing.manipulability(geo.arrays(), as_real("poses", poses), constraint, threads)
     return Manipulability(
         trans=PartMeasures(**d["trans"]),
         rot=PartMeasures(**d["rot"]),
@@ -168,8 +165,6 @@ def ellipsoid(
     -------
     Ellipsoid
     """
-    geo = _check_geometry(geometry)
-    check_option("part", part, PARTS)
-    check_option("constraint", constraint, CONSTRAINTS)
-    d: dict[str, Any] = _casing.ellipsoid(geo._arrays(), as_real("pose", pose), part, constraint)
+    geo = check_geometry(geometry)
+    d: dict[str, Any] = _casing.ellipsoid(geo.arrays(), as_real("pose", pose), part, constraint)
     return Ellipsoid(**d)

@@ -1,4 +1,4 @@
-"""Dynamics of the parallel-drive arm and its linearising design (SPEC Part 2).
+"""Dynamics of the parallel-drive arm and its linearising design (docs/parallel_drive.md).
 
 Two arms, both computed in the Rust core from their link kinematics:
 
@@ -9,7 +9,7 @@ Two arms, both computed in the Rust core from their link kinematics:
 - :class:`SixAxisArm`, the paper's Fig. 4: the same plus wrist links 6, 7
   and 8 (see ``docs/parallel_drive.md`` for the wrist's convention).
 
-Joint angles follow SPEC Part 2: in the arm plane, with coordinates
+Joint angles follow docs/parallel_drive.md: in the arm plane, with coordinates
 (radial, height), ``u2 = (sin q2, cos q2)`` and ``u3 = (cos q3, sin q3)``.
 The paper's θ3 is ``π − q3``; that one substitution turns its energies
 (6), (7), (A1), (A2) into this convention, and flips the sign of the terms
@@ -22,8 +22,8 @@ References
 ----------
 C. T. Choi, B. R. Lee and K. W. Jeong, "A Design of Linearized and
 Simplified Arm Dynamics for the Manipulator with a Parallel Drive
-Mechanism", Trans. KSME, 1989 (the seed paper 000); SPEC.md Part 2 corrects
-its typos.
+Mechanism", Trans. KSME, 1989; docs/parallel_drive.md lists the corrections
+to its printed equations.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, check_threads
+from casing._arrays import as_real
 
 #: Standard gravity (m/s²), the default ``g``.
 STANDARD_GRAVITY: float = _casing.STANDARD_GRAVITY
@@ -49,27 +49,10 @@ STANDARD_GRAVITY: float = _casing.STANDARD_GRAVITY
 TABLE1_I1A: float = _casing.TABLE1_I1A
 
 #: The columns of a link table, in the order of the paper's Table 1.
-COLUMNS: tuple[str, ...] = ("I_a", "I_t1", "I_t2", "m", "rho", "a")
+COLUMNS: tuple[str, ...] = tuple(_casing.COLUMNS)
 
-#: Units of the design residuals, by name.
-RESIDUAL_UNITS: Mapping[str, str] = {
-    "eq9": "kg*m^2",
-    "eq11": "kg*m^2",
-    "eq12": "kg*m^2",
-    "eq14": "kg*m",
-    "eq15": "kg*m",
-    "eq19": "kg*m^2",
-    "eq20": "kg*m^2",
-    "eq21": "kg*m^2",
-    "eq22": "kg*m^2",
-    "eq23": "kg*m^2",
-    "eq24": "kg*m",
-    "eq25": "m",
-    "eq26": "m",
-    "eq27": "kg*m",
-    "eq28": "kg*m",
-    "link8_axisymmetric": "kg*m^2",
-}
+#: Units of the design residuals, by name (defined in the Rust core).
+RESIDUAL_UNITS: Mapping[str, str] = dict(_casing.RESIDUAL_UNITS)
 
 _F64 = NDArray[np.float64]
 
@@ -79,7 +62,7 @@ class NonPhysicalInertiaWarning(UserWarning):
 
     About its centre of mass a body's principal moments are non-negative
     and obey the triangle inequality ``I_i <= I_j + I_k``. Table 1's link 4
-    breaks it (SPEC Part 2); so do its links 2 and 3 once their moments,
+    breaks it (``I_a = 2.45 > I_t1 + I_t2 = 1.00``); so do its links 2 and 3 once their moments,
     given about O, are moved to the centre of mass (``I_t − m ρ²``). Such
     arms are accepted, since they are the paper's example.
     """
@@ -188,7 +171,7 @@ class _Arm:
             ``q`` and the first bad index.
         """
         return _casing.arm_dynamics(
-            *self._native(), "mass_matrix", as_real("q", q), threads=check_threads(threads)
+            *self._native(), "mass_matrix", as_real("q", q), threads=threads
         )
 
     def coriolis(self, q: ArrayLike, qd: ArrayLike, *, threads: int | None = None) -> _F64:
@@ -208,15 +191,11 @@ class _Arm:
         ndarray, shape (..., n, n)
         """
         q_, qd_ = _broadcast(q=q, qd=qd)
-        return _casing.arm_dynamics(
-            *self._native(), "coriolis", q_, qd_, threads=check_threads(threads)
-        )
+        return _casing.arm_dynamics(*self._native(), "coriolis", q_, qd_, threads=threads)
 
     def gravity(self, q: ArrayLike, *, threads: int | None = None) -> _F64:
         """The gravity torque ``∂P/∂q`` (N·m), shape ``(..., n)``."""
-        return _casing.arm_dynamics(
-            *self._native(), "gravity", as_real("q", q), threads=check_threads(threads)
-        )
+        return _casing.arm_dynamics(*self._native(), "gravity", as_real("q", q), threads=threads)
 
     def potential_energy(self, q: ArrayLike, *, threads: int | None = None) -> _F64:
         """The potential energy P(q) (J), shape ``(...)``.
@@ -225,7 +204,7 @@ class _Arm:
         along −z with magnitude ``g``.
         """
         return _casing.arm_dynamics(
-            *self._native(), "potential_energy", as_real("q", q), threads=check_threads(threads)
+            *self._native(), "potential_energy", as_real("q", q), threads=threads
         )
 
     def inverse_dynamics(
@@ -252,7 +231,7 @@ class _Arm:
         """
         q_, qd_, qdd_ = _broadcast(q=q, qd=qd, qdd=qdd)
         return _casing.arm_dynamics(
-            *self._native(), "inverse_dynamics", q_, qd_, qdd_, threads=check_threads(threads)
+            *self._native(), "inverse_dynamics", q_, qd_, qdd_, threads=threads
         )
 
     def design_residuals(self) -> dict[str, float]:
@@ -282,10 +261,6 @@ class _Arm:
             When both are given, or a condition cannot be solved (a zero
             mass or length in its denominator).
         """
-        if rho5 is not None and rho4 is not None:
-            raise ValueError("give at most one of rho5 and rho4")
-        if rho5 is None and rho4 is None:
-            rho5 = float(self.rho[3])
         rho = _casing.arm_balance(
             *self._native(),
             rho5=None if rho5 is None else _scalar("rho5", rho5),
@@ -300,7 +275,7 @@ class _Arm:
 
 @dataclass(frozen=True, eq=False, init=False)
 class ParallelDriveArm(_Arm):
-    """The 3-DOF parallel-drive arm (SPEC Part 2; the paper's Fig. 1).
+    """The 3-DOF parallel-drive arm (docs/parallel_drive.md; the paper's Fig. 1).
 
     Parameters
     ----------

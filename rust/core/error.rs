@@ -50,6 +50,17 @@ pub enum Error {
         argument: &'static str,
         message: String,
     },
+    /// An option's value is not one of its names (see [`super::choice::Choice`]).
+    #[error("{argument} must be one of {}; got {got}", quoted(choices))]
+    UnknownChoice {
+        argument: &'static str,
+        /// The value given, as the caller prints it (a quoted name, say).
+        got: String,
+        choices: Vec<&'static str>,
+    },
+    /// A buffer could not be allocated.
+    #[error("cannot allocate {what}: {bytes} bytes")]
+    OutOfMemory { what: &'static str, bytes: u128 },
     /// The caller's progress callback asked to stop (Ctrl-C, say).
     #[error("cancelled")]
     Cancelled,
@@ -68,3 +79,9 @@ pub enum Error {
 
 /// `Result` with the core [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// `'a', 'b', 'c'`.
+fn quoted(names: &[&str]) -> String {
+    let q: Vec<String> = names.iter().map(|n| format!("'{n}'")).collect();
+    q.join(", ")
+}

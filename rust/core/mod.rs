@@ -1,29 +1,24 @@
 //! The pure numerical core: no Python types anywhere below this module.
 //!
-//! Part 1 of SPEC.md, the casing oscillator: [`geometry`], [`pose`],
-//! [`kinematics`], [`jacobian`]. Part 2, the parallel-drive arm:
-//! [`parallel_drive`].
+//! - [`numerics`]: lane-generic scalars, the one run-time choice of
+//!   instruction set, small dense linear algebra, 3-vectors, `sin_cos`, dual
+//!   numbers. Knows no machine.
+//! - [`batch`]: chunking rows across rayon workers, thread pools, output
+//!   buffers, ranges and normalisation. Knows no machine.
+//! - [`oscillator`]: the casing oscillator (geometry, kinematics, Jacobians,
+//!   manipulability measures, batches and grids).
+//! - [`parallel_drive`]: the parallel-drive arm (3-DOF and six-axis
+//!   dynamics, design conditions, batches).
+//! - [`error`] and [`choice`]: the error type and named options, shared.
+//!
+//! A machine may use `numerics`, `batch`, `error` and `choice`; neither
+//! machine uses the other, and `numerics` and `batch` use no machine.
 
-#[cfg(test)]
-mod alloc_count;
 pub mod batch;
+pub mod choice;
 pub mod error;
-pub mod geometry;
-pub mod grid;
-pub mod jacobian;
-pub mod kinematics;
-pub mod linalg;
-pub mod measures;
-pub mod normalize;
-pub mod parallel;
+pub mod numerics;
+pub mod oscillator;
 pub mod parallel_drive;
-pub mod pose;
-pub mod real;
-#[cfg(target_arch = "x86_64")]
-pub mod simd;
-pub mod sweep;
 
 pub use error::{Error, Result};
-pub use geometry::Geometry;
-pub use jacobian::{Constraint, Jacobians};
-pub use pose::Pose;

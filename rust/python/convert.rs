@@ -1,15 +1,22 @@
-//! NumPy arrays in and out. Inputs are read through `as_array()` (any
-//! strides, read-only is fine) and copied into owned Rust values, so the
-//! core can run with the GIL released; outputs are Rust `Vec`s moved into
-//! NumPy without a copy.
+//! NumPy arrays in and out, for every machine.
+//!
+//! Inputs are read through `as_array()` (any strides; read-only is fine)
+//! and copied into owned Rust values, so that the core can run with the GIL
+//! released. Rows of `(..., K)` arrays go through one converter, [`rows`]:
+//! sizes checked before anything is allocated, `MemoryError` when the copy
+//! cannot be allocated, the copy made on the rayon pool, and buffers
+//! recycled between calls. Outputs are Rust `Vec`s moved into NumPy without
+//! a copy.
+
+use std::sync::Mutex;
 
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{Element, IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
+use rayon::prelude::*;
 
-use super::errors::{to_py, ArgShape};
-use crate::core::Geometry;
+use crate::core::batch::pool::with_threads;
 
 /// A NumPy shape as Python prints it: `(4, 3)`, `(5,)`, `()`.
 pub fn shape_str(shape: &[usize]) -> String {
@@ -22,7 +29,8 @@ pub fn shape_str(shape: &[usize]) -> String {
     }
 }
 
-fn shape_error(name: &str, expected: &str, got: &[usize]) -> PyErr {
+/// `ValueError`: `name must have shape {expected}, got {got}`.
+pub fn shape_error(name: &str, expected: &str, got: &[usize]) -> PyErr {
     PyValueError::new_err(format!(
         "{name} must have shape {expected}, got {}",
         shape_str(got)
@@ -58,73 +66,126 @@ pub fn vector<const N: usize>(name: &str, a: &PyReadonlyArrayDyn<'_, f64>) -> Py
     Ok(out)
 }
 
-/// An array of shape `(..., K)`, as its leading shape and its rows in C order.
-pub fn rows<const K: usize>(
+/// A small any-shape array as its shape and values in C order.
+pub fn values(a: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    let v = a.as_array();
+    let mut out = Vec::new();
+    out.try_reserve_exact(v.len())
+        .map_err(|_| too_large("an input copy", v.len()))?;
+    out.extend(v.iter().copied());
+    Ok((v.shape().to_vec(), out))
+}
+
+/// `MemoryError` for a copy of `values` f64 that cannot be allocated.
+pub fn too_large(what: &str, values: usize) -> PyErr {
+    PyMemoryError::new_err(format!(
+        "cannot allocate {what} of {values} values ({:.3e} bytes)",
+        values as f64 * 8.0
+    ))
+}
+
+/// A row of `K` values with a pool of recycled buffers.
+///
+/// Copying an input into fresh memory costs more in page faults than in
+/// the copy itself (about 3x on this project's VM), so input buffers are
+/// kept between calls: at most [`POOL_BUFFERS`] per row type, each at most
+/// [`POOL_BYTES`]. Larger batches use fresh memory and drop it.
+pub trait Row: Copy + Send + Sync + 'static {
+    /// A row of zeros.
+    const ZERO: Self;
+    /// Values per row.
+    const WIDTH: usize;
+    /// This row type's pool.
+    fn pool() -> &'static Mutex<Vec<Vec<Self>>>;
+    /// The values of a slice of rows, flat.
+    fn flat(rows: &mut [Self]) -> &mut [f64];
+}
+
+macro_rules! row {
+    ($($k:literal),*) => {$(
+        impl Row for [f64; $k] {
+            const ZERO: Self = [0.0; $k];
+            const WIDTH: usize = $k;
+            fn pool() -> &'static Mutex<Vec<Vec<Self>>> {
+                static POOL: Mutex<Vec<Vec<[f64; $k]>>> = Mutex::new(Vec::new());
+                &POOL
+            }
+            fn flat(rows: &mut [Self]) -> &mut [f64] {
+                rows.as_flattened_mut()
+            }
+        }
+    )*};
+}
+row!(3, 4, 6);
+
+/// Buffers kept per row type (one per input of the arm's inverse dynamics).
+const POOL_BUFFERS: usize = 3;
+/// Largest buffer kept (bytes).
+const POOL_BYTES: usize = 64 << 20;
+/// Rows per task of the parallel copy.
+const COPY_CHUNK: usize = 16_384;
+
+fn locked<R: Row>() -> std::sync::MutexGuard<'static, Vec<Vec<R>>> {
+    R::pool()
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// `n` rows of zeros, in a recycled buffer when one is free.
+fn take<R: Row>(n: usize) -> PyResult<Vec<R>> {
+    let mut buf = locked::<R>().pop().unwrap_or_default();
+    buf.clear();
+    buf.try_reserve_exact(n)
+        .map_err(|_| too_large("an input copy", n.saturating_mul(R::WIDTH)))?;
+    buf.resize(n, R::ZERO);
+    Ok(buf)
+}
+
+/// Returns `buf` to its pool unless the pool is full or `buf` is large.
+pub fn give<R: Row>(buf: Vec<R>) {
+    if buf.capacity() * std::mem::size_of::<R>() <= POOL_BYTES {
+        let mut pool = locked::<R>();
+        if pool.len() < POOL_BUFFERS {
+            pool.push(buf);
+        }
+    }
+}
+
+/// The rows of an array of shape `(..., K)` in C order (any strides), with
+/// its leading shape. Hand the rows back with [`give`] when done.
+pub fn rows<R: Row>(
     name: &str,
     a: &PyReadonlyArrayDyn<'_, f64>,
-) -> PyResult<(Vec<usize>, Vec<[f64; K]>)> {
+    threads: Option<usize>,
+) -> PyResult<(Vec<usize>, Vec<R>)> {
+    let k = R::WIDTH;
     let v = a.as_array();
     let shape = v.shape();
-    if shape.last() != Some(&K) {
-        return Err(shape_error(name, &format!("(..., {K})"), shape));
+    if shape.last() != Some(&k) {
+        return Err(shape_error(name, &format!("(..., {k})"), shape));
     }
     let lead = shape[..shape.len() - 1].to_vec();
-    let n: usize = lead.iter().product();
-    let mut out = vec![[0.0; K]; n];
-    // `iter()` walks in logical C order whatever the strides.
-    for (k, x) in v.iter().enumerate() {
-        out[k / K][k % K] = *x;
+    let mut out = take::<R>(lead.iter().product())?;
+    let rows = R::flat(&mut out);
+    // ndarray's `as_slice` is `Some` only in C order (numpy's `as_slice`
+    // also accepts Fortran order, whose flat order is not the rows').
+    match v.as_slice() {
+        Some(flat) => {
+            // Copied on the rayon pool: the GIL is held, but the workers
+            // only read this slice, and the copy is most of the cost.
+            with_threads(threads, || {
+                rows.par_chunks_mut(COPY_CHUNK * k)
+                    .zip(flat.par_chunks(COPY_CHUNK * k))
+                    .for_each(|(dst, src)| dst.copy_from_slice(src))
+            })?;
+        }
+        None => {
+            for (d, x) in rows.iter_mut().zip(v.iter()) {
+                *d = *x;
+            }
+        }
     }
     Ok((lead, out))
-}
-
-/// Any-shape array as its shape and values in C order.
-pub fn values(a: &PyReadonlyArrayDyn<'_, f64>) -> (Vec<usize>, Vec<f64>) {
-    let v = a.as_array();
-    (v.shape().to_vec(), v.iter().copied().collect())
-}
-
-/// The four geometry arrays, validated by the core.
-pub type GeometryArrays<'py> = (
-    PyReadonlyArrayDyn<'py, f64>,
-    PyReadonlyArrayDyn<'py, f64>,
-    PyReadonlyArrayDyn<'py, f64>,
-    PyReadonlyArrayDyn<'py, f64>,
-);
-
-/// Builds a core [`Geometry`] from `(base (4,3), platform (4,3), stroke (4,2), max_rate (4,))`.
-pub fn geometry(g: &GeometryArrays<'_>) -> PyResult<Geometry> {
-    let base = fixed::<4, 3>("base", &g.0)?;
-    let platform = fixed::<4, 3>("platform", &g.1)?;
-    let stroke = fixed::<4, 2>("stroke", &g.2)?;
-    let max_rate = vector::<4>("max_rate", &g.3)?;
-    Geometry::new(base, platform, stroke, max_rate).map_err(|e| {
-        to_py(
-            e,
-            &[
-                ArgShape {
-                    name: "base",
-                    shape: &[4, 3],
-                    row: 3,
-                },
-                ArgShape {
-                    name: "platform",
-                    shape: &[4, 3],
-                    row: 3,
-                },
-                ArgShape {
-                    name: "stroke",
-                    shape: &[4, 2],
-                    row: 2,
-                },
-                ArgShape {
-                    name: "max_rate",
-                    shape: &[4],
-                    row: 1,
-                },
-            ],
-        )
-    })
 }
 
 /// Moves `data` into a NumPy array of `shape` (no copy).

@@ -1,4 +1,9 @@
-//! Core errors to Python exceptions, with NumPy-style multi-indices.
+//! Core errors to Python exceptions, in one place, with NumPy-style
+//! multi-indices.
+//!
+//! `?` on a core [`Error`] gives a `PyErr` through `From<Error>`; where the
+//! error may index into an argument, [`Locate::at`] adds the arguments'
+//! shapes so that a flat index prints as `poses[1, 2]`.
 
 use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::PyErr;
@@ -58,7 +63,7 @@ fn row(shapes: &[ArgShape<'_>], name: &str, index: usize) -> String {
 }
 
 /// The message of `err`, with indices printed against `shapes`.
-pub fn describe(err: &Error, shapes: &[ArgShape<'_>]) -> String {
+fn describe(err: &Error, shapes: &[ArgShape<'_>]) -> String {
     match err {
         Error::NonFinite {
             argument,
@@ -91,12 +96,30 @@ pub fn describe(err: &Error, shapes: &[ArgShape<'_>]) -> String {
     }
 }
 
-/// Maps a core error to `ValueError` (or `MemoryError` for an oversized grid).
-pub fn to_py(err: Error, shapes: &[ArgShape<'_>]) -> PyErr {
+/// `MemoryError` for what cannot be allocated, `ValueError` for the rest.
+fn to_py(err: Error, shapes: &[ArgShape<'_>]) -> PyErr {
     let msg = describe(&err, shapes);
     match err {
-        Error::TooLarge { .. } => PyMemoryError::new_err(msg),
+        Error::TooLarge { .. } | Error::OutOfMemory { .. } => PyMemoryError::new_err(msg),
         _ => PyValueError::new_err(msg),
+    }
+}
+
+impl From<Error> for PyErr {
+    fn from(err: Error) -> PyErr {
+        to_py(err, &[])
+    }
+}
+
+/// Adds argument shapes to a core error on its way to Python.
+pub trait Locate<T> {
+    /// The result, its error located against `shapes`.
+    fn at(self, shapes: &[ArgShape<'_>]) -> Result<T, PyErr>;
+}
+
+impl<T> Locate<T> for Result<T, Error> {
+    fn at(self, shapes: &[ArgShape<'_>]) -> Result<T, PyErr> {
+        self.map_err(|e| to_py(e, shapes))
     }
 }
 

@@ -1,10 +1,13 @@
-//! The PyO3 binding: converts NumPy arrays, validates shapes, releases the
-//! GIL around the core, and maps core errors to Python exceptions. No
-//! numerics here.
+//! The PyO3 binding, mirroring the core: one file per machine
+//! ([`oscillator`], [`parallel_drive`]), each registering its own functions
+//! and constants, over shared conversions ([`convert`]: arrays in and out),
+//! options ([`options`]: named choices and counts, parsed once) and errors
+//! ([`errors`]: core errors to Python exceptions, in one place). No
+//! numerics here: validate, convert, release the GIL, call the core.
 
 mod convert;
 mod errors;
-mod manipulability;
 mod module;
+mod options;
 mod oscillator;
 mod parallel_drive;

@@ -2,22 +2,13 @@
 
 use pyo3::prelude::*;
 
-use super::{manipulability, oscillator};
-use crate::core::jacobian::SINGULAR_RCOND;
-use crate::core::kinematics::ZERO_LENGTH;
+use super::{oscillator, parallel_drive};
 
 #[pymodule]
 fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("SINGULAR_RCOND", SINGULAR_RCOND)?;
-    m.add("ZERO_LENGTH", ZERO_LENGTH)?;
-    m.add_function(wrap_pyfunction!(oscillator::validate_geometry, m)?)?;
-    m.add_function(wrap_pyfunction!(oscillator::rotation, m)?)?;
-    m.add_function(wrap_pyfunction!(oscillator::inverse_kinematics, m)?)?;
-    m.add_function(wrap_pyfunction!(oscillator::jacobians, m)?)?;
-    m.add_function(wrap_pyfunction!(manipulability::manipulability, m)?)?;
-    m.add_function(wrap_pyfunction!(manipulability::ellipsoid, m)?)?;
-    m.add_function(wrap_pyfunction!(manipulability::manipulability_grid, m)?)?;
-    m.add_function(wrap_pyfunction!(manipulability::grid_bytes_per_pose, m)?)?;
-    super::parallel_drive::register(m)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("MAX_THREADS", crate::core::batch::pool::MAX_THREADS)?;
+    oscillator::register(m)?;
+    parallel_drive::register(m)?;
     Ok(())
 }

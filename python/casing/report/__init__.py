@@ -99,7 +99,7 @@ def write_report(
     geometry : Geometry, optional
         Default ``Geometry.default()``.
     workspace : Workspace, optional
-        Default ``Workspace.default()`` (SPEC 1.2's, as ``casing.default_axes()``).
+        Default ``Workspace.default()`` (the same as ``casing.default_axes()``).
     geometry_source : str, optional
         How the summary names the geometry (default ``"default"`` for the
         default geometry, else ``"custom"``); the CLI passes the file name.

@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from casing import _casing
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid
 from casing.report.workspace import Workspace
@@ -42,15 +43,13 @@ def report_dataset(
     grid: ManipulabilityGrid, geometry: Geometry, *, geometry_source: str, workspace: Workspace
 ) -> xarray.Dataset:
     """``grid.to_xarray()`` with long names and the report's global attributes."""
-    from casing import __version__
-
     ds = grid.to_xarray()
     for name, var in ds.data_vars.items():
         if name in LONG_NAMES:
             var.attrs["long_name"] = LONG_NAMES[str(name)]
     ds.attrs.update(
         {
-            "casing_version": __version__,
+            "casing_version": _casing.__version__,
             "geometry_source": geometry_source,
             "geometry_toml": geometry.to_toml(),
             "workspace_flags": workspace.flags(),

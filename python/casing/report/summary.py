@@ -20,7 +20,7 @@ References
 ----------
 C. Gosselin and J. Angeles, "A global performance index for the kinematic
 optimization of robotic manipulators", J. Mech. Des. 113(3), 220-226, 1991.
-Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator" (seed paper 001).
+Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator".
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
+from casing import _casing
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid, PartGrid
 from casing.report.slices import GridIndex, Slices
@@ -73,7 +74,7 @@ PART_NAMES = {"trans": "M_T (translational, J'_T)", "rot": "M_R (rotational, J'_
 
 DEFINITIONS: dict[str, str] = {
     "index": "M = Π·Ω, Π = (Mev − min)/(max − min), Ω = (σ3/σ1 − min)/(max − min), "
-    "min and max over the normalisation set (SPEC 1.5)",
+    "min and max over the normalisation set (docs/model.md)",
     "best_worst": "arg-max and arg-min of M over the normalisation set; on a tie the first "
     "pose in C order (z, roll, pitch, yaw); ties counts the poses sharing the value",
     "mean_index": "mean of M over the reachable, non-singular poses",
@@ -221,8 +222,6 @@ def summarize(
     seconds: dict[str, float],
 ) -> dict[str, Any]:
     """The summary as a JSON-ready dict with the keys ``SUMMARY_KEYS``."""
-    from casing import __version__
-
     reach = _array(grid.reachable)
     sing = _array(grid.singular)
     n = int(reach.size)
@@ -233,7 +232,7 @@ def summarize(
         neutral[part] = _measures(getattr(grid, part), slices.neutral)
     iz, ir, ip, _ = slices.neutral
     return {
-        "casing_version": __version__,
+        "casing_version": _casing.__version__,
         "geometry": geometry_record(geometry, geometry_source),
         "workspace": workspace_record(workspace),
         "options": {"constraint": grid.constraint, "normalize_over": grid.normalize_over},

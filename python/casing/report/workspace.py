@@ -14,17 +14,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from casing.grid import DEFAULT_AXES, axis_values
+
 #: The grid axes, in the order of the grid's dimensions.
 AXES: tuple[str, ...] = ("z", "roll", "pitch", "yaw")
 #: Unit of each axis on the command line.
 UNITS: dict[str, str] = {"z": "m", "roll": "deg", "pitch": "deg", "yaw": "deg"}
-#: SPEC 1.2's default workspace as flag values (``casing.default_axes()``).
-DEFAULT_FLAGS: dict[str, str] = {
-    "z": "0.6:1.0:9",
-    "roll": "-10:10:21",
-    "pitch": "-10:10:21",
-    "yaw": "-15:15:31",
-}
 
 
 @dataclass(frozen=True)
@@ -47,8 +42,7 @@ class AxisSpec:
 
     def values(self) -> NDArray[np.float64]:
         """The axis in SI units (metres or radians), shape ``(count,)``."""
-        v = np.linspace(self.start, self.stop, self.count)
-        return np.deg2rad(v) if self.unit == "deg" else v
+        return axis_values(self.start, self.stop, self.count, self.unit)
 
     def text(self) -> str:
         """The axis as a flag value, ``start:stop:count`` or a single value."""
@@ -60,6 +54,13 @@ class AxisSpec:
 def _fmt(x: float) -> str:
     short = f"{x:g}"
     return short if float(short) == x else repr(x)
+
+
+#: The default workspace as flag values (``casing.default_axes()``).
+DEFAULT_FLAGS: dict[str, str] = {
+    name: AxisSpec(start, stop, count, unit).text()
+    for name, start, stop, count, unit in DEFAULT_AXES
+}
 
 
 def parse_axis(text: str, unit: str) -> AxisSpec:
@@ -120,7 +121,7 @@ class Workspace:
 
     @classmethod
     def default(cls) -> Workspace:
-        """SPEC 1.2's default workspace, the same as ``casing.default_axes()``
+        """The default workspace, the same as ``casing.default_axes()``
         (``DEFAULT_FLAGS``)."""
         return cls.parse()
 

@@ -1,11 +1,11 @@
-//! The 3-DOF parallel-drive arm in closed form (SPEC Part 2).
+//! The 3-DOF parallel-drive arm in closed form (docs/parallel_drive.md).
 //!
 //! The kinetic and potential energy are summed link by link from the link
 //! kinematics; every configuration-dependent term is one of a few
 //! trigonometric shapes, so the model is a handful of constants
 //! ([`Coefficients`]) and the per-sample kernels are a few dozen flops after
 //! two `sin_cos` calls. Nothing here is read off the paper's printed
-//! matrix (8), which has typos (SPEC Part 2).
+//! matrix (8), which has typos (docs/parallel_drive.md).
 //!
 //! Kinematics (arm plane, coordinates (radial, height)):
 //! `u2 = (sin q2, cos q2)`, `u3 = (cos q3, sin q3)`; the plane turns with
@@ -20,7 +20,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::params::Params;
-use super::trig::{sin_cos, sin_cos_lanes};
+use crate::core::numerics::trig::{sin_cos, sin_cos_lanes};
 
 /// Samples per block of [`Arm3::inverse_dynamics_rows`] (SIMD lanes).
 pub const BLOCK: usize = 8;
@@ -247,6 +247,7 @@ impl Arm3 {
     /// sample), [`BLOCK`] samples at a time so that the sines and cosines
     /// run in SIMD lanes; bitwise the same as one sample at a time.
     /// `qd`, `qdd` and `out` must hold as many samples as `q`.
+    #[inline(always)]
     pub fn inverse_dynamics_rows(
         &self,
         q: &[[f64; 3]],

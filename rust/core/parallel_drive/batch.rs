@@ -5,9 +5,12 @@ use nalgebra::{SMatrix, SVector};
 
 use super::arm3::Arm3;
 use super::six_axis::{SixAxisArm, DOF6};
-use crate::core::batch::check_len;
+use crate::core::batch::buffers::check_len;
+use crate::core::batch::rows::{for_each_chunk, Rows};
+use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
-use crate::core::parallel::{for_each_chunk, Rows};
+use crate::core::numerics::dispatch::{dispatch, Kernel};
+use crate::core::numerics::real::Pack;
 
 /// The dynamics of an arm with `N` joints, one sample at a time.
 pub trait Model<const N: usize>: Sync {
@@ -53,6 +56,7 @@ impl Model<3> for Arm3 {
     fn inverse_dynamics(&self, q: &[f64; 3], qd: &[f64; 3], qdd: &[f64; 3]) -> [f64; 3] {
         Arm3::inverse_dynamics(self, q, qd, qdd)
     }
+    #[inline(always)]
     fn inverse_dynamics_rows(
         &self,
         q: &[[f64; 3]],
@@ -99,6 +103,17 @@ pub enum Quantity {
 
 /// Names of the inputs, in order.
 pub const INPUTS: [&str; 3] = ["q", "qd", "qdd"];
+
+impl Choice for Quantity {
+    const ARGUMENT: &'static str = "quantity";
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("mass_matrix", Quantity::MassMatrix),
+        ("coriolis", Quantity::Coriolis),
+        ("gravity", Quantity::Gravity),
+        ("potential_energy", Quantity::PotentialEnergy),
+        ("inverse_dynamics", Quantity::InverseDynamics),
+    ];
+}
 
 impl Quantity {
     /// How many of `q`, `qd`, `qdd` it takes.
@@ -213,11 +228,49 @@ pub fn evaluate<const N: usize, M: Model<N>>(
         let rows = first..first + o.rows();
         let (q, qd, qdd) = (&q[rows.clone()], part(qd, &rows), part(qdd, &rows));
         check_finite(first, [q, qd, qdd])?;
+        dispatch(Chunk {
+            model,
+            quantity,
+            q,
+            qd,
+            qdd,
+            out: o.buf,
+            width,
+        });
+        Ok(())
+    })
+}
+
+/// One chunk of [`evaluate`], run on the widest lanes the CPU has (the
+/// closed-form 3-DOF kernel vectorises its blocks there).
+struct Chunk<'a, const N: usize, M> {
+    model: &'a M,
+    quantity: Quantity,
+    q: &'a [[f64; N]],
+    qd: &'a [[f64; N]],
+    qdd: &'a [[f64; N]],
+    out: &'a mut [f64],
+    width: usize,
+}
+
+impl<const N: usize, M: Model<N>> Kernel for Chunk<'_, N, M> {
+    type Output = ();
+    #[inline(always)]
+    fn run<P: Pack>(self) {
+        let Chunk {
+            model,
+            quantity,
+            q,
+            qd,
+            qdd,
+            out,
+            width,
+        } = self;
         if quantity == Quantity::InverseDynamics {
-            model.inverse_dynamics_rows(q, qd, qdd, o.buf);
-            return Ok(());
+            model.inverse_dynamics_rows(q, qd, qdd, out);
+            return;
         }
-        for (k, row) in o.buf.chunks_exact_mut(width).enumerate() {
+        for (k, row) in out.chunks_exact_mut(width).enumerate() {
             match quantity {
                 Quantity::MassMatrix => write_matrix(&model.mass_matrix(&q[k]), row),
                 Quantity::Coriolis => write_matrix(&model.coriolis(&q[k], &qd[k]), row),
@@ -228,8 +281,7 @@ pub fn evaluate<const N: usize, M: Model<N>>(
                 }
             }
         }
-        Ok(())
-    })
+    }
 }
 
 /// Rows `rows` of an input, or nothing for an input the quantity lacks.

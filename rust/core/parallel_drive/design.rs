@@ -2,7 +2,7 @@
 //! constant inertias of the linearised (3-DOF) and simplified (six-axis)
 //! dynamics.
 //!
-//! Residuals are `left − right` of each condition as printed (SPEC Part 2:
+//! Residuals are `left − right` of each condition as printed (docs/parallel_drive.md:
 //! in its convention they hold as printed), so a zero residual means the
 //! condition holds. Units: kg·m² for inertia conditions, kg·m for mass
 //! balance, m for (25) and (26).
@@ -38,6 +38,23 @@ pub enum Given {
     Rho4(f64),
 }
 
+impl Given {
+    /// The centre of mass to keep from the caller's optional `rho5` and
+    /// `rho4`: at most one may be given; with neither, the arm's own ρ5
+    /// (`own_rho5`) is kept.
+    pub fn choose(rho5: Option<f64>, rho4: Option<f64>, own_rho5: f64) -> Result<Self> {
+        match (rho5, rho4) {
+            (Some(_), Some(_)) => Err(Error::Invalid {
+                argument: "rho5",
+                message: "give at most one of rho5 and rho4".into(),
+            }),
+            (Some(x), None) => Ok(Given::Rho5(x)),
+            (None, Some(x)) => Ok(Given::Rho4(x)),
+            (None, None) => Ok(Given::Rho5(own_rho5)),
+        }
+    }
+}
+
 /// Residuals of the 3-DOF conditions (9), (11), (12), (14), (15).
 pub fn residuals3(p: &Params<4>) -> [Residual; 5] {
     let (l2, l3, l4, l5) = (p.link(2), p.link(3), p.link(4), p.link(5));
@@ -56,6 +73,27 @@ pub fn residuals3(p: &Params<4>) -> [Residual; 5] {
         residual("eq14", l2.m * l2.rho + l4.m * l4.rho + l5.m * l2.a, MOMENT),
         residual("eq15", l3.m * l3.rho + l4.m * l3.a - l5.m * l5.rho, MOMENT),
     ]
+}
+
+/// The name and unit of every residual, 3-DOF (5) then six-axis (11), in
+/// the order [`residuals3`] and [`residuals6`] return them.
+pub fn residual_units() -> Vec<(&'static str, &'static str)> {
+    let zero = Link::from_row([0.0; 6]);
+    let three = Params {
+        i1a: 0.0,
+        g: 0.0,
+        links: [zero; 4],
+    };
+    let six = Params {
+        i1a: 0.0,
+        g: 0.0,
+        links: [zero; 7],
+    };
+    residuals3(&three)
+        .iter()
+        .chain(residuals6(&six).iter())
+        .map(|r| (r.name, r.unit))
+        .collect()
 }
 
 /// Mass of the wrist links 6–8 and of links 7–8.

@@ -1,12 +1,15 @@
-//! The parallel-drive arm of Choi, Lee and Jeong (1989), SPEC Part 2:
+//! The parallel-drive arm of Choi, Lee and Jeong (1989), docs/parallel_drive.md:
 //! dynamics of the 3-DOF arm ([`arm3`], closed form) and of the six-axis
 //! arm ([`six_axis`], summed over link Jacobians, with exact derivatives from
-//! [`dual`] numbers) from their link kinematics; the paper's linearising
+//! dual numbers) from their link kinematics; the paper's linearising
 //! design conditions ([`design`]); validated link tables ([`params`]); and
 //! batched parallel evaluation ([`batch`], with the SIMD-friendly
-//! `sin_cos` of [`trig`]).
+//! `sin_cos` of [`crate::core::numerics::trig`]).
 //!
-//! Joint angles are SPEC's: in the arm plane (radial, height),
+//! Uses [`crate::core::numerics`] and [`crate::core::batch`]; knows no
+//! other machine.
+//!
+//! Joint angles are those of docs/parallel_drive.md: in the arm plane (radial, height),
 //! `u2 = (sin q2, cos q2)`, `u3 = (cos q3, sin q3)`. The paper's θ3 is
 //! `π − q3`: the substitution turns its energies (6), (7), (A1), (A2) into
 //! this convention, and since `dθ3/dq3 = −1` it flips the sign of every
@@ -17,10 +20,8 @@
 pub mod arm3;
 pub mod batch;
 pub mod design;
-pub mod dual;
 pub mod params;
 pub mod six_axis;
-pub mod trig;
 
 pub use arm3::Arm3;
 pub use params::{Link, Params, STANDARD_GRAVITY};

@@ -13,7 +13,7 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 /// One link: a row of Table 1.
 ///
 /// Principal moments are `ia` along the link, `it1` about the joint axis
-/// and `it2` in-plane transverse (SPEC Part 2). For links 2 and 3 they are
+/// and `it2` in-plane transverse (docs/parallel_drive.md). For links 2 and 3 they are
 /// about the shoulder O (the paper's choice), for every other link about its
 /// centre of mass. `rho` places the centre of mass along the link from its
 /// reference point (O for links 2 and 3, P for link 4, Q for link 5, the

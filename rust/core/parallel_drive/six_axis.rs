@@ -2,7 +2,7 @@
 //! appendix A1–A2): the 3-DOF arm plus wrist links 6, 7 and 8, with the
 //! dynamics summed over the links from their kinematics.
 //!
-//! # The wrist, in the convention of SPEC Part 2
+//! # The wrist, in the convention of docs/parallel_drive.md
 //!
 //! Vectors are in the frame that turns with q1: `(radial, tangential,
 //! vertical)`, `e_θ = (0, 1, 0)` the direction a point moves when q1 grows
@@ -13,7 +13,7 @@
 //! - Link 6 starts at R and turns in the arm plane by q4 relative to link 5:
 //!   `u6 = −(cos φ, 0, sin φ)` with `φ = q3 + q4` (so `u6 = −u3` at q4 = 0).
 //!   The paper's angle of link 6 is `θ4 − θ3` because its θ3 is `π − q3`:
-//!   the one substitution that turns the paper's (6) and (7) into SPEC's
+//!   the one substitution that turns the paper's (6) and (7) into this
 //!   convention also turns its (A1) and (A2) into this model. Centre of mass
 //!   at `R + ρ6 u6`; principal axes `(u6, e_n, w6)`, `w6 = ∂u6/∂φ`.
 //! - Joint 5 turns link 7 about `w6`, link 6's in-plane transverse axis
@@ -29,10 +29,10 @@
 
 use nalgebra::{Matrix6, Vector6};
 
-use super::dual::{Angle, Dual};
 use super::params::Params;
-use crate::core::kinematics::{cross, dot, V3};
-use crate::core::real::Real;
+use crate::core::numerics::dual::{Angle, Dual};
+use crate::core::numerics::real::Real;
+use crate::core::numerics::vec3::{add, cross, dot, scale, V3};
 
 /// Degrees of freedom of the six-axis arm.
 pub const DOF6: usize = 6;
@@ -74,16 +74,6 @@ struct Frames<T> {
     b1: V3<T>,
     b2: V3<T>,
     c5: T,
-}
-
-#[inline(always)]
-fn scale<T: Real>(k: T, v: V3<T>) -> V3<T> {
-    [k * v[0], k * v[1], k * v[2]]
-}
-
-#[inline(always)]
-fn add<T: Real>(a: V3<T>, b: V3<T>) -> V3<T> {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 #[inline(always)]

@@ -1,6 +1,6 @@
-//! Poses of the upper plate (SPEC 1.1): `(z, roll, pitch, yaw)`.
+//! Poses of the upper plate (docs/model.md): `(z, roll, pitch, yaw)`.
 
-use super::real::Real;
+use crate::core::numerics::real::Real;
 
 /// A pose: the height `z` of C (m) and the fixed-axis roll, pitch and yaw of
 /// the upper plate (rad), with `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.

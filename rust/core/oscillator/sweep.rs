@@ -2,23 +2,23 @@
 //! buffers (each field optional), chunks across rayon workers, and blocks of
 //! SIMD lanes inside a chunk.
 //!
-//! Poses are packed `LANES` at a time into [`Lanes`] and the kernel of
-//! [`super::measures`] runs on all of them at once. The widest instruction
-//! set the CPU has is picked at run time (AVX-512, AVX2, or the baseline);
-//! lanes never interact and no operation is contracted into a fused
-//! multiply-add, so every path, chunk size and thread count gives the same
-//! bits as [`super::measures::manipulability`] on the pose alone.
+//! Poses are packed a lane group at a time and the kernel of
+//! [`super::measures`] runs on all of them at once, on the widest lanes the
+//! CPU has ([`dispatch`], once per chunk). Lanes never interact and no
+//! operation is contracted into a fused multiply-add, so every path, chunk
+//! size and thread count gives the same bits as
+//! [`super::measures::manipulability`] on the pose alone.
 
-use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::kinematics::check_pose;
 use super::measures::{pose_measures_of, PartMeasures, PoseMeasures};
-use super::parallel::{for_each_chunk, split_opt, Rows};
 use super::pose::{Pose, Trig};
-use super::real::{Lanes, Mask, Pack};
-#[cfg(target_arch = "x86_64")]
-use super::simd::{F64x16, F64x4};
+use crate::core::batch::buffers::check_len;
+use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
+use crate::core::error::{Error, Result};
+use crate::core::numerics::dispatch::{dispatch, Kernel, MAX_LANES};
+use crate::core::numerics::real::{Mask, Pack};
 
 /// Where poses come from: a list, or the Cartesian product of grid axes.
 pub trait PoseSource: Sync {
@@ -80,7 +80,7 @@ pub struct MeasureBuffers<'a> {
 
 fn check_opt<T>(name: &'static str, buf: &Option<&mut [T]>, n: usize, width: usize) -> Result<()> {
     match buf {
-        Some(b) => super::batch::check_len(name, b, n, width),
+        Some(b) => check_len(name, b, n, width),
         None => Ok(()),
     }
 }
@@ -238,60 +238,40 @@ pub fn sweep<S: PoseSource>(
     out.check(n)?;
     let rows = Chunked { rows: n, out };
     for_each_chunk(rows, chunk, &|start, mut c: Chunked<'_>| {
-        chunk_dispatch(geo, src, constraint, first + start, c.rows, &mut c.out)
+        dispatch(Chunk {
+            geo,
+            src,
+            constraint,
+            first: first + start,
+            n: c.rows,
+            out: &mut c.out,
+        })
     })
 }
 
-fn chunk_dispatch<S: PoseSource>(
-    geo: &Geometry,
-    src: &S,
+/// One chunk of a sweep: poses `first .. first + n` of `src` into `out`.
+struct Chunk<'a, 'b, S> {
+    geo: &'a Geometry,
+    src: &'a S,
     constraint: Constraint,
     first: usize,
     n: usize,
-    out: &mut MeasureBuffers<'_>,
-) -> Result<()> {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F, checked just above.
-            return unsafe { chunk_avx512(geo, src, constraint, first, n, out) };
-        }
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU supports AVX, checked just above.
-            return unsafe { chunk_avx(geo, src, constraint, first, n, out) };
-        }
+    out: &'a mut MeasureBuffers<'b>,
+}
+
+impl<S: PoseSource> Kernel for Chunk<'_, '_, S> {
+    type Output = Result<()>;
+    #[inline(always)]
+    fn run<P: Pack>(self) -> Result<()> {
+        chunk_packed::<P, S>(
+            self.geo,
+            self.src,
+            self.constraint,
+            self.first,
+            self.n,
+            self.out,
+        )
     }
-    chunk_packed::<Lanes<4>, S>(geo, src, constraint, first, n, out)
-}
-
-/// AVX-512: two blocks of eight lanes at once. The Jacobi rotations are
-/// bound by the divider's throughput and latency; four independent chains
-/// (two blocks × two parts) keep it busy. Measured 92 ns per pose and core
-/// against 108 ns with one block of eight.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn chunk_avx512<S: PoseSource>(
-    geo: &Geometry,
-    src: &S,
-    constraint: Constraint,
-    first: usize,
-    n: usize,
-    out: &mut MeasureBuffers<'_>,
-) -> Result<()> {
-    chunk_packed::<F64x16, S>(geo, src, constraint, first, n, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn chunk_avx<S: PoseSource>(
-    geo: &Geometry,
-    src: &S,
-    constraint: Constraint,
-    first: usize,
-    n: usize,
-    out: &mut MeasureBuffers<'_>,
-) -> Result<()> {
-    chunk_packed::<F64x4, S>(geo, src, constraint, first, n, out)
 }
 
 /// One chunk, `P`'s lane count of poses at a time; the last block is padded
@@ -355,13 +335,13 @@ fn chunk_packed<P: Pack, S: PoseSource>(
     Ok(())
 }
 
-/// The widest SIMD block (AVX-512: two blocks of 8 lanes).
-const MAX_LANES: usize = 16;
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::measures::manipulability;
+    use crate::core::batch::alloc_count;
+    use crate::core::numerics::dispatch::{run_on, Isa};
+    use crate::core::numerics::real::Lanes;
+    use crate::core::oscillator::measures::manipulability;
 
     fn poses(n: usize) -> Vec<[f64; 4]> {
         (0..n)
@@ -441,19 +421,21 @@ mod tests {
         };
         let src = PoseList(&p);
         let c = Constraint::Paper;
-        let mut results = vec![run(&|o| {
-            chunk_packed::<Lanes<4>, _>(&geo, &src, c, 0, n, o)
-        })];
-        results.push(run(&|o| chunk_packed::<f64x1, _>(&geo, &src, c, 0, n, o)));
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx") {
-                // SAFETY: AVX detected just above.
-                results.push(run(&|o| unsafe { chunk_avx(&geo, &src, c, 0, n, o) }));
-            }
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: AVX-512F detected just above.
-                results.push(run(&|o| unsafe { chunk_avx512(&geo, &src, c, 0, n, o) }));
+        let mut results = vec![run(&|o| chunk_packed::<f64x1, _>(&geo, &src, c, 0, n, o))];
+        for isa in Isa::ALL {
+            let on = |o: &mut MeasureBuffers<'_>| {
+                let chunk = Chunk {
+                    geo: &geo,
+                    src: &src,
+                    constraint: c,
+                    first: 0,
+                    n,
+                    out: o,
+                };
+                run_on(isa, chunk).unwrap_or(Ok(()))
+            };
+            if isa.supported() {
+                results.push(run(&on));
             }
         }
         for (i, q) in p.iter().enumerate() {
@@ -490,15 +472,19 @@ mod tests {
             ..Default::default()
         };
         let src = PoseList(&p);
-        let before = crate::core::alloc_count::allocations();
-        chunk_dispatch(&geo, &src, Constraint::Exact, 0, n, &mut out).unwrap();
-        assert_eq!(crate::core::alloc_count::allocations(), before);
+        let before = alloc_count::allocations();
+        dispatch(Chunk {
+            geo: &geo,
+            src: &src,
+            constraint: Constraint::Exact,
+            first: 0,
+            n,
+            out: &mut out,
+        })
+        .unwrap();
+        assert_eq!(alloc_count::allocations(), before);
         let _probe = std::hint::black_box(vec![0u8; 16]);
-        assert_eq!(
-            crate::core::alloc_count::allocations(),
-            before + 1,
-            "the counter counts"
-        );
+        assert_eq!(alloc_count::allocations(), before + 1, "the counter counts");
         assert!(vol.iter().all(|v| v.is_finite() && *v > 0.0));
     }
 

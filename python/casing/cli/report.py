@@ -15,9 +15,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from casing.cli.geometry import GEOMETRY_HELP, load_geometry
+from casing.cli.usage import UsageError
 from casing.grid import NORMALIZE_OVER
 from casing.kinematics import CONSTRAINTS
-from casing.report.workspace import DEFAULT_FLAGS
+from casing.report import REQUIRES, GridError, write_report
+from casing.report.progress import ProgressBar
+from casing.report.workspace import DEFAULT_FLAGS, Workspace
 
 DEFAULT_OUT = "casing-report"
 
@@ -41,7 +45,7 @@ def add_parser(sub: Any) -> None:
             "(COUNT evenly spaced values, both ends included) or a single value."
         ),
     )
-    p.add_argument("--geometry", metavar="FILE.toml", help="geometry file (default: SPEC's)")
+    p.add_argument("--geometry", metavar="FILE.toml", help=GEOMETRY_HELP)
     for name, what in _AXIS_HELP.items():
         default = DEFAULT_FLAGS[name]
         p.add_argument(
@@ -93,11 +97,6 @@ def _print_summary(s: dict[str, Any], out: Path) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing report``; see the module docs for the exit status."""
-    from casing.cli import UsageError
-    from casing.cli_info import load_geometry
-    from casing.report import REQUIRES, GridError, Workspace, write_report
-    from casing.report.progress import ProgressBar
-
     missing = [m for m in REQUIRES if importlib.util.find_spec(m) is None]
     if missing:
         print(

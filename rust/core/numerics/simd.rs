@@ -1,16 +1,21 @@
 //! Explicit SIMD implementations of [`Real`] for x86-64: eight lanes with
-//! AVX-512F ([`F64x8`]) and four with AVX ([`F64x4`]).
+//! AVX-512F ([`F64x8`], and two of them as [`F64x16`]) and four with AVX
+//! ([`F64x4`]).
 //!
 //! Every operation is the IEEE-754 one the scalar `f64` code performs (add,
 //! sub, mul, div, sqrt are correctly rounded in both; negation flips the sign
 //! bit; comparisons are ordered), so lane `k` gives exactly the bits of the
 //! scalar kernel on pose `k`.
 //!
-//! Soundness: the methods call AVX-512F (or AVX) intrinsics. Values of these
-//! types are only created inside functions compiled with
-//! `#[target_feature(enable = "avx512f")]` (or `"avx"`) and only called after
-//! `is_x86_feature_detected!` confirmed the feature (see `sweep.rs`); the
-//! types are not exported outside the crate's core.
+//! Soundness: the methods call AVX-512F (or AVX) intrinsics, which must not
+//! run on a CPU without them. This module is private to
+//! [`super`](crate::core::numerics), and the only code that names these
+//! types is [`super::dispatch`], which hands them to a kernel only from a
+//! function compiled with `#[target_feature(enable = "avx512f")]` (or
+//! `"avx"`), called only after `is_x86_feature_detected!` confirmed the
+//! feature. Code outside the crate cannot obtain a value of these types in
+//! any other way (a `compile_fail` doc test of `numerics` checks that the
+//! path is private).
 
 #![allow(unsafe_code)]
 

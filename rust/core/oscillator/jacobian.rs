@@ -1,4 +1,4 @@
-//! The Jacobians of SPEC 1.4.
+//! The oscillator's Jacobians (docs/model.md).
 //!
 //! With `p_i = C + R b_i` and the task vector `E = [ż, ωx, ωy, ωz]`, both
 //! constraint models give the platform velocity as
@@ -10,44 +10,38 @@
 //! with `d = n / n_z` for the exact model (C stays on the casing line) and
 //! `d = e_z` for the paper's model. So `G = [[d, M], [0, I]]` (6×4) and row
 //! `i` of `J_ω = J_b·G` is `[l_i·d, l_iᵀM + (R b_i × l_i)ᵀ]`; for the paper's
-//! model this is SPEC's corrected formula.
+//! model this is the corrected formula of docs/model.md.
 
 use nalgebra::{Matrix3x4, Matrix4, Matrix4x6, Matrix6x4};
 
-use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
-use super::kinematics::{check_lengths, check_pose, cross, dot, legs_of, Legs, M3, V3};
-use super::linalg::{inverse4, rcond1, M34, M4};
+use super::kinematics::{check_lengths, check_pose, legs_of, Legs};
 use super::pose::Pose;
-use super::real::Real;
+use crate::core::choice::Choice;
+use crate::core::error::Result;
+use crate::core::numerics::linalg::{inverse4, rcond1, M34, M4};
+use crate::core::numerics::real::Real;
+use crate::core::numerics::vec3::{cross, dot, M3, V3};
 
 /// A pose is singular when the reciprocal condition number of `J_ω` in the
 /// 1-norm, `1 / (‖J_ω‖₁ ‖J_ω⁻¹‖₁)`, is below this (or not a number). Its
 /// velocity Jacobians and measures are then NaN and its `singular` flag set.
 pub const SINGULAR_RCOND: f64 = 1e-12;
 
-/// The casing constraint model of SPEC 1.4.
+/// The casing constraint model (docs/model.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Constraint {
-    /// C stays on the casing line through O; the derivative of SPEC 1.1.
+    /// C stays on the casing line through O: the derivative of the inverse kinematics.
     #[default]
     Exact,
     /// The paper's two equations `ẋ = z ωy − y ωz`, `ẏ = x ωz − z ωx`.
     Paper,
 }
 
-impl Constraint {
-    /// Parses `"exact"` or `"paper"`.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "exact" => Ok(Self::Exact),
-            "paper" => Ok(Self::Paper),
-            other => Err(Error::Invalid {
-                argument: "constraint",
-                message: format!("unknown constraint {other:?}; expected \"exact\" or \"paper\""),
-            }),
-        }
-    }
+impl Choice for Constraint {
+    const ARGUMENT: &'static str = "constraint";
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("exact", Constraint::Exact), ("paper", Constraint::Paper)];
 }
 
 /// The task map `V = d·ż + M·ω` of the module docs.
@@ -140,7 +134,7 @@ pub fn j_r_of<T: Real>(j_v: &M4<T>) -> M34<T> {
     [j_v[1], j_v[2], j_v[3]]
 }
 
-/// All the Jacobians of SPEC 1.4 at one pose.
+/// All the Jacobians at one pose (docs/model.md).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Jacobians {
     /// `J_b` (4×6), row i = `[l_iᵀ, (R b_i × l_i)ᵀ]`.
@@ -163,7 +157,7 @@ pub struct Jacobians {
     pub singular: bool,
 }
 
-/// The Jacobians of SPEC 1.4 at one validated pose.
+/// The Jacobians at one validated pose.
 ///
 /// `argument` and `index` name the pose in errors.
 pub fn jacobians_at(
@@ -248,6 +242,8 @@ mod tests {
     #[test]
     fn unknown_constraint_names_the_argument() {
         let e = Constraint::parse("exactly").unwrap_err();
-        assert!(e.to_string().starts_with("constraint:"));
+        assert!(e
+            .to_string()
+            .starts_with("constraint must be one of 'exact', 'paper'"));
     }
 }

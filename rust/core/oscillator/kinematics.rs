@@ -1,19 +1,15 @@
-//! Rotation and inverse kinematics (SPEC 1.1, 1.3).
+//! Rotation and inverse kinematics (docs/model.md).
 //!
 //! The `*_of` kernels are generic over [`Real`] (one pose or a group of
 //! lanes); the plain functions are the one-pose, validated, nalgebra-typed API.
 
 use nalgebra::{Matrix3, Vector4};
 
-use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
 use super::pose::{Pose, Trig};
-use super::real::Real;
-
-/// A 3-vector of the kernels.
-pub type V3<T> = [T; 3];
-/// A row-major 3×3 matrix of the kernels: `m[row][col]`.
-pub type M3<T> = [[T; 3]; 3];
+use crate::core::error::{Error, Result};
+use crate::core::numerics::real::Real;
+use crate::core::numerics::vec3::{dot, splat, M3, V3};
 
 /// Actuators shorter than this (m) count as zero-length: the pose is rejected.
 pub const ZERO_LENGTH: f64 = 1e-9;
@@ -33,7 +29,7 @@ pub struct Legs<T> {
     pub length: [T; ACTUATORS],
 }
 
-/// `R = Rz(yaw)·Ry(pitch)·Rx(roll)`, entry by entry as in SPEC 1.1.
+/// `R = Rz(yaw)·Ry(pitch)·Rx(roll)`, entry by entry (docs/model.md).
 #[inline(always)]
 pub fn rotation_of<T: Real>(t: &Trig<T>) -> M3<T> {
     let Trig {
@@ -52,28 +48,7 @@ pub fn rotation_of<T: Real>(t: &Trig<T>) -> M3<T> {
     ]
 }
 
-/// `a · b`.
-#[inline(always)]
-pub fn dot<T: Real>(a: &V3<T>, b: &V3<T>) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-/// `a × b`.
-#[inline(always)]
-pub fn cross<T: Real>(a: &V3<T>, b: &V3<T>) -> V3<T> {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-#[inline(always)]
-fn splat3<T: Real>(v: &nalgebra::Vector3<f64>) -> V3<T> {
-    [T::splat(v.x), T::splat(v.y), T::splat(v.z)]
-}
-
-/// Leg vectors and lengths of SPEC 1.3 at pose `t`. Requires `n_z > 0`.
+/// Leg vectors and lengths at pose `t`. Requires `n_z > 0`.
 #[inline(always)]
 pub fn legs_of<T: Real>(geo: &Geometry, t: &Trig<T>) -> Legs<T> {
     let r = rotation_of(t);
@@ -84,8 +59,8 @@ pub fn legs_of<T: Real>(geo: &Geometry, t: &Trig<T>) -> Legs<T> {
     let mut l = rb;
     let mut length = [T::splat(0.0); ACTUATORS];
     for i in 0..ACTUATORS {
-        let b = splat3::<T>(&geo.platform()[i]);
-        let base = splat3::<T>(&geo.base()[i]);
+        let b: V3<T> = splat(geo.platform()[i].into());
+        let base: V3<T> = splat(geo.base()[i].into());
         for k in 0..3 {
             rb[i][k] = r[k][0] * b[0] + r[k][1] * b[1] + r[k][2] * b[2];
             l[i][k] = c[k] + rb[i][k] - base[k];
@@ -141,14 +116,14 @@ pub fn check_lengths(
     }
 }
 
-/// The rotation matrix of SPEC 1.1 for one set of angles (rad).
+/// The rotation matrix for one set of angles (rad).
 pub fn rotation(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
     let t = Pose::new(0.0, roll, pitch, yaw).trig();
     let r = rotation_of(&t);
     Matrix3::from_fn(|i, j| r[i][j])
 }
 
-/// Actuator lengths `L_i` (m) at one pose, validated (SPEC 1.3).
+/// Actuator lengths `L_i` (m) at one pose, validated (docs/model.md).
 pub fn inverse_kinematics(geo: &Geometry, pose: &Pose) -> Result<Vector4<f64>> {
     let t = check_pose("pose", 0, pose)?;
     let legs = legs_of(geo, &t);

@@ -1,18 +1,18 @@
-//! The manipulability grid of SPEC Part 3: every pose of the Cartesian
-//! product `z × roll × pitch × yaw`, in C order (yaw fastest), evaluated in
-//! parallel slabs into freshly allocated buffers, then normalised (Π, Ω, M).
+//! The manipulability grid: every pose of the Cartesian product
+//! `z × roll × pitch × yaw`, in C order (yaw fastest), evaluated in parallel
+//! slabs into freshly allocated buffers, then normalised (Π, Ω, M).
 
 use std::ops::ControlFlow;
 
-use rayon::prelude::*;
-
-use super::error::{Error, Result};
+use super::fields::{Fields, Grid, NormalizeOver, PartFields};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::normalize::finish_part;
-use super::parallel::with_threads;
 use super::pose::Trig;
 use super::sweep::{sweep, MeasureBuffers, PartBuffers, PoseSource};
+use crate::core::batch::buffers::zeroed_if;
+use crate::core::batch::pool::with_threads;
+use crate::core::error::{Error, Result};
 
 /// Poses per slab: between slabs the caller's callback reports progress and
 /// may cancel (Ctrl-C). About 0.1 s of work on two cores.
@@ -129,149 +129,6 @@ impl PoseSource for GridAxes {
     }
 }
 
-/// Over which poses Π and Ω take their min and max (SPEC 1.5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum NormalizeOver {
-    /// Non-singular poses inside every stroke limit.
-    #[default]
-    Reachable,
-    /// Every non-singular pose.
-    All,
-}
-
-impl NormalizeOver {
-    /// Parses `"reachable"` or `"all"`.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "reachable" => Ok(Self::Reachable),
-            "all" => Ok(Self::All),
-            other => Err(Error::Invalid {
-                argument: "normalize_over",
-                message: format!("unknown value {other:?}; expected \"reachable\" or \"all\""),
-            }),
-        }
-    }
-}
-
-/// Which per-part fields to compute and return.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct PartFields {
-    pub singular_values: bool,
-    pub volume: bool,
-    pub isotropy: bool,
-    /// Π.
-    pub volume_norm: bool,
-    /// Ω.
-    pub isotropy_norm: bool,
-    /// M = Π·Ω.
-    pub index: bool,
-}
-
-impl PartFields {
-    /// Every field.
-    pub const ALL: Self = Self {
-        singular_values: true,
-        volume: true,
-        isotropy: true,
-        volume_norm: true,
-        isotropy_norm: true,
-        index: true,
-    };
-
-    pub(crate) fn needs_volume(&self) -> bool {
-        self.volume || self.volume_norm || self.index
-    }
-
-    pub(crate) fn needs_isotropy(&self) -> bool {
-        self.isotropy || self.isotropy_norm || self.index
-    }
-
-    pub(crate) fn normalised(&self) -> bool {
-        self.volume_norm || self.isotropy_norm || self.index
-    }
-
-    /// Bytes per pose while computing, temporaries included.
-    fn bytes(&self) -> usize {
-        let f = std::mem::size_of::<f64>();
-        let flags = [
-            self.needs_volume(),
-            self.needs_isotropy(),
-            self.volume_norm,
-            self.isotropy_norm,
-            self.index,
-        ];
-        (if self.singular_values { 3 * f } else { 0 }) + f * flags.iter().filter(|&&b| b).count()
-    }
-}
-
-/// Which fields a grid computes and returns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Fields {
-    pub lengths: bool,
-    pub reachable: bool,
-    pub singular: bool,
-    pub trans: PartFields,
-    pub rot: PartFields,
-}
-
-impl Fields {
-    /// Every field: 162 bytes per pose.
-    pub const ALL: Self = Self {
-        lengths: true,
-        reachable: true,
-        singular: true,
-        trans: PartFields::ALL,
-        rot: PartFields::ALL,
-    };
-
-    fn normalised(&self) -> bool {
-        self.trans.normalised() || self.rot.normalised()
-    }
-
-    fn needs_reachable(&self, over: NormalizeOver) -> bool {
-        self.reachable || (self.normalised() && over == NormalizeOver::Reachable)
-    }
-
-    /// Bytes per pose while the grid is computed (temporaries included, such
-    /// as the volumes an index needs); the returned arrays take at most this.
-    pub fn bytes_per_pose(&self, over: NormalizeOver) -> usize {
-        (if self.lengths { ACTUATORS * 8 } else { 0 })
-            + usize::from(self.needs_reachable(over))
-            + usize::from(self.singular)
-            + self.trans.bytes()
-            + self.rot.bytes()
-    }
-}
-
-/// `(min, max)` over the finite values of `values` where `include` holds.
-pub type Range = Option<(f64, f64)>;
-
-/// One part's outputs; `None` where not asked for.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct PartGrid {
-    pub singular_values: Option<Vec<f64>>,
-    pub volume: Option<Vec<f64>>,
-    pub isotropy: Option<Vec<f64>>,
-    pub volume_norm: Option<Vec<f64>>,
-    pub isotropy_norm: Option<Vec<f64>>,
-    pub index: Option<Vec<f64>>,
-    /// Min and max of the volume over the normalisation set.
-    pub volume_range: Range,
-    /// Min and max of the isotropy over the normalisation set.
-    pub isotropy_range: Range,
-}
-
-/// A grid's outputs, each a flat C-order buffer over the grid's shape.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Grid {
-    pub shape: [usize; 4],
-    pub lengths: Option<Vec<f64>>,
-    pub reachable: Option<Vec<bool>>,
-    pub singular: Option<Vec<bool>>,
-    pub trans: PartGrid,
-    pub rot: PartGrid,
-}
-
 /// Options of [`evaluate_grid`].
 #[derive(Debug, Clone, Copy)]
 pub struct GridOptions {
@@ -284,23 +141,6 @@ pub struct GridOptions {
     pub max_bytes: Option<u128>,
     /// Worker threads (`None`: rayon's global pool).
     pub threads: Option<usize>,
-}
-
-/// A zeroed buffer if `on`, zeroed in parallel on the current rayon pool.
-///
-/// `vec![0; n]` would ask the allocator for zeroed memory; once large blocks
-/// have been freed and come back from the heap, that is a `memset` on the
-/// calling thread, which left one of two cores idle for a tenth of a grid.
-/// Writing the zeros from the workers also takes the first-touch page
-/// faults in parallel. (Transparent huge pages were tried too: fewer page
-/// faults on 10⁶-pose grids, but 10⁷–10⁸-pose grids ran two to three times
-/// slower through compaction, so they are not requested.)
-pub(crate) fn alloc<T: Clone + Default + Send + Sync>(on: bool, n: usize) -> Option<Vec<T>> {
-    on.then(|| {
-        let mut v = Vec::with_capacity(n);
-        v.par_extend(rayon::iter::repeat_n(T::default(), n));
-        v
-    })
 }
 
 fn opt_slice<T>(v: &mut Option<Vec<T>>, range: std::ops::Range<usize>) -> Option<&mut [T]> {
@@ -333,20 +173,21 @@ pub fn evaluate_grid(
     }
     let reach_needed = f.needs_reachable(opts.normalize_over);
     let (mut lengths, mut reachable, mut singular, mut part_bufs) =
-        with_threads(opts.threads, || {
-            (
-                alloc(f.lengths, ACTUATORS * n),
-                alloc(reach_needed, n),
-                alloc(f.singular, n),
-                [f.trans, f.rot].map(|p| {
-                    (
-                        alloc(p.singular_values, 3 * n),
-                        alloc(p.needs_volume(), n),
-                        alloc(p.needs_isotropy(), n),
-                    )
-                }),
-            )
-        })?;
+        with_threads(opts.threads, || -> Result<_> {
+            let part = |p: PartFields| -> Result<_> {
+                Ok((
+                    zeroed_if(p.singular_values, "the grid's singular values", 3 * n)?,
+                    zeroed_if(p.needs_volume(), "the grid's volumes", n)?,
+                    zeroed_if(p.needs_isotropy(), "the grid's isotropies", n)?,
+                ))
+            };
+            Ok((
+                zeroed_if(f.lengths, "the grid's lengths", ACTUATORS * n)?,
+                zeroed_if(reach_needed, "the grid's reachable flags", n)?,
+                zeroed_if(f.singular, "the grid's singular flags", n)?,
+                [part(f.trans)?, part(f.rot)?],
+            ))
+        })??;
     let chunk = opts.chunk.max(1);
     let slab = SLAB.div_ceil(chunk) * chunk;
     let mut first = 0;
@@ -383,11 +224,11 @@ pub fn evaluate_grid(
     };
     let [(ts, tv, ti), (rs, rv, ri)] = part_bufs;
     let (trans, rot) = with_threads(opts.threads, || {
-        (
-            finish_part(f.trans, ts, tv, ti, include),
-            finish_part(f.rot, rs, rv, ri, include),
-        )
-    })?;
+        Ok::<_, Error>((
+            finish_part(f.trans, ts, tv, ti, include)?,
+            finish_part(f.rot, rs, rv, ri, include)?,
+        ))
+    })??;
     Ok(Grid {
         shape: axes.shape(),
         lengths,
@@ -416,25 +257,7 @@ mod tests {
         assert_eq!(t[1].sy, (-0.1f64).sin());
     }
 
-    use crate::core::pose::Pose;
-
-    #[test]
-    fn bytes_per_pose_of_everything() {
-        assert_eq!(Fields::ALL.bytes_per_pose(NormalizeOver::Reachable), 162);
-        let index_only = Fields {
-            trans: PartFields {
-                index: true,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        // index needs volume and isotropy while computing, and reachable flags
-        assert_eq!(
-            index_only.bytes_per_pose(NormalizeOver::Reachable),
-            8 * 3 + 1
-        );
-        assert_eq!(index_only.bytes_per_pose(NormalizeOver::All), 8 * 3);
-    }
+    use crate::core::oscillator::pose::Pose;
 
     #[test]
     fn axes_are_validated() {

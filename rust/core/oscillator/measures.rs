@@ -1,4 +1,4 @@
-//! Weighted Jacobians and manipulability measures (SPEC 1.5) at one pose.
+//! Weighted Jacobians and manipulability measures (docs/model.md) at one pose.
 //!
 //! [`pose_measures_of`] is the per-pose kernel of every batch and grid,
 //! generic over [`Real`] so that it runs one pose (`f64`) or several in SIMD
@@ -6,15 +6,16 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::{is_singular, j_omega_of, j_r_of, j_t_of, task_map_of, Constraint};
 use super::kinematics::{check_lengths, check_pose, legs_of, ZERO_LENGTH};
-use super::linalg::{inverse4, rcond1, svd34, svd34_many, M34};
 use super::pose::{Pose, Trig};
-use super::real::{Mask, Real};
+use crate::core::choice::Choice;
+use crate::core::error::Result;
+use crate::core::numerics::linalg::{inverse4, rcond1, svd34, svd34_many, M34};
+use crate::core::numerics::real::{Mask, Real};
 
-/// Volume of the unit ball in `k` dimensions, `C_k` of SPEC 1.5:
+/// Volume of the unit ball in `k` dimensions, `C_k` (docs/model.md):
 /// `(2π)^(k/2) / (2·4⋯k)` for even `k`, `2 (2π)^((k−1)/2) / (1·3⋯k)` for odd
 /// `k` (the paper's `(2π)^(k−1)` for even `k` is a typo). `C_0 = 1`.
 pub fn unit_ball_volume(k: usize) -> f64 {
@@ -39,18 +40,9 @@ pub enum Part {
     Rot,
 }
 
-impl Part {
-    /// Parses `"trans"` or `"rot"`.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "trans" => Ok(Self::Trans),
-            "rot" => Ok(Self::Rot),
-            other => Err(Error::Invalid {
-                argument: "part",
-                message: format!("unknown part {other:?}; expected \"trans\" or \"rot\""),
-            }),
-        }
-    }
+impl Choice for Part {
+    const ARGUMENT: &'static str = "part";
+    const CHOICES: &'static [(&'static str, Self)] = &[("trans", Part::Trans), ("rot", Part::Rot)];
 }
 
 /// Measures of one weighted Jacobian `J' = J W` (3×4).
@@ -215,7 +207,7 @@ pub fn ellipsoid(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::jacobian::jacobians;
+    use crate::core::oscillator::jacobian::jacobians;
 
     #[test]
     fn unit_ball_volumes_match_the_gamma_formula() {

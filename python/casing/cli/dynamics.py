@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from casing.cli.usage import UsageError
 from casing.parallel_drive import (
     RESIDUAL_UNITS,
     TABLE1_I1A,
@@ -39,6 +40,7 @@ DURATION = 2.0
 
 
 def add_parser(sub: Any) -> None:
+    """Adds ``dynamics`` to the ``casing`` subcommands."""
     p = sub.add_parser(
         "dynamics",
         help="Table 1 check of the parallel-drive arm and a torque plot",
@@ -80,8 +82,6 @@ def _built(make: Any) -> tuple[ParallelDriveArm, list[str]]:
 
 def _arms(i1a: float) -> tuple[ParallelDriveArm, ParallelDriveArm, list[str]]:
     """Table 1's arm and the unbalanced one, and notes on their inertias."""
-    from casing.cli import UsageError
-
     if not math.isfinite(i1a) or i1a < 0:
         raise UsageError(f"--i1a must be a finite non-negative inertia, got {i1a}")
     balanced, notes = _built(lambda: ParallelDriveArm.table1(I1a=i1a))
@@ -159,8 +159,7 @@ def _plot(balanced: ParallelDriveArm, unbalanced: ParallelDriveArm, out: Path) -
 
 
 def run(args: argparse.Namespace) -> int:
-    from casing.cli import UsageError
-
+    """Runs ``casing dynamics``."""
     balanced, unbalanced, notes = _arms(args.i1a)
     lines = [
         f"Table 1 arm of the paper, I1a = {balanced.I1a:g} kg*m^2 (the table gives none), "

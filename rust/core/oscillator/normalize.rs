@@ -1,22 +1,22 @@
-//! Normalisation of SPEC 1.5 over a grid: `Π = (Mev − min) / (max − min)`,
-//! `Ω = (iso − min) / (max − min)` and `M = Π·Ω`, with min and max over the
-//! finite values of the normalisation set.
+//! The normalised measures of a grid (docs/model.md): `Π = (Mev − min) /
+//! (max − min)`, `Ω = (iso − min) / (max − min)` and `M = Π·Ω`, with min and
+//! max over the finite values of the normalisation set.
 
-use rayon::prelude::*;
-
-use super::error::Result;
-use super::grid::{alloc, PartFields, PartGrid, Range};
-use super::parallel::{for_each_chunk, split_opt, Rows};
+use super::fields::{PartFields, PartGrid};
+use crate::core::batch::buffers::zeroed_if;
+use crate::core::batch::range::{finite_range, finite_ranges, normalised};
+use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
+use crate::core::error::Result;
 
 /// Min and max and the normalised fields of one part. `include` is the
 /// normalisation set (`None`: every pose); the buffers are moved through.
-pub(crate) fn finish_part(
+pub fn finish_part(
     f: PartFields,
     singular_values: Option<Vec<f64>>,
     volume: Option<Vec<f64>>,
     isotropy: Option<Vec<f64>>,
     include: Option<&[bool]>,
-) -> PartGrid {
+) -> Result<PartGrid> {
     let (volume_range, isotropy_range) = match (&volume, &isotropy) {
         (Some(v), Some(s)) => finite_ranges(v, s, include),
         (Some(v), None) => (finite_range(v, include), None),
@@ -24,9 +24,9 @@ pub(crate) fn finish_part(
         (None, None) => (None, None),
     };
     let n = volume.as_ref().or(isotropy.as_ref()).map_or(0, Vec::len);
-    let mut volume_norm = alloc(f.volume_norm, n);
-    let mut isotropy_norm = alloc(f.isotropy_norm, n);
-    let mut index = alloc(f.index, n);
+    let mut volume_norm = zeroed_if(f.volume_norm, "the grid's volume_norm", n)?;
+    let mut isotropy_norm = zeroed_if(f.isotropy_norm, "the grid's isotropy_norm", n)?;
+    let mut index = zeroed_if(f.index, "the grid's index", n)?;
     let out = NormRows {
         volume_norm: volume_norm.as_deref_mut(),
         isotropy_norm: isotropy_norm.as_deref_mut(),
@@ -59,7 +59,7 @@ pub(crate) fn finish_part(
         // The kernel cannot fail; `for_each_chunk` is shared with the sweeps.
         let _ = for_each_chunk(out, 1 << 16, &kernel);
     }
-    PartGrid {
+    Ok(PartGrid {
         singular_values,
         volume: if f.volume { volume } else { None },
         isotropy: if f.isotropy { isotropy } else { None },
@@ -68,7 +68,7 @@ pub(crate) fn finish_part(
         index,
         volume_range,
         isotropy_range,
-    }
+    })
 }
 
 /// The normalised outputs of one part, cut into row chunks.
@@ -104,98 +104,16 @@ impl Rows for NormRows<'_> {
     }
 }
 
-fn merge(a: Range, b: Range) -> Range {
-    match (a, b) {
-        (Some((l0, h0)), Some((l1, h1))) => Some((l0.min(l1), h0.max(h1))),
-        (a, None) => a,
-        (None, b) => b,
-    }
-}
-
-fn widen(r: Range, x: f64, included: bool) -> Range {
-    if included && x.is_finite() {
-        merge(r, Some((x, x)))
-    } else {
-        r
-    }
-}
-
-/// Min and max over the finite values of `v` where `include` (all if `None`).
-/// Exact and order-independent, so parallel reduction is deterministic.
-pub fn finite_range(v: &[f64], include: Option<&[bool]>) -> Range {
-    v.par_iter()
-        .enumerate()
-        .fold(
-            || None,
-            |r, (i, &x)| widen(r, x, include.is_none_or(|m| m[i])),
-        )
-        .reduce(|| None, merge)
-}
-
-/// [`finite_range`] of two buffers in one pass.
-pub fn finite_ranges(v: &[f64], s: &[f64], include: Option<&[bool]>) -> (Range, Range) {
-    v.par_iter()
-        .zip(s.par_iter())
-        .enumerate()
-        .fold(
-            || (None, None),
-            |(rv, rs), (i, (&x, &y))| {
-                let inc = include.is_none_or(|m| m[i]);
-                (widen(rv, x, inc), widen(rs, y, inc))
-            },
-        )
-        .reduce(|| (None, None), |a, b| (merge(a.0, b.0), merge(a.1, b.1)))
-}
-
-/// SPEC 1.5's normalisation of one value: `(x − min) / (max − min)`, 1 when
-/// `max == min`, NaN outside the normalisation set or for a non-finite `x`.
-#[inline]
-pub fn normalised(x: f64, included: bool, range: Range) -> f64 {
-    match range {
-        Some((lo, hi)) if included && x.is_finite() => {
-            if hi == lo {
-                1.0
-            } else {
-                (x - lo) / (hi - lo)
-            }
-        }
-        _ => f64::NAN,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn normalise(v: &[f64], include: Option<&[bool]>, range: Range) -> Vec<f64> {
-        v.iter()
-            .enumerate()
-            .map(|(i, &x)| normalised(x, include.is_none_or(|m| m[i]), range))
-            .collect()
-    }
-
-    #[test]
-    fn normalisation_properties() {
-        let v = [3.0, 1.0, f64::NAN, 2.0, 5.0];
-        let inc = [true, true, true, true, false];
-        let r = finite_range(&v, Some(&inc));
-        assert_eq!(r, Some((1.0, 3.0)));
-        let n = normalise(&v, Some(&inc), r);
-        assert_eq!(n[0], 1.0);
-        assert_eq!(n[1], 0.0);
-        assert!(n[2].is_nan() && n[4].is_nan());
-        assert_eq!(n[3], 0.5);
-        let constant = normalise(&[2.0, 2.0], None, finite_range(&[2.0, 2.0], None));
-        assert_eq!(constant, vec![1.0, 1.0]);
-        assert!(finite_range(&[f64::NAN], None).is_none());
-    }
 
     #[test]
     fn finish_part_matches_the_definition() {
         let v = vec![4.0, 1.0, 2.0, f64::NAN, 9.0];
         let s = vec![0.5, 0.25, 1.0, 0.75, 0.1];
         let inc = [true, true, true, true, false];
-        let p = finish_part(PartFields::ALL, None, Some(v), Some(s), Some(&inc));
+        let p = finish_part(PartFields::ALL, None, Some(v), Some(s), Some(&inc)).unwrap();
         assert_eq!(p.volume_range, Some((1.0, 4.0)));
         assert_eq!(p.isotropy_range, Some((0.25, 1.0)));
         let vn = p.volume_norm.unwrap();

@@ -7,7 +7,7 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::core::real::Real;
+use super::real::Real;
 
 /// A [`Real`] with sine and cosine.
 pub trait Angle: Real {

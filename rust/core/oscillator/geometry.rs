@@ -1,10 +1,10 @@
-//! The oscillator's geometry (SPEC 1.2): four actuators, each from a base
+//! The oscillator's geometry (docs/model.md): four actuators, each from a base
 //! point `B_i` (base frame) to a platform point `b_i` (upper-plate frame),
 //! with stroke limits and a maximum rate.
 
 use nalgebra::Vector3;
 
-use super::error::{Error, Result};
+use crate::core::error::{Error, Result};
 
 /// Number of actuators of the casing oscillator.
 pub const ACTUATORS: usize = 4;
@@ -24,7 +24,7 @@ impl Geometry {
     /// * `base[i]`, `platform[i]`: `B_i` in the base frame and `b_i` in the
     ///   upper-plate frame (m), finite.
     /// * `stroke[i] = [min_length, max_length]` (m): finite, `0 <= min < max`.
-    /// * `max_rate[i]` (m/s): finite and positive; the weight `w_i` of SPEC 1.5.
+    /// * `max_rate[i]` (m/s): finite and positive; the weight `w_i` of the measures.
     pub fn new(
         base: [[f64; 3]; ACTUATORS],
         platform: [[f64; 3]; ACTUATORS],
@@ -68,7 +68,7 @@ impl Geometry {
         })
     }
 
-    /// The representative geometry of SPEC 1.2, sized for casings of about
+    /// The representative default geometry (docs/model.md), sized for casings of about
     /// 1.5–2 m. Its default workspace is [`DEFAULT_WORKSPACE`].
     pub fn default_oscillator() -> Self {
         Self {
@@ -118,32 +118,60 @@ impl Geometry {
     }
 }
 
-/// The default workspace of SPEC 1.2, as `(min, max)` per coordinate:
-/// `z` in metres, roll, pitch and yaw in radians.
-pub const DEFAULT_WORKSPACE: Workspace = Workspace {
-    z: (0.6, 1.0),
-    roll: (-10.0 * DEG, 10.0 * DEG),
-    pitch: (-10.0 * DEG, 10.0 * DEG),
-    yaw: (-15.0 * DEG, 15.0 * DEG),
-};
-
-/// The neutral pose `(z, roll, pitch, yaw) = (0.8, 0, 0, 0)` of SPEC 1.2.
-pub const NEUTRAL_POSE: [f64; 4] = [0.8, 0.0, 0.0, 0.0];
-
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
-/// A box of poses: `(min, max)` of each coordinate.
+/// One axis of a grid given as `count` evenly spaced values from `start` to
+/// `stop` (both included) in `unit`: `"m"` for z, `"deg"` for the angles
+/// (the command line's units; the API takes radians).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Workspace {
-    /// Height of C (m).
-    pub z: (f64, f64),
-    /// Roll (rad).
-    pub roll: (f64, f64),
-    /// Pitch (rad).
-    pub pitch: (f64, f64),
-    /// Yaw (rad).
-    pub yaw: (f64, f64),
+pub struct AxisSpan {
+    /// `"z"`, `"roll"`, `"pitch"` or `"yaw"`.
+    pub name: &'static str,
+    /// First value.
+    pub start: f64,
+    /// Last value.
+    pub stop: f64,
+    /// Number of values.
+    pub count: usize,
+    /// `"m"` or `"deg"`.
+    pub unit: &'static str,
 }
+
+/// The default workspace (docs/model.md) as grid axes, in the order of the
+/// grid's dimensions: z in [0.6, 1.0] m (9 values), roll and pitch in
+/// [−10°, 10°] (21 values), yaw in [−15°, 15°] (31 values).
+pub const DEFAULT_AXES: [AxisSpan; 4] = [
+    AxisSpan {
+        name: "z",
+        start: 0.6,
+        stop: 1.0,
+        count: 9,
+        unit: "m",
+    },
+    AxisSpan {
+        name: "roll",
+        start: -10.0,
+        stop: 10.0,
+        count: 21,
+        unit: "deg",
+    },
+    AxisSpan {
+        name: "pitch",
+        start: -10.0,
+        stop: 10.0,
+        count: 21,
+        unit: "deg",
+    },
+    AxisSpan {
+        name: "yaw",
+        start: -15.0,
+        stop: 15.0,
+        count: 31,
+        unit: "deg",
+    },
+];
+
+/// The neutral pose `(z, roll, pitch, yaw) = (0.8, 0, 0, 0)`: the middle of
+/// the default workspace.
+pub const NEUTRAL_POSE: [f64; 4] = [0.8, 0.0, 0.0, 0.0];
 
 fn geometry_error(field: &'static str, actuator: usize, message: String) -> Error {
     Error::Geometry {

@@ -251,7 +251,7 @@ fn dot4<T: Real>(a: &[T; 4], b: &[T; 4]) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::real::Lanes;
+    use crate::core::numerics::real::Lanes;
 
     /// `a · b` for a 4×4 pair.
     fn mul4<T: Real>(a: &M4<T>, b: &M4<T>) -> M4<T> {

@@ -7,28 +7,19 @@ from typing import Any
 
 import numpy as np
 
-from casing.geometry import NEUTRAL_POSE, Geometry
+from casing.cli.geometry import GEOMETRY_HELP, load_geometry
+from casing.geometry import NEUTRAL_POSE
 from casing.kinematics import inverse_kinematics, jacobians
 
 
 def add_parser(sub: Any) -> None:
+    """Adds ``info`` to the ``casing`` subcommands."""
     p = sub.add_parser("info", help="lengths and J_v at the neutral pose")
-    p.add_argument("--geometry", metavar="FILE.toml", help="geometry file (default: SPEC's)")
-
-
-def load_geometry(path: str | None) -> Geometry:
-    """The geometry of ``--geometry``, or the default; bad files are usage errors."""
-    from casing.cli import UsageError
-
-    if path is None:
-        return Geometry.default()
-    try:
-        return Geometry.from_file(path)
-    except (OSError, ValueError, TypeError) as exc:
-        raise UsageError(f"--geometry: {exc}") from None
+    p.add_argument("--geometry", metavar="FILE.toml", help=GEOMETRY_HELP)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Runs ``casing info``."""
     geo = load_geometry(args.geometry)
     pose = np.array(NEUTRAL_POSE)
     lengths = inverse_kinematics(geo, pose)

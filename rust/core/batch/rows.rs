@@ -1,5 +1,4 @@
-//! Splitting a batch of rows across rayon workers, and thread pools of a
-//! chosen size.
+//! Splitting a batch of rows across rayon workers.
 //!
 //! A batch is a set of output buffers with the same number of rows (poses).
 //! [`for_each_chunk`] splits them in halves with `rayon::join` until chunks
@@ -8,10 +7,7 @@
 //! several chunks fail, the error of the lowest row wins, so errors do not
 //! either.
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
-
-use super::error::{Error, Result};
+use crate::core::error::Result;
 
 /// Rows per chunk when the caller does not choose (about 0.1–1 ms of work).
 pub const DEFAULT_CHUNK: usize = 4096;
@@ -54,43 +50,6 @@ where
     a.and(b)
 }
 
-/// Runs `f` on a rayon pool of `threads` workers (`None`: rayon's global
-/// pool, sized by `RAYON_NUM_THREADS` or the number of cores). Pools are
-/// built once per size and kept.
-pub fn with_threads<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R> {
-    let Some(n) = threads else {
-        return Ok(f());
-    };
-    if n == 0 {
-        return Err(Error::Invalid {
-            argument: "threads",
-            message: "must be a positive number of threads".into(),
-        });
-    }
-    Ok(pool(n)?.install(f))
-}
-
-fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>> {
-    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
-    let pools = POOLS.get_or_init(|| Mutex::new(HashMap::new()));
-    let mut pools = pools
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner());
-    if let Some(p) = pools.get(&n) {
-        return Ok(Arc::clone(p));
-    }
-    let p = rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .map_err(|e| Error::Invalid {
-            argument: "threads",
-            message: format!("could not start {n} threads: {e}"),
-        })?;
-    let p = Arc::new(p);
-    pools.insert(n, Arc::clone(&p));
-    Ok(p)
-}
-
 /// The two halves of an optional buffer cut at `at`.
 pub type Halves<'a, T> = (Option<&'a mut [T]>, Option<&'a mut [T]>);
 
@@ -108,6 +67,7 @@ pub fn split_opt<T>(buf: Option<&mut [T]>, at: usize) -> Halves<'_, T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::error::Error;
 
     struct Buf<'a>(&'a mut [usize]);
     impl Rows for Buf<'_> {
@@ -147,11 +107,5 @@ mod tests {
                 })
             );
         }
-    }
-
-    #[test]
-    fn zero_threads_is_an_error() {
-        assert!(with_threads(Some(0), || ()).is_err());
-        assert_eq!(with_threads(Some(2), rayon::current_num_threads), Ok(2));
     }
 }

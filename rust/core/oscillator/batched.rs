@@ -1,28 +1,16 @@
 //! Batched, parallel inverse kinematics and Jacobians over a slice of poses,
 //! written into caller-owned row-major buffers (NumPy's layout).
 
-use super::error::{Error, Result};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::{jacobians_at, Constraint};
 use super::kinematics::{check_lengths, check_pose, legs_of};
-use super::parallel::{for_each_chunk, Rows};
 use super::pose::Pose;
+use crate::core::batch::buffers::check_len;
+use crate::core::batch::rows::{for_each_chunk, Rows};
+use crate::core::error::Result;
 
 /// Errors name the poses argument so.
 const POSES: &str = "poses";
-
-/// Checks that `buf` holds `width` values for each of `rows` rows.
-pub fn check_len<T>(argument: &'static str, buf: &[T], rows: usize, width: usize) -> Result<()> {
-    if buf.len() == rows * width {
-        Ok(())
-    } else {
-        Err(Error::Shape {
-            argument,
-            expected: format!("{} values ({rows} x {width})", rows * width),
-            got: format!("{} values", buf.len()),
-        })
-    }
-}
 
 struct IkRows<'a> {
     poses: &'a [[f64; 4]],
@@ -178,7 +166,7 @@ where
     }
 }
 
-/// All Jacobians of SPEC 1.4 for every pose, into `out`. Runs on the current
+/// All Jacobians for every pose, into `out`. Runs on the current
 /// rayon pool.
 pub fn jacobians_batch(
     geo: &Geometry,

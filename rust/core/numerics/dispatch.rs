@@ -1,0 +1,147 @@
+//! One run-time choice of instruction set for every batched kernel.
+//!
+//! A kernel is a value implementing [`Kernel`]: its `run::<P>` is written
+//! once over a lane type `P: Pack` and [`dispatch`] calls it with the widest
+//! lanes the CPU supports, from a function compiled for that instruction
+//! set (the pattern of `pulp::WithSimd` in faer). Batches call it once per
+//! chunk, so the feature check is amortised over thousands of rows.
+//!
+//! Every path performs the same IEEE-754 operations in the same order (no
+//! fused multiply-add is ever formed), so results are bitwise identical
+//! whichever path runs; the tests check this for each kernel on every path
+//! the test machine has.
+
+use super::real::{Lanes, Pack};
+#[cfg(target_arch = "x86_64")]
+use super::simd::{F64x16, F64x4};
+
+/// A computation over lanes of `P`, run by [`dispatch`].
+///
+/// `run` must be `#[inline(always)]` (and so must everything it calls on the
+/// hot path): the instruction set reaches the arithmetic only through
+/// inlining into the function [`dispatch`] compiled for it.
+pub trait Kernel {
+    /// What the kernel returns.
+    type Output;
+    /// Runs the kernel with lanes of `P`.
+    fn run<P: Pack>(self) -> Self::Output;
+}
+
+/// An instruction-set path of [`dispatch`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Isa {
+    /// AVX-512F, two blocks of eight `f64` lanes (16 lanes).
+    Avx512,
+    /// AVX, four `f64` lanes.
+    Avx,
+    /// Portable Rust, four `f64` lanes left to the compiler (any CPU).
+    Portable,
+}
+
+impl Isa {
+    /// Every path, widest first.
+    pub const ALL: [Isa; 3] = [Isa::Avx512, Isa::Avx, Isa::Portable];
+
+    /// True when this CPU can run the path.
+    pub fn supported(self) -> bool {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx => std::arch::is_x86_feature_detected!("avx"),
+            #[cfg(not(target_arch = "x86_64"))]
+            Isa::Avx512 | Isa::Avx => false,
+            Isa::Portable => true,
+        }
+    }
+
+    /// The widest path this CPU supports.
+    pub fn detected() -> Isa {
+        Isa::ALL
+            .into_iter()
+            .find(|isa| isa.supported())
+            .unwrap_or(Isa::Portable)
+    }
+
+    /// Lanes per block on this path.
+    pub const fn lanes(self) -> usize {
+        match self {
+            Isa::Avx512 => 16,
+            Isa::Avx | Isa::Portable => 4,
+        }
+    }
+}
+
+/// The most lanes any path uses: a kernel's scratch arrays can be this long.
+pub const MAX_LANES: usize = 16;
+
+/// Runs `kernel` on the widest path this CPU supports.
+#[inline]
+pub fn dispatch<K: Kernel>(kernel: K) -> K::Output {
+    match run_on(Isa::detected(), kernel) {
+        Ok(out) => out,
+        // `detected()` only returns supported paths, and Portable always is.
+        Err(kernel) => kernel.run::<Lanes<4>>(),
+    }
+}
+
+/// Runs `kernel` on path `isa`, or gives it back if this CPU lacks it.
+pub fn run_on<K: Kernel>(isa: Isa, kernel: K) -> Result<K::Output, K> {
+    if !isa.supported() {
+        return Err(kernel);
+    }
+    Ok(match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: AVX-512F is supported, checked above.
+        Isa::Avx512 => unsafe { avx512(kernel) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: AVX is supported, checked above.
+        Isa::Avx => unsafe { avx(kernel) },
+        _ => kernel.run::<Lanes<4>>(),
+    })
+}
+
+/// AVX-512: two blocks of eight lanes in flight give the divider's long
+/// dependency chains (square roots and divisions of the Jacobi rotations)
+/// independent work to overlap.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn avx512<K: Kernel>(kernel: K) -> K::Output {
+    kernel.run::<F64x16>()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn avx<K: Kernel>(kernel: K) -> K::Output {
+    kernel.run::<F64x4>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Width;
+    impl Kernel for Width {
+        type Output = usize;
+        #[inline(always)]
+        fn run<P: Pack>(self) -> usize {
+            P::splat(1.0).store().as_ref().len()
+        }
+    }
+
+    #[test]
+    fn paths_report_their_lanes_and_refuse_when_unsupported() {
+        for isa in Isa::ALL {
+            match run_on(isa, Width) {
+                Ok(w) => {
+                    assert!(isa.supported());
+                    assert_eq!(w, isa.lanes());
+                    assert!(w <= MAX_LANES);
+                }
+                Err(_) => assert!(!isa.supported()),
+            }
+        }
+        assert!(Isa::Portable.supported());
+        assert_eq!(dispatch(Width), Isa::detected().lanes());
+    }
+}

@@ -1,0 +1,31 @@
+//! The casing oscillator (docs/model.md): four actuators between a base
+//! plate and an upper plate that carries the casing, with the pose
+//! `(z, roll, pitch, yaw)`.
+//!
+//! - [`geometry`], [`pose`]: the machine and its poses (and the defaults);
+//! - [`kinematics`]: rotation, leg vectors, inverse kinematics;
+//! - [`jacobian`]: `G`, `J_ω`, `J_v`, `J_T`, `J_R` for both constraint models;
+//! - [`measures`]: the weighted Jacobians' singular values, volume,
+//!   isotropy and ellipsoids — the per-pose kernel of every batch;
+//! - [`batched`]: inverse kinematics and Jacobians over a list of poses;
+//! - [`sweep`]: the measures over a list of poses or a grid, in SIMD lanes;
+//! - [`fields`], [`grid`], [`normalize`]: the manipulability grid, its
+//!   fields and its normalised index.
+//!
+//! Uses [`crate::core::numerics`] and [`crate::core::batch`]; knows no
+//! other machine.
+
+pub mod batched;
+pub mod fields;
+pub mod geometry;
+pub mod grid;
+pub mod jacobian;
+pub mod kinematics;
+pub mod measures;
+pub mod normalize;
+pub mod pose;
+pub mod sweep;
+
+pub use geometry::Geometry;
+pub use jacobian::{Constraint, Jacobians};
+pub use pose::Pose;

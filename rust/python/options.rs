@@ -1,0 +1,106 @@
+//! Arguments parsed once, with one message each: named options (through
+//! their core [`Choice`]), counts (`threads`, `chunk`) and grid field names.
+
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyString};
+
+use crate::core::batch::pool::MAX_THREADS;
+use crate::core::choice::Choice;
+use crate::core::oscillator::fields::Fields;
+
+/// A named option: a Python `str` that is one of `T`'s names.
+#[derive(Debug, Clone, Copy)]
+pub struct Opt<T>(pub T);
+
+impl<'a, 'py, T: Choice> FromPyObject<'a, 'py> for Opt<T> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        match obj.cast::<PyString>() {
+            Ok(s) => Ok(Opt(T::parse(&s.to_cow()?)?)),
+            Err(_) => Err(T::unknown(obj.repr()?.to_string()).into()),
+        }
+    }
+}
+
+/// A positive integer argument (a Python `int` or NumPy integer, not a
+/// bool), at most `max`.
+fn count(obj: Borrowed<'_, '_, PyAny>, name: &str, max: usize) -> PyResult<usize> {
+    let bad = || -> PyResult<PyErr> {
+        let bound = if max == usize::MAX {
+            String::new()
+        } else {
+            format!(" (at most {max})")
+        };
+        Ok(PyValueError::new_err(format!(
+            "{name} must be a positive integer{bound}, got {}",
+            obj.repr()?
+        )))
+    };
+    if obj.is_instance_of::<PyBool>() {
+        return Err(bad()?);
+    }
+    let Ok(index) = obj.call_method0("__index__") else {
+        return Err(bad()?);
+    };
+    match index.extract::<i128>() {
+        Ok(n) if n >= 1 && n <= max as i128 => Ok(n as usize),
+        _ => Err(bad()?),
+    }
+}
+
+/// `threads=`: worker threads, from 1 to [`MAX_THREADS`] (`None`: the
+/// global pool).
+#[derive(Debug, Clone, Copy)]
+pub struct Threads(pub usize);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Threads {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        count(obj, "threads", MAX_THREADS).map(Threads)
+    }
+}
+
+/// `chunk=`: rows per parallel task, positive.
+#[derive(Debug, Clone, Copy)]
+pub struct Chunk(pub usize);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Chunk {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        count(obj, "chunk", usize::MAX).map(Chunk)
+    }
+}
+
+/// The thread count of an optional `threads=`.
+pub fn threads(t: Option<Threads>) -> Option<usize> {
+    t.map(|Threads(n)| n)
+}
+
+/// `fields=`: a sequence of grid field names (not one string).
+#[derive(Debug, Clone, Copy)]
+pub struct FieldNames(pub Fields);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for FieldNames {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if obj.is_instance_of::<PyString>() {
+            return Err(PyTypeError::new_err(
+                "fields must be a sequence of field names, not a string",
+            ));
+        }
+        let not_names = || {
+            PyTypeError::new_err(format!(
+                "fields must be a sequence of field names, got {}",
+                obj.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+            ))
+        };
+        let mut names = Vec::new();
+        for item in obj.try_iter().map_err(|_| not_names())? {
+            let item = item?;
+            let name = item.cast::<PyString>().map_err(|_| not_names())?;
+            names.push(name.to_cow()?.into_owned());
+        }
+        Ok(FieldNames(Fields::parse(&names)?))
+    }
+}
