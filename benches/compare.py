@@ -6,11 +6,11 @@ Run from the repository root after installing the package::
     python benches/compare.py --quick    # smaller problems, for a smoke test
 
 It times, in one run and on the same machine, ``casing.manipulability_grid``
-(the Rust core), the vectorised NumPy implementation in ``tests/reference.py``
-and a plain Python loop calling that reference one pose at a time, checks
-that they agree, and prints the rates and the ratios; then the same for the
-parallel-drive arm's inverse dynamics (``benches/compare_arm.py``). Best of
-``--repeat`` runs for each.
+(the Rust core), the vectorised NumPy implementation in
+``tests/reference/oscillator.py`` and a plain Python loop calling that
+reference one pose at a time, checks that they agree, and prints the rates
+and the ratios; then the same for the parallel-drive arm's inverse dynamics
+(``benches/compare_arm.py``). Best of ``--repeat`` runs for each.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ import casing
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import reference as ref  # noqa: E402
+from reference import oscillator as ref  # noqa: E402
 
 DEG = np.pi / 180
 

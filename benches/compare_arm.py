@@ -1,9 +1,9 @@
 """Inverse dynamics of the 3-DOF parallel-drive arm (Table 1), samples per
 second: casing over 10⁶ samples, the vectorised NumPy reference of
-``tests/reference_arm.py`` (general link Jacobians; in chunks, its einsum
-intermediates are large), the closed form of docs/parallel_drive.md written
-in vectorised NumPy, and a per-sample Python loop calling casing, printed
-side by side with the ratios.
+``tests/reference/parallel_drive.py`` (general link Jacobians; in chunks,
+its einsum intermediates are large), the closed form of
+docs/parallel_drive.md written in vectorised NumPy, and a per-sample Python
+loop calling casing, printed side by side with the ratios.
 
 Run from the repository root: ``python benches/compare_arm.py``
 (``--samples N`` to change 10⁶, ``--threads T`` to pin casing's workers).
@@ -24,7 +24,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import reference_arm as ref  # noqa: E402
+from reference import parallel_drive as ref  # noqa: E402
 
 from casing.parallel_drive import NonPhysicalInertiaWarning, ParallelDriveArm  # noqa: E402
 

@@ -1,5 +1,5 @@
 """The 3-DOF parallel-drive arm (SPEC Part 2, issue 5) against the
-independent reference in ``reference_arm.py`` and the paper's equations.
+independent reference in ``reference/parallel_drive.py`` and the paper's equations.
 
 Expected values come from the reference, from finite differences, or from
 the paper's formulas transcribed here, never from the package itself.
@@ -16,9 +16,9 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-import reference_arm as ref
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from reference import parallel_drive as ref
 
 import casing
 from casing.parallel_drive import (
@@ -115,7 +115,7 @@ def test_mdot_minus_2c_is_skew_symmetric(dof: int, seed: int) -> None:
 @SETTINGS
 @given(seeds)
 def test_inverse_dynamics_is_euler_lagrange_of_the_energies(dof: int, seed: int) -> None:
-    # Finite differences of T and P (reference_arm.euler_lagrange): errors
+    # Finite differences of T and P (reference.parallel_drive.euler_lagrange): errors
     # ~1e-10 of the torque scale (truncation) and ~1e-11 (rounding).
     arm, table, i1a = random_arm(seed, dof)
     q, qd, qdd = states(seed, n=12, dof=dof)

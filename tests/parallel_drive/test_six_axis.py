@@ -1,5 +1,5 @@
 """The six-axis parallel-drive arm (issue 6) against the independent
-reference in ``reference_arm.py`` and the paper's section 4 and appendix.
+reference in ``reference/parallel_drive.py`` and the paper's section 4 and appendix.
 
 The paper's angles are θ = (q1, q2, π − q3, q4, q5, q6) (SPEC Part 2's
 substitution; docs/parallel_drive.md). A quadratic form in θ̇ becomes one in
@@ -15,9 +15,9 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-import reference_arm as ref
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from reference import parallel_drive as ref
 
 import casing
 from casing.parallel_drive import (

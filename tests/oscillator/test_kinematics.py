@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import reference as ref
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from reference import oscillator as ref
 from strategies import assert_close_normwise, floats, geometries, poses
 
 import casing

@@ -8,9 +8,9 @@ import textwrap
 
 import numpy as np
 import pytest
-import reference as ref
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from reference import oscillator as ref
 from strategies import geometries
 
 import casing

@@ -19,7 +19,7 @@ from casing.report.summary import PART_KEYS, POSE_KEYS, SUMMARY_KEYS
 xr = pytest.importorskip("xarray")
 mpimg = pytest.importorskip("matplotlib.image")
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]  # the repository
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 # a small workspace: 3 × 5 × 5 × 7 poses; flags as typed, and the same axes in SI units
