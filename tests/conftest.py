@@ -1,4 +1,10 @@
-"""Shared test configuration: a deterministic hypothesis profile for CI."""
+"""Shared test configuration: the one hypothesis profile registration.
+
+``HYPOTHESIS_PROFILE`` selects the profile, "ci" by default: deterministic
+(derandomize), no deadline, the blob printed on failure, too_slow suppressed.
+"dev" draws fresh examples each run. Tests set only ``max_examples`` with
+``@settings(...)`` and inherit the rest from the loaded profile.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Hypothesis strategies for geometries and poses, and comparison helpers."""
+"""Hypothesis strategies: oscillator geometries and poses, floats, and seeds for the arms."""
 
 from __future__ import annotations
 
@@ -7,6 +7,10 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import casing
+
+# Seeds for numpy's default_rng: the arm tests draw their link tables and joint
+# states from them (helpers.random_arm, helpers.states).
+seeds = st.integers(0, 2**32 - 1)
 
 
 def floats(lo: float, hi: float) -> st.SearchStrategy[float]:
@@ -37,23 +41,3 @@ def poses(draw: st.DrawFn, n: int = 8) -> np.ndarray:
     tilt = draw(hnp.arrays(np.float64, (n, 2), elements=floats(-0.4, 0.4)))
     yaw = draw(hnp.arrays(np.float64, (n,), elements=floats(-3.1, 3.1)))
     return np.column_stack([z, tilt, yaw])
-
-
-def geometry_arrays(geo: casing.Geometry) -> tuple[np.ndarray, ...]:
-    return geo.base, geo.platform, geo.stroke, geo.max_rate
-
-
-def assert_close_normwise(actual, desired, rtol, what=""):
-    """max|actual - desired| <= rtol * max|desired| for each trailing matrix.
-
-    An elementwise relative tolerance is meaningless for entries that vanish
-    by symmetry (about 1e-17 in one implementation and exactly 0 in the
-    other), so each matrix is compared against its own largest entry.
-    """
-    actual = np.asarray(actual)
-    desired = np.asarray(desired)
-    assert actual.shape == desired.shape, (what, actual.shape, desired.shape)
-    scale = np.max(np.abs(desired), axis=(-2, -1))
-    err = np.max(np.abs(actual - desired), axis=(-2, -1))
-    worst = float(np.max(err / scale)) if err.size else 0.0
-    assert np.all(err <= rtol * scale), f"{what}: relative error {worst:.3e} > {rtol}"

@@ -8,6 +8,7 @@ import textwrap
 
 import numpy as np
 import pytest
+from helpers import call, coincident_actuators, well_conditioned
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
@@ -40,8 +41,7 @@ def test_grid_matches_reference(geo, constraint, over):
     # Compare only where the reference is well conditioned (see test_measures);
     # the normalised values depend on min and max over the whole grid, so the
     # whole grid must qualify.
-    j = ref.jacobians(geo.base, geo.platform, grid_poses(SMALL), constraint)["J_omega"]
-    assume(np.all(np.isfinite(j)) and np.all(np.linalg.cond(j) < 1e6))
+    assume(well_conditioned(geo, grid_poses(SMALL), constraint))
     g = casing.manipulability_grid(geo, **SMALL, constraint=constraint, normalize_over=over)
     want = ref.manipulability_grid(
         geo.base,
@@ -161,10 +161,7 @@ def test_results_do_not_depend_on_threads_or_chunks():
 
 
 def test_singular_grid_is_nan_never_inf():
-    base, platform = GEO.base.copy(), GEO.platform.copy()
-    base[3], platform[3] = base[0], platform[0]
-    geo = casing.Geometry(base, platform, GEO.stroke, GEO.max_rate)
-    g = casing.manipulability_grid(geo, **SMALL)
+    g = casing.manipulability_grid(coincident_actuators(), **SMALL)
     assert g.singular.all()
     for key, v in all_arrays(g).items():
         if v.dtype == np.float64 and key != "lengths":
@@ -291,9 +288,5 @@ BAD = {
 def test_bad_grid_input(case):
     kwargs, exc, match = BAD[case]
     args = {**SMALL, **kwargs}
-    try:
-        with pytest.raises(exc, match=match):
-            casing.manipulability_grid(GEO, **args)
-    except BaseException as e:  # a Rust panic must never reach Python
-        assert type(e).__name__ != "PanicException"
-        raise
+    with pytest.raises(exc, match=match):
+        call(casing.manipulability_grid, GEO, **args)  # a Rust panic fails the test

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import call
 
 import casing
 
@@ -15,16 +16,6 @@ GEO = casing.Geometry.default()
 POSES = np.array(
     [[0.8, 0.0, 0.0, 0.0], [0.7, 0.05, -0.03, 0.1], [0.9, -0.1, 0.08, -0.2], [0.65, 0, 0, 0.2]]
 )
-
-
-def call(fn, *args, **kwargs):
-    """Calls fn, turning a Rust panic into a test failure."""
-    try:
-        return fn(*args, **kwargs)
-    except BaseException as exc:
-        if type(exc).__name__ == "PanicException":
-            pytest.fail(f"Rust panic reached Python: {exc}")
-        raise
 
 
 FUNCS = {

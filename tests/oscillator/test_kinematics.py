@@ -4,19 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import assert_close_normwise, coincident_actuators, well_conditioned
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
-from strategies import assert_close_normwise, floats, geometries, poses
+from strategies import floats, geometries, poses
 
 import casing
-
-
-def well_conditioned(geo, p, constraint="exact", limit=1e6):
-    jac = ref.jacobians(geo.base, geo.platform, p, constraint)
-    j = jac["J_omega"]
-    return bool(np.all(np.isfinite(j)) and np.all(np.linalg.cond(j) < limit))
-
 
 # --------------------------------------------------------------- rotation
 
@@ -211,11 +205,7 @@ def test_models_differ_by_a_few_percent_when_tilted():
 def test_singular_pose_gives_nan_and_flag():
     # Two actuators with the same base and platform points: identical rows of
     # J_b, so J_omega is singular at every pose.
-    g = casing.Geometry.default()
-    base = g.base.copy()
-    platform = g.platform.copy()
-    base[3], platform[3] = base[0], platform[0]
-    geo = casing.Geometry(base, platform, g.stroke, g.max_rate)
+    geo = coincident_actuators()
     jac = casing.jacobians(geo, [[0.8, 0.0, 0.0, 0.0], [0.9, 0.05, 0.02, 0.1]])
     assert jac.singular.all()
     for key in ("J_v", "J_T", "J_R"):

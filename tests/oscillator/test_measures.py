@@ -6,18 +6,13 @@ import math
 
 import numpy as np
 import pytest
+from helpers import coincident_actuators, well_conditioned
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
 from strategies import geometries, poses
 
 import casing
-
-
-def well_conditioned(geo, p, constraint, limit=1e6):
-    j = ref.jacobians(geo.base, geo.platform, p, constraint)["J_omega"]
-    return bool(np.all(np.isfinite(j)) and np.all(np.linalg.cond(j) < limit))
-
 
 # Tolerances. J_v agrees with the reference to ~1e-10 relative where
 # cond(J_omega) < 1e6 (test_kinematics), and the SVDs are backward stable, so
@@ -110,10 +105,7 @@ def test_unit_ball_volume_reference_matches_gamma():
 
 
 def test_singular_pose_measures_are_nan_never_inf():
-    g = casing.Geometry.default()
-    base, platform = g.base.copy(), g.platform.copy()
-    base[3], platform[3] = base[0], platform[0]
-    geo = casing.Geometry(base, platform, g.stroke, g.max_rate)
+    geo = coincident_actuators()
     m = casing.manipulability(geo, [[0.8, 0, 0, 0], [0.7, 0.1, 0.0, 0.1]])
     assert m.singular.all()
     for part in (m.trans, m.rot):

@@ -16,9 +16,11 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
+from helpers import paper_eq7, random_arm, states
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference import parallel_drive as ref
+from strategies import seeds
 
 import casing
 from casing.parallel_drive import (
@@ -30,9 +32,7 @@ from casing.parallel_drive import (
     SixAxisArm,
 )
 
-SETTINGS = settings(deadline=None, derandomize=True, print_blob=True, max_examples=40)
 G = STANDARD_GRAVITY
-seeds = st.integers(0, 2**32 - 1)
 
 
 def table1() -> ParallelDriveArm:
@@ -44,30 +44,14 @@ ARMS = {3: ParallelDriveArm, 6: SixAxisArm}
 both_arms = pytest.mark.parametrize("dof", [3, 6])
 
 
-def random_arm(seed: int, dof: int = 3) -> tuple[ParallelDriveArm, np.ndarray, float]:
-    """A random physical arm (no warning), its table and I1a."""
-    rng = np.random.default_rng(seed)
-    table = ref.random_table(rng, 4 if dof == 3 else 7)
-    i1a = float(rng.uniform(0.1, 3.0))
-    return ARMS[dof].from_table(table, I1a=i1a), table, i1a
-
-
-def states(seed: int, n: int = 64, dof: int = 3) -> tuple[np.ndarray, ...]:
-    rng = np.random.default_rng(seed + 1)
-    q = rng.uniform(-np.pi, np.pi, (n, dof))
-    qd = rng.uniform(-3.0, 3.0, (n, dof))
-    qdd = rng.uniform(-10.0, 10.0, (n, dof))
-    return q, qd, qdd
-
-
 # ------------------------------------------------------------ both arms against the reference
 
 
 @both_arms
-@SETTINGS
+@settings(max_examples=40)
 @given(seeds)
 def test_dynamics_match_the_reference(dof: int, seed: int) -> None:
-    arm, table, i1a = random_arm(seed, dof)
+    arm, table, i1a = random_arm(seed, ARMS[dof])
     q, qd, qdd = states(seed, dof=dof)
     d_ref = ref.mass_matrix(table, i1a, q)
     scale = np.abs(d_ref).max()
@@ -87,22 +71,22 @@ def test_dynamics_match_the_reference(dof: int, seed: int) -> None:
 
 
 @both_arms
-@SETTINGS
+@settings(max_examples=40)
 @given(seeds)
 def test_mass_matrix_is_symmetric_positive_definite(dof: int, seed: int) -> None:
-    arm, _, _ = random_arm(seed, dof)
+    arm, _, _ = random_arm(seed, ARMS[dof])
     d = arm.mass_matrix(states(seed, dof=dof)[0])
     np.testing.assert_array_equal(d, np.swapaxes(d, -1, -2))
     assert np.linalg.eigvalsh(d).min() > 0
 
 
 @both_arms
-@SETTINGS
+@settings(max_examples=40)
 @given(seeds)
 def test_mdot_minus_2c_is_skew_symmetric(dof: int, seed: int) -> None:
     # Ḋ by central differences along q̇ with step h = 1e-6: truncation
     # ~h²|D'''||q̇|³ ≈ 1e-11·|D|, rounding ~ε|D|/h ≈ 2e-10·|D|.
-    arm, _, _ = random_arm(seed, dof)
+    arm, _, _ = random_arm(seed, ARMS[dof])
     q, qd, _ = states(seed, dof=dof)
     h = 1e-6
     ddot = (arm.mass_matrix(q + h * qd) - arm.mass_matrix(q - h * qd)) / (2 * h)
@@ -112,12 +96,12 @@ def test_mdot_minus_2c_is_skew_symmetric(dof: int, seed: int) -> None:
 
 
 @both_arms
-@SETTINGS
+@settings(max_examples=40)
 @given(seeds)
 def test_inverse_dynamics_is_euler_lagrange_of_the_energies(dof: int, seed: int) -> None:
     # Finite differences of T and P (reference.parallel_drive.euler_lagrange): errors
     # ~1e-10 of the torque scale (truncation) and ~1e-11 (rounding).
-    arm, table, i1a = random_arm(seed, dof)
+    arm, table, i1a = random_arm(seed, ARMS[dof])
     q, qd, qdd = states(seed, n=12, dof=dof)
     tau_fd = ref.euler_lagrange(table, i1a, G, q, qd, qdd)
     scale = np.abs(ref.mass_matrix(table, i1a, q)).max() * (10.0 + dof * 9.0) + 1.0
@@ -144,20 +128,7 @@ def paper_d11(table: np.ndarray, i1a: float, q2: np.ndarray, theta3: np.ndarray)
     )
 
 
-def paper_potential(table: np.ndarray, q2: np.ndarray, theta3: np.ndarray) -> np.ndarray:
-    """Eq. (7) as printed, in the paper's θ3."""
-    (_, _, _, m2, rho2, a2), (_, _, _, m3, rho3, a3) = table[0], table[1]
-    (_, _, _, m4, rho4, _), (_, _, _, m5, rho5, _) = table[2], table[3]
-    c2, s3 = np.cos(q2), np.sin(theta3)
-    return (
-        m2 * G * rho2 * c2
-        + m3 * G * rho3 * s3
-        + m4 * G * (a3 * s3 + rho4 * c2)
-        + m5 * G * (a2 * c2 - rho5 * s3)
-    )
-
-
-@SETTINGS
+@settings(max_examples=40)
 @given(seeds)
 def test_eq10_eq7_and_d23_hold_with_the_papers_theta3(seed: int) -> None:
     # SPEC: the paper's θ3 is π − q3. Under it (10) and (7) hold as
@@ -175,7 +146,7 @@ def test_eq10_eq7_and_d23_hold_with_the_papers_theta3(seed: int) -> None:
     np.testing.assert_allclose(d[:, 1, 2], -a * np.sin(q[:, 1] - theta3), atol=1e-12 * scale)
     np.testing.assert_allclose(d[:, 1, 2], a * np.sin(q[:, 1] + q[:, 2]), atol=1e-12 * scale)
     np.testing.assert_array_equal(d[:, 0, 1:], 0.0)
-    p = paper_potential(table, q[:, 1], theta3)
+    p = paper_eq7(table, G, q[:, 1], theta3)
     np.testing.assert_allclose(arm.potential_energy(q), p, atol=1e-12 * (np.abs(p).max() + 1))
 
 
@@ -258,7 +229,7 @@ def test_table1_residuals() -> None:
 # ------------------------------------------------------------ balance
 
 
-@SETTINGS
+@settings(max_examples=40)
 @given(seeds, st.floats(-0.4, 0.4), st.booleans())
 def test_balance_removes_coupling_and_gravity(seed: int, rho: float, keep_rho4: bool) -> None:
     arm, _, _ = random_arm(seed)
@@ -469,7 +440,7 @@ def test_recycled_input_buffers_never_leak_between_calls() -> None:
     # The binding reuses input buffers across calls; sizes, layouts and arms
     # change here between calls, and every result must be the fresh one.
     arm, table, i1a = random_arm(13)
-    six, table6, i1a6 = random_arm(13, dof=6)
+    six, table6, i1a6 = random_arm(13, SixAxisArm)
     for n, dof in [(1000, 3), (10, 3), (1000, 6), (3, 3), (2000, 3), (5, 6)]:
         q, qd, qdd = states(n, n=n, dof=dof)
         model, t, i = (arm, table, i1a) if dof == 3 else (six, table6, i1a6)

@@ -15,9 +15,11 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
+from helpers import paper_eq7, random_arm, states
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference import parallel_drive as ref
+from strategies import seeds
 
 import casing
 from casing.parallel_drive import (
@@ -27,28 +29,10 @@ from casing.parallel_drive import (
     SixAxisArm,
 )
 
-SETTINGS = settings(deadline=None, derandomize=True, print_blob=True, max_examples=25)
 G = STANDARD_GRAVITY
 SIGN = np.diag([1.0, 1.0, -1.0, 1.0, 1.0, 1.0])
-seeds = st.integers(0, 2**32 - 1)
 # Designed arms need large axial moments; they need not be rigid bodies.
 designed_ok = pytest.mark.filterwarnings("ignore::casing.parallel_drive.NonPhysicalInertiaWarning")
-
-
-def random_arm(seed: int) -> tuple[SixAxisArm, np.ndarray, float]:
-    rng = np.random.default_rng(seed)
-    table = ref.random_table(rng, 7)
-    i1a = float(rng.uniform(0.1, 3.0))
-    return SixAxisArm.from_table(table, I1a=i1a), table, i1a
-
-
-def states(seed: int, n: int = 48) -> tuple[np.ndarray, ...]:
-    rng = np.random.default_rng(seed + 1)
-    return (
-        rng.uniform(-np.pi, np.pi, (n, 6)),
-        rng.uniform(-3.0, 3.0, (n, 6)),
-        rng.uniform(-10.0, 10.0, (n, 6)),
-    )
 
 
 def designed_table(seed: int) -> tuple[np.ndarray, float]:
@@ -139,7 +123,7 @@ def test_a_massless_wrist_leaves_the_3dof_arm() -> None:
     table[4:, :4] = 0.0
     six = SixAxisArm.from_table(table, I1a=1.3)
     arm = ParallelDriveArm.from_table(table[:4], I1a=1.3)
-    q, qd, qdd = states(21)
+    q, qd, qdd = states(21, n=48, dof=6)
     scale = np.abs(arm.mass_matrix(q[:, :3])).max()
     np.testing.assert_allclose(
         six.mass_matrix(q)[:, :3, :3], arm.mass_matrix(q[:, :3]), atol=1e-13 * scale
@@ -161,7 +145,7 @@ def test_designed_arm_has_a_constant_diagonal_and_no_gravity(seed: int) -> None:
     arm = SixAxisArm.from_table(table, I1a=i1a)
     for name, value in arm.design_residuals().items():
         assert abs(value) <= 1e-12 * (1 + np.abs(table).max()) ** 2, name
-    q, _, _ = states(seed, n=2000)
+    q, _, _ = states(seed, n=2000, dof=6)
     d = arm.mass_matrix(q)
     scale = np.abs(d).max()
     diag = np.einsum("sii->si", d)
@@ -178,7 +162,7 @@ def test_designed_arm_has_a_constant_diagonal_and_no_gravity(seed: int) -> None:
 def test_remaining_coupling_is_eq29_with_its_dropped_term(seed: int) -> None:
     table, i1a = designed_table(seed)
     arm = SixAxisArm.from_table(table, I1a=i1a)
-    q, _, _ = states(seed, n=500)
+    q, _, _ = states(seed, n=500, dof=6)
     d = arm.mass_matrix(q)
     scale = np.abs(d).max()
     corrected = SIGN @ eq29(table, i1a, q) @ SIGN
@@ -235,27 +219,26 @@ def paper_potential(t: np.ndarray, q: np.ndarray, a5_sin: bool = True) -> np.nda
     height ``a2 C2 − a5 S3`` (as (28)'s ``−(m6+m7+m8) a5`` on S3 says), so
     ``a5_sin=False`` keeps the printed C3.
     """
-    m2, m3, m4, m5, m6, m7, m8 = t[:, 3]
-    rho2, rho3, rho4, rho5, rho6, rho7, rho8 = t[:, 4]
-    a2, a3, _, a5, a6, a7, _ = t[:, 5]
+    m6, m7, m8 = t[4:, 3]
+    rho6, rho7, rho8 = t[4:, 4]
+    a2, _, _, a5, a6, a7, _ = t[:, 5]
     theta3 = np.pi - q[:, 2]
     c2, s3 = np.cos(q[:, 1]), np.sin(theta3)
     s43, c5 = np.sin(q[:, 3] - theta3), np.cos(q[:, 4])
     end5 = a2 * c2 - a5 * (s3 if a5_sin else np.cos(theta3))
-    p7 = m2 * rho2 * c2 + m3 * rho3 * s3 + m4 * (a3 * s3 + rho4 * c2) + m5 * (a2 * c2 - rho5 * s3)
     a2_ = (
         m6 * (end5 + rho6 * s43)
         + m7 * (end5 + a6 * s43 + rho7 * c5 * s43)
         + m8 * (end5 + a6 * s43 + a7 * c5 * s43 + rho8 * c5 * s43)
     )
-    return G * (p7 + a2_)
+    return paper_eq7(t, G, q[:, 1], theta3) + G * a2_
 
 
-@SETTINGS
+@settings(max_examples=25)
 @given(seeds)
 def test_potential_energy_is_eq7_plus_a2(seed: int) -> None:
-    arm, table, _ = random_arm(seed)
-    q, _, _ = states(seed)
+    arm, table, _ = random_arm(seed, SixAxisArm)
+    q, _, _ = states(seed, n=48, dof=6)
     p = arm.potential_energy(q)
     scale = np.abs(p).max() + 1.0
     np.testing.assert_allclose(p, paper_potential(table, q), atol=1e-12 * scale)
@@ -267,16 +250,16 @@ def test_potential_energy_is_eq7_plus_a2(seed: int) -> None:
 # ------------------------------------------------------------ balance
 
 
-@SETTINGS
+@settings(max_examples=25)
 @given(seeds, st.floats(-0.3, 0.3), st.booleans())
 @designed_ok
 def test_balance_solves_23_to_28(seed: int, rho: float, keep_rho4: bool) -> None:
-    arm, _, _ = random_arm(seed)
+    arm, _, _ = random_arm(seed, SixAxisArm)
     b = arm.balance(rho4=rho) if keep_rho4 else arm.balance(rho5=rho)
     r = b.design_residuals()
     for name in ("eq23", "eq24", "eq25", "eq26", "eq27", "eq28"):
         assert abs(r[name]) <= 1e-9, (name, r[name])
-    q, _, _ = states(seed)
+    q, _, _ = states(seed, n=48, dof=6)
     assert np.abs(b.gravity(q)).max() <= 1e-9
     assert (b.rho[2] if keep_rho4 else b.rho[3]) == rho
     m = arm.m
@@ -287,7 +270,7 @@ def test_balance_solves_23_to_28(seed: int, rho: float, keep_rho4: bool) -> None
 
 
 def test_residual_names_and_units() -> None:
-    arm, _, _ = random_arm(3)
+    arm, _, _ = random_arm(3, SixAxisArm)
     r = arm.design_residuals()
     assert list(r) == [f"eq{k}" for k in range(19, 29)] + ["link8_axisymmetric"]
     assert set(r) <= set(RESIDUAL_UNITS)
@@ -297,7 +280,7 @@ def test_residual_names_and_units() -> None:
 
 
 def test_shapes_are_kept() -> None:
-    arm, _, _ = random_arm(4)
+    arm, _, _ = random_arm(4, SixAxisArm)
     assert arm.mass_matrix(np.zeros(6)).shape == (6, 6)
     assert arm.coriolis(np.zeros((1, 6)), np.zeros(6)).shape == (1, 6, 6)
     assert arm.inverse_dynamics(np.zeros((2, 3, 6)), 0, 0).shape == (2, 3, 6)
@@ -314,7 +297,7 @@ def test_shapes_are_kept() -> None:
     ],
 )
 def test_bad_joint_input(call: Callable[[SixAxisArm], object], match: str) -> None:
-    arm, _, _ = random_arm(5)
+    arm, _, _ = random_arm(5, SixAxisArm)
     with pytest.raises(ValueError, match=match):
         call(arm)
 

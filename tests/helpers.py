@@ -1,0 +1,109 @@
+"""Plain helpers shared by the test files (hypothesis strategies are in strategies.py).
+
+Imported by name from any folder under tests/ (``pythonpath = ["tests"]`` in
+pyproject.toml).
+"""
+
+from __future__ import annotations
+
+from typing import TypeVar
+
+import numpy as np
+import pytest
+from reference import oscillator as osc_ref
+from reference import parallel_drive as arm_ref
+
+import casing
+
+# ------------------------------------------------------------ comparisons and calls
+
+
+def assert_close_normwise(actual, desired, rtol, what=""):
+    """max|actual - desired| <= rtol * max|desired| for each trailing matrix.
+
+    An elementwise relative tolerance is meaningless for entries that vanish
+    by symmetry (about 1e-17 in one implementation and exactly 0 in the
+    other), so each matrix is compared against its own largest entry.
+    """
+    actual = np.asarray(actual)
+    desired = np.asarray(desired)
+    assert actual.shape == desired.shape, (what, actual.shape, desired.shape)
+    scale = np.max(np.abs(desired), axis=(-2, -1))
+    err = np.max(np.abs(actual - desired), axis=(-2, -1))
+    worst = float(np.max(err / scale)) if err.size else 0.0
+    assert np.all(err <= rtol * scale), f"{what}: relative error {worst:.3e} > {rtol}"
+
+
+def call(fn, *args, **kwargs):
+    """Calls fn, turning a Rust panic into a test failure."""
+    try:
+        return fn(*args, **kwargs)
+    except BaseException as exc:
+        if type(exc).__name__ == "PanicException":
+            pytest.fail(f"Rust panic reached Python: {exc}")
+        raise
+
+
+# ------------------------------------------------------------ the oscillator
+
+
+def well_conditioned(geo, p, constraint="exact", limit=1e6):
+    """Whether the reference's J_omega is finite with cond < ``limit`` at every pose.
+
+    ``p`` may have any batch shape (a grid's poses too). The package is
+    compared with the reference only there: J_v agrees to ~1e-10 relative
+    where cond(J_omega) < 1e6 (test_kinematics).
+    """
+    j = osc_ref.jacobians(geo.base, geo.platform, p, constraint)["J_omega"]
+    return bool(np.all(np.isfinite(j)) and np.all(np.linalg.cond(j) < limit))
+
+
+def coincident_actuators() -> casing.Geometry:
+    """The default geometry with actuator 4 on actuator 1 (its base and platform points).
+
+    Two identical rows of J_b, so J_omega is singular at every pose.
+    """
+    g = casing.Geometry.default()
+    base, platform = g.base.copy(), g.platform.copy()
+    base[3], platform[3] = base[0], platform[0]
+    return casing.Geometry(base, platform, g.stroke, g.max_rate)
+
+
+# ------------------------------------------------------------ the parallel-drive arms
+
+Arm = TypeVar("Arm", casing.ParallelDriveArm, casing.SixAxisArm)
+
+
+def random_arm(
+    seed: int, arm: type[Arm] = casing.ParallelDriveArm
+) -> tuple[Arm, np.ndarray, float]:
+    """A random physical ``arm`` (no warning), its link table and I1a."""
+    rng = np.random.default_rng(seed)
+    table = arm_ref.random_table(rng, arm.LINKS)
+    i1a = float(rng.uniform(0.1, 3.0))
+    return arm.from_table(table, I1a=i1a), table, i1a
+
+
+def states(seed: int, n: int = 64, dof: int = 3) -> tuple[np.ndarray, ...]:
+    """``n`` random joint states (q, q̇, q̈) of a ``dof``-joint arm."""
+    rng = np.random.default_rng(seed + 1)
+    q = rng.uniform(-np.pi, np.pi, (n, dof))
+    qd = rng.uniform(-3.0, 3.0, (n, dof))
+    qdd = rng.uniform(-10.0, 10.0, (n, dof))
+    return q, qd, qdd
+
+
+def paper_eq7(table: np.ndarray, g: float, q2: np.ndarray, theta3: np.ndarray) -> np.ndarray:
+    """Eq. (7) as printed, in the paper's θ3: the potential energy of links 2 to 5.
+
+    ``table`` rows 0 to 3 are links 2 to 5 (a six-axis table's first four rows).
+    """
+    (_, _, _, m2, rho2, a2), (_, _, _, m3, rho3, a3) = table[0], table[1]
+    (_, _, _, m4, rho4, _), (_, _, _, m5, rho5, _) = table[2], table[3]
+    c2, s3 = np.cos(q2), np.sin(theta3)
+    return (
+        m2 * g * rho2 * c2
+        + m3 * g * rho3 * s3
+        + m4 * g * (a3 * s3 + rho4 * c2)
+        + m5 * g * (a2 * c2 - rho5 * s3)
+    )
