@@ -1,4 +1,4 @@
-"""Kinematics against the NumPy reference, finite differences and SPEC's formulas."""
+"""Kinematics against the NumPy reference, finite differences and the formulas of docs/model.md."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import casing
 
 
 def spec_rotation(roll, pitch, yaw):
-    """SPEC 1.1's matrix, typed entry by entry from the spec."""
+    """The rotation matrix of docs/model.md, typed entry by entry."""
     cr, sr = np.cos(roll), np.sin(roll)
     cp, sp = np.cos(pitch), np.sin(pitch)
     cy, sy = np.cos(yaw), np.sin(yaw)
@@ -165,7 +165,7 @@ def test_exact_model_derivative_on_random_geometries():
 
 
 @given(geometries(), poses(n=4))
-def test_paper_j_omega_rows_are_specs_corrected_formula(geo, p):
+def test_paper_j_omega_rows_are_the_corrected_formula(geo, p):
     jac = casing.jacobians(geo, p, "paper")
     rot = ref.rotation(p[:, 1], p[:, 2], p[:, 3])
     legs, rb, c = ref.legs_from_rotation(geo.base, geo.platform, p[:, 0], rot)

@@ -1,4 +1,4 @@
-"""The 3-DOF parallel-drive arm (SPEC Part 2, issue 5) against the
+"""The 3-DOF parallel-drive arm (docs/parallel_drive.md) against the
 independent reference in ``reference/parallel_drive.py`` and the paper's equations.
 
 Expected values come from the reference, from finite differences, or from
@@ -131,7 +131,7 @@ def paper_d11(table: np.ndarray, i1a: float, q2: np.ndarray, theta3: np.ndarray)
 @settings(max_examples=40)
 @given(seeds)
 def test_eq10_eq7_and_d23_hold_with_the_papers_theta3(seed: int) -> None:
-    # SPEC: the paper's θ3 is π − q3. Under it (10) and (7) hold as
+    # The paper's θ3 is π − q3. Under it (10) and (7) hold as
     # printed, and (8)'s D23 = A S_{2-3} in θ3 is A sin(q2 + q3) in q3
     # (dθ3/dq3 = −1 flips the sign of the off-diagonal).
     arm, table, i1a = random_arm(seed)
@@ -184,7 +184,7 @@ def test_table1_is_the_papers_table() -> None:
 
 
 def test_table1_warns_that_links_2_3_and_4_are_not_rigid_bodies() -> None:
-    # Link 4: I_a = 2.45 > I_t1 + I_t2 = 1.00 (SPEC). Links 2 and 3, moved
+    # Link 4: I_a = 2.45 > I_t1 + I_t2 = 1.00. Links 2 and 3, moved
     # from O to the centre of mass: link 2's I_t2 − m ρ² = 2.62 − 2.88 < 0;
     # link 3's I_a = 0.82 > (0.61 − 0.294) + (0.75 − 0.294) = 0.772.
     with pytest.warns(NonPhysicalInertiaWarning) as record:
@@ -275,7 +275,7 @@ def test_unbalanced_arm_shows_the_coupling_and_a_varying_d11() -> None:
     q, _, _ = states(3, n=2000)
     d = arm.mass_matrix(q)
     np.testing.assert_allclose(d[:, 1, 2], a * np.sin(q[:, 1] + q[:, 2]), atol=1e-12)
-    # D11 = const + c2 s2² + c3 c3² − 2A s2 c3 (SPEC Part 2: eq. (10) in q3):
+    # D11 = const + c2 s2² + c3 c3² − 2A s2 c3 (eq. (10) in q3):
     # fit the four shapes and compare the coefficients with (11), (12), (9).
     s2, c3 = np.sin(q[:, 1]), np.cos(q[:, 2])
     basis = np.stack([np.ones_like(s2), s2**2, c3**2, s2 * c3], axis=1)

@@ -1,8 +1,8 @@
-"""The six-axis parallel-drive arm (issue 6) against the independent
+"""The six-axis parallel-drive arm  against the independent
 reference in ``reference/parallel_drive.py`` and the paper's section 4 and appendix.
 
-The paper's angles are θ = (q1, q2, π − q3, q4, q5, q6) (SPEC Part 2's
-substitution; docs/parallel_drive.md). A quadratic form in θ̇ becomes one in
+The paper's angles are θ = (q1, q2, π − q3, q4, q5, q6) (the substitution of
+docs/parallel_drive.md). A quadratic form in θ̇ becomes one in
 q̇ as ``S D S`` with ``S = diag(1, 1, −1, 1, 1, 1)``. Expected values are
 transcribed from the paper (with the corrections each test names) or come
 from the reference; tolerances as in test_parallel_drive.py (1e-12 of the

@@ -1,4 +1,4 @@
-"""An independent, plain-NumPy implementation of SPEC.md Part 1.
+"""An independent, plain-NumPy implementation of the oscillator's model (docs/model.md).
 
 Written from the specification, deliberately in a different style from the
 Rust core: explicit 6×4 matrices G built from the constraint equations, and
@@ -101,7 +101,7 @@ def g_matrix(c, n, constraint):
 
 
 def jacobians(base, platform, poses, constraint="exact"):
-    """Every Jacobian of SPEC 1.4, by the matrix definitions."""
+    """Every Jacobian, by the matrix definitions."""
     poses = np.asarray(poses, float)
     rot = rotation(poses[..., 1], poses[..., 2], poses[..., 3])
     legs, rb, c = legs_from_rotation(base, platform, poses[..., 0], rot)
@@ -146,7 +146,7 @@ def _inverse_or_nan(a):
 
 
 def unit_ball_volume(k):
-    """C_k of SPEC 1.5 by the double-factorial formulas (not via Gamma)."""
+    """C_k by the double-factorial formulas (not via Gamma)."""
     if k % 2 == 0:
         return (2 * math.pi) ** (k // 2) / math.prod(range(2, k + 1, 2))
     return 2 * (2 * math.pi) ** ((k - 1) // 2) / math.prod(range(1, k + 1, 2))

@@ -1,4 +1,4 @@
-"""An independent reference for the parallel-drive arm, written from SPEC Part 2,
+"""An independent reference for the parallel-drive arm, written from docs/parallel_drive.md,
 the seed paper 000 and the wrist convention of docs/parallel_drive.md, not
 from the Rust code.
 
