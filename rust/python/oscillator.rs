@@ -67,6 +67,26 @@ fn at_poses<T>(r: Result<T>, lead: &[usize]) -> PyResult<T> {
     }])
 }
 
+/// Reads `poses` `(..., 4)`, runs `f` on its rows with the GIL released, on
+/// a pool of `threads`, and returns the leading shape and `f`'s result;
+/// errors are located against `poses`.
+fn over_poses<T: Send>(
+    py: Python<'_>,
+    poses: &PyReadonlyArrayDyn<'_, f64>,
+    threads: Option<Threads>,
+    f: impl FnOnce(&[[f64; 4]]) -> Result<T> + Send,
+) -> PyResult<(Vec<usize>, T)> {
+    let threads = self::threads(threads);
+    let (lead, p) = rows::<[f64; 4]>("poses", poses, threads)?;
+    let result = py.detach(move || {
+        let r = with_threads(threads, || f(&p));
+        give(p);
+        r.and_then(|r| r)
+    });
+    let out = at_poses(result, &lead)?;
+    Ok((lead, out))
+}
+
 /// Checks a geometry; raises `ValueError` naming the field and actuator.
 #[pyfunction]
 fn validate_geometry(geometry_arrays: GeometryArrays<'_>) -> PyResult<()> {
@@ -124,17 +144,10 @@ fn inverse_kinematics<'py>(
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let geo = geometry(&geometry_arrays)?;
-    let threads = self::threads(threads);
-    let (lead, p) = rows::<[f64; 4]>("poses", &poses, threads)?;
-    let result = py.detach(move || {
-        let r = with_threads(threads, || {
-            let mut lengths = zeroed("the lengths", 4 * p.len())?;
-            inverse_kinematics_batch(&geo, &p, &mut lengths, DEFAULT_CHUNK).map(|()| lengths)
-        });
-        give(p);
-        r.and_then(|r| r)
-    });
-    let lengths = at_poses(result, &lead)?;
+    let (lead, lengths) = over_poses(py, &poses, threads, |p| {
+        let mut lengths = zeroed("the lengths", 4 * p.len())?;
+        inverse_kinematics_batch(&geo, p, &mut lengths, DEFAULT_CHUNK).map(|()| lengths)
+    })?;
     array(py, lengths, &with_tail(&lead, &[4]))
 }
 
@@ -168,35 +181,28 @@ fn jacobians<'py>(
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
-    let threads = self::threads(threads);
-    let (lead, p) = rows::<[f64; 4]>("poses", &poses, threads)?;
-    let n = p.len();
-    let result = py.detach(move || {
-        let r = with_threads(threads, || -> Result<JacobianArrays> {
-            let mut f: [Vec<f64>; 8] = Default::default();
-            for (buf, (_, tail)) in f.iter_mut().zip(JACOBIAN_FIELDS) {
-                *buf = zeroed("the Jacobians", n * tail.iter().product::<usize>())?;
-            }
-            let mut singular = zeroed("the singular flags", n)?;
-            let [j_b, g, j_omega, j_v, j_t, j_r, lengths, rcond] = &mut f;
-            let out = JacobianBuffers {
-                j_b,
-                g,
-                j_omega,
-                j_v,
-                j_t,
-                j_r,
-                lengths,
-                rcond,
-                singular: &mut singular,
-            };
-            jacobians_batch(&geo, &p, constraint.0, out, DEFAULT_CHUNK)?;
-            Ok((f, singular))
-        });
-        give(p);
-        r.and_then(|r| r)
-    });
-    let (f, singular) = at_poses(result, &lead)?;
+    let (lead, (f, singular)) = over_poses(py, &poses, threads, |p| -> Result<JacobianArrays> {
+        let n = p.len();
+        let mut f: [Vec<f64>; 8] = Default::default();
+        for (buf, (_, tail)) in f.iter_mut().zip(JACOBIAN_FIELDS) {
+            *buf = zeroed("the Jacobians", n * tail.iter().product::<usize>())?;
+        }
+        let mut singular = zeroed("the singular flags", n)?;
+        let [j_b, g, j_omega, j_v, j_t, j_r, lengths, rcond] = &mut f;
+        let out = JacobianBuffers {
+            j_b,
+            g,
+            j_omega,
+            j_v,
+            j_t,
+            j_r,
+            lengths,
+            rcond,
+            singular: &mut singular,
+        };
+        jacobians_batch(&geo, p, constraint.0, out, DEFAULT_CHUNK)?;
+        Ok((f, singular))
+    })?;
     let d = PyDict::new(py);
     for (v, (name, tail)) in f.into_iter().zip(JACOBIAN_FIELDS) {
         d.set_item(name, array(py, v, &with_tail(&lead, tail))?)?;
@@ -227,38 +233,31 @@ fn manipulability<'py>(
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
-    let threads = self::threads(threads);
-    let (lead, p) = rows::<[f64; 4]>("poses", &poses, threads)?;
-    let n = p.len();
-    let result = py.detach(move || {
-        let r = with_threads(threads, || {
-            let mut lengths = zeroed("the lengths", 4 * n)?;
-            let mut reachable = zeroed("the reachable flags", n)?;
-            let mut singular = zeroed("the singular flags", n)?;
-            let mut parts = [part_arrays(n)?, part_arrays(n)?];
-            let [(ts, tv, ti), (rs, rv, ri)] = &mut parts;
-            let out = MeasureBuffers {
-                lengths: Some(&mut lengths),
-                reachable: Some(&mut reachable),
-                singular: Some(&mut singular),
-                trans: PartBuffers {
-                    singular_values: Some(ts),
-                    volume: Some(tv),
-                    isotropy: Some(ti),
-                },
-                rot: PartBuffers {
-                    singular_values: Some(rs),
-                    volume: Some(rv),
-                    isotropy: Some(ri),
-                },
-            };
-            sweep(&geo, &PoseList(&p), constraint.0, 0, n, out, DEFAULT_CHUNK)?;
-            Ok((lengths, reachable, singular, parts))
-        });
-        give(p);
-        r.and_then(|r| r)
-    });
-    let (lengths, reachable, singular, parts) = at_poses(result, &lead)?;
+    let (lead, (lengths, reachable, singular, parts)) = over_poses(py, &poses, threads, |p| {
+        let n = p.len();
+        let mut lengths = zeroed("the lengths", 4 * n)?;
+        let mut reachable = zeroed("the reachable flags", n)?;
+        let mut singular = zeroed("the singular flags", n)?;
+        let mut parts = [part_arrays(n)?, part_arrays(n)?];
+        let [(ts, tv, ti), (rs, rv, ri)] = &mut parts;
+        let out = MeasureBuffers {
+            lengths: Some(&mut lengths),
+            reachable: Some(&mut reachable),
+            singular: Some(&mut singular),
+            trans: PartBuffers {
+                singular_values: Some(ts),
+                volume: Some(tv),
+                isotropy: Some(ti),
+            },
+            rot: PartBuffers {
+                singular_values: Some(rs),
+                volume: Some(rv),
+                isotropy: Some(ri),
+            },
+        };
+        sweep(&geo, &PoseList(p), constraint.0, 0, n, out, DEFAULT_CHUNK)?;
+        Ok((lengths, reachable, singular, parts))
+    })?;
     let d = PyDict::new(py);
     d.set_item("lengths", array(py, lengths, &with_tail(&lead, &[4]))?)?;
     d.set_item("reachable", array(py, reachable, &lead)?)?;
