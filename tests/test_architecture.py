@@ -175,9 +175,7 @@ def test_core_files_use_each_other_without_a_cycle():
     graph = rust_graph()
     # mod.rs files re-export their children; edges into a folder's mod.rs
     # from its own children are the only back-edges allowed.
-    pruned = {
-        m: {u for u in uses if not m.startswith(u + "::")} for m, uses in graph.items() if m
-    }
+    pruned = {m: {u for u in uses if not m.startswith(u + "::")} for m, uses in graph.items() if m}
     assert find_cycle(pruned) is None, find_cycle(pruned)
     # The graph is not empty: the check reads what it should.
     assert "oscillator::fields" in graph["oscillator::normalize"]

@@ -69,7 +69,7 @@ impl Geometry {
     }
 
     /// The representative default geometry (docs/model.md), sized for casings of about
-    /// 1.5–2 m. Its default workspace is [`DEFAULT_WORKSPACE`].
+    /// 1.5–2 m. Its default workspace is [`DEFAULT_AXES`].
     pub fn default_oscillator() -> Self {
         Self {
             base: [
