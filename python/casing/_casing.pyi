@@ -7,13 +7,17 @@ grid field names are checked here, once, with one message each.
 """
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 _F64 = NDArray[np.float64]
 _GeometryArrays = tuple[_F64, _F64, _F64, _F64]
+_Constraint = Literal["exact", "paper"]
+_Part = Literal["trans", "rot"]
+_NormalizeOver = Literal["reachable", "all"]
+_Quantity = Literal["mass_matrix", "coriolis", "gravity", "potential_energy", "inverse_dynamics"]
 
 __all__ = [
     "__version__",
@@ -71,30 +75,30 @@ def inverse_kinematics(
 def jacobians(
     geometry_arrays: _GeometryArrays,
     poses: _F64,
-    constraint: str = ...,
+    constraint: _Constraint = ...,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def manipulability(
     geometry_arrays: _GeometryArrays,
     poses: _F64,
-    constraint: str = ...,
+    constraint: _Constraint = ...,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def ellipsoid(
     geometry_arrays: _GeometryArrays,
     pose: _F64,
-    part: str = ...,
-    constraint: str = ...,
+    part: _Part = ...,
+    constraint: _Constraint = ...,
 ) -> dict[str, Any]: ...
-def grid_bytes_per_pose(fields: Sequence[str], normalize_over: str = ...) -> int: ...
+def grid_bytes_per_pose(fields: Sequence[str], normalize_over: _NormalizeOver = ...) -> int: ...
 def manipulability_grid(
     geometry_arrays: _GeometryArrays,
     z: _F64,
     roll: _F64,
     pitch: _F64,
     yaw: _F64,
-    constraint: str = ...,
-    normalize_over: str = ...,
+    constraint: _Constraint = ...,
+    normalize_over: _NormalizeOver = ...,
     fields: Sequence[str] | None = None,
     threads: int | None = None,
     chunk: int | None = None,
@@ -118,7 +122,7 @@ def arm_dynamics(
     table: _F64,
     i1a: float,
     g: float,
-    quantity: str,
+    quantity: _Quantity,
     q: _F64,
     qd: _F64 | None = None,
     qdd: _F64 | None = None,
