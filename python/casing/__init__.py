@@ -9,12 +9,12 @@ docs/parallel_drive.md.
 from __future__ import annotations
 
 from casing import _casing, parallel_drive
+from casing._memory import available_memory
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.grid import (
     FIELDS,
     ManipulabilityGrid,
     PartGrid,
-    available_memory,
     default_axes,
     grid_bytes_per_pose,
     manipulability_grid,
@@ -38,6 +38,7 @@ from casing.parallel_drive import ParallelDriveArm, SixAxisArm
 
 __all__ = [
     "FIELDS",
+    "MAX_THREADS",
     "NEUTRAL_POSE",
     "ParallelDriveArm",
     "SINGULAR_RCOND",
@@ -63,3 +64,8 @@ __all__ = [
 ]
 
 __version__: str = _casing.__version__
+
+#: The most worker threads ``threads=`` may ask for (a larger count is a
+#: ValueError naming ``threads``); pools of at most four sizes are kept
+#: between calls (defined in the Rust core).
+MAX_THREADS: int = _casing.MAX_THREADS

@@ -23,11 +23,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real
+from casing._arrays import as_real, short_repr
 
 #: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)``, the middle
 #: of the default workspace (defined in the Rust core).
 NEUTRAL_POSE: tuple[float, float, float, float] = _casing.NEUTRAL_POSE
+
+#: The largest geometry file :meth:`Geometry.from_file` reads (bytes); a
+#: geometry file is well under a kilobyte.
+MAX_FILE_BYTES = 1 << 20
 
 _SHAPES = {"base": (4, 3), "platform": (4, 3), "stroke": (4, 2), "max_rate": (4,)}
 
@@ -128,42 +132,78 @@ class Geometry:
 
     @classmethod
     def from_toml(cls, text: str, *, source: str = "<string>") -> Geometry:
-        """Parses TOML text; errors name ``source`` and the offending key."""
+        """Parses TOML text; errors name ``source`` and the offending key.
+
+        Raises
+        ------
+        ValueError
+            If the text is not valid TOML (nested too deeply included), or a
+            key is missing or wrong; the message names the key, e.g.
+            ``actuator[2].stroke``.
+        TypeError
+            If ``text`` is not a ``str``.
+        """
+        if not isinstance(text, str):
+            raise TypeError(f"text must be a str of TOML, got {type(text).__name__}")
         try:
             doc = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
+        except RecursionError:
+            raise ValueError(f"{source}: not valid TOML: nested too deeply") from None
+        except ValueError as exc:  # TOMLDecodeError, or an integer too long to read
             raise ValueError(f"{source}: not valid TOML: {exc}") from None
         return cls._from_mapping(doc, source)
 
     @classmethod
     def from_file(cls, path: str | os.PathLike[str]) -> Geometry:
-        """Reads a TOML geometry file (see the module docs).
+        """Reads a TOML geometry file (see the module docs) of at most
+        :data:`MAX_FILE_BYTES`.
 
         Raises
         ------
         ValueError
-            If the file is not valid TOML, or a key is missing or wrong; the
-            message names the file and the key, e.g. ``actuator[2].stroke``.
+            If the file is larger than ``MAX_FILE_BYTES``, not UTF-8, not
+            valid TOML, or a key is missing or wrong; the message names the
+            file and the key, e.g. ``actuator[2].stroke``.
+        TypeError
+            If ``path`` is not a path.
         OSError
             If the file cannot be read.
         """
+        if not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
         p = Path(path)
-        return cls.from_toml(p.read_text(encoding="utf-8"), source=str(p))
+        with p.open("rb") as f:
+            data = f.read(MAX_FILE_BYTES + 1)
+        if len(data) > MAX_FILE_BYTES:
+            raise ValueError(f"{p}: larger than {MAX_FILE_BYTES} bytes; not a geometry file")
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise ValueError(f"{p}: not UTF-8 text: {exc}") from None
+        return cls.from_toml(text, source=str(p))
 
     @classmethod
     def _from_mapping(cls, doc: dict[str, Any], source: str) -> Geometry:
         unknown = sorted(set(doc) - {"actuator"})
         if unknown:
-            raise ValueError(f"{source}: unknown key {unknown[0]!r} (expected [[actuator]] tables)")
+            raise ValueError(
+                f"{source}: unknown key {unknown[0][:60]!r} (expected [[actuator]] tables)"
+            )
         acts = doc.get("actuator")
         if not isinstance(acts, list) or len(acts) != 4:
             n = len(acts) if isinstance(acts, list) else 0
             raise ValueError(f"{source}: actuator: expected 4 [[actuator]] tables, got {n}")
         fields: dict[str, list[Any]] = {k: [] for k in _SHAPES}
         for i, act in enumerate(acts):
+            if not isinstance(act, dict):
+                raise ValueError(
+                    f"{source}: actuator[{i}]: expected an [[actuator]] table, got {short_repr(act)}"
+                )
             extra = sorted(set(act) - {"name", *_SHAPES})
             if extra:
-                raise ValueError(f"{source}: actuator[{i}].{extra[0]}: unknown key")
+                raise ValueError(f"{source}: actuator[{i}].{extra[0][:60]}: unknown key")
+            if not isinstance(act.get("name", ""), str):
+                raise ValueError(f"{source}: actuator[{i}].name: expected a string")
             for key, n in (("base", 3), ("platform", 3), ("stroke", 2), ("max_rate", 0)):
                 where = f"{source}: actuator[{i}].{key}"
                 if key not in act:
@@ -178,13 +218,16 @@ class Geometry:
 def _number_list(where: str, value: object, n: int) -> Any:
     def number(v: object) -> float:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ValueError(f"{where}: expected a number, got {v!r}")
-        return float(v)
+            raise ValueError(f"{where}: expected a number, got {short_repr(v)}")
+        try:
+            return float(v)
+        except OverflowError:
+            raise ValueError(f"{where}: {short_repr(v)} is too large for a float") from None
 
     if n == 0:
         return number(value)
     if not isinstance(value, list) or len(value) != n:
-        raise ValueError(f"{where}: expected a list of {n} numbers, got {value!r}")
+        raise ValueError(f"{where}: expected a list of {n} numbers, got {short_repr(value)}")
     return [number(v) for v in value]
 
 

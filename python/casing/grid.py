@@ -36,7 +36,6 @@ fields you need (``fields=``); a grid whose outputs would not fit in
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
@@ -45,7 +44,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real
+from casing._arrays import as_real, short_repr
+from casing._memory import available_memory
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint
 
@@ -77,21 +77,6 @@ def default_axes() -> dict[str, NDArray[np.float64]]:
     (9 points), roll and pitch in [−10°, 10°] (21 points), yaw in
     [−15°, 15°] (31 points); angles in radians."""
     return {name: axis_values(start, stop, n, unit) for name, start, stop, n, unit in DEFAULT_AXES}
-
-
-def available_memory() -> int | None:
-    """Bytes of memory available now (Linux ``MemAvailable``), or None if unknown."""
-    try:
-        with open("/proc/meminfo", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    try:
-        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (ValueError, OSError, AttributeError):
-        return None
 
 
 def grid_bytes_per_pose(
@@ -222,6 +207,25 @@ def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
     return out
 
 
+#: The largest ``max_bytes`` the native module takes; larger limits are
+#: the same as no limit.
+_MAX_BYTES_CAP = 2**128 - 1
+
+
+def _byte_limit(max_bytes: object) -> int | None:
+    """The byte limit of ``max_bytes=`` (see ``manipulability_grid``)."""
+    if isinstance(max_bytes, str) and max_bytes == "available":
+        return available_memory()
+    if max_bytes is None:
+        return None
+    if isinstance(max_bytes, (int, np.integer)) and not isinstance(max_bytes, bool):
+        if max_bytes >= 0:
+            return min(int(max_bytes), _MAX_BYTES_CAP)
+    raise ValueError(
+        f"max_bytes must be a non-negative int, None or 'available', got {short_repr(max_bytes)}"
+    )
+
+
 def manipulability_grid(
     geometry: Geometry,
     *,
@@ -258,7 +262,10 @@ def manipulability_grid(
         Poses per parallel task (default 4096). Results do not depend on it.
     max_bytes : int, None or "available"
         Refuse a grid needing more memory than this; ``"available"`` (default)
-        is the memory available now, None disables the check.
+        is the memory available now (``casing.available_memory``: the least of
+        the system's, the memory cgroup's and the ``RLIMIT_AS`` headroom),
+        None disables the check (an allocation that fails is still a
+        ``MemoryError``).
     progress : callable(done, total), optional
         Called between slabs of about a million poses. Ctrl-C interrupts the
         computation there (``KeyboardInterrupt``); an exception raised by
@@ -273,8 +280,11 @@ def manipulability_grid(
     ValueError
         Bad axes (non-finite, not 1-D, tilt of 90° or more), a zero-length
         actuator at a grid point, an unknown option or field.
+    TypeError
+        ``geometry`` is not a ``Geometry``, ``fields`` not a sequence of
+        names, ``progress`` not callable, or an axis not numeric.
     MemoryError
-        The outputs would not fit in ``max_bytes``.
+        The outputs would not fit in ``max_bytes``, or cannot be allocated.
     """
     geo = check_geometry(geometry)
     defaults = default_axes()
@@ -282,14 +292,7 @@ def manipulability_grid(
         name: _axis(name, defaults[name] if value is None else value)
         for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
     }
-    if max_bytes == "available":
-        limit = available_memory()
-    elif max_bytes is None or (isinstance(max_bytes, (int, np.integer)) and max_bytes >= 0):
-        limit = None if max_bytes is None else int(max_bytes)
-    else:
-        raise ValueError(
-            f"max_bytes must be a non-negative int, None or 'available', got {max_bytes!r}"
-        )
+    limit = _byte_limit(max_bytes)
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")
     d = _casing.manipulability_grid(

@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real
+from casing._arrays import as_real, short_repr
 
 #: Standard gravity (m/s²), the default ``g``.
 STANDARD_GRAVITY: float = _casing.STANDARD_GRAVITY
@@ -71,7 +71,10 @@ class NonPhysicalInertiaWarning(UserWarning):
 def _scalar(name: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:  # an int beyond the float range
+        raise ValueError(f"{name} is too large for a float: {short_repr(value)}") from None
 
 
 def _broadcast(**arrays: ArrayLike) -> list[_F64]:

@@ -61,6 +61,9 @@ pub enum Error {
     /// A buffer could not be allocated.
     #[error("cannot allocate {what}: {bytes} bytes")]
     OutOfMemory { what: &'static str, bytes: u128 },
+    /// Worker threads could not be started (out of memory, or of processes).
+    #[error("cannot start {threads} worker threads: {message}")]
+    NoThreads { threads: usize, message: String },
     /// The caller's progress callback asked to stop (Ctrl-C, say).
     #[error("cancelled")]
     Cancelled,

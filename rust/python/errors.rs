@@ -96,11 +96,14 @@ fn describe(err: &Error, shapes: &[ArgShape<'_>]) -> String {
     }
 }
 
-/// `MemoryError` for what cannot be allocated, `ValueError` for the rest.
+/// `MemoryError` for what cannot be allocated (buffers, or the threads'
+/// stacks), `ValueError` for the rest.
 fn to_py(err: Error, shapes: &[ArgShape<'_>]) -> PyErr {
     let msg = describe(&err, shapes);
     match err {
-        Error::TooLarge { .. } | Error::OutOfMemory { .. } => PyMemoryError::new_err(msg),
+        Error::TooLarge { .. } | Error::OutOfMemory { .. } | Error::NoThreads { .. } => {
+            PyMemoryError::new_err(msg)
+        }
         _ => PyValueError::new_err(msg),
     }
 }

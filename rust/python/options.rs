@@ -18,34 +18,59 @@ impl<'a, 'py, T: Choice> FromPyObject<'a, 'py> for Opt<T> {
     fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
         match obj.cast::<PyString>() {
             Ok(s) => Ok(Opt(T::parse(&s.to_cow()?)?)),
-            Err(_) => Err(T::unknown(obj.repr()?.to_string()).into()),
+            Err(_) => Err(T::unknown(short_repr(&obj)).into()),
         }
     }
 }
 
+/// `repr(obj)` for a message, cut to [`REPR_CHARS`] characters; `<type>`
+/// when it has none (an int too long to print, say).
+pub fn short_repr(obj: &Bound<'_, PyAny>) -> String {
+    match obj.repr() {
+        Ok(r) => {
+            let text = r.to_string();
+            if text.chars().count() > REPR_CHARS {
+                let head: String = text.chars().take(REPR_CHARS - 3).collect();
+                format!("{head}...")
+            } else {
+                text
+            }
+        }
+        Err(_) => format!(
+            "<{}>",
+            obj.get_type()
+                .name()
+                .map_or_else(|_| "?".into(), |n| n.to_string())
+        ),
+    }
+}
+
+/// The longest value a message prints.
+const REPR_CHARS: usize = 60;
+
 /// A positive integer argument (a Python `int` or NumPy integer, not a
 /// bool), at most `max`.
 fn count(obj: Borrowed<'_, '_, PyAny>, name: &str, max: usize) -> PyResult<usize> {
-    let bad = || -> PyResult<PyErr> {
+    let bad = || {
         let bound = if max == usize::MAX {
             String::new()
         } else {
             format!(" (at most {max})")
         };
-        Ok(PyValueError::new_err(format!(
+        PyValueError::new_err(format!(
             "{name} must be a positive integer{bound}, got {}",
-            obj.repr()?
-        )))
+            short_repr(&obj)
+        ))
     };
     if obj.is_instance_of::<PyBool>() {
-        return Err(bad()?);
+        return Err(bad());
     }
     let Ok(index) = obj.call_method0("__index__") else {
-        return Err(bad()?);
+        return Err(bad());
     };
     match index.extract::<i128>() {
         Ok(n) if n >= 1 && n <= max as i128 => Ok(n as usize),
-        _ => Err(bad()?),
+        _ => Err(bad()),
     }
 }
 
@@ -77,7 +102,11 @@ pub fn threads(t: Option<Threads>) -> Option<usize> {
     t.map(|Threads(n)| n)
 }
 
-/// `fields=`: a sequence of grid field names (not one string).
+/// The most names `fields=` may hold (repeats included).
+const MAX_FIELD_NAMES: usize = 1024;
+
+/// `fields=`: a sequence of grid field names (not one string), at most
+/// [`MAX_FIELD_NAMES`].
 #[derive(Debug, Clone, Copy)]
 pub struct FieldNames(pub Fields);
 
@@ -92,11 +121,17 @@ impl<'a, 'py> FromPyObject<'a, 'py> for FieldNames {
         let not_names = || {
             PyTypeError::new_err(format!(
                 "fields must be a sequence of field names, got {}",
-                obj.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+                short_repr(&obj)
             ))
         };
         let mut names = Vec::new();
         for item in obj.try_iter().map_err(|_| not_names())? {
+            // An endless iterator is not a list of names.
+            if names.len() == MAX_FIELD_NAMES {
+                return Err(PyValueError::new_err(format!(
+                    "fields must hold at most {MAX_FIELD_NAMES} names"
+                )));
+            }
             let item = item?;
             let name = item.cast::<PyString>().map_err(|_| not_names())?;
             names.push(name.to_cow()?.into_owned());

@@ -124,7 +124,8 @@ fn rotation<'py>(
         }
     }
     let out = py.detach(move || -> Result<Vec<f64>> {
-        let mut out = zeroed("the rotation matrices", 9 * r.len())?;
+        // On the default pool: `zeroed` writes its zeros from the workers.
+        let mut out = with_threads(None, || zeroed("the rotation matrices", 9 * r.len()))??;
         for (((m, &roll), &pitch), &yaw) in out.chunks_exact_mut(9).zip(&r).zip(&p).zip(&y) {
             let rot = rotation_of(&Pose::new(0.0, roll, pitch, yaw).trig());
             m.copy_from_slice(rot.as_flattened());

@@ -1,7 +1,8 @@
 """The ``casing`` command: the parser of every subcommand, and ``main``.
 
 Exit status: 0 on success, 2 on bad arguments or bad input files (with a
-message naming the flag or key), as each subcommand documents otherwise.
+message naming the flag or key), 130 on Ctrl-C, as each subcommand documents
+otherwise.
 """
 
 from __future__ import annotations
@@ -42,6 +43,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as exc:
         print(f"casing {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"casing {args.command}: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:
         # `casing info | head`: the reader left; say nothing more.
         devnull = os.open(os.devnull, os.O_WRONLY)

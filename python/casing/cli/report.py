@@ -2,24 +2,41 @@
 
 Angles on the command line are degrees, z is metres; an axis is
 ``START:STOP:COUNT`` or a single value (``--pitch 0``). A negative value may
-follow its flag directly (``--roll -10:10:41``). Exit status 0 on success, 2 on
-a bad flag or geometry file (the message names the flag or the TOML key), 1
-if the optional dependencies are missing, 130 on Ctrl-C.
+follow its flag directly (``--roll -10:10:41``).
+
+Exit status 0 on success; 2 on a bad flag or geometry file (the message names
+the flag or the TOML key), on a workspace whose report would not fit in the
+memory available (checked from the counts before anything is allocated; the
+message names the flags to give fewer values) and on ``--threads`` beyond
+``casing.MAX_THREADS``; 1 if the optional dependencies are missing; 130 on
+Ctrl-C. The first Ctrl-C ends the command at once in any stage: the staging
+folder is removed and the output folder is left as it was (see
+``casing.report.atomic``); during the final moves of the files (milliseconds)
+it is held until they are done, and the new report is then whole.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
+import os
+import signal
 import sys
+import threading
+from collections.abc import Iterator
 from pathlib import Path
+from types import FrameType
 from typing import Any
+
+from casing import MAX_THREADS
 
 from casing.cli.geometry import GEOMETRY_HELP, load_geometry
 from casing.cli.usage import UsageError
 from casing.grid import NORMALIZE_OVER
 from casing.kinematics import CONSTRAINTS
 from casing.report import REQUIRES, GridError, write_report
+from casing.report.atomic import discard_all
 from casing.report.progress import ProgressBar
 from casing.report.workspace import DEFAULT_FLAGS, Workspace
 
@@ -66,7 +83,12 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--out", metavar="DIR", default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})"
     )
-    p.add_argument("--threads", metavar="N", type=int, help="worker threads (default: all cores)")
+    p.add_argument(
+        "--threads",
+        metavar="N",
+        type=int,
+        help=f"worker threads, 1 to {MAX_THREADS} (default: all cores)",
+    )
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
 
@@ -95,6 +117,36 @@ def _print_summary(s: dict[str, Any], out: Path) -> None:
     print(f"wrote {len(s['files'])} files to {out}/ (read {out / 'summary.md'})")
 
 
+@contextlib.contextmanager
+def _exit_on_sigint(bar: ProgressBar | None) -> Iterator[None]:
+    """While the report is written, the first Ctrl-C ends the process at
+    once with status 130, after removing the staging folder.
+
+    Unwinding with ``KeyboardInterrupt`` instead would not be prompt in every
+    stage, and inside xarray's NetCDF writer it can hang (see
+    ``casing.report.atomic``). Only the main thread can set a handler; in
+    another thread, Ctrl-C is left to Python.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupted(signum: int, frame: FrameType | None) -> None:
+        discard_all()
+        with contextlib.suppress(Exception):
+            if bar is not None:
+                bar.close()
+            sys.stderr.write("casing report: interrupted\n")
+            sys.stderr.flush()
+        os._exit(130)
+
+    previous = signal.signal(signal.SIGINT, interrupted)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing report``; see the module docs for the exit status."""
     missing = [m for m in REQUIRES if importlib.util.find_spec(m) is None]
@@ -108,28 +160,31 @@ def run(args: argparse.Namespace) -> int:
         ws = Workspace.parse(z=args.z, roll=args.roll, pitch=args.pitch, yaw=args.yaw)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    if args.threads is not None and args.threads < 1:
-        raise UsageError(f"--threads: must be a positive integer, got {args.threads}")
+    if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
+        raise UsageError(
+            f"--threads: must be a positive integer of at most {MAX_THREADS}, got {args.threads}"
+        )
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out: {out} exists and is not a folder")
     geo = load_geometry(args.geometry)
     bar = None if args.quiet else ProgressBar(label="casing report: grid")
     try:
-        report = write_report(
-            out,
-            geo,
-            ws,
-            geometry_source="default" if args.geometry is None else str(args.geometry),
-            constraint=args.constraint,
-            normalize_over=args.normalize_over,
-            threads=args.threads,
-            progress=bar,
-        )
+        with _exit_on_sigint(bar):
+            report = write_report(
+                out,
+                geo,
+                ws,
+                geometry_source="default" if args.geometry is None else str(args.geometry),
+                constraint=args.constraint,
+                normalize_over=args.normalize_over,
+                threads=args.threads,
+                progress=bar,
+            )
     except GridError as exc:
         raise UsageError(f"workspace {ws.flags()}: {exc}") from None
     except MemoryError as exc:
-        raise UsageError(f"workspace {ws.flags()} is too large: {exc}") from None
+        raise UsageError(f"workspace too large: {exc}") from None
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()

@@ -11,6 +11,15 @@ workspace and writes into one folder (names in ``casing.report.files``):
 - ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
 - ``geometry.toml``, the geometry used.
 
+The folder is written atomically (``casing.report.atomic``): every file goes
+into a staging folder first, and the commit moves ``summary.json`` in last.
+A folder with ``summary.json`` holds the whole report it describes; an error
+or Ctrl-C before the commit leaves the folder as it was. The workspace's
+size is checked before anything is allocated: a report needs about
+``REPORT_BYTES_PER_POSE`` bytes per pose, and one that would not fit in the
+memory available (``casing.available_memory``) is refused with
+``MemoryError``.
+
 Needs the optional dependencies matplotlib, xarray and netCDF4
 (``pip install "casing[report]"``); they are imported only when a report is
 written, so ``import casing`` does not need them.
@@ -26,30 +35,64 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from casing._memory import available_memory
 from casing.geometry import Geometry
-from casing.grid import ManipulabilityGrid, NormalizeOver, manipulability_grid
+from casing.grid import ManipulabilityGrid, NormalizeOver, grid_bytes_per_pose, manipulability_grid
 from casing.kinematics import Constraint
 from casing.report import files
+from casing.report.atomic import Staging, sigint_held
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
 from casing.report.maps import plot_maps
 from casing.report.markdown import to_markdown
 from casing.report.slices import choose_slices
 from casing.report.summary import summarize
-from casing.report.workspace import AxisSpec, Workspace, parse_axis
+from casing.report.workspace import AXES, AxisSpec, Workspace, parse_axis
 
 __all__ = [
+    "REPORT_BYTES_PER_POSE",
     "REQUIRES",
     "AxisSpec",
     "GridError",
     "Report",
     "Workspace",
+    "check_size",
     "parse_axis",
     "write_report",
 ]
 
 #: Import names of the optional dependencies a report needs.
 REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4")
+
+
+#: Memory a report needs per grid pose (bytes): the grid with every field,
+#: and about 64 for the summary's masks and the NetCDF writer (measured:
+#: 200-220 bytes per pose at peak over 1-3 million poses).
+REPORT_BYTES_PER_POSE: int = grid_bytes_per_pose() + 64
+
+
+def check_size(workspace: Workspace, limit: int | None) -> None:
+    """Refuses a workspace whose report would need more than ``limit`` bytes.
+
+    Raises
+    ------
+    MemoryError
+        Naming the workspace's flags, its poses, the bytes needed and
+        ``limit``, and the flags to give fewer values.
+    """
+    poses = workspace.poses
+    need = poses * REPORT_BYTES_PER_POSE
+    if limit is None or need <= limit:
+        return
+    counts = sorted(
+        ((getattr(workspace, name).count, name) for name in AXES), reverse=True
+    )
+    largest = ", ".join(f"--{name} ({count:,})" for count, name in counts if count > 1)
+    raise MemoryError(
+        f"the workspace {workspace.flags()} has {poses:,} poses; its report needs about "
+        f"{need / 1e9:.3g} GB, more than the {limit / 1e9:.3g} GB of memory available: "
+        f"give fewer values to {largest}"
+    )
 
 
 class GridError(ValueError):
@@ -94,8 +137,10 @@ def write_report(
     Parameters
     ----------
     out : path
-        The folder; created if missing. Files of an earlier report there are
-        overwritten, other files are left alone.
+        The folder; created if missing. It is written atomically (see the
+        module docs): files of an earlier report there are replaced, other
+        files are left alone, and ``summary.json`` is moved in last, so a
+        folder without it holds no report.
     geometry : Geometry, optional
         Default ``Geometry.default()``.
     workspace : Workspace, optional
@@ -107,7 +152,8 @@ def write_report(
     normalize_over : {"reachable", "all"}
         See ``casing.manipulability_grid``.
     threads : int, optional
-        Worker threads for the grid (default: all cores).
+        Worker threads for the grid (default: all cores; at most
+        ``casing.MAX_THREADS``).
     progress : callable(done, total), optional
         Passed to ``manipulability_grid``.
 
@@ -119,60 +165,78 @@ def write_report(
     ------
     GridError
         A ``ValueError`` of ``manipulability_grid`` (e.g. a zero-length
-        actuator at a grid pose, an unknown option).
+        actuator at a grid pose, an unknown option, a bad thread count).
     MemoryError
-        The grid would not fit in the memory available.
+        The report would not fit in the memory available (checked from the
+        workspace's counts before anything is allocated), or an allocation
+        failed.
+    KeyboardInterrupt
+        On Ctrl-C; the folder is left as it was. Ctrl-C while ``grid.nc``
+        is written is raised once the file is written (see
+        ``casing.report.atomic``).
     OSError
-        If the folder or a file cannot be written.
+        If the folder or a file cannot be written; the folder is left as it
+        was.
+    TypeError
+        ``geometry`` is not a ``Geometry`` or ``workspace`` not a ``Workspace``.
     """
     t0 = time.perf_counter()
     geo = Geometry.default() if geometry is None else geometry
     ws = Workspace.default() if workspace is None else workspace
+    if not isinstance(geo, Geometry):
+        raise TypeError(f"geometry must be a casing.Geometry, got {type(geo).__name__}")
+    if not isinstance(ws, Workspace):
+        raise TypeError(f"workspace must be a Workspace, got {type(ws).__name__}")
     if geometry_source is None:
         geometry_source = "default" if geo == Geometry.default() else "custom"
+    check_size(ws, available_memory())
     folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
 
-    axes = ws.axes()
-    try:
-        grid = manipulability_grid(
+    with Staging(folder) as stage:
+        axes = ws.axes()
+        try:
+            grid = manipulability_grid(
+                geo,
+                z=axes["z"],
+                roll=axes["roll"],
+                pitch=axes["pitch"],
+                yaw=axes["yaw"],
+                constraint=constraint,
+                normalize_over=normalize_over,
+                threads=threads,
+                progress=progress,
+            )
+        except ValueError as exc:
+            raise GridError(str(exc)) from exc
+        t_grid = time.perf_counter() - t0
+        slices = choose_slices(grid)
+
+        written = plot_maps(grid, slices, stage.path)
+        for part, name in files.ELLIPSOIDS.items():
+            shown = panels(grid, part, slices.neutral)
+            plot_ellipsoids(geo, part, shown, stage.path / name, constraint=constraint)
+            written.append(name)
+        geo.to_file(stage.path / files.GEOMETRY_TOML)
+        written.append(files.GEOMETRY_TOML)
+        ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
+        # A KeyboardInterrupt inside xarray's writer can leave its file lock
+        # held and hang the clean-up: hold it until the file is written.
+        with sigint_held(only_if_raising=True):
+            write_netcdf(ds, stage.path / files.GRID_NC)
+        written.append(files.GRID_NC)
+        written += [files.SUMMARY_JSON, files.SUMMARY_MD]
+
+        summary = summarize(
+            grid,
             geo,
-            z=axes["z"],
-            roll=axes["roll"],
-            pitch=axes["pitch"],
-            yaw=axes["yaw"],
-            constraint=constraint,
-            normalize_over=normalize_over,
-            threads=threads,
-            progress=progress,
+            geometry_source=geometry_source,
+            workspace=ws,
+            slices=slices,
+            files=written,
+            seconds={"grid": t_grid, "total": time.perf_counter() - t0},
         )
-    except ValueError as exc:
-        raise GridError(str(exc)) from exc
-    t_grid = time.perf_counter() - t0
-    slices = choose_slices(grid)
-
-    written = plot_maps(grid, slices, folder)
-    for part, name in files.ELLIPSOIDS.items():
-        shown = panels(grid, part, slices.neutral)
-        plot_ellipsoids(geo, part, shown, folder / name, constraint=constraint)
-        written.append(name)
-    geo.to_file(folder / files.GEOMETRY_TOML)
-    written.append(files.GEOMETRY_TOML)
-    ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
-    write_netcdf(ds, folder / files.GRID_NC)
-    written.append(files.GRID_NC)
-    written += [files.SUMMARY_JSON, files.SUMMARY_MD]
-
-    summary = summarize(
-        grid,
-        geo,
-        geometry_source=geometry_source,
-        workspace=ws,
-        slices=slices,
-        files=written,
-        seconds={"grid": t_grid, "total": time.perf_counter() - t0},
-    )
-    text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
-    (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
-    (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
+        text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
+        (stage.path / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
+        (stage.path / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
+        stage.commit(written, marker=files.SUMMARY_JSON)
     return Report(out=folder, files=tuple(written), summary=summary, grid=grid)

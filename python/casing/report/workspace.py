@@ -14,10 +14,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from casing._arrays import short_repr
 from casing.grid import DEFAULT_AXES, axis_values
 
 #: The grid axes, in the order of the grid's dimensions.
 AXES: tuple[str, ...] = ("z", "roll", "pitch", "yaw")
+#: The most values one axis may have (a hard cap, checked before any axis
+#: is built; the memory a workspace needs is checked by ``write_report``).
+MAX_COUNT: int = 10**9
 #: Unit of each axis on the command line.
 UNITS: dict[str, str] = {"z": "m", "roll": "deg", "pitch": "deg", "yaw": "deg"}
 
@@ -80,23 +84,28 @@ def parse_axis(text: str, unit: str) -> AxisSpec:
     ------
     ValueError
         For anything else: a non-number, a non-finite value, a count that is
-        not a positive integer, or ``count == 1`` with ``start != stop``.
+        not a positive integer or is above ``MAX_COUNT``, or ``count == 1``
+        with ``start != stop``.
     """
     parts = text.split(":")
     if len(parts) not in (1, 3):
-        raise ValueError(f"expected start:stop:count or a single value, got {text!r}")
+        raise ValueError(f"expected start:stop:count or a single value, got {short_repr(text)}")
     nums = [_number(p, text) for p in parts[:2]]
     if len(parts) == 1:
         return AxisSpec(nums[0], nums[0], 1, unit)
     try:
         count = int(parts[2])
     except ValueError:
-        raise ValueError(f"count must be a positive integer, got {parts[2]!r}") from None
+        raise ValueError(f"count must be a positive integer, got {short_repr(parts[2])}") from None
     if count < 1:
-        raise ValueError(f"count must be a positive integer, got {count}")
+        raise ValueError(f"count must be a positive integer, got {short_repr(parts[2])}")
+    if count > MAX_COUNT:
+        raise ValueError(f"count must be at most {MAX_COUNT:,}, got {short_repr(parts[2])}")
     start, stop = nums
     if count == 1 and start != stop:
-        raise ValueError(f"count 1 needs start == stop (or give a single value), got {text!r}")
+        raise ValueError(
+            f"count 1 needs start == stop (or give a single value), got {short_repr(text)}"
+        )
     return AxisSpec(start, stop, count, unit)
 
 
@@ -104,9 +113,9 @@ def _number(s: str, text: str) -> float:
     try:
         x = float(s)
     except ValueError:
-        raise ValueError(f"not a number: {s!r} in {text!r}") from None
+        raise ValueError(f"not a number: {short_repr(s)} in {short_repr(text)}") from None
     if not math.isfinite(x):
-        raise ValueError(f"not a finite number: {s!r} in {text!r}")
+        raise ValueError(f"not a finite number: {short_repr(s)} in {short_repr(text)}")
     return x
 
 
@@ -158,6 +167,11 @@ class Workspace:
     def axes(self) -> dict[str, NDArray[np.float64]]:
         """The grid axes in SI units, keyed ``z``, ``roll``, ``pitch``, ``yaw``."""
         return {name: getattr(self, name).values() for name in AXES}
+
+    @property
+    def poses(self) -> int:
+        """The number of grid poses, the product of the counts."""
+        return self.z.count * self.roll.count * self.pitch.count * self.yaw.count
 
     @property
     def shape(self) -> tuple[int, int, int, int]:

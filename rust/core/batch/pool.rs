@@ -1,4 +1,11 @@
-//! Thread pools of a chosen size: a bounded cache of rayon pools.
+//! Thread pools of a chosen size: a bounded cache of rayon pools, and the
+//! default pool.
+//!
+//! Every batch runs on a pool built here, never on rayon's lazily built
+//! global pool: rayon panics when it cannot start the global pool's threads
+//! (out of memory or of processes) and never tries again, while a pool
+//! built here that fails is an [`Error::NoThreads`] and is tried again on
+//! the next call.
 
 use std::sync::{Arc, Mutex};
 
@@ -23,13 +30,50 @@ pub fn check_threads(n: usize) -> Result<usize> {
     }
 }
 
-/// Runs `f` on a rayon pool of `threads` workers (`None`: rayon's global
-/// pool, sized by `RAYON_NUM_THREADS` or the number of cores).
+/// The default pool's size: `RAYON_NUM_THREADS` when it is a positive
+/// integer (as rayon reads it), else the number of CPUs; at most
+/// [`MAX_THREADS`].
+pub fn default_threads() -> usize {
+    std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|s| s.trim().parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .min(MAX_THREADS)
+}
+
+/// Runs `f` on a pool of `threads` workers (`None`: the default pool of
+/// [`default_threads`] workers, kept for the life of the process).
 pub fn with_threads<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R> {
-    let Some(n) = threads else {
-        return Ok(f());
+    let pool = match threads {
+        Some(n) => pool(check_threads(n)?)?,
+        None => default_pool()?,
     };
-    Ok(pool(check_threads(n)?)?.install(f))
+    Ok(pool.install(f))
+}
+
+fn build(n: usize) -> Result<Arc<rayon::ThreadPool>> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map(Arc::new)
+        .map_err(|e| Error::NoThreads {
+            threads: n,
+            message: e.to_string(),
+        })
+}
+
+fn default_pool() -> Result<Arc<rayon::ThreadPool>> {
+    static DEFAULT: Mutex<Option<Arc<rayon::ThreadPool>>> = Mutex::new(None);
+    let mut slot = DEFAULT
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(p) = slot.as_ref() {
+        return Ok(Arc::clone(p));
+    }
+    let p = build(default_threads())?;
+    *slot = Some(Arc::clone(&p));
+    Ok(p)
 }
 
 fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>> {
@@ -44,14 +88,7 @@ fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>> {
         pools.push(entry);
         return Ok(p);
     }
-    let p = rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .map_err(|e| Error::Invalid {
-            argument: "threads",
-            message: format!("could not start {n} threads: {e}"),
-        })?;
-    let p = Arc::new(p);
+    let p = build(n)?;
     if pools.len() >= CACHED_POOLS {
         pools.remove(0);
     }
@@ -69,6 +106,15 @@ mod tests {
         assert!(with_threads(Some(MAX_THREADS + 1), || ()).is_err());
         assert_eq!(with_threads(Some(2), rayon::current_num_threads), Ok(2));
         assert_eq!(with_threads(None, || 7), Ok(7));
+    }
+
+    #[test]
+    fn the_default_pool_has_the_default_size() {
+        assert!((1..=MAX_THREADS).contains(&default_threads()));
+        assert_eq!(
+            with_threads(None, rayon::current_num_threads),
+            Ok(default_threads())
+        );
     }
 
     #[test]
