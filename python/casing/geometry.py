@@ -191,8 +191,13 @@ class Geometry:
             )
         acts = doc.get("actuator")
         if not isinstance(acts, list) or len(acts) != 4:
-            n = len(acts) if isinstance(acts, list) else 0
-            raise ValueError(f"{source}: actuator: expected 4 [[actuator]] tables, got {n}")
+            if isinstance(acts, list):
+                got = str(len(acts))
+            elif isinstance(acts, dict):
+                got = "one [actuator] table"
+            else:
+                got = "none" if acts is None else short_repr(acts)
+            raise ValueError(f"{source}: actuator: expected 4 [[actuator]] tables, got {got}")
         fields: dict[str, list[Any]] = {k: [] for k in _SHAPES}
         for i, act in enumerate(acts):
             if not isinstance(act, dict):

@@ -36,8 +36,8 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from types import TracebackType
 
-#: Staging folders being written by this process (see ``discard_all``).
-_ACTIVE: set[Path] = set()
+#: The stagings of reports being written by this process (see ``discard_all``).
+_ACTIVE: set[Staging] = set()
 
 #: The prefix of a staging folder's name.
 PARTIAL_PREFIX = ".partial-"
@@ -65,7 +65,7 @@ class Staging:
         self.created = not self.out.exists()
         self.out.mkdir(parents=True, exist_ok=True)
         self.path = Path(tempfile.mkdtemp(prefix=f"{PARTIAL_PREFIX}{os.getpid()}-", dir=self.out))
-        _ACTIVE.add(self.path)
+        _ACTIVE.add(self)
         return self
 
     def __exit__(
@@ -79,7 +79,8 @@ class Staging:
 
     def discard(self) -> None:
         """Removes the staging folder, and ``out`` if it was created for it and is empty."""
-        _remove(self.path)
+        _ACTIVE.discard(self)
+        shutil.rmtree(self.path, ignore_errors=True)
         if self.created:
             with contextlib.suppress(OSError):
                 self.out.rmdir()  # only if empty
@@ -104,23 +105,18 @@ class Staging:
             for name in [n for n in names if n != marker] + [marker]:
                 os.replace(self.path / name, self.out / name)
             self.path.rmdir()
-            _ACTIVE.discard(self.path)
+            _ACTIVE.discard(self)
             self.committed = True
 
 
-def _remove(path: Path) -> None:
-    shutil.rmtree(path, ignore_errors=True)
-    _ACTIVE.discard(path)
-
-
 def discard_all() -> None:
-    """Removes every staging folder this process is writing.
+    """Discards every staging of this process that is not committed.
 
     For a SIGINT handler that ends the process at once (``os._exit``), as
     ``casing report`` does: it leaves each ``out`` as it was.
     """
-    for path in list(_ACTIVE):
-        _remove(path)
+    for stage in list(_ACTIVE):
+        stage.discard()
 
 
 @contextlib.contextmanager
