@@ -24,9 +24,7 @@ CGROUP_ROOT = Path("/sys/fs/cgroup")
 def available_memory() -> int | None:
     """Bytes of memory available now (see the module docs), or None if unknown."""
     known = [
-        b
-        for b in (_system_available(), cgroup_headroom(), _address_space_left())
-        if b is not None
+        b for b in (_system_available(), cgroup_headroom(), _address_space_left()) if b is not None
     ]
     return max(0, min(known)) if known else None
 

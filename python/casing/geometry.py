@@ -201,8 +201,9 @@ class Geometry:
         fields: dict[str, list[Any]] = {k: [] for k in _SHAPES}
         for i, act in enumerate(acts):
             if not isinstance(act, dict):
+                got = short_repr(act)
                 raise ValueError(
-                    f"{source}: actuator[{i}]: expected an [[actuator]] table, got {short_repr(act)}"
+                    f"{source}: actuator[{i}]: expected an [[actuator]] table, got {got}"
                 )
             extra = sorted(set(act) - {"name", *_SHAPES})
             if extra:

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real
+from casing._arrays import as_real, short_repr
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint
 
@@ -114,6 +114,10 @@ def manipulability(
     )
 
 
+#: The most points per direction :meth:`Ellipsoid.surface` draws.
+MAX_SURFACE_POINTS = 1000
+
+
 @dataclass(frozen=True)
 class Ellipsoid:
     """A manipulability ellipsoid ``{J' q' : |q'| ≤ 1}`` at one pose.
@@ -137,7 +141,19 @@ class Ellipsoid:
 
     def surface(self, n: int = 24) -> tuple[NDArray[np.float64], ...]:
         """Points ``(x, y, z)``, each of shape ``(n, n)``, on the ellipsoid's
-        surface around the origin (add ``centre`` to place it)."""
+        surface around the origin (add ``centre`` to place it).
+
+        Raises
+        ------
+        ValueError
+            ``n`` is not from 2 to :data:`MAX_SURFACE_POINTS`.
+        TypeError
+            ``n`` is not an integer.
+        """
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+            raise TypeError(f"n must be an integer, got {type(n).__name__}")
+        if not 2 <= n <= MAX_SURFACE_POINTS:
+            raise ValueError(f"n must be from 2 to {MAX_SURFACE_POINTS}, got {short_repr(n)}")
         u, v = np.meshgrid(np.linspace(0, 2 * np.pi, n), np.linspace(0, np.pi, n))
         sphere = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
         pts = np.einsum("ij,j,jkl->ikl", self.directions, self.semi_axes, sphere)

@@ -17,7 +17,9 @@ from casing.report.workspace import MAX_COUNT, Workspace
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def casing_under_limit(args: list[str], limit_mb: int, cwd: Path) -> subprocess.CompletedProcess[str]:
+def casing_under_limit(
+    args: list[str], limit_mb: int, cwd: Path
+) -> subprocess.CompletedProcess[str]:
     """``python -m casing ARGS`` with ``RLIMIT_AS`` at ``limit_mb`` MB."""
     code = (
         "import resource, runpy, sys\n"
@@ -67,7 +69,10 @@ def test_the_report_estimate_covers_the_grid():
         (["--z", f"0.8:0.9:{MAX_COUNT + 1}"], f"--z: count must be at most {MAX_COUNT:,}"),
         (["--yaw", "0:1:" + "9" * 5000], "--yaw: count must be a positive integer"),
         (["--roll", "0:1:-" + "9" * 400], "--roll: count must be a positive integer"),
-        (["--threads", "1000000"], f"--threads: must be a positive integer of at most {casing.MAX_THREADS}"),
+        (
+            ["--threads", "1000000"],
+            f"--threads: must be a positive integer of at most {casing.MAX_THREADS}",
+        ),
         (["--threads", "9" * 30], "--threads: must be a positive integer"),
     ],
 )
@@ -82,8 +87,16 @@ def test_bad_counts_exit_2_naming_the_flag(tmp_path, capsys, flags, message):
 
 BAD_TOML = {
     "400-digit integer": ("max_rate = 0.1", "max_rate = " + "9" * 400, "actuator[0].max_rate"),
-    "deep nesting": ("max_rate = 0.1", "max_rate = " + "[" * 5000 + "]" * 5000, "nested too deeply"),
-    "actuator integers": (None, "actuator = [1, 2, 3, 4]\n", "actuator[0]: expected an [[actuator]] table"),
+    "deep nesting": (
+        "max_rate = 0.1",
+        "max_rate = " + "[" * 5000 + "]" * 5000,
+        "nested too deeply",
+    ),
+    "actuator integers": (
+        None,
+        "actuator = [1, 2, 3, 4]\n",
+        "actuator[0]: expected an [[actuator]] table",
+    ),
     "long integer": ("max_rate = 0.1", "max_rate = " + "9" * 5000, "not valid TOML"),
     "name not a string": ('name = "l1"', "name = 1", "actuator[0].name"),
 }

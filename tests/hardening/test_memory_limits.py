@@ -44,9 +44,7 @@ except MemoryError as exc:
 
 def run(call: str, margin_mb: int) -> str:
     code = textwrap.dedent(SETUP).format(call=call, margin_mb=margin_mb)
-    proc = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120
-    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, f"status {proc.returncode}: {proc.stderr[-2000:]}"
     assert proc.stdout.startswith(("done", "MemoryError")), proc.stdout + proc.stderr[-2000:]
     return proc.stdout.strip()
@@ -123,7 +121,7 @@ def test_the_default_grid_limit_is_the_address_space_left():
 
 
 def test_ellipsoid_and_geometry_need_no_threads():
-    call = "casing.ellipsoid(G, POSE, 'rot'); casing.Geometry(G.base, G.platform, G.stroke, G.max_rate)"
+    call = "casing.ellipsoid(G, POSE, 'rot'); casing.Geometry(*G.arrays())"
     assert run(call, margin_mb=0) == "done"
 
 

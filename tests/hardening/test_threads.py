@@ -41,7 +41,9 @@ BAD_COUNTS = [0, -1, casing.MAX_THREADS + 1, 10**4, 2**64, 2**200, True, 1.0, "2
 @pytest.mark.parametrize("fn", WITH_THREADS)
 @pytest.mark.parametrize("bad", BAD_COUNTS, ids=repr)
 def test_bad_thread_counts_are_value_errors_naming_threads(fn, bad):
-    with pytest.raises(ValueError, match=rf"threads must be a positive integer \(at most {casing.MAX_THREADS}\)"):
+    with pytest.raises(
+        ValueError, match=rf"threads must be a positive integer \(at most {casing.MAX_THREADS}\)"
+    ):
         call(WITH_THREADS[fn], bad)
 
 
@@ -102,6 +104,11 @@ def test_rayon_num_threads_sizes_the_default_pool():
     )
     env = {"RAYON_NUM_THREADS": "3", "PATH": "/usr/bin:/bin", "OPENBLAS_NUM_THREADS": "1"}
     proc = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True, env=env
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=True,
+        env=env,
     )
     assert int(proc.stdout) == 3, proc.stdout

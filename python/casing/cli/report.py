@@ -30,7 +30,6 @@ from types import FrameType
 from typing import Any
 
 from casing import MAX_THREADS
-
 from casing.cli.geometry import GEOMETRY_HELP, load_geometry
 from casing.cli.usage import UsageError
 from casing.grid import NORMALIZE_OVER

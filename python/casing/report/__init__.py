@@ -84,9 +84,7 @@ def check_size(workspace: Workspace, limit: int | None) -> None:
     need = poses * REPORT_BYTES_PER_POSE
     if limit is None or need <= limit:
         return
-    counts = sorted(
-        ((getattr(workspace, name).count, name) for name in AXES), reverse=True
-    )
+    counts = sorted(((getattr(workspace, name).count, name) for name in AXES), reverse=True)
     largest = ", ".join(f"--{name} ({count:,})" for count, name in counts if count > 1)
     raise MemoryError(
         f"the workspace {workspace.flags()} has {poses:,} poses; its report needs about "
@@ -178,7 +176,8 @@ def write_report(
         If the folder or a file cannot be written; the folder is left as it
         was.
     TypeError
-        ``geometry`` is not a ``Geometry`` or ``workspace`` not a ``Workspace``.
+        ``geometry`` is not a ``Geometry``, ``workspace`` not a ``Workspace``,
+        ``geometry_source`` not a ``str`` or ``progress`` not callable.
     """
     t0 = time.perf_counter()
     geo = Geometry.default() if geometry is None else geometry
@@ -187,6 +186,8 @@ def write_report(
         raise TypeError(f"geometry must be a casing.Geometry, got {type(geo).__name__}")
     if not isinstance(ws, Workspace):
         raise TypeError(f"workspace must be a Workspace, got {type(ws).__name__}")
+    if geometry_source is not None and not isinstance(geometry_source, str):
+        raise TypeError(f"geometry_source must be a str, got {type(geometry_source).__name__}")
     if geometry_source is None:
         geometry_source = "default" if geo == Geometry.default() else "custom"
     check_size(ws, available_memory())

@@ -44,6 +44,32 @@ class AxisSpec:
     count: int
     unit: str
 
+    def __post_init__(self) -> None:
+        for name in ("start", "stop"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+                raise TypeError(f"{name} must be a real number, got {type(v).__name__}")
+            try:
+                finite = math.isfinite(v)
+            except OverflowError:  # an int beyond the float range
+                finite = False
+            if not finite:
+                raise ValueError(f"{name} must be a finite number, got {short_repr(v)}")
+        n = self.count
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+            raise TypeError(f"count must be an integer, got {type(n).__name__}")
+        if n < 1:
+            raise ValueError(f"count must be a positive integer, got {short_repr(n)}")
+        if n > MAX_COUNT:
+            raise ValueError(f"count must be at most {MAX_COUNT:,}, got {short_repr(n)}")
+        if self.unit not in ("m", "deg"):
+            raise ValueError(f"unit must be 'm' or 'deg', got {short_repr(self.unit)}")
+        if n == 1 and self.start != self.stop:
+            raise ValueError(
+                f"count 1 needs start == stop (or give a single value), "
+                f"got {self.start:g} and {self.stop:g}"
+            )
+
     def values(self) -> NDArray[np.float64]:
         """The axis in SI units (metres or radians), shape ``(count,)``."""
         return axis_values(self.start, self.stop, self.count, self.unit)
@@ -86,7 +112,11 @@ def parse_axis(text: str, unit: str) -> AxisSpec:
         For anything else: a non-number, a non-finite value, a count that is
         not a positive integer or is above ``MAX_COUNT``, or ``count == 1``
         with ``start != stop``.
+    TypeError
+        ``text`` is not a ``str``.
     """
+    if not isinstance(text, str):
+        raise TypeError(f"an axis must be a str, got {type(text).__name__}")
     parts = text.split(":")
     if len(parts) not in (1, 3):
         raise ValueError(f"expected start:stop:count or a single value, got {short_repr(text)}")
@@ -97,16 +127,7 @@ def parse_axis(text: str, unit: str) -> AxisSpec:
         count = int(parts[2])
     except ValueError:
         raise ValueError(f"count must be a positive integer, got {short_repr(parts[2])}") from None
-    if count < 1:
-        raise ValueError(f"count must be a positive integer, got {short_repr(parts[2])}")
-    if count > MAX_COUNT:
-        raise ValueError(f"count must be at most {MAX_COUNT:,}, got {short_repr(parts[2])}")
-    start, stop = nums
-    if count == 1 and start != stop:
-        raise ValueError(
-            f"count 1 needs start == stop (or give a single value), got {short_repr(text)}"
-        )
-    return AxisSpec(start, stop, count, unit)
+    return AxisSpec(nums[0], nums[1], count, unit)  # checks the count
 
 
 def _number(s: str, text: str) -> float:
@@ -121,12 +142,33 @@ def _number(s: str, text: str) -> float:
 
 @dataclass(frozen=True)
 class Workspace:
-    """The four axes of a report's grid (see ``AXES``)."""
+    """The four axes of a report's grid (see ``AXES``).
+
+    Raises
+    ------
+    TypeError
+        An axis is not an ``AxisSpec``.
+    ValueError
+        An axis in the wrong unit (see ``UNITS``), or roll or pitch reaching
+        ±90°; the message names the flag, e.g. ``--roll: ...``.
+    """
 
     z: AxisSpec
     roll: AxisSpec
     pitch: AxisSpec
     yaw: AxisSpec
+
+    def __post_init__(self) -> None:
+        for name in AXES:
+            s = getattr(self, name)
+            if not isinstance(s, AxisSpec):
+                raise TypeError(f"--{name}: must be an AxisSpec, got {type(s).__name__}")
+            if s.unit != UNITS[name]:
+                raise ValueError(f"--{name}: the unit must be {UNITS[name]!r}, got {s.unit!r}")
+        for name in ("roll", "pitch"):
+            s = getattr(self, name)
+            if max(abs(s.start), abs(s.stop)) >= 90.0:
+                raise ValueError(f"--{name}: must lie strictly within ±90 degrees, got {s.text()}")
 
     @classmethod
     def default(cls) -> Workspace:
@@ -150,18 +192,16 @@ class Workspace:
         ValueError
             A bad value (see ``parse_axis``), or roll or pitch reaching ±90°;
             the message names the flag, e.g. ``--roll: ...``.
+        TypeError
+            A value is not a ``str``.
         """
         flags = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
         specs = {}
         for name in AXES:
             try:
                 specs[name] = parse_axis(flags[name], UNITS[name])
-            except ValueError as exc:
-                raise ValueError(f"--{name}: {exc}") from None
-        for name in ("roll", "pitch"):
-            s = specs[name]
-            if max(abs(s.start), abs(s.stop)) >= 90.0:
-                raise ValueError(f"--{name}: must lie strictly within ±90 degrees, got {s.text()}")
+            except (ValueError, TypeError) as exc:
+                raise type(exc)(f"--{name}: {exc}") from None
         return cls(**specs)
 
     def axes(self) -> dict[str, NDArray[np.float64]]:

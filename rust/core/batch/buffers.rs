@@ -19,7 +19,8 @@ pub fn check_len<T>(argument: &'static str, buf: &[T], rows: usize, width: usize
 
 /// `n` default values (zeros), written in parallel on the current rayon
 /// pool; [`Error::OutOfMemory`] instead of an allocator abort when the
-/// memory cannot be had.
+/// memory cannot be had. Call it inside [`super::pool::with_threads`]:
+/// outside a pool rayon would start (or panic starting) its global pool.
 ///
 /// `vec![0; n]` would ask the allocator for zeroed memory; once large blocks
 /// have been freed and come back from the heap, that is a `memset` on the

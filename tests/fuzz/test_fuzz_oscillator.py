@@ -1,0 +1,257 @@
+"""Fuzz: every public function and class of the oscillator, with hostile input.
+
+An accepted input gives results of the documented shapes; anything else is a
+ValueError, TypeError or MemoryError (a broadcast view too large to copy);
+every other outcome fails (see ``hostile.exercise``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from hostile import (
+    arrays,
+    examples,
+    exercise,
+    fixed_arrays,
+    hostile,
+    lead_shape,
+    mixed,
+    python_values,
+    toml_documents,
+    weighted,
+)
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from strategies import geometries as valid_geometries
+
+import casing
+
+GEO = casing.Geometry.default()
+
+z = st.floats(0.3, 1.5)
+tilt = st.floats(-1.5, 1.5)
+yaw = st.floats(-4.0, 4.0)
+#: Values that make plausible poses in any column (angles within ±86°).
+pose_values = st.one_of(z, tilt)
+
+#: Poses: (..., 4) arrays of plausible and hostile values, or anything.
+poses = hostile(4, pose_values)
+geometries = weighted((5, st.just(GEO)), (1, python_values))
+
+
+def option(*names: str) -> st.SearchStrategy[object]:
+    """Mostly one of ``names``; else another option's name, a near miss or anything."""
+    others = st.sampled_from(["exact", "paper", "trans", "rot", "reachable", "all", "Exact", ""])
+    return weighted((6, st.sampled_from(names)), (1, others), (1, python_values))
+
+
+constraints = option("exact", "paper")
+parts = option("trans", "rot")
+normalize_over = option("reachable", "all")
+thread_counts = weighted((4, st.none()), (2, st.integers(-2, 4)), (1, python_values))
+
+
+def kwargs_of(**strategies: st.SearchStrategy[object]) -> st.SearchStrategy[dict[str, object]]:
+    """Keyword arguments, each left out half the time."""
+    return st.fixed_dictionaries({}, optional=strategies)
+
+
+@settings(max_examples=examples(300))
+@given(geometries, poses, thread_counts)
+def test_inverse_kinematics(geo, p, threads):
+    out = exercise("inverse_kinematics", lambda: casing.inverse_kinematics(geo, p, threads=threads))
+    if out is not None:
+        assert out.shape == (*lead_shape(p, 4), 4) and out.dtype == np.float64
+
+
+@settings(max_examples=examples(300))
+@given(geometries, poses, constraints, thread_counts)
+def test_jacobians(geo, p, constraint, threads):
+    jac = exercise("jacobians", lambda: casing.jacobians(geo, p, constraint, threads=threads))
+    if jac is not None:
+        lead = lead_shape(p, 4)
+        assert jac.J_v.shape == (*lead, 4, 4) and jac.J_T.shape == (*lead, 3, 4)
+        assert jac.singular.shape == lead and jac.singular.dtype == bool
+        assert np.isnan(jac.J_v[jac.singular]).all()
+
+
+@settings(max_examples=examples(300))
+@given(geometries, poses, constraints, thread_counts)
+def test_manipulability(geo, p, constraint, threads):
+    m = exercise(
+        "manipulability", lambda: casing.manipulability(geo, p, constraint, threads=threads)
+    )
+    if m is not None:
+        lead = lead_shape(p, 4)
+        assert m.trans.singular_values.shape == (*lead, 3) and m.rot.volume.shape == lead
+        assert m.reachable.shape == lead == m.singular.shape
+
+
+@settings(max_examples=examples(200))
+@given(geometries, fixed_arrays((4,), pose_values), parts, constraints)
+def test_ellipsoid(geo, pose, part, constraint):
+    e = exercise("ellipsoid", lambda: casing.ellipsoid(geo, pose, part, constraint))
+    if e is not None:
+        assert e.centre.shape == e.semi_axes.shape == (3,) and e.directions.shape == (3, 3)
+
+
+@settings(max_examples=examples(100))
+@given(weighted((4, st.integers(-3, 40)), (1, python_values)))
+def test_ellipsoid_surface(n):
+    e = casing.ellipsoid(GEO, casing.NEUTRAL_POSE)
+    pts = exercise("Ellipsoid.surface", lambda: e.surface(n))
+    if pts is not None:
+        assert len(pts) == 3 and pts[0].shape == (n, n)
+
+
+@settings(max_examples=examples(200))
+@given(hostile(None, tilt), hostile(None, tilt), hostile(None, yaw))
+def test_rotation(r, p, y):
+    out = exercise("rotation", lambda: casing.rotation(r, p, y))
+    if out is not None:
+        assert out.shape[-2:] == (3, 3)
+
+
+def axes_values(plausible: st.SearchStrategy[float]) -> st.SearchStrategy[object]:
+    small = st.lists(mixed(plausible), max_size=4)
+    return weighted((1, st.none()), (1, plausible), (3, small), (1, arrays(None, plausible)))
+
+
+field_lists = weighted(
+    (1, st.none()),
+    (3, st.lists(st.sampled_from(casing.FIELDS), max_size=4)),
+    (
+        1,
+        st.lists(
+            weighted((3, st.sampled_from(casing.FIELDS)), (1, st.text(max_size=6))), max_size=3
+        ),
+    ),
+    (1, python_values),
+)
+
+
+def progress_callbacks() -> st.SearchStrategy[object]:
+    def raises(done, total):
+        raise ValueError("stop")
+
+    return weighted(
+        (3, st.none()), (1, st.just(lambda d, t: None)), (1, st.just(raises)), (1, python_values)
+    )
+
+
+grid_kwargs = kwargs_of(
+    constraint=constraints,
+    normalize_over=normalize_over,
+    fields=field_lists,
+    threads=thread_counts,
+    chunk=weighted((3, st.integers(-1, 5)), (1, python_values)),
+    max_bytes=weighted((2, st.just("available")), (2, st.integers(-1, 10**6)), (1, python_values)),
+    progress=progress_callbacks(),
+)
+
+
+@settings(max_examples=examples(200))
+@given(
+    geometries,
+    axes_values(z),
+    axes_values(tilt),
+    axes_values(tilt),
+    axes_values(yaw),
+    grid_kwargs,
+)
+def test_manipulability_grid(geo, zs, roll, pitch, yw, kwargs):
+    def run():
+        # Axes left None are the default workspace's (123,039 poses): keep
+        # the example small by giving every axis.
+        axes = {"z": 0.8 if zs is None else zs}
+        for name, v in (("roll", roll), ("pitch", pitch), ("yaw", yw)):
+            axes[name] = 0.0 if v is None else v
+        return casing.manipulability_grid(geo, **axes, **kwargs)
+
+    g = exercise("manipulability_grid", run)
+    if g is not None:
+        shape = g.shape
+        for name in ("reachable", "singular"):
+            v = getattr(g, name)
+            assert v is None or v.shape == shape
+        assert g.lengths is None or g.lengths.shape == (*shape, 4)
+        for part in (g.trans, g.rot):
+            assert part.index is None or part.index.shape == shape
+        idx = tuple(0 for _ in shape)
+        if all(shape):
+            assert g.pose(idx).shape == (4,)
+
+
+@settings(max_examples=examples(200))
+@given(field_lists, normalize_over)
+def test_grid_bytes_per_pose(fields, over):
+    n = exercise("grid_bytes_per_pose", lambda: casing.grid_bytes_per_pose(fields, over))
+    if n is not None:
+        assert isinstance(n, int) and 0 <= n <= casing.grid_bytes_per_pose()
+
+
+@settings(max_examples=examples(30))
+@given(weighted((4, st.tuples(*[st.integers(-3, 3)] * 4)), (1, python_values)))
+def test_grid_pose(index):
+    g = casing.manipulability_grid(
+        GEO, z=[0.7, 0.8], roll=0.0, pitch=0.0, yaw=[0.0, 0.1], fields=[]
+    )
+    # pose() indexes the axes: an index outside them is an IndexError, as in NumPy.
+    exercise(
+        "ManipulabilityGrid.pose",
+        lambda: g.pose(index),
+        allowed=(ValueError, TypeError, IndexError),
+    )
+
+
+coordinate = st.floats(-2.0, 2.0)
+
+
+FIELD_VALUES = {
+    "base": fixed_arrays((4, 3), coordinate),
+    "platform": fixed_arrays((4, 3), coordinate),
+    "stroke": fixed_arrays((4, 2), st.floats(0.0, 2.0)),
+    "max_rate": fixed_arrays((4,), st.floats(0.01, 1.0)),
+}
+
+
+@st.composite
+def geometry_arrays(draw: st.DrawFn) -> dict[str, object]:
+    """A valid geometry's arrays with some fields hostile (or all, or none)."""
+    arrays = draw(valid_geometries()).arrays()
+    out: dict[str, object] = dict(zip(FIELD_VALUES, arrays, strict=True))
+    for name in draw(st.lists(st.sampled_from(list(FIELD_VALUES)), max_size=4, unique=True)):
+        out[name] = draw(FIELD_VALUES[name])
+    return out
+
+
+@settings(max_examples=examples(300))
+@given(geometry_arrays())
+def test_geometry(fields):
+    geo = exercise("Geometry", lambda: casing.Geometry(**fields))
+    if geo is not None:
+        assert geo.base.shape == (4, 3) and not geo.base.flags.writeable
+        assert casing.Geometry.from_toml(geo.to_toml()) == geo
+
+
+# ------------------------------------------------------------------ TOML
+
+
+@settings(max_examples=examples(500))
+@given(toml_documents())
+def test_geometry_from_toml(text):
+    geo = exercise("Geometry.from_toml", lambda: casing.Geometry.from_toml(text))
+    if geo is not None:
+        assert casing.Geometry.from_toml(geo.to_toml()) == geo
+
+
+@settings(max_examples=examples(50))
+@given(weighted((1, python_values), (1, st.text(max_size=30))))
+def test_geometry_from_toml_and_file_argument_types(value):
+    exercise("Geometry.from_toml", lambda: casing.Geometry.from_toml(value))
+    # A path that does not exist (or is no path) is an OSError or a TypeError.
+    exercise(
+        "Geometry.from_file",
+        lambda: casing.Geometry.from_file(value),
+        allowed=(ValueError, TypeError, OSError),
+    )
