@@ -256,8 +256,8 @@ def manipulability_grid(
         Fields to compute and return (see ``FIELDS`` and the module docs for
         their sizes); default every field. Others are None in the result.
     threads : int, optional
-        Worker threads (default: all cores, or ``RAYON_NUM_THREADS``). Results
-        do not depend on it.
+        Worker threads, 1 to ``casing.MAX_THREADS`` (default: all cores, or
+        ``RAYON_NUM_THREADS``). Results do not depend on it.
     chunk : int, optional
         Poses per parallel task (default 4096). Results do not depend on it.
     max_bytes : int, None or "available"

@@ -64,7 +64,8 @@ def inverse_kinematics(
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     threads : int, optional
-        Worker threads (default: all cores, or ``RAYON_NUM_THREADS``).
+        Worker threads, 1 to ``casing.MAX_THREADS`` (default: all cores, or
+        ``RAYON_NUM_THREADS``).
 
     Returns
     -------
@@ -76,7 +77,13 @@ def inverse_kinematics(
     ValueError
         For a wrong last axis, a non-finite pose, a tilt of 90° or more
         (``cos(roll)·cos(pitch) <= 0``) or a zero-length actuator; the
-        message names ``poses`` and the first bad index.
+        message names ``poses`` and the first bad index. Also a bad
+        ``threads``.
+    TypeError
+        For a non-numeric dtype or ``geometry`` not a ``Geometry``.
+    MemoryError
+        When the copy of ``poses`` or the output cannot be allocated (every
+        batched function does the same).
     """
     geo = check_geometry(geometry)
     return _casing.inverse_kinematics(geo.arrays(), as_real("poses", poses), threads)

@@ -121,9 +121,12 @@ def snapshot(folder: Path) -> dict[str, tuple[int, int]]:
     return {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in folder.iterdir()}
 
 
-def interrupt(script: str, args: list[str], cwd: Path) -> tuple[int, str, str, float]:
-    """Runs ``script`` with ``args``, sends SIGINT once it prints MARK; returns
-    the exit status, stdout, stderr and the seconds from the signal to the exit."""
+def interrupt(
+    script: str, args: list[str], cwd: Path, signum: int = signal.SIGINT
+) -> tuple[int, str, str, float]:
+    """Runs ``script`` with ``args``, sends ``signum`` once it prints MARK;
+    returns the exit status, stdout, stderr and the seconds from the signal
+    to the exit."""
     proc = subprocess.Popen(
         [sys.executable, "-c", script, *args],
         stdout=subprocess.PIPE,
@@ -141,7 +144,7 @@ def interrupt(script: str, args: list[str], cwd: Path) -> tuple[int, str, str, f
         proc.wait()
         pytest.fail(f"the stage was never reached: {''.join(err)}")
     time.sleep(0.1)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(signum)
     sent = time.monotonic()
     try:
         out, rest = proc.communicate(timeout=30)
@@ -169,6 +172,19 @@ def test_ctrl_c_before_the_commit_leaves_the_old_report(stage, old_report, tmp_p
     assert "casing report: interrupted" in err
     assert seconds < 5, f"{seconds:.1f} s from SIGINT to exit"
     assert snapshot(out) == before  # the old report, untouched
+    no_staging_left(out)
+
+
+def test_sigterm_is_handled_like_ctrl_c(old_report, tmp_path):
+    out = tmp_path / "report"
+    shutil.copytree(old_report, out)
+    before = snapshot(out)
+    script = PRELUDE + HOOKS["drawing"] + COMMAND
+    args = ["report", *NEW, "--out", str(out)]
+    status, _, err, _ = interrupt(script, args, tmp_path, signal.SIGTERM)
+    assert status == 128 + signal.SIGTERM, err
+    assert "casing report: terminated" in err
+    assert snapshot(out) == before
     no_staging_left(out)
 
 
@@ -253,3 +269,29 @@ def test_the_command_is_whole_when_not_interrupted(old_report, tmp_path):
     assert all(after[n][0] != before[n][0] for n in FILES)
     no_staging_left(out)
     assert os.access(out, os.W_OK)
+
+
+def test_commits_into_one_folder_take_turns(tmp_path):
+    # The commit holds an flock on the folder: a second commit waits for it.
+    import fcntl
+    import threading
+
+    from casing.report.atomic import Staging
+
+    out = tmp_path / "report"
+    with Staging(out) as stage:
+        (stage.path / "a.txt").write_text("a")
+        (stage.path / SUMMARY_JSON).write_text("{}")
+        fd = os.open(out, os.O_RDONLY)
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        done = threading.Event()
+        worker = threading.Thread(
+            target=lambda: (stage.commit(["a.txt", SUMMARY_JSON], SUMMARY_JSON), done.set())
+        )
+        worker.start()
+        assert not done.wait(0.3)  # waiting for the lock
+        assert not (out / SUMMARY_JSON).exists()
+        os.close(fd)
+        worker.join(10)
+    assert done.is_set()
+    assert sorted(p.name for p in out.iterdir()) == ["a.txt", SUMMARY_JSON]

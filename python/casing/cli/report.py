@@ -9,10 +9,11 @@ the flag or the TOML key), on a workspace whose report would not fit in the
 memory available (checked from the counts before anything is allocated; the
 message names the flags to give fewer values) and on ``--threads`` beyond
 ``casing.MAX_THREADS``; 1 if the optional dependencies are missing; 130 on
-Ctrl-C. The first Ctrl-C ends the command at once in any stage: the staging
-folder is removed and the output folder is left as it was (see
-``casing.report.atomic``); during the final moves of the files (milliseconds)
-it is held until they are done, and the new report is then whole.
+Ctrl-C (143 on SIGTERM). The first Ctrl-C ends the command at once in any
+stage: the staging folder is removed and the output folder is left as it was
+(see ``casing.report.atomic``); during the final moves of the files
+(milliseconds) it is held until they are done, and the new report is then
+whole.
 """
 
 from __future__ import annotations
@@ -116,34 +117,40 @@ def _print_summary(s: dict[str, Any], out: Path) -> None:
     print(f"wrote {len(s['files'])} files to {out}/ (read {out / 'summary.md'})")
 
 
+#: Signals that end ``casing report`` at once, with their messages.
+EXIT_SIGNALS: dict[int, str] = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
+
+
 @contextlib.contextmanager
-def _exit_on_sigint(bar: ProgressBar | None) -> Iterator[None]:
-    """While the report is written, the first Ctrl-C ends the process at
-    once with status 130, after removing the staging folder.
+def _exit_on_signals(bar: ProgressBar | None) -> Iterator[None]:
+    """While the report is written, the first Ctrl-C (or SIGTERM) ends the
+    process at once with status 128 + the signal's number (130, 143), after
+    removing the staging folder.
 
     Unwinding with ``KeyboardInterrupt`` instead would not be prompt in every
     stage, and inside xarray's NetCDF writer it can hang (see
     ``casing.report.atomic``). Only the main thread can set a handler; in
-    another thread, Ctrl-C is left to Python.
+    another thread, signals are left to Python.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
-    def interrupted(signum: int, frame: FrameType | None) -> None:
+    def end(signum: int, frame: FrameType | None) -> None:
         discard_all()
         with contextlib.suppress(Exception):
             if bar is not None:
                 bar.close()
-            sys.stderr.write("casing report: interrupted\n")
+            sys.stderr.write(f"casing report: {EXIT_SIGNALS[signum]}\n")
             sys.stderr.flush()
-        os._exit(130)
+        os._exit(128 + signum)
 
-    previous = signal.signal(signal.SIGINT, interrupted)
+    previous = {signum: signal.signal(signum, end) for signum in EXIT_SIGNALS}
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -169,7 +176,7 @@ def run(args: argparse.Namespace) -> int:
     geo = load_geometry(args.geometry)
     bar = None if args.quiet else ProgressBar(label="casing report: grid")
     try:
-        with _exit_on_sigint(bar):
+        with _exit_on_signals(bar):
             report = write_report(
                 out,
                 geo,

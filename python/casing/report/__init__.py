@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -40,7 +41,7 @@ from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid, NormalizeOver, grid_bytes_per_pose, manipulability_grid
 from casing.kinematics import Constraint
 from casing.report import files
-from casing.report.atomic import Staging, sigint_held
+from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
 from casing.report.maps import plot_maps
@@ -222,7 +223,7 @@ def write_report(
         ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
         # A KeyboardInterrupt inside xarray's writer can leave its file lock
         # held and hang the clean-up: hold it until the file is written.
-        with sigint_held(only_if_raising=True):
+        with signals_held((signal.SIGINT,), only_if_raising=True):
             write_netcdf(ds, stage.path / files.GRID_NC)
         written.append(files.GRID_NC)
         written += [files.SUMMARY_JSON, files.SUMMARY_MD]

@@ -9,16 +9,18 @@ folder that has it holds the report it describes, one without it holds no
 report. Files in ``out`` that are not a report's are left alone; the files
 of an earlier report are replaced.
 
-SIGINT is held while the moves run (a few milliseconds) and delivered when
-they are done, so Ctrl-C never splits a commit. On an error or an interrupt
-before the commit the staging folder is removed, and so is ``out`` if it
-was created for the report and is still empty: the folder is as it was.
-Only a process killed outright (SIGKILL, a power cut) can leave a staging
-folder behind; it holds no ``summary.json`` of ``out``'s and can be deleted.
+SIGINT and SIGTERM are held while the moves run (a few milliseconds) and
+delivered when they are done, so Ctrl-C never splits a commit. The commit
+holds an exclusive ``flock`` on ``out``: two reports written into one folder
+at once commit one after the other (the last one wins, whole). On an error
+or an interrupt before the commit the staging folder is removed, and so is
+``out`` if it was created for the report and is still empty: the folder is
+as it was. Only a process killed outright (SIGKILL, a power cut) can leave a
+staging folder behind; it is no report, and can be deleted.
 
 Writing NetCDF through xarray must not be interrupted by an exception:
 xarray's file lock can be left held by a ``KeyboardInterrupt`` and the
-clean-up then waits for it forever. :func:`sigint_held` with
+clean-up then waits for it forever. :func:`signals_held` with
 ``only_if_raising=True`` holds a Ctrl-C that would raise there and raises it
 once the file is written; a handler that does not raise (``casing report``
 exits at once, see :func:`discard_all`) is left in place.
@@ -34,7 +36,14 @@ import tempfile
 import threading
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from types import TracebackType
+from types import ModuleType, TracebackType
+from typing import Any
+
+fcntl: ModuleType | None
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not on POSIX
+    fcntl = None
 
 #: The stagings of reports being written by this process (see ``discard_all``).
 _ACTIVE: set[Staging] = set()
@@ -100,13 +109,29 @@ class Staging:
             target = self.out / name
             if target.is_dir() and not target.is_symlink():
                 raise IsADirectoryError(f"{target} is a folder; a report file goes there")
-        with sigint_held():
+        with signals_held(), _locked(self.out):
             (self.out / marker).unlink(missing_ok=True)
             for name in [n for n in names if n != marker] + [marker]:
                 os.replace(self.path / name, self.out / name)
             self.path.rmdir()
             _ACTIVE.discard(self)
             self.committed = True
+
+
+@contextlib.contextmanager
+def _locked(folder: Path) -> Iterator[None]:
+    """An exclusive ``flock`` on ``folder`` (where the platform has one), so
+    that two reports committed into one folder at once commit one after the
+    other."""
+    if fcntl is None:  # pragma: no cover - not on POSIX
+        yield
+        return
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)  # releases the lock
 
 
 def discard_all() -> None:
@@ -119,34 +144,46 @@ def discard_all() -> None:
         stage.discard()
 
 
+#: The signals held during a commit.
+HELD_SIGNALS: tuple[int, ...] = (signal.SIGINT, signal.SIGTERM)
+
+
 @contextlib.contextmanager
-def sigint_held(*, only_if_raising: bool = False) -> Iterator[None]:
-    """Holds SIGINT while the block runs and delivers it afterwards.
+def signals_held(
+    signums: tuple[int, ...] = HELD_SIGNALS, *, only_if_raising: bool = False
+) -> Iterator[None]:
+    """Holds the signals ``signums`` while the block runs and delivers them
+    afterwards.
 
     Parameters
     ----------
+    signums : tuple of int
+        Default SIGINT and SIGTERM.
     only_if_raising : bool
-        Hold SIGINT only while its handler is Python's default (which raises
-        ``KeyboardInterrupt``); leave any other handler alone.
+        Hold a signal only while its handler is Python's default SIGINT
+        handler (which raises ``KeyboardInterrupt``); leave others alone.
 
     Notes
     -----
     Signal handlers run in the main thread, so in another thread this does
-    nothing. A SIGINT caught in the block is raised again with
-    ``signal.raise_signal`` after the previous handler is back.
+    nothing. A signal caught in the block is raised again with
+    ``signal.raise_signal`` once the previous handlers are back.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.getsignal(signal.SIGINT)
-    if previous is None or (only_if_raising and previous is not signal.default_int_handler):
-        yield
-        return
+    saved: dict[int, Any] = {}
     caught: list[int] = []
-    signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    for signum in signums:
+        previous = signal.getsignal(signum)
+        if previous is None or (only_if_raising and previous is not signal.default_int_handler):
+            continue
+        saved[signum] = previous
+        signal.signal(signum, lambda got, frame: caught.append(got))
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
-        if caught:
-            signal.raise_signal(signal.SIGINT)
+        for signum, previous in saved.items():
+            signal.signal(signum, previous)
+        for signum in dict.fromkeys(caught):
+            signal.raise_signal(signum)
