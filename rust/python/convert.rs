@@ -170,6 +170,8 @@ pub fn rows<R: Row>(
     // ndarray's `as_slice` is `Some` only in C order (numpy's `as_slice`
     // also accepts Fortran order, whose flat order is not the rows').
     match v.as_slice() {
+        // One task's worth: copied here, not worth a trip to the pool.
+        Some(flat) if flat.len() <= COPY_CHUNK * k => rows.copy_from_slice(flat),
         Some(flat) => {
             // Copied on the rayon pool: the GIL is held, but the workers
             // only read this slice, and the copy is most of the cost.

@@ -148,7 +148,8 @@ def test_main(workdir, data):
     assert status in (0, 2), (status, stderr.getvalue())
     if status == 2:
         assert "error" in stderr.getvalue() or "usage" in stderr.getvalue()
-    if argv[:1] == ["report"] and out is not None:
+    helped = "--help" in argv or "-h" in argv  # prints the usage, does nothing
+    if argv[:1] == ["report"] and out is not None and not helped:
         if status == 0:
             assert sorted(p.name for p in out.iterdir()) == sorted(FILES)
         elif not existed:
@@ -224,5 +225,6 @@ def test_write_report(workdir, data):
 def test_parse_axis(text, unit):
     spec = exercise("parse_axis", lambda: parse_axis(text, unit))
     if spec is not None:
-        assert spec.values().shape == (spec.count,)
+        if spec.count <= 1000:  # counts up to MAX_COUNT are accepted: do not build those
+            assert spec.values().shape == (spec.count,)
         assert parse_axis(spec.text(), unit) == spec

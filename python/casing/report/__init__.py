@@ -211,34 +211,51 @@ def write_report(
         except ValueError as exc:
             raise GridError(str(exc)) from exc
         t_grid = time.perf_counter() - t0
-        slices = choose_slices(grid)
-
-        written = plot_maps(grid, slices, stage.path)
-        for part, name in files.ELLIPSOIDS.items():
-            shown = panels(grid, part, slices.neutral)
-            plot_ellipsoids(geo, part, shown, stage.path / name, constraint=constraint)
-            written.append(name)
-        geo.to_file(stage.path / files.GEOMETRY_TOML)
-        written.append(files.GEOMETRY_TOML)
-        ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
-        # A KeyboardInterrupt inside xarray's writer can leave its file lock
-        # held and hang the clean-up: hold it until the file is written.
-        with signals_held((signal.SIGINT,), only_if_raising=True):
-            write_netcdf(ds, stage.path / files.GRID_NC)
-        written.append(files.GRID_NC)
-        written += [files.SUMMARY_JSON, files.SUMMARY_MD]
-
-        summary = summarize(
-            grid,
-            geo,
-            geometry_source=geometry_source,
-            workspace=ws,
-            slices=slices,
-            files=written,
-            seconds={"grid": t_grid, "total": time.perf_counter() - t0},
+        written, summary = _write_files(
+            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid
         )
-        text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
-        (stage.path / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
-        (stage.path / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
         stage.commit(written, marker=files.SUMMARY_JSON)
     return Report(out=folder, files=tuple(written), summary=summary, grid=grid)
+
+
+def _write_files(
+    folder: Path,
+    grid: ManipulabilityGrid,
+    geo: Geometry,
+    ws: Workspace,
+    geometry_source: str,
+    constraint: Constraint,
+    t0: float,
+    t_grid: float,
+) -> tuple[list[str], dict[str, Any]]:
+    """Writes every file of the report into ``folder``; returns their names
+    and the summary."""
+    slices = choose_slices(grid)
+    written = plot_maps(grid, slices, folder)
+    for part, name in files.ELLIPSOIDS.items():
+        shown = panels(grid, part, slices.neutral)
+        plot_ellipsoids(geo, part, shown, folder / name, constraint=constraint)
+        written.append(name)
+    geo.to_file(folder / files.GEOMETRY_TOML)
+    written.append(files.GEOMETRY_TOML)
+    ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
+    # A KeyboardInterrupt inside xarray's writer can leave its file lock held
+    # and hang the clean-up: hold Ctrl-C until the file is written.
+    with signals_held((signal.SIGINT,), only_if_raising=True):
+        write_netcdf(ds, folder / files.GRID_NC)
+    written.append(files.GRID_NC)
+    written += [files.SUMMARY_JSON, files.SUMMARY_MD]
+
+    summary = summarize(
+        grid,
+        geo,
+        geometry_source=geometry_source,
+        workspace=ws,
+        slices=slices,
+        files=written,
+        seconds={"grid": t_grid, "total": time.perf_counter() - t0},
+    )
+    text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
+    (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
+    (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
+    return written, summary

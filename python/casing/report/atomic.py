@@ -96,7 +96,8 @@ class Staging:
 
     def commit(self, names: Sequence[str], marker: str) -> None:
         """Moves the files ``names`` from the staging folder into ``out``,
-        ``marker`` (one of them) last, with SIGINT held.
+        ``marker`` (one of them) last, with SIGINT and SIGTERM held and
+        ``out`` locked (see the module docs).
 
         Raises
         ------
@@ -137,8 +138,8 @@ def _locked(folder: Path) -> Iterator[None]:
 def discard_all() -> None:
     """Discards every staging of this process that is not committed.
 
-    For a SIGINT handler that ends the process at once (``os._exit``), as
-    ``casing report`` does: it leaves each ``out`` as it was.
+    For a signal handler that ends the process at once (``os._exit``), as
+    ``casing report``'s does: it leaves each ``out`` as it was.
     """
     for stage in list(_ACTIVE):
         stage.discard()
