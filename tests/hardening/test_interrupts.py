@@ -89,7 +89,7 @@ def mark():
     if not marked:
         marked.append(1)
         print("MARK", file=sys.stderr, flush=True)
-        time.sleep(0.5)
+        time.sleep(1.0)  # the signal comes 0.1 s after MARK: a margin for a busy machine
 """
 
 COMMAND = """
