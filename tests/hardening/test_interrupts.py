@@ -161,30 +161,28 @@ def no_staging_left(folder: Path) -> None:
     assert not left, left
 
 
-@pytest.mark.parametrize("stage", ["grid", "drawing", "netcdf"])
-def test_ctrl_c_before_the_commit_leaves_the_old_report(stage, old_report, tmp_path):
+@pytest.mark.parametrize(
+    ("stage", "signum", "message"),
+    [
+        ("grid", signal.SIGINT, "interrupted"),
+        ("drawing", signal.SIGINT, "interrupted"),
+        ("netcdf", signal.SIGINT, "interrupted"),
+        ("drawing", signal.SIGTERM, "terminated"),  # handled like Ctrl-C, status 143
+    ],
+)
+def test_a_signal_before_the_commit_leaves_the_old_report(
+    stage, signum, message, old_report, tmp_path
+):
     out = tmp_path / "report"
     shutil.copytree(old_report, out)
     before = snapshot(out)
     script = PRELUDE + HOOKS[stage] + COMMAND
-    status, _, err, seconds = interrupt(script, ["report", *NEW, "--out", str(out)], tmp_path)
-    assert status == 130, err
-    assert "casing report: interrupted" in err
-    assert seconds < 5, f"{seconds:.1f} s from SIGINT to exit"
-    assert snapshot(out) == before  # the old report, untouched
-    no_staging_left(out)
-
-
-def test_sigterm_is_handled_like_ctrl_c(old_report, tmp_path):
-    out = tmp_path / "report"
-    shutil.copytree(old_report, out)
-    before = snapshot(out)
-    script = PRELUDE + HOOKS["drawing"] + COMMAND
     args = ["report", *NEW, "--out", str(out)]
-    status, _, err, _ = interrupt(script, args, tmp_path, signal.SIGTERM)
-    assert status == 128 + signal.SIGTERM, err
-    assert "casing report: terminated" in err
-    assert snapshot(out) == before
+    status, _, err, seconds = interrupt(script, args, tmp_path, signum)
+    assert status == 128 + signum, err
+    assert f"casing report: {message}" in err
+    assert seconds < 5, f"{seconds:.1f} s from the signal to the exit"
+    assert snapshot(out) == before  # the old report, untouched
     no_staging_left(out)
 
 
