@@ -1,6 +1,7 @@
 //! Small dense linear algebra written over [`Real`], branch-free so that it
 //! runs lane-parallel: a 4×4 inverse, the 1-norm, and a one-sided Jacobi
-//! singular value decomposition of a 3×4 matrix.
+//! singular value decomposition of a 3×C matrix (3×4, and 3×5 for a machine
+//! with a fifth input).
 
 use super::real::{Mask, Real};
 
@@ -8,6 +9,8 @@ use super::real::{Mask, Real};
 pub type M4<T> = [[T; 4]; 4];
 /// A row-major 3×4 matrix of the kernels.
 pub type M34<T> = [[T; 4]; 3];
+/// A row-major 3×C matrix of the kernels.
+pub type M3C<T, const C: usize> = [[T; C]; 3];
 
 /// Inverse of a 4×4 matrix by the adjugate (Laplace expansion in 2×2
 /// minors), with its determinant. Entries are inf or NaN when `det == 0`;
@@ -93,6 +96,22 @@ pub const JACOBI_MAX_SWEEPS: usize = 16;
 
 /// Singular values (descending) of a 3×4 matrix `J`, and optionally its left
 /// singular vectors (the columns of the returned `U`, in the same order).
+/// [`svd3`] with four columns.
+#[inline(always)]
+pub fn svd34<T: Real, const VECTORS: bool>(j: &M34<T>) -> ([T; 3], [[T; 3]; 3]) {
+    svd3::<T, 4, VECTORS>(j)
+}
+
+/// [`svd3_many`] with four columns.
+#[inline(always)]
+pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
+    j: [M34<T>; N],
+) -> [([T; 3], [[T; 3]; 3]); N] {
+    svd3_many::<T, 4, N, VECTORS>(j)
+}
+
+/// Singular values (descending) of a 3×C matrix `J`, and optionally its left
+/// singular vectors (the columns of the returned `U`, in the same order).
 ///
 /// One-sided (Hestenes) Jacobi on the three columns of `Jᵀ`: backward stable,
 /// so even the smallest singular value is accurate to about `ε·σ_max`
@@ -100,18 +119,20 @@ pub const JACOBI_MAX_SWEEPS: usize = 16;
 /// once a sweep makes no rotation, so its result does not depend on which
 /// other lanes share the call.
 #[inline(always)]
-pub fn svd34<T: Real, const VECTORS: bool>(j: &M34<T>) -> ([T; 3], [[T; 3]; 3]) {
-    let [r] = svd34_many::<T, 1, VECTORS>([*j]);
+pub fn svd3<T: Real, const C: usize, const VECTORS: bool>(
+    j: &M3C<T, C>,
+) -> ([T; 3], [[T; 3]; 3]) {
+    let [r] = svd3_many::<T, C, 1, VECTORS>([*j]);
     r
 }
 
-/// [`svd34`] of `N` independent matrices at once. Each Jacobi rotation is a
+/// [`svd3`] of `N` independent matrices at once. Each Jacobi rotation is a
 /// long chain of dependent divisions and square roots; interleaving
 /// independent matrices keeps the divider busy. Results are bitwise those of
-/// [`svd34`] on each matrix alone.
+/// [`svd3`] on each matrix alone.
 #[inline(always)]
-pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
-    j: [M34<T>; N],
+pub fn svd3_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
+    j: [M3C<T, C>; N],
 ) -> [([T; 3], [[T; 3]; 3]); N] {
     let zero = T::splat(0.0);
     let one = T::splat(1.0);
@@ -121,7 +142,7 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
     let mut a = j;
     let mut u = [identity; N];
     for (a, u) in a.iter_mut().zip(u.iter_mut()) {
-        presort::<T, VECTORS>(a, u);
+        presort::<T, C, VECTORS>(a, u);
     }
     let tol2 = T::splat(JACOBI_TOL * JACOBI_TOL);
     // A matrix whose last sweep rotated no lane is finished: further sweeps
@@ -132,7 +153,7 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
         for (p, q) in [(0usize, 1usize), (0, 2), (1, 2)] {
             for i in 0..N {
                 if active[i] {
-                    let r = rotate_pair::<T, VECTORS>(&mut a[i], &mut u[i], p, q, tol2);
+                    let r = rotate_pair::<T, C, VECTORS>(&mut a[i], &mut u[i], p, q, tol2);
                     rotated[i] = rotated[i] | r;
                 }
             }
@@ -154,15 +175,18 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
 /// Orders the rows of `a` by decreasing squared norm (a sorting network of
 /// selects), permuting the columns of `u` alike.
 #[inline(always)]
-fn presort<T: Real, const VECTORS: bool>(a: &mut M34<T>, u: &mut [[T; 3]; 3]) {
-    let mut norm = [dot4(&a[0], &a[0]), dot4(&a[1], &a[1]), dot4(&a[2], &a[2])];
+fn presort<T: Real, const C: usize, const VECTORS: bool>(
+    a: &mut M3C<T, C>,
+    u: &mut [[T; 3]; 3],
+) {
+    let mut norm = [dot(&a[0], &a[0]), dot(&a[1], &a[1]), dot(&a[2], &a[2])];
     for (p, q) in [(0usize, 1usize), (1, 2), (0, 1)] {
         let swap = norm[p].lt(norm[q]);
         let (np, nq) = (norm[p], norm[q]);
         norm[p] = T::select(swap, nq, np);
         norm[q] = T::select(swap, np, nq);
         let (ap, aq) = (a[p], a[q]);
-        for k in 0..4 {
+        for k in 0..C {
             a[p][k] = T::select(swap, aq[k], ap[k]);
             a[q][k] = T::select(swap, ap[k], aq[k]);
         }
@@ -179,8 +203,8 @@ fn presort<T: Real, const VECTORS: bool>(a: &mut M34<T>, u: &mut [[T; 3]; 3]) {
 /// One Jacobi rotation of columns `p`, `q` of `Jᵀ` (rows of `a`), if they are
 /// not yet orthogonal; returns where it rotated.
 #[inline(always)]
-fn rotate_pair<T: Real, const VECTORS: bool>(
-    a: &mut M34<T>,
+fn rotate_pair<T: Real, const C: usize, const VECTORS: bool>(
+    a: &mut M3C<T, C>,
     u: &mut [[T; 3]; 3],
     p: usize,
     q: usize,
@@ -188,9 +212,9 @@ fn rotate_pair<T: Real, const VECTORS: bool>(
 ) -> T::Mask {
     let zero = T::splat(0.0);
     let one = T::splat(1.0);
-    let alpha = dot4(&a[p], &a[p]);
-    let beta = dot4(&a[q], &a[q]);
-    let gamma = dot4(&a[p], &a[q]);
+    let alpha = dot(&a[p], &a[p]);
+    let beta = dot(&a[q], &a[q]);
+    let gamma = dot(&a[p], &a[q]);
     // |γ| > tol·√(αβ), without the square root.
     let rotate = (tol2 * alpha * beta).lt(gamma * gamma);
     // Rutishauser's rotation, t = sign(ζ) / (|ζ| + √(1 + ζ²)) with
@@ -206,7 +230,7 @@ fn rotate_pair<T: Real, const VECTORS: bool>(
     let c = m * k;
     let s = T::select(zero.le(d), two_gamma, -two_gamma) * k;
     let (ap, aq) = (a[p], a[q]);
-    for k in 0..4 {
+    for k in 0..C {
         a[p][k] = T::select(rotate, c * ap[k] - s * aq[k], ap[k]);
         a[q][k] = T::select(rotate, s * ap[k] + c * aq[k], aq[k]);
     }
@@ -222,11 +246,11 @@ fn rotate_pair<T: Real, const VECTORS: bool>(
 
 /// Column norms of the converged `Jᵀ`, sorted descending with their vectors.
 #[inline(always)]
-fn sorted<T: Real>(a: &M34<T>, mut u: [[T; 3]; 3]) -> ([T; 3], [[T; 3]; 3]) {
+fn sorted<T: Real, const C: usize>(a: &M3C<T, C>, mut u: [[T; 3]; 3]) -> ([T; 3], [[T; 3]; 3]) {
     let mut sigma = [
-        dot4(&a[0], &a[0]).sqrt(),
-        dot4(&a[1], &a[1]).sqrt(),
-        dot4(&a[2], &a[2]).sqrt(),
+        dot(&a[0], &a[0]).sqrt(),
+        dot(&a[1], &a[1]).sqrt(),
+        dot(&a[2], &a[2]).sqrt(),
     ];
     // Sorting network, descending, carrying the vectors along.
     for (p, q) in [(0usize, 1usize), (1, 2), (0, 1)] {
@@ -243,9 +267,15 @@ fn sorted<T: Real>(a: &M34<T>, mut u: [[T; 3]; 3]) -> ([T; 3], [[T; 3]; 3]) {
     (sigma, u)
 }
 
+/// `a · b`, summed left to right (for four entries, exactly
+/// `a0·b0 + a1·b1 + a2·b2 + a3·b3`).
 #[inline(always)]
-fn dot4<T: Real>(a: &[T; 4], b: &[T; 4]) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+fn dot<T: Real, const C: usize>(a: &[T; C], b: &[T; C]) -> T {
+    let mut s = a[0] * b[0];
+    for k in 1..C {
+        s = s + a[k] * b[k];
+    }
+    s
 }
 
 #[cfg(test)]
@@ -342,6 +372,31 @@ mod tests {
                 assert!((gram[(r, c)] - want).abs() < 1e-13 * s[0] * s[0]);
             }
         }
+    }
+
+    #[test]
+    fn svd_of_three_by_five_matches_nalgebra() {
+        let j: M3C<f64, 5> = [
+            [1.0, 2.0, -0.5, 0.25, 0.7],
+            [0.0, -1.5, 3.0, 1.0, -0.2],
+            [2.5, 0.5, 0.5, -2.0, 1.1],
+        ];
+        let (s, _) = svd3::<f64, 5, false>(&j);
+        let nj = nalgebra::SMatrix::<f64, 3, 5>::from_fn(|r, c| j[r][c]);
+        let mut want: Vec<f64> = nj.singular_values().iter().copied().collect();
+        want.sort_by(|a, b| b.total_cmp(a));
+        for k in 0..3 {
+            assert!((s[k] - want[k]).abs() < 1e-14 * want[0], "σ{k}");
+        }
+        // A zero fifth column changes no bit: 3×5 with it is the 3×4 SVD.
+        let four: M34<f64> = std::array::from_fn(|r| std::array::from_fn(|c| j[r][c]));
+        let padded: M3C<f64, 5> = std::array::from_fn(|r| {
+            std::array::from_fn(|c| if c < 4 { j[r][c] } else { 0.0 })
+        });
+        let (s4, u4) = svd34::<f64, true>(&four);
+        let (s5, u5) = svd3::<f64, 5, true>(&padded);
+        assert_eq!(s4.map(f64::to_bits), s5.map(f64::to_bits));
+        assert_eq!(u4, u5);
     }
 
     #[test]

@@ -137,12 +137,16 @@ pub struct PartGrid {
 /// A grid's outputs, each a flat C-order buffer over the grid's shape.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Grid {
-    pub shape: [usize; 4],
+    /// `(len(z), len(roll), len(pitch), len(yaw))`, and `len(l5)` with an l5 axis.
+    pub shape: Vec<usize>,
     pub lengths: Option<Vec<f64>>,
     pub reachable: Option<Vec<bool>>,
     pub singular: Option<Vec<bool>>,
     pub trans: PartGrid,
     pub rot: PartGrid,
+    /// With [`super::grid::GridOptions::best_l5`]: each pose's best l5 (m),
+    /// NaN where none reaches it.
+    pub best_l5: Option<Vec<f64>>,
 }
 
 /// The per-part field names, in order.

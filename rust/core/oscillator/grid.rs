@@ -1,15 +1,20 @@
 //! The manipulability grid: every pose of the Cartesian product
-//! `z × roll × pitch × yaw`, in C order (yaw fastest), evaluated in parallel
-//! slabs into freshly allocated buffers, then normalised (Π, Ω, M).
+//! `z × roll × pitch × yaw` (`× l5` with an l5 axis), in C order (the last
+//! axis fastest), evaluated in parallel slabs into freshly allocated
+//! buffers, then normalised (Π, Ω, M). Optionally every pose is evaluated
+//! at its best l5 (docs/model.md).
 
 use std::ops::ControlFlow;
 
+use super::batched::no_l5;
 use super::fields::{Fields, Grid, NormalizeOver, PartFields};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
+use super::measures::Inputs;
 use super::normalize::finish_part;
 use super::pose::Trig;
-use super::sweep::{sweep, MeasureBuffers, PartBuffers, PoseSource};
+use super::redundancy::{best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES};
+use super::sweep::{sweep_inputs, MeasureBuffers, PartBuffers, PoseSource, WithL5};
 use crate::core::batch::buffers::zeroed_if;
 use crate::core::batch::pool::with_threads;
 use crate::core::error::{Error, Result};
@@ -18,6 +23,17 @@ use crate::core::error::{Error, Result};
 /// may cancel (Ctrl-C). About 0.1 s of work on two cores.
 pub const SLAB: usize = 1 << 20;
 
+/// The l5 of a grid's poses.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GridL5 {
+    /// Mid-stroke (or a geometry without an l5).
+    Mid,
+    /// Every pose at this l5 (m): still a 4-D grid.
+    Fixed(f64),
+    /// A fifth axis (m), last in C order.
+    Axis(Vec<f64>),
+}
+
 /// Validated grid axes with their sines and cosines precomputed.
 #[derive(Debug, Clone)]
 pub struct GridAxes {
@@ -25,7 +41,15 @@ pub struct GridAxes {
     roll: Vec<(f64, f64)>,
     pitch: Vec<(f64, f64)>,
     yaw: Vec<(f64, f64)>,
+    l5: GridL5,
     len: usize,
+}
+
+fn overflow() -> Error {
+    Error::Invalid {
+        argument: "grid",
+        message: "the number of grid points overflows".into(),
+    }
 }
 
 fn check_axis(argument: &'static str, values: &[f64], tilt: bool) -> Result<Vec<(f64, f64)>> {
@@ -61,27 +85,51 @@ impl GridAxes {
         let len = [z.len(), roll.len(), pitch.len(), yaw.len()]
             .iter()
             .try_fold(1usize, |acc, &n| acc.checked_mul(n))
-            .ok_or_else(|| Error::Invalid {
-                argument: "grid",
-                message: "the number of grid points overflows".into(),
-            })?;
+            .ok_or_else(overflow)?;
         Ok(Self {
             z: z.to_vec(),
             roll: check_axis("roll", roll, true)?,
             pitch: check_axis("pitch", pitch, true)?,
             yaw: check_axis("yaw", yaw, false)?,
+            l5: GridL5::Mid,
             len,
         })
     }
 
-    /// `(len(z), len(roll), len(pitch), len(yaw))`.
-    pub fn shape(&self) -> [usize; 4] {
-        [
+    /// The same axes with every pose at `l5` (finite).
+    pub fn at_l5(self, l5: GridL5) -> Result<Self> {
+        let len = match &l5 {
+            GridL5::Mid => self.len,
+            GridL5::Fixed(v) => {
+                check_axis("l5", &[*v], false)?;
+                self.len
+            }
+            GridL5::Axis(v) => {
+                check_axis("l5", v, false)?;
+                self.len.checked_mul(v.len()).ok_or_else(overflow)?
+            }
+        };
+        Ok(Self { l5, len, ..self })
+    }
+
+    /// The l5 of the grid's poses.
+    pub fn l5(&self) -> &GridL5 {
+        &self.l5
+    }
+
+    /// `(len(z), len(roll), len(pitch), len(yaw))`, and `len(l5)` with an
+    /// l5 axis.
+    pub fn shape(&self) -> Vec<usize> {
+        let mut shape = vec![
             self.z.len(),
             self.roll.len(),
             self.pitch.len(),
             self.yaw.len(),
-        ]
+        ];
+        if let GridL5::Axis(v) = &self.l5 {
+            shape.push(v.len());
+        }
+        shape
     }
 }
 
@@ -92,15 +140,22 @@ impl PoseSource for GridAxes {
     fn len(&self) -> usize {
         self.len
     }
-    fn fill(&self, first: usize, out: &mut [Trig<f64>]) -> Result<()> {
-        let [_, nr, np, ny] = self.shape();
+    fn fill(&self, first: usize, out: &mut [Trig<f64>], l5: &mut [f64]) -> Result<()> {
+        let (nr, np, ny) = (self.roll.len(), self.pitch.len(), self.yaw.len());
+        let axis: &[f64] = match &self.l5 {
+            GridL5::Axis(v) => v,
+            _ => &[],
+        };
+        let nl = axis.len().max(1);
+        let pose = first / nl;
+        let mut il = first % nl;
         let (mut iz, mut ir, mut ip, mut iy) = (
-            first / (ny * np * nr),
-            first / (ny * np) % nr,
-            first / ny % np,
-            first % ny,
+            pose / (ny * np * nr),
+            pose / (ny * np) % nr,
+            pose / ny % np,
+            pose % ny,
         );
-        for t in out.iter_mut() {
+        for (t, x) in out.iter_mut().zip(l5.iter_mut()) {
             let ((sr, cr), (sp, cp), (sy, cy)) = (self.roll[ir], self.pitch[ip], self.yaw[iy]);
             *t = Trig {
                 z: self.z[iz],
@@ -111,6 +166,16 @@ impl PoseSource for GridAxes {
                 sy,
                 cy,
             };
+            match &self.l5 {
+                GridL5::Mid => {}
+                GridL5::Fixed(v) => *x = *v,
+                GridL5::Axis(_) => *x = axis[il],
+            }
+            il += 1;
+            if il < nl {
+                continue;
+            }
+            il = 0;
             iy += 1;
             if iy == ny {
                 iy = 0;
@@ -141,6 +206,38 @@ pub struct GridOptions {
     pub max_bytes: Option<u128>,
     /// Worker threads (`None`: rayon's global pool).
     pub threads: Option<usize>,
+    /// The measures' inputs: l5 held fixed, or l5's rate as a fifth input.
+    pub inputs: Inputs,
+    /// Evaluate every pose at its best l5 for this objective (the grid's
+    /// own l5 must then be [`GridL5::Mid`]).
+    pub best_l5: Option<Objective>,
+    /// Samples of l5's stroke for [`Self::best_l5`].
+    pub samples: usize,
+}
+
+impl GridOptions {
+    /// The defaults of everything but the fields: exact constraint,
+    /// normalised over reachable poses, the default chunk, no memory limit,
+    /// the global pool, l5 fixed at mid-stroke.
+    pub fn new(fields: Fields) -> Self {
+        Self {
+            constraint: Constraint::Exact,
+            normalize_over: NormalizeOver::Reachable,
+            fields,
+            chunk: crate::core::batch::rows::DEFAULT_CHUNK,
+            max_bytes: None,
+            threads: None,
+            inputs: Inputs::FixedL5,
+            best_l5: None,
+            samples: DEFAULT_SAMPLES,
+        }
+    }
+
+    /// Bytes per pose while computing (temporaries included): the fields',
+    /// and each pose's best l5 when asked for.
+    pub fn bytes_per_pose(&self) -> usize {
+        self.fields.bytes_per_pose(self.normalize_over) + if self.best_l5.is_some() { 8 } else { 0 }
+    }
 }
 
 fn opt_slice<T>(v: &mut Option<Vec<T>>, range: std::ops::Range<usize>) -> Option<&mut [T]> {
@@ -159,7 +256,17 @@ pub fn evaluate_grid(
 ) -> Result<Grid> {
     let n = axes.len();
     let f = opts.fields;
-    let bytes_per_pose = f.bytes_per_pose(opts.normalize_over) as u128;
+    if geo.l5().is_none() && *axes.l5() != GridL5::Mid {
+        return Err(no_l5());
+    }
+    let inputs = opts.inputs.check(geo)?;
+    if opts.best_l5.is_some() && *axes.l5() != GridL5::Mid {
+        return Err(Error::Invalid {
+            argument: "l5",
+            message: "'best' evaluates each pose at its own l5: give no other l5".into(),
+        });
+    }
+    let bytes_per_pose = opts.bytes_per_pose() as u128;
     let needed = bytes_per_pose * n as u128;
     if let Some(limit) = opts.max_bytes {
         if needed > limit {
@@ -172,7 +279,7 @@ pub fn evaluate_grid(
         }
     }
     let reach_needed = f.needs_reachable(opts.normalize_over);
-    let (mut lengths, mut reachable, mut singular, mut part_bufs) =
+    let (mut lengths, mut reachable, mut singular, mut part_bufs, mut best) =
         with_threads(opts.threads, || -> Result<_> {
             let part = |p: PartFields| -> Result<_> {
                 Ok((
@@ -186,6 +293,7 @@ pub fn evaluate_grid(
                 zeroed_if(reach_needed, "the grid's reachable flags", n)?,
                 zeroed_if(f.singular, "the grid's singular flags", n)?,
                 [part(f.trans)?, part(f.rot)?],
+                zeroed_if(opts.best_l5.is_some(), "the grid's best l5", n)?,
             ))
         })??;
     let chunk = opts.chunk.max(1);
@@ -210,9 +318,32 @@ pub fn evaluate_grid(
                 isotropy: opt_slice(ri, r),
             },
         };
-        with_threads(opts.threads, || {
-            sweep(geo, axes, opts.constraint, first, m, out, chunk)
+        with_threads(opts.threads, || -> Result<()> {
+            let (c, i) = (opts.constraint, inputs);
+            match (opts.best_l5, best.as_deref_mut()) {
+                (Some(objective), Some(b)) => {
+                    let out_best = BestBuffers {
+                        l5: Some(&mut b[first..first + m]),
+                        ..Default::default()
+                    };
+                    best_l5_batch(geo, axes, objective, c, opts.samples, first, m, out_best, chunk)?;
+                    let src = WithL5 {
+                        src: axes,
+                        l5: b,
+                        strict: false,
+                    };
+                    sweep_inputs(geo, &src, c, i, first, m, out, chunk)
+                }
+                _ => sweep_inputs(geo, axes, c, i, first, m, out, chunk),
+            }
         })??;
+        // Where no l5 reaches a pose, its measures are those at mid-stroke,
+        // and it is not reachable.
+        if let (Some(b), Some(r)) = (&best, reachable.as_deref_mut()) {
+            for (x, &l5) in r[first..first + m].iter_mut().zip(&b[first..first + m]) {
+                *x = *x && l5.is_finite();
+            }
+        }
         first += m;
         if on_slab(first, n).is_break() {
             return Err(Error::Cancelled);
@@ -236,6 +367,7 @@ pub fn evaluate_grid(
         singular,
         trans,
         rot,
+        best_l5: best,
     })
 }
 
@@ -248,13 +380,23 @@ mod tests {
         let axes = GridAxes::new(&[0.7, 0.8], &[0.0, 0.1, 0.2], &[0.0], &[-0.1, 0.1]).unwrap();
         assert_eq!(axes.len(), 12);
         let mut t = vec![Pose::new(0.0, 0.0, 0.0, 0.0).trig(); 5];
-        axes.fill(5, &mut t).unwrap();
+        axes.fill(5, &mut t, &mut [0.0; 5]).unwrap();
         // flat 5 = (iz 0, ir 2, ip 0, iy 1); 6 = (1, 0, 0, 0)
         assert_eq!(t[0].sr, 0.2f64.sin());
         assert_eq!(t[0].sy, 0.1f64.sin());
         assert_eq!(t[1].z, 0.8);
         assert_eq!(t[1].sr, 0.0);
         assert_eq!(t[1].sy, (-0.1f64).sin());
+        // With an l5 axis, l5 is the fastest.
+        let five = axes.at_l5(GridL5::Axis(vec![0.2, 0.3, 0.4])).unwrap();
+        assert_eq!(five.len(), 36);
+        assert_eq!(five.shape(), vec![2, 3, 1, 2, 3]);
+        let mut l5 = [0.0; 5];
+        five.fill(16, &mut t, &mut l5).unwrap();
+        // flat 16 = pose 5 (as above), l5 index 1; 18 = pose 6, l5 index 0
+        assert_eq!(l5, [0.3, 0.4, 0.2, 0.3, 0.4]);
+        assert_eq!(t[0].sr, 0.2f64.sin());
+        assert_eq!(t[2].z, 0.8);
     }
 
     use crate::core::oscillator::pose::Pose;

@@ -2,17 +2,21 @@
 //!
 //! [`pose_measures_of`] is the per-pose kernel of every batch and grid,
 //! generic over [`Real`] so that it runs one pose (`f64`) or several in SIMD
-//! lanes with bitwise-identical results.
+//! lanes with bitwise-identical results, and over the number of inputs `C`:
+//! 4 (l5 held fixed, the paper's machine) or 5 (l5's rate as a fifth input).
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::geometry::{Geometry, ACTUATORS};
-use super::jacobian::{is_singular, j_omega_of, j_r_of, j_t_of, task_map_of, Constraint};
-use super::kinematics::{check_lengths, check_pose, legs_of, ZERO_LENGTH};
+use super::jacobian::{
+    is_singular, j_omega_of, j_r_of, j_t_cols_of, j_v5_column_of, l5_column_of, task_map_of,
+    Constraint,
+};
+use super::kinematics::{check_l5, check_lengths, check_pose, legs_of, Legs, ZERO_LENGTH};
 use super::pose::{Pose, Trig};
 use crate::core::choice::Choice;
-use crate::core::error::Result;
-use crate::core::numerics::linalg::{inverse4, rcond1, svd34, svd34_many, M34};
+use crate::core::error::{Error, Result};
+use crate::core::numerics::linalg::{inverse4, rcond1, svd3, svd3_many, M3C};
 use crate::core::numerics::real::{Mask, Real};
 
 /// Volume of the unit ball in `k` dimensions, `C_k` (docs/model.md):
@@ -45,7 +49,36 @@ impl Choice for Part {
     const CHOICES: &'static [(&'static str, Self)] = &[("trans", Part::Trans), ("rot", Part::Rot)];
 }
 
-/// Measures of one weighted Jacobian `J' = J W` (3×4).
+/// Which actuator rates the measures take as inputs (docs/model.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Inputs {
+    /// l1 … l4, with l5 held fixed: `J' = J W`, 3×4, `W = diag(w_1 … w_4)`.
+    #[default]
+    FixedL5,
+    /// l1 … l4 and l5's rate: `J'5 = J5 W5`, 3×5, `W5 = diag(w_1 … w_4, w5)`.
+    WithL5,
+}
+
+impl Choice for Inputs {
+    const ARGUMENT: &'static str = "inputs";
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("fixed-l5", Inputs::FixedL5), ("with-l5", Inputs::WithL5)];
+}
+
+impl Inputs {
+    /// Checks that the geometry has what the inputs need: `"with-l5"` needs an l5.
+    pub fn check(self, geo: &Geometry) -> Result<Self> {
+        match (self, geo.l5()) {
+            (Inputs::WithL5, None) => Err(Error::Invalid {
+                argument: "inputs",
+                message: "'with-l5' needs a geometry with an l5 actuator".into(),
+            }),
+            _ => Ok(self),
+        }
+    }
+}
+
+/// Measures of one weighted Jacobian `J' = J W` (3×4, or 3×5 with l5's rate).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PartMeasures<T> {
     /// `σ_1 ≥ σ_2 ≥ σ_3`: the ellipsoid's semi-axes (m/s or rad/s per unit
@@ -62,7 +95,8 @@ pub struct PartMeasures<T> {
 pub struct PoseMeasures<T: Real> {
     /// Actuator lengths (m).
     pub lengths: [T; ACTUATORS],
-    /// Every length within its stroke limits.
+    /// Every length within its stroke limits (and l5 within its own, where
+    /// the geometry has one).
     pub reachable: T::Mask,
     /// `J_ω` singular (see [`super::jacobian::SINGULAR_RCOND`]); measures are NaN.
     pub singular: T::Mask,
@@ -74,37 +108,48 @@ pub struct PoseMeasures<T: Real> {
     pub rot: PartMeasures<T>,
 }
 
-/// `J'_T` and `J'_R` at a pose, zero where singular, and the flags.
-struct Weighted<T: Real> {
-    trans: M34<T>,
-    rot: M34<T>,
+/// `J'_T` and `J'_R` at a pose (`C` inputs), zero where singular, and the flags.
+struct Weighted<T: Real, const C: usize> {
+    trans: M3C<T, C>,
+    rot: M3C<T, C>,
     singular: T::Mask,
     legs_length: [T; ACTUATORS],
     centre: [T; 3],
 }
 
 #[inline(always)]
-fn weighted_of<T: Real>(geo: &Geometry, t: &Trig<T>, constraint: Constraint) -> Weighted<T> {
-    let legs = legs_of(geo, t);
-    let map = task_map_of(&legs, constraint);
-    let j_omega = j_omega_of(&legs, &map);
+fn weighted_of<T: Real, const C: usize>(
+    geo: &Geometry,
+    legs: &Legs<T>,
+    constraint: Constraint,
+) -> Weighted<T, C> {
+    let map = task_map_of(legs, constraint);
+    let j_omega = j_omega_of(legs, &map);
     let (inv, _det) = inverse4(&j_omega);
     let singular = is_singular(rcond1(&j_omega, &inv));
-    // J_v W = J_ω⁻¹ diag(L ∘ w). Singular lanes get zeros, so that the SVD
-    // sees finite numbers; their results are replaced by NaN afterwards.
+    // J_v W = J_ω⁻¹ diag(L ∘ w) (and, with a fifth input, the column
+    // J_ω⁻¹ a5 w5). Singular lanes get zeros, so that the SVD sees finite
+    // numbers; their results are replaced by NaN afterwards.
     let zero = T::splat(0.0);
     let mut scale = [zero; ACTUATORS];
     for (s, (&l, &w)) in scale.iter_mut().zip(legs.length.iter().zip(geo.max_rate())) {
         *s = l * T::splat(w);
     }
-    let mut jv_w = inv;
-    for row in jv_w.iter_mut() {
-        for (x, &s) in row.iter_mut().zip(&scale) {
-            *x = T::select(singular, zero, *x * s);
+    let mut jv_w = [[zero; C]; 4];
+    for (row, inv_row) in jv_w.iter_mut().zip(&inv) {
+        for (x, (&y, &s)) in row.iter_mut().zip(inv_row.iter().zip(&scale)) {
+            *x = T::select(singular, zero, y * s);
+        }
+    }
+    if C > ACTUATORS {
+        let w5 = T::splat(geo.l5().map_or(0.0, |j| j.max_rate()));
+        let column = j_v5_column_of(&inv, &l5_column_of(geo, legs));
+        for (row, &x) in jv_w.iter_mut().zip(&column) {
+            row[ACTUATORS] = T::select(singular, zero, x * w5);
         }
     }
     Weighted {
-        trans: j_t_of(&map, &jv_w),
+        trans: j_t_cols_of(&map, &jv_w),
         rot: j_r_of(&jv_w),
         singular,
         legs_length: legs.length,
@@ -128,20 +173,37 @@ fn part_of<T: Real>(s: [T; 3], singular: T::Mask) -> PartMeasures<T> {
     }
 }
 
-/// The per-pose kernel: lengths, flags and both parts' measures. Requires
-/// a pose with `n_z > 0`; zero-length actuators are reported in the result.
+/// Every length within its stroke (inclusive), and `l5` within its own
+/// where the geometry has an l5; false where a value is NaN.
 #[inline(always)]
-pub fn pose_measures_of<T: Real>(
+pub fn reachable_of<T: Real>(geo: &Geometry, lengths: &[T; ACTUATORS], l5: T) -> T::Mask {
+    let mut reachable = <T::Mask as Mask>::splat(true);
+    for (&l, &[lo, hi]) in lengths.iter().zip(geo.stroke()) {
+        reachable = reachable & T::splat(lo).le(l) & l.le(T::splat(hi));
+    }
+    if let Some(j) = geo.l5() {
+        let [lo, hi] = j.stroke();
+        reachable = reachable & T::splat(lo).le(l5) & l5.le(T::splat(hi));
+    }
+    reachable
+}
+
+/// The per-pose kernel: lengths, flags and both parts' measures, with `C`
+/// inputs (4: l5 fixed; 5: with l5's rate) and l5 at `l5`. Requires a pose
+/// with `n_z > 0`; zero-length actuators are reported in the result.
+#[inline(always)]
+pub fn pose_measures_of<T: Real, const C: usize>(
     geo: &Geometry,
     t: &Trig<T>,
+    l5: T,
     constraint: Constraint,
 ) -> PoseMeasures<T> {
-    let w = weighted_of(geo, t, constraint);
-    let [(trans, _), (rot, _)] = svd34_many::<T, 2, false>([w.trans, w.rot]);
-    let mut reachable = <T::Mask as Mask>::splat(true);
+    let legs = legs_of(geo, t, l5);
+    let w = weighted_of::<T, C>(geo, &legs, constraint);
+    let [(trans, _), (rot, _)] = svd3_many::<T, C, 2, false>([w.trans, w.rot]);
+    let reachable = reachable_of(geo, &w.legs_length, l5);
     let mut zero_length = <T::Mask as Mask>::splat(false);
-    for (&l, &[lo, hi]) in w.legs_length.iter().zip(geo.stroke()) {
-        reachable = reachable & T::splat(lo).le(l) & l.le(T::splat(hi));
+    for &l in &w.legs_length {
         zero_length = zero_length | l.lt(T::splat(ZERO_LENGTH));
     }
     PoseMeasures {
@@ -154,14 +216,48 @@ pub fn pose_measures_of<T: Real>(
     }
 }
 
-/// The measures at one pose (errors name `"pose"`).
+/// One part's measures at a pose with l5 held fixed, and whether the pose
+/// is singular: [`pose_measures_of`]'s work for one part only (one SVD).
+#[inline(always)]
+pub fn part_measures_of<T: Real>(
+    geo: &Geometry,
+    legs: &Legs<T>,
+    constraint: Constraint,
+    part: Part,
+) -> (PartMeasures<T>, T::Mask) {
+    let w = weighted_of::<T, 4>(geo, legs, constraint);
+    let j = match part {
+        Part::Trans => &w.trans,
+        Part::Rot => &w.rot,
+    };
+    let (s, _) = svd3::<T, 4, false>(j);
+    (part_of(s, w.singular), w.singular)
+}
+
+/// The measures at one pose, l5 fixed at mid-stroke (errors name `"pose"`).
 pub fn manipulability(
     geo: &Geometry,
     pose: &Pose,
     constraint: Constraint,
 ) -> Result<PoseMeasures<f64>> {
+    manipulability_at(geo, pose, geo.default_l5(), constraint, Inputs::FixedL5)
+}
+
+/// The measures at one pose with l5 at `l5` (not used without an l5) and
+/// the given inputs.
+pub fn manipulability_at(
+    geo: &Geometry,
+    pose: &Pose,
+    l5: f64,
+    constraint: Constraint,
+    inputs: Inputs,
+) -> Result<PoseMeasures<f64>> {
     let t = check_pose("pose", 0, pose)?;
-    let m = pose_measures_of(geo, &t, constraint);
+    let l5 = check_l5("l5", 0, l5)?;
+    let m = match inputs.check(geo)? {
+        Inputs::FixedL5 => pose_measures_of::<f64, 4>(geo, &t, l5, constraint),
+        Inputs::WithL5 => pose_measures_of::<f64, 5>(geo, &t, l5, constraint),
+    };
     check_lengths("pose", 0, &m.lengths)?;
     Ok(m)
 }
@@ -180,21 +276,49 @@ pub struct Ellipsoid {
     pub singular: bool,
 }
 
-/// The ellipsoid of `part` at one pose (errors name `"pose"`).
+/// The ellipsoid of `part` at one pose, l5 fixed at mid-stroke (errors name
+/// `"pose"`).
 pub fn ellipsoid(
     geo: &Geometry,
     pose: &Pose,
     part: Part,
     constraint: Constraint,
 ) -> Result<Ellipsoid> {
+    ellipsoid_at(geo, pose, geo.default_l5(), part, constraint, Inputs::FixedL5)
+}
+
+/// [`ellipsoid`] with l5 at `l5` and the given inputs.
+pub fn ellipsoid_at(
+    geo: &Geometry,
+    pose: &Pose,
+    l5: f64,
+    part: Part,
+    constraint: Constraint,
+    inputs: Inputs,
+) -> Result<Ellipsoid> {
+    match inputs.check(geo)? {
+        Inputs::FixedL5 => ellipsoid_of::<4>(geo, pose, l5, part, constraint),
+        Inputs::WithL5 => ellipsoid_of::<5>(geo, pose, l5, part, constraint),
+    }
+}
+
+fn ellipsoid_of<const C: usize>(
+    geo: &Geometry,
+    pose: &Pose,
+    l5: f64,
+    part: Part,
+    constraint: Constraint,
+) -> Result<Ellipsoid> {
     let t = check_pose("pose", 0, pose)?;
-    let w = weighted_of(geo, &t, constraint);
+    let l5 = check_l5("l5", 0, l5)?;
+    let legs = legs_of(geo, &t, l5);
+    let w = weighted_of::<f64, C>(geo, &legs, constraint);
     check_lengths("pose", 0, &w.legs_length)?;
     let j = match part {
         Part::Trans => &w.trans,
         Part::Rot => &w.rot,
     };
-    let (s, u) = svd34::<f64, true>(j);
+    let (s, u) = svd3::<f64, C, true>(j);
     let nan_if = |x: f64| if w.singular { f64::NAN } else { x };
     Ok(Ellipsoid {
         centre: Vector3::from(w.centre),
@@ -253,5 +377,39 @@ mod tests {
         assert_eq!(e.semi_axes[0], m.trans.singular_values[0]);
         let d = e.directions;
         assert!((d.transpose() * d - Matrix3::identity()).abs().max() < 1e-14);
+    }
+
+    #[test]
+    fn five_inputs_are_the_svd_of_the_weighted_j_t5_and_j_r5() {
+        let geo = Geometry::default_oscillator();
+        let pose = Pose::new(0.8, 0.03, 0.07, -0.1);
+        let l5 = 0.21;
+        let c = Constraint::Exact;
+        let j = super::super::jacobian::jacobians_at(&geo, &pose, l5, c, "pose", 0).unwrap();
+        let m = manipulability_at(&geo, &pose, l5, c, Inputs::WithL5).unwrap();
+        let mut w = [0.0; 5];
+        w[..4].copy_from_slice(geo.max_rate());
+        w[4] = 0.05;
+        let w = nalgebra::Matrix5::from_diagonal(&nalgebra::Vector5::from(w));
+        for (jac, part) in [(j.j_t5.unwrap(), m.trans), (j.j_r5.unwrap(), m.rot)] {
+            let mut sv: Vec<f64> = (jac * w).singular_values().iter().copied().collect();
+            sv.sort_by(|a, b| b.total_cmp(a));
+            for k in 0..3 {
+                assert!((part.singular_values[k] - sv[k]).abs() < 1e-13 * sv[0]);
+            }
+        }
+        // A fifth input can only add speed: every σ is at least the 4-input one.
+        let m4 = manipulability_at(&geo, &pose, l5, c, Inputs::FixedL5).unwrap();
+        for k in 0..3 {
+            assert!(m.rot.singular_values[k] >= m4.rot.singular_values[k] * (1.0 - 1e-12));
+        }
+        let no_l5 = Geometry::new(
+            geo.base().map(|v| v.into()),
+            geo.platform().map(|v| v.into()),
+            *geo.stroke(),
+            *geo.max_rate(),
+        )
+        .unwrap();
+        assert!(manipulability_at(&no_l5, &pose, 0.0, c, Inputs::WithL5).is_err());
     }
 }

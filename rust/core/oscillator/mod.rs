@@ -2,13 +2,16 @@
 //! plate and an upper plate that carries the casing, with the pose
 //! `(z, roll, pitch, yaw)`.
 //!
-//! - [`geometry`], [`pose`]: the machine and its poses (and the defaults);
+//! - [`geometry`], [`pose`]: the machine (with its optional fifth actuator
+//!   l5) and its poses (and the defaults);
 //! - [`kinematics`]: rotation, leg vectors, inverse kinematics;
 //! - [`jacobian`]: `G`, `J_ω`, `J_v`, `J_T`, `J_R` for both constraint models;
 //! - [`measures`]: the weighted Jacobians' singular values, volume,
 //!   isotropy and ellipsoids — the per-pose kernel of every batch;
 //! - [`batched`]: inverse kinematics and Jacobians over a list of poses;
 //! - [`sweep`]: the measures over a list of poses or a grid, in SIMD lanes;
+//! - [`redundancy`]: the best l5 of each pose, in SIMD lanes;
+//! - [`forward`]: forward kinematics by damped Newton, in SIMD lanes;
 //! - [`fields`], [`grid`], [`normalize`]: the manipulability grid, its
 //!   fields and its normalised index.
 //!
@@ -17,6 +20,7 @@
 
 pub mod batched;
 pub mod fields;
+pub mod forward;
 pub mod geometry;
 pub mod grid;
 pub mod jacobian;
@@ -24,8 +28,9 @@ pub mod kinematics;
 pub mod measures;
 pub mod normalize;
 pub mod pose;
+pub mod redundancy;
 pub mod sweep;
 
-pub use geometry::Geometry;
+pub use geometry::{Geometry, L5};
 pub use jacobian::{Constraint, Jacobians};
 pub use pose::Pose;

@@ -11,8 +11,8 @@
 
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
-use super::kinematics::check_pose;
-use super::measures::{pose_measures_of, PartMeasures, PoseMeasures};
+use super::kinematics::{check_l5, check_pose};
+use super::measures::{pose_measures_of, Inputs, PartMeasures, PoseMeasures};
 use super::pose::{Pose, Trig};
 use crate::core::batch::buffers::check_len;
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
@@ -20,7 +20,8 @@ use crate::core::error::{Error, Result};
 use crate::core::numerics::dispatch::{dispatch, Kernel, MAX_LANES};
 use crate::core::numerics::real::{Mask, Pack};
 
-/// Where poses come from: a list, or the Cartesian product of grid axes.
+/// Where poses come from: a list, or the Cartesian product of grid axes,
+/// each pose with the l5 it is evaluated at.
 pub trait PoseSource: Sync {
     /// Name used in errors (`"poses"`, `"grid"`).
     fn argument(&self) -> &'static str;
@@ -30,8 +31,10 @@ pub trait PoseSource: Sync {
     fn is_empty(&self) -> bool {
         self.len() == 0
     }
-    /// Validated trigonometry of poses `first .. first + out.len()`.
-    fn fill(&self, first: usize, out: &mut [Trig<f64>]) -> Result<()>;
+    /// Validated trigonometry of poses `first .. first + out.len()`, and
+    /// their l5 in `l5` (same length). A source that carries no l5 leaves
+    /// `l5` as it is: the caller fills it with the geometry's mid-stroke.
+    fn fill(&self, first: usize, out: &mut [Trig<f64>], l5: &mut [f64]) -> Result<()>;
 }
 
 /// A slice of `(z, roll, pitch, yaw)` poses, validated as they are read.
@@ -44,9 +47,47 @@ impl PoseSource for PoseList<'_> {
     fn len(&self) -> usize {
         self.0.len()
     }
-    fn fill(&self, first: usize, out: &mut [Trig<f64>]) -> Result<()> {
+    fn fill(&self, first: usize, out: &mut [Trig<f64>], _l5: &mut [f64]) -> Result<()> {
         for (k, (t, p)) in out.iter_mut().zip(&self.0[first..]).enumerate() {
             *t = check_pose("poses", first + k, &Pose::from_array(*p))?;
+        }
+        Ok(())
+    }
+}
+
+/// A source with one l5 per pose: `l5[i]` for pose `i` of `src`.
+pub struct WithL5<'a, S> {
+    /// The poses.
+    pub src: &'a S,
+    /// One value per pose (m).
+    pub l5: &'a [f64],
+    /// A NaN (or infinite) value is an error naming `"l5"` when true; when
+    /// false it leaves that pose at mid-stroke.
+    pub strict: bool,
+}
+
+impl<S: PoseSource> PoseSource for WithL5<'_, S> {
+    fn argument(&self) -> &'static str {
+        self.src.argument()
+    }
+    fn len(&self) -> usize {
+        self.src.len()
+    }
+    fn fill(&self, first: usize, out: &mut [Trig<f64>], l5: &mut [f64]) -> Result<()> {
+        if self.l5.len() != self.src.len() {
+            return Err(Error::Shape {
+                argument: "l5",
+                expected: format!("{} values, one per pose", self.src.len()),
+                got: format!("{} values", self.l5.len()),
+            });
+        }
+        self.src.fill(first, out, l5)?;
+        for (k, (x, &v)) in l5.iter_mut().zip(&self.l5[first..]).enumerate() {
+            if self.strict {
+                *x = check_l5("l5", first + k, v)?;
+            } else if v.is_finite() {
+                *x = v;
+            }
         }
         Ok(())
     }
@@ -219,7 +260,8 @@ impl Rows for Chunked<'_> {
 }
 
 /// Evaluates poses `first .. first + n` of `src` into `out` (buffers of `n`
-/// rows), in parallel on the current rayon pool, `chunk` poses per task.
+/// rows), in parallel on the current rayon pool, `chunk` poses per task;
+/// l5 held fixed (the four-input measures).
 pub fn sweep<S: PoseSource>(
     geo: &Geometry,
     src: &S,
@@ -229,6 +271,23 @@ pub fn sweep<S: PoseSource>(
     out: MeasureBuffers<'_>,
     chunk: usize,
 ) -> Result<()> {
+    sweep_inputs(geo, src, constraint, Inputs::FixedL5, first, n, out, chunk)
+}
+
+/// [`sweep`] with the measures of `inputs` (`WithL5`: l5's rate as a fifth
+/// input; the geometry must have an l5).
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_inputs<S: PoseSource>(
+    geo: &Geometry,
+    src: &S,
+    constraint: Constraint,
+    inputs: Inputs,
+    first: usize,
+    n: usize,
+    out: MeasureBuffers<'_>,
+    chunk: usize,
+) -> Result<()> {
+    let inputs = inputs.check(geo)?;
     if first.checked_add(n).is_none_or(|end| end > src.len()) {
         return Err(Error::Invalid {
             argument: "first",
@@ -238,19 +297,31 @@ pub fn sweep<S: PoseSource>(
     out.check(n)?;
     let rows = Chunked { rows: n, out };
     for_each_chunk(rows, chunk, &|start, mut c: Chunked<'_>| {
-        dispatch(Chunk {
-            geo,
-            src,
-            constraint,
-            first: first + start,
-            n: c.rows,
-            out: &mut c.out,
-        })
+        let (first, n, out) = (first + start, c.rows, &mut c.out);
+        match inputs {
+            Inputs::FixedL5 => dispatch(Chunk::<S, 4> {
+                geo,
+                src,
+                constraint,
+                first,
+                n,
+                out,
+            }),
+            Inputs::WithL5 => dispatch(Chunk::<S, 5> {
+                geo,
+                src,
+                constraint,
+                first,
+                n,
+                out,
+            }),
+        }
     })
 }
 
-/// One chunk of a sweep: poses `first .. first + n` of `src` into `out`.
-struct Chunk<'a, 'b, S> {
+/// One chunk of a sweep: poses `first .. first + n` of `src` into `out`,
+/// with `C` inputs.
+struct Chunk<'a, 'b, S, const C: usize> {
     geo: &'a Geometry,
     src: &'a S,
     constraint: Constraint,
@@ -259,11 +330,11 @@ struct Chunk<'a, 'b, S> {
     out: &'a mut MeasureBuffers<'b>,
 }
 
-impl<S: PoseSource> Kernel for Chunk<'_, '_, S> {
+impl<S: PoseSource, const C: usize> Kernel for Chunk<'_, '_, S, C> {
     type Output = Result<()>;
     #[inline(always)]
     fn run<P: Pack>(self) -> Result<()> {
-        chunk_packed::<P, S>(
+        chunk_packed::<P, S, C>(
             self.geo,
             self.src,
             self.constraint,
@@ -274,36 +345,47 @@ impl<S: PoseSource> Kernel for Chunk<'_, '_, S> {
     }
 }
 
-/// One chunk, `P`'s lane count of poses at a time; the last block is padded
-/// with copies of its last pose, whose results are dropped.
+/// A block of at most `P`'s lane count of poses of a source, read into
+/// lanes: the last lanes are padded with copies of the block's last pose.
+pub struct Block<P> {
+    /// The poses' trigonometry.
+    pub trig: Trig<P>,
+    /// Their l5.
+    pub l5: P,
+    /// Poses in the block (the lanes that count).
+    pub m: usize,
+}
+
+/// Reads poses `first .. first + min(width, n)` of `src` into lanes.
 #[inline(always)]
-fn chunk_packed<P: Pack, S: PoseSource>(
+pub fn read_block<P: Pack, S: PoseSource>(
     geo: &Geometry,
     src: &S,
-    constraint: Constraint,
     first: usize,
     n: usize,
-    out: &mut MeasureBuffers<'_>,
-) -> Result<()> {
+) -> Result<Block<P>> {
     let width = P::splat(0.0).store().as_ref().len();
     let level = Pose::new(0.0, 0.0, 0.0, 0.0).trig();
     let mut trig = [level; MAX_LANES];
-    let mut done = 0;
-    while done < n {
-        let m = width.min(n - done);
-        src.fill(first + done, &mut trig[..m])?;
-        let last = trig[m - 1];
-        for t in trig[m..width].iter_mut() {
-            *t = last;
+    let mut l5 = [geo.default_l5(); MAX_LANES];
+    let m = width.min(n);
+    src.fill(first, &mut trig[..m], &mut l5[..m])?;
+    let (last, last_l5) = (trig[m - 1], l5[m - 1]);
+    for (t, x) in trig[m..width].iter_mut().zip(l5[m..width].iter_mut()) {
+        *t = last;
+        *x = last_l5;
+    }
+    let lanes = |f: fn(&Trig<f64>) -> f64| {
+        let mut a = P::splat(0.0).store();
+        for (x, t) in a.as_mut().iter_mut().zip(&trig) {
+            *x = f(t);
         }
-        let lanes = |f: fn(&Trig<f64>) -> f64| {
-            let mut a = P::splat(0.0).store();
-            for (x, t) in a.as_mut().iter_mut().zip(&trig) {
-                *x = f(t);
-            }
-            P::load(&a)
-        };
-        let t = Trig {
+        P::load(&a)
+    };
+    let mut l = P::splat(0.0).store();
+    l.as_mut().copy_from_slice(&l5[..width]);
+    Ok(Block {
+        trig: Trig {
             z: lanes(|t| t.z),
             sr: lanes(|t| t.sr),
             cr: lanes(|t| t.cr),
@@ -311,8 +393,27 @@ fn chunk_packed<P: Pack, S: PoseSource>(
             cp: lanes(|t| t.cp),
             sy: lanes(|t| t.sy),
             cy: lanes(|t| t.cy),
-        };
-        let r = pose_measures_of(geo, &t, constraint);
+        },
+        l5: P::load(&l),
+        m,
+    })
+}
+
+/// One chunk, `P`'s lane count of poses at a time; the last block is padded
+/// with copies of its last pose, whose results are dropped.
+#[inline(always)]
+fn chunk_packed<P: Pack, S: PoseSource, const C: usize>(
+    geo: &Geometry,
+    src: &S,
+    constraint: Constraint,
+    first: usize,
+    n: usize,
+    out: &mut MeasureBuffers<'_>,
+) -> Result<()> {
+    let mut done = 0;
+    while done < n {
+        let Block { trig: t, l5, m } = read_block::<P, S>(geo, src, first + done, n - done)?;
+        let r = pose_measures_of::<P, C>(geo, &t, l5, constraint);
         if r.zero_length.any() {
             let lengths = stored(&r.lengths);
             for lane in 0..m {
@@ -421,10 +522,10 @@ mod tests {
         };
         let src = PoseList(&p);
         let c = Constraint::Paper;
-        let mut results = vec![run(&|o| chunk_packed::<f64x1, _>(&geo, &src, c, 0, n, o))];
+        let mut results = vec![run(&|o| chunk_packed::<f64x1, _, 4>(&geo, &src, c, 0, n, o))];
         for isa in Isa::ALL {
             let on = |o: &mut MeasureBuffers<'_>| {
-                let chunk = Chunk {
+                let chunk = Chunk::<_, 4> {
                     geo: &geo,
                     src: &src,
                     constraint: c,
@@ -473,7 +574,7 @@ mod tests {
         };
         let src = PoseList(&p);
         let before = alloc_count::allocations();
-        dispatch(Chunk {
+        dispatch(Chunk::<_, 4> {
             geo: &geo,
             src: &src,
             constraint: Constraint::Exact,

@@ -1,0 +1,499 @@
+//! Redundancy resolution (docs/model.md): for each pose, the l5 within its
+//! stroke, with every length within its stroke, that maximises an objective
+//! of the machine with l5 held there.
+//!
+//! The search is deterministic: the objective at [`DEFAULT_SAMPLES`] (or a
+//! chosen number of) evenly spaced values over l5's stroke, then a
+//! golden-section search of the bracket around the best sample down to
+//! [`TOLERANCE`]. Infeasible values of l5 (a length outside its stroke, a
+//! zero-length actuator, or, for the measures, a singular pose) count as
+//! `−∞`. The result is the best value of l5 evaluated, so it is always
+//! feasible. Every lane runs the same fixed number of evaluations, so a
+//! pose's result does not depend on its lane, chunk or thread.
+
+use super::geometry::{Geometry, ACTUATORS, L5};
+use super::jacobian::Constraint;
+use super::kinematics::{legs_of, Legs, ZERO_LENGTH};
+use super::measures::{part_measures_of, reachable_of, Part};
+use super::pose::Trig;
+use super::sweep::{read_block, PoseSource};
+use crate::core::batch::buffers::check_len;
+use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
+use crate::core::choice::Choice;
+use crate::core::error::{Error, Result};
+use crate::core::numerics::dispatch::{dispatch, Kernel};
+use crate::core::numerics::real::{Pack, Real};
+
+/// Samples of l5's stroke before the refinement, both ends included.
+pub const DEFAULT_SAMPLES: usize = 33;
+
+/// Width (m) of the final bracket of the refinement.
+pub const TOLERANCE: f64 = 1e-9;
+
+/// `(√5 − 1) / 2`, the golden-section ratio.
+const GOLDEN: f64 = 0.618_033_988_749_894_9;
+
+/// What the best l5 maximises (docs/model.md), always of the machine with
+/// l5 held fixed (the four-input measures).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Objective {
+    /// The smallest stroke margin of the five actuators (m): the distance of
+    /// the nearest length (l5's included) to a stroke limit.
+    #[default]
+    Margin,
+    /// `σ3/σ1` of `J'_T`.
+    TransIsotropy,
+    /// `σ3/σ1` of `J'_R`.
+    RotIsotropy,
+    /// The volume of the translational ellipsoid.
+    TransVolume,
+    /// The volume of the rotational ellipsoid.
+    RotVolume,
+}
+
+impl Choice for Objective {
+    const ARGUMENT: &'static str = "objective";
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("margin", Objective::Margin),
+        ("trans.isotropy", Objective::TransIsotropy),
+        ("rot.isotropy", Objective::RotIsotropy),
+        ("trans.volume", Objective::TransVolume),
+        ("rot.volume", Objective::RotVolume),
+    ];
+}
+
+/// The smallest stroke margin (m) of l1 … l4 and l5 at lengths `lengths`
+/// and `l5`: negative when some length is outside its stroke.
+#[inline(always)]
+pub fn margin_of<T: Real>(geo: &Geometry, j: &L5, lengths: &[T; ACTUATORS], l5: T) -> T {
+    let [lo5, hi5] = j.stroke();
+    let mut m = (l5 - T::splat(lo5)).min(T::splat(hi5) - l5);
+    for (&l, &[lo, hi]) in lengths.iter().zip(geo.stroke()) {
+        m = m.min(l - T::splat(lo)).min(T::splat(hi) - l);
+    }
+    m
+}
+
+/// The objective at pose `t` with l5 at `l5`; `−∞` where that l5 is not
+/// feasible.
+#[inline(always)]
+pub fn objective_of<T: Real>(
+    geo: &Geometry,
+    j: &L5,
+    t: &Trig<T>,
+    l5: T,
+    objective: Objective,
+    constraint: Constraint,
+) -> T {
+    let legs: Legs<T> = legs_of(geo, t, l5);
+    let mut feasible = reachable_of(geo, &legs.length, l5);
+    for &l in &legs.length {
+        feasible = feasible & T::splat(ZERO_LENGTH).le(l);
+    }
+    let part = |p| part_measures_of(geo, &legs, constraint, p);
+    let value = match objective {
+        Objective::Margin => margin_of(geo, j, &legs.length, l5),
+        Objective::TransIsotropy => part(Part::Trans).0.isotropy,
+        Objective::RotIsotropy => part(Part::Rot).0.isotropy,
+        Objective::TransVolume => part(Part::Trans).0.volume,
+        Objective::RotVolume => part(Part::Rot).0.volume,
+    };
+    // The measures are NaN where singular: not feasible either.
+    let feasible = feasible & value.is_finite();
+    T::select(feasible, value, T::splat(f64::NEG_INFINITY))
+}
+
+/// The best l5 of a group of poses.
+#[derive(Debug, Clone, Copy)]
+pub struct Best<T: Real> {
+    /// The l5 (m); NaN where no l5 reaches the pose.
+    pub l5: T,
+    /// The objective there; NaN where no l5 reaches the pose.
+    pub value: T,
+    /// Some l5 reaches the pose (every length within its stroke, and for
+    /// the measures a non-singular pose).
+    pub reachable: T::Mask,
+}
+
+/// The search's settings, fixed per call.
+#[derive(Debug, Clone, Copy)]
+pub struct Search {
+    /// Samples of the stroke, at least 2.
+    pub samples: usize,
+    /// Golden-section steps that bring the bracket below [`TOLERANCE`].
+    pub steps: usize,
+}
+
+impl Search {
+    /// The settings for `samples` samples of `j`'s stroke.
+    pub fn new(j: &L5, samples: usize) -> Result<Self> {
+        if samples < 2 {
+            return Err(Error::Invalid {
+                argument: "samples",
+                message: format!("must be at least 2, got {samples}"),
+            });
+        }
+        let [lo, hi] = j.stroke();
+        // The bracket is at most two sample spacings wide.
+        let mut width = 2.0 * (hi - lo) / (samples - 1) as f64;
+        let mut steps = 0;
+        while width > TOLERANCE {
+            width *= GOLDEN;
+            steps += 1;
+        }
+        Ok(Self { samples, steps })
+    }
+}
+
+/// Sample `k` of `samples` over `[lo, hi]`, both ends exact.
+#[inline(always)]
+fn sample(lo: f64, hi: f64, k: usize, samples: usize) -> f64 {
+    if k + 1 == samples {
+        hi
+    } else {
+        lo + (hi - lo) * (k as f64 / (samples - 1) as f64)
+    }
+}
+
+/// The best l5 at poses `t` (docs/model.md), lane by lane.
+#[inline(always)]
+pub fn best_l5_of<T: Real>(
+    geo: &Geometry,
+    j: &L5,
+    t: &Trig<T>,
+    objective: Objective,
+    constraint: Constraint,
+    search: Search,
+) -> Best<T> {
+    let f = |x: T| objective_of(geo, j, t, x, objective, constraint);
+    let [lo, hi] = j.stroke();
+    let n = search.samples;
+    let mut best_v = T::splat(f64::NEG_INFINITY);
+    let mut best_x = T::splat(lo);
+    let mut best_k = T::splat(0.0);
+    for k in 0..n {
+        let x = T::splat(sample(lo, hi, k, n));
+        let v = f(x);
+        // Strictly better: the first sample wins a tie.
+        let better = best_v.lt(v);
+        best_v = T::select(better, v, best_v);
+        best_x = T::select(better, x, best_x);
+        best_k = T::select(better, T::splat(k as f64), best_k);
+    }
+    // The bracket around the best sample: its neighbours, within the stroke.
+    let h = T::splat((hi - lo) / (n - 1) as f64);
+    let one = T::splat(1.0);
+    let mut a = (T::splat(lo) + h * (best_k - one)).max(T::splat(lo));
+    let mut b = (T::splat(lo) + h * (best_k + one)).min(T::splat(hi));
+    let g = T::splat(GOLDEN);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let mut fc = f(c);
+    let mut fd = f(d);
+    for (x, v) in [(c, fc), (d, fd)] {
+        let better = best_v.lt(v);
+        best_v = T::select(better, v, best_v);
+        best_x = T::select(better, x, best_x);
+    }
+    for _ in 0..search.steps {
+        // The maximum is in [a, d] where f(c) > f(d), else in [c, b].
+        let left = fd.lt(fc);
+        let (na, nb) = (T::select(left, a, c), T::select(left, d, b));
+        let x = T::select(left, nb - g * (nb - na), na + g * (nb - na));
+        let fx = f(x);
+        let (oc, od, ofc, ofd) = (c, d, fc, fd);
+        c = T::select(left, x, od);
+        d = T::select(left, oc, x);
+        fc = T::select(left, fx, ofd);
+        fd = T::select(left, ofc, fx);
+        a = na;
+        b = nb;
+        let better = best_v.lt(fx);
+        best_v = T::select(better, fx, best_v);
+        best_x = T::select(better, x, best_x);
+    }
+    let reachable = T::splat(f64::NEG_INFINITY).lt(best_v);
+    let nan = T::splat(f64::NAN);
+    Best {
+        l5: T::select(reachable, best_x, nan),
+        value: T::select(reachable, best_v, nan),
+        reachable,
+    }
+}
+
+/// Output buffers of [`best_l5_batch`], `N` poses each.
+#[derive(Default)]
+pub struct BestBuffers<'a> {
+    /// `N`: the best l5 (m), NaN where unreachable.
+    pub l5: Option<&'a mut [f64]>,
+    /// `N`: the objective there, NaN where unreachable.
+    pub value: Option<&'a mut [f64]>,
+    /// `N`: some l5 reaches the pose.
+    pub reachable: Option<&'a mut [bool]>,
+}
+
+struct BestRows<'a> {
+    rows: usize,
+    out: BestBuffers<'a>,
+}
+
+impl Rows for BestRows<'_> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn split_at_row(self, row: usize) -> (Self, Self) {
+        let (l0, l1) = split_opt(self.out.l5, row);
+        let (v0, v1) = split_opt(self.out.value, row);
+        let (r0, r1) = split_opt(self.out.reachable, row);
+        (
+            BestRows {
+                rows: row,
+                out: BestBuffers {
+                    l5: l0,
+                    value: v0,
+                    reachable: r0,
+                },
+            },
+            BestRows {
+                rows: self.rows - row,
+                out: BestBuffers {
+                    l5: l1,
+                    value: v1,
+                    reachable: r1,
+                },
+            },
+        )
+    }
+}
+
+/// The best l5 of poses `first .. first + n` of `src` (whose own l5, if
+/// any, is not used), in parallel on the current rayon pool.
+#[allow(clippy::too_many_arguments)]
+pub fn best_l5_batch<S: PoseSource>(
+    geo: &Geometry,
+    src: &S,
+    objective: Objective,
+    constraint: Constraint,
+    samples: usize,
+    first: usize,
+    n: usize,
+    out: BestBuffers<'_>,
+    chunk: usize,
+) -> Result<()> {
+    let j = *geo.l5().ok_or_else(|| Error::Invalid {
+        argument: "geometry",
+        message: "the best l5 needs a geometry with an l5 actuator".into(),
+    })?;
+    let search = Search::new(&j, samples)?;
+    if first.checked_add(n).is_none_or(|end| end > src.len()) {
+        return Err(Error::Invalid {
+            argument: "first",
+            message: format!("poses {first}..{first}+{n} are outside 0..{}", src.len()),
+        });
+    }
+    if let Some(b) = &out.l5 {
+        check_len("l5", b, n, 1)?;
+    }
+    if let Some(b) = &out.value {
+        check_len("value", b, n, 1)?;
+    }
+    if let Some(b) = &out.reachable {
+        check_len("reachable", b, n, 1)?;
+    }
+    let rows = BestRows { rows: n, out };
+    for_each_chunk(rows, chunk, &|start, mut r: BestRows<'_>| {
+        dispatch(BestChunk {
+            geo,
+            j: &j,
+            src,
+            objective,
+            constraint,
+            search,
+            first: first + start,
+            n: r.rows,
+            out: &mut r.out,
+        })
+    })
+}
+
+struct BestChunk<'a, 'b, S> {
+    geo: &'a Geometry,
+    j: &'a L5,
+    src: &'a S,
+    objective: Objective,
+    constraint: Constraint,
+    search: Search,
+    first: usize,
+    n: usize,
+    out: &'a mut BestBuffers<'b>,
+}
+
+impl<S: PoseSource> Kernel for BestChunk<'_, '_, S> {
+    type Output = Result<()>;
+    #[inline(always)]
+    fn run<P: Pack>(self) -> Result<()> {
+        let mut done = 0;
+        while done < self.n {
+            let block = read_block::<P, S>(self.geo, self.src, self.first + done, self.n - done)?;
+            let r = best_l5_of(
+                self.geo,
+                self.j,
+                &block.trig,
+                self.objective,
+                self.constraint,
+                self.search,
+            );
+            let m = block.m;
+            let rows = done..done + m;
+            if let Some(b) = self.out.l5.as_deref_mut() {
+                b[rows.clone()].copy_from_slice(&r.l5.store().as_ref()[..m]);
+            }
+            if let Some(b) = self.out.value.as_deref_mut() {
+                b[rows.clone()].copy_from_slice(&r.value.store().as_ref()[..m]);
+            }
+            if let Some(b) = self.out.reachable.as_deref_mut() {
+                for (lane, x) in b[rows].iter_mut().enumerate() {
+                    *x = P::mask_lane(r.reachable, lane);
+                }
+            }
+            done += m;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::numerics::dispatch::{run_on, Isa};
+    use crate::core::oscillator::measures::manipulability_at;
+    use crate::core::oscillator::pose::Pose;
+    use crate::core::oscillator::sweep::PoseList;
+
+    fn poses() -> Vec<[f64; 4]> {
+        (0..23)
+            .map(|i| {
+                let x = i as f64;
+                [
+                    0.65 + 0.3 * (x * 0.37).sin().abs(),
+                    0.15 * (x * 1.3).sin(),
+                    0.15 * (x * 0.7).cos(),
+                    0.2 * (x * 0.11).sin(),
+                ]
+            })
+            .collect()
+    }
+
+    fn run(objective: Objective, p: &[[f64; 4]], chunk: usize) -> (Vec<f64>, Vec<f64>, Vec<bool>) {
+        let geo = Geometry::default_oscillator();
+        let n = p.len();
+        let (mut l5, mut value, mut reach) = (vec![0.0; n], vec![0.0; n], vec![false; n]);
+        let out = BestBuffers {
+            l5: Some(&mut l5),
+            value: Some(&mut value),
+            reachable: Some(&mut reach),
+        };
+        let src = PoseList(p);
+        best_l5_batch(&geo, &src, objective, Constraint::Exact, DEFAULT_SAMPLES, 0, n, out, chunk)
+            .unwrap();
+        (l5, value, reach)
+    }
+
+    /// The search beats every value of a dense sweep of the stroke, up to
+    /// what 1e-9 m of l5 can change; and the objective it reports is the
+    /// objective at the l5 it reports.
+    #[test]
+    fn best_l5_beats_a_dense_sweep() {
+        let geo = Geometry::default_oscillator();
+        let j = *geo.l5().unwrap();
+        let p = poses();
+        for &(_, objective) in Objective::CHOICES {
+            let (l5, value, reach) = run(objective, &p, 5);
+            for (i, q) in p.iter().enumerate() {
+                let t = Pose::from_array(*q).trig();
+                let dense = (0..=3000)
+                    .map(|k| objective_of(&geo, &j, &t, 0.15 + 0.3 * k as f64 / 3000.0, objective, Constraint::Exact))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                assert_eq!(reach[i], dense > f64::NEG_INFINITY, "pose {i} {objective:?}");
+                if !reach[i] {
+                    assert!(l5[i].is_nan() && value[i].is_nan());
+                    continue;
+                }
+                let at = objective_of(&geo, &j, &t, l5[i], objective, Constraint::Exact);
+                assert_eq!(at.to_bits(), value[i].to_bits());
+                assert!(value[i] >= dense - 1e-9 * dense.abs().max(1.0), "{objective:?} pose {i}: {} < {dense}", value[i]);
+                let m = manipulability_at(&geo, &Pose::from_array(*q), l5[i], Constraint::Exact, Default::default()).unwrap();
+                assert!(m.reachable);
+            }
+        }
+    }
+
+    #[test]
+    fn every_path_and_chunk_gives_the_same_bits() {
+        let geo = Geometry::default_oscillator();
+        let j = *geo.l5().unwrap();
+        let p = poses();
+        let want = run(Objective::RotIsotropy, &p, 1);
+        for chunk in [3, 7, 100] {
+            let got = run(Objective::RotIsotropy, &p, chunk);
+            assert_eq!(
+                got.0.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                want.0.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            );
+        }
+        let search = Search::new(&j, DEFAULT_SAMPLES).unwrap();
+        for isa in Isa::ALL {
+            let n = p.len();
+            let mut l5 = vec![0.0; n];
+            let mut out = BestBuffers {
+                l5: Some(&mut l5),
+                ..Default::default()
+            };
+            let src = PoseList(&p);
+            let k = BestChunk {
+                geo: &geo,
+                j: &j,
+                src: &src,
+                objective: Objective::RotIsotropy,
+                constraint: Constraint::Exact,
+                search,
+                first: 0,
+                n,
+                out: &mut out,
+            };
+            if let Ok(r) = run_on(isa, k) {
+                r.unwrap();
+                for (a, b) in l5.iter().zip(&want.0) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "{isa:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_geometry_without_l5_is_refused() {
+        let g = Geometry::default_oscillator();
+        let fixed = Geometry::new(
+            g.base().map(|v| v.into()),
+            g.platform().map(|v| v.into()),
+            *g.stroke(),
+            *g.max_rate(),
+        )
+        .unwrap();
+        let p = poses();
+        let e = best_l5_batch(
+            &fixed,
+            &PoseList(&p),
+            Objective::Margin,
+            Constraint::Exact,
+            DEFAULT_SAMPLES,
+            0,
+            p.len(),
+            BestBuffers::default(),
+            4,
+        );
+        assert!(e.is_err());
+        assert!(Search::new(g.l5().unwrap(), 1).is_err());
+        assert_eq!(Search::new(g.l5().unwrap(), 33).unwrap().steps, 35);
+    }
+}
