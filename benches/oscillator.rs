@@ -1,13 +1,22 @@
 #![allow(clippy::unwrap_used)]
-//! Criterion benches of the oscillator core: one pose, and a 10⁶-pose grid.
+//! Criterion benches of the oscillator core: one pose, a 10⁶-pose grid,
+//! forward kinematics of 10⁶ poses and the best l5 of 10⁴ poses.
 
 use std::hint::black_box;
 use std::ops::ControlFlow;
 
 use casing::core::batch::rows::DEFAULT_CHUNK;
-use casing::core::oscillator::fields::{Fields, NormalizeOver};
+use casing::core::oscillator::batched::{inverse_kinematics_batch, PerPose};
+use casing::core::oscillator::fields::Fields;
+use casing::core::oscillator::forward::{
+    forward_kinematics_batch, ForwardBuffers, Measured, Settings,
+};
 use casing::core::oscillator::grid::{evaluate_grid, GridAxes, GridOptions};
 use casing::core::oscillator::measures::manipulability;
+use casing::core::oscillator::redundancy::{
+    best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES,
+};
+use casing::core::oscillator::sweep::PoseList;
 use casing::core::oscillator::{Constraint, Geometry, Pose};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
@@ -36,14 +45,7 @@ fn grid(c: &mut Criterion) {
         &linspace(-15.0 * d, 15.0 * d, 100),
     )
     .unwrap();
-    let opts = GridOptions {
-        constraint: Constraint::Exact,
-        normalize_over: NormalizeOver::Reachable,
-        fields: Fields::ALL,
-        chunk: DEFAULT_CHUNK,
-        max_bytes: None,
-        threads: None,
-    };
+    let opts = GridOptions::new(Fields::ALL);
     let mut g = c.benchmark_group("grid");
     g.throughput(Throughput::Elements(1_000_000));
     g.sample_size(10);
@@ -57,5 +59,96 @@ fn grid(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, one_pose, grid);
+/// `n` poses spread over the default workspace (deterministic).
+fn workspace_poses(n: usize) -> Vec<[f64; 4]> {
+    let d = std::f64::consts::PI / 180.0;
+    (0..n)
+        .map(|i| {
+            let x = i as f64;
+            [
+                0.6 + 0.4 * (x * 0.618_034).fract(),
+                10.0 * d * (2.0 * (x * 0.414_214).fract() - 1.0),
+                10.0 * d * (2.0 * (x * 0.732_051).fract() - 1.0),
+                15.0 * d * (2.0 * (x * 0.236_068).fract() - 1.0),
+            ]
+        })
+        .collect()
+}
+
+fn forward(c: &mut Criterion) {
+    let geo = Geometry::default_oscillator();
+    let n = 1_000_000;
+    let poses = workspace_poses(n);
+    let mut flat = vec![0.0; 4 * n];
+    inverse_kinematics_batch(&geo, &poses, PerPose(None), &mut flat, DEFAULT_CHUNK).unwrap();
+    let lengths: Vec<[f64; 4]> = flat
+        .chunks_exact(4)
+        .map(|l| [l[0], l[1], l[2], l[3]])
+        .collect();
+    let (mut p, mut conv, mut it, mut res, mut within) = (
+        vec![0.0; 4 * n],
+        vec![false; n],
+        vec![0i64; n],
+        vec![0.0; n],
+        vec![false; n],
+    );
+    let mut g = c.benchmark_group("forward_kinematics");
+    g.throughput(Throughput::Elements(n as u64));
+    g.sample_size(10);
+    g.bench_function("10^6 poses from the neutral pose", |b| {
+        b.iter(|| {
+            let input = Measured {
+                lengths: black_box(&lengths),
+                l5: PerPose(None),
+                initial: None,
+            };
+            let out = ForwardBuffers {
+                poses: &mut p,
+                converged: &mut conv,
+                iterations: &mut it,
+                residual: &mut res,
+                within_stroke: &mut within,
+            };
+            forward_kinematics_batch(&geo, input, Settings::default(), out, DEFAULT_CHUNK).unwrap()
+        })
+    });
+    g.finish();
+    assert!(conv.iter().all(|&c| c));
+}
+
+fn best_l5(c: &mut Criterion) {
+    let geo = Geometry::default_oscillator();
+    let n = 10_000;
+    let poses = workspace_poses(n);
+    let mut l5 = vec![0.0; n];
+    let mut g = c.benchmark_group("best_l5");
+    g.throughput(Throughput::Elements(n as u64));
+    g.sample_size(10);
+    for objective in [Objective::Margin, Objective::RotIsotropy] {
+        g.bench_function(format!("10^4 poses, {objective:?}"), |b| {
+            b.iter(|| {
+                let out = BestBuffers {
+                    l5: Some(&mut l5),
+                    ..Default::default()
+                };
+                let src = PoseList(black_box(&poses));
+                best_l5_batch(
+                    &geo,
+                    &src,
+                    objective,
+                    Constraint::Exact,
+                    DEFAULT_SAMPLES,
+                    0,
+                    n,
+                    out,
+                    256,
+                )
+                .unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, one_pose, grid, forward, best_l5);
 criterion_main!(benches);

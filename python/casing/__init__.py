@@ -9,7 +9,8 @@ docs/parallel_drive.md.
 from __future__ import annotations
 
 from casing import _casing, parallel_drive
-from casing.geometry import NEUTRAL_POSE, Geometry
+from casing.forward import ForwardKinematics, forward_kinematics
+from casing.geometry import L5, NEUTRAL_POSE, Geometry
 from casing.grid import (
     FIELDS,
     ManipulabilityGrid,
@@ -29,30 +30,39 @@ from casing.kinematics import (
 )
 from casing.manipulability import (
     Ellipsoid,
+    Inputs,
     Manipulability,
     PartMeasures,
     ellipsoid,
     manipulability,
 )
 from casing.parallel_drive import ParallelDriveArm, SixAxisArm
+from casing.redundancy import BestL5, Objective, best_l5
 
 __all__ = [
     "FIELDS",
+    "L5",
     "NEUTRAL_POSE",
     "ParallelDriveArm",
     "SINGULAR_RCOND",
     "SixAxisArm",
+    "BestL5",
     "Constraint",
     "Ellipsoid",
+    "ForwardKinematics",
     "Geometry",
+    "Inputs",
     "Jacobians",
     "Manipulability",
     "ManipulabilityGrid",
+    "Objective",
     "PartGrid",
     "PartMeasures",
     "available_memory",
+    "best_l5",
     "default_axes",
     "ellipsoid",
+    "forward_kinematics",
     "grid_bytes_per_pose",
     "inverse_kinematics",
     "jacobians",

@@ -27,3 +27,45 @@ def as_real(name: str, value: ArrayLike) -> NDArray[np.float64]:
     if kind not in "biuf":
         raise TypeError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
     return arr.astype(np.float64, copy=False)
+
+
+def broadcast_rows(
+    rows_name: str,
+    rows: ArrayLike,
+    per_row: dict[str, ArrayLike | None],
+    like_rows: dict[str, ArrayLike | None] | None = None,
+) -> tuple[NDArray[np.float64], dict[str, NDArray[np.float64] | None]]:
+    """``rows`` (..., K) and other arrays broadcast to one leading shape.
+
+    ``per_row`` holds arrays of one value per row (an l5 per pose),
+    ``like_rows`` arrays of rows like ``rows`` (starting poses); a None
+    stays None. The result is read-only views (the native layer reads any
+    strides). ``rows`` without a last axis of its own is returned as is,
+    for the native layer to report its shape.
+    """
+    r = as_real(rows_name, rows)
+    like = like_rows or {}
+    out: dict[str, NDArray[np.float64] | None] = dict.fromkeys([*per_row, *like])
+    values = {n: as_real(n, v) for n, v in per_row.items() if v is not None}
+    alike = {n: as_real(n, v) for n, v in like.items() if v is not None}
+    if r.ndim == 0 or not (values or alike):
+        out.update(values)
+        out.update(alike)
+        return r, out
+    k = r.shape[-1]
+    for name, a in alike.items():
+        if a.ndim == 0 or a.shape[-1] != k:
+            raise ValueError(f"{name} must have shape (..., {k}), got {a.shape}")
+    leads = {rows_name: r.shape[:-1]}
+    leads.update({n: a.shape for n, a in values.items()})
+    leads.update({n: a.shape[:-1] for n, a in alike.items()})
+    try:
+        lead = np.broadcast_shapes(*leads.values())
+    except ValueError:
+        shapes = ", ".join(f"{n} {s}" for n, s in leads.items())
+        raise ValueError(f"the leading shapes do not broadcast: {shapes}") from None
+    for name, a in values.items():
+        out[name] = np.broadcast_to(a, lead)
+    for name, a in alike.items():
+        out[name] = np.broadcast_to(a, lead + (k,))
+    return np.broadcast_to(r, lead + (k,)), out

@@ -2,8 +2,9 @@
 
 The public API is in the ``casing`` package; these functions take plain
 float64 arrays and are called by it. Named options (``constraint``,
-``part``, ``normalize_over``, ``quantity``), thread counts, chunk sizes and
-grid field names are checked here, once, with one message each.
+``part``, ``normalize_over``, ``inputs``, ``objective``, ``quantity``),
+thread counts, chunk sizes, sample and iteration counts and grid field
+names are checked here, once, with one message each.
 """
 
 from collections.abc import Callable, Sequence
@@ -13,10 +14,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 _F64 = NDArray[np.float64]
-_GeometryArrays = tuple[_F64, _F64, _F64, _F64]
+_L5Arrays = tuple[_F64, _F64, _F64, float]
+_GeometryArrays = tuple[_F64, _F64, _F64, _F64, _L5Arrays | None]
 _Constraint = Literal["exact", "paper"]
 _Part = Literal["trans", "rot"]
 _NormalizeOver = Literal["reachable", "all"]
+_Inputs = Literal["fixed-l5", "with-l5"]
+_Objective = Literal["margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume"]
 _Quantity = Literal["mass_matrix", "coriolis", "gravity", "potential_energy", "inverse_dynamics"]
 
 __all__ = [
@@ -25,13 +29,21 @@ __all__ = [
     "DEFAULT_AXES",
     "DEFAULT_GEOMETRY",
     "FIELDS",
+    "FK_MAX_ITER",
+    "FK_TOL",
+    "INPUTS",
+    "L5_SAMPLES",
+    "L5_TOLERANCE",
     "MAX_THREADS",
     "NEUTRAL_POSE",
     "NORMALIZE_OVER",
+    "OBJECTIVES",
     "PARTS",
     "SINGULAR_RCOND",
     "ZERO_LENGTH",
+    "best_l5",
     "ellipsoid",
+    "forward_kinematics",
     "grid_bytes_per_pose",
     "inverse_kinematics",
     "jacobians",
@@ -39,6 +51,7 @@ __all__ = [
     "manipulability_grid",
     "rotation",
     "validate_geometry",
+    "validate_l5",
     "COLUMNS",
     "QUANTITIES",
     "RESIDUAL_UNITS",
@@ -59,51 +72,89 @@ MAX_THREADS: int
 
 SINGULAR_RCOND: float
 ZERO_LENGTH: float
-DEFAULT_GEOMETRY: dict[str, list[list[float]] | list[float]]
+DEFAULT_GEOMETRY: dict[str, Any]
 DEFAULT_AXES: list[tuple[str, float, float, int, str]]
 NEUTRAL_POSE: tuple[float, float, float, float]
 FIELDS: list[str]
 CONSTRAINTS: list[str]
 PARTS: list[str]
 NORMALIZE_OVER: list[str]
+INPUTS: list[str]
+OBJECTIVES: list[str]
+L5_SAMPLES: int
+L5_TOLERANCE: float
+FK_TOL: float
+FK_MAX_ITER: int
 
 def validate_geometry(geometry_arrays: _GeometryArrays) -> None: ...
+def validate_l5(l5_arrays: _L5Arrays) -> None: ...
 def rotation(roll: _F64, pitch: _F64, yaw: _F64) -> _F64: ...
 def inverse_kinematics(
-    geometry_arrays: _GeometryArrays, poses: _F64, threads: int | None = None
+    geometry_arrays: _GeometryArrays,
+    poses: _F64,
+    l5: _F64 | None = None,
+    threads: int | None = None,
 ) -> _F64: ...
 def jacobians(
     geometry_arrays: _GeometryArrays,
     poses: _F64,
+    l5: _F64 | None = None,
     constraint: _Constraint = ...,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def manipulability(
     geometry_arrays: _GeometryArrays,
     poses: _F64,
+    l5: _F64 | None = None,
     constraint: _Constraint = ...,
+    inputs: _Inputs = ...,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def ellipsoid(
     geometry_arrays: _GeometryArrays,
     pose: _F64,
+    l5: float | None = None,
     part: _Part = ...,
     constraint: _Constraint = ...,
+    inputs: _Inputs = ...,
 ) -> dict[str, Any]: ...
-def grid_bytes_per_pose(fields: Sequence[str], normalize_over: _NormalizeOver = ...) -> int: ...
+def grid_bytes_per_pose(
+    fields: Sequence[str], normalize_over: _NormalizeOver = ..., best_l5: bool = False
+) -> int: ...
 def manipulability_grid(
     geometry_arrays: _GeometryArrays,
     z: _F64,
     roll: _F64,
     pitch: _F64,
     yaw: _F64,
+    l5: _F64 | None = None,
     constraint: _Constraint = ...,
     normalize_over: _NormalizeOver = ...,
+    inputs: _Inputs = ...,
+    best_l5: _Objective | None = None,
+    samples: int | None = None,
     fields: Sequence[str] | None = None,
     threads: int | None = None,
     chunk: int | None = None,
     max_bytes: int | None = None,
     progress: Callable[[int, int], object] | None = None,
+) -> dict[str, Any]: ...
+def best_l5(
+    geometry_arrays: _GeometryArrays,
+    poses: _F64,
+    objective: _Objective = ...,
+    constraint: _Constraint = ...,
+    samples: int | None = None,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+def forward_kinematics(
+    geometry_arrays: _GeometryArrays,
+    lengths: _F64,
+    l5: _F64 | None = None,
+    initial: _F64 | None = None,
+    tol: float = ...,
+    max_iter: int | None = None,
+    threads: int | None = None,
 ) -> dict[str, Any]: ...
 
 # --- parallel-drive arm (rust/python/parallel_drive.rs) -----------------------

@@ -9,6 +9,17 @@ A geometry file holds four ``[[actuator]]`` tables, in the order l1..l4::
     platform = [0.9, 0.6, 0.0]  # b_i, upper-plate frame (m)
     stroke = [0.65, 1.45]       # [min_length, max_length] (m)
     max_rate = 0.10             # maximum rate, the weight w_i (m/s)
+
+and, for a machine whose shared base joint of l1 and l4 is carried by the
+fifth actuator l5, one ``[l5]`` table::
+
+    [l5]
+    anchor = [1.5, 0.0, 0.0]     # A, the guide's fixed point, base frame (m)
+    direction = [0.0, 0.0, 1.0]  # u, the guide's unit direction, base frame
+    stroke = [0.15, 0.45]        # [l5_min, l5_max] (m), E = A + l5 u
+    max_rate = 0.05              # w5 (m/s)
+
+The base points of l1 and l4 are then the joint at mid-stroke.
 """
 
 from __future__ import annotations
@@ -30,14 +41,92 @@ from casing._arrays import as_real
 NEUTRAL_POSE: tuple[float, float, float, float] = _casing.NEUTRAL_POSE
 
 _SHAPES = {"base": (4, 3), "platform": (4, 3), "stroke": (4, 2), "max_rate": (4,)}
+_L5_SHAPES = {"anchor": (3,), "direction": (3,), "stroke": (2,)}
 
 
-def _frozen(name: str, value: ArrayLike) -> NDArray[np.float64]:
+def _frozen(
+    name: str, value: ArrayLike, shape: tuple[int, ...] | None = None
+) -> NDArray[np.float64]:
     arr = np.array(as_real(name, value), dtype=np.float64, copy=True)
-    if arr.shape != _SHAPES[name]:
-        raise ValueError(f"{name} must have shape {_SHAPES[name]}, got {arr.shape}")
+    want = _SHAPES[name] if shape is None else shape
+    if arr.shape != want:
+        raise ValueError(f"{name} must have shape {want}, got {arr.shape}")
     arr.setflags(write=False)
     return arr
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class L5:
+    """The redundant actuator l5 (docs/model.md). Immutable.
+
+    The shared base joint E of l1 and l4 slides on a straight guide through
+    the fixed point A of the lower plate: ``E(l5) = A + l5 u``.
+
+    Parameters
+    ----------
+    anchor : array_like, shape (3,)
+        A, the guide's fixed point in the base frame (m).
+    direction : array_like, shape (3,)
+        u, the guide's direction in the base frame: a unit vector (to 1e-9),
+        used as given.
+    stroke : array_like, shape (2,)
+        ``(l5_min, l5_max)`` (m), ``min < max``.
+    max_rate : float
+        The maximum rate ``w5`` (m/s), positive.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, a non-finite value, a direction that is not a unit
+        vector, ``min >= max`` or a non-positive rate; the message names the
+        field (``l5.direction``, ...).
+    """
+
+    anchor: NDArray[np.float64]
+    direction: NDArray[np.float64]
+    stroke: NDArray[np.float64]
+    max_rate: float
+
+    def __init__(
+        self, anchor: ArrayLike, direction: ArrayLike, stroke: ArrayLike, max_rate: float
+    ) -> None:
+        given = {"anchor": anchor, "direction": direction, "stroke": stroke}
+        for name, value in given.items():
+            object.__setattr__(self, name, _frozen(f"l5.{name}", value, _L5_SHAPES[name]))
+        rate = as_real("l5.max_rate", max_rate)
+        if rate.shape != ():
+            raise ValueError(f"l5.max_rate must be a number, got shape {rate.shape}")
+        object.__setattr__(self, "max_rate", float(rate))
+        _casing.validate_l5(self.arrays())
+
+    def arrays(
+        self,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], float]:
+        """``(anchor, direction, stroke, max_rate)``, as the native functions take them."""
+        return (self.anchor, self.direction, self.stroke, self.max_rate)
+
+    @property
+    def mid(self) -> float:
+        """Mid-stroke ``(l5_min + l5_max) / 2`` (m): the l5 of every call that gives none."""
+        return float((self.stroke[0] + self.stroke[1]) / 2.0)
+
+    def joint(self, l5: ArrayLike) -> NDArray[np.float64]:
+        """The joint ``E(l5) = A + l5 u`` (m, base frame), shape ``np.shape(l5) + (3,)``."""
+        x = as_real("l5", l5)
+        return self.anchor + x[..., None] * self.direction
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, L5):
+            return NotImplemented
+        return all(np.array_equal(a, b) for a, b in zip(self.arrays(), other.arrays(), strict=True))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"L5(anchor={self.anchor.tolist()}, direction={self.direction.tolist()}, "
+            f"stroke={self.stroke.tolist()}, max_rate={self.max_rate})"
+        )
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -55,45 +144,81 @@ class Geometry:
     max_rate : array_like, shape (4,)
         Maximum actuator rates (m/s), positive; the weights ``w_i`` of the
         manipulability measures.
+    l5 : L5, optional
+        The fifth actuator carrying the shared base joint of l1 and l4. Their
+        base points ``base[0]`` and ``base[3]`` must then be the joint at
+        mid-stroke, ``l5.joint(l5.mid)`` (to 1e-9 m); every computation uses
+        ``B_1 = B_4 = E(l5)``, with l5 at mid-stroke unless given. Without
+        it, the base points are fixed (the machine the paper analyses).
 
     Raises
     ------
     ValueError
-        For a wrong shape, a non-finite value, ``min >= max`` or a
-        non-positive rate; the message names the field and the actuator.
+        For a wrong shape, a non-finite value, ``min >= max``, a
+        non-positive rate, or base points of l1 and l4 away from the l5
+        joint; the message names the field and the actuator.
     TypeError
-        For a non-numeric dtype.
+        For a non-numeric dtype, or an ``l5`` that is not an :class:`L5`.
     """
 
     base: NDArray[np.float64]
     platform: NDArray[np.float64]
     stroke: NDArray[np.float64]
     max_rate: NDArray[np.float64]
+    l5: L5 | None
 
     def __init__(
-        self, base: ArrayLike, platform: ArrayLike, stroke: ArrayLike, max_rate: ArrayLike
+        self,
+        base: ArrayLike,
+        platform: ArrayLike,
+        stroke: ArrayLike,
+        max_rate: ArrayLike,
+        l5: L5 | None = None,
     ) -> None:
         given = {"base": base, "platform": platform, "stroke": stroke, "max_rate": max_rate}
         for name, value in given.items():
             object.__setattr__(self, name, _frozen(name, value))
-        _casing.validate_geometry(self.arrays())
+        if l5 is not None and not isinstance(l5, L5):
+            raise TypeError(f"l5 must be a casing.L5 or None, got {type(l5).__name__}")
+        object.__setattr__(self, "l5", l5)
+        _casing.validate_geometry(self.native())
 
     @classmethod
     def default(cls) -> Geometry:
         """The representative default geometry (casings of about 1.5–2 m; the
-        table is in docs/model.md and defined once, in the Rust core)."""
-        return cls(**_casing.DEFAULT_GEOMETRY)
+        table is in docs/model.md and defined once, in the Rust core), with
+        its l5, whose mid-stroke is the fixed joint of the paper's machine."""
+        d = dict(_casing.DEFAULT_GEOMETRY)
+        l5 = d.pop("l5")
+        return cls(**d, l5=L5(**l5))
 
     def arrays(
         self,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """``(base, platform, stroke, max_rate)``, the arrays the native functions take."""
+        """``(base, platform, stroke, max_rate)``: the four actuators' arrays."""
         return (self.base, self.platform, self.stroke, self.max_rate)
+
+    def native(
+        self,
+    ) -> tuple[
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], float] | None,
+    ]:
+        """``(*arrays(), l5.arrays() or None)``, what the native functions take."""
+        return (*self.arrays(), None if self.l5 is None else self.l5.arrays())
+
+    def without_l5(self) -> Geometry:
+        """The same machine with l1 and l4 on a fixed joint (the ``base`` points)."""
+        return Geometry(*self.arrays())
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Geometry):
             return NotImplemented
-        return all(np.array_equal(a, b) for a, b in zip(self.arrays(), other.arrays(), strict=True))
+        same = all(np.array_equal(a, b) for a, b in zip(self.arrays(), other.arrays(), strict=True))
+        return same and self.l5 == other.l5
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -103,6 +228,8 @@ class Geometry:
             f"stroke={self.stroke[i].tolist()} max_rate={self.max_rate[i]}"
             for i in range(4)
         )
+        if self.l5 is not None:
+            rows += f", l5: {self.l5!r}"
         return f"Geometry({rows})"
 
     # ----------------------------------------------------------------- TOML
@@ -120,6 +247,8 @@ class Geometry:
                 f"stroke = {_toml_list(self.stroke[i])}",
                 f"max_rate = {_toml_float(self.max_rate[i])}",
             ]
+        if self.l5 is not None:
+            out += ["", *_l5_to_toml(self.l5)]
         return "\n".join(out) + "\n"
 
     def to_file(self, path: str | os.PathLike[str]) -> None:
@@ -152,9 +281,12 @@ class Geometry:
 
     @classmethod
     def _from_mapping(cls, doc: dict[str, Any], source: str) -> Geometry:
-        unknown = sorted(set(doc) - {"actuator"})
+        unknown = sorted(set(doc) - {"actuator", "l5"})
         if unknown:
-            raise ValueError(f"{source}: unknown key {unknown[0]!r} (expected [[actuator]] tables)")
+            raise ValueError(
+                f"{source}: unknown key {unknown[0]!r} (expected [[actuator]] tables and [l5])"
+            )
+        l5 = _l5_from_table(doc["l5"], source) if "l5" in doc else None
         acts = doc.get("actuator")
         if not isinstance(acts, list) or len(acts) != 4:
             n = len(acts) if isinstance(acts, list) else 0
@@ -170,9 +302,38 @@ class Geometry:
                     raise ValueError(f"{where}: missing")
                 fields[key].append(_number_list(where, act[key], n))
         try:
-            return cls(**{k: np.array(v, dtype=np.float64) for k, v in fields.items()})
+            return cls(**{k: np.array(v, dtype=np.float64) for k, v in fields.items()}, l5=l5)
         except ValueError as exc:
             raise ValueError(f"{source}: {_toml_key(str(exc))}") from None
+
+
+def _l5_from_table(table: object, source: str) -> L5:
+    """The ``[l5]`` table of a geometry file; errors name ``l5.<key>``."""
+    if not isinstance(table, dict):
+        raise ValueError(f"{source}: l5: expected an [l5] table, got {table!r}")
+    extra = sorted(set(table) - {*_L5_SHAPES, "max_rate"})
+    if extra:
+        raise ValueError(f"{source}: l5.{extra[0]}: unknown key")
+    values = {}
+    for key, n in (("anchor", 3), ("direction", 3), ("stroke", 2), ("max_rate", 0)):
+        where = f"{source}: l5.{key}"
+        if key not in table:
+            raise ValueError(f"{where}: missing")
+        values[key] = _number_list(where, table[key], n)
+    try:
+        return L5(**values)
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from None
+
+
+def _l5_to_toml(l5: L5) -> list[str]:
+    return [
+        "[l5]",
+        f"anchor = {_toml_list(l5.anchor)}",
+        f"direction = {_toml_list(l5.direction)}",
+        f"stroke = {_toml_list(l5.stroke)}",
+        f"max_rate = {_toml_float(l5.max_rate)}",
+    ]
 
 
 def _number_list(where: str, value: object, n: int) -> Any:

@@ -5,13 +5,23 @@ shape ``(len(z), len(roll), len(pitch), len(yaw))`` (plus a trailing axis for
 lengths and singular values). It is evaluated in Rust, in parallel, with the
 GIL released, straight into the arrays returned.
 
+With an l5 (docs/model.md), ``l5=`` sets where it is: omitted, at
+mid-stroke; a scalar, every pose there; a 1-D array, a fifth axis, last:
+every array then has shape ``(len(z), len(roll), len(pitch), len(yaw),
+len(l5))``, and each ``[..., k]`` slice holds the measures at ``l5[k]``
+(normalised over the whole 5-D grid). ``l5="best"`` evaluates each pose at
+its own best l5 for ``objective`` (see ``casing.best_l5``), returned as
+``best_l5``; where no l5 reaches a pose, it is evaluated at mid-stroke and
+is not reachable.
+
 Normalisation: over the poses of the normalisation set (``"reachable"``:
 non-singular poses inside every stroke limit; ``"all"``: every non-singular
 pose) and their finite values, ``Π = (Mev − min) / (max − min)``,
 ``Ω = (iso − min) / (max − min)`` (1 where ``max == min``) and ``M = Π·Ω``.
 Outside the normalisation set ``Π``, ``Ω`` and ``M`` are NaN.
 
-Memory: each field costs a fixed number of bytes per pose (below); every field
+Memory: each field costs a fixed number of bytes per pose (below; a pose of
+a 5-D grid is one point of ``z × roll × pitch × yaw × l5``); every field
 together is 162 bytes per pose, so 10⁸ poses need 16.2 GB. Ask only for the
 fields you need (``fields=``); a grid whose outputs would not fit in
 ``max_bytes`` (default: the memory available now) is refused with
@@ -29,6 +39,7 @@ fields you need (``fields=``); a grid whose outputs would not fit in
     <part>.isotropy_norm (Ω)   8
     <part>.index (M = Π·Ω)     8              with ``normalize_over=
                                               "reachable"`` also 1 (flags)
+    best_l5 (``l5="best"``)    8              always, with ``l5="best"``
     =========================  =============  ==============================
 
 ``<part>`` is ``trans`` or ``rot``.
@@ -48,6 +59,8 @@ from casing import _casing
 from casing._arrays import as_real
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint
+from casing.manipulability import Inputs
+from casing.redundancy import Objective
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
@@ -95,10 +108,15 @@ def available_memory() -> int | None:
 
 
 def grid_bytes_per_pose(
-    fields: Sequence[str] | None = None, normalize_over: NormalizeOver = "reachable"
+    fields: Sequence[str] | None = None,
+    normalize_over: NormalizeOver = "reachable",
+    *,
+    best_l5: bool = False,
 ) -> int:
-    """Bytes per pose that ``manipulability_grid`` needs for ``fields`` (all if None)."""
-    return int(_casing.grid_bytes_per_pose(FIELDS if fields is None else fields, normalize_over))
+    """Bytes per pose that ``manipulability_grid`` needs for ``fields`` (all if
+    None), with ``l5="best"`` if ``best_l5``."""
+    chosen = FIELDS if fields is None else fields
+    return int(_casing.grid_bytes_per_pose(chosen, normalize_over, best_l5))
 
 
 @dataclass(frozen=True)
@@ -129,17 +147,26 @@ class PartGrid:
 
 @dataclass(frozen=True)
 class ManipulabilityGrid:
-    """Manipulability over the grid ``z × roll × pitch × yaw``.
+    """Manipulability over the grid ``z × roll × pitch × yaw`` (``× l5``).
 
     Attributes
     ----------
     z, roll, pitch, yaw : ndarray, 1-D
         The axes as given (m, rad); scalars become length 1.
     trans, rot : PartGrid
-    lengths : ndarray or None, shape (nz, nr, np, ny, 4)
-    reachable, singular : ndarray of bool or None, shape (nz, nr, np, ny)
+    lengths : ndarray or None, shape ``shape + (4,)``
+    reachable, singular : ndarray of bool or None, shape ``shape``
     constraint, normalize_over : str
         The options the grid was computed with.
+    l5 : ndarray or None
+        l5 as given (m): None (mid-stroke, or no l5), 0-d (every pose
+        there) or 1-D (the fifth axis).
+    best_l5 : ndarray or None, shape ``shape``
+        With ``l5="best"``: each pose's best l5 (m), NaN where none reaches it.
+    inputs : str
+        ``"fixed-l5"`` or ``"with-l5"``.
+    objective : str or None
+        The objective of ``l5="best"``.
     """
 
     z: NDArray[np.float64]
@@ -153,23 +180,32 @@ class ManipulabilityGrid:
     singular: NDArray[np.bool_] | None
     constraint: str
     normalize_over: str
+    l5: NDArray[np.float64] | None = None
+    best_l5: NDArray[np.float64] | None = None
+    inputs: str = "fixed-l5"
+    objective: str | None = None
 
     @property
-    def shape(self) -> tuple[int, int, int, int]:
-        """``(len(z), len(roll), len(pitch), len(yaw))``."""
-        return (len(self.z), len(self.roll), len(self.pitch), len(self.yaw))
+    def shape(self) -> tuple[int, ...]:
+        """``(len(z), len(roll), len(pitch), len(yaw))``, and ``len(l5)``
+        when l5 is an axis."""
+        four = (len(self.z), len(self.roll), len(self.pitch), len(self.yaw))
+        return four + (len(self.l5),) if self.l5 is not None and self.l5.ndim == 1 else four
 
-    def pose(self, index: tuple[int, int, int, int]) -> NDArray[np.float64]:
-        """The pose ``(z, roll, pitch, yaw)`` at a grid multi-index."""
-        iz, ir, ip, iy = index
+    def pose(self, index: tuple[int, ...]) -> NDArray[np.float64]:
+        """The pose ``(z, roll, pitch, yaw)`` at a grid multi-index (of 4, or
+        5 with an l5 axis; the pose's l5 is ``l5[index[4]]``)."""
+        iz, ir, ip, iy = index[:4]
         return np.array([self.z[iz], self.roll[ir], self.pitch[ip], self.yaw[iy]])
 
     def to_xarray(self) -> xarray.Dataset:
-        """The grid as an ``xarray.Dataset`` with dims ``("z", "roll", "pitch", "yaw")``.
+        """The grid as an ``xarray.Dataset`` with dims ``("z", "roll", "pitch", "yaw")``
+        (and ``"l5"`` last, when l5 is an axis).
 
-        Variables are named ``lengths``, ``reachable``, ``singular`` and
-        ``<part>_<field>`` (e.g. ``trans_index``); angles stay in radians.
-        Needs the optional dependency xarray (``pip install "casing[xarray]"``).
+        Variables are named ``lengths``, ``reachable``, ``singular``,
+        ``best_l5`` and ``<part>_<field>`` (e.g. ``trans_index``); angles stay
+        in radians. A scalar l5 is the attribute ``l5``. Needs the optional
+        dependency xarray (``pip install "casing[xarray]"``).
         """
         try:
             import xarray as xr
@@ -177,7 +213,10 @@ class ManipulabilityGrid:
             raise ImportError(
                 "to_xarray() needs xarray: pip install 'casing[xarray]' (or pip install xarray)"
             ) from None
-        dims = ("z", "roll", "pitch", "yaw")
+        five = self.l5 is not None and self.l5.ndim == 1
+        dims: tuple[str, ...] = (
+            ("z", "roll", "pitch", "yaw", "l5") if five else ("z", "roll", "pitch", "yaw")
+        )
         data: dict[str, Any] = {}
         if self.lengths is not None:
             data["lengths"] = ((*dims, "actuator"), self.lengths, {"units": "m"})
@@ -185,11 +224,18 @@ class ManipulabilityGrid:
             data["reachable"] = (dims, self.reachable)
         if self.singular is not None:
             data["singular"] = (dims, self.singular)
+        if self.best_l5 is not None:
+            data["best_l5"] = (dims, self.best_l5, {"units": "m"})
         attrs: dict[str, Any] = {
             "constraint": self.constraint,
             "normalize_over": self.normalize_over,
+            "inputs": self.inputs,
             "source": "casing.manipulability_grid",
         }
+        if self.objective is not None:
+            attrs["objective"] = self.objective
+        if self.l5 is not None and self.l5.ndim == 0:
+            attrs["l5"] = float(self.l5)
         for name in ("trans", "rot"):
             part: PartGrid = getattr(self, name)
             for f in PART_FIELDS:
@@ -208,6 +254,8 @@ class ManipulabilityGrid:
             "pitch": ("pitch", self.pitch, {"units": "rad"}),
             "yaw": ("yaw", self.yaw, {"units": "rad"}),
         }
+        if five:
+            coords["l5"] = ("l5", self.l5, {"units": "m"})
         if self.lengths is not None:
             coords["actuator"] = ("actuator", np.array(["l1", "l2", "l3", "l4"]))
         return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -229,8 +277,12 @@ def manipulability_grid(
     roll: ArrayLike | None = None,
     pitch: ArrayLike | None = None,
     yaw: ArrayLike | None = None,
+    l5: ArrayLike | Literal["best"] | None = None,
     constraint: Constraint = "exact",
     normalize_over: NormalizeOver = "reachable",
+    inputs: Inputs = "fixed-l5",
+    objective: Objective = "margin",
+    samples: int | None = None,
     fields: Sequence[str] | None = None,
     threads: int | None = None,
     chunk: int | None = None,
@@ -245,9 +297,19 @@ def manipulability_grid(
     z, roll, pitch, yaw : array_like, scalar or 1-D, optional
         Grid axes in metres and radians (roll and pitch within ±90°). An axis
         left out is the default workspace's (see ``default_axes``).
+    l5 : float, array_like (1-D) or "best", optional
+        Only for a geometry with an l5 (module docs): omitted, mid-stroke; a
+        scalar (m), every pose there; a 1-D array (m), a fifth grid axis,
+        last; ``"best"``, each pose at its best l5 for ``objective``.
     constraint : {"exact", "paper"}
     normalize_over : {"reachable", "all"}
         Poses over which ``Π`` and ``Ω`` take min and max.
+    inputs : {"fixed-l5", "with-l5"}
+        The measures' inputs (see ``casing.manipulability``).
+    objective : str
+        With ``l5="best"``: what the best l5 maximises (``casing.best_l5``).
+    samples : int, optional
+        With ``l5="best"``: samples of l5's stroke (default 33).
     fields : sequence of str, optional
         Fields to compute and return (see ``FIELDS`` and the module docs for
         their sizes); default every field. Others are None in the result.
@@ -272,11 +334,16 @@ def manipulability_grid(
     ------
     ValueError
         Bad axes (non-finite, not 1-D, tilt of 90° or more), a zero-length
-        actuator at a grid point, an unknown option or field.
+        actuator at a grid point, an unknown option or field, an l5 or
+        ``inputs="with-l5"`` for a geometry without an l5.
     MemoryError
         The outputs would not fit in ``max_bytes``.
     """
     geo = check_geometry(geometry)
+    best = isinstance(l5, str)
+    if best and l5 != "best":
+        raise ValueError(f"l5 must be a number, a 1-D array, 'best' or None, got {l5!r}")
+    l5_axis = None if l5 is None or best else _l5_axis(l5)
     defaults = default_axes()
     axes = {
         name: _axis(name, defaults[name] if value is None else value)
@@ -293,13 +360,17 @@ def manipulability_grid(
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")
     d = _casing.manipulability_grid(
-        geo.arrays(),
+        geo.native(),
         axes["z"],
         axes["roll"],
         axes["pitch"],
         axes["yaw"],
+        l5_axis,
         constraint,
         normalize_over,
+        inputs,
+        objective if best else None,
+        samples,
         fields,
         threads,
         chunk,
@@ -315,4 +386,17 @@ def manipulability_grid(
         singular=d.get("singular"),
         constraint=constraint,
         normalize_over=normalize_over,
+        l5=l5_axis,
+        best_l5=d.get("best_l5"),
+        inputs=inputs,
+        objective=objective if best else None,
     )
+
+
+def _l5_axis(value: ArrayLike) -> NDArray[np.float64]:
+    a = as_real("l5", value)
+    if a.ndim > 1:
+        raise ValueError(f"l5 must be a scalar, a 1-D array or 'best', got shape {a.shape}")
+    out = np.array(a, dtype=np.float64)
+    out.setflags(write=False)
+    return out

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real
+from casing._arrays import as_real, broadcast_rows
 from casing.geometry import Geometry, check_geometry
 
 #: The casing constraint model: ``"exact"`` (C on the casing line; agrees with
@@ -53,8 +53,20 @@ def rotation(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> NDArray[np.fl
     return _casing.rotation(r, p, y)
 
 
+def poses_and_l5(
+    poses: ArrayLike, l5: ArrayLike | None
+) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """``poses`` (..., 4) and ``l5`` broadcast against their leading shape."""
+    p, other = broadcast_rows("poses", poses, {"l5": l5})
+    return p, other["l5"]
+
+
 def inverse_kinematics(
-    geometry: Geometry, poses: ArrayLike, *, threads: int | None = None
+    geometry: Geometry,
+    poses: ArrayLike,
+    l5: ArrayLike | None = None,
+    *,
+    threads: int | None = None,
 ) -> NDArray[np.float64]:
     """Actuator lengths ``L_i = |C + R b_i - B_i|``.
 
@@ -63,23 +75,29 @@ def inverse_kinematics(
     geometry : Geometry
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
+    l5 : array_like, optional
+        l5 (m), broadcast against the leading shape of ``poses``; with it the
+        base joint of l1 and l4 is ``E(l5)``. Default: mid-stroke. Only for a
+        geometry with an l5; values outside l5's stroke are allowed.
     threads : int, optional
         Worker threads (default: all cores, or ``RAYON_NUM_THREADS``).
 
     Returns
     -------
     ndarray, shape (..., 4)
-        Lengths of l1..l4 (m).
+        Lengths of l1..l4 (m); ``...`` is the broadcast leading shape.
 
     Raises
     ------
     ValueError
-        For a wrong last axis, a non-finite pose, a tilt of 90° or more
-        (``cos(roll)·cos(pitch) <= 0``) or a zero-length actuator; the
-        message names ``poses`` and the first bad index.
+        For a wrong last axis, a non-finite pose or l5, a tilt of 90° or more
+        (``cos(roll)·cos(pitch) <= 0``), a zero-length actuator, or an l5
+        for a geometry without one; the message names ``poses`` or ``l5``
+        and the first bad index.
     """
     geo = check_geometry(geometry)
-    return _casing.inverse_kinematics(geo.arrays(), as_real("poses", poses), threads)
+    p, at = poses_and_l5(poses, l5)
+    return _casing.inverse_kinematics(geo.native(), p, at, threads)
 
 
 @dataclass(frozen=True)
@@ -88,7 +106,9 @@ class Jacobians:
 
     ``E = [ż, ωx, ωy, ωz]`` is the task velocity, ``L̇`` the actuator rates.
     ``J_v``, ``J_T`` and ``J_R`` are NaN where ``singular``; ``J_b``, ``G``
-    and ``J_omega`` are kept there, since they show why.
+    and ``J_omega`` are kept there, since they show why. They are the
+    four-input Jacobians, l5 held fixed; with an l5, ``J_v5``, ``J_T5`` and
+    ``J_R5`` take l5's rate ``l̇5`` as a fifth input (docs/model.md).
 
     Attributes
     ----------
@@ -110,6 +130,13 @@ class Jacobians:
         Reciprocal condition number of ``J_omega`` in the 1-norm.
     singular : ndarray of bool, shape (...)
         ``rcond < SINGULAR_RCOND``.
+    J_v5 : ndarray or None, shape (..., 4, 5)
+        With an l5: ``J_omega⁻¹ [J_a | a5]``, ``a5 = (l_1·u, 0, 0, l_4·u)``:
+        ``E = J_v5 [L̇; l̇5]``. Its first four columns are ``J_v``.
+    J_T5 : ndarray or None, shape (..., 3, 5)
+        With an l5: ``G[0:3] J_v5`` (dimensionless).
+    J_R5 : ndarray or None, shape (..., 3, 5)
+        With an l5: ``J_v5[1:4]`` (rad/m).
     """
 
     J_b: NDArray[np.float64]
@@ -121,6 +148,9 @@ class Jacobians:
     lengths: NDArray[np.float64]
     rcond: NDArray[np.float64]
     singular: NDArray[np.bool_]
+    J_v5: NDArray[np.float64] | None = None
+    J_T5: NDArray[np.float64] | None = None
+    J_R5: NDArray[np.float64] | None = None
 
 
 def jacobians(
@@ -128,6 +158,7 @@ def jacobians(
     poses: ArrayLike,
     constraint: Constraint = "exact",
     *,
+    l5: ArrayLike | None = None,
     threads: int | None = None,
 ) -> Jacobians:
     """The Jacobians (docs/model.md) at every pose.
@@ -141,14 +172,18 @@ def jacobians(
         ``"exact"`` keeps C on the casing line (the derivative of the inverse
         kinematics); ``"paper"`` uses the paper's ``ẋ = z ωy − y ωz``,
         ``ẏ = x ωz − z ωx``.
+    l5 : array_like, optional
+        l5 (m), broadcast against the leading shape of ``poses`` (default
+        mid-stroke; only for a geometry with an l5).
     threads : int, optional
         Worker threads (default: all cores).
 
     Returns
     -------
     Jacobians
-        Arrays with the leading shape of ``poses``.
+        Arrays with the (broadcast) leading shape of ``poses``.
     """
     geo = check_geometry(geometry)
-    d = _casing.jacobians(geo.arrays(), as_real("poses", poses), constraint, threads)
+    p, at = poses_and_l5(poses, l5)
+    d = _casing.jacobians(geo.native(), p, at, constraint, threads)
     return Jacobians(**d)

@@ -26,11 +26,17 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real
 from casing.geometry import Geometry, check_geometry
-from casing.kinematics import Constraint
+from casing.kinematics import Constraint, poses_and_l5
 
 #: Which weighted Jacobian: translational ``J'_T`` (m/s) or rotational ``J'_R`` (rad/s).
 Part = Literal["trans", "rot"]
 PARTS: tuple[str, ...] = tuple(_casing.PARTS)
+
+#: The measures' inputs: ``"fixed-l5"`` (l1..l4, l5 held fixed: ``J' = J W``,
+#: 3×4, the paper's machine) or ``"with-l5"`` (l5's rate as a fifth input:
+#: ``J'5 = J5 W5``, 3×5, ``W5 = diag(w_1..w_4, w5)``; needs an l5).
+Inputs = Literal["fixed-l5", "with-l5"]
+INPUTS: tuple[str, ...] = tuple(_casing.INPUTS)
 
 
 @dataclass(frozen=True)
@@ -83,6 +89,8 @@ def manipulability(
     poses: ArrayLike,
     constraint: Constraint = "exact",
     *,
+    l5: ArrayLike | None = None,
+    inputs: Inputs = "fixed-l5",
     threads: int | None = None,
 ) -> Manipulability:
     """Manipulability measures at every pose (docs/model.md).
@@ -94,17 +102,27 @@ def manipulability(
         ``(z, roll, pitch, yaw)`` in metres and radians.
     constraint : {"exact", "paper"}
         The casing constraint model (see ``casing.jacobians``).
+    l5 : array_like, optional
+        l5 (m), broadcast against the leading shape of ``poses`` (default
+        mid-stroke; only for a geometry with an l5). A pose is reachable only
+        with l5 inside its stroke too.
+    inputs : {"fixed-l5", "with-l5"}
+        The four-input measures of ``J'_T``, ``J'_R`` with l5 held fixed
+        (default), or the five-input ones of ``J'_T5``, ``J'_R5`` with l5's
+        rate weighted by its maximum rate ``w5`` (needs an l5).
     threads : int, optional
         Worker threads (default: all cores).
 
     Returns
     -------
     Manipulability
-        Arrays with the leading shape of ``poses``; bitwise equal to the
-        corresponding entries of ``manipulability_grid`` on the same poses.
+        Arrays with the (broadcast) leading shape of ``poses``; bitwise equal
+        to the corresponding entries of ``manipulability_grid`` on the same
+        poses.
     """
     geo = check_geometry(geometry)
-    d = _casing.manipulability(geo.arrays(), as_real("poses", poses), constraint, threads)
+    p, at = poses_and_l5(poses, l5)
+    d = _casing.manipulability(geo.native(), p, at, constraint, inputs, threads)
     return Manipulability(
         trans=PartMeasures(**d["trans"]),
         rot=PartMeasures(**d["rot"]),
@@ -149,6 +167,9 @@ def ellipsoid(
     pose: ArrayLike,
     part: Part = "trans",
     constraint: Constraint = "exact",
+    *,
+    l5: float | None = None,
+    inputs: Inputs = "fixed-l5",
 ) -> Ellipsoid:
     """The manipulability ellipsoid of ``part`` at one pose.
 
@@ -160,11 +181,18 @@ def ellipsoid(
     part : {"trans", "rot"}
         ``J'_T`` (velocity of C) or ``J'_R`` (angular velocity).
     constraint : {"exact", "paper"}
+    l5 : float, optional
+        l5 (m); default mid-stroke (only for a geometry with an l5).
+    inputs : {"fixed-l5", "with-l5"}
+        As for ``manipulability``.
 
     Returns
     -------
     Ellipsoid
     """
     geo = check_geometry(geometry)
-    d: dict[str, Any] = _casing.ellipsoid(geo.arrays(), as_real("pose", pose), part, constraint)
+    at = None if l5 is None else float(as_real("l5", l5))
+    d: dict[str, Any] = _casing.ellipsoid(
+        geo.native(), as_real("pose", pose), at, part, constraint, inputs
+    )
     return Ellipsoid(**d)

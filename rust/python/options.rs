@@ -72,6 +72,37 @@ impl<'a, 'py> FromPyObject<'a, 'py> for Chunk {
     }
 }
 
+/// `samples=`: samples of l5's stroke, at least 2.
+#[derive(Debug, Clone, Copy)]
+pub struct Samples(pub usize);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Samples {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        match count(obj, "samples", MAX_SAMPLES)? {
+            1 => Err(PyValueError::new_err("samples must be at least 2, got 1")),
+            n => Ok(Samples(n)),
+        }
+    }
+}
+
+/// Most samples of l5's stroke (a million: far past any use).
+const MAX_SAMPLES: usize = 1_000_000;
+
+/// `max_iter=`: most Newton steps per pose, positive.
+#[derive(Debug, Clone, Copy)]
+pub struct MaxIter(pub usize);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for MaxIter {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        count(obj, "max_iter", MAX_ITER).map(MaxIter)
+    }
+}
+
+/// Most Newton steps per pose.
+const MAX_ITER: usize = 1_000_000;
+
 /// The thread count of an optional `threads=`.
 pub fn threads(t: Option<Threads>) -> Option<usize> {
     t.map(|Threads(n)| n)

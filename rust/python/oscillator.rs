@@ -1,6 +1,7 @@
 //! Python entry points for the casing oscillator (docs/model.md): the
-//! geometry check, rotation, inverse kinematics, Jacobians, measures,
-//! ellipsoids and the manipulability grid, and the oscillator's defaults.
+//! geometry check, rotation, inverse and forward kinematics, Jacobians,
+//! measures, ellipsoids, the best l5 and the manipulability grid, and the
+//! oscillator's defaults.
 
 use std::ops::ControlFlow;
 
@@ -11,31 +12,46 @@ use pyo3::types::PyDict;
 
 use super::convert::{array, fixed, give, rows, shape_str, values, vector, with_tail};
 use super::errors::{ArgShape, Locate};
-use super::options::{threads, Chunk, FieldNames, Opt, Threads};
+use super::options::{threads, Chunk, FieldNames, MaxIter, Opt, Samples, Threads};
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::pool::with_threads;
 use crate::core::batch::rows::DEFAULT_CHUNK;
 use crate::core::choice::Choice;
 use crate::core::oscillator::batched::{
-    inverse_kinematics_batch, jacobians_batch, JacobianBuffers,
+    inverse_kinematics_batch, jacobians_batch, JacobianBuffers, PerPose,
 };
 use crate::core::oscillator::fields::{Fields, NormalizeOver, PartGrid};
+use crate::core::oscillator::forward::{
+    forward_kinematics_batch, ForwardBuffers, Measured, Settings, DEFAULT_MAX_ITER, DEFAULT_TOL,
+};
 use crate::core::oscillator::geometry::{DEFAULT_AXES, NEUTRAL_POSE};
-use crate::core::oscillator::grid::{evaluate_grid, GridAxes, GridOptions};
+use crate::core::oscillator::grid::{evaluate_grid, GridAxes, GridL5, GridOptions};
 use crate::core::oscillator::jacobian::SINGULAR_RCOND;
 use crate::core::oscillator::kinematics::{rotation_of, ZERO_LENGTH};
-use crate::core::oscillator::measures::{ellipsoid as ellipsoid_at, Part};
-use crate::core::oscillator::sweep::{sweep, MeasureBuffers, PartBuffers, PoseList};
-use crate::core::oscillator::{Constraint, Geometry, Pose};
+use crate::core::oscillator::measures::{ellipsoid_at, Inputs, Part};
+use crate::core::oscillator::redundancy::{
+    best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES, TOLERANCE as L5_TOLERANCE,
+};
+use crate::core::oscillator::sweep::{sweep_inputs, MeasureBuffers, PartBuffers, PoseList, WithL5};
+use crate::core::oscillator::{Constraint, Geometry, Pose, L5};
 use crate::core::{Error, Result};
 
-/// The four geometry arrays `(base (4, 3), platform (4, 3), stroke (4, 2),
-/// max_rate (4,))`.
+/// l5's arrays `(anchor (3,), direction (3,), stroke (2,), max_rate)`.
+pub type L5Arrays<'py> = (
+    PyReadonlyArrayDyn<'py, f64>,
+    PyReadonlyArrayDyn<'py, f64>,
+    PyReadonlyArrayDyn<'py, f64>,
+    f64,
+);
+
+/// The geometry arrays `(base (4, 3), platform (4, 3), stroke (4, 2),
+/// max_rate (4,), l5)`, l5 `None` or its arrays.
 pub type GeometryArrays<'py> = (
     PyReadonlyArrayDyn<'py, f64>,
     PyReadonlyArrayDyn<'py, f64>,
     PyReadonlyArrayDyn<'py, f64>,
     PyReadonlyArrayDyn<'py, f64>,
+    Option<L5Arrays<'py>>,
 );
 
 /// Builds a core [`Geometry`]; errors name the field and the actuator.
@@ -45,45 +61,83 @@ fn geometry(g: &GeometryArrays<'_>) -> PyResult<Geometry> {
     let stroke = fixed::<4, 2>("stroke", &g.2)?;
     let max_rate = vector::<4>("max_rate", &g.3)?;
     let shape = |name, shape, row| ArgShape { name, shape, row };
-    Geometry::new(base, platform, stroke, max_rate).at(&[
+    let shapes = [
         shape("base", &[4, 3], 3),
         shape("platform", &[4, 3], 3),
         shape("stroke", &[4, 2], 2),
         shape("max_rate", &[4], 1),
-    ])
+    ];
+    let geo = Geometry::new(base, platform, stroke, max_rate).at(&shapes)?;
+    match &g.4 {
+        None => Ok(geo),
+        Some(a) => geo.with_l5(l5_of(a)?).at(&shapes),
+    }
 }
 
-/// Error locations for `poses` of leading shape `lead`.
-fn pose_shapes(lead: &[usize]) -> Vec<usize> {
-    with_tail(lead, &[4])
+/// Builds a core [`L5`]; errors name the field (`l5.stroke`, …).
+fn l5_of(a: &L5Arrays<'_>) -> PyResult<L5> {
+    Ok(L5::new(
+        vector::<3>("l5.anchor", &a.0)?,
+        vector::<3>("l5.direction", &a.1)?,
+        vector::<2>("l5.stroke", &a.2)?,
+        a.3,
+    )?)
 }
 
-fn at_poses<T>(r: Result<T>, lead: &[usize]) -> PyResult<T> {
-    let full = pose_shapes(lead);
-    r.at(&[ArgShape {
-        name: "poses",
-        shape: &full,
-        row: 4,
-    }])
+/// Checks an l5 on its own; raises `ValueError` naming the field.
+#[pyfunction]
+fn validate_l5(l5_arrays: L5Arrays<'_>) -> PyResult<()> {
+    l5_of(&l5_arrays).map(|_| ())
 }
 
-/// Reads `poses` `(..., 4)`, runs `f` on its rows with the GIL released, on
-/// a pool of `threads`, and returns the leading shape and `f`'s result;
-/// errors are located against `poses`.
+/// One l5 per pose of leading shape `lead`, or `None`.
+fn per_pose(
+    l5: Option<&PyReadonlyArrayDyn<'_, f64>>,
+    lead: &[usize],
+) -> PyResult<Option<Vec<f64>>> {
+    let Some(a) = l5 else { return Ok(None) };
+    let (shape, v) = values(a)?;
+    if shape != lead {
+        return Err(PyValueError::new_err(format!(
+            "l5 must have the leading shape of the poses, {}, got {} (broadcast it first)",
+            shape_str(lead),
+            shape_str(&shape)
+        )));
+    }
+    Ok(Some(v))
+}
+
+/// Reads `poses` `(..., 4)` and one l5 per pose (or none), runs `f` on them
+/// with the GIL released, on a pool of `threads`, and returns the leading
+/// shape and `f`'s result; errors are located against `poses` and `l5`.
 fn over_poses<T: Send>(
     py: Python<'_>,
     poses: &PyReadonlyArrayDyn<'_, f64>,
+    l5: Option<&PyReadonlyArrayDyn<'_, f64>>,
     threads: Option<Threads>,
-    f: impl FnOnce(&[[f64; 4]]) -> Result<T> + Send,
+    f: impl FnOnce(&[[f64; 4]], PerPose<'_>) -> Result<T> + Send,
 ) -> PyResult<(Vec<usize>, T)> {
     let threads = self::threads(threads);
     let (lead, p) = rows::<[f64; 4]>("poses", poses, threads)?;
+    let l5 = per_pose(l5, &lead)?;
     let result = py.detach(move || {
-        let r = with_threads(threads, || f(&p));
+        let r = with_threads(threads, || f(&p, PerPose(l5.as_deref())));
         give(p);
         r.and_then(|r| r)
     });
-    let out = at_poses(result, &lead)?;
+    let full = with_tail(&lead, &[4]);
+    let out = result.at(&[
+        ArgShape {
+            name: "poses",
+            shape: &full,
+            row: 4,
+        },
+        ArgShape {
+            name: "l5",
+            shape: &lead,
+            row: 1,
+        },
+    ])?;
     Ok((lead, out))
 }
 
@@ -134,27 +188,30 @@ fn rotation<'py>(
     array(py, out, &with_tail(&shape, &[3, 3]))
 }
 
-/// Actuator lengths `(..., 4)` for poses `(..., 4)`.
+/// Actuator lengths `(..., 4)` for poses `(..., 4)` (with l5 `(...)`, or at
+/// mid-stroke).
 #[pyfunction]
-#[pyo3(signature = (geometry_arrays, poses, threads=None))]
+#[pyo3(signature = (geometry_arrays, poses, l5=None, threads=None))]
 fn inverse_kinematics<'py>(
     py: Python<'py>,
     geometry_arrays: GeometryArrays<'py>,
     poses: PyReadonlyArrayDyn<'py, f64>,
+    l5: Option<PyReadonlyArrayDyn<'py, f64>>,
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let geo = geometry(&geometry_arrays)?;
-    let (lead, lengths) = over_poses(py, &poses, threads, |p| {
+    let (lead, lengths) = over_poses(py, &poses, l5.as_ref(), threads, |p, l5| {
         let mut lengths = zeroed("the lengths", 4 * p.len())?;
-        inverse_kinematics_batch(&geo, p, &mut lengths, DEFAULT_CHUNK).map(|()| lengths)
+        inverse_kinematics_batch(&geo, p, l5, &mut lengths, DEFAULT_CHUNK).map(|()| lengths)
     })?;
     array(py, lengths, &with_tail(&lead, &[4]))
 }
 
 /// The outputs of [`jacobians`], in the order of [`JacobianBuffers`].
 type JacobianArrays = (
-    [Vec<f64>; 8], // J_b, G, J_omega, J_v, J_T, J_R, lengths, rcond
-    Vec<bool>,     // singular
+    [Vec<f64>; 8],         // J_b, G, J_omega, J_v, J_T, J_R, lengths, rcond
+    Vec<bool>,             // singular
+    Option<[Vec<f64>; 3]>, // J_v5, J_T5, J_R5
 );
 
 /// Values per pose of each float output of [`jacobians`], with its name
@@ -170,44 +227,77 @@ const JACOBIAN_FIELDS: [(&str, &[usize]); 8] = [
     ("rcond", &[]),
 ];
 
-/// Every Jacobian for poses `(..., 4)`, as a dict of arrays.
+/// The l5 Jacobians of a geometry with an l5, with their trailing shapes.
+const JACOBIAN5_FIELDS: [(&str, &[usize]); 3] =
+    [("J_v5", &[4, 5]), ("J_T5", &[3, 5]), ("J_R5", &[3, 5])];
+
+/// Every Jacobian for poses `(..., 4)` (with l5 `(...)`, or at mid-stroke),
+/// as a dict of arrays; `J_v5`, `J_T5`, `J_R5` with an l5.
 #[pyfunction]
-#[pyo3(signature = (geometry_arrays, poses, constraint=Opt(Constraint::Exact), threads=None))]
+#[pyo3(signature = (geometry_arrays, poses, l5=None, constraint=Opt(Constraint::Exact), threads=None))]
 fn jacobians<'py>(
     py: Python<'py>,
     geometry_arrays: GeometryArrays<'py>,
     poses: PyReadonlyArrayDyn<'py, f64>,
+    l5: Option<PyReadonlyArrayDyn<'py, f64>>,
     constraint: Opt<Constraint>,
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
-    let (lead, (f, singular)) = over_poses(py, &poses, threads, |p| -> Result<JacobianArrays> {
-        let n = p.len();
-        let mut f: [Vec<f64>; 8] = Default::default();
-        for (buf, (_, tail)) in f.iter_mut().zip(JACOBIAN_FIELDS) {
-            *buf = zeroed("the Jacobians", n * tail.iter().product::<usize>())?;
-        }
-        let mut singular = zeroed("the singular flags", n)?;
-        let [j_b, g, j_omega, j_v, j_t, j_r, lengths, rcond] = &mut f;
-        let out = JacobianBuffers {
-            j_b,
-            g,
-            j_omega,
-            j_v,
-            j_t,
-            j_r,
-            lengths,
-            rcond,
-            singular: &mut singular,
-        };
-        jacobians_batch(&geo, p, constraint.0, out, DEFAULT_CHUNK)?;
-        Ok((f, singular))
-    })?;
+    let has_l5 = geo.l5().is_some();
+    let (lead, (f, singular, f5)) = over_poses(
+        py,
+        &poses,
+        l5.as_ref(),
+        threads,
+        |p, l5| -> Result<JacobianArrays> {
+            let n = p.len();
+            let mut f: [Vec<f64>; 8] = Default::default();
+            for (buf, (_, tail)) in f.iter_mut().zip(JACOBIAN_FIELDS) {
+                *buf = zeroed("the Jacobians", n * tail.iter().product::<usize>())?;
+            }
+            let mut f5: Option<[Vec<f64>; 3]> = None;
+            if has_l5 {
+                let mut b: [Vec<f64>; 3] = Default::default();
+                for (buf, (_, tail)) in b.iter_mut().zip(JACOBIAN5_FIELDS) {
+                    *buf = zeroed("the Jacobians", n * tail.iter().product::<usize>())?;
+                }
+                f5 = Some(b);
+            }
+            let mut singular = zeroed("the singular flags", n)?;
+            let [j_b, g, j_omega, j_v, j_t, j_r, lengths, rcond] = &mut f;
+            let (j_v5, j_t5, j_r5) = match &mut f5 {
+                Some([a, b, c]) => (Some(&mut a[..]), Some(&mut b[..]), Some(&mut c[..])),
+                None => (None, None, None),
+            };
+            let out = JacobianBuffers {
+                j_b,
+                g,
+                j_omega,
+                j_v,
+                j_t,
+                j_r,
+                lengths,
+                rcond,
+                singular: &mut singular,
+                j_v5,
+                j_t5,
+                j_r5,
+            };
+            jacobians_batch(&geo, p, l5, constraint.0, out, DEFAULT_CHUNK)?;
+            Ok((f, singular, f5))
+        },
+    )?;
     let d = PyDict::new(py);
     for (v, (name, tail)) in f.into_iter().zip(JACOBIAN_FIELDS) {
         d.set_item(name, array(py, v, &with_tail(&lead, tail))?)?;
     }
     d.set_item("singular", array(py, singular, &lead)?)?;
+    if let Some(f5) = f5 {
+        for (v, (name, tail)) in f5.into_iter().zip(JACOBIAN5_FIELDS) {
+            d.set_item(name, array(py, v, &with_tail(&lead, tail))?)?;
+        }
+    }
     Ok(d)
 }
 
@@ -222,42 +312,62 @@ fn part_arrays(n: usize) -> Result<PartArrays> {
     ))
 }
 
-/// Lengths, flags and both parts' measures for poses `(..., 4)`, as a dict.
+/// Lengths, flags and both parts' measures for poses `(..., 4)` (with l5
+/// `(...)`, or at mid-stroke), as a dict.
 #[pyfunction]
-#[pyo3(signature = (geometry_arrays, poses, constraint=Opt(Constraint::Exact), threads=None))]
+#[pyo3(signature = (
+    geometry_arrays, poses, l5=None, constraint=Opt(Constraint::Exact),
+    inputs=Opt(Inputs::FixedL5), threads=None
+))]
 fn manipulability<'py>(
     py: Python<'py>,
     geometry_arrays: GeometryArrays<'py>,
     poses: PyReadonlyArrayDyn<'py, f64>,
+    l5: Option<PyReadonlyArrayDyn<'py, f64>>,
     constraint: Opt<Constraint>,
+    inputs: Opt<Inputs>,
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
-    let (lead, (lengths, reachable, singular, parts)) = over_poses(py, &poses, threads, |p| {
-        let n = p.len();
-        let mut lengths = zeroed("the lengths", 4 * n)?;
-        let mut reachable = zeroed("the reachable flags", n)?;
-        let mut singular = zeroed("the singular flags", n)?;
-        let mut parts = [part_arrays(n)?, part_arrays(n)?];
-        let [(ts, tv, ti), (rs, rv, ri)] = &mut parts;
-        let out = MeasureBuffers {
-            lengths: Some(&mut lengths),
-            reachable: Some(&mut reachable),
-            singular: Some(&mut singular),
-            trans: PartBuffers {
-                singular_values: Some(ts),
-                volume: Some(tv),
-                isotropy: Some(ti),
-            },
-            rot: PartBuffers {
-                singular_values: Some(rs),
-                volume: Some(rv),
-                isotropy: Some(ri),
-            },
-        };
-        sweep(&geo, &PoseList(p), constraint.0, 0, n, out, DEFAULT_CHUNK)?;
-        Ok((lengths, reachable, singular, parts))
-    })?;
+    let inputs = inputs.0.check(&geo)?;
+    let (lead, (lengths, reachable, singular, parts)) =
+        over_poses(py, &poses, l5.as_ref(), threads, |p, l5| {
+            let n = p.len();
+            let mut lengths = zeroed("the lengths", 4 * n)?;
+            let mut reachable = zeroed("the reachable flags", n)?;
+            let mut singular = zeroed("the singular flags", n)?;
+            let mut parts = [part_arrays(n)?, part_arrays(n)?];
+            let [(ts, tv, ti), (rs, rv, ri)] = &mut parts;
+            let out = MeasureBuffers {
+                lengths: Some(&mut lengths),
+                reachable: Some(&mut reachable),
+                singular: Some(&mut singular),
+                trans: PartBuffers {
+                    singular_values: Some(ts),
+                    volume: Some(tv),
+                    isotropy: Some(ti),
+                },
+                rot: PartBuffers {
+                    singular_values: Some(rs),
+                    volume: Some(rv),
+                    isotropy: Some(ri),
+                },
+            };
+            let l5 = l5.check(&geo, n)?;
+            let c = constraint.0;
+            match l5.0 {
+                Some(l5) => {
+                    let src = WithL5 {
+                        src: &PoseList(p),
+                        l5,
+                        strict: true,
+                    };
+                    sweep_inputs(&geo, &src, c, inputs, 0, n, out, DEFAULT_CHUNK)?;
+                }
+                None => sweep_inputs(&geo, &PoseList(p), c, inputs, 0, n, out, DEFAULT_CHUNK)?,
+            }
+            Ok((lengths, reachable, singular, parts))
+        })?;
     let d = PyDict::new(py);
     d.set_item("lengths", array(py, lengths, &with_tail(&lead, &[4]))?)?;
     d.set_item("reachable", array(py, reachable, &lead)?)?;
@@ -272,19 +382,37 @@ fn manipulability<'py>(
     Ok(d)
 }
 
-/// The manipulability ellipsoid of `part` at one pose `(4,)`, as a dict.
+/// The manipulability ellipsoid of `part` at one pose `(4,)` (l5 at `l5`,
+/// or mid-stroke), as a dict.
 #[pyfunction]
-#[pyo3(signature = (geometry_arrays, pose, part=Opt(Part::Trans), constraint=Opt(Constraint::Exact)))]
+#[pyo3(signature = (
+    geometry_arrays, pose, l5=None, part=Opt(Part::Trans), constraint=Opt(Constraint::Exact),
+    inputs=Opt(Inputs::FixedL5)
+))]
 fn ellipsoid<'py>(
     py: Python<'py>,
     geometry_arrays: GeometryArrays<'py>,
     pose: PyReadonlyArrayDyn<'py, f64>,
+    l5: Option<f64>,
     part: Opt<Part>,
     constraint: Opt<Constraint>,
+    inputs: Opt<Inputs>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
     let p = vector::<4>("pose", &pose)?;
-    let e = ellipsoid_at(&geo, &Pose::from_array(p), part.0, constraint.0).at(&[ArgShape {
+    if l5.is_some() && geo.l5().is_none() {
+        return Err(crate::core::oscillator::batched::no_l5().into());
+    }
+    let at = l5.unwrap_or(geo.default_l5());
+    let e = ellipsoid_at(
+        &geo,
+        &Pose::from_array(p),
+        at,
+        part.0,
+        constraint.0,
+        inputs.0,
+    )
+    .at(&[ArgShape {
         name: "pose",
         shape: &[4],
         row: 4,
@@ -301,11 +429,19 @@ fn ellipsoid<'py>(
     Ok(d)
 }
 
-/// Bytes per pose the grid needs for `fields` (temporaries included).
+/// Bytes per pose the grid needs for `fields` (temporaries included; 8
+/// more with the best l5 of every pose).
 #[pyfunction]
-#[pyo3(signature = (fields, normalize_over=Opt(NormalizeOver::Reachable)))]
-fn grid_bytes_per_pose(fields: FieldNames, normalize_over: Opt<NormalizeOver>) -> usize {
-    fields.0.bytes_per_pose(normalize_over.0)
+#[pyo3(signature = (fields, normalize_over=Opt(NormalizeOver::Reachable), best_l5=false))]
+fn grid_bytes_per_pose(
+    fields: FieldNames,
+    normalize_over: Opt<NormalizeOver>,
+    best_l5: bool,
+) -> usize {
+    let mut opts = GridOptions::new(fields.0);
+    opts.normalize_over = normalize_over.0;
+    opts.best_l5 = best_l5.then_some(Objective::Margin);
+    opts.bytes_per_pose()
 }
 
 fn axis(name: &'static str, a: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<Vec<f64>> {
@@ -341,13 +477,15 @@ fn part_dict<'py>(py: Python<'py>, g: PartGrid, shape: &[usize]) -> PyResult<Bou
     Ok(d)
 }
 
-/// The grid over the Cartesian product of four 1-D axes, as a dict of
-/// arrays of shape `(len(z), len(roll), len(pitch), len(yaw))`.
+/// The grid over the Cartesian product of four 1-D axes (and l5's, when
+/// `l5` is 1-D), as a dict of arrays of shape `(len(z), len(roll),
+/// len(pitch), len(yaw)[, len(l5)])`. A 0-d `l5` puts every pose there;
+/// `best_l5` evaluates every pose at its best l5 for that objective.
 #[pyfunction]
 #[pyo3(signature = (
-    geometry_arrays, z, roll, pitch, yaw, constraint=Opt(Constraint::Exact),
-    normalize_over=Opt(NormalizeOver::Reachable), fields=None, threads=None, chunk=None,
-    max_bytes=None, progress=None
+    geometry_arrays, z, roll, pitch, yaw, l5=None, constraint=Opt(Constraint::Exact),
+    normalize_over=Opt(NormalizeOver::Reachable), inputs=Opt(Inputs::FixedL5), best_l5=None,
+    samples=None, fields=None, threads=None, chunk=None, max_bytes=None, progress=None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn manipulability_grid<'py>(
@@ -357,8 +495,12 @@ fn manipulability_grid<'py>(
     roll: PyReadonlyArrayDyn<'py, f64>,
     pitch: PyReadonlyArrayDyn<'py, f64>,
     yaw: PyReadonlyArrayDyn<'py, f64>,
+    l5: Option<PyReadonlyArrayDyn<'py, f64>>,
     constraint: Opt<Constraint>,
     normalize_over: Opt<NormalizeOver>,
+    inputs: Opt<Inputs>,
+    best_l5: Option<Opt<Objective>>,
+    samples: Option<Samples>,
     fields: Option<FieldNames>,
     threads: Option<Threads>,
     chunk: Option<Chunk>,
@@ -384,6 +526,31 @@ fn manipulability_grid<'py>(
         })
         .collect();
     let axes = GridAxes::new(&axes_v[0], &axes_v[1], &axes_v[2], &axes_v[3]).at(&arg)?;
+    let grid_l5 = match &l5 {
+        None => GridL5::Mid,
+        Some(a) => {
+            let (s, v) = values(a)?;
+            match (s.len(), v.as_slice()) {
+                (0, &[x]) => GridL5::Fixed(x),
+                (1, _) => GridL5::Axis(v),
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "l5 must be a scalar or a 1-D array, got shape {}",
+                        shape_str(&s)
+                    )))
+                }
+            }
+        }
+    };
+    let l5_len = [match &grid_l5 {
+        GridL5::Axis(v) => v.len(),
+        _ => 1,
+    }];
+    let axes = axes.at_l5(grid_l5).at(&[ArgShape {
+        name: "l5",
+        shape: &l5_len,
+        row: 1,
+    }])?;
     let shape = axes.shape();
     let opts = GridOptions {
         constraint: constraint.0,
@@ -392,6 +559,9 @@ fn manipulability_grid<'py>(
         chunk: chunk.map_or(DEFAULT_CHUNK, |c| c.0),
         max_bytes,
         threads: self::threads(threads),
+        inputs: inputs.0,
+        best_l5: best_l5.map(|o| o.0),
+        samples: samples.map_or(DEFAULT_SAMPLES, |s| s.0),
     };
     let mut stashed: Option<PyErr> = None;
     let result = py.detach(|| {
@@ -430,12 +600,164 @@ fn manipulability_grid<'py>(
     if let Some(v) = grid.singular {
         d.set_item("singular", array(py, v, &shape)?)?;
     }
+    if let Some(v) = grid.best_l5 {
+        d.set_item("best_l5", array(py, v, &shape)?)?;
+    }
     d.set_item("trans", part_dict(py, grid.trans, &shape)?)?;
     d.set_item("rot", part_dict(py, grid.rot, &shape)?)?;
     Ok(d)
 }
 
-/// The default geometry as a dict of nested lists.
+/// The best l5 of every pose `(..., 4)`, as a dict of `l5`, `objective`
+/// and `reachable`, each of the poses' leading shape.
+#[pyfunction]
+#[pyo3(signature = (
+    geometry_arrays, poses, objective=Opt(Objective::Margin), constraint=Opt(Constraint::Exact),
+    samples=None, threads=None
+))]
+fn best_l5<'py>(
+    py: Python<'py>,
+    geometry_arrays: GeometryArrays<'py>,
+    poses: PyReadonlyArrayDyn<'py, f64>,
+    objective: Opt<Objective>,
+    constraint: Opt<Constraint>,
+    samples: Option<Samples>,
+    threads: Option<Threads>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let geo = geometry(&geometry_arrays)?;
+    let samples = samples.map_or(DEFAULT_SAMPLES, |s| s.0);
+    let (lead, (l5, value, reachable)) = over_poses(py, &poses, None, threads, |p, _| {
+        let n = p.len();
+        let mut l5 = zeroed("the best l5", n)?;
+        let mut value = zeroed("the objectives", n)?;
+        let mut reachable = zeroed("the reachable flags", n)?;
+        let out = BestBuffers {
+            l5: Some(&mut l5),
+            value: Some(&mut value),
+            reachable: Some(&mut reachable),
+        };
+        let src = PoseList(p);
+        best_l5_batch(
+            &geo,
+            &src,
+            objective.0,
+            constraint.0,
+            samples,
+            0,
+            n,
+            out,
+            DEFAULT_CHUNK,
+        )?;
+        Ok((l5, value, reachable))
+    })?;
+    let d = PyDict::new(py);
+    d.set_item("l5", array(py, l5, &lead)?)?;
+    d.set_item("objective", array(py, value, &lead)?)?;
+    d.set_item("reachable", array(py, reachable, &lead)?)?;
+    Ok(d)
+}
+
+/// The poses of measured lengths `(..., 4)` (with l5 `(...)` or at
+/// mid-stroke; from `initial` `(..., 4)` or the neutral pose), as a dict of
+/// `poses`, `converged`, `iterations`, `residual` and `within_stroke`.
+#[pyfunction]
+#[pyo3(signature = (
+    geometry_arrays, lengths, l5=None, initial=None, tol=DEFAULT_TOL, max_iter=None, threads=None
+))]
+#[allow(clippy::too_many_arguments)]
+fn forward_kinematics<'py>(
+    py: Python<'py>,
+    geometry_arrays: GeometryArrays<'py>,
+    lengths: PyReadonlyArrayDyn<'py, f64>,
+    l5: Option<PyReadonlyArrayDyn<'py, f64>>,
+    initial: Option<PyReadonlyArrayDyn<'py, f64>>,
+    tol: f64,
+    max_iter: Option<MaxIter>,
+    threads: Option<Threads>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let geo = geometry(&geometry_arrays)?;
+    let threads = self::threads(threads);
+    let (lead, rows_l) = rows::<[f64; 4]>("lengths", &lengths, threads)?;
+    let l5 = per_pose(l5.as_ref(), &lead)?;
+    let start = match &initial {
+        None => None,
+        Some(a) => {
+            let (lead_i, p) = rows::<[f64; 4]>("initial", a, threads)?;
+            if lead_i != lead {
+                give(p);
+                return Err(PyValueError::new_err(format!(
+                    "initial must have the shape of lengths, {}, got {} (broadcast it first)",
+                    shape_str(&with_tail(&lead, &[4])),
+                    shape_str(&with_tail(&lead_i, &[4]))
+                )));
+            }
+            Some(p)
+        }
+    };
+    let settings = Settings {
+        tol,
+        max_iter: max_iter.map_or(DEFAULT_MAX_ITER, |m| m.0),
+    };
+    type Out = (Vec<f64>, Vec<bool>, Vec<i64>, Vec<f64>, Vec<bool>);
+    let result = py.detach(|| -> Result<Out> {
+        let n = rows_l.len();
+        let r = with_threads(threads, || -> Result<Out> {
+            let mut o: Out = (
+                zeroed("the poses", 4 * n)?,
+                zeroed("the convergence flags", n)?,
+                zeroed("the iteration counts", n)?,
+                zeroed("the residuals", n)?,
+                zeroed("the stroke flags", n)?,
+            );
+            let input = Measured {
+                lengths: &rows_l,
+                l5: PerPose(l5.as_deref()),
+                initial: start.as_deref(),
+            };
+            let out = ForwardBuffers {
+                poses: &mut o.0,
+                converged: &mut o.1,
+                iterations: &mut o.2,
+                residual: &mut o.3,
+                within_stroke: &mut o.4,
+            };
+            forward_kinematics_batch(&geo, input, settings, out, DEFAULT_CHUNK)?;
+            Ok(o)
+        });
+        r.and_then(|r| r)
+    });
+    give(rows_l);
+    if let Some(p) = start {
+        give(p);
+    }
+    let full = with_tail(&lead, &[4]);
+    let (poses, converged, iterations, residual, within) = result.at(&[
+        ArgShape {
+            name: "lengths",
+            shape: &full,
+            row: 4,
+        },
+        ArgShape {
+            name: "initial",
+            shape: &full,
+            row: 4,
+        },
+        ArgShape {
+            name: "l5",
+            shape: &lead,
+            row: 1,
+        },
+    ])?;
+    let d = PyDict::new(py);
+    d.set_item("poses", array(py, poses, &full)?)?;
+    d.set_item("converged", array(py, converged, &lead)?)?;
+    d.set_item("iterations", array(py, iterations, &lead)?)?;
+    d.set_item("residual", array(py, residual, &lead)?)?;
+    d.set_item("within_stroke", array(py, within, &lead)?)?;
+    Ok(d)
+}
+
+/// The default geometry as a dict of nested lists (`l5` a dict of its own).
 fn default_geometry(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let g = Geometry::default_oscillator();
     let points = |p: &[nalgebra::Vector3<f64>; 4]| p.map(|v| [v.x, v.y, v.z]);
@@ -444,6 +766,15 @@ fn default_geometry(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("platform", points(g.platform()))?;
     d.set_item("stroke", *g.stroke())?;
     d.set_item("max_rate", *g.max_rate())?;
+    if let Some(j) = g.l5() {
+        let l5 = PyDict::new(py);
+        let v = |x: &nalgebra::Vector3<f64>| [x.x, x.y, x.z];
+        l5.set_item("anchor", v(j.anchor()))?;
+        l5.set_item("direction", v(j.direction()))?;
+        l5.set_item("stroke", j.stroke())?;
+        l5.set_item("max_rate", j.max_rate())?;
+        d.set_item("l5", l5)?;
+    }
     Ok(d)
 }
 
@@ -464,7 +795,14 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CONSTRAINTS", Constraint::names())?;
     m.add("PARTS", Part::names())?;
     m.add("NORMALIZE_OVER", NormalizeOver::names())?;
+    m.add("INPUTS", Inputs::names())?;
+    m.add("OBJECTIVES", Objective::names())?;
+    m.add("L5_SAMPLES", DEFAULT_SAMPLES)?;
+    m.add("L5_TOLERANCE", L5_TOLERANCE)?;
+    m.add("FK_TOL", DEFAULT_TOL)?;
+    m.add("FK_MAX_ITER", DEFAULT_MAX_ITER)?;
     m.add_function(wrap_pyfunction!(validate_geometry, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_l5, m)?)?;
     m.add_function(wrap_pyfunction!(rotation, m)?)?;
     m.add_function(wrap_pyfunction!(inverse_kinematics, m)?)?;
     m.add_function(wrap_pyfunction!(jacobians, m)?)?;
@@ -472,5 +810,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ellipsoid, m)?)?;
     m.add_function(wrap_pyfunction!(grid_bytes_per_pose, m)?)?;
     m.add_function(wrap_pyfunction!(manipulability_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(best_l5, m)?)?;
+    m.add_function(wrap_pyfunction!(forward_kinematics, m)?)?;
     Ok(())
 }

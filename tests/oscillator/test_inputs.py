@@ -154,7 +154,7 @@ def test_geometry_is_immutable_and_copied():
     assert geo.base[0, 0] == 1.5
     with pytest.raises(ValueError):
         geo.base[0, 0] = 2.0
-    assert geo == casing.Geometry.default()
+    assert geo == casing.Geometry.default().without_l5() != casing.Geometry.default()
     assert geo != casing.Geometry(**{**good_geometry_arrays(), "max_rate": [0.2] * 4})
 
 

@@ -119,9 +119,7 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
 /// once a sweep makes no rotation, so its result does not depend on which
 /// other lanes share the call.
 #[inline(always)]
-pub fn svd3<T: Real, const C: usize, const VECTORS: bool>(
-    j: &M3C<T, C>,
-) -> ([T; 3], [[T; 3]; 3]) {
+pub fn svd3<T: Real, const C: usize, const VECTORS: bool>(j: &M3C<T, C>) -> ([T; 3], [[T; 3]; 3]) {
     let [r] = svd3_many::<T, C, 1, VECTORS>([*j]);
     r
 }
@@ -175,10 +173,7 @@ pub fn svd3_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
 /// Orders the rows of `a` by decreasing squared norm (a sorting network of
 /// selects), permuting the columns of `u` alike.
 #[inline(always)]
-fn presort<T: Real, const C: usize, const VECTORS: bool>(
-    a: &mut M3C<T, C>,
-    u: &mut [[T; 3]; 3],
-) {
+fn presort<T: Real, const C: usize, const VECTORS: bool>(a: &mut M3C<T, C>, u: &mut [[T; 3]; 3]) {
     let mut norm = [dot(&a[0], &a[0]), dot(&a[1], &a[1]), dot(&a[2], &a[2])];
     for (p, q) in [(0usize, 1usize), (1, 2), (0, 1)] {
         let swap = norm[p].lt(norm[q]);
@@ -390,9 +385,8 @@ mod tests {
         }
         // A zero fifth column changes no bit: 3×5 with it is the 3×4 SVD.
         let four: M34<f64> = std::array::from_fn(|r| std::array::from_fn(|c| j[r][c]));
-        let padded: M3C<f64, 5> = std::array::from_fn(|r| {
-            std::array::from_fn(|c| if c < 4 { j[r][c] } else { 0.0 })
-        });
+        let padded: M3C<f64, 5> =
+            std::array::from_fn(|r| std::array::from_fn(|c| if c < 4 { j[r][c] } else { 0.0 }));
         let (s4, u4) = svd34::<f64, true>(&four);
         let (s5, u5) = svd3::<f64, 5, true>(&padded);
         assert_eq!(s4.map(f64::to_bits), s5.map(f64::to_bits));

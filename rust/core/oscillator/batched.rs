@@ -147,7 +147,11 @@ impl JacobianBuffers<'_> {
         check_len("lengths", self.lengths, n, ACTUATORS)?;
         check_len("rcond", self.rcond, n, 1)?;
         check_len("singular", self.singular, n, 1)?;
-        let five = [("j_v5", &self.j_v5, 20), ("j_t5", &self.j_t5, 15), ("j_r5", &self.j_r5, 15)];
+        let five = [
+            ("j_v5", &self.j_v5, 20),
+            ("j_t5", &self.j_t5, 15),
+            ("j_r5", &self.j_r5, 15),
+        ];
         for (name, buf, width) in five {
             match (buf, geo.l5()) {
                 (Some(b), Some(_)) => check_len(name, b, n, width)?,

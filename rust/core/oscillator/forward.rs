@@ -314,7 +314,12 @@ struct State<P> {
 fn sin_cos_lanes<P: Pack>(x: P) -> (P, P) {
     let a = x.store();
     let (mut s, mut c) = (a, a);
-    for ((sk, ck), &xk) in s.as_mut().iter_mut().zip(c.as_mut().iter_mut()).zip(a.as_ref()) {
+    for ((sk, ck), &xk) in s
+        .as_mut()
+        .iter_mut()
+        .zip(c.as_mut().iter_mut())
+        .zip(a.as_ref())
+    {
         (*sk, *ck) = sin_cos(xk);
     }
     (P::load(&s), P::load(&c))
@@ -485,19 +490,25 @@ mod tests {
     fn forward_of_inverse_is_the_pose() {
         let geo = Geometry::default_oscillator();
         let p = poses(53);
-        let l5: Vec<f64> = (0..p.len()).map(|i| 0.18 + 0.25 * (i as f64 * 0.3).sin().abs()).collect();
+        let l5: Vec<f64> = (0..p.len())
+            .map(|i| 0.18 + 0.25 * (i as f64 * 0.3).sin().abs())
+            .collect();
         let lengths: Vec<[f64; 4]> = p
             .iter()
             .zip(&l5)
-            .map(|(q, &x)| inverse_kinematics_at(&geo, &Pose::from_array(*q), x).unwrap().into())
+            .map(|(q, &x)| {
+                inverse_kinematics_at(&geo, &Pose::from_array(*q), x)
+                    .unwrap()
+                    .into()
+            })
             .collect();
         let out = fk(&geo, &lengths, Some(&l5), 7);
         for (i, q) in p.iter().enumerate() {
             assert!(out.converged[i], "pose {i}");
             assert!(out.residual[i] <= 1e-12);
             assert!(out.iterations[i] >= 1 && out.iterations[i] < 15);
-            for k in 0..4 {
-                assert!((out.poses[4 * i + k] - q[k]).abs() < 1e-12, "pose {i}[{k}]");
+            for (k, want) in q.iter().enumerate() {
+                assert!((out.poses[4 * i + k] - want).abs() < 1e-12, "pose {i}[{k}]");
             }
         }
     }
@@ -508,7 +519,11 @@ mod tests {
         let p = poses(37);
         let lengths: Vec<[f64; 4]> = p
             .iter()
-            .map(|q| inverse_kinematics_at(&geo, &Pose::from_array(*q), 0.3).unwrap().into())
+            .map(|q| {
+                inverse_kinematics_at(&geo, &Pose::from_array(*q), 0.3)
+                    .unwrap()
+                    .into()
+            })
             .collect();
         let want = fk(&geo, &lengths, None, 1);
         for chunk in [4, 9, 1000] {
@@ -536,8 +551,13 @@ mod tests {
                 for (a, b) in out.poses.iter().zip(&want.poses) {
                     assert_eq!(a.to_bits(), b.to_bits(), "{isa:?}");
                 }
-                assert_eq!(out.residual.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-                    want.residual.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+                assert_eq!(
+                    out.residual.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                    want.residual
+                        .iter()
+                        .map(|x| x.to_bits())
+                        .collect::<Vec<_>>()
+                );
             }
         }
     }

@@ -41,7 +41,12 @@ impl L5 {
     /// * `stroke = [l5_min, l5_max]` (m): finite, `min < max` (either may be
     ///   negative: l5 is a coordinate along the guide).
     /// * `max_rate` (m/s): finite and positive; the weight `w5`.
-    pub fn new(anchor: [f64; 3], direction: [f64; 3], stroke: [f64; 2], max_rate: f64) -> Result<Self> {
+    pub fn new(
+        anchor: [f64; 3],
+        direction: [f64; 3],
+        stroke: [f64; 2],
+        max_rate: f64,
+    ) -> Result<Self> {
         check_finite("l5.anchor", &anchor)?;
         check_finite("l5.direction", &direction)?;
         check_finite("l5.stroke", &stroke)?;
@@ -195,7 +200,7 @@ impl Geometry {
         let e = Vector3::from(l5.joint(l5.mid()));
         for i in ON_L5 {
             let gap = (self.base[i] - e).norm();
-            if !(gap <= JOINT_TOLERANCE) {
+            if gap > JOINT_TOLERANCE {
                 return Err(geometry_error(
                     "base",
                     i,
@@ -399,15 +404,33 @@ mod tests {
             L5::new([1.5, 0.0, 0.0], [0.0, 0.0, 1.0], [0.5, 0.5], 0.05),
             L5::new([1.5, 0.0, 0.0], [0.0, 0.0, 1.0], [0.1, 0.5], -1.0),
         ];
-        let names: Vec<String> = bad.into_iter().map(|r| r.unwrap_err().to_string()).collect();
+        let names: Vec<String> = bad
+            .into_iter()
+            .map(|r| r.unwrap_err().to_string())
+            .collect();
         assert!(names[0].starts_with("l5.anchor[2] is NaN"), "{}", names[0]);
-        assert!(names[1].starts_with("l5.direction: must be a unit vector"), "{}", names[1]);
-        assert!(names[2].starts_with("l5.stroke: min_length"), "{}", names[2]);
-        assert!(names[3].starts_with("l5.max_rate: -1 must be positive"), "{}", names[3]);
+        assert!(
+            names[1].starts_with("l5.direction: must be a unit vector"),
+            "{}",
+            names[1]
+        );
+        assert!(
+            names[2].starts_with("l5.stroke: min_length"),
+            "{}",
+            names[2]
+        );
+        assert!(
+            names[3].starts_with("l5.max_rate: -1 must be positive"),
+            "{}",
+            names[3]
+        );
         // B_1 away from E(mid) is refused, naming the actuator.
         let (b, p, s, w) = default_arrays();
         let moved = L5::new([1.5, 0.0, 0.0], [0.0, 0.0, 1.0], [0.15, 0.55], 0.05).unwrap();
-        let e = Geometry::new(b, p, s, w).unwrap().with_l5(moved).unwrap_err();
+        let e = Geometry::new(b, p, s, w)
+            .unwrap()
+            .with_l5(moved)
+            .unwrap_err();
         assert!(matches!(
             e,
             Error::Geometry {

@@ -326,7 +326,17 @@ pub fn evaluate_grid(
                         l5: Some(&mut b[first..first + m]),
                         ..Default::default()
                     };
-                    best_l5_batch(geo, axes, objective, c, opts.samples, first, m, out_best, chunk)?;
+                    best_l5_batch(
+                        geo,
+                        axes,
+                        objective,
+                        c,
+                        opts.samples,
+                        first,
+                        m,
+                        out_best,
+                        chunk,
+                    )?;
                     let src = WithL5 {
                         src: axes,
                         l5: b,

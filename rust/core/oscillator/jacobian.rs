@@ -320,9 +320,7 @@ mod tests {
         let j_v5 = j.j_v5.unwrap();
         let lhs = j.j_omega * j_v5;
         let h = 1e-6;
-        let ik = |x: f64| {
-            super::super::kinematics::inverse_kinematics_at(&geo, &pose, x).unwrap()
-        };
+        let ik = |x: f64| super::super::kinematics::inverse_kinematics_at(&geo, &pose, x).unwrap();
         let dl = (ik(l5 + h) - ik(l5 - h)) / (2.0 * h);
         for r in 0..4 {
             for c in 0..4 {

@@ -124,7 +124,11 @@ pub fn rotation_derivatives_of<T: Real>(t: &Trig<T>) -> [M3<T>; 3] {
             [-cp, -(sp * sr), -(sp * cr)],
         ],
         [
-            [-(sy * cp), -(sy * sp * sr) - cy * cr, cy * sr - sy * sp * cr],
+            [
+                -(sy * cp),
+                -(sy * sp * sr) - cy * cr,
+                cy * sr - sy * sp * cr,
+            ],
             [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
             [zero, zero, zero],
         ],
@@ -290,7 +294,12 @@ mod tests {
                 let ld = inverse_kinematics_at(&geo, &Pose::from_array(down), l5).unwrap();
                 for i in 0..4 {
                     let fd = (lu[i] - ld[i]) / (2.0 * h);
-                    assert!((d[i][q] - fd).abs() < 1e-8, "{p:?} dL{}/dq{q}: {} vs {fd}", i + 1, d[i][q]);
+                    assert!(
+                        (d[i][q] - fd).abs() < 1e-8,
+                        "{p:?} dL{}/dq{q}: {} vs {fd}",
+                        i + 1,
+                        d[i][q]
+                    );
                 }
             }
         }

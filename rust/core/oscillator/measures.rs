@@ -284,7 +284,14 @@ pub fn ellipsoid(
     part: Part,
     constraint: Constraint,
 ) -> Result<Ellipsoid> {
-    ellipsoid_at(geo, pose, geo.default_l5(), part, constraint, Inputs::FixedL5)
+    ellipsoid_at(
+        geo,
+        pose,
+        geo.default_l5(),
+        part,
+        constraint,
+        Inputs::FixedL5,
+    )
 }
 
 /// [`ellipsoid`] with l5 at `l5` and the given inputs.

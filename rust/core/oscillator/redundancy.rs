@@ -394,8 +394,18 @@ mod tests {
             reachable: Some(&mut reach),
         };
         let src = PoseList(p);
-        best_l5_batch(&geo, &src, objective, Constraint::Exact, DEFAULT_SAMPLES, 0, n, out, chunk)
-            .unwrap();
+        best_l5_batch(
+            &geo,
+            &src,
+            objective,
+            Constraint::Exact,
+            DEFAULT_SAMPLES,
+            0,
+            n,
+            out,
+            chunk,
+        )
+        .unwrap();
         (l5, value, reach)
     }
 
@@ -412,17 +422,41 @@ mod tests {
             for (i, q) in p.iter().enumerate() {
                 let t = Pose::from_array(*q).trig();
                 let dense = (0..=3000)
-                    .map(|k| objective_of(&geo, &j, &t, 0.15 + 0.3 * k as f64 / 3000.0, objective, Constraint::Exact))
+                    .map(|k| {
+                        objective_of(
+                            &geo,
+                            &j,
+                            &t,
+                            0.15 + 0.3 * k as f64 / 3000.0,
+                            objective,
+                            Constraint::Exact,
+                        )
+                    })
                     .fold(f64::NEG_INFINITY, f64::max);
-                assert_eq!(reach[i], dense > f64::NEG_INFINITY, "pose {i} {objective:?}");
+                assert_eq!(
+                    reach[i],
+                    dense > f64::NEG_INFINITY,
+                    "pose {i} {objective:?}"
+                );
                 if !reach[i] {
                     assert!(l5[i].is_nan() && value[i].is_nan());
                     continue;
                 }
                 let at = objective_of(&geo, &j, &t, l5[i], objective, Constraint::Exact);
                 assert_eq!(at.to_bits(), value[i].to_bits());
-                assert!(value[i] >= dense - 1e-9 * dense.abs().max(1.0), "{objective:?} pose {i}: {} < {dense}", value[i]);
-                let m = manipulability_at(&geo, &Pose::from_array(*q), l5[i], Constraint::Exact, Default::default()).unwrap();
+                assert!(
+                    value[i] >= dense - 1e-9 * dense.abs().max(1.0),
+                    "{objective:?} pose {i}: {} < {dense}",
+                    value[i]
+                );
+                let m = manipulability_at(
+                    &geo,
+                    &Pose::from_array(*q),
+                    l5[i],
+                    Constraint::Exact,
+                    Default::default(),
+                )
+                .unwrap();
                 assert!(m.reachable);
             }
         }

@@ -522,7 +522,9 @@ mod tests {
         };
         let src = PoseList(&p);
         let c = Constraint::Paper;
-        let mut results = vec![run(&|o| chunk_packed::<f64x1, _, 4>(&geo, &src, c, 0, n, o))];
+        let mut results = vec![run(&|o| {
+            chunk_packed::<f64x1, _, 4>(&geo, &src, c, 0, n, o)
+        })];
         for isa in Isa::ALL {
             let on = |o: &mut MeasureBuffers<'_>| {
                 let chunk = Chunk::<_, 4> {

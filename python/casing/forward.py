@@ -1,0 +1,114 @@
+"""Forward kinematics of the casing oscillator (docs/model.md).
+
+Given the four measured lengths (and l5, where the geometry has one), the
+pose is the root of ``L(p) − L_measured = 0``, solved in the Rust core by
+damped Newton on the analytic derivative of the inverse kinematics with
+respect to ``(z, roll, pitch, yaw)``: each Newton step is halved until the
+largest residual decreases. A pose has converged when its largest residual
+``max_i |L_i(p) − L_i|`` is at most ``tol``; one that has not is NaN, with
+``converged`` False, never a wrong pose. A parallel machine may have
+several poses with the same lengths (assembly modes): from the neutral pose
+the solver finds the mode of the working machine, plate above the base
+(docs/model.md lists the others).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import broadcast_rows
+from casing.geometry import Geometry, check_geometry
+
+#: Default largest residual of a converged pose (m).
+FK_TOL: float = _casing.FK_TOL
+#: Default most Newton steps per pose.
+FK_MAX_ITER: int = _casing.FK_MAX_ITER
+
+
+@dataclass(frozen=True)
+class ForwardKinematics:
+    """Poses found from lengths, over a batch of leading shape ``...``.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (..., 4)
+        ``(z, roll, pitch, yaw)`` (m, rad), NaN where not converged. The
+        angles are where the iteration ends, not wrapped to (−π, π].
+    converged : ndarray of bool, shape (...)
+        The largest residual is at most ``tol``.
+    iterations : ndarray of int64, shape (...)
+        Newton steps taken (0 when the start already fits).
+    residual : ndarray, shape (...)
+        ``max_i |L_i(p) − L_i|`` at the last iterate (m), converged or not
+        (inf where the iteration could not start).
+    within_stroke : ndarray of bool, shape (...)
+        The given lengths (and l5) lie within their strokes. Lengths outside
+        are solved all the same.
+    """
+
+    poses: NDArray[np.float64]
+    converged: NDArray[np.bool_]
+    iterations: NDArray[np.int64]
+    residual: NDArray[np.float64]
+    within_stroke: NDArray[np.bool_]
+
+
+def forward_kinematics(
+    geometry: Geometry,
+    lengths: ArrayLike,
+    l5: ArrayLike | None = None,
+    initial: ArrayLike | None = None,
+    tol: float = FK_TOL,
+    max_iter: int = FK_MAX_ITER,
+    *,
+    threads: int | None = None,
+) -> ForwardKinematics:
+    """The poses whose actuator lengths are ``lengths`` (module docs).
+
+    Parameters
+    ----------
+    geometry : Geometry
+    lengths : array_like, shape (..., 4)
+        Measured lengths of l1..l4 (m), finite.
+    l5 : array_like, optional
+        l5 (m), broadcast against the leading shape of ``lengths`` (default
+        mid-stroke; only for a geometry with an l5).
+    initial : array_like, shape (..., 4), optional
+        Starting poses, broadcast alike (default the neutral pose
+        ``casing.NEUTRAL_POSE``); each must be finite and tilted by less
+        than 90°.
+    tol : float
+        Largest residual of a converged pose (m), positive (default 1e-12).
+    max_iter : int
+        Most Newton steps per pose (default 50).
+    threads : int, optional
+        Worker threads (default: all cores). Results do not depend on it.
+
+    Returns
+    -------
+    ForwardKinematics
+        Arrays with the broadcast leading shape.
+
+    Raises
+    ------
+    ValueError
+        A wrong last axis, a non-finite length, l5 or starting pose (the
+        message names the argument and the first bad index), a bad ``tol``
+        or ``max_iter``, an l5 for a geometry without one.
+    """
+    geo = check_geometry(geometry)
+    lengths_b, other = broadcast_rows("lengths", lengths, {"l5": l5}, {"initial": initial})
+    d = _casing.forward_kinematics(
+        geo.native(),
+        lengths_b,
+        other["l5"],
+        other["initial"],
+        float(tol),
+        max_iter,
+        threads,
+    )
+    return ForwardKinematics(**d)

@@ -1,0 +1,107 @@
+"""Redundancy resolution for the oscillator's fifth actuator l5 (docs/model.md).
+
+With an l5 the inverse kinematics is redundant: every pose can be reached
+with a range of values of l5. ``best_l5`` picks, for each pose, the l5
+within its stroke, with every length within its stroke, that maximises an
+objective of the machine with l5 held there:
+
+- ``"margin"``: the smallest stroke margin of the five actuators (m), the
+  distance of the nearest length (l5's included) to one of its limits;
+- ``"trans.isotropy"``, ``"rot.isotropy"``: ``σ3/σ1`` of ``J'_T`` or ``J'_R``;
+- ``"trans.volume"``, ``"rot.volume"``: the ellipsoid volumes.
+
+The search is deterministic and runs in the Rust core: the objective at
+``samples`` evenly spaced values of l5 (both ends of the stroke included),
+then a golden-section search of the two sample spacings around the best
+sample down to a bracket of ``L5_TOLERANCE`` = 1e-9 m. The result is the
+best l5 evaluated, so it is always feasible. A pose whose feasible values of
+l5 all lie between two samples can be missed (reported unreachable); so can
+an objective with several maxima put the refinement on the best sampled one,
+not the global one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real
+from casing.geometry import Geometry, check_geometry
+from casing.kinematics import Constraint
+
+#: What ``best_l5`` maximises (see the module docs).
+Objective = Literal["margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume"]
+OBJECTIVES: tuple[str, ...] = tuple(_casing.OBJECTIVES)
+#: Samples of l5's stroke before the refinement (default of ``samples=``).
+L5_SAMPLES: int = _casing.L5_SAMPLES
+#: Width of the refinement's final bracket (m).
+L5_TOLERANCE: float = _casing.L5_TOLERANCE
+
+
+@dataclass(frozen=True)
+class BestL5:
+    """The best l5 at a batch of poses (leading shape ``...``).
+
+    Attributes
+    ----------
+    l5 : ndarray, shape (...)
+        The best l5 (m); NaN where no l5 reaches the pose.
+    objective : ndarray, shape (...)
+        The objective at that l5 (m for ``"margin"``, dimensionless for an
+        isotropy, m³/s³ or rad³/s³ for a volume); NaN where unreachable.
+    reachable : ndarray of bool, shape (...)
+        Some l5 within its stroke puts every length within its stroke (and,
+        for the measures, the pose is not singular there).
+    """
+
+    l5: NDArray[np.float64]
+    objective: NDArray[np.float64]
+    reachable: NDArray[np.bool_]
+
+
+def best_l5(
+    geometry: Geometry,
+    poses: ArrayLike,
+    objective: Objective = "margin",
+    constraint: Constraint = "exact",
+    *,
+    samples: int | None = None,
+    threads: int | None = None,
+) -> BestL5:
+    """The l5 that maximises ``objective`` at each pose (module docs).
+
+    Parameters
+    ----------
+    geometry : Geometry
+        A geometry with an l5.
+    poses : array_like, shape (..., 4)
+        ``(z, roll, pitch, yaw)`` in metres and radians.
+    objective : {"margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume"}
+        What to maximise, of the machine with l5 held fixed.
+    constraint : {"exact", "paper"}
+        The casing constraint model of the measures.
+    samples : int, optional
+        Samples of l5's stroke, at least 2 (default ``L5_SAMPLES`` = 33).
+    threads : int, optional
+        Worker threads (default: all cores). Results do not depend on it.
+
+    Returns
+    -------
+    BestL5
+        Arrays with the leading shape of ``poses``.
+
+    Raises
+    ------
+    ValueError
+        A geometry without an l5, bad poses (as ``inverse_kinematics``), an
+        unknown objective, fewer than 2 samples.
+    """
+    geo = check_geometry(geometry)
+    d = _casing.best_l5(
+        geo.native(), as_real("poses", poses), objective, constraint, samples, threads
+    )
+    return BestL5(**d)
