@@ -41,3 +41,24 @@ def poses(draw: st.DrawFn, n: int = 8) -> np.ndarray:
     tilt = draw(hnp.arrays(np.float64, (n, 2), elements=floats(-0.4, 0.4)))
     yaw = draw(hnp.arrays(np.float64, (n,), elements=floats(-3.1, 3.1)))
     return np.column_stack([z, tilt, yaw])
+
+
+@st.composite
+def l5_geometries(draw: st.DrawFn) -> casing.Geometry:
+    """Random valid geometries with an l5: a random guide (anchor A around the
+    lower plate's edge, a unit direction within 60° of vertical, a stroke)
+    and l1, l4 based on its joint at mid-stroke."""
+    geo = draw(geometries())
+    anchor = draw(hnp.arrays(np.float64, (3,), elements=floats(-1.8, 1.8)))
+    anchor[2] = draw(floats(-0.2, 0.2))
+    tilt = draw(floats(0.0, 1.0))
+    heading = draw(floats(-np.pi, np.pi))
+    direction = np.array(
+        [np.sin(tilt) * np.cos(heading), np.sin(tilt) * np.sin(heading), np.cos(tilt)]
+    )
+    lo = draw(floats(-0.2, 0.3))
+    span = draw(floats(0.05, 0.6))
+    l5 = casing.L5(anchor, direction, [lo, lo + span], draw(floats(0.01, 0.3)))
+    base = geo.base.copy()
+    base[0] = base[3] = l5.joint(l5.mid)
+    return casing.Geometry(base, geo.platform, geo.stroke, geo.max_rate, l5=l5)

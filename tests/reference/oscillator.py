@@ -225,3 +225,159 @@ def manipulability_grid(
         d["isotropy_norm"] = normalise(d["isotropy"], include)
         d["index"] = d["volume_norm"] * d["isotropy_norm"]
     return m
+
+
+# ----------------------------------------------------------------- l5
+
+# The default l5: A, u, stroke, w5. At mid-stroke E(l5) is DEFAULT_BASE[0].
+DEFAULT_L5 = {
+    "anchor": np.array([1.5, 0.0, 0.0]),
+    "direction": np.array([0.0, 0.0, 1.0]),
+    "stroke": np.array([0.15, 0.45]),
+    "max_rate": 0.05,
+}
+
+
+def bases_at(base, anchor, direction, l5):
+    """B_i (..., 4, 3) with B_1 = B_4 = E(l5) = A + l5 u."""
+    l5 = np.asarray(l5, float)
+    e = np.asarray(anchor) + l5[..., None] * np.asarray(direction)
+    out = np.broadcast_to(np.asarray(base, float), l5.shape + (4, 3)).copy()
+    out[..., 0, :] = e
+    out[..., 3, :] = e
+    return out
+
+
+def inverse_kinematics_l5(base, platform, anchor, direction, poses, l5):
+    poses = np.asarray(poses, float)
+    bases = bases_at(base, anchor, direction, l5)
+    rot = rotation(poses[..., 1], poses[..., 2], poses[..., 3])
+    legs, _, _ = legs_from_rotation(bases, platform, poses[..., 0], rot)
+    return np.linalg.norm(legs, axis=-1)
+
+
+def jacobians_l5(base, platform, anchor, direction, poses, l5, constraint="exact"):
+    """J_v5 = J_omega^-1 [J_a | a5], a5 = (l_1.u, 0, 0, l_4.u), and J_T5, J_R5."""
+    poses = np.asarray(poses, float)
+    bases = bases_at(base, anchor, direction, l5)
+    rot = rotation(poses[..., 1], poses[..., 2], poses[..., 3])
+    legs, rb, c = legs_from_rotation(bases, platform, poses[..., 0], rot)
+    lengths = np.linalg.norm(legs, axis=-1)
+    j_b = np.concatenate([legs, np.cross(rb, legs)], axis=-1)
+    g = g_matrix(c, rot[..., :, 2], constraint)
+    j_omega = j_b @ g
+    a5 = np.zeros(lengths.shape)
+    a5[..., 0] = legs[..., 0, :] @ direction
+    a5[..., 3] = legs[..., 3, :] @ direction
+    rhs = np.concatenate([lengths[..., :, None] * np.eye(4), a5[..., :, None]], axis=-1)
+    with np.errstate(invalid="ignore"):  # NaN where J_omega is singular
+        j_v5 = _inverse_or_nan(j_omega) @ rhs
+    return {
+        "J_v5": j_v5,
+        "J_T5": g[..., :3, :] @ j_v5,
+        "J_R5": j_v5[..., 1:4, :],
+        "lengths": lengths,
+        "J_omega": j_omega,
+    }
+
+
+def margin(stroke, l5_stroke, lengths, l5):
+    """The smallest stroke margin of l1..l4 and l5 (m)."""
+    lengths = np.asarray(lengths, float)
+    l5 = np.asarray(l5, float)
+    m = np.minimum(lengths - stroke[:, 0], stroke[:, 1] - lengths).min(axis=-1)
+    return np.minimum(m, np.minimum(l5 - l5_stroke[0], l5_stroke[1] - l5))
+
+
+# ------------------------------------------------------- forward kinematics
+
+
+def _rotation_derivatives(roll, pitch, yaw):
+    """dR/droll, dR/dpitch, dR/dyaw as products with derivatives of the
+    elementary rotations: Rz Ry Rx' , Rz Ry' Rx, Rz' Ry Rx."""
+    shape = np.shape(roll)
+    one, zero = np.ones(shape), np.zeros(shape)
+
+    def mat(rows):
+        return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+    c, s = np.cos(roll), np.sin(roll)
+    rx = mat([[one, zero, zero], [zero, c, -s], [zero, s, c]])
+    drx = mat([[zero, zero, zero], [zero, -s, -c], [zero, c, -s]])
+    c, s = np.cos(pitch), np.sin(pitch)
+    ry = mat([[c, zero, s], [zero, one, zero], [-s, zero, c]])
+    dry = mat([[-s, zero, c], [zero, zero, zero], [-c, zero, -s]])
+    c, s = np.cos(yaw), np.sin(yaw)
+    rz = mat([[c, -s, zero], [s, c, zero], [zero, zero, one]])
+    drz = mat([[-s, -c, zero], [c, -s, zero], [zero, zero, zero]])
+    return rz @ ry @ rx, (rz @ ry @ drx, rz @ dry @ rx, drz @ ry @ rx)
+
+
+def lengths_and_derivative(bases, platform, poses):
+    """L (..., 4) and dL/d(z, roll, pitch, yaw) (..., 4, 4), by the chain
+    rule on C = z n / n_z and l_i = C + R b_i - B_i."""
+    z = poses[..., 0]
+    rot, drs = _rotation_derivatives(poses[..., 1], poses[..., 2], poses[..., 3])
+    n = rot[..., :, 2]
+    nz = n[..., 2]
+    c = (z / nz)[..., None] * n
+    legs = c[..., None, :] + np.einsum("...jk,ik->...ij", rot, platform) - bases
+    lengths = np.linalg.norm(legs, axis=-1)
+    cols = [n / nz[..., None]]  # dC/dz; R does not depend on z
+    dls = [np.broadcast_to(cols[0][..., None, :], legs.shape)]
+    for dr in drs:
+        dn = dr[..., :, 2]
+        # d(n / n_z) = dn / n_z - n dn_z / n_z^2
+        dc = z[..., None] * (dn / nz[..., None] - n * (dn[..., 2] / nz**2)[..., None])
+        dls.append(dc[..., None, :] + np.einsum("...jk,ik->...ij", dr, platform))
+    deriv = np.stack([np.sum(legs * dl, axis=-1) / lengths for dl in dls], axis=-1)
+    return lengths, deriv
+
+
+def forward_kinematics(bases, platform, lengths, initial, tol=1e-12, max_iter=50, halvings=40):
+    """Damped Newton, vectorised over poses: the step is halved until the
+    largest residual decreases; after the residual first meets ``tol``, one
+    more full step is kept if the residual does not grow. Returns (poses,
+    converged, iterations, residual); poses NaN where not converged."""
+    lengths = np.asarray(lengths, float)
+    p = np.array(np.broadcast_to(initial, lengths.shape), float)
+    bases = np.broadcast_to(bases, lengths.shape[:-1] + (4, 3))
+
+    def evaluate(q, rows):
+        length, d = lengths_and_derivative(bases[rows], platform, q)
+        r = length - lengths[rows]
+        norm = np.max(np.abs(r), axis=-1)
+        bad = ~np.isfinite(norm) | ~(np.cos(q[..., 1]) * np.cos(q[..., 2]) > 0)
+        return r, np.where(bad, np.inf, norm), d
+
+    everything = np.arange(len(p))
+    r, norm, d = evaluate(p, everything)
+    converged = norm <= tol
+    done = np.zeros(len(p), bool)
+    iterations = np.zeros(len(p), np.int64)
+    for _ in range(max_iter):
+        rows = np.flatnonzero(~done)
+        if rows.size == 0:
+            break
+        polishing = converged[rows]
+        step = -np.linalg.solve(d[rows], r[rows][..., None])[..., 0]
+        accepted = np.zeros(rows.size, bool)
+        alpha = 1.0
+        for halving in range(halvings):
+            todo = ~accepted & (~polishing | (halving == 0))
+            if not todo.any():
+                break
+            sub = rows[todo]
+            trial = p[sub] + alpha * step[todo]
+            tr, tn, td = evaluate(trial, sub)
+            ok = np.where(polishing[todo], tn <= norm[sub], tn < norm[sub])
+            take = sub[ok]
+            p[take], r[take], norm[take], d[take] = trial[ok], tr[ok], tn[ok], td[ok]
+            accepted[np.flatnonzero(todo)[ok]] = True
+            alpha *= 0.5
+        iterations[rows] += accepted
+        done[rows] |= polishing | ~accepted
+        converged |= norm <= tol
+    ok = norm <= tol
+    poses = np.where(ok[:, None], p, np.nan)
+    return poses, ok, iterations, norm

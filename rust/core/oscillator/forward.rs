@@ -5,10 +5,11 @@
 //! [`length_derivative_of`]: the step `δ = −(∂L/∂p)⁻¹ F` is halved until the
 //! largest residual `max_i |F_i|` decreases (at most [`HALVINGS`] times);
 //! trial poses that tilt the casing by 90° or more count as no decrease. A
-//! pose has converged when its largest residual is at most `tol` (m). A pose
-//! that does not converge within `max_iter` steps, or whose line search
-//! finds no decrease, is NaN with `converged = false`: none is silently
-//! wrong.
+//! pose has converged when its largest residual is at most `tol` (m); it
+//! then takes one more full step, kept if the residual does not grow, which
+//! brings the pose from about `tol` to about rounding error. A pose that
+//! does not converge within `max_iter` steps, or whose line search finds no
+//! decrease, is NaN with `converged = false`: none is silently wrong.
 //!
 //! The kernel runs a group of poses in SIMD lanes: a lane that has
 //! converged or failed stops changing (selects), so each pose's result,
@@ -379,17 +380,21 @@ fn select_state<P: Pack>(m: P::Mask, a: &State<P>, b: &State<P>) -> State<P> {
     out
 }
 
-/// Damped Newton in every lane of a block.
+/// Damped Newton in every lane of a block. A lane whose residual has met
+/// `tol` takes one more full step, kept if the residual does not grow (it
+/// takes the pose from about `tol` to about rounding error), and stops.
 #[inline(always)]
 fn solve<P: Pack>(geo: &Geometry, block: &Block<P>, settings: Settings) -> Solved<P> {
     let tol = P::splat(settings.tol);
     let mut state = evaluate(geo, block.start, &block.target, block.l5);
-    let mut done = state.norm.le(tol);
+    let mut converged = state.norm.le(tol);
+    let mut done = <P::Mask as Mask>::splat(false);
     let mut iterations = P::splat(0.0);
     for _ in 0..settings.max_iter {
         if !(!done).any() {
             break;
         }
+        let polishing = converged & !done;
         let (inv, _) = inverse4(&state.derivative);
         let mut step = [P::splat(0.0); 4];
         for (s, row) in step.iter_mut().zip(&inv) {
@@ -399,24 +404,28 @@ fn solve<P: Pack>(geo: &Geometry, block: &Block<P>, settings: Settings) -> Solve
         let mut alpha = P::splat(1.0);
         let mut accepted = <P::Mask as Mask>::splat(false);
         let mut next = state;
-        for _ in 0..HALVINGS {
+        for halving in 0..HALVINGS {
             let mut trial = state.pose;
             for (x, &s) in trial.iter_mut().zip(&step) {
                 *x = *x + alpha * s;
             }
             let t = evaluate(geo, trial, &block.target, block.l5);
-            let ok = t.norm.lt(state.norm) & !accepted & !done;
+            let decrease = t.norm.lt(state.norm);
+            // A polishing lane tries the full step only.
+            let polish = polishing & t.norm.le(state.norm) & <P::Mask as Mask>::splat(halving == 0);
+            let ok = (polish | (decrease & !polishing)) & !accepted & !done;
             next = select_state(ok, &t, &next);
             accepted = accepted | ok;
-            if !(!done & !accepted).any() {
+            if !(!done & !accepted & !polishing).any() {
                 break;
             }
             alpha = alpha * P::splat(0.5);
         }
-        let failed = !done & !accepted;
+        let failed = !done & !accepted & !polishing;
         state = next;
         iterations = iterations + P::select(accepted, P::splat(1.0), P::splat(0.0));
-        done = done | failed | state.norm.le(tol);
+        done = done | failed | polishing;
+        converged = converged | state.norm.le(tol);
     }
     Solved {
         pose: state.pose,
@@ -508,7 +517,7 @@ mod tests {
             assert!(out.residual[i] <= 1e-12);
             assert!(out.iterations[i] >= 1 && out.iterations[i] < 15);
             for (k, want) in q.iter().enumerate() {
-                assert!((out.poses[4 * i + k] - want).abs() < 1e-12, "pose {i}[{k}]");
+                assert!((out.poses[4 * i + k] - want).abs() < 1e-14, "pose {i}[{k}]");
             }
         }
     }
