@@ -118,7 +118,8 @@ class L5:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, L5):
             return NotImplemented
-        return all(np.array_equal(a, b) for a, b in zip(self.arrays(), other.arrays(), strict=True))
+        arrays = zip(self.arrays()[:3], other.arrays()[:3], strict=True)
+        return all(np.array_equal(a, b) for a, b in arrays) and self.max_rate == other.max_rate
 
     __hash__ = None  # type: ignore[assignment]
 

@@ -93,7 +93,9 @@ def test_matches_the_reference_newton():
 
 def test_reference_derivative_is_the_derivative_of_the_reference_ik():
     rng = np.random.default_rng(2)
-    p = np.column_stack([rng.uniform(0.6, 1.0, 50), rng.uniform(-0.3, 0.3, (50, 2)), rng.uniform(-3, 3, 50)])
+    p = np.column_stack(
+        [rng.uniform(0.6, 1.0, 50), rng.uniform(-0.3, 0.3, (50, 2)), rng.uniform(-3, 3, 50)]
+    )
     bases = ref.bases_at(GEO.base, L5.anchor, L5.direction, rng.uniform(0.15, 0.45, 50))
     _, d = ref.lengths_and_derivative(bases, GEO.platform, p)
     h = 1e-6

@@ -162,7 +162,9 @@ def test_best_grid_is_every_pose_at_its_best_l5(objective):
     np.testing.assert_array_equal(g.rot.volume, m.rot.volume)
     np.testing.assert_array_equal(g.reachable, m.reachable & best.reachable)
     if objective == "rot.isotropy":
-        np.testing.assert_array_equal(g.rot.isotropy[best.reachable], best.objective[best.reachable])
+        np.testing.assert_array_equal(
+            g.rot.isotropy[best.reachable], best.objective[best.reachable]
+        )
     # at its best l5, a pose is at least as isotropic as at mid-stroke
     mid = casing.manipulability_grid(GEO, **AXES)
     both = g.reachable & mid.reachable

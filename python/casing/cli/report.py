@@ -17,13 +17,17 @@ from typing import Any
 
 from casing.cli.geometry import GEOMETRY_HELP, load_geometry
 from casing.cli.usage import UsageError
+from casing.geometry import Geometry
 from casing.grid import NORMALIZE_OVER
 from casing.kinematics import CONSTRAINTS
 from casing.report import REQUIRES, GridError, write_report
 from casing.report.progress import ProgressBar
-from casing.report.workspace import DEFAULT_FLAGS, Workspace
+from casing.report.workspace import DEFAULT_FLAGS, AxisSpec, Workspace, parse_axis
 
 DEFAULT_OUT = "casing-report"
+
+#: Values of l5 for ``--l5 stroke``.
+L5_STROKE_COUNT = 31
 
 _AXIS_HELP = {
     "z": "height of C, m",
@@ -64,6 +68,13 @@ def add_parser(sub: Any) -> None:
         help="poses over which Π and Ω take min and max (default reachable)",
     )
     p.add_argument(
+        "--l5",
+        metavar="START:STOP:COUNT",
+        help="also study l5 over these values (m, within its stroke; 'stroke': its whole "
+        f"stroke, {L5_STROKE_COUNT} values): pitch range, GCI and mean M_R at the neutral "
+        "height, written to l5_pitch.png and the summary",
+    )
+    p.add_argument(
         "--out", metavar="DIR", default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})"
     )
     p.add_argument("--threads", metavar="N", type=int, help="worker threads (default: all cores)")
@@ -92,7 +103,37 @@ def _print_summary(s: dict[str, Any], out: Path) -> None:
         print(f"  {label} best {_pose(p['best'])}; worst {_pose(p['worst'])}; GCI {gci}")
     for note in s["maps"]["notes"]:
         print(f"  note: {note}")
+    if "l5" in s:
+        r = s["l5"]
+        mid = r["at_mid_stroke"]
+        best = r["largest_pitch_range"]
+        most = (
+            "n/a" if best is None else f"{best['pitch_range_deg']:.3g}° at l5 {best['l5_m']:.3g} m"
+        )
+        verdict = "maximises" if r["mid_maximises_pitch_range"] else "does not maximise"
+        print(
+            f"  l5: pitch range at mid-stroke {mid['pitch_range_deg']:.3g}°, largest {most}; "
+            f"mid-stroke {verdict} it"
+        )
     print(f"wrote {len(s['files'])} files to {out}/ (read {out / 'summary.md'})")
+
+
+def _l5_axis(text: str | None, geo: Geometry) -> AxisSpec | None:
+    """``--l5``: None, ``stroke``, or START:STOP:COUNT (m) within l5's stroke."""
+    if text is None:
+        return None
+    if geo.l5 is None:
+        raise UsageError("--l5: the geometry has no l5 actuator (add an [l5] table)")
+    lo, hi = (float(v) for v in geo.l5.stroke)
+    if text.strip() == "stroke":
+        return AxisSpec(lo, hi, L5_STROKE_COUNT, "m")
+    try:
+        spec = parse_axis(text, "m")
+    except ValueError as exc:
+        raise UsageError(f"--l5: {exc}") from None
+    if not (lo <= min(spec.start, spec.stop) and max(spec.start, spec.stop) <= hi):
+        raise UsageError(f"--l5: values must lie within l5's stroke [{lo:g}, {hi:g}] m")
+    return spec
 
 
 def run(args: argparse.Namespace) -> int:
@@ -114,6 +155,7 @@ def run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out: {out} exists and is not a folder")
     geo = load_geometry(args.geometry)
+    l5 = _l5_axis(args.l5, geo)
     bar = None if args.quiet else ProgressBar(label="casing report: grid")
     try:
         report = write_report(
@@ -125,6 +167,7 @@ def run(args: argparse.Namespace) -> int:
             normalize_over=args.normalize_over,
             threads=args.threads,
             progress=bar,
+            l5=l5,
         )
     except GridError as exc:
         raise UsageError(f"workspace {ws.flags()}: {exc}") from None

@@ -9,7 +9,9 @@ workspace and writes into one folder (names in ``casing.report.files``):
   best and worst pose, PNG;
 - ``summary.json`` and ``summary.md`` (see ``casing.report.summary``);
 - ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
-- ``geometry.toml``, the geometry used.
+- ``geometry.toml``, the geometry used;
+- with ``l5=``, ``l5_pitch.png`` and the summary's ``l5`` section: the
+  reachable pitch range, GCI and mean M_R over l5 (``casing.report.l5``).
 
 Needs the optional dependencies matplotlib, xarray and netCDF4
 (``pip install "casing[report]"``); they are imported only when a report is
@@ -32,6 +34,7 @@ from casing.kinematics import Constraint
 from casing.report import files
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
+from casing.report.l5 import l5_record, l5_study, l5_values, plot_l5
 from casing.report.maps import plot_maps
 from casing.report.markdown import to_markdown
 from casing.report.slices import choose_slices
@@ -88,6 +91,7 @@ def write_report(
     normalize_over: NormalizeOver = "reachable",
     threads: int | None = None,
     progress: Callable[[int, int], object] | None = None,
+    l5: AxisSpec | None = None,
 ) -> Report:
     """Computes the grid and writes the report into the folder ``out``.
 
@@ -110,6 +114,10 @@ def write_report(
         Worker threads for the grid (default: all cores).
     progress : callable(done, total), optional
         Passed to ``manipulability_grid``.
+    l5 : AxisSpec, optional
+        Values of l5 (m, within its stroke; the geometry must have an l5) for
+        the study of ``casing.report.l5``: adds ``l5_pitch.png`` and the
+        summary's ``l5`` section.
 
     Returns
     -------
@@ -120,6 +128,8 @@ def write_report(
     GridError
         A ``ValueError`` of ``manipulability_grid`` (e.g. a zero-length
         actuator at a grid pose, an unknown option).
+    ValueError
+        ``l5`` for a geometry without an l5, or values outside its stroke.
     MemoryError
         The grid would not fit in the memory available.
     OSError
@@ -130,6 +140,7 @@ def write_report(
     ws = Workspace.default() if workspace is None else workspace
     if geometry_source is None:
         geometry_source = "default" if geo == Geometry.default() else "custom"
+    l5_axis = None if l5 is None else l5_values(geo, l5.values())
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
 
@@ -161,6 +172,12 @@ def write_report(
     ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
     write_netcdf(ds, folder / files.GRID_NC)
     written.append(files.GRID_NC)
+    study = None
+    if l5_axis is not None:
+        axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
+        study = l5_study(geo, l5_axis, axes_rad, constraint=constraint, threads=threads)
+        plot_l5(study, folder / files.L5_PNG)
+        written.append(files.L5_PNG)
     written += [files.SUMMARY_JSON, files.SUMMARY_MD]
 
     summary = summarize(
@@ -172,6 +189,8 @@ def write_report(
         files=written,
         seconds={"grid": t_grid, "total": time.perf_counter() - t0},
     )
+    if study is not None:
+        summary["l5"] = l5_record(study)
     text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
     (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
     (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")

@@ -47,6 +47,9 @@ MAPS: tuple[MapSpec, ...] = (
 #: Ellipsoid pictures, one per part: at the neutral, best and worst pose of that part.
 ELLIPSOIDS: dict[Part, str] = {"trans": "ellipsoids_trans.png", "rot": "ellipsoids_rot.png"}
 
+#: With ``--l5``: pitch range, GCI and mean M_R over l5 (``casing.report.l5``).
+L5_PNG = "l5_pitch.png"
+
 SUMMARY_JSON = "summary.json"
 SUMMARY_MD = "summary.md"
 GRID_NC = "grid.nc"
@@ -65,4 +68,10 @@ FILES: dict[str, str] = {
     SUMMARY_MD: "the summary, human-readable",
     GRID_NC: "the whole grid (every field) as NetCDF, dims (z, roll, pitch, yaw), radians",
     GEOMETRY_TOML: "the geometry used (casing report --geometry reads it back)",
+}
+
+#: The files ``--l5`` adds, with a one-line description.
+L5_FILES: dict[str, str] = {
+    L5_PNG: "reachable pitch range (roll = yaw = 0), GCI and mean M_R over l5 at the neutral "
+    "height, mid-stroke marked",
 }

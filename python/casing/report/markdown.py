@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from casing.report.files import ELLIPSOIDS, FILES, MAPS
+from casing.report.files import ELLIPSOIDS, FILES, L5_FILES, L5_PNG, MAPS
 
 _PARTS = (("trans", "M_T (translational)"), ("rot", "M_R (rotational)"))
 
@@ -97,8 +97,58 @@ def to_markdown(summary: dict[str, Any]) -> str:
     out += ["## Ellipsoids", ""]
     for file in ELLIPSOIDS.values():
         out += [f"![{FILES[file]}]({file})", ""]
+    if "l5" in s:
+        out += _l5_section(s["l5"])
     out += ["## Definitions", ""]
     out += [f"- **{k}**: {v}." for k, v in s["definitions"].items()]
     out += ["", "## Files", ""]
-    out += [f"- `{f}`: {FILES.get(f, '')}" for f in s["files"]]
+    described = {**FILES, **L5_FILES}
+    out += [f"- `{f}`: {described.get(f, '')}" for f in s["files"]]
     return "\n".join(out) + "\n"
+
+
+def _l5_section(r: dict[str, Any]) -> list[str]:
+    """The l5 study (``casing.report.l5``): a table over l5 and the verdict."""
+    mid = r["at_mid_stroke"]
+    best = r["largest_pitch_range"]
+    verdict = (
+        "Mid-stroke **does** give the largest pitch range of the values studied."
+        if r["mid_maximises_pitch_range"]
+        else "Mid-stroke does **not** give the largest pitch range: "
+        + (
+            "no value of l5 reaches the neutral pose."
+            if best is None
+            else f"l5 = {best['l5_m']:.4g} m gives {best['pitch_range_deg']:.4g}°."
+        )
+    )
+    out = [
+        "## l5: pitching motion over its stroke",
+        "",
+        f"At z = {r['z_m']:.4g} m with l5 held fixed: the reachable pitch interval at "
+        "roll = yaw = 0, and over the workspace at that height the GCI of J'_R, the mean "
+        "M_R (normalised over every l5 together) and the reachable fraction.",
+        "",
+        f"At mid-stroke (l5 = {r['mid_stroke_m']:.4g} m) the pitch range is "
+        f"{_num(mid['pitch_range_deg'])}° ({_num(mid['pitch_min_deg'])}° to "
+        f"{_num(mid['pitch_max_deg'])}°), GCI of J'_R {_num(mid['gci_rot'])}. {verdict}",
+        "",
+        "| l5 (m) | pitch min (°) | pitch max (°) | range (°) | GCI J'_R | mean M_R | reachable |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    rows = zip(
+        r["l5_m"],
+        r["pitch_min_deg"],
+        r["pitch_max_deg"],
+        r["pitch_range_deg"],
+        r["gci_rot"],
+        r["mean_rot_index"],
+        r["reachable_fraction"],
+        strict=True,
+    )
+    for x, lo, hi, rng, g, m, f in rows:
+        frac = "n/a" if f is None else f"{100 * f:.1f} %"
+        out.append(
+            f"| {x:.4g} | {_num(lo)} | {_num(hi)} | {_num(rng)} | {_num(g)} | {_num(m)} | {frac} |"
+        )
+    out += ["", f"![{L5_FILES[L5_PNG]}]({L5_PNG})", ""]
+    return out

@@ -56,6 +56,21 @@ SUMMARY_KEYS: tuple[str, ...] = (
     "files",
     "seconds",
 )
+#: Keys of ``summary["l5"]``, present with ``write_report(l5=...)``.
+L5_KEYS: tuple[str, ...] = (
+    "z_m",
+    "mid_stroke_m",
+    "l5_m",
+    "pitch_min_deg",
+    "pitch_max_deg",
+    "pitch_range_deg",
+    "gci_rot",
+    "mean_rot_index",
+    "reachable_fraction",
+    "at_mid_stroke",
+    "largest_pitch_range",
+    "mid_maximises_pitch_range",
+)
 #: Keys of ``summary["trans"]`` and ``summary["rot"]``.
 PART_KEYS: tuple[str, ...] = (
     "measure",
@@ -186,9 +201,19 @@ def part_summary(grid: ManipulabilityGrid, part: str) -> dict[str, Any]:
 
 
 def geometry_record(geometry: Geometry, source: str) -> dict[str, Any]:
-    """The geometry as JSON: its source (``"default"`` or the file) and its actuators."""
+    """The geometry as JSON: its source (``"default"`` or the file), its
+    actuators and its l5 (None without one)."""
+    l5 = geometry.l5
     return {
         "source": source,
+        "l5": None
+        if l5 is None
+        else {
+            "anchor": l5.anchor.tolist(),
+            "direction": l5.direction.tolist(),
+            "stroke": l5.stroke.tolist(),
+            "max_rate": l5.max_rate,
+        },
         "actuators": [
             {
                 "name": f"l{i + 1}",

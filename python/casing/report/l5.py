@@ -1,0 +1,293 @@
+"""The paper's claim about l5, tested: pitching motion and M_R over l5's stroke.
+
+The paper fixes the fifth actuator l5 at mid-stroke, saying that this gives
+the largest pitching motion. ``l5_study`` computes, for each l5 of a list:
+
+- the **reachable pitch range** at the neutral height with roll = yaw = 0:
+  the interval of pitch around 0 over which every length (l5's included)
+  stays within its stroke, l5 held fixed. Pitch is sampled every
+  ``PITCH_STEP`` outward from 0 to ±``PITCH_LIMIT``; each end is then
+  refined by bisection to 1e-12 rad. An end that reaches ±89° is reported
+  there. NaN where the neutral pose itself is out of reach;
+- over the workspace at the neutral height (the report's roll, pitch and yaw
+  axes), the grid with l5 as a fifth axis (``casing.manipulability_grid(...,
+  l5=...)``): the rotational **GCI** (mean σ3/σ1 of ``J'_R`` over the
+  reachable poses, singular ones counting 0), the **mean M_R** over the
+  reachable poses (normalised over the whole grid, every l5 together, so the
+  values compare across l5) and the **reachable fraction**.
+
+The same is computed at mid-stroke itself, whether or not it is one of the
+values, and ``mid_maximises_pitch_range`` says whether no value of the list
+has a larger pitch range than mid-stroke (within 1e-9 rad).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from casing.geometry import NEUTRAL_POSE, Geometry
+from casing.grid import manipulability_grid
+from casing.kinematics import Constraint, inverse_kinematics
+
+#: Pitch sampling step of the pitch range (rad): 0.05°.
+PITCH_STEP = np.deg2rad(0.05)
+#: Largest |pitch| searched (rad): 89°.
+PITCH_LIMIT = np.deg2rad(89.0)
+#: Bisection steps refining each end of the pitch range (from 0.05° to below 1e-12 rad).
+BISECTIONS = 40
+
+
+def _within(geo: Geometry, pitch: NDArray[np.float64], l5: NDArray[np.float64], z: float) -> Any:
+    """Every length within its stroke at ``(z, 0, pitch, 0)`` with l5 at ``l5``."""
+    poses = np.zeros(np.broadcast_shapes(pitch.shape, l5.shape) + (4,))
+    poses[..., 0] = z
+    poses[..., 2] = pitch
+    lengths = inverse_kinematics(geo, poses, np.broadcast_to(l5, poses.shape[:-1]))
+    lo, hi = geo.stroke[:, 0], geo.stroke[:, 1]
+    ok = np.all((lo <= lengths) & (lengths <= hi), axis=-1)
+    assert geo.l5 is not None
+    return ok & (geo.l5.stroke[0] <= l5) & (l5 <= geo.l5.stroke[1])
+
+
+def pitch_range(
+    geo: Geometry, l5: NDArray[np.float64], z: float = NEUTRAL_POSE[0]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The reachable pitch interval ``(min, max)`` (rad) around 0 at ``(z, 0, ·, 0)``
+    for each l5 (module docs); NaN where pitch 0 is out of reach."""
+    l5 = np.asarray(l5, dtype=np.float64)
+    steps = np.arange(1, int(np.ceil(PITCH_LIMIT / PITCH_STEP)) + 1) * PITCH_STEP
+    steps = np.minimum(steps, PITCH_LIMIT)
+    neutral = _within(geo, np.zeros_like(l5), l5, z)
+    ends = []
+    for sign in (-1.0, 1.0):
+        inside = _within(geo, sign * steps[:, None], l5[None, :], z)  # (steps, l5)
+        # the first sample out of reach, going outward; len(steps) if none
+        first_out = np.where(inside.all(axis=0), len(steps), np.argmin(inside, axis=0))
+        good = np.where(first_out > 0, steps[np.maximum(first_out - 1, 0)], 0.0)
+        bad = steps[np.minimum(first_out, len(steps) - 1)]
+        capped = first_out == len(steps)
+        for _ in range(BISECTIONS):
+            mid = 0.5 * (good + bad)
+            ok = _within(geo, sign * mid, l5, z)
+            good, bad = np.where(ok, mid, good), np.where(ok, bad, mid)
+        end = np.where(capped, PITCH_LIMIT, good)
+        ends.append(np.where(neutral, sign * end, np.nan))
+    return ends[0], ends[1]
+
+
+@dataclass(frozen=True)
+class L5Study:
+    """``l5_study``'s results (module docs); angles in radians, lengths in metres.
+
+    Attributes
+    ----------
+    l5 : ndarray, shape (n,)
+        The values of l5 studied.
+    z : float
+        The height of the study.
+    pitch_min, pitch_max : ndarray, shape (n,)
+        The reachable pitch interval at ``(z, 0, ·, 0)``.
+    gci_rot, mean_rot_index, reachable_fraction : ndarray, shape (n,)
+        Over the workspace at height ``z`` (NaN where no pose is reachable).
+    mid : float
+        Mid-stroke.
+    mid_pitch_min, mid_pitch_max, mid_gci_rot : float
+        The same at mid-stroke.
+    """
+
+    l5: NDArray[np.float64]
+    z: float
+    pitch_min: NDArray[np.float64]
+    pitch_max: NDArray[np.float64]
+    gci_rot: NDArray[np.float64]
+    mean_rot_index: NDArray[np.float64]
+    reachable_fraction: NDArray[np.float64]
+    mid: float
+    mid_pitch_min: float
+    mid_pitch_max: float
+    mid_gci_rot: float
+
+    @property
+    def pitch_range(self) -> NDArray[np.float64]:
+        """``pitch_max - pitch_min`` (rad)."""
+        return self.pitch_max - self.pitch_min
+
+    @property
+    def mid_pitch_range(self) -> float:
+        """The pitch range at mid-stroke (rad)."""
+        return self.mid_pitch_max - self.mid_pitch_min
+
+    @property
+    def mid_maximises_pitch_range(self) -> bool:
+        """No value of ``l5`` has a larger pitch range than mid-stroke (to 1e-9 rad)."""
+        r = self.pitch_range
+        return bool(np.all(~(r > self.mid_pitch_range + 1e-9)))
+
+
+def _per_l5(
+    geo: Geometry,
+    l5: NDArray[np.float64],
+    axes: dict[str, NDArray[np.float64]],
+    z: float,
+    constraint: Constraint,
+    threads: int | None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """GCI of J'_R, mean M_R and reachable fraction per l5 over the workspace at z."""
+    grid = manipulability_grid(
+        geo,
+        z=z,
+        roll=axes["roll"],
+        pitch=axes["pitch"],
+        yaw=axes["yaw"],
+        l5=l5,
+        constraint=constraint,
+        fields=["reachable", "rot.isotropy", "rot.index"],
+        threads=threads,
+    )
+    assert grid.reachable is not None and grid.rot.isotropy is not None
+    assert grid.rot.index is not None
+    reach = grid.reachable.reshape(-1, len(l5))
+    iso = np.where(np.isfinite(grid.rot.isotropy), grid.rot.isotropy, 0.0).reshape(reach.shape)
+    index = grid.rot.index.reshape(reach.shape)
+    count = reach.sum(axis=0)
+    with np.errstate(invalid="ignore"):
+        gci = np.where(count > 0, (iso * reach).sum(axis=0) / count, np.nan)
+        finite = reach & np.isfinite(index)
+        mean = np.where(
+            finite.any(axis=0), np.where(finite, index, 0).sum(0) / finite.sum(0), np.nan
+        )
+    return gci, mean, count / reach.shape[0]
+
+
+def l5_values(geo: Geometry, values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``values`` if the geometry has an l5 and they lie within its stroke, else
+    a ``ValueError`` that says so."""
+    if geo.l5 is None:
+        raise ValueError("the geometry has no l5 actuator")
+    lo, hi = geo.l5.stroke
+    v = np.asarray(values, dtype=np.float64)
+    if v.ndim != 1 or v.size == 0 or not np.all((lo <= v) & (v <= hi)):
+        raise ValueError(f"values must lie within l5's stroke [{lo:g}, {hi:g}] m")
+    return v
+
+
+def l5_study(
+    geo: Geometry,
+    l5: NDArray[np.float64],
+    axes: dict[str, NDArray[np.float64]],
+    *,
+    z: float = NEUTRAL_POSE[0],
+    constraint: Constraint = "exact",
+    threads: int | None = None,
+) -> L5Study:
+    """The pitch range, GCI and mean M_R over ``l5`` (module docs).
+
+    Parameters
+    ----------
+    geo : Geometry
+        A geometry with an l5.
+    l5 : ndarray, shape (n,)
+        Values of l5 (m), within its stroke.
+    axes : dict
+        The workspace's ``roll``, ``pitch`` and ``yaw`` axes (rad).
+    z : float
+        The height (m), default the neutral one.
+    constraint : {"exact", "paper"}
+    threads : int, optional
+    """
+    values = l5_values(geo, l5)
+    assert geo.l5 is not None
+    lo_pitch, hi_pitch = pitch_range(geo, values, z)
+    gci, mean, frac = _per_l5(geo, values, axes, z, constraint, threads)
+    mid = geo.l5.mid
+    mid_lo, mid_hi = pitch_range(geo, np.array([mid]), z)
+    mid_gci = _per_l5(geo, np.array([mid]), axes, z, constraint, threads)[0]
+    return L5Study(
+        l5=values,
+        z=float(z),
+        pitch_min=lo_pitch,
+        pitch_max=hi_pitch,
+        gci_rot=gci,
+        mean_rot_index=mean,
+        reachable_fraction=frac,
+        mid=mid,
+        mid_pitch_min=float(mid_lo[0]),
+        mid_pitch_max=float(mid_hi[0]),
+        mid_gci_rot=float(mid_gci[0]),
+    )
+
+
+def _floats(a: NDArray[np.float64], scale: float = 1.0) -> list[float | None]:
+    return [None if not np.isfinite(x) else float(x * scale) for x in a]
+
+
+def l5_record(study: L5Study) -> dict[str, Any]:
+    """The study as JSON (``summary["l5"]``): degrees for angles, metres for l5."""
+    deg = 180.0 / np.pi
+    r = study.pitch_range
+    best = int(np.nanargmax(r)) if np.isfinite(r).any() else None
+    return {
+        "z_m": study.z,
+        "mid_stroke_m": study.mid,
+        "l5_m": [float(x) for x in study.l5],
+        "pitch_min_deg": _floats(study.pitch_min, deg),
+        "pitch_max_deg": _floats(study.pitch_max, deg),
+        "pitch_range_deg": _floats(r, deg),
+        "gci_rot": _floats(study.gci_rot),
+        "mean_rot_index": _floats(study.mean_rot_index),
+        "reachable_fraction": _floats(study.reachable_fraction),
+        "at_mid_stroke": {
+            "pitch_min_deg": study.mid_pitch_min * deg,
+            "pitch_max_deg": study.mid_pitch_max * deg,
+            "pitch_range_deg": study.mid_pitch_range * deg,
+            "gci_rot": study.mid_gci_rot,
+        },
+        "largest_pitch_range": None
+        if best is None
+        else {"l5_m": float(study.l5[best]), "pitch_range_deg": float(r[best] * deg)},
+        "mid_maximises_pitch_range": study.mid_maximises_pitch_range,
+    }
+
+
+def plot_l5(study: L5Study, path: Path) -> None:
+    """Pitch range (top) and GCI, mean M_R, reachable fraction (bottom) over l5,
+    mid-stroke marked, as a PNG."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    deg = 180.0 / np.pi
+    fig = Figure(figsize=(7.0, 6.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    x = study.l5
+    top.fill_between(x, study.pitch_min * deg, study.pitch_max * deg, alpha=0.25, label="reachable")
+    top.plot(x, study.pitch_range * deg, "k-", label="range (max − min)")
+    top.plot(x, study.pitch_max * deg, "C0--", lw=1)
+    top.plot(x, study.pitch_min * deg, "C0--", lw=1)
+    for ax in (top, bottom):
+        ax.axvline(study.mid, color="tab:red", ls=":", lw=1.5)
+    top.plot(
+        [study.mid],
+        [study.mid_pitch_range * deg],
+        "o",
+        color="tab:red",
+        label=f"mid-stroke, {study.mid:.3g} m: {study.mid_pitch_range * deg:.3g}°",
+    )
+    top.set_ylabel("pitch (°)")
+    top.set_title(f"Reachable pitch at z = {study.z:g} m, roll = yaw = 0, l5 held fixed")
+    top.legend(loc="center left", fontsize=8)
+    top.grid(alpha=0.3)
+    bottom.plot(x, study.gci_rot, "C1-", label="GCI of $J'_R$")
+    bottom.plot(x, study.mean_rot_index, "C2-", label="mean $M_R$ (normalised over all l5)")
+    bottom.plot(x, study.reachable_fraction, "C7-", label="reachable fraction")
+    bottom.set_xlabel("l5 (m)")
+    bottom.set_ylim(0.0, 1.05)
+    bottom.set_title(f"Over the workspace at z = {study.z:g} m")
+    bottom.legend(loc="best", fontsize=8)
+    bottom.grid(alpha=0.3)
+    fig.savefig(path, dpi=110)
