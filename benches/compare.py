@@ -9,8 +9,10 @@ It times, in one run and on the same machine, ``casing.manipulability_grid``
 (the Rust core), the vectorised NumPy implementation in
 ``tests/reference/oscillator.py`` and a plain Python loop calling that
 reference one pose at a time, checks that they agree, and prints the rates
-and the ratios; then the same for the parallel-drive arm's inverse dynamics
-(``benches/compare_arm.py``). Best of ``--repeat`` runs for each.
+and the ratios; then forward kinematics (``casing.forward_kinematics`` of
+10⁶ poses against the reference's vectorised NumPy Newton, the contenders
+interleaved, best and median); then the parallel-drive arm's inverse
+dynamics (``benches/compare_arm.py``). Best of ``--repeat`` runs for each.
 """
 
 from __future__ import annotations
@@ -108,6 +110,57 @@ def oscillator(args: argparse.Namespace) -> None:
         print(f"  casing with fields={fields} ({size} B/pose): {n / t:,.0f} poses/s")
 
 
+def forward(args: argparse.Namespace) -> None:
+    """Forward kinematics of poses spread over the default workspace, from the
+    neutral pose, l5 at mid-stroke: casing against the NumPy Newton of
+    tests/reference, interleaved run by run; best and median of each."""
+    geo = casing.Geometry.default()
+    n = 100_000 if args.quick else 1_000_000
+    rng = np.random.default_rng(0)
+    poses = np.column_stack(
+        [
+            rng.uniform(0.6, 1.0, n),
+            rng.uniform(-10 * DEG, 10 * DEG, (n, 2)),
+            rng.uniform(-15 * DEG, 15 * DEG, n),
+        ]
+    )
+    lengths = casing.inverse_kinematics(geo, poses)
+    bases = np.broadcast_to(geo.base, (n, 4, 3))
+    n_ref = n // 10  # the NumPy Newton on a tenth, to keep the run short
+    threads = args.threads
+    label = f"{threads} thread(s)" if threads else f"all {os.cpu_count()} cores"
+    print(f"casing forward kinematics: {n:,} poses of the default workspace, {label}")
+    times: dict[str, list[float]] = {"casing": [], "numpy": []}
+    got = want = None
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        got = casing.forward_kinematics(geo, lengths, threads=threads)
+        times["casing"].append((time.perf_counter() - t0) / n)
+        t0 = time.perf_counter()
+        want = ref.forward_kinematics(
+            bases[:n_ref], geo.platform, lengths[:n_ref], np.array(casing.NEUTRAL_POSE)
+        )
+        times["numpy"].append((time.perf_counter() - t0) / n_ref)
+    assert got is not None and want is not None
+    assert got.converged.all() and want[1].all()
+    err = max(np.abs(got.poses - poses).max(), np.abs(got.poses[:n_ref] - want[0]).max())
+    assert err < 1e-12, err
+    best = {k: 1 / min(v) for k, v in times.items()}
+    median = {k: 1 / float(np.median(v)) for k, v in times.items()}
+    print(f"  {'':32s} {'best poses/s':>14s} {'median':>14s} {'casing is':>12s}")
+    for key, name in (
+        ("casing", "casing.forward_kinematics"),
+        ("numpy", "NumPy Newton, vectorised"),
+    ):
+        ratio = best["casing"] / best[key]
+        print(f"  {name:32s} {best[key]:14,.0f} {median[key]:14,.0f} {ratio:10.1f}x")
+    ratios = [b / a for a, b in zip(times["casing"], times["numpy"], strict=True)]
+    print(
+        f"  (ratio run by run: best {max(ratios):.0f}x, median {np.median(ratios):.0f}x; "
+        f"mean Newton steps {got.iterations.mean():.2f}; max |pose error| {err:.1e})"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller problems")
@@ -119,6 +172,7 @@ def main() -> None:
         f"Python {platform.python_version()}, NumPy {np.__version__}, casing {casing.__version__}"
     )
     oscillator(args)
+    forward(args)
     import compare_arm
 
     compare_arm.run(

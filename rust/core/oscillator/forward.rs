@@ -217,7 +217,10 @@ impl Kernel for ForwardChunk<'_, '_> {
             let m = width.min(n - done);
             let block = read::<P>(self.geo, self.input.skip(done), self.first + done, m)?;
             let r = solve(self.geo, &block, self.settings);
-            let pose = r.pose.map(|x| x.store());
+            let mut pose = [r.residual.store(); 4];
+            for (p, x) in pose.iter_mut().zip(&r.pose) {
+                *p = x.store();
+            }
             let residual = r.residual.store();
             let iterations = r.iterations.store();
             for lane in 0..m {
@@ -275,21 +278,29 @@ fn read<P: Pack>(geo: &Geometry, input: Measured<'_>, first: usize, m: usize) ->
         start[k] = start[m - 1];
         l5[k] = l5[m - 1];
     }
-    let lanes = |rows: &[[f64; 4]; MAX_LANES], c: usize| {
+    let mut l = P::splat(0.0).store();
+    l.as_mut().copy_from_slice(&l5[..width]);
+    Ok(Block {
+        target: columns(&target),
+        l5: P::load(&l),
+        start: columns(&start),
+        within_stroke,
+    })
+}
+
+/// The four columns of `rows` as lanes (explicit loops: a closure compiled
+/// out of line would lose the caller's SIMD target features).
+#[inline(always)]
+fn columns<P: Pack>(rows: &[[f64; 4]; MAX_LANES]) -> [P; 4] {
+    let mut out = [P::splat(0.0); 4];
+    for (c, o) in out.iter_mut().enumerate() {
         let mut a = P::splat(0.0).store();
         for (x, r) in a.as_mut().iter_mut().zip(rows) {
             *x = r[c];
         }
-        P::load(&a)
-    };
-    let mut l = P::splat(0.0).store();
-    l.as_mut().copy_from_slice(&l5[..width]);
-    Ok(Block {
-        target: [0, 1, 2, 3].map(|c| lanes(&target, c)),
-        l5: P::load(&l),
-        start: [0, 1, 2, 3].map(|c| lanes(&start, c)),
-        within_stroke,
-    })
+        *o = P::load(&a);
+    }
+    out
 }
 
 /// What the iteration ends with, lane by lane.

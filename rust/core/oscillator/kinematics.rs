@@ -148,10 +148,15 @@ pub fn length_derivative_of<T: Real>(geo: &Geometry, t: &Trig<T>, legs: &Legs<T>
     let s = t.z * k;
     let dr = rotation_derivatives_of(t);
     let mut out = [[zero; 4]; ACTUATORS];
+    // One division per leg: the divider is the kernels' bottleneck.
+    let mut inv_length = [zero; ACTUATORS];
+    for (x, &l) in inv_length.iter_mut().zip(&legs.length) {
+        *x = T::splat(1.0) / l;
+    }
     // Column 0: z moves C along n/n_z; R does not change.
     let dc_z = [n[0] * k, n[1] * k, n[2] * k];
     for (i, row) in out.iter_mut().enumerate() {
-        row[0] = dot(&legs.l[i], &dc_z) / legs.length[i];
+        row[0] = dot(&legs.l[i], &dc_z) * inv_length[i];
     }
     for (q, d) in dr.iter().enumerate() {
         let dn = [d[0][2], d[1][2], d[2][2]];
@@ -167,7 +172,7 @@ pub fn length_derivative_of<T: Real>(geo: &Geometry, t: &Trig<T>, legs: &Legs<T>
             for (x, (dcx, dr_row)) in dl.iter_mut().zip(dc.iter().zip(d)) {
                 *x = *dcx + (dr_row[0] * b[0] + dr_row[1] * b[1] + dr_row[2] * b[2]);
             }
-            row[q + 1] = dot(&legs.l[i], &dl) / legs.length[i];
+            row[q + 1] = dot(&legs.l[i], &dl) * inv_length[i];
         }
     }
     out

@@ -22,7 +22,7 @@ use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
 use crate::core::numerics::dispatch::{dispatch, Kernel};
-use crate::core::numerics::real::{Pack, Real};
+use crate::core::numerics::real::{Mask, Pack, Real};
 
 /// Samples of l5's stroke before the refinement, both ends included.
 pub const DEFAULT_SAMPLES: usize = 33;
@@ -62,6 +62,20 @@ impl Choice for Objective {
     ];
 }
 
+impl Objective {
+    /// The part a measure objective is of, and whether it is its volume;
+    /// `None` for the margin.
+    pub fn part(self) -> Option<(Part, bool)> {
+        match self {
+            Objective::Margin => None,
+            Objective::TransIsotropy => Some((Part::Trans, false)),
+            Objective::RotIsotropy => Some((Part::Rot, false)),
+            Objective::TransVolume => Some((Part::Trans, true)),
+            Objective::RotVolume => Some((Part::Rot, true)),
+        }
+    }
+}
+
 /// The smallest stroke margin (m) of l1 … l4 and l5 at lengths `lengths`
 /// and `l5`: negative when some length is outside its stroke.
 #[inline(always)]
@@ -90,13 +104,18 @@ pub fn objective_of<T: Real>(
     for &l in &legs.length {
         feasible = feasible & T::splat(ZERO_LENGTH).le(l);
     }
-    let part = |p| part_measures_of(geo, &legs, constraint, p);
-    let value = match objective {
-        Objective::Margin => margin_of(geo, j, &legs.length, l5),
-        Objective::TransIsotropy => part(Part::Trans).0.isotropy,
-        Objective::RotIsotropy => part(Part::Rot).0.isotropy,
-        Objective::TransVolume => part(Part::Trans).0.volume,
-        Objective::RotVolume => part(Part::Rot).0.volume,
+    // One call of the part's measures (one SVD inlined), no closures: a
+    // closure left out of line would lose the caller's SIMD target features.
+    let value = match objective.part() {
+        None => margin_of(geo, j, &legs.length, l5),
+        Some((part, volume)) => {
+            let (m, _) = part_measures_of(geo, &legs, constraint, part);
+            if volume {
+                m.volume
+            } else {
+                m.isotropy
+            }
+        }
     };
     // The measures are NaN where singular: not feasible either.
     let feasible = feasible & value.is_finite();
@@ -156,6 +175,10 @@ fn sample(lo: f64, hi: f64, k: usize, samples: usize) -> f64 {
 }
 
 /// The best l5 at poses `t` (docs/model.md), lane by lane.
+///
+/// One loop of evaluations, so that the objective (an SVD for the measures)
+/// is inlined once: first the samples, then the two interior points of the
+/// bracket around the best sample, then the golden-section steps.
 #[inline(always)]
 pub fn best_l5_of<T: Real>(
     geo: &Geometry,
@@ -165,51 +188,61 @@ pub fn best_l5_of<T: Real>(
     constraint: Constraint,
     search: Search,
 ) -> Best<T> {
-    let f = |x: T| objective_of(geo, j, t, x, objective, constraint);
     let [lo, hi] = j.stroke();
     let n = search.samples;
+    let g = T::splat(GOLDEN);
     let mut best_v = T::splat(f64::NEG_INFINITY);
     let mut best_x = T::splat(lo);
     let mut best_k = T::splat(0.0);
-    for k in 0..n {
-        let x = T::splat(sample(lo, hi, k, n));
-        let v = f(x);
-        // Strictly better: the first sample wins a tie.
+    // The golden-section state: bracket [a, b], interior points c < d.
+    let zero = T::splat(0.0);
+    let (mut a, mut b, mut c, mut d, mut fc, mut fd) = (zero, zero, zero, zero, zero, zero);
+    let mut left = <T::Mask as Mask>::splat(false);
+    for step in 0..n + 2 + search.steps {
+        let x = if step < n {
+            T::splat(sample(lo, hi, step, n))
+        } else if step == n {
+            // The bracket around the best sample: its neighbours, within
+            // the stroke.
+            let h = T::splat((hi - lo) / (n - 1) as f64);
+            let one = T::splat(1.0);
+            a = (T::splat(lo) + h * (best_k - one)).max(T::splat(lo));
+            b = (T::splat(lo) + h * (best_k + one)).min(T::splat(hi));
+            c = b - g * (b - a);
+            d = a + g * (b - a);
+            c
+        } else if step == n + 1 {
+            d
+        } else {
+            // The maximum is in [a, d] where f(c) > f(d), else in [c, b].
+            left = fd.lt(fc);
+            let (na, nb) = (T::select(left, a, c), T::select(left, d, b));
+            a = na;
+            b = nb;
+            T::select(left, nb - g * (nb - na), na + g * (nb - na))
+        };
+        let v = objective_of(geo, j, t, x, objective, constraint);
+        if step < n {
+            // Strictly better: the first sample wins a tie.
+            let better = best_v.lt(v);
+            best_v = T::select(better, v, best_v);
+            best_x = T::select(better, x, best_x);
+            best_k = T::select(better, T::splat(step as f64), best_k);
+            continue;
+        }
+        if step == n {
+            fc = v;
+        } else if step == n + 1 {
+            fd = v;
+        } else {
+            let (oc, od, ofc, ofd) = (c, d, fc, fd);
+            c = T::select(left, x, od);
+            d = T::select(left, oc, x);
+            fc = T::select(left, v, ofd);
+            fd = T::select(left, ofc, v);
+        }
         let better = best_v.lt(v);
         best_v = T::select(better, v, best_v);
-        best_x = T::select(better, x, best_x);
-        best_k = T::select(better, T::splat(k as f64), best_k);
-    }
-    // The bracket around the best sample: its neighbours, within the stroke.
-    let h = T::splat((hi - lo) / (n - 1) as f64);
-    let one = T::splat(1.0);
-    let mut a = (T::splat(lo) + h * (best_k - one)).max(T::splat(lo));
-    let mut b = (T::splat(lo) + h * (best_k + one)).min(T::splat(hi));
-    let g = T::splat(GOLDEN);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let mut fc = f(c);
-    let mut fd = f(d);
-    for (x, v) in [(c, fc), (d, fd)] {
-        let better = best_v.lt(v);
-        best_v = T::select(better, v, best_v);
-        best_x = T::select(better, x, best_x);
-    }
-    for _ in 0..search.steps {
-        // The maximum is in [a, d] where f(c) > f(d), else in [c, b].
-        let left = fd.lt(fc);
-        let (na, nb) = (T::select(left, a, c), T::select(left, d, b));
-        let x = T::select(left, nb - g * (nb - na), na + g * (nb - na));
-        let fx = f(x);
-        let (oc, od, ofc, ofd) = (c, d, fc, fd);
-        c = T::select(left, x, od);
-        d = T::select(left, oc, x);
-        fc = T::select(left, fx, ofd);
-        fd = T::select(left, ofc, fx);
-        a = na;
-        b = nb;
-        let better = best_v.lt(fx);
-        best_v = T::select(better, fx, best_v);
         best_x = T::select(better, x, best_x);
     }
     let reachable = T::splat(f64::NEG_INFINITY).lt(best_v);
@@ -301,6 +334,7 @@ pub fn best_l5_batch<S: PoseSource>(
         check_len("reachable", b, n, 1)?;
     }
     let rows = BestRows { rows: n, out };
+    let src: &dyn PoseSource = src;
     for_each_chunk(rows, chunk, &|start, mut r: BestRows<'_>| {
         dispatch(BestChunk {
             geo,
@@ -316,10 +350,10 @@ pub fn best_l5_batch<S: PoseSource>(
     })
 }
 
-struct BestChunk<'a, 'b, S> {
+struct BestChunk<'a, 'b> {
     geo: &'a Geometry,
     j: &'a L5,
-    src: &'a S,
+    src: &'a dyn PoseSource,
     objective: Objective,
     constraint: Constraint,
     search: Search,
@@ -328,13 +362,13 @@ struct BestChunk<'a, 'b, S> {
     out: &'a mut BestBuffers<'b>,
 }
 
-impl<S: PoseSource> Kernel for BestChunk<'_, '_, S> {
+impl Kernel for BestChunk<'_, '_> {
     type Output = Result<()>;
     #[inline(always)]
     fn run<P: Pack>(self) -> Result<()> {
         let mut done = 0;
         while done < self.n {
-            let block = read_block::<P, S>(self.geo, self.src, self.first + done, self.n - done)?;
+            let block = read_block::<P>(self.geo, self.src, self.first + done, self.n - done)?;
             let r = best_l5_of(
                 self.geo,
                 self.j,

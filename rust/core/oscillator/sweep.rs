@@ -296,10 +296,13 @@ pub fn sweep_inputs<S: PoseSource>(
     }
     out.check(n)?;
     let rows = Chunked { rows: n, out };
+    // One kernel per instruction set and input count, whatever the source:
+    // the source is called once per block of lanes, through a vtable.
+    let src: &dyn PoseSource = src;
     for_each_chunk(rows, chunk, &|start, mut c: Chunked<'_>| {
         let (first, n, out) = (first + start, c.rows, &mut c.out);
         match inputs {
-            Inputs::FixedL5 => dispatch(Chunk::<S, 4> {
+            Inputs::FixedL5 => dispatch(Chunk::<4> {
                 geo,
                 src,
                 constraint,
@@ -307,7 +310,7 @@ pub fn sweep_inputs<S: PoseSource>(
                 n,
                 out,
             }),
-            Inputs::WithL5 => dispatch(Chunk::<S, 5> {
+            Inputs::WithL5 => dispatch(Chunk::<5> {
                 geo,
                 src,
                 constraint,
@@ -321,20 +324,20 @@ pub fn sweep_inputs<S: PoseSource>(
 
 /// One chunk of a sweep: poses `first .. first + n` of `src` into `out`,
 /// with `C` inputs.
-struct Chunk<'a, 'b, S, const C: usize> {
+struct Chunk<'a, 'b, const C: usize> {
     geo: &'a Geometry,
-    src: &'a S,
+    src: &'a dyn PoseSource,
     constraint: Constraint,
     first: usize,
     n: usize,
     out: &'a mut MeasureBuffers<'b>,
 }
 
-impl<S: PoseSource, const C: usize> Kernel for Chunk<'_, '_, S, C> {
+impl<const C: usize> Kernel for Chunk<'_, '_, C> {
     type Output = Result<()>;
     #[inline(always)]
     fn run<P: Pack>(self) -> Result<()> {
-        chunk_packed::<P, S, C>(
+        chunk_packed::<P, C>(
             self.geo,
             self.src,
             self.constraint,
@@ -358,9 +361,9 @@ pub struct Block<P> {
 
 /// Reads poses `first .. first + min(width, n)` of `src` into lanes.
 #[inline(always)]
-pub fn read_block<P: Pack, S: PoseSource>(
+pub fn read_block<P: Pack>(
     geo: &Geometry,
-    src: &S,
+    src: &dyn PoseSource,
     first: usize,
     n: usize,
 ) -> Result<Block<P>> {
@@ -402,9 +405,9 @@ pub fn read_block<P: Pack, S: PoseSource>(
 /// One chunk, `P`'s lane count of poses at a time; the last block is padded
 /// with copies of its last pose, whose results are dropped.
 #[inline(always)]
-fn chunk_packed<P: Pack, S: PoseSource, const C: usize>(
+fn chunk_packed<P: Pack, const C: usize>(
     geo: &Geometry,
-    src: &S,
+    src: &dyn PoseSource,
     constraint: Constraint,
     first: usize,
     n: usize,
@@ -412,7 +415,7 @@ fn chunk_packed<P: Pack, S: PoseSource, const C: usize>(
 ) -> Result<()> {
     let mut done = 0;
     while done < n {
-        let Block { trig: t, l5, m } = read_block::<P, S>(geo, src, first + done, n - done)?;
+        let Block { trig: t, l5, m } = read_block::<P>(geo, src, first + done, n - done)?;
         let r = pose_measures_of::<P, C>(geo, &t, l5, constraint);
         if r.zero_length.any() {
             let lengths = stored(&r.lengths);
@@ -522,12 +525,10 @@ mod tests {
         };
         let src = PoseList(&p);
         let c = Constraint::Paper;
-        let mut results = vec![run(&|o| {
-            chunk_packed::<f64x1, _, 4>(&geo, &src, c, 0, n, o)
-        })];
+        let mut results = vec![run(&|o| chunk_packed::<f64x1, 4>(&geo, &src, c, 0, n, o))];
         for isa in Isa::ALL {
             let on = |o: &mut MeasureBuffers<'_>| {
-                let chunk = Chunk::<_, 4> {
+                let chunk = Chunk::<4> {
                     geo: &geo,
                     src: &src,
                     constraint: c,
@@ -576,7 +577,7 @@ mod tests {
         };
         let src = PoseList(&p);
         let before = alloc_count::allocations();
-        dispatch(Chunk::<_, 4> {
+        dispatch(Chunk::<4> {
             geo: &geo,
             src: &src,
             constraint: Constraint::Exact,
