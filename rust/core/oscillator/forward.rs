@@ -451,20 +451,7 @@ mod tests {
     use super::*;
     use crate::core::numerics::dispatch::{run_on, Isa};
     use crate::core::oscillator::kinematics::inverse_kinematics_at;
-
-    fn poses(n: usize) -> Vec<[f64; 4]> {
-        (0..n)
-            .map(|i| {
-                let x = i as f64;
-                [
-                    0.62 + 0.36 * (x * 0.37).sin().abs(),
-                    0.16 * (x * 1.3).sin(),
-                    0.16 * (x * 0.7).cos(),
-                    0.25 * (x * 0.11).sin(),
-                ]
-            })
-            .collect()
-    }
+    use crate::core::oscillator::pose::test_poses as poses;
 
     struct Out {
         poses: Vec<f64>,

@@ -74,3 +74,20 @@ impl<T: Real> Trig<T> {
         self.cp * self.cr
     }
 }
+
+/// `n` deterministic poses spread over the default workspace, for tests:
+/// z in [0.6, 1.0] m, roll and pitch within ±0.17 rad, yaw within ±0.26 rad.
+#[cfg(test)]
+pub fn test_poses(n: usize) -> Vec<[f64; 4]> {
+    (0..n)
+        .map(|i| {
+            let x = i as f64;
+            [
+                0.6 + 0.4 * (x * 0.37).sin().abs(),
+                0.17 * (x * 1.3).sin(),
+                0.17 * (x * 0.7).cos(),
+                0.26 * (x * 0.11).sin(),
+            ]
+        })
+        .collect()
+}

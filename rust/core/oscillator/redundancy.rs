@@ -401,22 +401,8 @@ mod tests {
     use super::*;
     use crate::core::numerics::dispatch::{run_on, Isa};
     use crate::core::oscillator::measures::manipulability_at;
-    use crate::core::oscillator::pose::Pose;
+    use crate::core::oscillator::pose::{test_poses, Pose};
     use crate::core::oscillator::sweep::PoseList;
-
-    fn poses() -> Vec<[f64; 4]> {
-        (0..23)
-            .map(|i| {
-                let x = i as f64;
-                [
-                    0.65 + 0.3 * (x * 0.37).sin().abs(),
-                    0.15 * (x * 1.3).sin(),
-                    0.15 * (x * 0.7).cos(),
-                    0.2 * (x * 0.11).sin(),
-                ]
-            })
-            .collect()
-    }
 
     fn run(objective: Objective, p: &[[f64; 4]], chunk: usize) -> (Vec<f64>, Vec<f64>, Vec<bool>) {
         let geo = Geometry::default_oscillator();
@@ -450,7 +436,7 @@ mod tests {
     fn best_l5_beats_a_dense_sweep() {
         let geo = Geometry::default_oscillator();
         let j = *geo.l5().unwrap();
-        let p = poses();
+        let p = test_poses(23);
         for &(_, objective) in Objective::CHOICES {
             let (l5, value, reach) = run(objective, &p, 5);
             for (i, q) in p.iter().enumerate() {
@@ -500,7 +486,7 @@ mod tests {
     fn every_path_and_chunk_gives_the_same_bits() {
         let geo = Geometry::default_oscillator();
         let j = *geo.l5().unwrap();
-        let p = poses();
+        let p = test_poses(23);
         let want = run(Objective::RotIsotropy, &p, 1);
         for chunk in [3, 7, 100] {
             let got = run(Objective::RotIsotropy, &p, chunk);
@@ -548,7 +534,7 @@ mod tests {
             *g.max_rate(),
         )
         .unwrap();
-        let p = poses();
+        let p = test_poses(23);
         let e = best_l5_batch(
             &fixed,
             &PoseList(&p),

@@ -446,20 +446,7 @@ mod tests {
     use crate::core::numerics::dispatch::{run_on, Isa};
     use crate::core::numerics::real::Lanes;
     use crate::core::oscillator::measures::manipulability;
-
-    fn poses(n: usize) -> Vec<[f64; 4]> {
-        (0..n)
-            .map(|i| {
-                let x = i as f64;
-                [
-                    0.6 + 0.4 * (x * 0.37).sin().abs(),
-                    0.17 * (x * 1.3).sin(),
-                    0.17 * (x * 0.7).cos(),
-                    0.26 * (x * 0.11).sin(),
-                ]
-            })
-            .collect()
-    }
+    use crate::core::oscillator::pose::test_poses as poses;
 
     #[test]
     fn lanes_match_one_pose_at_a_time_bitwise() {
