@@ -26,7 +26,7 @@ use crate::core::error::{Error, Result};
 use crate::core::numerics::dispatch::{dispatch, Kernel, MAX_LANES};
 use crate::core::numerics::linalg::{inverse4, M4};
 use crate::core::numerics::real::{Mask, Pack};
-use crate::core::numerics::trig::sin_cos;
+use crate::core::numerics::trig::{sin_cos, sin_cos_lanes as sin_cos_lanes_of};
 
 /// Most halvings of a Newton step before the line search gives up.
 pub const HALVINGS: usize = 40;
@@ -321,20 +321,40 @@ struct State<P> {
     derivative: M4<P>,
 }
 
-/// `(sin, cos)` of every lane, by the branch-free `sin_cos`.
+/// `(sin, cos)` of every lane, by the branch-free `sin_cos` of
+/// `numerics::trig::sin_cos_lanes`: reduced in every lane first, the standard library
+/// only for the rare lanes beyond its range. (A plain loop of `sin_cos`
+/// would be if-converted into calls of the library's `sincos` for every lane.)
 #[inline(always)]
 fn sin_cos_lanes<P: Pack>(x: P) -> (P, P) {
     let a = x.store();
     let (mut s, mut c) = (a, a);
-    for ((sk, ck), &xk) in s
-        .as_mut()
-        .iter_mut()
-        .zip(c.as_mut().iter_mut())
-        .zip(a.as_ref())
-    {
-        (*sk, *ck) = sin_cos(xk);
+    match a.as_ref().len() {
+        16 => fixed::<16>(a.as_ref(), s.as_mut(), c.as_mut()),
+        8 => fixed::<8>(a.as_ref(), s.as_mut(), c.as_mut()),
+        4 => fixed::<4>(a.as_ref(), s.as_mut(), c.as_mut()),
+        _ => {
+            for ((sk, ck), &xk) in s
+                .as_mut()
+                .iter_mut()
+                .zip(c.as_mut().iter_mut())
+                .zip(a.as_ref())
+            {
+                (*sk, *ck) = sin_cos(xk);
+            }
+        }
     }
     (P::load(&s), P::load(&c))
+}
+
+/// `numerics::trig::sin_cos_lanes` on `W` values.
+#[inline(always)]
+fn fixed<const W: usize>(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    let mut v = [0.0; W];
+    v.copy_from_slice(x);
+    let (vs, vc) = sin_cos_lanes_of(&v);
+    s.copy_from_slice(&vs);
+    c.copy_from_slice(&vc);
 }
 
 #[inline(always)]
