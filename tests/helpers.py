@@ -58,6 +58,30 @@ def well_conditioned(geo, p, constraint="exact", limit=1e6):
     return bool(np.all(np.isfinite(j)) and np.all(np.linalg.cond(j) < limit))
 
 
+def workspace_poses(n: int, seed: int) -> np.ndarray:
+    """``n`` random poses (n, 4) over the default workspace: z in [0.6, 1.0] m,
+    roll and pitch within ±0.17 rad (about 10°), yaw within ±0.26 rad (15°)."""
+    rng = np.random.default_rng(seed)
+    return np.column_stack(
+        [rng.uniform(0.6, 1.0, n), rng.uniform(-0.17, 0.17, (n, 2)), rng.uniform(-0.26, 0.26, n)]
+    )
+
+
+def rodrigues(axis_angle):
+    """exp([w]x) for rotation vectors (..., 3)."""
+    theta = np.linalg.norm(axis_angle, axis=-1)[..., None, None]
+    k = osc_ref.skew(axis_angle / np.where(theta[..., 0] == 0, 1, theta[..., 0]))
+    return np.eye(3) + np.sin(theta) * k + (1 - np.cos(theta)) * (k @ k)
+
+
+def rpy_from_rotation(r):
+    """(roll, pitch, yaw) of rotation matrices R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    yaw = np.arctan2(r[..., 1, 0], r[..., 0, 0])
+    pitch = np.arctan2(-r[..., 2, 0], np.hypot(r[..., 0, 0], r[..., 1, 0]))
+    roll = np.arctan2(r[..., 2, 1], r[..., 2, 2])
+    return roll, pitch, yaw
+
+
 def coincident_actuators() -> casing.Geometry:
     """The default geometry with actuator 4 on actuator 1 (its base and platform points).
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import call
+from helpers import call, workspace_poses
 from hypothesis import assume, given, settings
 from reference import oscillator as ref
 from strategies import floats, l5_geometries
@@ -75,12 +75,9 @@ def test_forward_of_inverse_on_random_geometries(geo, z, roll, pitch):
 
 
 def test_matches_the_reference_newton():
-    rng = np.random.default_rng(8)
     n = 2000
-    p = np.column_stack(
-        [rng.uniform(0.6, 1.0, n), rng.uniform(-0.17, 0.17, (n, 2)), rng.uniform(-0.26, 0.26, n)]
-    )
-    l5 = rng.uniform(0.15, 0.45, n)
+    p = workspace_poses(n, seed=8)
+    l5 = np.random.default_rng(9).uniform(0.15, 0.45, n)
     lengths = casing.inverse_kinematics(GEO, p, l5)
     bases = ref.bases_at(GEO.base, L5.anchor, L5.direction, l5)
     want, ok, _, res = ref.forward_kinematics(bases, GEO.platform, lengths, casing.NEUTRAL_POSE)

@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import assert_close_normwise, coincident_actuators, well_conditioned
+from helpers import (
+    assert_close_normwise,
+    coincident_actuators,
+    rodrigues,
+    rpy_from_rotation,
+    well_conditioned,
+)
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
@@ -84,20 +90,6 @@ def test_jacobians_match_reference(geo, p, constraint):
     np.testing.assert_allclose(got.lengths, want["lengths"], rtol=1e-12)
     np.testing.assert_allclose(got.rcond, want["rcond"], rtol=1e-6)
     assert not got.singular.any()
-
-
-def rodrigues(axis_angle):
-    """exp([w]x) for rotation vectors (..., 3)."""
-    theta = np.linalg.norm(axis_angle, axis=-1)[..., None, None]
-    k = ref.skew(axis_angle / np.where(theta[..., 0] == 0, 1, theta[..., 0]))
-    return np.eye(3) + np.sin(theta) * k + (1 - np.cos(theta)) * (k @ k)
-
-
-def rpy_from_rotation(r):
-    yaw = np.arctan2(r[..., 1, 0], r[..., 0, 0])
-    pitch = np.arctan2(-r[..., 2, 0], np.hypot(r[..., 0, 0], r[..., 1, 0]))
-    roll = np.arctan2(r[..., 2, 1], r[..., 2, 2])
-    return roll, pitch, yaw
 
 
 def test_exact_model_is_the_derivative_of_inverse_kinematics():

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import assert_close_normwise, call
+from helpers import assert_close_normwise, call, rodrigues, rpy_from_rotation, workspace_poses
 from hypothesis import assume, given, settings
 from reference import oscillator as ref
 from strategies import l5_geometries, poses
@@ -213,32 +213,13 @@ def test_j_v5_matches_reference(geo, p):
     np.testing.assert_array_equal(got.J_v5[..., :4], got.J_v)
 
 
-def rodrigues(w):
-    theta = np.linalg.norm(w, axis=-1)[..., None, None]
-    k = ref.skew(w / np.where(theta[..., 0] == 0, 1, theta[..., 0]))
-    return np.eye(3) + np.sin(theta) * k + (1 - np.cos(theta)) * (k @ k)
-
-
-def rpy(r):
-    yaw = np.arctan2(r[..., 1, 0], r[..., 0, 0])
-    pitch = np.arctan2(-r[..., 2, 0], np.hypot(r[..., 0, 0], r[..., 1, 0]))
-    roll = np.arctan2(r[..., 2, 1], r[..., 2, 2])
-    return roll, pitch, yaw
-
-
 def test_j_v5_is_the_derivative_of_inverse_kinematics():
     """Move the plate with a random task velocity E = (ż, ω) while l5 moves at
     l̇5: central differences of the IK give L̇, and J_v5 [L̇; l̇5] must give
     back E. Every column of J_v5 takes part."""
     rng = np.random.default_rng(20260511)
     n = 800
-    p = np.column_stack(
-        [
-            rng.uniform(0.6, 1.0, n),
-            rng.uniform(-0.17, 0.17, (n, 2)),
-            rng.uniform(-0.26, 0.26, n),
-        ]
-    )
+    p = workspace_poses(n, seed=20260512)
     l5 = rng.uniform(0.15, 0.45, n)
     task = rng.normal(size=(n, 4))
     l5_rate = rng.normal(size=n)
@@ -248,7 +229,7 @@ def test_j_v5_is_the_derivative_of_inverse_kinematics():
     for sign in (1.0, -1.0):
         q = p.copy()
         q[:, 0] += sign * h * task[:, 0]
-        q[:, 1], q[:, 2], q[:, 3] = rpy(rodrigues(sign * h * task[:, 1:]) @ rot)
+        q[:, 1], q[:, 2], q[:, 3] = rpy_from_rotation(rodrigues(sign * h * task[:, 1:]) @ rot)
         sides.append(casing.inverse_kinematics(GEO, q, l5 + sign * h * l5_rate))
     rates = (sides[0] - sides[1]) / (2 * h)
     j = casing.jacobians(GEO, p, l5=l5)
@@ -264,12 +245,9 @@ def test_j_v5_is_the_derivative_of_inverse_kinematics():
 
 
 def test_five_input_measures_are_the_svd_of_the_weighted_j_t5_and_j_r5():
-    rng = np.random.default_rng(5)
     n = 300
-    p = np.column_stack(
-        [rng.uniform(0.6, 1.0, n), rng.uniform(-0.17, 0.17, (n, 2)), rng.uniform(-0.26, 0.26, n)]
-    )
-    l5 = rng.uniform(0.15, 0.45, n)
+    p = workspace_poses(n, seed=5)
+    l5 = np.random.default_rng(6).uniform(0.15, 0.45, n)
     m = casing.manipulability(GEO, p, l5=l5, inputs="with-l5")
     m4 = casing.manipulability(GEO, p, l5=l5)
     want = ref.jacobians_l5(GEO.base, GEO.platform, *ref_l5(GEO), p, l5)

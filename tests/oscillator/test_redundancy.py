@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import call
+from helpers import call, workspace_poses
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
@@ -17,17 +17,6 @@ GEO = casing.Geometry.default()
 L5 = GEO.l5
 DEG = np.pi / 180
 SWEEP = np.linspace(0.15, 0.45, 6001)  # 0.05 mm apart
-
-
-def workspace_poses(n, seed):
-    rng = np.random.default_rng(seed)
-    return np.column_stack(
-        [
-            rng.uniform(0.6, 1.0, n),
-            rng.uniform(-0.17, 0.17, (n, 2)),
-            rng.uniform(-0.26, 0.26, n),
-        ]
-    )
 
 
 def dense(geo, poses, objective, l5=SWEEP):
