@@ -255,3 +255,59 @@ def test_geometry_from_toml_and_file_argument_types(value):
         lambda: casing.Geometry.from_file(value),
         allowed=(ValueError, TypeError, OSError),
     )
+
+
+# ------------------------------------------------------------------ l5 and forward kinematics
+
+#: The default geometry has an l5; its stroke is about [0, 0.4] m.
+l5_values = weighted((3, st.none()), (3, hostile(None, st.floats(-0.1, 0.5))), (1, python_values))
+lengths = hostile(4, st.floats(0.3, 1.5))
+objectives = option("margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume")
+counts = weighted((3, st.none()), (2, st.integers(-2, 60)), (1, python_values))
+
+
+@settings(max_examples=examples(200))
+@given(geometries, poses, l5_values, thread_counts)
+def test_inverse_kinematics_with_l5(geo, p, l5, threads):
+    out = exercise(
+        "inverse_kinematics(l5=)",
+        lambda: casing.inverse_kinematics(geo, p, l5=l5, threads=threads),
+    )
+    if out is not None:
+        assert out.shape[-1:] == (4,) and out.dtype == np.float64
+
+
+@settings(max_examples=examples(200))
+@given(
+    geometries,
+    lengths,
+    l5_values,
+    weighted((3, st.none()), (2, poses)),
+    weighted((3, st.just(1e-12)), (1, st.floats()), (1, python_values)),
+    counts,
+    thread_counts,
+)
+def test_forward_kinematics(geo, length, l5, initial, tol, max_iter, threads):
+    def run():
+        kw = {} if max_iter is None else {"max_iter": max_iter}
+        return casing.forward_kinematics(
+            geo, length, l5=l5, initial=initial, tol=tol, threads=threads, **kw
+        )
+
+    fk = exercise("forward_kinematics", run)
+    if fk is not None:
+        lead = fk.converged.shape
+        assert fk.poses.shape == (*lead, 4) and fk.residual.shape == lead
+        assert np.isnan(fk.poses[~fk.converged]).all()
+
+
+@settings(max_examples=examples(150))
+@given(geometries, poses, objectives, constraints, counts, thread_counts)
+def test_best_l5(geo, p, objective, constraint, samples, threads):
+    best = exercise(
+        "best_l5",
+        lambda: casing.best_l5(geo, p, objective, constraint, samples=samples, threads=threads),
+    )
+    if best is not None:
+        lead = lead_shape(p, 4)
+        assert best.l5.shape == best.objective.shape == best.reachable.shape == lead

@@ -9,7 +9,9 @@ workspace and writes into one folder (names in ``casing.report.files``):
   best and worst pose, PNG;
 - ``summary.json`` and ``summary.md`` (see ``casing.report.summary``);
 - ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
-- ``geometry.toml``, the geometry used.
+- ``geometry.toml``, the geometry used;
+- with ``l5=``, ``l5_pitch.png`` and the summary's ``l5`` section: the
+  reachable pitch range, GCI and mean M_R over l5 (``casing.report.l5``).
 
 The folder is written atomically (``casing.report.atomic``): every file goes
 into a staging folder first, and the commit moves ``summary.json`` in last.
@@ -44,6 +46,7 @@ from casing.report import files
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
+from casing.report.l5 import L5Study, l5_record, l5_study, l5_values, plot_l5
 from casing.report.maps import plot_maps
 from casing.report.markdown import to_markdown
 from casing.report.slices import choose_slices
@@ -130,6 +133,7 @@ def write_report(
     normalize_over: NormalizeOver = "reachable",
     threads: int | None = None,
     progress: Callable[[int, int], object] | None = None,
+    l5: AxisSpec | None = None,
 ) -> Report:
     """Computes the grid and writes the report into the folder ``out``.
 
@@ -155,6 +159,10 @@ def write_report(
         ``casing.MAX_THREADS``).
     progress : callable(done, total), optional
         Passed to ``manipulability_grid``.
+    l5 : AxisSpec, optional
+        Values of l5 (m, within its stroke; the geometry must have an l5) for
+        the study of ``casing.report.l5``: adds ``l5_pitch.png`` and the
+        summary's ``l5`` section.
 
     Returns
     -------
@@ -165,6 +173,8 @@ def write_report(
     GridError
         A ``ValueError`` of ``manipulability_grid`` (e.g. a zero-length
         actuator at a grid pose, an unknown option, a bad thread count).
+    ValueError
+        ``l5`` for a geometry without an l5, or values outside its stroke.
     MemoryError
         The report would not fit in the memory available (checked from the
         workspace's counts before anything is allocated), or an allocation
@@ -191,6 +201,7 @@ def write_report(
         raise TypeError(f"geometry_source must be a str, got {type(geometry_source).__name__}")
     if geometry_source is None:
         geometry_source = "default" if geo == Geometry.default() else "custom"
+    l5_axis = None if l5 is None else l5_values(geo, l5.values())
     check_size(ws, available_memory())
     folder = Path(out)
 
@@ -211,8 +222,12 @@ def write_report(
         except ValueError as exc:
             raise GridError(str(exc)) from exc
         t_grid = time.perf_counter() - t0
+        study = None
+        if l5_axis is not None:
+            axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
+            study = l5_study(geo, l5_axis, axes_rad, constraint=constraint, threads=threads)
         written, summary = _write_files(
-            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid
+            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid, study
         )
         stage.commit(written, marker=files.SUMMARY_JSON)
     return Report(out=folder, files=tuple(written), summary=summary, grid=grid)
@@ -227,6 +242,7 @@ def _write_files(
     constraint: Constraint,
     t0: float,
     t_grid: float,
+    study: L5Study | None,
 ) -> tuple[list[str], dict[str, Any]]:
     """Writes every file of the report into ``folder``; returns their names
     and the summary."""
@@ -244,6 +260,9 @@ def _write_files(
     with signals_held((signal.SIGINT,), only_if_raising=True):
         write_netcdf(ds, folder / files.GRID_NC)
     written.append(files.GRID_NC)
+    if study is not None:
+        plot_l5(study, folder / files.L5_PNG)
+        written.append(files.L5_PNG)
     written += [files.SUMMARY_JSON, files.SUMMARY_MD]
 
     summary = summarize(
@@ -255,6 +274,8 @@ def _write_files(
         files=written,
         seconds={"grid": t_grid, "total": time.perf_counter() - t0},
     )
+    if study is not None:
+        summary["l5"] = l5_record(study)
     text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
     (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
     (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
