@@ -1,11 +1,17 @@
 //! Criterion benches of the parallel-drive arm: inverse dynamics of the
 //! 3-DOF arm (Table 1) over 10⁶ samples on the rayon pool and one sample at
-//! a time, and of the six-axis arm over 10⁴ samples.
+//! a time, and of the six-axis arm over 10⁴ samples; closed-loop RK4
+//! simulation of batches of trajectories of both arms (throughput in
+//! trajectory-steps: trajectories × RK4 steps).
 
 use std::hint::black_box;
 
-use casing::core::parallel_drive::batch::{evaluate, Quantity};
+use casing::core::parallel_drive::batch::{evaluate, Model, Quantity};
+use casing::core::parallel_drive::design::{linearized3, linearized6};
 use casing::core::parallel_drive::params::{Params, STANDARD_GRAVITY};
+use casing::core::parallel_drive::simulate::{
+    default_chunk, simulate, Control, Controller, Grid, Outputs, Trajectories,
+};
 use casing::core::parallel_drive::{table1, SixAxisArm, TABLE1};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
@@ -47,16 +53,22 @@ fn arm3(c: &mut Criterion) {
     group.finish();
 }
 
-fn six_axis(c: &mut Criterion) {
+/// The six-axis bench arm: Table 1 with a light wrist.
+fn six_axis_arm() -> Option<SixAxisArm> {
     let mut table = [[0.0; 6]; 7];
     table[..4].copy_from_slice(&TABLE1);
     table[4] = [0.05, 0.04, 0.03, 4.0, 0.05, 0.15];
     table[5] = [0.02, 0.02, 0.02, 2.0, 0.0, 0.1];
     table[6] = [0.01, 0.01, 0.01, 1.0, -0.1, 0.05];
-    let Ok(params) = Params::new(table, 1.8, STANDARD_GRAVITY) else {
+    Params::new(table, 1.8, STANDARD_GRAVITY)
+        .ok()
+        .map(SixAxisArm::new)
+}
+
+fn six_axis(c: &mut Criterion) {
+    let Some(arm) = six_axis_arm() else {
         return;
     };
-    let arm = SixAxisArm::new(params);
     let n = 10_000;
     let (q, qd, qdd) = (samples::<6>(n, 4), samples::<6>(n, 5), samples::<6>(n, 6));
     let mut out = vec![0.0; 6 * n];
@@ -81,5 +93,106 @@ fn six_axis(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, arm3, six_axis);
+/// `trajectories` desired trajectories `q_d = c + A sin(ω t)` of `samples`
+/// samples 1 ms apart, as `(q_d, q̇_d, q̈_d, q0, q̇0)` rows.
+type Desired<const N: usize> = [Vec<[f64; N]>; 5];
+
+fn desired<const N: usize>(trajectories: usize, length: usize) -> Desired<N> {
+    let c = samples::<N>(trajectories, 7);
+    let mut out: Desired<N> = Default::default();
+    for ck in &c {
+        for j in 0..length {
+            let t = j as f64 * 1e-3;
+            let w: [f64; N] = std::array::from_fn(|i| 2.0 + i as f64);
+            out[0].push(std::array::from_fn(|i| ck[i] + 0.5 * (w[i] * t).sin()));
+            out[1].push(std::array::from_fn(|i| 0.5 * w[i] * (w[i] * t).cos()));
+            out[2].push(std::array::from_fn(|i| {
+                -0.5 * w[i] * w[i] * (w[i] * t).sin()
+            }));
+        }
+        out[3].push(*ck);
+        out[4].push([0.0; N]);
+    }
+    out
+}
+
+fn bench_simulation<const N: usize, M: Model<N>>(
+    c: &mut Criterion,
+    name: &str,
+    model: &M,
+    inertia: [f64; N],
+    trajectories: usize,
+    samples: usize,
+) {
+    let t: Vec<f64> = (0..samples).map(|j| j as f64 * 1e-3).collect();
+    let Ok(grid) = Grid::new(&t, None) else {
+        return;
+    };
+    let d = desired::<N>(trajectories, samples);
+    let inputs = Trajectories {
+        q: &d[0],
+        qd: &d[1],
+        qdd: &d[2],
+        q0: &d[3],
+        qd0: &d[4],
+    };
+    let width = samples * N;
+    let mut q = vec![0.0; trajectories * width];
+    let mut qd = q.clone();
+    let mut tau = q.clone();
+    let mut saturated = vec![false; trajectories * width];
+    let mut failed = vec![false; trajectories];
+    let mut group = c.benchmark_group(name);
+    group.throughput(Throughput::Elements((trajectories * grid.steps()) as u64));
+    group.sample_size(10);
+    for kind in [Controller::PdFf, Controller::ComputedTorque] {
+        let kp = inertia.map(|j| j * 400.0);
+        let kd = inertia.map(|j| j * 40.0);
+        let Ok(control) = Control::new(kind, kp, kd, inertia, [f64::INFINITY; N]) else {
+            return;
+        };
+        let label = format!("{}_{trajectories}x{}", kind_name(kind), grid.steps());
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                let out = Outputs {
+                    q: &mut q,
+                    qd: &mut qd,
+                    tau: &mut tau,
+                    saturated: &mut saturated,
+                    failed: &mut failed,
+                    per_trajectory: width,
+                };
+                simulate(
+                    black_box(model),
+                    &control,
+                    &grid,
+                    &inputs,
+                    out,
+                    default_chunk(&grid, trajectories),
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
+fn kind_name(kind: Controller) -> &'static str {
+    match kind {
+        Controller::PdFf => "pd_ff",
+        Controller::Pd => "pd",
+        Controller::ComputedTorque => "computed_torque",
+    }
+}
+
+fn simulation(c: &mut Criterion) {
+    let arm = table1();
+    let lin = linearized3(arm.params());
+    bench_simulation(c, "arm3_simulate", &arm, lin, 1024, 1001);
+    if let Some(six) = six_axis_arm() {
+        let lin6 = linearized6(six.params()).map(|j| j.abs().max(0.01));
+        bench_simulation(c, "six_axis_simulate", &six, lin6, 64, 501);
+    }
+}
+
+criterion_group!(benches, arm3, six_axis, simulation);
 criterion_main!(benches);

@@ -17,7 +17,11 @@ _GeometryArrays = tuple[_F64, _F64, _F64, _F64]
 _Constraint = Literal["exact", "paper"]
 _Part = Literal["trans", "rot"]
 _NormalizeOver = Literal["reachable", "all"]
-_Quantity = Literal["mass_matrix", "coriolis", "gravity", "potential_energy", "inverse_dynamics"]
+_Quantity = Literal[
+    "mass_matrix", "coriolis", "gravity", "potential_energy", "inverse_dynamics", "forward_dynamics"
+]
+_Controller = Literal["pd+ff", "pd", "computed_torque"]
+_Bool = NDArray[np.bool_]
 
 __all__ = [
     "__version__",
@@ -40,16 +44,24 @@ __all__ = [
     "rotation",
     "validate_geometry",
     "COLUMNS",
+    "CONTROLLERS",
+    "GRID_RTOL",
+    "PD_RTOL",
     "QUANTITIES",
     "RESIDUAL_UNITS",
     "STANDARD_GRAVITY",
     "TABLE1",
     "TABLE1_I1A",
+    "TABLE1_REALISABLE",
+    "TRIANGLES",
     "arm_balance",
     "arm_check",
+    "arm_design_constraints",
     "arm_design_residuals",
     "arm_dynamics",
     "arm_linearized_inertias",
+    "arm_physical_violations",
+    "arm_simulate",
 ]
 
 __version__: str
@@ -113,9 +125,14 @@ def manipulability_grid(
 STANDARD_GRAVITY: float
 TABLE1: list[list[float]]
 TABLE1_I1A: float
+TABLE1_REALISABLE: list[list[float]]
 COLUMNS: list[str]
 RESIDUAL_UNITS: list[tuple[str, str]]
 QUANTITIES: list[str]
+CONTROLLERS: list[str]
+TRIANGLES: list[str]
+PD_RTOL: float
+GRID_RTOL: float
 
 def arm_check(table: _F64, i1a: float, g: float) -> list[str]: ...
 def arm_dynamics(
@@ -133,3 +150,24 @@ def arm_balance(
     table: _F64, i1a: float, g: float, rho5: float | None = None, rho4: float | None = None
 ) -> list[float]: ...
 def arm_linearized_inertias(table: _F64, i1a: float, g: float) -> list[float]: ...
+def arm_physical_violations(
+    table: _F64, i1a: float, g: float
+) -> list[tuple[int, str, float]]: ...
+def arm_design_constraints(tables: _F64) -> tuple[list[float], list[float]]: ...
+def arm_simulate(
+    table: _F64,
+    i1a: float,
+    g: float,
+    controller: _Controller,
+    t: _F64,
+    q_desired: _F64,
+    qd_desired: _F64,
+    qdd_desired: _F64,
+    q0: _F64,
+    qd0: _F64,
+    kp: _F64,
+    kd: _F64,
+    tau_max: _F64,
+    dt: float | None = None,
+    threads: int | None = None,
+) -> tuple[_F64, _F64, _F64, _Bool, _Bool, float]: ...

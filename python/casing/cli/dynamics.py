@@ -1,12 +1,18 @@
-"""``casing dynamics``: the Table 1 check of the parallel-drive arm, and a plot
-of joint torques along a trajectory for the balanced arm against an
-unbalanced one.
+"""``casing dynamics``: the Table 1 check of the parallel-drive arm, its
+joint torques along a trajectory, and how well independent-joint control
+tracks that trajectory on balanced and unbalanced arms.
 
 The check prints the design residuals of (9), (11), (12), (14), (15), D at
 a few poses, the constants of eq. (18) and how far D and the gravity torque
-stray from them over random poses. The plot (``DIR/torques.png``) follows
-one trajectory with Table 1's arm and with the same links without their
-counterweights (every centre of mass at mid-link).
+stray from them over random poses. The torque plot (``DIR/torques.png``)
+follows one trajectory with Table 1's arm and with the same links without
+their counterweights (every centre of mass at mid-link).
+
+The tracking comparison simulates Table 1's arm, its realisable design
+(``ParallelDriveArm.realisable``) and the unbalanced arm under each
+controller, with gains from one natural frequency and damping ratio on each
+arm's constant inertias, and prints the largest and the RMS error per joint;
+``DIR/tracking.png`` plots the errors over time.
 """
 
 from __future__ import annotations
@@ -15,18 +21,23 @@ import argparse
 import math
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from casing.cli.usage import UsageError
 from casing.parallel_drive import (
+    CONTROLLERS,
     RESIDUAL_UNITS,
+    Controller,
     TABLE1_I1A,
     NonPhysicalInertiaWarning,
     ParallelDriveArm,
+    Simulation,
 )
+
+_F64 = NDArray[np.float64]
 
 #: Poses (degrees) at which D is printed.
 POSES_DEG: tuple[tuple[float, float, float], ...] = (
@@ -35,8 +46,15 @@ POSES_DEG: tuple[tuple[float, float, float], ...] = (
     (-90.0, 90.0, 60.0),
 )
 
-#: Duration (s) of the plotted trajectory.
+#: Duration (s) of the trajectories.
 DURATION = 2.0
+
+#: Sampling step (s) of the trajectories, and the RK4 step.
+STEP = 1e-3
+
+#: Default natural frequency (rad/s) and damping ratio of the joint loops.
+OMEGA = 20.0
+ZETA = 1.0
 
 
 def add_parser(sub: Any) -> None:
@@ -63,7 +81,35 @@ def add_parser(sub: Any) -> None:
         metavar="KG_M2",
         help=f"joint-1 inertia, which Table 1 lacks (default {TABLE1_I1A})",
     )
-    p.add_argument("--no-plot", action="store_true", help="skip the torque plot")
+    p.add_argument("--no-plot", action="store_true", help="skip the plots")
+    p.add_argument(
+        "--trajectory",
+        choices=tuple(TRAJECTORIES),
+        default="sine",
+        help="the desired trajectory of the tracking comparison (default: sine)",
+    )
+    p.add_argument(
+        "--controller",
+        action="append",
+        choices=CONTROLLERS,
+        metavar="NAME",
+        help=f"a controller to compare ({', '.join(CONTROLLERS)}); repeat for several "
+        "(default: all)",
+    )
+    p.add_argument(
+        "--omega",
+        type=float,
+        default=OMEGA,
+        metavar="RAD_S",
+        help=f"natural frequency of every joint loop (default {OMEGA:g} rad/s)",
+    )
+    p.add_argument(
+        "--zeta",
+        type=float,
+        default=ZETA,
+        metavar="RATIO",
+        help=f"damping ratio of every joint loop (default {ZETA:g})",
+    )
 
 
 def _built(make: Any) -> tuple[ParallelDriveArm, list[str]]:
@@ -92,7 +138,7 @@ def _arms(i1a: float) -> tuple[ParallelDriveArm, ParallelDriveArm, list[str]]:
     return balanced, unbalanced, [f"Table 1's {n}" for n in notes]
 
 
-def trajectory(t: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+def trajectory(t: _F64) -> tuple[_F64, _F64, _F64]:
     """A smooth joint trajectory over ``[0, DURATION]``: q, q̇, q̈ of shape (len(t), 3).
 
     ``q_i = c_i + A_i sin(2π k_i t / DURATION)`` with amplitudes 90°, 40°, 50°.
@@ -105,6 +151,72 @@ def trajectory(t: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
     qd = amp * w * np.cos(phase)
     qdd = -amp * w**2 * np.sin(phase)
     return q, qd, qdd
+
+
+def point_to_point(t: _F64) -> tuple[_F64, _F64, _F64]:
+    """Rest-to-rest moves over ``[0, DURATION]``: q, q̇, q̈ of shape (len(t), 3).
+
+    From ``(0°, 20°, 10°)`` to ``(90°, 60°, −30°)`` in the first half and back
+    in the second, each along the quintic ``s(u) = 10u³ − 15u⁴ + 6u⁵``
+    (zero rate and acceleration at both ends).
+    """
+    a = np.radians([0.0, 20.0, 10.0])
+    b = np.radians([90.0, 60.0, -30.0])
+    half = DURATION / 2
+    back = t >= half
+    u = np.where(back, t - half, t) / half
+    s = 10 * u**3 - 15 * u**4 + 6 * u**5
+    ds = (30 * u**2 - 60 * u**3 + 30 * u**4) / half
+    dds = (60 * u - 180 * u**2 + 120 * u**3) / half**2
+    sign = np.where(back, -1.0, 1.0)[:, None]
+    origin = np.where(back[:, None], b, a)
+    q = origin + sign * s[:, None] * (b - a)
+    qd = sign * ds[:, None] * (b - a)
+    qdd = sign * dds[:, None] * (b - a)
+    return q, qd, qdd
+
+
+#: The trajectories of ``--trajectory``.
+TRAJECTORIES: dict[str, Any] = {"sine": trajectory, "point-to-point": point_to_point}
+
+
+def tracking(
+    arms: dict[str, ParallelDriveArm],
+    controllers: list[str],
+    desired: Any,
+    omega: float,
+    zeta: float,
+) -> dict[tuple[str, str], Simulation]:
+    """Each arm under each controller along ``desired``, with gains from
+    ``omega`` and ``zeta`` on its own constant inertias."""
+    if not (math.isfinite(omega) and omega > 0):
+        raise UsageError(f"--omega must be a positive natural frequency, got {omega}")
+    if not (math.isfinite(zeta) and zeta >= 0):
+        raise UsageError(f"--zeta must be a non-negative damping ratio, got {zeta}")
+    t = np.linspace(0.0, DURATION, round(DURATION / STEP) + 1)
+    q, qd, qdd = desired(t)
+    out = {}
+    for name, arm in arms.items():
+        kp, kd = arm.pd_gains(omega, zeta)
+        for controller in controllers:
+            out[name, controller] = arm.simulate(
+                t, q, qd, qdd, kp=kp, kd=kd, controller=cast(Controller, controller)
+            )
+    return out
+
+
+def _tracking_table(runs: dict[tuple[str, str], Simulation]) -> list[str]:
+    lines = [
+        f"  {'arm':<12} {'controller':<16} {'max |error| (deg)':>26}   {'RMS error (deg)':>26}",
+        f"  {'':<12} {'':<16} {'q1':>8} {'q2':>8} {'q3':>8}   {'q1':>8} {'q2':>8} {'q3':>8}",
+    ]
+    for (arm, controller), run in runs.items():
+        worst = np.degrees(run.max_error)
+        rms = np.degrees(run.rms_error)
+        cells = " ".join(f"{x:8.4f}" for x in worst) + "   " + " ".join(f"{x:8.4f}" for x in rms)
+        note = "  (failed)" if run.failed else ""
+        lines.append(f"  {arm:<12} {controller:<16} {cells}{note}")
+    return lines
 
 
 def _check(arm: ParallelDriveArm) -> list[str]:
@@ -158,6 +270,37 @@ def _plot(balanced: ParallelDriveArm, unbalanced: ParallelDriveArm, out: Path) -
     return path
 
 
+def _plot_tracking(
+    runs: dict[tuple[str, str], Simulation], controllers: list[str], title: str, out: Path
+) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(
+        3, len(controllers), figsize=(4 * len(controllers) + 1, 8), sharex=True, squeeze=False
+    )
+    for (arm, controller), run in runs.items():
+        col = controllers.index(controller)
+        for k in range(3):
+            axes[k, col].plot(run.t, np.degrees(run.error[:, k]), label=arm)
+    for col, controller in enumerate(controllers):
+        axes[0, col].set_title(controller)
+        axes[-1, col].set_xlabel("t (s)")
+        for k in range(3):
+            axes[k, col].grid(True, alpha=0.3)
+    for k in range(3):
+        axes[k, 0].set_ylabel(f"e{k + 1} = q{k + 1},d - q{k + 1} (deg)")
+    axes[0, 0].legend(loc="upper right", fontsize="small")
+    fig.suptitle(f"Tracking error along the {title} trajectory")
+    fig.tight_layout()
+    path = out / "tracking.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing dynamics``."""
     balanced, unbalanced, notes = _arms(args.i1a)
@@ -167,6 +310,20 @@ def run(args: argparse.Namespace) -> int:
     ]
     lines += [f"note: {n}" for n in notes]
     lines += _check(balanced)
+    controllers = list(dict.fromkeys(args.controller or CONTROLLERS))
+    arms = {
+        "Table 1": balanced,
+        "realisable": ParallelDriveArm.realisable(I1a=args.i1a),
+        "unbalanced": unbalanced,
+    }
+    runs = tracking(arms, controllers, TRAJECTORIES[args.trajectory], args.omega, args.zeta)
+    lines.append(
+        f"tracking along the {args.trajectory} trajectory ({DURATION:g} s, RK4 step "
+        f"{STEP * 1e3:g} ms; gains from omega = {args.omega:g} rad/s, zeta = {args.zeta:g} "
+        "on each arm's constant inertias; unbalanced: Table 1's links, centres of mass "
+        "at mid-link):"
+    )
+    lines += _tracking_table(runs)
     if not args.no_plot:
         out = Path(args.out)
         try:
@@ -174,6 +331,7 @@ def run(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise UsageError(f"--out: cannot create {out}: {exc.strerror or exc}") from None
         lines.append(f"torque plot: {_plot(balanced, unbalanced, out)}")
+        lines.append(f"tracking plot: {_plot_tracking(runs, controllers, args.trajectory, out)}")
     if not args.quiet:
         print("\n".join(lines))
     return 0

@@ -19,11 +19,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::forward::Terms;
 use super::params::Params;
-use crate::core::numerics::trig::{sin_cos, sin_cos_lanes};
-
-/// Samples per block of [`Arm3::inverse_dynamics_rows`] (SIMD lanes).
-pub const BLOCK: usize = 8;
+use super::wide::{gather, scatter, Wide, LANES};
 
 /// The 3-DOF model as constants: with `s2 = sin q2`, `c3 = cos q3`,
 ///
@@ -116,25 +114,25 @@ impl Coefficients {
     }
 }
 
-/// Sines and cosines of one configuration.
+/// Sines and cosines of one configuration (or of a block of them).
 #[derive(Debug, Clone, Copy)]
-struct Trig {
-    s2: f64,
-    c2: f64,
-    s3: f64,
-    c3: f64,
+struct Trig<T> {
+    s2: T,
+    c2: T,
+    s3: T,
+    c3: T,
 }
 
-impl Trig {
+impl<T: Wide> Trig<T> {
     #[inline(always)]
-    fn of(q: &[f64; 3]) -> Self {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
+    fn of(q: &[T; 3]) -> Self {
+        let (s2, c2) = q[1].sin_cos();
+        let (s3, c3) = q[2].sin_cos();
         Trig { s2, c2, s3, c3 }
     }
     /// `sin(q2 + q3)`, `cos(q2 + q3)`.
     #[inline(always)]
-    fn sum23(&self) -> (f64, f64) {
+    fn sum23(&self) -> (T, T) {
         (
             self.s2 * self.c3 + self.c2 * self.s3,
             self.c2 * self.c3 - self.s2 * self.s3,
@@ -169,39 +167,31 @@ impl Arm3 {
     }
 
     #[inline(always)]
-    fn d11(&self, t: &Trig) -> f64 {
+    fn d11<T: Wide>(&self, t: &Trig<T>) -> T {
         let k = &self.k;
-        k.d11 + k.d11_s2 * t.s2 * t.s2 + k.d11_c3 * t.c3 * t.c3 + k.d11_x * t.s2 * t.c3
+        T::splat(k.d11)
+            + T::splat(k.d11_s2) * t.s2 * t.s2
+            + T::splat(k.d11_c3) * t.c3 * t.c3
+            + T::splat(k.d11_x) * t.s2 * t.c3
     }
 
     /// `(∂D11/∂q2, ∂D11/∂q3, ∂D23/∂q2 = ∂D23/∂q3)`.
     #[inline(always)]
-    fn slopes(&self, t: &Trig) -> (f64, f64, f64) {
+    fn slopes<T: Wide>(&self, t: &Trig<T>) -> (T, T, T) {
         let k = &self.k;
         let (_, c23) = t.sum23();
+        let two = T::splat(2.0);
         (
-            (2.0 * k.d11_s2 * t.s2 + k.d11_x * t.c3) * t.c2,
-            -(2.0 * k.d11_c3 * t.c3 + k.d11_x * t.s2) * t.s3,
-            k.a23 * c23,
+            (two * T::splat(k.d11_s2) * t.s2 + T::splat(k.d11_x) * t.c3) * t.c2,
+            -((two * T::splat(k.d11_c3) * t.c3 + T::splat(k.d11_x) * t.s2) * t.s3),
+            T::splat(k.a23) * c23,
         )
     }
 
     /// The mass matrix D(q) (kg·m²): `2K = q̇ᵀ D q̇`.
     pub fn mass_matrix(&self, q: &[f64; 3]) -> Matrix3<f64> {
-        let t = Trig::of(q);
-        let (s23, _) = t.sum23();
-        let d23 = self.k.a23 * s23;
-        Matrix3::new(
-            self.d11(&t),
-            0.0,
-            0.0,
-            0.0,
-            self.k.d22,
-            d23,
-            0.0,
-            d23,
-            self.k.d33,
-        )
+        let d = self.terms_wide(q, &[0.0; 3]).d;
+        Matrix3::from_fn(|i, j| d[i][j])
     }
 
     /// The Coriolis matrix `C_ij = Σ_k Γ_ijk q̇_k` from the Christoffel
@@ -240,13 +230,32 @@ impl Arm3 {
     /// Joint torques `τ = D q̈ + C q̇ + ∂P/∂q` (N·m), in closed form.
     #[inline(always)]
     pub fn inverse_dynamics(&self, q: &[f64; 3], qd: &[f64; 3], qdd: &[f64; 3]) -> [f64; 3] {
-        self.torques(&Trig::of(q), qd, qdd)
+        self.terms_wide(q, qd).torque(qdd)
+    }
+
+    /// D(q) and the bias torque `h = C(q, q̇) q̇ + ∂P/∂q`, in closed form,
+    /// of one state or of a block of states (bitwise the same lane by lane).
+    #[inline(always)]
+    pub fn terms_wide<T: Wide>(&self, q: &[T; 3], qd: &[T; 3]) -> Terms<3, T> {
+        let t = Trig::of(q);
+        let k = &self.k;
+        let (s23, _) = t.sum23();
+        let d23 = T::splat(k.a23) * s23;
+        let zero = T::splat(0.0);
+        Terms {
+            d: [
+                [self.d11(&t), zero, zero],
+                [zero, T::splat(k.d22), d23],
+                [zero, d23, T::splat(k.d33)],
+            ],
+            h: self.bias(&t, qd),
+        }
     }
 
     /// [`Self::inverse_dynamics`] of every sample into `out` (3 values per
-    /// sample), [`BLOCK`] samples at a time so that the sines and cosines
-    /// run in SIMD lanes; bitwise the same as one sample at a time.
-    /// `qd`, `qdd` and `out` must hold as many samples as `q`.
+    /// sample), [`LANES`] samples at a time in SIMD lanes; bitwise the same
+    /// as one sample at a time. `qd`, `qdd` and `out` must hold as many
+    /// samples as `q`.
     #[inline(always)]
     pub fn inverse_dynamics_rows(
         &self,
@@ -255,22 +264,15 @@ impl Arm3 {
         qdd: &[[f64; 3]],
         out: &mut [f64],
     ) {
-        let mut out = out.chunks_exact_mut(3 * BLOCK);
-        let mut q = q.chunks_exact(BLOCK);
-        let mut qd = qd.chunks_exact(BLOCK);
-        let mut qdd = qdd.chunks_exact(BLOCK);
+        let mut out = out.chunks_exact_mut(3 * LANES);
+        let mut q = q.chunks_exact(LANES);
+        let mut qd = qd.chunks_exact(LANES);
+        let mut qdd = qdd.chunks_exact(LANES);
         for (((o, q), qd), qdd) in (&mut out).zip(&mut q).zip(&mut qd).zip(&mut qdd) {
-            let (s2, c2) = sin_cos_lanes(&std::array::from_fn::<_, BLOCK, _>(|k| q[k][1]));
-            let (s3, c3) = sin_cos_lanes(&std::array::from_fn::<_, BLOCK, _>(|k| q[k][2]));
-            for (k, o) in o.chunks_exact_mut(3).enumerate() {
-                let t = Trig {
-                    s2: s2[k],
-                    c2: c2[k],
-                    s3: s3[k],
-                    c3: c3[k],
-                };
-                o.copy_from_slice(&self.torques(&t, &qd[k], &qdd[k]));
-            }
+            let tau = self
+                .terms_wide(&gather(q), &gather(qd))
+                .torque(&gather(qdd));
+            scatter(&tau, o);
         }
         let rest = out.into_remainder().chunks_exact_mut(3);
         for (((o, q), qd), qdd) in rest
@@ -282,20 +284,20 @@ impl Arm3 {
         }
     }
 
+    /// `C(q, q̇) q̇ + ∂P/∂q`.
     #[inline(always)]
-    fn torques(&self, t: &Trig, qd: &[f64; 3], qdd: &[f64; 3]) -> [f64; 3] {
+    fn bias<T: Wide>(&self, t: &Trig<T>, qd: &[T; 3]) -> [T; 3] {
         let k = &self.k;
         let g = self.params.g;
-        let (s23, c23) = t.sum23();
+        let (_, c23) = t.sum23();
         let (d2, d3, _) = self.slopes(t);
-        let d23 = k.a23 * s23;
-        let e = k.a23 * c23;
+        let e = T::splat(k.a23) * c23;
+        let half = T::splat(0.5);
         let [w1, w2, w3] = *qd;
-        let [a1, a2, a3] = *qdd;
         [
-            self.d11(t) * a1 + (d2 * w2 + d3 * w3) * w1,
-            k.d22 * a2 + d23 * a3 - 0.5 * d2 * w1 * w1 + e * w3 * w3 - g * k.p2 * t.s2,
-            k.d33 * a3 + d23 * a2 - 0.5 * d3 * w1 * w1 + e * w2 * w2 + g * k.p3 * t.c3,
+            (d2 * w2 + d3 * w3) * w1,
+            e * w3 * w3 - half * d2 * w1 * w1 - T::splat(g * k.p2) * t.s2,
+            e * w2 * w2 - half * d3 * w1 * w1 + T::splat(g * k.p3) * t.c3,
         ]
     }
 }

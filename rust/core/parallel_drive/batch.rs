@@ -4,13 +4,15 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::arm3::Arm3;
+use super::forward::Terms;
 use super::six_axis::{SixAxisArm, DOF6};
+use super::wide::{gather, scatter, Block, Wide, LANES};
 use crate::core::batch::buffers::check_len;
 use crate::core::batch::rows::{for_each_chunk, Rows};
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
 use crate::core::numerics::dispatch::{dispatch, Kernel};
-use crate::core::numerics::real::Pack;
+use crate::core::numerics::real::{Pack, Real};
 
 /// The dynamics of an arm with `N` joints, one sample at a time.
 pub trait Model<const N: usize>: Sync {
@@ -24,6 +26,57 @@ pub trait Model<const N: usize>: Sync {
     fn potential_energy(&self, q: &[f64; N]) -> f64;
     /// `D q̈ + C q̇ + ∂P/∂q` (N·m).
     fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N];
+    /// D(q) and `h = C(q, q̇) q̇ + ∂P/∂q`, so that `τ = D q̈ + h`, of one
+    /// state or of a [`Block`] of states (bitwise the same lane by lane).
+    fn terms_wide<T: Wide>(&self, q: &[T; N], qd: &[T; N]) -> Terms<N, T>;
+    /// [`Model::terms_wide`] of a [`Block`] of states, inline (the default)
+    /// or through a dispatch of its own where the model is long to compile
+    /// into every caller.
+    #[inline(always)]
+    fn terms_block(&self, q: &[Block; N], qd: &[Block; N]) -> Terms<N, Block> {
+        self.terms_wide(q, qd)
+    }
+    /// [`Model::terms_wide`] of one state (compiled once, outside the
+    /// instruction-set paths: it serves the samples left over from whole
+    /// blocks).
+    #[inline(never)]
+    fn terms(&self, q: &[f64; N], qd: &[f64; N]) -> Terms<N> {
+        self.terms_wide(q, qd)
+    }
+    /// `q̈ = D⁻¹ (τ − h)` of every sample into `out` (`N` values per
+    /// sample), NaN where D is not positive definite
+    /// ([`super::forward::PD_RTOL`]); [`LANES`] samples at a time.
+    #[inline(always)]
+    fn forward_dynamics_rows(
+        &self,
+        q: &[[f64; N]],
+        qd: &[[f64; N]],
+        tau: &[[f64; N]],
+        out: &mut [f64],
+    ) {
+        let mut out = out.chunks_exact_mut(N * LANES);
+        let mut q = q.chunks_exact(LANES);
+        let mut qd = qd.chunks_exact(LANES);
+        let mut tau = tau.chunks_exact(LANES);
+        for (((o, q), qd), tau) in (&mut out).zip(&mut q).zip(&mut qd).zip(&mut tau) {
+            let (mut a, ok) = self
+                .terms_block(&gather(q), &gather(qd))
+                .acceleration(&gather(tau));
+            for x in a.iter_mut() {
+                *x = Block::select(ok, *x, Block::splat(f64::NAN));
+            }
+            scatter(&a, o);
+        }
+        let rest = out.into_remainder().chunks_exact_mut(N);
+        for (((o, q), qd), tau) in rest
+            .zip(q.remainder())
+            .zip(qd.remainder())
+            .zip(tau.remainder())
+        {
+            let (a, ok) = self.terms(q, qd).acceleration(tau);
+            o.copy_from_slice(&if ok { a } else { [f64::NAN; N] });
+        }
+    }
     /// [`Model::inverse_dynamics`] of every sample into `out` (`N` values per
     /// sample, row-major), for finite inputs of one length.
     fn inverse_dynamics_rows(
@@ -66,6 +119,10 @@ impl Model<3> for Arm3 {
     ) {
         Arm3::inverse_dynamics_rows(self, q, qd, qdd, out)
     }
+    #[inline(always)]
+    fn terms_wide<T: Wide>(&self, q: &[T; 3], qd: &[T; 3]) -> Terms<3, T> {
+        Arm3::terms_wide(self, q, qd)
+    }
 }
 
 impl Model<DOF6> for SixAxisArm {
@@ -84,6 +141,53 @@ impl Model<DOF6> for SixAxisArm {
     fn inverse_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
         SixAxisArm::inverse_dynamics(self, q, qd, qdd)
     }
+    #[inline(always)]
+    fn terms_wide<T: Wide>(&self, q: &[T; 6], qd: &[T; 6]) -> Terms<6, T> {
+        SixAxisArm::terms_wide(self, q, qd)
+    }
+    /// Through its own dispatch: the block kinematics are compiled once per
+    /// instruction set rather than into every caller.
+    #[inline(always)]
+    fn terms_block(&self, q: &[Block; 6], qd: &[Block; 6]) -> Terms<6, Block> {
+        dispatch(BlockTerms { arm: self, q, qd })
+    }
+}
+
+/// [`SixAxisArm::terms_wide`] of a block, as a kernel of its own.
+struct BlockTerms<'a> {
+    arm: &'a SixAxisArm,
+    q: &'a [Block; 6],
+    qd: &'a [Block; 6],
+}
+
+impl Kernel for BlockTerms<'_> {
+    type Output = Terms<6, Block>;
+    #[inline(always)]
+    fn run<P: Pack>(self) -> Terms<6, Block> {
+        self.arm.terms_wide(self.q, self.qd)
+    }
+}
+
+/// The number types a kernel evaluates the model on: one state (`f64`,
+/// through [`Model::terms`]) or a block of them (through
+/// [`Model::terms_block`]).
+pub trait Evaluate<const N: usize>: Wide {
+    /// The model terms at these states.
+    fn terms<M: Model<N>>(model: &M, q: &[Self; N], qd: &[Self; N]) -> Terms<N, Self>;
+}
+
+impl<const N: usize> Evaluate<N> for f64 {
+    #[inline(always)]
+    fn terms<M: Model<N>>(model: &M, q: &[f64; N], qd: &[f64; N]) -> Terms<N> {
+        model.terms(q, qd)
+    }
+}
+
+impl<const N: usize> Evaluate<N> for Block {
+    #[inline(always)]
+    fn terms<M: Model<N>>(model: &M, q: &[Block; N], qd: &[Block; N]) -> Terms<N, Block> {
+        model.terms_block(q, qd)
+    }
 }
 
 /// What to evaluate, with the inputs it takes.
@@ -99,10 +203,10 @@ pub enum Quantity {
     PotentialEnergy,
     /// τ: `N` per sample, from `q`, `qd`, `qdd`.
     InverseDynamics,
+    /// q̈: `N` per sample, from `q`, `qd`, `tau`; NaN where D(q) is not
+    /// positive definite.
+    ForwardDynamics,
 }
-
-/// Names of the inputs, in order.
-pub const INPUTS: [&str; 3] = ["q", "qd", "qdd"];
 
 impl Choice for Quantity {
     const ARGUMENT: &'static str = "quantity";
@@ -112,6 +216,7 @@ impl Choice for Quantity {
         ("gravity", Quantity::Gravity),
         ("potential_energy", Quantity::PotentialEnergy),
         ("inverse_dynamics", Quantity::InverseDynamics),
+        ("forward_dynamics", Quantity::ForwardDynamics),
     ];
 }
 
@@ -121,7 +226,15 @@ impl Quantity {
         match self {
             Quantity::MassMatrix | Quantity::Gravity | Quantity::PotentialEnergy => 1,
             Quantity::Coriolis => 2,
-            Quantity::InverseDynamics => 3,
+            Quantity::InverseDynamics | Quantity::ForwardDynamics => 3,
+        }
+    }
+
+    /// The names of its inputs, in order (as many as [`Self::inputs`] are used).
+    pub const fn input_names(self) -> [&'static str; 3] {
+        match self {
+            Quantity::ForwardDynamics => ["q", "qd", "tau"],
+            _ => ["q", "qd", "qdd"],
         }
     }
 
@@ -129,7 +242,7 @@ impl Quantity {
     pub const fn width(self, n: usize) -> usize {
         match self {
             Quantity::MassMatrix | Quantity::Coriolis => n * n,
-            Quantity::Gravity | Quantity::InverseDynamics => n,
+            Quantity::Gravity | Quantity::InverseDynamics | Quantity::ForwardDynamics => n,
             Quantity::PotentialEnergy => 1,
         }
     }
@@ -159,9 +272,13 @@ impl Rows for Out<'_> {
     }
 }
 
-/// The first non-finite input value, by row and then in the order `q`,
-/// `qd`, `qdd`, of rows `first..` of `inputs`, as an error.
-fn check_finite<const N: usize>(first: usize, inputs: [&[[f64; N]]; 3]) -> Result<()> {
+/// The first non-finite input value, by row and then in the order of
+/// `names`, of rows `first..` of `inputs`, as an error.
+fn check_finite<const N: usize>(
+    first: usize,
+    names: [&'static str; 3],
+    inputs: [&[[f64; N]]; 3],
+) -> Result<()> {
     let finite = |row: &[f64; N]| row.iter().all(|v| v.is_finite());
     let bad_row = inputs
         .iter()
@@ -170,7 +287,7 @@ fn check_finite<const N: usize>(first: usize, inputs: [&[[f64; N]]; 3]) -> Resul
     let Some(row) = bad_row else {
         return Ok(());
     };
-    for (argument, x) in INPUTS.iter().zip(inputs) {
+    for (argument, x) in names.into_iter().zip(inputs) {
         if let Some(k) = x
             .get(row)
             .and_then(|r| r.iter().position(|v| !v.is_finite()))
@@ -212,7 +329,8 @@ pub fn evaluate<const N: usize, M: Model<N>>(
         });
     }
     let n = inputs[0].len();
-    for (name, x) in INPUTS.iter().zip(inputs) {
+    let names = quantity.input_names();
+    for (name, x) in names.iter().zip(inputs) {
         check_len(name, x, n, 1)?;
     }
     let width = quantity.width(N);
@@ -227,7 +345,7 @@ pub fn evaluate<const N: usize, M: Model<N>>(
     for_each_chunk(Out { buf: out, width }, chunk, &|first, o: Out<'_>| {
         let rows = first..first + o.rows();
         let (q, qd, qdd) = (&q[rows.clone()], part(qd, &rows), part(qdd, &rows));
-        check_finite(first, [q, qd, qdd])?;
+        check_finite(first, names, [q, qd, qdd])?;
         dispatch(Chunk {
             model,
             quantity,
@@ -266,9 +384,10 @@ impl<const N: usize, M: Model<N>> Kernel for Chunk<'_, N, M> {
             out,
             width,
         } = self;
-        if quantity == Quantity::InverseDynamics {
-            model.inverse_dynamics_rows(q, qd, qdd, out);
-            return;
+        match quantity {
+            Quantity::InverseDynamics => return model.inverse_dynamics_rows(q, qd, qdd, out),
+            Quantity::ForwardDynamics => return model.forward_dynamics_rows(q, qd, qdd, out),
+            _ => {}
         }
         for (k, row) in out.chunks_exact_mut(width).enumerate() {
             match quantity {
@@ -276,9 +395,7 @@ impl<const N: usize, M: Model<N>> Kernel for Chunk<'_, N, M> {
                 Quantity::Coriolis => write_matrix(&model.coriolis(&q[k], &qd[k]), row),
                 Quantity::Gravity => row.copy_from_slice(model.gravity(&q[k]).as_slice()),
                 Quantity::PotentialEnergy => row[0] = model.potential_energy(&q[k]),
-                Quantity::InverseDynamics => {
-                    row.copy_from_slice(&model.inverse_dynamics(&q[k], &qd[k], &qdd[k]))
-                }
+                Quantity::InverseDynamics | Quantity::ForwardDynamics => {}
             }
         }
     }

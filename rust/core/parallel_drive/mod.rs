@@ -20,8 +20,13 @@
 pub mod arm3;
 pub mod batch;
 pub mod design;
+pub mod forward;
+pub mod hermite;
 pub mod params;
+pub mod rk4;
+pub mod simulate;
 pub mod six_axis;
+pub mod wide;
 
 pub use arm3::Arm3;
 pub use params::{Link, Params, STANDARD_GRAVITY};
@@ -34,6 +39,50 @@ pub const TABLE1: [[f64; 6]; 4] = [
     [0.82, 0.61, 0.75, 15.0, -0.14, 0.35],
     [2.45, 0.61, 0.39, 6.0, 0.0, 0.55],
     [2.90, 4.69, 2.24, 22.0, 0.0, 0.80],
+];
+
+/// The nearest realisable arm to Table 1 that the paper's conditions
+/// linearise, links 2–5 as in [`TABLE1`]: what
+/// `casing.parallel_drive.design_arm(ParallelDriveArm.table1())` returns
+/// with its defaults (masses and lengths kept; the moments and centres of
+/// mass moved the least, in squared relative change, such that (9), (11),
+/// (12), (14), (15) hold and every link obeys the rigid-body triangle
+/// inequalities about its centre of mass), computed once with SciPy 1.17's
+/// SLSQP and frozen here at full precision so that the conditions hold to
+/// rounding. docs/parallel_drive.md lists how far each entry moved.
+pub const TABLE1_REALISABLE: [[f64; 6]; 4] = [
+    [
+        8.686819025792614,
+        11.501108623980569,
+        2.8142895981879548,
+        50.0,
+        -0.23724626859817857,
+        0.55,
+    ],
+    [
+        0.7644511476140592,
+        0.6437346947236935,
+        0.7964697169586128,
+        15.0,
+        -0.15008367267053038,
+        0.35,
+    ],
+    [
+        1.2132255829058058,
+        0.7918863899956179,
+        0.4213391929101878,
+        6.0,
+        -0.039614428348512254,
+        0.55,
+    ],
+    [
+        2.9676791554911257,
+        4.69,
+        2.1996206724070975,
+        22.0,
+        -0.006875231366270721,
+        0.8,
+    ],
 ];
 
 /// Table 1 gives no `I1a`. This value (kg·m²) is a solid cylinder of
@@ -50,5 +99,7 @@ pub fn table1() -> Arm3 {
     })
 }
 
+#[cfg(test)]
+mod motion_tests;
 #[cfg(test)]
 mod tests;

@@ -138,26 +138,65 @@ impl<const L: usize> Params<L> {
         &self.links[n - 2]
     }
 
-    /// Links whose moments cannot belong to a rigid body, as messages. For
-    /// links 2 and 3 the table's moments are about O; their moments about
-    /// the centre of mass are `I_t1 − m ρ²` and `I_t2 − m ρ²` (the centre of
-    /// mass lies on the link axis), and those are what is checked. A body's
-    /// principal moments about its centre of mass are non-negative and obey
-    /// the triangle inequality `I_i <= I_j + I_k`.
+    /// The principal moments `(I_a, I_t1, I_t2)` of every link about its
+    /// centre of mass (kg·m²). For links 2 and 3 the table's moments are
+    /// about O; the centre of mass lies on the link axis, so by the
+    /// parallel-axis theorem their moments about it are `I_a`, `I_t1 − m ρ²`
+    /// and `I_t2 − m ρ²`.
+    pub fn com_moments(&self) -> [[f64; 3]; L] {
+        let mut out = [[0.0; 3]; L];
+        for (row, (link, o)) in self.links.iter().zip(out.iter_mut()).enumerate() {
+            let shift = about_o_shift(row, link);
+            *o = [link.ia, link.it1 - shift, link.it2 - shift];
+        }
+        out
+    }
+
+    /// Margins of the rigid-body triangle inequalities of every link about
+    /// its centre of mass, in the order of [`TRIANGLES`]:
+    /// `I_t1 + I_t2 − I_a`, `I_a + I_t2 − I_t1`, `I_a + I_t1 − I_t2` (kg·m²).
+    /// A rigid body has all three non-negative (which makes its moments
+    /// non-negative too: any two of them sum to twice a moment).
+    pub fn triangle_margins(&self) -> [[f64; 3]; L] {
+        self.com_moments()
+            .map(|[a, t1, t2]| [t1 + t2 - a, a + t2 - t1, a + t1 - t2])
+    }
+
+    /// The triangle inequalities that fail, by link row and inequality
+    /// (the index into [`TRIANGLES`]), with the amount by which each fails
+    /// (kg·m², positive). Rounding of the parallel-axis shift (`1e-12` of
+    /// the link's moments) does not count.
+    pub fn physical_violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        for (row, (moments, margins)) in self
+            .com_moments()
+            .iter()
+            .zip(self.triangle_margins())
+            .enumerate()
+        {
+            let slack = rounding_slack(moments);
+            for (inequality, &m) in margins.iter().enumerate() {
+                if m < -slack {
+                    out.push(Violation {
+                        row,
+                        inequality,
+                        amount: -m,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Links whose moments cannot belong to a rigid body, as messages: the
+    /// moments about the centre of mass ([`Self::com_moments`]) that are
+    /// negative or break a triangle inequality `I_i <= I_j + I_k`.
     pub fn non_physical_links(&self) -> Vec<String> {
         let mut out = Vec::new();
-        for (row, link) in self.links.iter().enumerate() {
+        for (row, (link, moments)) in self.links.iter().zip(self.com_moments()).enumerate() {
             let n = link_number(row);
-            let about_o = n == 2 || n == 3;
-            let shift = if about_o {
-                link.m * link.rho * link.rho
-            } else {
-                0.0
-            };
-            let moments = [link.ia, link.it1 - shift, link.it2 - shift];
-            let total: f64 = moments.iter().map(|x| x.abs()).sum();
-            // Rounding of the shift must not count as a violation.
-            let slack = 1e-12 * total;
+            let shift = about_o_shift(row, link);
+            let slack = rounding_slack(&moments);
             let mut problems = Vec::new();
             for (k, &x) in moments.iter().enumerate() {
                 if x < -slack {
@@ -177,7 +216,7 @@ impl<const L: usize> Params<L> {
                 }
             }
             if !problems.is_empty() {
-                let frame = if about_o {
+                let frame = if is_about_o(row) {
                     format!(
                         "about its centre of mass (the table's moments about O less \
                          m*rho^2 = {shift:.4} kg*m^2 on I_t1 and I_t2)"
@@ -197,6 +236,45 @@ impl<const L: usize> Params<L> {
         }
         out
     }
+}
+
+/// The rigid-body triangle inequalities about the centre of mass, in the
+/// order of [`Params::triangle_margins`].
+pub const TRIANGLES: [&str; 3] = [
+    "I_a <= I_t1 + I_t2",
+    "I_t1 <= I_a + I_t2",
+    "I_t2 <= I_a + I_t1",
+];
+
+/// A triangle inequality that a link's moments about its centre of mass
+/// break ([`Params::physical_violations`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Violation {
+    /// Table row (link `row + 2`).
+    pub row: usize,
+    /// Index into [`TRIANGLES`].
+    pub inequality: usize,
+    /// By how much it fails (kg·m², positive).
+    pub amount: f64,
+}
+
+/// Whether table row `row`'s moments are about O (links 2 and 3).
+const fn is_about_o(row: usize) -> bool {
+    row < 2
+}
+
+/// `m ρ²` for links 2 and 3 (moments about O), else 0.
+fn about_o_shift(row: usize, link: &Link) -> f64 {
+    if is_about_o(row) {
+        link.m * link.rho * link.rho
+    } else {
+        0.0
+    }
+}
+
+/// Rounding of the parallel-axis shift must not count as a violation.
+fn rounding_slack(moments: &[f64; 3]) -> f64 {
+    1e-12 * moments.iter().map(|x| x.abs()).sum::<f64>()
 }
 
 fn check_scalar(argument: &'static str, value: f64, non_negative: bool) -> Result<()> {

@@ -29,7 +29,9 @@
 
 use nalgebra::{Matrix6, Vector6};
 
-use super::params::Params;
+use super::forward::Terms;
+use super::params::{Link, Params};
+use super::wide::{Tangent, Wide};
 use crate::core::numerics::dual::{Angle, Dual};
 use crate::core::numerics::real::Real;
 use crate::core::numerics::vec3::{add, cross, dot, scale, V3};
@@ -60,6 +62,67 @@ struct Body<T> {
     jw: [V3<T>; DOF6],
 }
 
+impl<T: Real> Body<T> {
+    /// A body of link `l` (its weight acting at `x`); `kinetic`: its mass
+    /// translates (false for links 2 and 3, whose kinetic energy is rotation
+    /// about O). `jv[0]` is set here: the velocity of `x` per unit q̇1.
+    #[inline(always)]
+    fn new(
+        kinetic: bool,
+        l: &Link,
+        cols: &'static [usize],
+        x: V3<T>,
+        mut jv: [V3<T>; DOF6],
+        axes: [V3<T>; 3],
+        jw: [V3<T>; DOF6],
+    ) -> Self {
+        jv[0] = swing(x);
+        Body {
+            kinetic_mass: if kinetic { l.m } else { 0.0 },
+            mass: l.m,
+            inertia: [l.ia, l.it1, l.it2],
+            cols,
+            x,
+            jv,
+            axes,
+            jw,
+        }
+    }
+}
+
+/// The end R of link 5 and its velocity per unit q̇2 and q̇3.
+struct Wrist<T> {
+    r: V3<T>,
+    r2: V3<T>,
+    r3: V3<T>,
+}
+
+impl<T: Real> Wrist<T> {
+    /// The point `R + s u6 + t u7` (s, t constant).
+    #[inline(always)]
+    fn x(&self, f: &Frames<T>, s: f64, t: f64) -> V3<T> {
+        add(
+            add(self.r, scale(T::splat(s), f.u6)),
+            scale(T::splat(t), f.u7),
+        )
+    }
+
+    /// The velocity of `R + s u6 + t u7` per unit joint rate (but q̇1).
+    #[inline(always)]
+    fn jv(&self, f: &Frames<T>, s: f64, t: f64) -> [V3<T>; DOF6] {
+        let zero = constant([0.0; 3]);
+        let along = scale(T::splat(s) + T::splat(t) * f.c5, f.w6);
+        [
+            zero,
+            self.r2,
+            add(self.r3, along),
+            along,
+            scale(T::splat(t), f.v7),
+            zero,
+        ]
+    }
+}
+
 /// The unit vectors of the arm at one configuration.
 struct Frames<T> {
     u2: V3<T>,
@@ -88,6 +151,7 @@ fn swing<T: Real>(x: V3<T>) -> V3<T> {
 }
 
 impl<T: Angle> Frames<T> {
+    #[inline(always)]
     fn of(q: &[T; DOF6]) -> Self {
         let z = T::splat(0.0);
         let (s2, c2) = q[1].sin_cos();
@@ -134,6 +198,7 @@ impl SixAxisArm {
     }
 
     /// Links 2–8 at configuration `q`.
+    #[inline(always)]
     fn bodies<T: Angle>(&self, q: &[T; DOF6]) -> [Body<T>; 7] {
         let f = Frames::of(q);
         let p = &self.params;
@@ -144,48 +209,24 @@ impl SixAxisArm {
         let e_n = constant([0.0, -1.0, 0.0]);
         let (l2, l3, l4, l5) = (p.link(2), p.link(3), p.link(4), p.link(5));
         let (l6, l7, l8) = (p.link(6), p.link(7), p.link(8));
-        let moments = |l: &super::params::Link| [l.ia, l.it1, l.it2];
-        let body = |kinetic: bool,
-                    l: &super::params::Link,
-                    cols: &'static [usize],
-                    x: V3<T>,
-                    mut jv: [V3<T>; DOF6],
-                    axes: [V3<T>; 3],
-                    jw: [V3<T>; DOF6]| {
-            jv[0] = swing(x);
-            Body {
-                kinetic_mass: if kinetic { l.m } else { 0.0 },
-                mass: l.m,
-                inertia: moments(l),
-                cols,
-                x,
-                jv,
-                axes,
-                jw,
-            }
-        };
         // Links turning with u2 (2 and 4) and with u3 (3 and 5).
         let jw2 = [e_z, e_theta, zero, zero, zero, zero];
         let jw3 = [e_z, zero, e_n, zero, zero, zero];
         let axes2 = [f.u2, e_n, f.u2d];
         let axes3 = [f.u3, e_n, f.u3d];
         // The end of link 5 and its velocity per unit q̇2, q̇3.
-        let r = add(scale(k(l2.a), f.u2), scale(k(-l5.a), f.u3));
-        let r2 = scale(k(l2.a), f.u2d);
-        let r3 = scale(k(-l5.a), f.u3d);
+        let wrist = Wrist {
+            r: add(scale(k(l2.a), f.u2), scale(k(-l5.a), f.u3)),
+            r2: scale(k(l2.a), f.u2d),
+            r3: scale(k(-l5.a), f.u3d),
+        };
         // The wrist: links 6, 7, 8 turn with φ = q3 + q4 about e_n.
         let jw6 = [e_z, zero, e_n, e_n, zero, zero];
         let jw7 = [e_z, zero, e_n, e_n, f.w6, zero];
         let jw8 = [e_z, zero, e_n, e_n, f.w6, f.u7];
-        // A wrist body at R + s u6 + t u7 (s, t constant).
-        let wrist_jv = |s: f64, t: f64| {
-            let along = scale(k(s) + k(t) * f.c5, f.w6);
-            [zero, r2, add(r3, along), along, scale(k(t), f.v7), zero]
-        };
-        let wrist_x = |s: f64, t: f64| add(add(r, scale(k(s), f.u6)), scale(k(t), f.u7));
         let l8_offset = l7.a + l8.rho;
         [
-            body(
+            Body::new(
                 false,
                 l2,
                 &[0, 1],
@@ -194,7 +235,7 @@ impl SixAxisArm {
                 axes2,
                 jw2,
             ),
-            body(
+            Body::new(
                 false,
                 l3,
                 &[0, 2],
@@ -203,7 +244,7 @@ impl SixAxisArm {
                 axes3,
                 jw3,
             ),
-            body(
+            Body::new(
                 true,
                 l4,
                 &[0, 1, 2],
@@ -219,7 +260,7 @@ impl SixAxisArm {
                 axes2,
                 jw2,
             ),
-            body(
+            Body::new(
                 true,
                 l5,
                 &[0, 1, 2],
@@ -235,30 +276,30 @@ impl SixAxisArm {
                 axes3,
                 jw3,
             ),
-            body(
+            Body::new(
                 true,
                 l6,
                 &[0, 1, 2, 3],
-                wrist_x(l6.rho, 0.0),
-                wrist_jv(l6.rho, 0.0),
+                wrist.x(&f, l6.rho, 0.0),
+                wrist.jv(&f, l6.rho, 0.0),
                 [f.u6, e_n, f.w6],
                 jw6,
             ),
-            body(
+            Body::new(
                 true,
                 l7,
                 &[0, 1, 2, 3, 4],
-                wrist_x(l6.a, l7.rho),
-                wrist_jv(l6.a, l7.rho),
+                wrist.x(&f, l6.a, l7.rho),
+                wrist.jv(&f, l6.a, l7.rho),
                 [f.u7, f.w6, f.t7],
                 jw7,
             ),
-            body(
+            Body::new(
                 true,
                 l8,
                 &[0, 1, 2, 3, 4, 5],
-                wrist_x(l6.a, l8_offset),
-                wrist_jv(l6.a, l8_offset),
+                wrist.x(&f, l6.a, l8_offset),
+                wrist.jv(&f, l6.a, l8_offset),
                 [f.u7, f.b1, f.b2],
                 jw8,
             ),
@@ -372,6 +413,105 @@ impl SixAxisArm {
         }
         tau
     }
+}
+
+impl SixAxisArm {
+    /// D(q) and the bias torque `h = C(q, q̇) q̇ + ∂P/∂q` in one pass over
+    /// the links (Kane's form of the equations of motion), of one state or
+    /// of a block of states: the link kinematics run on [`Tangent`]s that
+    /// carry the time derivative along q̇ instead of all six partial
+    /// derivatives.
+    ///
+    /// Per body, with `v = Σ_c Jv_c q̇_c`, `ω = Σ_c Jω_c q̇_c`, principal
+    /// axes `e_a`, moments `I_a`, `ω_a = e_a · ω` and `L = Σ_a I_a ω_a e_a`:
+    /// at `q̈ = 0` the centre of mass accelerates by `J̇v q̇ + Ω × v` (the
+    /// components are in the frame turning at `Ω = q̇1 e_z`) and the body's
+    /// angular momentum changes at `Σ_a I_a ω̇_a e_a + ω × L`, with
+    /// `ω̇_a = Σ_c d/dt(e_a · Jω_c) q̇_c`. Projected on the partial
+    /// velocities `Jv_i`, `Jω_i` and summed over the bodies, these are
+    /// `(C q̇)_i`; the weights add `g Σ m (Jv_i)_z`.
+    #[inline(always)]
+    pub fn terms_wide<T: Wide>(&self, q: &[T; DOF6], qd: &[T; DOF6]) -> Terms<DOF6, T> {
+        let z = T::splat(0.0);
+        let mut along = [Tangent { re: z, dt: z }; DOF6];
+        for ((x, &q), &w) in along.iter_mut().zip(q).zip(qd) {
+            *x = Tangent { re: q, dt: w };
+        }
+        let bodies = self.bodies(&along);
+        let mut d = [[z; DOF6]; DOF6];
+        d[0][0] = T::splat(self.params.i1a);
+        let mut h = [z; DOF6];
+        for b in &bodies {
+            // Body rates on the principal axes per unit joint rate, and their
+            // time derivatives.
+            let mut wb = [[z; DOF6]; 3];
+            let mut wb_dot = [[z; DOF6]; 3];
+            for ((row, row_dot), axis) in wb.iter_mut().zip(wb_dot.iter_mut()).zip(&b.axes) {
+                for &c in b.cols {
+                    let x = dot(axis, &b.jw[c]);
+                    row[c] = x.re;
+                    row_dot[c] = x.dt;
+                }
+            }
+            let (mut v, mut acc, mut omega) = ([z; 3], [z; 3], [z; 3]);
+            let (mut omega_b, mut omega_b_dot) = ([z; 3], [z; 3]);
+            for &c in b.cols {
+                let w = qd[c];
+                v = add(v, scale(w, value(&b.jv[c])));
+                acc = add(acc, scale(w, rate(&b.jv[c])));
+                omega = add(omega, scale(w, value(&b.jw[c])));
+                omega_b = add(omega_b, scale(w, [wb[0][c], wb[1][c], wb[2][c]]));
+                omega_b_dot = add(
+                    omega_b_dot,
+                    scale(w, [wb_dot[0][c], wb_dot[1][c], wb_dot[2][c]]),
+                );
+            }
+            // Ω × v with Ω = q̇1 e_z.
+            acc = add(acc, [-(qd[0] * v[1]), qd[0] * v[0], z]);
+            let mut momentum = [z; 3];
+            for ((&moment, rate), axis) in b.inertia.iter().zip(omega_b).zip(&b.axes) {
+                momentum = add(momentum, scale(T::splat(moment) * rate, value(axis)));
+            }
+            let gyro = cross(&omega, &momentum);
+            let m = T::splat(b.kinetic_mass);
+            let weight = T::splat(self.params.g * b.mass);
+            for (n, &i) in b.cols.iter().enumerate() {
+                let jvi = value(&b.jv[i]);
+                let mut s = weight * jvi[2] + dot(&value(&b.jw[i]), &gyro);
+                if b.kinetic_mass != 0.0 {
+                    s = s + m * dot(&jvi, &acc);
+                }
+                for ((&moment, rate), row) in b.inertia.iter().zip(omega_b_dot).zip(&wb) {
+                    s = s + T::splat(moment) * rate * row[i];
+                }
+                h[i] = h[i] + s;
+                for &j in &b.cols[n..] {
+                    let mut s = d[i][j];
+                    if b.kinetic_mass != 0.0 {
+                        s = s + m * dot(&jvi, &value(&b.jv[j]));
+                    }
+                    for (&moment, row) in b.inertia.iter().zip(&wb) {
+                        s = s + T::splat(moment) * row[i] * row[j];
+                    }
+                    d[i][j] = s;
+                }
+            }
+        }
+        Self::mirror(&mut d);
+        Terms { d, h }
+    }
+}
+
+/// The values of a vector of tangents.
+#[inline(always)]
+fn value<T: Copy>(v: &V3<Tangent<T>>) -> V3<T> {
+    [v[0].re, v[1].re, v[2].re]
+}
+
+/// The rates of a vector of tangents.
+#[inline(always)]
+fn rate<T: Copy>(v: &V3<Tangent<T>>) -> V3<T> {
+    [v[0].dt, v[1].dt, v[2].dt]
 }
 
 /// `C_ij = ½ Σ_k (∂_k D_ij + ∂_j D_ik − ∂_i D_jk) q̇_k`.

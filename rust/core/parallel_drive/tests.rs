@@ -11,9 +11,9 @@ use super::*;
 use crate::core::error::Error;
 
 /// A small deterministic generator (SplitMix64), uniform in `[lo, hi)`.
-struct Rng(u64);
+pub(super) struct Rng(pub(super) u64);
 impl Rng {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(super) fn next(&mut self, lo: f64, hi: f64) -> f64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -31,12 +31,12 @@ impl Rng {
             self.next(0.2, 0.9),
         ]
     }
-    fn angles<const N: usize>(&mut self) -> [f64; N] {
+    pub(super) fn angles<const N: usize>(&mut self) -> [f64; N] {
         [0.0; N].map(|_| self.next(-3.2, 3.2))
     }
 }
 
-fn random_arm3(rng: &mut Rng) -> Arm3 {
+pub(super) fn random_arm3(rng: &mut Rng) -> Arm3 {
     let mut table = [[0.0; 6]; 4];
     for row in table.iter_mut() {
         *row = rng.link();
@@ -45,7 +45,7 @@ fn random_arm3(rng: &mut Rng) -> Arm3 {
     Arm3::new(Params::new(table, rng.next(0.5, 3.0), STANDARD_GRAVITY).unwrap())
 }
 
-fn random_six(rng: &mut Rng) -> SixAxisArm {
+pub(super) fn random_six(rng: &mut Rng) -> SixAxisArm {
     let mut table = [[0.0; 6]; 7];
     for row in table.iter_mut() {
         *row = rng.link();

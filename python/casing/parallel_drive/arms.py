@@ -1,29 +1,6 @@
-"""Dynamics of the parallel-drive arm and its linearising design (docs/parallel_drive.md).
+"""The two arms: link parameters, vectorised dynamics and the design conditions.
 
-Two arms, both computed in the Rust core from their link kinematics:
-
-- :class:`ParallelDriveArm`, the 3-DOF arm of the paper's Fig. 1: joint 1
-  turns about the vertical, links 2 and 3 pivot at the shoulder O and are
-  driven independently, link 4 is parallel to link 2 (hinged at P, the end
-  of link 3) and link 5 parallel to link 3 (hinged at Q, the end of link 2).
-- :class:`SixAxisArm`, the paper's Fig. 4: the same plus wrist links 6, 7
-  and 8 (see ``docs/parallel_drive.md`` for the wrist's convention).
-
-Joint angles follow docs/parallel_drive.md: in the arm plane, with coordinates
-(radial, height), ``u2 = (sin q2, cos q2)`` and ``u3 = (cos q3, sin q3)``.
-The paper's θ3 is ``π − q3``; that one substitution turns its energies
-(6), (7), (A1), (A2) into this convention, and flips the sign of the terms
-odd in θ3 (its ``S_{2−3}`` becomes ``−sin(q2 + q3)``).
-
-Every dynamics method is vectorised: joint arrays have shape ``(..., n)``
-with n = 3 or 6 and results keep the leading shape. SI units throughout.
-
-References
-----------
-C. T. Choi, B. R. Lee and K. W. Jeong, "A Design of Linearized and
-Simplified Arm Dynamics for the Manipulator with a Parallel Drive
-Mechanism", Trans. KSME, 1989; docs/parallel_drive.md lists the corrections
-to its printed equations.
+See :mod:`casing.parallel_drive` for the conventions.
 """
 
 from __future__ import annotations
@@ -39,6 +16,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real
+from casing.parallel_drive import motion
+from casing.parallel_drive.motion import Controller, ForwardDynamics, Simulation
 
 #: Standard gravity (m/s²), the default ``g``.
 STANDARD_GRAVITY: float = _casing.STANDARD_GRAVITY
@@ -272,6 +251,181 @@ class _Arm:
         """The constant joint inertias of the linearised arm (kg·m²), shape ``(n,)``."""
         return np.array(_casing.arm_linearized_inertias(*self._native()))
 
+    def physical_violations(self) -> dict[str, float]:
+        """The rigid-body triangle inequalities the links break, and by how much.
+
+        About its centre of mass a rigid body's principal moments obey
+        ``I_a <= I_t1 + I_t2``, ``I_t1 <= I_a + I_t2`` and
+        ``I_t2 <= I_a + I_t1`` (which make them non-negative too). Links 2
+        and 3 are checked on their moments about O moved to the centre of
+        mass (``I_t1 − m ρ²``, ``I_t2 − m ρ²``).
+
+        Returns
+        -------
+        dict
+            ``{"link 4: I_a <= I_t1 + I_t2": 1.45, ...}``: each broken
+            inequality and its excess (left − right, kg·m², positive); empty
+            for a realisable arm.
+        """
+        return {
+            f"link {link}: {inequality}": amount
+            for link, inequality, amount in _casing.arm_physical_violations(*self._native())
+        }
+
+    def forward_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, threads: int | None = None
+    ) -> ForwardDynamics:
+        """Joint accelerations ``q̈ = D(q)⁻¹ (τ − C(q, q̇) q̇ − ∂P/∂q)`` (rad/s²).
+
+        Solved by an LDLᵀ (Cholesky) factorisation of D, never by inverting
+        it; where D is not positive definite the accelerations are NaN and
+        ``singular`` is set.
+
+        Parameters
+        ----------
+        q, qd, tau : array_like, shape (..., n)
+            Joint angles (rad), rates (rad/s) and torques (N·m), broadcast
+            together.
+        threads : int, optional
+
+        Returns
+        -------
+        ForwardDynamics
+            ``qdd`` of shape ``(..., n)`` and ``singular`` of shape ``(...)``.
+
+        Raises
+        ------
+        ValueError
+            For a wrong last axis, arrays that do not broadcast, or a
+            non-finite value (the message names the array and the index).
+        """
+        q_, qd_, tau_ = _broadcast(q=q, qd=qd, tau=tau)
+        qdd = _casing.arm_dynamics(
+            *self._native(), "forward_dynamics", q_, qd_, tau_, threads=threads
+        )
+        return motion.forward_dynamics(qdd)
+
+    def pd_gains(self, omega: ArrayLike, zeta: ArrayLike = 1.0) -> tuple[_F64, _F64]:
+        """Joint gains for a natural frequency and damping ratio, from the constant inertias.
+
+        With the constant inertias J (:meth:`linearized_inertias`),
+        ``kp = J ω²`` and ``kd = 2 ζ ω J``: every controller of
+        :meth:`simulate` then aims at ``ë + 2 ζ ω ė + ω² e = 0`` on each
+        joint, which computed torque achieves exactly and PD plus
+        feedforward achieves on a linearised arm.
+
+        Parameters
+        ----------
+        omega : float or array_like, shape (n,)
+            Natural frequency (rad/s), positive.
+        zeta : float or array_like, shape (n,), optional
+            Damping ratio, non-negative (default 1: critical damping).
+
+        Returns
+        -------
+        kp, kd : ndarray, shape (n,)
+            N·m/rad and N·m·s/rad.
+
+        Raises
+        ------
+        ValueError
+            For a non-positive ``omega``, a negative ``zeta``, or a constant
+            inertia that is not positive.
+        """
+        return motion.pd_gains(self, omega, zeta)
+
+    def simulate(
+        self,
+        t: ArrayLike,
+        q_desired: ArrayLike,
+        qd_desired: ArrayLike,
+        qdd_desired: ArrayLike,
+        *,
+        kp: ArrayLike,
+        kd: ArrayLike,
+        controller: Controller = "pd+ff",
+        q0: ArrayLike | None = None,
+        qd0: ArrayLike | None = None,
+        dt: float | None = None,
+        tau_max: ArrayLike | None = None,
+        threads: int | None = None,
+    ) -> Simulation:
+        """Simulates the arm tracking desired trajectories under a joint controller.
+
+        Fixed-step RK4 of ``q̈ = D(q)⁻¹ (τ − C(q, q̇) q̇ − ∂P/∂q)``, in the
+        Rust core, in parallel over the trajectories. With ``e = q_d − q``
+        and the constant inertias J (:meth:`linearized_inertias`), the
+        controller's torque is
+
+        - ``"pd"``: ``Kp e + Kd ė`` (independent-joint PD);
+        - ``"pd+ff"``: ``J q̈_d + Kp e + Kd ė`` (PD plus the constant-inertia
+          feedforward the linearised design is for);
+        - ``"computed_torque"``: ``D(q) (q̈_d + J⁻¹(Kp e + Kd ė)) + C q̇ +
+          ∂P/∂q`` (the full model; the gains are scaled by J⁻¹ so that the
+          same gains mean the same nominal error dynamics for every
+          controller, see :meth:`pd_gains`),
+
+        clipped to ``±tau_max`` per joint.
+
+        Parameters
+        ----------
+        t : array_like, shape (T,)
+            Sample times (s), increasing and uniformly spaced (to
+            :data:`~casing.parallel_drive.GRID_RTOL` of the step), T >= 2.
+        q_desired, qd_desired, qdd_desired : array_like, shape (..., T, n)
+            The desired angles (rad), rates (rad/s) and accelerations
+            (rad/s²) at ``t``, broadcast together; the leading axes are the
+            batch of trajectories. Between samples the desired trajectory
+            is their quintic Hermite interpolant (exact for polynomials of
+            degree five or less), which is where RK4's half steps read it.
+        kp, kd : float or array_like, shape (n,)
+            Gains per joint (N·m/rad, N·m·s/rad), non-negative; see
+            :meth:`pd_gains`.
+        controller : {"pd+ff", "pd", "computed_torque"}, optional
+        q0, qd0 : array_like, shape (..., n), optional
+            The initial state (default: the desired one at ``t[0]``),
+            broadcast to the batch.
+        dt : float, optional
+            The RK4 step (s): ``t[1] − t[0]`` (the default) or that divided
+            by a whole number.
+        tau_max : float or array_like, shape (n,), optional
+            Symmetric actuator torque limits (N·m), positive (``inf``: none;
+            the default).
+        threads : int, optional
+
+        Returns
+        -------
+        Simulation
+            ``q``, ``qd``, ``tau``, ``error`` and ``saturated`` at the sample
+            times (shape ``(..., T, n)``), ``failed`` per trajectory,
+            ``max_error`` and ``rms_error`` per joint.
+
+        Raises
+        ------
+        ValueError
+            For shapes that do not fit, a non-finite input (the message
+            names the array and the index), a ``t`` that is not uniform, a
+            ``dt`` that does not divide its step, negative gains,
+            non-positive limits, an unknown controller, or
+            ``"pd+ff"``/``"computed_torque"`` with a constant inertia that
+            is not positive.
+        """
+        return motion.simulate(
+            self,
+            t,
+            q_desired,
+            qd_desired,
+            qdd_desired,
+            kp=kp,
+            kd=kd,
+            controller=controller,
+            q0=q0,
+            qd0=qd0,
+            dt=dt,
+            tau_max=tau_max,
+            threads=threads,
+        )
+
 
 @dataclass(frozen=True, eq=False, init=False)
 class ParallelDriveArm(_Arm):
@@ -337,6 +491,22 @@ class ParallelDriveArm(_Arm):
             Always: links 2, 3 and 4 of the table are not rigid bodies.
         """
         return ParallelDriveArm.from_table(np.array(_casing.TABLE1), I1a=I1a, g=g)
+
+    @classmethod
+    def realisable(cls, I1a: float = TABLE1_I1A, g: float = STANDARD_GRAVITY) -> ParallelDriveArm:
+        """The nearest realisable arm to Table 1 that the paper's conditions linearise.
+
+        Table 1's links 2, 3 and 4 are not rigid bodies. This arm keeps the
+        table's masses and lengths and moves its moments and centres of
+        mass the least (in the weighted least-squares sense of
+        :func:`~casing.parallel_drive.design_arm`, rounded to 1e-4) so that
+        (9), (11), (12), (14), (15) hold and every link obeys the
+        rigid-body triangle inequalities: D is then constant and diagonal,
+        ``τ = diag(linearized_inertias()) q̈`` with no gravity torque.
+        docs/parallel_drive.md lists how far each entry moved (link 2's
+        moment about its joint axis most: from 5.04 to 11.50 kg·m²).
+        """
+        return ParallelDriveArm.from_table(np.array(_casing.TABLE1_REALISABLE), I1a=I1a, g=g)
 
     def design_residuals(self) -> dict[str, float]:
         """Residuals of (9), (11), (12), (14), (15) (``left − right``), by name.

@@ -1,0 +1,230 @@
+"""The arm in motion: forward dynamics and closed-loop simulation (docs/parallel_drive.md).
+
+The methods :meth:`~casing.parallel_drive.ParallelDriveArm.forward_dynamics`,
+:meth:`~casing.parallel_drive.ParallelDriveArm.simulate` and
+:meth:`~casing.parallel_drive.ParallelDriveArm.pd_gains` of both arms are
+implemented here; their results are the frozen dataclasses
+:class:`ForwardDynamics` and :class:`Simulation`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real
+
+_F64 = NDArray[np.float64]
+_Bool = NDArray[np.bool_]
+
+#: The joint controllers of :meth:`~casing.parallel_drive.ParallelDriveArm.simulate`.
+Controller = Literal["pd+ff", "pd", "computed_torque"]
+
+#: Their names, the default first (defined in the Rust core).
+CONTROLLERS: tuple[str, ...] = tuple(_casing.CONTROLLERS)
+
+#: A Cholesky (LDLᵀ) pivot at or below ``PD_RTOL`` times the largest
+#: diagonal entry of D means D is not positive definite.
+PD_RTOL: float = _casing.PD_RTOL
+
+#: Relative tolerance on the uniform spacing of ``t`` and on ``dt``
+#: dividing its step.
+GRID_RTOL: float = _casing.GRID_RTOL
+
+
+class _Arm(Protocol):
+    """What the functions here use of an arm: its public parameters."""
+
+    I1a: float
+    g: float
+    DOF: int
+
+    def table(self) -> _F64: ...
+    def linearized_inertias(self) -> _F64: ...
+
+
+@dataclass(frozen=True, eq=False)
+class ForwardDynamics:
+    """Joint accelerations under given torques.
+
+    Attributes
+    ----------
+    qdd : ndarray, shape (..., n)
+        ``q̈ = D(q)⁻¹ (τ − C(q, q̇) q̇ − ∂P/∂q)`` (rad/s²); NaN where
+        ``singular``.
+    singular : ndarray of bool, shape (...)
+        Where D(q) is not positive definite: an LDLᵀ pivot at or below
+        :data:`PD_RTOL` times D's largest diagonal entry. Only link tables
+        that are not sets of rigid bodies, or that have massless links, do
+        this (D is a sum of positive semidefinite link terms).
+    """
+
+    qdd: _F64
+    singular: _Bool
+
+
+def forward_dynamics(qdd: _F64) -> ForwardDynamics:
+    """The result of the native forward dynamics (NaN rows where singular)."""
+    return ForwardDynamics(qdd, np.isnan(qdd).any(axis=-1))
+
+
+@dataclass(frozen=True, eq=False)
+class Simulation:
+    """A closed-loop simulation of a batch of trajectories.
+
+    Attributes
+    ----------
+    t : ndarray, shape (T,)
+        Sample times (s).
+    q, qd : ndarray, shape (..., T, n)
+        Joint angles (rad) and rates (rad/s) at the sample times; NaN from
+        the first sample of a failed trajectory on.
+    tau : ndarray, shape (..., T, n)
+        The applied torque at the sample times, after the limits (N·m).
+    error : ndarray, shape (..., T, n)
+        The tracking error ``q_desired − q`` (rad).
+    saturated : ndarray of bool, shape (..., T, n)
+        Whether the joint's torque was clipped to its limit at ``t[j]`` or
+        at any RK4 evaluation before ``t[j + 1]``.
+    failed : ndarray of bool, shape (...)
+        Whether D was not positive definite at some evaluation (or the state
+        stopped being finite: an unstable gain or step).
+    controller : str
+        The controller.
+    dt : float
+        The RK4 step (s).
+    """
+
+    t: _F64
+    q: _F64
+    qd: _F64
+    tau: _F64
+    error: _F64
+    saturated: _Bool
+    failed: _Bool
+    controller: str
+    dt: float
+
+    @property
+    def max_error(self) -> _F64:
+        """The largest ``|error|`` over time per joint (rad), shape ``(..., n)``."""
+        out: _F64 = np.abs(self.error).max(axis=-2)
+        return out
+
+    @property
+    def rms_error(self) -> _F64:
+        """The root-mean-square error over the samples per joint (rad), shape ``(..., n)``."""
+        out: _F64 = np.sqrt(np.mean(self.error**2, axis=-2))
+        return out
+
+
+def _per_joint(name: str, value: ArrayLike, n: int) -> _F64:
+    """``value`` as an ``(n,)`` array (a scalar is the same for every joint)."""
+    arr = as_real(name, value)
+    if arr.ndim > 1 or (arr.ndim == 1 and arr.shape != (n,)):
+        raise ValueError(f"{name} must be a scalar or have shape ({n},), got {arr.shape}")
+    return np.ascontiguousarray(np.broadcast_to(arr, (n,)), dtype=np.float64)
+
+
+def _start(name: str, value: ArrayLike | None, default: _F64, shape: tuple[int, ...]) -> _F64:
+    """An initial state broadcast to ``shape`` (``(..., n)``), by default ``default``."""
+    if value is None:
+        return np.ascontiguousarray(default)
+    arr = as_real(name, value)
+    try:
+        return np.ascontiguousarray(np.broadcast_to(arr, shape))
+    except ValueError:
+        raise ValueError(
+            f"{name} has shape {arr.shape}, which does not broadcast to {shape} "
+            "(q_desired's shape without its time axis)"
+        ) from None
+
+
+def simulate(
+    arm: _Arm,
+    t: ArrayLike,
+    q_desired: ArrayLike,
+    qd_desired: ArrayLike,
+    qdd_desired: ArrayLike,
+    *,
+    kp: ArrayLike,
+    kd: ArrayLike,
+    controller: Controller,
+    q0: ArrayLike | None,
+    qd0: ArrayLike | None,
+    dt: float | None,
+    tau_max: ArrayLike | None,
+    threads: int | None,
+) -> Simulation:
+    """:meth:`~casing.parallel_drive.ParallelDriveArm.simulate` of ``arm``."""
+    n = arm.DOF
+    t_ = np.ascontiguousarray(as_real("t", t))
+    desired = {"q_desired": q_desired, "qd_desired": qd_desired, "qdd_desired": qdd_desired}
+    real = [as_real(name, a) for name, a in desired.items()]
+    try:
+        q_d, qd_d, qdd_d = (np.ascontiguousarray(a) for a in np.broadcast_arrays(*real))
+    except ValueError:
+        shapes = ", ".join(f"{k} {a.shape}" for k, a in zip(desired, real, strict=True))
+        raise ValueError(f"q_desired, qd_desired and qdd_desired do not broadcast: {shapes}") from None
+    if q_d.ndim < 2 or q_d.shape[-1] != n:
+        raise ValueError(f"q_desired must have shape (..., T, {n}), got {q_d.shape}")
+    start_shape = q_d.shape[:-2] + (n,)
+    q0_ = _start("q0", q0, q_d[..., 0, :], start_shape)
+    qd0_ = _start("qd0", qd0, qd_d[..., 0, :], start_shape)
+    limits = np.inf if tau_max is None else tau_max
+    if dt is not None and (isinstance(dt, bool) or not isinstance(dt, (int, float, np.number))):
+        raise TypeError(f"dt must be a real number, got {type(dt).__name__}")
+    q, qd, tau, saturated, failed, step = _casing.arm_simulate(
+        arm.table(),
+        arm.I1a,
+        arm.g,
+        controller,
+        t_,
+        q_d,
+        qd_d,
+        qdd_d,
+        q0_,
+        qd0_,
+        _per_joint("kp", kp, n),
+        _per_joint("kd", kd, n),
+        _per_joint("tau_max", limits, n),
+        dt=None if dt is None else float(dt),
+        threads=threads,
+    )
+    return Simulation(
+        t=t_,
+        q=q,
+        qd=qd,
+        tau=tau,
+        error=q_d - q,
+        saturated=saturated,
+        failed=failed,
+        controller=controller,
+        dt=step,
+    )
+
+
+def pd_gains(arm: _Arm, omega: ArrayLike, zeta: ArrayLike = 1.0) -> tuple[_F64, _F64]:
+    """:meth:`~casing.parallel_drive.ParallelDriveArm.pd_gains` of ``arm``."""
+    n = arm.DOF
+    w = _per_joint("omega", omega, n)
+    z = _per_joint("zeta", zeta, n)
+    for name, x, ok in (("omega", w, w > 0), ("zeta", z, z >= 0)):
+        bad = np.flatnonzero(~(ok & np.isfinite(x)))
+        if bad.size:
+            what = "a positive" if name == "omega" else "a non-negative"
+            k = int(bad[0])
+            raise ValueError(f"{name}[{k}] is {x[k]}; it must be {what} finite number")
+    inertia = arm.linearized_inertias()
+    bad = np.flatnonzero(~(inertia > 0))
+    if bad.size:
+        k = int(bad[0])
+        raise ValueError(
+            f"the constant inertia of joint {k + 1} (linearized_inertias) is {inertia[k]}; "
+            "gains from a natural frequency need positive inertias"
+        )
+    return inertia * w**2, 2.0 * z * w * inertia

@@ -1,0 +1,247 @@
+//! The RK4 kernel of [`super::simulate`]: a chunk of trajectories, stepped
+//! [`LANES`] at a time side by side in SIMD lanes ([`Block`]) and the rest
+//! one at a time, with the same IEEE operations either way, so a
+//! trajectory's result does not depend on its block, chunk or thread.
+
+use super::batch::{Evaluate, Model};
+use super::hermite::{Hermite, Sample};
+use super::simulate::{Control, Grid, Outputs, Trajectories};
+use super::wide::{Block, Wide, LANES};
+use crate::core::batch::rows::Rows;
+use crate::core::numerics::dispatch::Kernel;
+use crate::core::numerics::real::{Mask, Pack};
+
+/// What every block of one simulation shares.
+pub struct Sim<'a, const N: usize, M> {
+    /// The arm.
+    pub model: &'a M,
+    /// The controller.
+    pub control: &'a Control<N>,
+    /// The time grid.
+    pub grid: &'a Grid,
+    /// The desired trajectories and initial states.
+    pub inputs: &'a Trajectories<'a, N>,
+    /// Interpolation weights at `i / (2 k)` of a sample interval, `i =
+    /// 0..=2k` (`k` substeps), from [`weights`].
+    pub weights: &'a [Hermite],
+}
+
+/// Most substeps whose interpolation weights are kept; beyond, they are
+/// computed as needed.
+const KEEP_WEIGHTS: usize = 256;
+
+/// The interpolation weights [`Sim`] keeps for `grid` (none for more than
+/// [`KEEP_WEIGHTS`] substeps).
+pub fn weights(grid: &Grid) -> Vec<Hermite> {
+    let k = grid.substeps;
+    if k > KEEP_WEIGHTS {
+        return Vec::new();
+    }
+    (0..=2 * k)
+        .map(|i| Hermite::at(i as f64 / (2 * k) as f64, grid.step))
+        .collect()
+}
+
+/// One chunk of trajectories, `first..`, into `out`; run by the dispatch.
+pub struct Chunk<'a, const N: usize, M> {
+    /// The simulation.
+    pub sim: Sim<'a, N, M>,
+    /// Its first trajectory.
+    pub first: usize,
+    /// Its outputs.
+    pub out: Outputs<'a>,
+}
+
+impl<const N: usize, M: Model<N>> Kernel for Chunk<'_, N, M> {
+    type Output = ();
+    #[inline(always)]
+    fn run<P: Pack>(self) {
+        let Chunk { sim, first, out } = self;
+        let n = out.rows();
+        let full = n / LANES * LANES;
+        let (mut blocks, mut rest) = out.split_at_row(full);
+        for start in (0..full).step_by(LANES) {
+            let (block, tail) = blocks.split_at_row(LANES);
+            blocks = tail;
+            sim.block::<Block>(first + start, block);
+        }
+        for k in full..n {
+            let (one, tail) = rest.split_at_row(1);
+            rest = tail;
+            sim.one(first + k, one);
+        }
+    }
+}
+
+/// `x + s y`, joint by joint.
+#[inline(always)]
+fn along<const N: usize, T: Wide>(x: &[T; N], s: T, y: &[T; N]) -> [T; N] {
+    let mut out = *x;
+    for (o, &y) in out.iter_mut().zip(y) {
+        *o = *o + s * y;
+    }
+    out
+}
+
+/// What an RK4 stage reports besides the acceleration: failed lanes and
+/// clipped joints, accumulated over the stages.
+struct Flags<const N: usize, T: Wide> {
+    failed: T::Mask,
+    clipped: [T::Mask; N],
+}
+
+impl<const N: usize, M: Model<N>> Sim<'_, N, M> {
+    /// Desired sample `j` of trajectories `first..first + T::WIDTH`.
+    #[inline(always)]
+    fn sample<T: Wide>(&self, first: usize, j: usize) -> Sample<N, T> {
+        let mut out = Sample::<N, T>::zero();
+        for l in 0..T::WIDTH {
+            let r = (first + l) * self.grid.samples + j;
+            let inputs = self.inputs;
+            for i in 0..N {
+                out.q[i].set_lane(l, inputs.q[r][i]);
+                out.v[i].set_lane(l, inputs.qd[r][i]);
+                out.a[i].set_lane(l, inputs.qdd[r][i]);
+            }
+        }
+        out
+    }
+
+    /// The desired values at `i / (2 k)` of the interval from `start` to `end`.
+    #[inline(always)]
+    fn interpolate<T: Wide>(
+        &self,
+        i: usize,
+        start: &Sample<N, T>,
+        end: &Sample<N, T>,
+    ) -> Sample<N, T> {
+        match self.weights.get(i) {
+            Some(w) => w.apply(start, end),
+            None => {
+                let s = i as f64 / (2 * self.grid.substeps) as f64;
+                Hermite::at(s, self.grid.step).apply(start, end)
+            }
+        }
+    }
+
+    /// One RK4 stage at state `(q, v)` tracking `r`: the acceleration and
+    /// the clipped torque (NaN in failed lanes).
+    #[inline(always)]
+    fn stage<T: Evaluate<N>>(
+        &self,
+        q: &[T; N],
+        v: &[T; N],
+        r: &Sample<N, T>,
+        flags: &mut Flags<N, T>,
+    ) -> ([T; N], [T; N]) {
+        let terms = T::terms(self.model, q, v);
+        let (mut tau, clipped) = self.control.torque(&terms, q, v, r);
+        let (mut acc, ok) = terms.acceleration(&tau);
+        flags.failed = flags.failed | !ok;
+        let nan = T::splat(f64::NAN);
+        for ((a, t), (all, c)) in acc
+            .iter_mut()
+            .zip(tau.iter_mut())
+            .zip(flags.clipped.iter_mut().zip(clipped))
+        {
+            *a = T::select(flags.failed, nan, *a);
+            *t = T::select(flags.failed, nan, *t);
+            *all = *all | (c & !flags.failed);
+        }
+        (acc, tau)
+    }
+
+    /// [`Self::block`] of one trajectory, compiled once (outside the
+    /// instruction-set paths of the dispatch: the few trajectories left
+    /// over from whole blocks do not need them).
+    #[inline(never)]
+    fn one(&self, first: usize, out: Outputs<'_>) {
+        self.block::<f64>(first, out);
+    }
+
+    /// Simulates trajectories `first..first + T::WIDTH` into `out`.
+    #[inline(always)]
+    fn block<T: Evaluate<N>>(&self, first: usize, mut out: Outputs<'_>) {
+        let grid = self.grid;
+        let (samples, k) = (grid.samples, grid.substeps);
+        let dt = T::splat(grid.dt());
+        let half = T::splat(0.5 * grid.dt());
+        let sixth = T::splat(grid.dt() / 6.0);
+        let two = T::splat(2.0);
+        let mut q = [T::splat(0.0); N];
+        let mut v = [T::splat(0.0); N];
+        for l in 0..T::WIDTH {
+            for i in 0..N {
+                q[i].set_lane(l, self.inputs.q0[first + l][i]);
+                v[i].set_lane(l, self.inputs.qd0[first + l][i]);
+            }
+        }
+        let no = <T::Mask as Mask>::splat(false);
+        let mut flags = Flags {
+            failed: no,
+            clipped: [no; N],
+        };
+        let mut end = self.sample::<T>(first, 0);
+        for j in 0..samples {
+            let start = end;
+            flags.clipped = [no; N];
+            let (mut a1, tau) = self.stage(&q, &v, &start, &mut flags);
+            write(&mut out, j, [&q, &v, &tau], flags.failed);
+            if j + 1 < samples {
+                end = self.sample::<T>(first, j + 1);
+                let mut from = start;
+                for m in 0..k {
+                    if m > 0 {
+                        a1 = self.stage(&q, &v, &from, &mut flags).0;
+                    }
+                    let mid = self.interpolate(2 * m + 1, &start, &end);
+                    let to = if m + 1 == k {
+                        end
+                    } else {
+                        self.interpolate(2 * m + 2, &start, &end)
+                    };
+                    let (q2, v2) = (along(&q, half, &v), along(&v, half, &a1));
+                    let (a2, _) = self.stage(&q2, &v2, &mid, &mut flags);
+                    let (q3, v3) = (along(&q, half, &v2), along(&v, half, &a2));
+                    let (a3, _) = self.stage(&q3, &v3, &mid, &mut flags);
+                    let (q4, v4) = (along(&q, dt, &v3), along(&v, dt, &a3));
+                    let (a4, _) = self.stage(&q4, &v4, &to, &mut flags);
+                    for i in 0..N {
+                        q[i] = q[i] + sixth * (v[i] + two * v2[i] + two * v3[i] + v4[i]);
+                        v[i] = v[i] + sixth * (a1[i] + two * a2[i] + two * a3[i] + a4[i]);
+                    }
+                    from = to;
+                }
+            }
+            for l in 0..T::WIDTH {
+                let at = l * out.per_trajectory + j * N;
+                for (i, c) in flags.clipped.iter().enumerate() {
+                    out.saturated[at + i] = T::mask_lane(*c, l);
+                }
+            }
+        }
+        for (l, f) in out.failed.iter_mut().enumerate() {
+            *f = T::mask_lane(flags.failed, l);
+        }
+    }
+}
+
+/// Writes the state and the torque `[q, v, tau]` of sample `j` (the state
+/// NaN in failed lanes).
+#[inline(always)]
+fn write<const N: usize, T: Wide>(
+    out: &mut Outputs<'_>,
+    j: usize,
+    [q, v, tau]: [&[T; N]; 3],
+    failed: T::Mask,
+) {
+    for l in 0..T::WIDTH {
+        let at = l * out.per_trajectory + j * N;
+        let nan = T::mask_lane(failed, l);
+        for i in 0..N {
+            out.q[at + i] = if nan { f64::NAN } else { q[i].lane(l) };
+            out.qd[at + i] = if nan { f64::NAN } else { v[i].lane(l) };
+            out.tau[at + i] = tau[i].lane(l);
+        }
+    }
+}
