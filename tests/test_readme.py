@@ -6,8 +6,6 @@ import re
 import warnings
 from pathlib import Path
 
-import casing
-
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 
@@ -29,8 +27,8 @@ def test_python_examples_run():
     examples = blocks("python")
     assert len(examples) >= 2
     for example in examples:
-        # Table 1's links are not physical rigid bodies; casing says so with a
-        # NonPhysicalInertiaWarning, which the example may show (not under test here).
+        # Every warning is an error under pytest's settings: the examples
+        # (the arm's uses its realisable design) must run without one.
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", casing.parallel_drive.NonPhysicalInertiaWarning)
+            warnings.simplefilter("error")
             exec(compile(example, "README.md", "exec"), {})

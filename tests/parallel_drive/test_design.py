@@ -94,7 +94,9 @@ def test_six_axis_designs_satisfy_19_to_28_and_the_axisymmetric_wrist() -> None:
     q = np.random.default_rng(1).uniform(-np.pi, np.pi, (50, 6))
     lin = motion_ref.linearized_inertias(d.table, i1a)
     dm = ref.mass_matrix(d.table, i1a, q)
-    np.testing.assert_allclose(np.diagonal(dm, axis1=1, axis2=2), np.broadcast_to(lin, (50, 6)), atol=1e-11)
+    np.testing.assert_allclose(
+        np.diagonal(dm, axis1=1, axis2=2), np.broadcast_to(lin, (50, 6)), atol=1e-11
+    )
     assert np.abs(ref.gravity(d.table, arm.g, q)).max() < 1e-10
 
 
@@ -115,23 +117,34 @@ def test_the_optimum_beats_a_dense_sweep_of_a_small_problem() -> None:
     d = design_arm(arm, keep=held)
     assert d.success, d.message
     np.testing.assert_allclose(np.delete(d.table, 2, axis=0), np.delete(start, 2, axis=0))
-    # The sweep.
+    # The sweeps, of the cost the same weights define, over the feasible set.
     c = motion_ref.residuals(start)[1] + start[2, 0] - start[2, 2]  # eq11 = c − (I4a − I4t2)
-    t1, t2 = np.meshgrid(np.linspace(0.0, 2.0, 601), np.linspace(0.0, 2.0, 601))
-    ia = c + t2
     scale = d.scale[2, :3]
-    cost = (
-        ((ia - 2.45) / scale[0]) ** 2
-        + ((t1 - 0.61) / scale[1]) ** 2
-        + ((t2 - 0.39) / scale[2]) ** 2
-    )
-    feasible = (ia <= t1 + t2) & (t1 <= ia + t2) & (t2 <= ia + t1) & (ia >= 0)
-    best = cost[feasible].min()
-    assert d.cost <= best + 1e-12
+
+    def cost_and_feasible(t1: np.ndarray, t2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ia = c + t2
+        cost = (
+            ((ia - 2.45) / scale[0]) ** 2
+            + ((t1 - 0.61) / scale[1]) ** 2
+            + ((t2 - 0.39) / scale[2]) ** 2
+        )
+        feasible = (ia <= t1 + t2) & (t1 <= ia + t2) & (t2 <= ia + t1) & (ia >= 0)
+        return cost, feasible
+
+    t1, t2 = np.meshgrid(np.linspace(0.0, 2.0, 601), np.linspace(0.0, 2.0, 601))
+    cost, feasible = cost_and_feasible(t1, t2)
+    assert d.cost <= cost[feasible].min() + 1e-12
     k = np.unravel_index(np.where(feasible, cost, np.inf).argmin(), cost.shape)
     spacing = 2.0 / 600
     assert abs(d.table[2, 1] - t1[k]) <= 2 * spacing and abs(d.table[2, 2] - t2[k]) <= 2 * spacing
-    assert d.cost >= best - 1e-3  # the sweep's resolution: cost changes ~1e-3 per grid step
+    # And a fine sweep around the optimum (±0.01 kg*m^2, 401 × 401) finds
+    # nothing feasible that is cheaper.
+    t1, t2 = np.meshgrid(
+        d.table[2, 1] + np.linspace(-0.01, 0.01, 401), d.table[2, 2] + np.linspace(-0.01, 0.01, 401)
+    )
+    cost, feasible = cost_and_feasible(t1, t2)
+    assert feasible.any() and d.cost <= cost[feasible].min() + 1e-12
+    assert d.table[2, 0] == pytest.approx(c + d.table[2, 2], abs=1e-14)
 
 
 def test_bounds_and_weights_are_respected() -> None:

@@ -71,9 +71,7 @@ def test_forward_dynamics_inverts_inverse_dynamics_and_matches_the_reference(
     np.testing.assert_allclose(fd.qdd, qdd, rtol=0, atol=1e-9 * np.abs(qdd).max())
     # Against the reference: q̈ = D⁻¹(τ − C q̇ − g) from its own D, C, g.
     d = ref.mass_matrix(table, i1a, q)
-    h = np.einsum("sij,sj->si", ref.coriolis(table, i1a, q, qd), qd) + ref.gravity(
-        table, arm.g, q
-    )
+    h = np.einsum("sij,sj->si", ref.coriolis(table, i1a, q, qd), qd) + ref.gravity(table, arm.g, q)
     want = np.linalg.solve(d, (tau - h)[..., None])[..., 0]
     np.testing.assert_allclose(fd.qdd, want, rtol=0, atol=1e-9 * np.abs(want).max())
 

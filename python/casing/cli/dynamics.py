@@ -30,8 +30,8 @@ from casing.cli.usage import UsageError
 from casing.parallel_drive import (
     CONTROLLERS,
     RESIDUAL_UNITS,
-    Controller,
     TABLE1_I1A,
+    Controller,
     NonPhysicalInertiaWarning,
     ParallelDriveArm,
     Simulation,
@@ -51,6 +51,9 @@ DURATION = 2.0
 
 #: Sampling step (s) of the trajectories, and the RK4 step.
 STEP = 1e-3
+
+#: Errors below this (deg) are drawn at it on the tracking plot's log scale.
+FLOOR_DEG = 1e-12
 
 #: Default natural frequency (rad/s) and damping ratio of the joint loops.
 OMEGA = 20.0
@@ -207,13 +210,13 @@ def tracking(
 
 def _tracking_table(runs: dict[tuple[str, str], Simulation]) -> list[str]:
     lines = [
-        f"  {'arm':<12} {'controller':<16} {'max |error| (deg)':>26}   {'RMS error (deg)':>26}",
-        f"  {'':<12} {'':<16} {'q1':>8} {'q2':>8} {'q3':>8}   {'q1':>8} {'q2':>8} {'q3':>8}",
+        f"  {'arm':<12} {'controller':<16} {'max |error| (deg)':>29}   {'RMS error (deg)':>29}",
+        f"  {'':<12} {'':<16} {'q1':>9} {'q2':>9} {'q3':>9}   {'q1':>9} {'q2':>9} {'q3':>9}",
     ]
     for (arm, controller), run in runs.items():
         worst = np.degrees(run.max_error)
         rms = np.degrees(run.rms_error)
-        cells = " ".join(f"{x:8.4f}" for x in worst) + "   " + " ".join(f"{x:8.4f}" for x in rms)
+        cells = " ".join(f"{x:9.3g}" for x in worst) + "   " + " ".join(f"{x:9.3g}" for x in rms)
         note = "  (failed)" if run.failed else ""
         lines.append(f"  {arm:<12} {controller:<16} {cells}{note}")
     return lines
@@ -284,14 +287,16 @@ def _plot_tracking(
     for (arm, controller), run in runs.items():
         col = controllers.index(controller)
         for k in range(3):
-            axes[k, col].plot(run.t, np.degrees(run.error[:, k]), label=arm)
+            # |e| on a log scale: the arms' errors differ by orders of magnitude.
+            error = np.maximum(np.abs(np.degrees(run.error[:, k])), FLOOR_DEG)
+            axes[k, col].semilogy(run.t, error, label=arm)
     for col, controller in enumerate(controllers):
         axes[0, col].set_title(controller)
         axes[-1, col].set_xlabel("t (s)")
         for k in range(3):
             axes[k, col].grid(True, alpha=0.3)
     for k in range(3):
-        axes[k, 0].set_ylabel(f"e{k + 1} = q{k + 1},d - q{k + 1} (deg)")
+        axes[k, 0].set_ylabel(f"|q{k + 1},d - q{k + 1}| (deg)")
     axes[0, 0].legend(loc="upper right", fontsize="small")
     fig.suptitle(f"Tracking error along the {title} trajectory")
     fig.tight_layout()

@@ -6,7 +6,7 @@ linearise and whose links are rigid bodies (docs/parallel_drive.md).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
 
@@ -107,6 +107,10 @@ class _Problem:
         self.steps = _STEP * scale[free]
         self._at: _F64 | None = None
         self._values: tuple[_F64, _F64, _F64, _F64] | None = None
+        #: Which residuals and margins the free entries move (at the last
+        #: point evaluated); the others are constants that must already hold.
+        self.moving: NDArray[np.bool_] = np.ones(0, dtype=bool)
+        self.moving_margins: NDArray[np.bool_] = np.ones(0, dtype=bool)
 
     def table(self, x: _F64) -> _F64:
         t = self.initial.copy()
@@ -123,6 +127,8 @@ class _Problem:
         points[1 : n + 1] += np.diag(self.steps)
         points[n + 1 :] -= np.diag(self.steps)
         res, mar = _constraints(np.stack([self.table(p) for p in points]))
+        self.moving = (res[1:] != res[0]).reshape(2, n, -1).any(axis=(0, 1))
+        self.moving_margins = (mar[1:] != mar[0]).reshape(2, n, -1).any(axis=(0, 1))
         two_h = 2 * self.steps
         jr = ((res[1 : n + 1] - res[n + 1 :]) / two_h[:, None]).T
         jm = ((mar[1 : n + 1] - mar[n + 1 :]) / two_h[:, None]).T
@@ -257,9 +263,7 @@ def design_arm(
     try:
         from scipy.optimize import minimize  # type: ignore[import-untyped]
     except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError(
-            "design_arm needs SciPy: pip install 'casing[design]'"
-        ) from exc
+        raise ImportError("design_arm needs SciPy: pip install 'casing[design]'") from exc
     initial = arm.table()
     held = _held(keep, initial.shape)
     margin = float(margin)
@@ -282,12 +286,28 @@ def design_arm(
         d = x - initial[free]
         return float(np.sum(inv * d * d)), 2 * inv * d
 
+    def scaled(norm: float) -> Callable[[_F64], tuple[float, _F64]]:
+        def f(x: _F64) -> tuple[float, _F64]:
+            value, gradient = cost(x)
+            return value / norm, gradient / norm
+
+        return f
+
+    # Only the conditions that the free entries move go to SLSQP (it refuses
+    # more equalities than variables, and a constant inequality that misses
+    # by a rounding error stalls it); the rest must already hold.
+    problem.evaluate(x0)
+    moving, moving_margins = problem.moving.copy(), problem.moving_margins.copy()
     constraints: list[dict[str, Any]] = [
-        {"type": "eq", "fun": lambda x: problem.evaluate(x)[0], "jac": lambda x: problem.evaluate(x)[2]},
+        {
+            "type": "eq",
+            "fun": lambda x: problem.evaluate(x)[0][moving],
+            "jac": lambda x: problem.evaluate(x)[2][moving],
+        },
         {
             "type": "ineq",
-            "fun": lambda x: problem.evaluate(x)[1] - margin,
-            "jac": lambda x: problem.evaluate(x)[3],
+            "fun": lambda x: problem.evaluate(x)[1][moving_margins] - margin,
+            "jac": lambda x: problem.evaluate(x)[3][moving_margins],
         },
     ]
     # SLSQP's tolerance is absolute on the cost. A design far from the
@@ -298,7 +318,7 @@ def design_arm(
     norm = 1.0
     for _ in range(_RESTARTS + 1):
         result = minimize(
-            lambda x, n=norm: tuple(v / n for v in cost(x)),
+            scaled(norm),
             x0,
             jac=True,
             method="SLSQP",
@@ -311,7 +331,9 @@ def design_arm(
             break
         x0 = np.clip(result.x, lower[free], upper[free])
         norm = max(norm, cost(x0)[0])
-    x = _polish(problem, np.clip(result.x, lower[free], upper[free]), lower[free], upper[free], margin)
+    x = _polish(
+        problem, np.clip(result.x, lower[free], upper[free]), lower[free], upper[free], margin
+    )
     table = problem.table(x)
     designed = arm.from_table(table, I1a=arm.I1a, g=arm.g)
     residuals = designed.design_residuals()
@@ -342,9 +364,7 @@ def design_arm(
     )
 
 
-def _polish(
-    problem: _Problem, x: _F64, lower: _F64, upper: _F64, margin: float
-) -> _F64:
+def _polish(problem: _Problem, x: _F64, lower: _F64, upper: _F64, margin: float) -> _F64:
     """Least-norm Gauss–Newton steps that drive the equality residuals, and
     the triangle margins that are active (within 1e-9 of ``margin``), to
     rounding, moving only the entries that are not at a bound."""

@@ -10,7 +10,7 @@ implemented here; their results are the frozen dataclasses
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import ClassVar, Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -39,9 +39,12 @@ GRID_RTOL: float = _casing.GRID_RTOL
 class _Arm(Protocol):
     """What the functions here use of an arm: its public parameters."""
 
-    I1a: float
-    g: float
-    DOF: int
+    DOF: ClassVar[int]
+
+    @property
+    def I1a(self) -> float: ...
+    @property
+    def g(self) -> float: ...
 
     def table(self) -> _F64: ...
     def linearized_inertias(self) -> _F64: ...
@@ -69,7 +72,7 @@ class ForwardDynamics:
 
 def forward_dynamics(qdd: _F64) -> ForwardDynamics:
     """The result of the native forward dynamics (NaN rows where singular)."""
-    return ForwardDynamics(qdd, np.isnan(qdd).any(axis=-1))
+    return ForwardDynamics(qdd, np.asarray(np.isnan(qdd).any(axis=-1), dtype=np.bool_))
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,7 +172,9 @@ def simulate(
         q_d, qd_d, qdd_d = (np.ascontiguousarray(a) for a in np.broadcast_arrays(*real))
     except ValueError:
         shapes = ", ".join(f"{k} {a.shape}" for k, a in zip(desired, real, strict=True))
-        raise ValueError(f"q_desired, qd_desired and qdd_desired do not broadcast: {shapes}") from None
+        raise ValueError(
+            f"q_desired, qd_desired and qdd_desired do not broadcast: {shapes}"
+        ) from None
     if q_d.ndim < 2 or q_d.shape[-1] != n:
         raise ValueError(f"q_desired must have shape (..., T, {n}), got {q_d.shape}")
     start_shape = q_d.shape[:-2] + (n,)

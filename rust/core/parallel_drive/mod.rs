@@ -19,6 +19,7 @@
 
 pub mod arm3;
 pub mod batch;
+pub mod control;
 pub mod design;
 pub mod forward;
 pub mod hermite;
@@ -26,6 +27,7 @@ pub mod params;
 pub mod rk4;
 pub mod simulate;
 pub mod six_axis;
+pub mod trajectories;
 pub mod wide;
 
 pub use arm3::Arm3;

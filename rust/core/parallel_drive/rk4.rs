@@ -4,8 +4,9 @@
 //! trajectory's result does not depend on its block, chunk or thread.
 
 use super::batch::{Evaluate, Model};
+use super::control::Control;
 use super::hermite::{Hermite, Sample};
-use super::simulate::{Control, Grid, Outputs, Trajectories};
+use super::trajectories::{Grid, Outputs, Trajectories};
 use super::wide::{Block, Wide, LANES};
 use crate::core::batch::rows::Rows;
 use crate::core::numerics::dispatch::Kernel;
@@ -28,7 +29,7 @@ pub struct Sim<'a, const N: usize, M> {
 
 /// Most substeps whose interpolation weights are kept; beyond, they are
 /// computed as needed.
-const KEEP_WEIGHTS: usize = 256;
+pub const KEEP_WEIGHTS: usize = 256;
 
 /// The interpolation weights [`Sim`] keeps for `grid` (none for more than
 /// [`KEEP_WEIGHTS`] substeps).
