@@ -10,7 +10,7 @@ use casing::core::parallel_drive::batch::{evaluate, Model, Quantity};
 use casing::core::parallel_drive::design::{linearized3, linearized6};
 use casing::core::parallel_drive::params::{Params, STANDARD_GRAVITY};
 use casing::core::parallel_drive::simulate::{
-    default_chunk, simulate, Control, Controller, Grid, Outputs, Trajectories,
+    default_chunk, simulate, Buffers, Control, Controller, Grid, Trajectories,
 };
 use casing::core::parallel_drive::{table1, SixAxisArm, TABLE1};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -136,12 +136,9 @@ fn bench_simulation<const N: usize, M: Model<N>>(
         q0: &d[3],
         qd0: &d[4],
     };
-    let width = samples * N;
-    let mut q = vec![0.0; trajectories * width];
-    let mut qd = q.clone();
-    let mut tau = q.clone();
-    let mut saturated = vec![false; trajectories * width];
-    let mut failed = vec![false; trajectories];
+    let Ok(mut out) = Buffers::zeroed(trajectories, samples * N) else {
+        return;
+    };
     let mut group = c.benchmark_group(name);
     group.throughput(Throughput::Elements((trajectories * grid.steps()) as u64));
     group.sample_size(10);
@@ -154,20 +151,12 @@ fn bench_simulation<const N: usize, M: Model<N>>(
         let label = format!("{}_{trajectories}x{}", kind_name(kind), grid.steps());
         group.bench_function(label, |b| {
             b.iter(|| {
-                let out = Outputs {
-                    q: &mut q,
-                    qd: &mut qd,
-                    tau: &mut tau,
-                    saturated: &mut saturated,
-                    failed: &mut failed,
-                    per_trajectory: width,
-                };
                 simulate(
                     black_box(model),
                     &control,
                     &grid,
                     &inputs,
-                    out,
+                    out.outputs(),
                     default_chunk(&grid, trajectories),
                 )
             })

@@ -28,7 +28,7 @@ use crate::core::parallel_drive::params::{
     link_number, Link, Params, COLUMNS, STANDARD_GRAVITY, TRIANGLES,
 };
 use crate::core::parallel_drive::simulate::{
-    default_chunk, simulate, Control, Controller, Grid, Outputs, Trajectories, GRID_RTOL, INPUTS,
+    default_chunk, simulate, Buffers, Control, Controller, Grid, Trajectories, GRID_RTOL, INPUTS,
 };
 use crate::core::parallel_drive::{Arm3, SixAxisArm, TABLE1, TABLE1_I1A, TABLE1_REALISABLE};
 use crate::core::Result;
@@ -403,9 +403,6 @@ where
     }
     let batch = leads[3].iter().product::<usize>();
     let width = grid.samples * N;
-    let len = batch
-        .checked_mul(width)
-        .ok_or_else(|| too_large("the output", usize::MAX))?;
     let result = py.detach(move || {
         let [q, qd, qdd, q0, qd0] = [0, 1, 2, 3, 4].map(|k| data[k].as_slice());
         let inputs = Trajectories {
@@ -416,22 +413,9 @@ where
             qd0,
         };
         let result = with_threads(args.threads, || {
-            let mut q = zeroed::<f64>("the output", len)?;
-            let mut qd = zeroed::<f64>("the output", len)?;
-            let mut tau = zeroed::<f64>("the output", len)?;
-            let mut saturated = zeroed::<bool>("the output", len)?;
-            let mut failed = zeroed::<bool>("the output", batch)?;
-            let out = Outputs {
-                q: &mut q,
-                qd: &mut qd,
-                tau: &mut tau,
-                saturated: &mut saturated,
-                failed: &mut failed,
-                per_trajectory: width,
-            };
+            let mut out = Buffers::zeroed(batch, width)?;
             let chunk = default_chunk(&grid, batch);
-            simulate(&model, &control, &grid, &inputs, out, chunk)
-                .map(|()| (q, qd, tau, saturated, failed))
+            simulate(&model, &control, &grid, &inputs, out.outputs(), chunk).map(|()| out)
         });
         data.into_iter().for_each(give);
         result.and_then(|r| r)
@@ -447,13 +431,13 @@ where
         },
         row: N,
     });
-    let (q, qd, tau, saturated, failed) = result.at(&shapes)?;
+    let out = result.at(&shapes)?;
     Ok((
-        array(py, q, &full)?,
-        array(py, qd, &full)?,
-        array(py, tau, &full)?,
-        array(py, saturated, &full)?,
-        array(py, failed, &leads[3])?,
+        array(py, out.q, &full)?,
+        array(py, out.qd, &full)?,
+        array(py, out.tau, &full)?,
+        array(py, out.saturated, &full)?,
+        array(py, out.failed, &leads[3])?,
         grid.dt(),
     ))
 }

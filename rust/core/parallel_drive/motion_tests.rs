@@ -8,7 +8,7 @@
 use super::batch::{evaluate, Model, Quantity};
 use super::forward::Terms;
 use super::hermite::{Hermite, Sample};
-use super::simulate::{default_chunk, simulate, Control, Controller, Grid, Outputs, Trajectories};
+use super::simulate::{default_chunk, simulate, Buffers, Control, Controller, Grid, Trajectories};
 use super::tests::{random_arm3, random_six, Rng};
 use super::wide::{gather, Wide, LANES};
 use super::*;
@@ -235,44 +235,18 @@ impl<const N: usize> Batch<N> {
     }
 }
 
-/// Everything [`simulate`] writes, owned.
-#[derive(Debug, PartialEq)]
-struct Run {
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    tau: Vec<f64>,
-    saturated: Vec<bool>,
-    failed: Vec<bool>,
-}
-
 fn run<const N: usize, M: Model<N>>(
     model: &M,
     control: &Control<N>,
     grid: &Grid,
     batch: &Batch<N>,
     chunk: usize,
-) -> Result<Run, Error> {
-    let b = batch.q0.len();
-    let width = grid.samples * N;
-    let mut r = Run {
-        q: vec![0.0; b * width],
-        qd: vec![0.0; b * width],
-        tau: vec![0.0; b * width],
-        saturated: vec![false; b * width],
-        failed: vec![false; b],
-    };
-    let out = Outputs {
-        q: &mut r.q,
-        qd: &mut r.qd,
-        tau: &mut r.tau,
-        saturated: &mut r.saturated,
-        failed: &mut r.failed,
-        per_trajectory: width,
-    };
-    simulate(model, control, grid, &batch.inputs(), out, chunk).map(|()| r)
+) -> Result<Buffers, Error> {
+    let mut r = Buffers::zeroed(batch.q0.len(), grid.samples * N)?;
+    simulate(model, control, grid, &batch.inputs(), r.outputs(), chunk).map(|()| r)
 }
 
-fn bits(r: &Run) -> Vec<u64> {
+fn bits(r: &Buffers) -> Vec<u64> {
     r.q.iter()
         .chain(&r.qd)
         .chain(&r.tau)

@@ -24,7 +24,7 @@ use crate::core::error::{Error, Result};
 use crate::core::numerics::dispatch::dispatch;
 
 pub use super::control::{Control, Controller};
-pub use super::trajectories::{Grid, Outputs, Trajectories, GRID_RTOL, INPUTS};
+pub use super::trajectories::{Buffers, Grid, Outputs, Trajectories, GRID_RTOL, INPUTS};
 
 /// Trajectories per parallel task for `trajectories` trajectories on
 /// `grid`: at least four tasks per thread of the current rayon pool where

@@ -1,6 +1,7 @@
 //! The time grid of a simulation, the desired trajectories and initial
 //! states of a batch, and the output buffers (split by trajectory).
 
+use crate::core::batch::buffers::zeroed;
 use crate::core::batch::rows::Rows;
 use crate::core::error::{Error, Result};
 
@@ -172,5 +173,57 @@ impl Rows for Outputs<'_> {
                 per_trajectory,
             },
         )
+    }
+}
+
+/// Owned output buffers of a simulation, as [`Outputs`] describes them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Buffers {
+    /// Angles (rad).
+    pub q: Vec<f64>,
+    /// Rates (rad/s).
+    pub qd: Vec<f64>,
+    /// Applied torques (N·m).
+    pub tau: Vec<f64>,
+    /// Clipped torques.
+    pub saturated: Vec<bool>,
+    /// Failed trajectories.
+    pub failed: Vec<bool>,
+    /// Values per trajectory (`samples × N`).
+    pub per_trajectory: usize,
+}
+
+impl Buffers {
+    /// Zeroed buffers for `trajectories` trajectories of `per_trajectory`
+    /// values, allocated with [`zeroed`] (a batch too large to allocate is
+    /// an [`Error::OutOfMemory`], not an abort).
+    pub fn zeroed(trajectories: usize, per_trajectory: usize) -> Result<Self> {
+        let what = "the simulation's output";
+        let len = trajectories
+            .checked_mul(per_trajectory)
+            .ok_or(Error::OutOfMemory {
+                what,
+                bytes: trajectories as u128 * per_trajectory as u128 * 8,
+            })?;
+        Ok(Buffers {
+            q: zeroed(what, len)?,
+            qd: zeroed(what, len)?,
+            tau: zeroed(what, len)?,
+            saturated: zeroed(what, len)?,
+            failed: zeroed(what, trajectories)?,
+            per_trajectory,
+        })
+    }
+
+    /// The buffers to write.
+    pub fn outputs(&mut self) -> Outputs<'_> {
+        Outputs {
+            q: &mut self.q,
+            qd: &mut self.qd,
+            tau: &mut self.tau,
+            saturated: &mut self.saturated,
+            failed: &mut self.failed,
+            per_trajectory: self.per_trajectory,
+        }
     }
 }
