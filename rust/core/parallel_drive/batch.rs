@@ -145,9 +145,10 @@ impl Model<DOF6> for SixAxisArm {
     fn terms_wide<T: Wide>(&self, q: &[T; 6], qd: &[T; 6]) -> Terms<6, T> {
         SixAxisArm::terms_wide(self, q, qd)
     }
-    /// Through its own dispatch: the block kinematics are compiled once per
-    /// instruction set rather than into every caller.
-    #[inline(always)]
+    /// Through its own dispatch, behind one call that is not inlined: the
+    /// block kinematics are compiled once per instruction set rather than
+    /// into every caller (the dispatch inlines its portable path).
+    #[inline(never)]
     fn terms_block(&self, q: &[Block; 6], qd: &[Block; 6]) -> Terms<6, Block> {
         dispatch(BlockTerms { arm: self, q, qd })
     }

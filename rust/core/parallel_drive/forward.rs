@@ -69,7 +69,9 @@ pub fn ldl_solve<const N: usize, T: Wide>(d: &[[T; N]; N], mut b: [T; N]) -> ([T
     let tol = T::splat(PD_RTOL) * scale;
     let mut ok = <T::Mask as Mask>::splat(true);
     let mut l = [[T::splat(0.0); N]; N];
+    // The pivots and their reciprocals: one division per pivot.
     let mut p = [T::splat(0.0); N];
+    let mut inv = [T::splat(0.0); N];
     for j in 0..N {
         let mut pj = d[j][j];
         for k in 0..j {
@@ -78,12 +80,13 @@ pub fn ldl_solve<const N: usize, T: Wide>(d: &[[T; N]; N], mut b: [T; N]) -> ([T
         // A NaN pivot fails too.
         ok = ok & tol.lt(pj);
         p[j] = pj;
+        inv[j] = T::splat(1.0) / pj;
         for i in j + 1..N {
             let mut s = d[i][j];
             for k in 0..j {
                 s = s - l[i][k] * l[j][k] * p[k];
             }
-            l[i][j] = s / pj;
+            l[i][j] = s * inv[j];
         }
     }
     // L y = b, then diag(p) Lᵀ x = y.
@@ -93,7 +96,7 @@ pub fn ldl_solve<const N: usize, T: Wide>(d: &[[T; N]; N], mut b: [T; N]) -> ([T
         }
     }
     for i in (0..N).rev() {
-        b[i] = b[i] / p[i];
+        b[i] = b[i] * inv[i];
         for k in i + 1..N {
             b[i] = b[i] - l[k][i] * b[k];
         }

@@ -160,15 +160,18 @@ impl<const N: usize, M: Model<N>> Sim<'_, N, M> {
         self.block::<f64>(first, out);
     }
 
-    /// Simulates trajectories `first..first + T::WIDTH` into `out`.
+    /// Simulates trajectories `first..first + T::WIDTH` into `out`. Every
+    /// model evaluation goes through one call of [`Self::stage`], so that
+    /// the model is inlined once per instruction set (the kinematics are
+    /// long to compile).
     #[inline(always)]
     fn block<T: Evaluate<N>>(&self, first: usize, mut out: Outputs<'_>) {
         let grid = self.grid;
         let (samples, k) = (grid.samples, grid.substeps);
-        let dt = T::splat(grid.dt());
-        let half = T::splat(0.5 * grid.dt());
-        let sixth = T::splat(grid.dt() / 6.0);
-        let two = T::splat(2.0);
+        let dt = grid.dt();
+        // Stage s evaluates at x + c[s] k_{s−1}; the step adds Σ b[s] k_s.
+        let c = [0.0, 0.5 * dt, 0.5 * dt, dt].map(T::splat);
+        let b = [dt / 6.0, dt / 3.0, dt / 3.0, dt / 6.0].map(T::splat);
         let mut q = [T::splat(0.0); N];
         let mut v = [T::splat(0.0); N];
         for l in 0..T::WIDTH {
@@ -185,34 +188,54 @@ impl<const N: usize, M: Model<N>> Sim<'_, N, M> {
         let mut end = self.sample::<T>(first, 0);
         for j in 0..samples {
             let start = end;
-            flags.clipped = [no; N];
-            let (mut a1, tau) = self.stage(&q, &v, &start, &mut flags);
-            write(&mut out, j, [&q, &v, &tau], flags.failed);
-            if j + 1 < samples {
+            let last = j + 1 == samples;
+            if !last {
                 end = self.sample::<T>(first, j + 1);
-                let mut from = start;
-                for m in 0..k {
+            }
+            flags.clipped = [no; N];
+            let (mut from, mut mid, mut to) = (start, start, start);
+            let (mut q_next, mut v_next) = (q, v);
+            let (mut rate, mut acc) = (v, v);
+            // Stage s of substep m is step 4 m + s; the last sample has
+            // only its first evaluation (for its torque).
+            let evaluations = if last { 1 } else { 4 * k };
+            for e in 0..evaluations {
+                let (m, s) = (e / 4, e % 4);
+                if s == 0 {
+                    from = to;
                     if m > 0 {
-                        a1 = self.stage(&q, &v, &from, &mut flags).0;
+                        (q, v) = (q_next, v_next);
                     }
-                    let mid = self.interpolate(2 * m + 1, &start, &end);
-                    let to = if m + 1 == k {
+                    mid = self.interpolate(2 * m + 1, &start, &end);
+                    to = if m + 1 == k {
                         end
                     } else {
                         self.interpolate(2 * m + 2, &start, &end)
                     };
-                    let (q2, v2) = (along(&q, half, &v), along(&v, half, &a1));
-                    let (a2, _) = self.stage(&q2, &v2, &mid, &mut flags);
-                    let (q3, v3) = (along(&q, half, &v2), along(&v, half, &a2));
-                    let (a3, _) = self.stage(&q3, &v3, &mid, &mut flags);
-                    let (q4, v4) = (along(&q, dt, &v3), along(&v, dt, &a3));
-                    let (a4, _) = self.stage(&q4, &v4, &to, &mut flags);
-                    for i in 0..N {
-                        q[i] = q[i] + sixth * (v[i] + two * v2[i] + two * v3[i] + v4[i]);
-                        v[i] = v[i] + sixth * (a1[i] + two * a2[i] + two * a3[i] + a4[i]);
-                    }
-                    from = to;
                 }
+                let r = match s {
+                    0 => &from,
+                    3 => &to,
+                    _ => &mid,
+                };
+                let (qs, vs) = if s == 0 {
+                    (q, v)
+                } else {
+                    (along(&q, c[s], &rate), along(&v, c[s], &acc))
+                };
+                let (a, tau) = self.stage(&qs, &vs, r, &mut flags);
+                if e == 0 {
+                    write(&mut out, j, [&q, &v, &tau], flags.failed);
+                }
+                (rate, acc) = (vs, a);
+                if s == 0 {
+                    (q_next, v_next) = (q, v);
+                }
+                q_next = along(&q_next, b[s], &rate);
+                v_next = along(&v_next, b[s], &acc);
+            }
+            if !last {
+                (q, v) = (q_next, v_next);
             }
             for l in 0..T::WIDTH {
                 let at = l * out.per_trajectory + j * N;
