@@ -152,3 +152,72 @@ def test_balance_and_design(name, seed, rho5, rho4):
         assert residuals is not None and all(isinstance(v, float) for v in residuals.values())
         inertias = exercise(f"{name}.linearized_inertias", balanced.linearized_inertias)
         assert inertias is not None and inertias.shape == (arm.DOF,)
+
+
+# ------------------------------------------------------------------ the arm in motion
+
+
+@settings(max_examples=examples(200))
+@given(arm_types, seeds, st.data(), thread_counts)
+def test_forward_dynamics(name, seed, data, threads):
+    arm = arm_of(seed, name)
+    q, qd, tau = data.draw(joint_arrays(arm.DOF, 3))
+    fd = exercise(
+        f"{name}.forward_dynamics", lambda: arm.forward_dynamics(q, qd, tau, threads=threads)
+    )
+    if fd is not None:
+        assert fd.qdd.shape == (*fd.singular.shape, arm.DOF)
+        assert np.isnan(fd.qdd[fd.singular]).all()
+
+
+gains = weighted(
+    (4, st.floats(0.0, 50.0)), (1, fixed_arrays((3,), st.floats(0.0, 50.0))), (1, scalars)
+)
+times = weighted(
+    (4, st.integers(2, 6).map(lambda n: np.linspace(0.0, 0.01 * (n - 1), n))),
+    (1, hostile(None, st.floats(0.0, 1.0))),
+)
+controllers = weighted((4, st.sampled_from(["pd+ff", "pd", "computed_torque"])), (1, python_values))
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(seeds, times, st.data(), controllers, thread_counts)
+def test_simulate(seed, t, data, controller, threads):
+    """The 3-DOF arm (the six-axis arm shares the code path and is slower)."""
+    arm = arm_of(seed, "ParallelDriveArm")
+    n = len(t) if isinstance(t, np.ndarray) and t.ndim == 1 else 3
+    batch = data.draw(st.lists(st.integers(0, 2), max_size=1).map(tuple))
+    desired = [
+        data.draw(
+            weighted((4, fixed_arrays((*batch, n, 3), joint_values)), (1, hostile(3, joint_values)))
+        )
+        for _ in range(3)
+    ]
+    kw = data.draw(
+        st.fixed_dictionaries(
+            {"kp": gains, "kd": gains},
+            optional={
+                "q0": hostile(3, joint_values),
+                "dt": weighted((2, st.just(0.005)), (1, scalars)),
+                "tau_max": weighted((2, st.floats(0.1, 100.0)), (1, scalars)),
+            },
+        )
+    )
+    sim = exercise(
+        "ParallelDriveArm.simulate",
+        lambda: arm.simulate(t, *desired, controller=controller, threads=threads, **kw),
+    )
+    if sim is not None:
+        assert sim.q.shape == sim.tau.shape == sim.error.shape and sim.q.shape[-1] == 3
+        assert sim.failed.shape == sim.q.shape[:-2]
+
+
+@settings(max_examples=examples(100))
+@given(arm_types, seeds, gains, weighted((3, st.floats(0.0, 2.0)), (1, scalars)))
+def test_gains_and_violations(name, seed, omega, zeta):
+    arm = arm_of(seed, name)
+    violations = exercise(f"{name}.physical_violations", arm.physical_violations)
+    assert violations is not None and all(isinstance(v, float) for v in violations.values())
+    out = exercise(f"{name}.pd_gains", lambda: arm.pd_gains(omega, zeta))
+    if out is not None:
+        assert out[0].shape == out[1].shape == (arm.DOF,)
