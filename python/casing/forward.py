@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import broadcast_rows, short_repr
+from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry
 
 #: Default largest residual of a converged pose (m).
@@ -29,8 +30,8 @@ FK_TOL: float = _casing.FK_TOL
 FK_MAX_ITER: int = _casing.FK_MAX_ITER
 
 
-@dataclass(frozen=True)
-class ForwardKinematics:
+@dataclass(frozen=True, repr=False)
+class ForwardKinematics(ShortRepr):
     """Poses found from lengths, over a batch of leading shape ``...``.
 
     Attributes

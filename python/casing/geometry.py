@@ -24,8 +24,10 @@ The base points of l1 and l4 are then the joint at mid-stroke.
 
 from __future__ import annotations
 
+import html
 import os
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -49,12 +51,21 @@ _L5_SHAPES = {"anchor": (3,), "direction": (3,), "stroke": (2,)}
 
 
 def _frozen(
-    name: str, value: ArrayLike, shape: tuple[int, ...] | None = None
+    name: str, value: ArrayLike, shape: tuple[int, ...] | None = None, *, broadcast: bool = False
 ) -> NDArray[np.float64]:
+    """``value`` as a read-only float64 copy of shape ``shape`` (default the
+    geometry field's). With ``broadcast``, a value of a shape that NumPy
+    broadcasts to it (a scalar, one row for every actuator) is repeated."""
     arr = np.array(as_real(name, value), dtype=np.float64, copy=True)
     want = _SHAPES[name] if shape is None else shape
+    if broadcast and arr.shape != want and arr.ndim < len(want):
+        try:
+            arr = np.array(np.broadcast_to(arr, want))
+        except ValueError:
+            pass
     if arr.shape != want:
-        raise ValueError(f"{name} must have shape {want}, got {arr.shape}")
+        hint = " (or one that broadcasts to it)" if broadcast else ""
+        raise ValueError(f"{name} must have shape {want}{hint}, got {arr.shape}")
     arr.setflags(write=False)
     return arr
 
@@ -144,17 +155,22 @@ class Geometry:
         Base points ``B_i`` in the base frame (m).
     platform : array_like, shape (4, 3)
         Platform points ``b_i`` in the upper-plate frame (m).
-    stroke : array_like, shape (4, 2)
-        ``(min_length, max_length)`` per actuator (m), ``0 <= min < max``.
-    max_rate : array_like, shape (4,)
+    stroke : array_like, shape (4, 2) or (2,)
+        ``(min_length, max_length)`` per actuator (m), ``0 <= min < max``;
+        one ``(2,)`` pair is every actuator's.
+    max_rate : array_like, shape (4,) or scalar
         Maximum actuator rates (m/s), positive; the weights ``w_i`` of the
-        manipulability measures.
+        manipulability measures. A scalar is every actuator's.
     l5 : L5, optional
         The fifth actuator carrying the shared base joint of l1 and l4. Their
         base points ``base[0]`` and ``base[3]`` must then be the joint at
         mid-stroke, ``l5.joint(l5.mid)`` (to 1e-9 m); every computation uses
         ``B_1 = B_4 = E(l5)``, with l5 at mid-stroke unless given. Without
         it, the base points are fixed (the machine the paper analyses).
+    names : sequence of 4 str, optional
+        The actuators' names (default ``("l1", "l2", "l3", "l4")``), kept
+        by ``to_toml`` and shown in reprs, tables and ``grid.nc``. Labels
+        only: two geometries that differ only in names are equal.
 
     Raises
     ------
@@ -171,6 +187,7 @@ class Geometry:
     stroke: NDArray[np.float64]
     max_rate: NDArray[np.float64]
     l5: L5 | None
+    names: tuple[str, str, str, str]
 
     def __init__(
         self,
@@ -179,13 +196,16 @@ class Geometry:
         stroke: ArrayLike,
         max_rate: ArrayLike,
         l5: L5 | None = None,
+        names: Sequence[str] | None = None,
     ) -> None:
         given = {"base": base, "platform": platform, "stroke": stroke, "max_rate": max_rate}
         for name, value in given.items():
-            object.__setattr__(self, name, _frozen(name, value))
+            broadcast = name in ("stroke", "max_rate")
+            object.__setattr__(self, name, _frozen(name, value, broadcast=broadcast))
         if l5 is not None and not isinstance(l5, L5):
             raise TypeError(f"l5 must be a casing.L5 or None, got {type(l5).__name__}")
         object.__setattr__(self, "l5", l5)
+        object.__setattr__(self, "names", _names(names))
         _casing.validate_geometry(self.native())
 
     @classmethod
@@ -217,7 +237,7 @@ class Geometry:
 
     def without_l5(self) -> Geometry:
         """The same machine with l1 and l4 on a fixed joint (the ``base`` points)."""
-        return Geometry(*self.arrays())
+        return Geometry(*self.arrays(), names=self.names)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Geometry):
@@ -229,13 +249,50 @@ class Geometry:
 
     def __repr__(self) -> str:
         rows = ", ".join(
-            f"l{i + 1}: B={self.base[i].tolist()} b={self.platform[i].tolist()} "
+            f"{self.names[i]}: B={self.base[i].tolist()} b={self.platform[i].tolist()} "
             f"stroke={self.stroke[i].tolist()} max_rate={self.max_rate[i]}"
             for i in range(4)
         )
         if self.l5 is not None:
             rows += f", l5: {self.l5!r}"
         return f"Geometry({rows})"
+
+    def _repr_html_(self) -> str:
+        """The geometry as an HTML table (one row per actuator), for Jupyter."""
+
+        def cells(values: list[str]) -> str:
+            return "<tr>" + "".join(f"<td>{html.escape(v)}</td>" for v in values) + "</tr>"
+
+        head = "<tr>" + "".join(
+            f"<th>{h}</th>"
+            for h in ("actuator", "B / A (m)", "b / u", "stroke (m)", "max rate (m/s)")
+        )
+        body = [
+            cells(
+                [
+                    self.names[i],
+                    str(self.base[i].tolist()),
+                    str(self.platform[i].tolist()),
+                    str(self.stroke[i].tolist()),
+                    repr(float(self.max_rate[i])),
+                ]
+            )
+            for i in range(4)
+        ]
+        if self.l5 is not None:
+            x = self.l5
+            body.append(
+                cells(
+                    [
+                        "l5",
+                        str(x.anchor.tolist()),
+                        str(x.direction.tolist()),
+                        str(x.stroke.tolist()),
+                        repr(x.max_rate),
+                    ]
+                )
+            )
+        return f"<div><strong>Geometry</strong><table>{head}</tr>{''.join(body)}</table></div>"
 
     # ----------------------------------------------------------------- TOML
 
@@ -246,7 +303,7 @@ class Geometry:
             out += [
                 "",
                 "[[actuator]]",
-                f'name = "l{i + 1}"',
+                f"name = {_toml_string(self.names[i])}",
                 f"base = {_toml_list(self.base[i])}",
                 f"platform = {_toml_list(self.platform[i])}",
                 f"stroke = {_toml_list(self.stroke[i])}",
@@ -330,6 +387,7 @@ class Geometry:
                 got = "none" if acts is None else short_repr(acts)
             raise ValueError(f"{source}: actuator: expected 4 [[actuator]] tables, got {got}")
         fields: dict[str, list[Any]] = {k: [] for k in _SHAPES}
+        names: list[str] = []
         for i, act in enumerate(acts):
             if not isinstance(act, dict):
                 got = short_repr(act)
@@ -339,15 +397,18 @@ class Geometry:
             extra = sorted(set(act) - {"name", *_SHAPES})
             if extra:
                 raise ValueError(f"{source}: actuator[{i}].{extra[0][:60]}: unknown key")
-            if not isinstance(act.get("name", ""), str):
+            name = act.get("name", f"l{i + 1}")
+            if not isinstance(name, str):
                 raise ValueError(f"{source}: actuator[{i}].name: expected a string")
+            names.append(name)
             for key, n in (("base", 3), ("platform", 3), ("stroke", 2), ("max_rate", 0)):
                 where = f"{source}: actuator[{i}].{key}"
                 if key not in act:
                     raise ValueError(f"{where}: missing")
                 fields[key].append(_number_list(where, act[key], n))
         try:
-            return cls(**{k: np.array(v, dtype=np.float64) for k, v in fields.items()}, l5=l5)
+            arrays = {k: np.array(v, dtype=np.float64) for k, v in fields.items()}
+            return cls(**arrays, l5=l5, names=names)
         except ValueError as exc:
             raise ValueError(f"{source}: {_toml_key(str(exc))}") from None
 
@@ -407,12 +468,44 @@ def _toml_key(message: str) -> str:
     return message
 
 
+def _names(names: Sequence[str] | None) -> tuple[str, str, str, str]:
+    """The four actuator names (default l1..l4), as a tuple of str."""
+    if names is None:
+        return ("l1", "l2", "l3", "l4")
+    if isinstance(names, str) or len(names) != 4:
+        raise ValueError(f"names must be a sequence of 4 strings, got {short_repr(names)}")
+    for i, n in enumerate(names):
+        if not isinstance(n, str):
+            raise TypeError(f"names[{i}] must be a str, got {type(n).__name__}")
+    return (names[0], names[1], names[2], names[3])
+
+
+def _toml_string(s: str) -> str:
+    """``s`` as a TOML basic string: quote, backslash and the control
+    characters TOML forbids there (U+0000-U+001F but tab, U+007F) escaped."""
+    out = []
+    for ch in s:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif (ord(ch) < 0x20 and ch != "\t") or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
 def _toml_float(x: float) -> str:
     return repr(float(x))
 
 
 def _toml_list(values: NDArray[np.float64]) -> str:
     return "[" + ", ".join(_toml_float(v) for v in values) + "]"
+
+
+def geometry_name(geometry: Geometry) -> str:
+    """A few words for reprs: ``"default"`` or ``"custom"``, and whether it has an l5."""
+    kind = "default" if geometry == Geometry.default() else "custom"
+    return f"{kind} ({'with' if geometry.l5 is not None else 'no'} l5)"
 
 
 def check_geometry(geometry: object) -> Geometry:

@@ -56,10 +56,11 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real, short_repr
+from casing._display import ShortRepr
 from casing._memory import available_memory
-from casing.geometry import Geometry, check_geometry
+from casing.geometry import Geometry, check_geometry, geometry_name
 from casing.kinematics import Constraint
-from casing.manipulability import Inputs
+from casing.manipulability import Inputs, condition, yoshikawa
 from casing.redundancy import Objective
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -72,6 +73,52 @@ NORMALIZE_OVER: tuple[str, ...] = tuple(_casing.NORMALIZE_OVER)
 FIELDS: tuple[str, ...] = tuple(_casing.FIELDS)
 #: The fields of one part (``trans.<field>``, ``rot.<field>``).
 PART_FIELDS: tuple[str, ...] = tuple(f.split(".")[1] for f in FIELDS if f.startswith("trans."))
+
+#: The CF conventions ``to_xarray`` follows (its ``Conventions`` attribute).
+CF_CONVENTIONS = "CF-1.10"
+
+_PART_NAME = {"trans": "translational (J'_T)", "rot": "rotational (J'_R)"}
+#: per part: the unit of σ, and of a volume (σ cubed)
+_PART_UNIT = {"trans": ("m/s", "m3/s3"), "rot": ("rad/s", "rad3/s3")}
+_PART_FIELD = {
+    "singular_values": ("singular values σ1 ≥ σ2 ≥ σ3 of the weighted Jacobian", "{s}"),
+    "volume": ("ellipsoid volume Mev = (4π/3) σ1 σ2 σ3", "{v}"),
+    "isotropy": ("isotropy σ3/σ1", "1"),
+    "volume_norm": ("normalised volume Π", "1"),
+    "isotropy_norm": ("normalised isotropy Ω", "1"),
+    "index": ("combined index M = Π·Ω", "1"),
+}
+
+#: ``units`` and ``long_name`` of every variable of ``ManipulabilityGrid.to_xarray``
+#: (the grid fields and the stroke limits): UDUNITS strings, ``"1"`` for a
+#: dimensionless quantity, none for a flag.
+FIELD_ATTRS: dict[str, dict[str, str]] = {
+    "lengths": {"units": "m", "long_name": "actuator lengths"},
+    "reachable": {"long_name": "every actuator length within its stroke limits"},
+    "singular": {"long_name": "J_omega singular (the measures are NaN)"},
+    "best_l5": {"units": "m", "long_name": "the best l5 of the pose"},
+    "stroke_margin": {
+        "units": "m",
+        "long_name": "least stroke margin min(L - L_min, L_max - L) over the actuators",
+    },
+    "stroke_binding": {
+        "long_name": "the actuator whose stroke limit binds (least margin), -1 if none",
+    },
+    **{
+        f"{p}.{f}": {
+            "units": unit.format(s=_PART_UNIT[p][0], v=_PART_UNIT[p][1]),
+            "long_name": f"{_PART_NAME[p]} {text}",
+        }
+        for p in _PART_NAME
+        for f, (text, unit) in _PART_FIELD.items()
+    },
+}
+
+#: The CF flag attributes of a boolean variable in NetCDF.
+FLAG_ATTRS: dict[str, Any] = {
+    "flag_values": np.array([0, 1], dtype=np.int8),
+    "flag_meanings": "false true",
+}
 
 #: The default workspace as ``(name, start, stop, count, unit)`` per axis,
 #: unit ``"m"`` or ``"deg"`` (defined once, in the Rust core).
@@ -104,8 +151,8 @@ def grid_bytes_per_pose(
     return int(_casing.grid_bytes_per_pose(chosen, normalize_over, best_l5))
 
 
-@dataclass(frozen=True)
-class PartGrid:
+@dataclass(frozen=True, repr=False)
+class PartGrid(ShortRepr):
     """One part's grid arrays; a field not asked for is None.
 
     Attributes
@@ -129,9 +176,86 @@ class PartGrid:
     volume_range: tuple[float, float] | None = None
     isotropy_range: tuple[float, float] | None = None
 
+    _repr_nested = True
 
-@dataclass(frozen=True)
-class ManipulabilityGrid:
+    @property
+    def yoshikawa(self) -> NDArray[np.float64] | None:
+        """Yoshikawa's ``√det(J' J'ᵀ) = σ1 σ2 σ3`` (``Mev / (4π/3)``), from
+        ``singular_values`` (None if they were not computed)."""
+        return None if self.singular_values is None else yoshikawa(self.singular_values)
+
+    @property
+    def condition(self) -> NDArray[np.float64] | None:
+        """The condition number ``σ1 / σ3``, from ``singular_values`` (None
+        if they were not computed)."""
+        return None if self.singular_values is None else condition(self.singular_values)
+
+
+@dataclass(frozen=True, repr=False)
+class StrokeLimits(ShortRepr):
+    """Which actuator's stroke limit binds at each pose, and by how much.
+
+    The margin of an actuator is the distance of its length to the nearer
+    of its two limits, ``min(L − L_min, L_max − L)`` (m): positive inside
+    the stroke, negative outside. The binding actuator is the one of least
+    margin: the nearest to a limit (on a tie, the first of ``names``).
+
+    Attributes
+    ----------
+    margin : ndarray, shape ``grid.shape``
+        The least margin over the actuators (m); ``>= 0`` exactly where every
+        length is within its stroke.
+    binding : ndarray of int8, shape ``grid.shape``
+        Index into ``names`` of the actuator with that margin (−1 where the
+        margin is NaN: ``l5="best"`` found no l5, and the lengths are NaN).
+    names : tuple of str
+        The actuators: the geometry's four names, and ``"l5"`` where l5
+        moves with the pose (an l5 axis, or ``l5="best"``). An l5 held at
+        one value (mid-stroke, or a scalar ``l5=``) is left out: its margin
+        would be one constant, shown wherever the four have more, which
+        says nothing about the poses.
+    """
+
+    margin: NDArray[np.float64]
+    binding: NDArray[np.int8]
+    names: tuple[str, ...]
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return tuple(self.margin.shape)
+
+
+def stroke_margins(
+    geometry: Geometry, lengths: ArrayLike, l5: ArrayLike | None = None, *, with_l5: bool = True
+) -> StrokeLimits:
+    """The stroke margins of ``lengths`` (..., 4) and, for a geometry with
+    an l5 and ``with_l5``, of ``l5`` (broadcast against the leading shape;
+    default mid-stroke). See :class:`StrokeLimits`."""
+    geo = check_geometry(geometry)
+    length = as_real("lengths", lengths)
+    if length.ndim == 0 or length.shape[-1] != 4:
+        raise ValueError(f"lengths must have shape (..., 4), got {length.shape}")
+    columns = [(length[..., i], geo.stroke[i, 0], geo.stroke[i, 1]) for i in range(4)]
+    names: tuple[str, ...] = geo.names
+    if geo.l5 is not None and with_l5:
+        at = np.broadcast_to(as_real("l5", geo.l5.mid if l5 is None else l5), length.shape[:-1])
+        columns.append((at, geo.l5.stroke[0], geo.l5.stroke[1]))
+        names = (*names, "l5")
+    # one actuator at a time: a few bytes per pose, not one array per actuator
+    margin = np.full(length.shape[:-1], np.inf)
+    binding = np.zeros(length.shape[:-1], dtype=np.int8)
+    for k, (x, lo, hi) in enumerate(columns):
+        m = np.minimum(x - lo, hi - x)
+        less = m < margin
+        margin[less] = m[less]
+        binding[less] = k
+    unset = np.isinf(margin)  # only where every margin is NaN
+    margin[unset] = np.nan
+    binding[unset] = -1
+    return StrokeLimits(margin=margin, binding=binding, names=names)
+
+
+@dataclass(frozen=True, repr=False)
+class ManipulabilityGrid(ShortRepr):
     """Manipulability over the grid ``z × roll × pitch × yaw`` (``× l5``).
 
     Attributes
@@ -152,6 +276,9 @@ class ManipulabilityGrid:
         ``"fixed-l5"`` or ``"with-l5"``.
     objective : str or None
         The objective of ``l5="best"``.
+    geometry : Geometry or None
+        The geometry the grid was computed for (None for a grid built by
+        hand).
     """
 
     z: NDArray[np.float64]
@@ -169,6 +296,25 @@ class ManipulabilityGrid:
     best_l5: NDArray[np.float64] | None = None
     inputs: str = "fixed-l5"
     objective: str | None = None
+    geometry: Geometry | None = None
+
+    def _repr_title(self) -> str:
+        n = int(np.prod(self.shape))
+        return f"ManipulabilityGrid {self.shape} ({n:,} poses)"
+
+    def _repr_rows(self) -> list[tuple[str, str]]:
+        out = [
+            (n, d)
+            for n, d in super()._repr_rows()
+            if n not in ("geometry", "constraint", "normalize_over", "inputs", "objective")
+        ]
+        options = f"constraint={self.constraint!r}, normalize_over={self.normalize_over!r}"
+        options += f", inputs={self.inputs!r}"
+        if self.objective is not None:
+            options += f", objective={self.objective!r}"
+        if self.geometry is not None:
+            out.insert(0, ("geometry", geometry_name(self.geometry)))
+        return [("options", options), *out]
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -177,6 +323,32 @@ class ManipulabilityGrid:
         four = (len(self.z), len(self.roll), len(self.pitch), len(self.yaw))
         return four + (len(self.l5),) if self.l5 is not None and self.l5.ndim == 1 else four
 
+    def stroke_limits(self) -> StrokeLimits:
+        """Which actuator's stroke limit binds at each pose, and the margin (m).
+
+        From ``lengths`` and the geometry's strokes (l5, where the geometry
+        has one, at the grid's l5); see :class:`StrokeLimits`.
+
+        Raises
+        ------
+        ValueError
+            If the grid has no ``lengths`` (not asked for in ``fields``) or no
+            geometry.
+        """
+        if self.lengths is None or self.geometry is None:
+            raise ValueError(
+                "stroke_limits() needs the grid's lengths and geometry: compute the grid "
+                "with 'lengths' in fields"
+            )
+        l5: ArrayLike | None
+        if self.best_l5 is not None and self.geometry.l5 is not None:
+            # where no l5 reaches the pose it was evaluated at mid-stroke
+            l5 = np.where(np.isnan(self.best_l5), self.geometry.l5.mid, self.best_l5)
+        else:
+            l5 = self.l5  # None (mid-stroke), a scalar, or the last axis: broadcasts
+        moves = self.best_l5 is not None or (self.l5 is not None and self.l5.ndim == 1)
+        return stroke_margins(self.geometry, self.lengths, l5, with_l5=moves)
+
     def pose(self, index: tuple[int, ...]) -> NDArray[np.float64]:
         """The pose ``(z, roll, pitch, yaw)`` at a grid multi-index (of 4, or
         5 with an l5 axis; the pose's l5 is ``l5[index[4]]``)."""
@@ -184,13 +356,20 @@ class ManipulabilityGrid:
         return np.array([self.z[iz], self.roll[ir], self.pitch[ip], self.yaw[iy]])
 
     def to_xarray(self) -> xarray.Dataset:
-        """The grid as an ``xarray.Dataset`` with dims ``("z", "roll", "pitch", "yaw")``
-        (and ``"l5"`` last, when l5 is an axis).
+        """The grid as a labelled ``xarray.Dataset``.
 
-        Variables are named ``lengths``, ``reachable``, ``singular``,
-        ``best_l5`` and ``<part>_<field>`` (e.g. ``trans_index``); angles stay
-        in radians. A scalar l5 is the attribute ``l5``. Needs the optional
-        dependency xarray (``pip install "casing[xarray]"``).
+        Dims ``("z", "roll", "pitch", "yaw")`` (and ``"l5"`` last, when l5
+        is an axis); variables ``lengths`` (with an ``actuator`` dim named
+        by the geometry), ``reachable``, ``singular``, ``best_l5`` and
+        ``<part>_<field>`` (e.g. ``trans_index``), each with ``units`` and
+        ``long_name`` (``FIELD_ATTRS``); angles in radians. The flags are
+        bool, with the CF flag attributes (``flag_values``,
+        ``flag_meanings``) that keep them readable as flags where netCDF has
+        no boolean type. Global attributes: ``Conventions`` (CF), the
+        options, each part's normalisation ranges, a scalar ``l5`` and, for
+        a grid computed by ``manipulability_grid``, the geometry as TOML
+        (``geometry_toml``). Needs the optional dependency xarray
+        (``pip install "casing[xarray]"``).
         """
         try:
             import xarray as xr
@@ -204,23 +383,37 @@ class ManipulabilityGrid:
         )
         data: dict[str, Any] = {}
         if self.lengths is not None:
-            data["lengths"] = ((*dims, "actuator"), self.lengths, {"units": "m"})
-        if self.reachable is not None:
-            data["reachable"] = (dims, self.reachable)
-        if self.singular is not None:
-            data["singular"] = (dims, self.singular)
+            data["lengths"] = ((*dims, "actuator"), self.lengths, dict(FIELD_ATTRS["lengths"]))
+        for flag in ("reachable", "singular"):
+            value = getattr(self, flag)
+            if value is not None:
+                data[flag] = (dims, value, {**FIELD_ATTRS[flag], **FLAG_ATTRS})
         if self.best_l5 is not None:
-            data["best_l5"] = (dims, self.best_l5, {"units": "m"})
+            data["best_l5"] = (dims, self.best_l5, dict(FIELD_ATTRS["best_l5"]))
+        if self.lengths is not None and self.geometry is not None:
+            limits = self.stroke_limits()
+            data["stroke_margin"] = (dims, limits.margin, dict(FIELD_ATTRS["stroke_margin"]))
+            binding = {
+                **FIELD_ATTRS["stroke_binding"],
+                "flag_values": np.arange(len(limits.names), dtype=np.int8),
+                "flag_meanings": " ".join(n.replace(" ", "_") or "_" for n in limits.names),
+            }
+            data["stroke_binding"] = (dims, limits.binding, binding)
         attrs: dict[str, Any] = {
+            "Conventions": CF_CONVENTIONS,
+            "title": "casing oscillator manipulability grid",
+            "source": f"casing {_casing.__version__} (casing.manipulability_grid)",
+            "casing_version": _casing.__version__,
             "constraint": self.constraint,
             "normalize_over": self.normalize_over,
             "inputs": self.inputs,
-            "source": "casing.manipulability_grid",
         }
         if self.objective is not None:
             attrs["objective"] = self.objective
         if self.l5 is not None and self.l5.ndim == 0:
             attrs["l5"] = float(self.l5)
+        if self.geometry is not None:
+            attrs["geometry_toml"] = self.geometry.to_toml()
         for name in ("trans", "rot"):
             part: PartGrid = getattr(self, name)
             for f in PART_FIELDS:
@@ -228,21 +421,28 @@ class ManipulabilityGrid:
                 if v is None:
                     continue
                 vdims = (*dims, "sigma") if f == "singular_values" else dims
-                data[f"{name}_{f}"] = (vdims, v)
+                data[f"{name}_{f}"] = (vdims, v, dict(FIELD_ATTRS[f"{name}.{f}"]))
             for r in ("volume_range", "isotropy_range"):
                 rng = getattr(part, r)
                 if rng is not None:
                     attrs[f"{name}_{r}"] = list(rng)
         coords: dict[str, Any] = {
-            "z": ("z", self.z, {"units": "m"}),
-            "roll": ("roll", self.roll, {"units": "rad"}),
-            "pitch": ("pitch", self.pitch, {"units": "rad"}),
-            "yaw": ("yaw", self.yaw, {"units": "rad"}),
+            "z": ("z", self.z, {"units": "m", "long_name": "height of the upper plate's centre"}),
+            "roll": ("roll", self.roll, {"units": "rad", "long_name": "roll (about x)"}),
+            "pitch": ("pitch", self.pitch, {"units": "rad", "long_name": "pitch (about y)"}),
+            "yaw": ("yaw", self.yaw, {"units": "rad", "long_name": "yaw (about z)"}),
         }
         if five:
-            coords["l5"] = ("l5", self.l5, {"units": "m"})
+            coords["l5"] = ("l5", self.l5, {"units": "m", "long_name": "l5, the fifth actuator"})
         if self.lengths is not None:
-            coords["actuator"] = ("actuator", np.array(["l1", "l2", "l3", "l4"]))
+            names = ("l1", "l2", "l3", "l4") if self.geometry is None else self.geometry.names
+            coords["actuator"] = ("actuator", np.array(names), {"long_name": "actuator name"})
+        if any(f.endswith("singular_values") for f in data):
+            coords["sigma"] = (
+                "sigma",
+                np.array([1, 2, 3], dtype=np.int8),
+                {"long_name": "index k of the singular value σk (σ1 ≥ σ2 ≥ σ3)", "units": "1"},
+            )
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -393,6 +593,7 @@ def manipulability_grid(
         best_l5=d.get("best_l5"),
         inputs=inputs,
         objective=objective if best else None,
+        geometry=geo,
     )
 
 

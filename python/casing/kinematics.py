@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real, broadcast_rows
+from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry
 
 #: The casing constraint model: ``"exact"`` (C on the casing line; agrees with
@@ -106,8 +107,8 @@ def inverse_kinematics(
     return _casing.inverse_kinematics(geo.native(), p, at, threads)
 
 
-@dataclass(frozen=True)
-class Jacobians:
+@dataclass(frozen=True, repr=False)
+class Jacobians(ShortRepr):
     """The Jacobians (docs/model.md) for a batch of poses of leading shape ``...``.
 
     ``E = [ż, ωx, ωy, ωz]`` is the task velocity, ``L̇`` the actuator rates.

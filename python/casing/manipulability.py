@@ -5,7 +5,11 @@ The weighted Jacobians are ``J'_T = J_T W`` and ``J'_R = J_R W`` with
 set of actuator rates within each actuator's limit. Their singular values
 ``σ1 ≥ σ2 ≥ σ3`` are the semi-axes of the manipulability ellipsoid
 ``{J' q' : |q'| ≤ 1}``; its volume is ``Mev = (4π/3) σ1 σ2 σ3`` and its
-isotropy ``σ3 / σ1``.
+isotropy ``σ3 / σ1``. Beside them, as properties of the results, the
+measures of the literature: Yoshikawa's manipulability
+``w = √det(J' J'ᵀ) = σ1 σ2 σ3`` (so ``Mev = (4π/3) w``: the paper's volume
+``C_k ∏σ`` is Yoshikawa's measure times the volume ``C_3 = 4π/3`` of the
+unit ball) and the condition number ``κ = σ1 / σ3 = 1 / isotropy``.
 
 References
 ----------
@@ -25,6 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real, short_repr
+from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint, poses_and_l5
 
@@ -39,8 +44,8 @@ Inputs = Literal["fixed-l5", "with-l5"]
 INPUTS: tuple[str, ...] = tuple(_casing.INPUTS)
 
 
-@dataclass(frozen=True)
-class PartMeasures:
+@dataclass(frozen=True, repr=False)
+class PartMeasures(ShortRepr):
     """Measures of one weighted Jacobian over poses of leading shape ``...``.
 
     NaN where the pose is singular.
@@ -60,9 +65,39 @@ class PartMeasures:
     volume: NDArray[np.float64]
     isotropy: NDArray[np.float64]
 
+    _repr_nested = True
 
-@dataclass(frozen=True)
-class Manipulability:
+    @property
+    def yoshikawa(self) -> NDArray[np.float64]:
+        """Yoshikawa's manipulability ``w = √det(J' J'ᵀ) = σ1 σ2 σ3``, shape (...).
+
+        For these 3-row Jacobians ``Mev = (4π/3) w``: the paper's volume is
+        Yoshikawa's measure times the volume of the unit ball.
+        """
+        return yoshikawa(self.singular_values)
+
+    @property
+    def condition(self) -> NDArray[np.float64]:
+        """The condition number ``κ = σ1 / σ3`` of ``J'`` (≥ 1; inf where
+        σ3 = 0), the reciprocal of the isotropy, shape (...)."""
+        return condition(self.singular_values)
+
+
+def yoshikawa(singular_values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``σ1 σ2 σ3`` over the last axis: Yoshikawa's ``√det(J' J'ᵀ)``."""
+    out: NDArray[np.float64] = np.prod(singular_values, axis=-1)
+    return out
+
+
+def condition(singular_values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``σ1 / σ3`` over the last axis (inf where σ3 = 0)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out: NDArray[np.float64] = singular_values[..., 0] / singular_values[..., -1]
+    return out
+
+
+@dataclass(frozen=True, repr=False)
+class Manipulability(ShortRepr):
     """Measures at a batch of poses (leading shape ``...``).
 
     Attributes
@@ -136,8 +171,8 @@ def manipulability(
 MAX_SURFACE_POINTS = 1000
 
 
-@dataclass(frozen=True)
-class Ellipsoid:
+@dataclass(frozen=True, repr=False)
+class Ellipsoid(ShortRepr):
     """A manipulability ellipsoid ``{J' q' : |q'| ≤ 1}`` at one pose.
 
     Attributes
@@ -150,12 +185,28 @@ class Ellipsoid:
         Unit directions of the semi-axes as columns (left singular vectors of ``J'``).
     singular : bool
         The pose is singular; semi-axes and directions are NaN.
+    part : {"trans", "rot"}
+        Which weighted Jacobian (sets the plot's labels and units).
     """
 
     centre: NDArray[np.float64]
     semi_axes: NDArray[np.float64]
     directions: NDArray[np.float64]
     singular: bool
+    part: str = "trans"
+
+    def plot(self, ax: Any = None, **options: Any) -> Any:
+        """Draws the ellipsoid on a 3-D matplotlib axes, fitted to it.
+
+        ``ax`` is an ``Axes3D`` (default: a new figure, made without pyplot);
+        ``options`` are those of ``casing.plot.plot_ellipsoid`` (``limits``,
+        ``colour``, ``alpha``, ``principal_axes``, ``n``, ``title``).
+        Returns its ``EllipsoidPlot`` (``figure``, ``axes``, ``limits``).
+        Needs matplotlib.
+        """
+        from casing.plot.ellipsoid import plot_ellipsoid
+
+        return plot_ellipsoid(self, ax, **options)
 
     def surface(self, n: int = 24) -> tuple[NDArray[np.float64], ...]:
         """Points ``(x, y, z)``, each of shape ``(n, n)``, on the ellipsoid's
@@ -211,4 +262,4 @@ def ellipsoid(
     d: dict[str, Any] = _casing.ellipsoid(
         geo.native(), as_real("pose", pose), at, part, constraint, inputs
     )
-    return Ellipsoid(**d)
+    return Ellipsoid(**d, part=part)

@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real
+from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint
 
@@ -42,8 +43,8 @@ L5_SAMPLES: int = _casing.L5_SAMPLES
 L5_TOLERANCE: float = _casing.L5_TOLERANCE
 
 
-@dataclass(frozen=True)
-class BestL5:
+@dataclass(frozen=True, repr=False)
+class BestL5(ShortRepr):
     """The best l5 at a batch of poses (leading shape ``...``).
 
     Attributes

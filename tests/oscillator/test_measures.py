@@ -161,3 +161,40 @@ def test_ellipsoid_bad_input():
         casing.ellipsoid(geo, [0.8, 0, np.nan, 0])
     with pytest.raises(ValueError, match="tilts"):
         casing.ellipsoid(geo, [0.8, 2.0, 0, 0])
+
+
+def test_yoshikawa_and_condition_match_numpy():
+    """Yoshikawa's √det(J'J'ᵀ) and numpy's condition number of J' = J W, by
+    the reference Jacobians; Mev is 4π/3 times Yoshikawa's (k = 3)."""
+    rng = np.random.default_rng(5)
+    geo = casing.Geometry.default()
+    p = np.column_stack(
+        [
+            rng.uniform(0.6, 1.0, 300),
+            rng.uniform(-0.17, 0.17, (300, 2)),
+            rng.uniform(-0.26, 0.26, 300),
+        ]
+    )
+    want = ref.jacobians(geo.base, geo.platform, p)
+    got = casing.manipulability(geo, p)
+    for part, key in (("trans", "J_T"), ("rot", "J_R")):
+        jw = want[key] * geo.max_rate
+        w = np.sqrt(np.linalg.det(jw @ np.swapaxes(jw, -1, -2)))
+        kappa = np.linalg.cond(jw)
+        g = getattr(got, part)
+        np.testing.assert_allclose(g.yoshikawa, w, rtol=1e-8)
+        np.testing.assert_allclose(g.condition, kappa, rtol=1e-8)
+        np.testing.assert_allclose(g.volume, 4 * math.pi / 3 * w, rtol=1e-8)
+        np.testing.assert_allclose(g.condition, 1 / g.isotropy, rtol=1e-12)
+
+
+def test_grid_yoshikawa_and_condition_are_the_pointwise_ones():
+    geo = casing.Geometry.default()
+    grid = casing.manipulability_grid(geo, z=0.8, roll=[0.0, 0.1], pitch=0.05, yaw=[0.0, 0.2])
+    poses = np.stack(np.meshgrid(grid.z, grid.roll, grid.pitch, grid.yaw, indexing="ij"), -1)
+    m = casing.manipulability(geo, poses)
+    for part in ("trans", "rot"):
+        np.testing.assert_array_equal(getattr(grid, part).yoshikawa, getattr(m, part).yoshikawa)
+        np.testing.assert_array_equal(getattr(grid, part).condition, getattr(m, part).condition)
+    small = casing.manipulability_grid(geo, z=0.8, fields=["trans.index"])
+    assert small.trans.yoshikawa is None and small.trans.condition is None

@@ -198,7 +198,8 @@ def test_gci_counts_reachable_singular_poses_as_zero(small):
 
 
 def test_map_with_singular_and_unreachable_cells(tmp_path, small):
-    from casing.report.maps import cell_edges, plot_map
+    from casing.plot.maps import cell_edges
+    from casing.report.maps import plot_map
 
     mask = np.zeros(small.shape, dtype=bool)
     mask[1, 1:3, 1, 2:5] = True

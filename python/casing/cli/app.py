@@ -1,6 +1,7 @@
 """The ``casing`` command: the parser of every subcommand, and ``main``.
 
-Exit status: 0 on success, 2 on bad arguments or bad input files (with a
+Bare ``casing`` prints the help (exit status 0); ``casing --version`` the
+version. Exit status: 0 on success, 2 on bad arguments or bad input files (with a
 message naming the flag or key), 130 on Ctrl-C, as each subcommand documents
 otherwise.
 """
@@ -13,6 +14,7 @@ import sys
 from collections.abc import Sequence
 from types import ModuleType
 
+from casing import _casing
 from casing.cli import dynamics, info, report
 from casing.cli.argv import attach_negative_values
 from casing.cli.usage import UsageError
@@ -27,6 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="casing",
         description="Kinematics, manipulability and dynamics of parallel-mechanism machines.",
     )
+    parser.add_argument("--version", action="version", version=f"casing {_casing.__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for module in SUBCOMMANDS.values():
@@ -37,7 +40,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs ``casing`` with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     parser = build_parser()
-    args = parser.parse_args(attach_negative_values(sys.argv[1:] if argv is None else argv))
+    words = sys.argv[1:] if argv is None else argv
+    if not words:
+        # bare `casing`: the help, on stdout, and success
+        parser.print_help()
+        return 0
+    args = parser.parse_args(attach_negative_values(words))
     try:
         status: int = SUBCOMMANDS[args.command].run(args)
     except UsageError as exc:

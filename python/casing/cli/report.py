@@ -38,6 +38,7 @@ from casing.grid import NORMALIZE_OVER
 from casing.kinematics import CONSTRAINTS
 from casing.report import REQUIRES, GridError, write_report
 from casing.report.atomic import discard_all
+from casing.report.maps import MAP_SCALES
 from casing.report.progress import ProgressBar
 from casing.report.workspace import DEFAULT_FLAGS, AxisSpec, Workspace, parse_axis
 
@@ -90,6 +91,13 @@ def add_parser(sub: Any) -> None:
         help="also study l5 over these values (m, within its stroke; 'stroke': its whole "
         f"stroke, {L5_STROKE_COUNT} values): pitch range, GCI and mean M_R at the neutral "
         "height, written to l5_pitch.png and the summary",
+    )
+    p.add_argument(
+        "--map-scale",
+        choices=MAP_SCALES,
+        default="grid",
+        help="colour scale of the Fig. 2 maps: the part's range over the whole grid "
+        "(default; maps compare) or each map's own range (a slice's detail)",
     )
     p.add_argument(
         "--out", metavar="DIR", default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})"
@@ -229,6 +237,7 @@ def run(args: argparse.Namespace) -> int:
                 threads=args.threads,
                 progress=bar,
                 l5=l5,
+                map_scale=args.map_scale,
             )
     except GridError as exc:
         raise UsageError(f"workspace {ws.flags()}: {exc}") from None

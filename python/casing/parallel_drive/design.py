@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real
+from casing._display import ShortRepr
 from casing.parallel_drive.arms import COLUMNS, ParallelDriveArm, SixAxisArm
 
 _F64 = NDArray[np.float64]
@@ -38,8 +39,8 @@ _POLISH_RTOL = 1e-15
 _RESTARTS = 2
 
 
-@dataclass(frozen=True, eq=False)
-class Design(Generic[Arm]):
+@dataclass(frozen=True, eq=False, repr=False)
+class Design(Generic[Arm], ShortRepr):
     """The result of :func:`design_arm`.
 
     Attributes

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real, short_repr
+from casing._display import ShortRepr
 
 _F64 = NDArray[np.float64]
 _Bool = NDArray[np.bool_]
@@ -50,8 +51,8 @@ class _Arm(Protocol):
     def linearized_inertias(self) -> _F64: ...
 
 
-@dataclass(frozen=True, eq=False)
-class ForwardDynamics:
+@dataclass(frozen=True, eq=False, repr=False)
+class ForwardDynamics(ShortRepr):
     """Joint accelerations under given torques.
 
     Attributes
@@ -84,8 +85,8 @@ def forward_dynamics(qdd: _F64) -> ForwardDynamics:
     return ForwardDynamics(qdd, np.asarray(bad, dtype=np.bool_))
 
 
-@dataclass(frozen=True, eq=False)
-class Simulation:
+@dataclass(frozen=True, eq=False, repr=False)
+class Simulation(ShortRepr):
     """A closed-loop simulation of a batch of trajectories.
 
     Attributes

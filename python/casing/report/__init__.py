@@ -4,7 +4,9 @@
 workspace and writes into one folder (names in ``casing.report.files``):
 
 - the four maps of the paper's Fig. 2 (M_R and M_T over roll × yaw at pitch 0
-  and over pitch × yaw at roll 0, at the neutral height), PNG;
+  and over pitch × yaw at roll 0, at the neutral height), PNG, and
+  ``stroke_limits.png``: which actuator's stroke limit binds, with the
+  margin (``casing.report.maps``; the figures are ``casing.plot``'s);
 - the translational and rotational ellipsoids at the neutral pose and at the
   best and worst pose, PNG;
 - ``summary.json`` and ``summary.md`` (see ``casing.report.summary``);
@@ -47,7 +49,7 @@ from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
 from casing.report.l5 import L5Study, l5_record, l5_study, l5_values, plot_l5
-from casing.report.maps import plot_maps
+from casing.report.maps import MapScale, plot_maps
 from casing.report.markdown import to_markdown
 from casing.report.slices import choose_slices
 from casing.report.summary import summarize
@@ -134,6 +136,7 @@ def write_report(
     threads: int | None = None,
     progress: Callable[[int, int], object] | None = None,
     l5: AxisSpec | None = None,
+    map_scale: MapScale = "grid",
 ) -> Report:
     """Computes the grid and writes the report into the folder ``out``.
 
@@ -163,6 +166,10 @@ def write_report(
         Values of l5 (m, within its stroke; the geometry must have an l5) for
         the study of ``casing.report.l5``: adds ``l5_pitch.png`` and the
         summary's ``l5`` section.
+    map_scale : {"grid", "slice"}
+        The colour scale of the Fig. 2 maps: the part's range over the whole
+        grid (maps compare) or each map's own range (see
+        ``casing.report.maps``).
 
     Returns
     -------
@@ -227,7 +234,7 @@ def write_report(
             axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
             study = l5_study(geo, l5_axis, axes_rad, constraint=constraint, threads=threads)
         written, summary = _write_files(
-            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid, study
+            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid, study, map_scale
         )
         stage.commit(written, marker=files.SUMMARY_JSON)
     return Report(out=folder, files=tuple(written), summary=summary, grid=grid)
@@ -243,18 +250,19 @@ def _write_files(
     t0: float,
     t_grid: float,
     study: L5Study | None,
+    map_scale: MapScale,
 ) -> tuple[list[str], dict[str, Any]]:
     """Writes every file of the report into ``folder``; returns their names
     and the summary."""
     slices = choose_slices(grid)
-    written = plot_maps(grid, slices, folder)
+    written = plot_maps(grid, slices, folder, scale=map_scale)
     for part, name in files.ELLIPSOIDS.items():
         shown = panels(grid, part, slices.neutral)
         plot_ellipsoids(geo, part, shown, folder / name, constraint=constraint)
         written.append(name)
     geo.to_file(folder / files.GEOMETRY_TOML)
     written.append(files.GEOMETRY_TOML)
-    ds = report_dataset(grid, geo, geometry_source=geometry_source, workspace=ws)
+    ds = report_dataset(grid, geometry_source=geometry_source, workspace=ws)
     # A KeyboardInterrupt inside xarray's writer can leave its file lock held
     # and hang the clean-up: hold Ctrl-C until the file is written.
     with signals_held((signal.SIGINT,), only_if_raising=True):

@@ -3,9 +3,11 @@
 One PNG per part: the translational ellipsoid of ``J'_T`` (velocities of C,
 m/s) at the neutral pose and at the best and worst M_T pose, or the rotational
 one of ``J'_R`` (angular velocities, rad/s) at the neutral, best and worst M_R
-pose. The three panels share their axis limits, so sizes compare; each
-ellipsoid is drawn about the origin of its velocity space with its principal
-axes (``σ_j U_j``).
+pose, each drawn by ``casing.plot.plot_ellipsoid`` about the origin of its
+velocity space with its principal axes (``σ_j U_j``). The three panels share
+their axis limits, fitted to the bounding boxes of the ellipsoids shown (not
+to a cube around the longest semi-axis), so sizes compare and the ellipsoids
+fill their axes.
 
 matplotlib is imported only inside the drawing functions. Figures are drawn on
 matplotlib's Agg canvas without pyplot, so the caller's backend is left alone.
@@ -24,12 +26,11 @@ from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid
 from casing.kinematics import Constraint
 from casing.manipulability import Ellipsoid, Part, ellipsoid
+from casing.plot.ellipsoid import AXIS_LABELS, fitted_limits, plot_ellipsoid
 from casing.report.slices import GridIndex
 from casing.report.summary import extreme
 
-_COLOUR = {"trans": "tab:blue", "rot": "tab:orange"}
 _SYMBOL = {"trans": "$M_T$", "rot": "$M_R$"}
-_AXES = {"trans": ("$v_x$", "$v_y$", "$v_z$", "m/s"), "rot": ("$ω_x$", "$ω_y$", "$ω_z$", "rad/s")}
 
 
 @dataclass(frozen=True)
@@ -90,39 +91,26 @@ def plot_ellipsoids(
     ells: list[Ellipsoid | None] = [
         None if p.pose is None else ellipsoid(geometry, p.pose, part, constraint) for p in panels
     ]
-    sizes = [float(e.semi_axes.max()) for e in ells if e is not None and not e.singular]
-    lim = 1.1 * max(sizes) if sizes else 1.0
-    xl, yl, zl, unit = _AXES[part]
+    # one set of limits fitted to every ellipsoid shown, so sizes compare
+    limits = fitted_limits([e for e in ells if e is not None])
 
     fig = Figure(figsize=(4.4 * len(panels), 5.0))
-    fig.subplots_adjust(left=0.02, right=0.97, bottom=0.02, top=0.84, wspace=0.12)
+    fig.subplots_adjust(left=0.03, right=0.95, bottom=0.04, top=0.84, wspace=0.18)
     for k, (panel, ell) in enumerate(zip(panels, ells, strict=True)):
         # mpl_toolkits.mplot3d has no type information: Axes3D is Any here
         ax: Any = fig.add_subplot(1, len(panels), k + 1, projection="3d")
-        ax.set_xlim(-lim, lim)
-        ax.set_ylim(-lim, lim)
-        ax.set_zlim(-lim, lim)
-        ax.set_box_aspect((1.0, 1.0, 1.0), zoom=0.82)
-        ax.set_xlabel(f"{xl} ({unit})")
-        ax.set_ylabel(f"{yl} ({unit})")
-        ax.set_zlabel(f"{zl} ({unit})")
-        ax.tick_params(labelsize=7)
         if panel.pose is None or ell is None:
             ax.set_title(f"{panel.title}\nno pose in the normalisation set", fontsize=9)
+            ax.set_axis_off()
             continue
         head = f"{panel.title}\n{_pose_text(panel.pose)}"
         if ell.singular:
-            ax.set_title(f"{head}\nsingular pose: no ellipsoid", fontsize=9)
+            plot_ellipsoid(ell, ax, limits=limits, title=f"{head}\nsingular pose: no ellipsoid")
             continue
-        x, y, z = ell.surface(32)
-        ax.plot_surface(x, y, z, color=_COLOUR[part], alpha=0.35, linewidth=0)
-        for j in range(3):
-            a = ell.semi_axes[j] * ell.directions[:, j]
-            ax.plot([-a[0], a[0]], [-a[1], a[1]], [-a[2], a[2]], color="k", linewidth=1)
         sv = ", ".join(f"{s:.3g}" for s in ell.semi_axes)
         m = "n/a" if panel.index is None else f"{panel.index:.3g}"
         iso = ell.semi_axes[2] / ell.semi_axes[0]
-        ax.set_title(
-            f"{head}\n{_SYMBOL[part]} = {m}, σ3/σ1 = {iso:.3g}\nσ = ({sv}) {unit}", fontsize=9
-        )
+        unit = AXIS_LABELS[part][3]
+        title = f"{head}\n{_SYMBOL[part]} = {m}, σ3/σ1 = {iso:.3g}\nσ = ({sv}) {unit}"
+        plot_ellipsoid(ell, ax, limits=limits, title=title)
     fig.savefig(path, dpi=dpi)

@@ -44,6 +44,9 @@ MAPS: tuple[MapSpec, ...] = (
     MapSpec("fig2d_trans_pitch_yaw.png", "d", "trans", "pitch"),
 )
 
+#: Which actuator's stroke limit binds, with the margin (roll × yaw, pitch × yaw).
+STROKE_PNG = "stroke_limits.png"
+
 #: Ellipsoid pictures, one per part: at the neutral, best and worst pose of that part.
 ELLIPSOIDS: dict[Part, str] = {"trans": "ellipsoids_trans.png", "rot": "ellipsoids_rot.png"}
 
@@ -62,6 +65,8 @@ FILES: dict[str, str] = {
         f"{m.tilt} × yaw at {m.held} 0"
         for m in MAPS
     },
+    STROKE_PNG: "which actuator's stroke limit binds, with the margin's contours (mm), over "
+    "roll × yaw and pitch × yaw",
     ELLIPSOIDS["trans"]: "translational ellipsoids (J'_T) at the neutral, best and worst M_T pose",
     ELLIPSOIDS["rot"]: "rotational ellipsoids (J'_R) at the neutral, best and worst M_R pose",
     SUMMARY_JSON: "the summary, machine-readable",
