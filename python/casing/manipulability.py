@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, short_repr
+from casing._arrays import broadcast_rows, short_repr
 from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint, poses_and_l5
@@ -173,17 +173,20 @@ MAX_SURFACE_POINTS = 1000
 
 @dataclass(frozen=True, repr=False)
 class Ellipsoid(ShortRepr):
-    """A manipulability ellipsoid ``{J' q' : |q'| ≤ 1}`` at one pose.
+    """Manipulability ellipsoids ``{J' q' : |q'| ≤ 1}`` at poses of leading shape ``...``.
+
+    One pose (``shape == ()``) or a batch; ``e[i]`` is the ellipsoid at
+    pose ``i`` (any NumPy index into the leading shape).
 
     Attributes
     ----------
-    centre : ndarray, shape (3,)
+    centre : ndarray, shape (..., 3)
         Where to draw it: the centre C of the upper plate (m, base frame).
-    semi_axes : ndarray, shape (3,)
+    semi_axes : ndarray, shape (..., 3)
         ``σ1 ≥ σ2 ≥ σ3`` (m/s for ``trans``, rad/s for ``rot``).
-    directions : ndarray, shape (3, 3)
+    directions : ndarray, shape (..., 3, 3)
         Unit directions of the semi-axes as columns (left singular vectors of ``J'``).
-    singular : bool
+    singular : bool or ndarray of bool, shape (...)
         The pose is singular; semi-axes and directions are NaN.
     part : {"trans", "rot"}
         Which weighted Jacobian (sets the plot's labels and units).
@@ -192,8 +195,35 @@ class Ellipsoid(ShortRepr):
     centre: NDArray[np.float64]
     semi_axes: NDArray[np.float64]
     directions: NDArray[np.float64]
-    singular: bool
+    singular: bool | NDArray[np.bool_]
     part: str = "trans"
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The leading shape: ``()`` for one pose."""
+        return tuple(self.centre.shape[:-1])
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return self.shape
+
+    def __getitem__(self, index: Any) -> Ellipsoid:
+        if self.shape == ():
+            raise IndexError("an ellipsoid at one pose cannot be indexed")
+        # the flags have the leading shape only: an index that reaches past it fails here
+        singular = np.asarray(self.singular)[index]
+        return Ellipsoid(
+            centre=self.centre[index],
+            semi_axes=self.semi_axes[index],
+            directions=self.directions[index],
+            singular=bool(singular) if singular.ndim == 0 else singular,
+            part=self.part,
+        )
+
+    def _one(self, what: str) -> None:
+        if self.shape != ():
+            raise ValueError(
+                f"{what} draws one ellipsoid; this holds {self.shape}: take one first, e.g. e[0]"
+            )
 
     def plot(self, ax: Any = None, **options: Any) -> Any:
         """Draws the ellipsoid on a 3-D matplotlib axes, fitted to it.
@@ -206,6 +236,7 @@ class Ellipsoid(ShortRepr):
         """
         from casing.plot.ellipsoid import plot_ellipsoid
 
+        self._one("plot()")
         return plot_ellipsoid(self, ax, **options)
 
     def surface(self, n: int = 24) -> tuple[NDArray[np.float64], ...]:
@@ -219,6 +250,7 @@ class Ellipsoid(ShortRepr):
         TypeError
             ``n`` is not an integer.
         """
+        self._one("surface()")
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"n must be an integer, got {type(n).__name__}")
         if not 2 <= n <= MAX_SURFACE_POINTS:
@@ -235,31 +267,62 @@ def ellipsoid(
     part: Part = "trans",
     constraint: Constraint = "exact",
     *,
-    l5: float | None = None,
+    l5: ArrayLike | None = None,
     inputs: Inputs = "fixed-l5",
 ) -> Ellipsoid:
-    """The manipulability ellipsoid of ``part`` at one pose.
+    """The manipulability ellipsoids of ``part`` at one pose or a batch.
 
     Parameters
     ----------
     geometry : Geometry
-    pose : array_like, shape (4,)
+    pose : array_like, shape (4,) or (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     part : {"trans", "rot"}
         ``J'_T`` (velocity of C) or ``J'_R`` (angular velocity).
     constraint : {"exact", "paper"}
-    l5 : float, optional
-        l5 (m); default mid-stroke (only for a geometry with an l5).
+    l5 : array_like, optional
+        l5 (m), broadcast against the leading shape of ``pose``; default
+        mid-stroke (only for a geometry with an l5).
     inputs : {"fixed-l5", "with-l5"}
         As for ``manipulability``.
 
     Returns
     -------
     Ellipsoid
+        Arrays of the (broadcast) leading shape; for a batch, each pose is
+        the native single-pose ellipsoid (the same numbers as one call per
+        pose), so a batch costs a few microseconds per pose.
     """
     geo = check_geometry(geometry)
-    at = None if l5 is None else float(as_real("l5", l5))
-    d: dict[str, Any] = _casing.ellipsoid(
-        geo.native(), as_real("pose", pose), at, part, constraint, inputs
-    )
-    return Ellipsoid(**d, part=part)
+    p, other = broadcast_rows("pose", pose, {"l5": l5})
+    if p.ndim > 1 and p.shape[-1] != 4:
+        raise ValueError(f"pose must have shape (4,) or (..., 4), got {p.shape}")
+    at = other["l5"]
+    if p.ndim <= 1:
+        one = None if at is None else float(at)
+        d: dict[str, Any] = _casing.ellipsoid(geo.native(), p, one, part, constraint, inputs)
+        return Ellipsoid(**d, part=part)
+    lead = p.shape[:-1]
+    centre = np.empty(lead + (3,))
+    semi_axes = np.empty(lead + (3,))
+    directions = np.empty(lead + (3, 3))
+    singular = np.empty(lead, dtype=np.bool_)
+    for i in np.ndindex(*lead):
+        try:
+            d = _casing.ellipsoid(
+                geo.native(),
+                np.ascontiguousarray(p[i]),
+                None if at is None else float(at[i]),
+                part,
+                constraint,
+                inputs,
+            )
+        except ValueError as exc:
+            raise ValueError(f"pose{list(i)}: {exc}") from None
+        centre[i], semi_axes[i], directions[i], singular[i] = (
+            d["centre"],
+            d["semi_axes"],
+            d["directions"],
+            d["singular"],
+        )
+    return Ellipsoid(centre, semi_axes, directions, singular, part=part)

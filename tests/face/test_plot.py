@@ -145,3 +145,12 @@ def test_singular_ellipsoid_draws_no_surface():
     p = nan.plot()
     assert "singular" in p.axes.get_title()
     assert np.array_equal(p.limits, np.ones(3))
+
+
+def test_a_batch_of_ellipsoids_is_plotted_one_at_a_time():
+    batch = casing.ellipsoid(GEO, np.array([[0.8, 0, 0, 0], [0.7, 0.1, 0, 0]]))
+    with pytest.raises(ValueError, match="one ellipsoid"):
+        plot_ellipsoid(batch)
+    with pytest.raises(ValueError, match="one ellipsoid"):
+        fitted_limits([batch])
+    assert batch[1].plot().axes is not None

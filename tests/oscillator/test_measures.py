@@ -156,7 +156,9 @@ def test_ellipsoid_bad_input():
     with pytest.raises(ValueError, match="part must be one of 'trans', 'rot'"):
         casing.ellipsoid(geo, casing.NEUTRAL_POSE, "rotation")
     with pytest.raises(ValueError, match=r"pose must have shape \(4,\)"):
-        casing.ellipsoid(geo, np.zeros((2, 4)))
+        casing.ellipsoid(geo, np.zeros(5))
+    with pytest.raises(ValueError, match=r"pose must have shape \(4,\) or \(\.\.\., 4\)"):
+        casing.ellipsoid(geo, np.zeros((2, 5)))
     with pytest.raises(ValueError, match=r"pose\[2\] is NaN"):
         casing.ellipsoid(geo, [0.8, 0, np.nan, 0])
     with pytest.raises(ValueError, match="tilts"):
@@ -198,3 +200,38 @@ def test_grid_yoshikawa_and_condition_are_the_pointwise_ones():
         np.testing.assert_array_equal(getattr(grid, part).condition, getattr(m, part).condition)
     small = casing.manipulability_grid(geo, z=0.8, fields=["trans.index"])
     assert small.trans.yoshikawa is None and small.trans.condition is None
+
+
+def test_ellipsoid_is_vectorised_over_poses():
+    geo = casing.Geometry.default()
+    rng = np.random.default_rng(3)
+    poses = np.column_stack(
+        [
+            rng.uniform(0.6, 1.0, 6),
+            rng.uniform(-0.17, 0.17, (6, 2)),
+            rng.uniform(-0.26, 0.26, 6),
+        ]
+    ).reshape(2, 3, 4)
+    l5 = np.array([0.2, 0.3, 0.4])  # broadcast against the leading shape (2, 3)
+    batch = casing.ellipsoid(geo, poses, "rot", l5=l5)
+    assert batch.shape == (2, 3) and batch.directions.shape == (2, 3, 3, 3)
+    assert batch.singular.shape == (2, 3) and batch.part == "rot"
+    m = casing.manipulability(geo, poses, l5=l5)
+    np.testing.assert_allclose(batch.semi_axes, m.rot.singular_values, rtol=1e-12)
+    for i in np.ndindex(2, 3):
+        one = casing.ellipsoid(geo, poses[i], "rot", l5=l5[i[1]])
+        got = batch[i]
+        assert got.shape == () and got.singular is False
+        for name in ("centre", "semi_axes", "directions"):
+            np.testing.assert_array_equal(getattr(got, name), getattr(one, name))
+    assert batch[1].shape == (3,)
+    with pytest.raises(ValueError, match="draws one ellipsoid"):
+        batch.surface()
+    with pytest.raises(IndexError):
+        batch[0, 0, 0]
+    with pytest.raises(IndexError, match="one pose"):
+        batch[0, 0][0]
+    with pytest.raises(ValueError, match=r"pose\[1, 2\]"):
+        bad = poses.copy()
+        bad[1, 2, 1] = 2.0  # a tilt of more than 90°
+        casing.ellipsoid(geo, bad)

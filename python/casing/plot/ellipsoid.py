@@ -40,7 +40,7 @@ class EllipsoidLike(Protocol):
     @property
     def directions(self) -> NDArray[np.float64]: ...
     @property
-    def singular(self) -> bool: ...
+    def singular(self) -> bool | NDArray[np.bool_]: ...
     @property
     def part(self) -> str: ...
 
@@ -64,6 +64,14 @@ class EllipsoidPlot:
     limits: NDArray[np.float64]
 
 
+def _check_one(ellipsoid: EllipsoidLike) -> None:
+    if np.shape(ellipsoid.semi_axes) != (3,):
+        raise ValueError(
+            "plot one ellipsoid at a time: this holds "
+            f"{np.shape(ellipsoid.semi_axes)[:-1]} poses; take one first, e.g. e[0]"
+        )
+
+
 def extent(ellipsoid: EllipsoidLike) -> NDArray[np.float64]:
     """Half-widths of the ellipsoid's bounding box along x, y, z:
     ``√Σ_j (σ_j U_ij)²`` (NaN for a singular pose)."""
@@ -75,6 +83,8 @@ def extent(ellipsoid: EllipsoidLike) -> NDArray[np.float64]:
 def fitted_limits(ellipsoids: list[EllipsoidLike]) -> NDArray[np.float64]:
     """Half-widths that hold every (non-singular) ellipsoid of the list, with
     the margin; ones where none is drawable."""
+    for e in ellipsoids:
+        _check_one(e)
     boxes = [extent(e) for e in ellipsoids if not e.singular]
     if not boxes:
         return np.ones(3)
@@ -124,6 +134,7 @@ def plot_ellipsoid(
     """
     from matplotlib.ticker import MaxNLocator
 
+    _check_one(ellipsoid)
     if ax is None:
         from matplotlib.figure import Figure
 

@@ -4,6 +4,14 @@ It stays silent for grids that finish in under about a second: it first
 draws once the elapsed time, or the time projected from the poses done so
 far, reaches ``after`` seconds. On a terminal it redraws one line in place;
 on anything else (a log file, a pipe) it writes the final line only.
+
+Why not tqdm: its ``delay=`` waits on the elapsed time only, so a grid
+projected to take a minute still shows nothing for the first second, and a
+grid that ends in 0.9 s on a slow step flashes a bar; on a stream that is
+not a terminal tqdm writes every refresh (``\r`` frames) into the log, where
+this bar writes one line; and it would be one more dependency of the
+report for some sixty lines that the tests here pin down (the
+projection, the silent short grids, the log output).
 """
 
 from __future__ import annotations
