@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from helpers import coincident_actuators, well_conditioned
+from helpers import coincident_actuators, well_conditioned, workspace_poses
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
@@ -168,15 +168,8 @@ def test_ellipsoid_bad_input():
 def test_yoshikawa_and_condition_match_numpy():
     """Yoshikawa's √det(J'J'ᵀ) and numpy's condition number of J' = J W, by
     the reference Jacobians; Mev is 4π/3 times Yoshikawa's (k = 3)."""
-    rng = np.random.default_rng(5)
     geo = casing.Geometry.default()
-    p = np.column_stack(
-        [
-            rng.uniform(0.6, 1.0, 300),
-            rng.uniform(-0.17, 0.17, (300, 2)),
-            rng.uniform(-0.26, 0.26, 300),
-        ]
-    )
+    p = workspace_poses(300, seed=5)
     want = ref.jacobians(geo.base, geo.platform, p)
     got = casing.manipulability(geo, p)
     for part, key in (("trans", "J_T"), ("rot", "J_R")):
@@ -204,14 +197,7 @@ def test_grid_yoshikawa_and_condition_are_the_pointwise_ones():
 
 def test_ellipsoid_is_vectorised_over_poses():
     geo = casing.Geometry.default()
-    rng = np.random.default_rng(3)
-    poses = np.column_stack(
-        [
-            rng.uniform(0.6, 1.0, 6),
-            rng.uniform(-0.17, 0.17, (6, 2)),
-            rng.uniform(-0.26, 0.26, 6),
-        ]
-    ).reshape(2, 3, 4)
+    poses = workspace_poses(6, seed=3).reshape(2, 3, 4)
     l5 = np.array([0.2, 0.3, 0.4])  # broadcast against the leading shape (2, 3)
     batch = casing.ellipsoid(geo, poses, "rot", l5=l5)
     assert batch.shape == (2, 3) and batch.directions.shape == (2, 3, 3, 3)

@@ -6,12 +6,11 @@ far, reaches ``after`` seconds. On a terminal it redraws one line in place;
 on anything else (a log file, a pipe) it writes the final line only.
 
 Why not tqdm: its ``delay=`` waits on the elapsed time only, so a grid
-projected to take a minute still shows nothing for the first second, and a
-grid that ends in 0.9 s on a slow step flashes a bar; on a stream that is
-not a terminal tqdm writes every refresh (``\r`` frames) into the log, where
-this bar writes one line; and it would be one more dependency of the
-report for some sixty lines that the tests here pin down (the
-projection, the silent short grids, the log output).
+projected to take a minute still shows nothing for its first second, where
+this bar shows at the first slab; on a stream that is not a terminal tqdm
+writes every refresh (``\r`` frames) into the log, where this bar writes one
+line; and it would be one more dependency of the report for some sixty
+lines whose behaviour the tests pin down.
 """
 
 from __future__ import annotations
