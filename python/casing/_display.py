@@ -75,7 +75,8 @@ def rows(obj: object, prefix: str = "") -> list[tuple[str, str]]:
             if getattr(value, "_repr_nested", False):
                 out += rows(value, f"{name}.")
                 continue
-            out.append((name, value.__class__.__name__))
+            title = getattr(value, "_repr_title", None)
+            out.append((name, title() if callable(title) else value.__class__.__name__))
             continue
         out.append((name, _describe(value)))
     return out

@@ -297,7 +297,13 @@ class Geometry:
     # ----------------------------------------------------------------- TOML
 
     def to_toml(self) -> str:
-        """The geometry as TOML text (see the module docs); floats round-trip exactly."""
+        """The geometry as TOML text (see the module docs); floats round-trip exactly.
+
+        Written here rather than by tomli-w: tomli-w 1.x keeps the floats
+        exact too (it writes ``repr``), but it puts every array element on a
+        line of its own and writes no comments, so the file of the module
+        docs would become some seventy lines without its units line.
+        """
         out = ["# casing oscillator geometry; metres and metres per second"]
         for i in range(4):
             out += [

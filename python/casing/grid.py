@@ -204,7 +204,7 @@ class StrokeLimits(ShortRepr):
     ----------
     margin : ndarray, shape ``grid.shape``
         The least margin over the actuators (m); ``>= 0`` exactly where every
-        length is within its stroke.
+        actuator counted is within its stroke.
     binding : ndarray of int8, shape ``grid.shape``
         Index into ``names`` of the actuator with that margin (−1 where the
         margin is NaN: ``l5="best"`` found no l5, and the lengths are NaN).
@@ -326,8 +326,10 @@ class ManipulabilityGrid(ShortRepr):
     def stroke_limits(self) -> StrokeLimits:
         """Which actuator's stroke limit binds at each pose, and the margin (m).
 
-        From ``lengths`` and the geometry's strokes (l5, where the geometry
-        has one, at the grid's l5); see :class:`StrokeLimits`.
+        From ``lengths`` and the geometry's strokes, and l5's where it moves
+        with the pose (an l5 axis, or ``l5="best"``: where no l5 reaches the
+        pose, at mid-stroke, where the pose was evaluated); see
+        :class:`StrokeLimits`.
 
         Raises
         ------

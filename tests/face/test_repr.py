@@ -89,3 +89,14 @@ def test_geometry_html():
     html = GEO._repr_html_()
     assert html.count("<tr>") == 6  # header, l1..l4, l5
     assert "l5" in html
+
+
+def test_report_repr_is_short(tmp_path):
+    from casing.report import Workspace, parse_axis, write_report
+
+    ws = Workspace(z=parse_axis("0.8", "m"), roll=parse_axis("-5:5:3", "deg"),
+                   pitch=parse_axis("0", "deg"), yaw=parse_axis("0", "deg"))  # fmt: skip
+    report = write_report(tmp_path / "r", workspace=ws)
+    text = repr(report)
+    assert text.startswith("<Report>") and len(text) < 1500
+    assert "ManipulabilityGrid (1, 3, 1, 1) (3 poses)" in text

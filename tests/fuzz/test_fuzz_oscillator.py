@@ -92,7 +92,9 @@ def test_manipulability(geo, p, constraint, threads):
 def test_ellipsoid(geo, pose, part, constraint):
     e = exercise("ellipsoid", lambda: casing.ellipsoid(geo, pose, part, constraint))
     if e is not None:
-        assert e.centre.shape == e.semi_axes.shape == (3,) and e.directions.shape == (3, 3)
+        lead = lead_shape(pose, 4)  # one pose, or a batch
+        assert e.centre.shape == e.semi_axes.shape == (*lead, 3)
+        assert e.directions.shape == (*lead, 3, 3) and e.shape == lead
 
 
 @settings(max_examples=examples(100))

@@ -40,6 +40,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from casing._display import ShortRepr
 from casing._memory import available_memory
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid, NormalizeOver, grid_bytes_per_pose, manipulability_grid
@@ -103,8 +104,8 @@ class GridError(ValueError):
     """``manipulability_grid`` refused the geometry and workspace (its message says why)."""
 
 
-@dataclass(frozen=True)
-class Report:
+@dataclass(frozen=True, repr=False)
+class Report(ShortRepr):
     """A written report.
 
     Attributes
