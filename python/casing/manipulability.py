@@ -5,7 +5,11 @@ The weighted Jacobians are ``J'_T = J_T W`` and ``J'_R = J_R W`` with
 set of actuator rates within each actuator's limit. Their singular values
 ``σ1 ≥ σ2 ≥ σ3`` are the semi-axes of the manipulability ellipsoid
 ``{J' q' : |q'| ≤ 1}``; its volume is ``Mev = (4π/3) σ1 σ2 σ3`` and its
-isotropy ``σ3 / σ1``.
+isotropy ``σ3 / σ1``. Beside them, as properties of the results, the
+measures of the literature: Yoshikawa's manipulability
+``w = √det(J' J'ᵀ) = σ1 σ2 σ3`` (so ``Mev = (4π/3) w``: the paper's volume
+``C_k ∏σ`` is Yoshikawa's measure times the volume ``C_3 = 4π/3`` of the
+unit ball) and the condition number ``κ = σ1 / σ3 = 1 / isotropy``.
 
 References
 ----------
@@ -24,7 +28,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, short_repr
+from casing._arrays import broadcast_rows, short_repr
+from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint, poses_and_l5
 
@@ -39,8 +44,8 @@ Inputs = Literal["fixed-l5", "with-l5"]
 INPUTS: tuple[str, ...] = tuple(_casing.INPUTS)
 
 
-@dataclass(frozen=True)
-class PartMeasures:
+@dataclass(frozen=True, repr=False)
+class PartMeasures(ShortRepr):
     """Measures of one weighted Jacobian over poses of leading shape ``...``.
 
     NaN where the pose is singular.
@@ -60,9 +65,39 @@ class PartMeasures:
     volume: NDArray[np.float64]
     isotropy: NDArray[np.float64]
 
+    _repr_nested = True
 
-@dataclass(frozen=True)
-class Manipulability:
+    @property
+    def yoshikawa(self) -> NDArray[np.float64]:
+        """Yoshikawa's manipulability ``w = √det(J' J'ᵀ) = σ1 σ2 σ3``, shape (...).
+
+        For these 3-row Jacobians ``Mev = (4π/3) w``: the paper's volume is
+        Yoshikawa's measure times the volume of the unit ball.
+        """
+        return yoshikawa(self.singular_values)
+
+    @property
+    def condition(self) -> NDArray[np.float64]:
+        """The condition number ``κ = σ1 / σ3`` of ``J'`` (≥ 1; inf where
+        σ3 = 0), the reciprocal of the isotropy, shape (...)."""
+        return condition(self.singular_values)
+
+
+def yoshikawa(singular_values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``σ1 σ2 σ3`` over the last axis: Yoshikawa's ``√det(J' J'ᵀ)``."""
+    out: NDArray[np.float64] = np.prod(singular_values, axis=-1)
+    return out
+
+
+def condition(singular_values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``σ1 / σ3`` over the last axis (inf where σ3 = 0)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out: NDArray[np.float64] = singular_values[..., 0] / singular_values[..., -1]
+    return out
+
+
+@dataclass(frozen=True, repr=False)
+class Manipulability(ShortRepr):
     """Measures at a batch of poses (leading shape ``...``).
 
     Attributes
@@ -136,26 +171,73 @@ def manipulability(
 MAX_SURFACE_POINTS = 1000
 
 
-@dataclass(frozen=True)
-class Ellipsoid:
-    """A manipulability ellipsoid ``{J' q' : |q'| ≤ 1}`` at one pose.
+@dataclass(frozen=True, repr=False)
+class Ellipsoid(ShortRepr):
+    """Manipulability ellipsoids ``{J' q' : |q'| ≤ 1}`` at poses of leading shape ``...``.
+
+    One pose (``shape == ()``) or a batch; ``e[i]`` is the ellipsoid at
+    pose ``i`` (any NumPy index into the leading shape).
 
     Attributes
     ----------
-    centre : ndarray, shape (3,)
+    centre : ndarray, shape (..., 3)
         Where to draw it: the centre C of the upper plate (m, base frame).
-    semi_axes : ndarray, shape (3,)
+    semi_axes : ndarray, shape (..., 3)
         ``σ1 ≥ σ2 ≥ σ3`` (m/s for ``trans``, rad/s for ``rot``).
-    directions : ndarray, shape (3, 3)
+    directions : ndarray, shape (..., 3, 3)
         Unit directions of the semi-axes as columns (left singular vectors of ``J'``).
-    singular : bool
+    singular : bool or ndarray of bool, shape (...)
         The pose is singular; semi-axes and directions are NaN.
+    part : {"trans", "rot"}
+        Which weighted Jacobian (sets the plot's labels and units).
     """
 
     centre: NDArray[np.float64]
     semi_axes: NDArray[np.float64]
     directions: NDArray[np.float64]
-    singular: bool
+    singular: bool | NDArray[np.bool_]
+    part: str = "trans"
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The leading shape: ``()`` for one pose."""
+        return tuple(self.centre.shape[:-1])
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return self.shape
+
+    def __getitem__(self, index: Any) -> Ellipsoid:
+        if self.shape == ():
+            raise IndexError("an ellipsoid at one pose cannot be indexed")
+        # the flags have the leading shape only: an index that reaches past it fails here
+        singular = np.asarray(self.singular)[index]
+        return Ellipsoid(
+            centre=self.centre[index],
+            semi_axes=self.semi_axes[index],
+            directions=self.directions[index],
+            singular=bool(singular) if singular.ndim == 0 else singular,
+            part=self.part,
+        )
+
+    def _one(self, what: str) -> None:
+        if self.shape != ():
+            raise ValueError(
+                f"{what} draws one ellipsoid; this holds {self.shape}: take one first, e.g. e[0]"
+            )
+
+    def plot(self, ax: Any = None, **options: Any) -> Any:
+        """Draws the ellipsoid on a 3-D matplotlib axes, fitted to it.
+
+        ``ax`` is an ``Axes3D`` (default: a new figure, made without pyplot);
+        ``options`` are those of ``casing.plot.plot_ellipsoid`` (``limits``,
+        ``colour``, ``alpha``, ``principal_axes``, ``n``, ``title``).
+        Returns its ``EllipsoidPlot`` (``figure``, ``axes``, ``limits``).
+        Needs matplotlib.
+        """
+        from casing.plot.ellipsoid import plot_ellipsoid
+
+        self._one("plot()")
+        return plot_ellipsoid(self, ax, **options)
 
     def surface(self, n: int = 24) -> tuple[NDArray[np.float64], ...]:
         """Points ``(x, y, z)``, each of shape ``(n, n)``, on the ellipsoid's
@@ -168,6 +250,7 @@ class Ellipsoid:
         TypeError
             ``n`` is not an integer.
         """
+        self._one("surface()")
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
             raise TypeError(f"n must be an integer, got {type(n).__name__}")
         if not 2 <= n <= MAX_SURFACE_POINTS:
@@ -184,31 +267,62 @@ def ellipsoid(
     part: Part = "trans",
     constraint: Constraint = "exact",
     *,
-    l5: float | None = None,
+    l5: ArrayLike | None = None,
     inputs: Inputs = "fixed-l5",
 ) -> Ellipsoid:
-    """The manipulability ellipsoid of ``part`` at one pose.
+    """The manipulability ellipsoids of ``part`` at one pose or a batch.
 
     Parameters
     ----------
     geometry : Geometry
-    pose : array_like, shape (4,)
+    pose : array_like, shape (4,) or (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     part : {"trans", "rot"}
         ``J'_T`` (velocity of C) or ``J'_R`` (angular velocity).
     constraint : {"exact", "paper"}
-    l5 : float, optional
-        l5 (m); default mid-stroke (only for a geometry with an l5).
+    l5 : array_like, optional
+        l5 (m), broadcast against the leading shape of ``pose``; default
+        mid-stroke (only for a geometry with an l5).
     inputs : {"fixed-l5", "with-l5"}
         As for ``manipulability``.
 
     Returns
     -------
     Ellipsoid
+        Arrays of the (broadcast) leading shape; for a batch, each pose is
+        the native single-pose ellipsoid (the same numbers as one call per
+        pose), so a batch costs a few microseconds per pose.
     """
     geo = check_geometry(geometry)
-    at = None if l5 is None else float(as_real("l5", l5))
-    d: dict[str, Any] = _casing.ellipsoid(
-        geo.native(), as_real("pose", pose), at, part, constraint, inputs
-    )
-    return Ellipsoid(**d)
+    p, other = broadcast_rows("pose", pose, {"l5": l5})
+    if p.ndim > 1 and p.shape[-1] != 4:
+        raise ValueError(f"pose must have shape (4,) or (..., 4), got {p.shape}")
+    at = other["l5"]
+    if p.ndim <= 1:
+        one = None if at is None else float(at)
+        d: dict[str, Any] = _casing.ellipsoid(geo.native(), p, one, part, constraint, inputs)
+        return Ellipsoid(**d, part=part)
+    lead = p.shape[:-1]
+    centre = np.empty(lead + (3,))
+    semi_axes = np.empty(lead + (3,))
+    directions = np.empty(lead + (3, 3))
+    singular = np.empty(lead, dtype=np.bool_)
+    for i in np.ndindex(*lead):
+        try:
+            d = _casing.ellipsoid(
+                geo.native(),
+                np.ascontiguousarray(p[i]),
+                None if at is None else float(at[i]),
+                part,
+                constraint,
+                inputs,
+            )
+        except ValueError as exc:
+            raise ValueError(f"pose{list(i)}: {exc}") from None
+        centre[i], semi_axes[i], directions[i], singular[i] = (
+            d["centre"],
+            d["semi_axes"],
+            d["directions"],
+            d["singular"],
+        )
+    return Ellipsoid(centre, semi_axes, directions, singular, part=part)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from helpers import coincident_actuators, well_conditioned
+from helpers import coincident_actuators, well_conditioned, workspace_poses
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
@@ -156,8 +156,68 @@ def test_ellipsoid_bad_input():
     with pytest.raises(ValueError, match="part must be one of 'trans', 'rot'"):
         casing.ellipsoid(geo, casing.NEUTRAL_POSE, "rotation")
     with pytest.raises(ValueError, match=r"pose must have shape \(4,\)"):
-        casing.ellipsoid(geo, np.zeros((2, 4)))
+        casing.ellipsoid(geo, np.zeros(5))
+    with pytest.raises(ValueError, match=r"pose must have shape \(4,\) or \(\.\.\., 4\)"):
+        casing.ellipsoid(geo, np.zeros((2, 5)))
     with pytest.raises(ValueError, match=r"pose\[2\] is NaN"):
         casing.ellipsoid(geo, [0.8, 0, np.nan, 0])
     with pytest.raises(ValueError, match="tilts"):
         casing.ellipsoid(geo, [0.8, 2.0, 0, 0])
+
+
+def test_yoshikawa_and_condition_match_numpy():
+    """Yoshikawa's √det(J'J'ᵀ) and numpy's condition number of J' = J W, by
+    the reference Jacobians; Mev is 4π/3 times Yoshikawa's (k = 3)."""
+    geo = casing.Geometry.default()
+    p = workspace_poses(300, seed=5)
+    want = ref.jacobians(geo.base, geo.platform, p)
+    got = casing.manipulability(geo, p)
+    for part, key in (("trans", "J_T"), ("rot", "J_R")):
+        jw = want[key] * geo.max_rate
+        w = np.sqrt(np.linalg.det(jw @ np.swapaxes(jw, -1, -2)))
+        kappa = np.linalg.cond(jw)
+        g = getattr(got, part)
+        np.testing.assert_allclose(g.yoshikawa, w, rtol=1e-8)
+        np.testing.assert_allclose(g.condition, kappa, rtol=1e-8)
+        np.testing.assert_allclose(g.volume, 4 * math.pi / 3 * w, rtol=1e-8)
+        np.testing.assert_allclose(g.condition, 1 / g.isotropy, rtol=1e-12)
+
+
+def test_grid_yoshikawa_and_condition_are_the_pointwise_ones():
+    geo = casing.Geometry.default()
+    grid = casing.manipulability_grid(geo, z=0.8, roll=[0.0, 0.1], pitch=0.05, yaw=[0.0, 0.2])
+    poses = np.stack(np.meshgrid(grid.z, grid.roll, grid.pitch, grid.yaw, indexing="ij"), -1)
+    m = casing.manipulability(geo, poses)
+    for part in ("trans", "rot"):
+        np.testing.assert_array_equal(getattr(grid, part).yoshikawa, getattr(m, part).yoshikawa)
+        np.testing.assert_array_equal(getattr(grid, part).condition, getattr(m, part).condition)
+    small = casing.manipulability_grid(geo, z=0.8, fields=["trans.index"])
+    assert small.trans.yoshikawa is None and small.trans.condition is None
+
+
+def test_ellipsoid_is_vectorised_over_poses():
+    geo = casing.Geometry.default()
+    poses = workspace_poses(6, seed=3).reshape(2, 3, 4)
+    l5 = np.array([0.2, 0.3, 0.4])  # broadcast against the leading shape (2, 3)
+    batch = casing.ellipsoid(geo, poses, "rot", l5=l5)
+    assert batch.shape == (2, 3) and batch.directions.shape == (2, 3, 3, 3)
+    assert batch.singular.shape == (2, 3) and batch.part == "rot"
+    m = casing.manipulability(geo, poses, l5=l5)
+    np.testing.assert_allclose(batch.semi_axes, m.rot.singular_values, rtol=1e-12)
+    for i in np.ndindex(2, 3):
+        one = casing.ellipsoid(geo, poses[i], "rot", l5=l5[i[1]])
+        got = batch[i]
+        assert got.shape == () and got.singular is False
+        for name in ("centre", "semi_axes", "directions"):
+            np.testing.assert_array_equal(getattr(got, name), getattr(one, name))
+    assert batch[1].shape == (3,)
+    with pytest.raises(ValueError, match="draws one ellipsoid"):
+        batch.surface()
+    with pytest.raises(IndexError):
+        batch[0, 0, 0]
+    with pytest.raises(IndexError, match="one pose"):
+        batch[0, 0][0]
+    with pytest.raises(ValueError, match=r"pose\[1, 2\]"):
+        bad = poses.copy()
+        bad[1, 2, 1] = 2.0  # a tilt of more than 90°
+        casing.ellipsoid(geo, bad)
