@@ -11,7 +11,7 @@ use super::fields::{Fields, Grid, NormalizeOver, PartFields};
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::measures::Inputs;
-use super::normalize::finish_part;
+use super::normalize::{finish_part, PartRanges};
 use super::pose::Trig;
 use super::redundancy::{best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES};
 use super::sweep::{sweep_inputs, MeasureBuffers, PartBuffers, PoseSource, WithL5};
@@ -213,6 +213,8 @@ pub struct GridOptions {
     pub best_l5: Option<Objective>,
     /// Samples of l5's stroke for [`Self::best_l5`].
     pub samples: usize,
+    /// Fixed normalisation ranges of `[trans, rot]` in place of the grid's own.
+    pub ranges: Option<[PartRanges; 2]>,
 }
 
 impl GridOptions {
@@ -230,6 +232,7 @@ impl GridOptions {
             inputs: Inputs::FixedL5,
             best_l5: None,
             samples: DEFAULT_SAMPLES,
+            ranges: None,
         }
     }
 
@@ -364,10 +367,11 @@ pub fn evaluate_grid(
         NormalizeOver::All => None,
     };
     let [(ts, tv, ti), (rs, rv, ri)] = part_bufs;
+    let [fixed_t, fixed_r] = opts.ranges.map_or([None, None], |r| r.map(Some));
     let (trans, rot) = with_threads(opts.threads, || {
         Ok::<_, Error>((
-            finish_part(f.trans, ts, tv, ti, include)?,
-            finish_part(f.rot, rs, rv, ri, include)?,
+            finish_part(f.trans, ts, tv, ti, include, fixed_t)?,
+            finish_part(f.rot, rs, rv, ri, include, fixed_r)?,
         ))
     })??;
     Ok(Grid {

@@ -13,12 +13,14 @@
 //! - [`redundancy`]: the best l5 of each pose, in SIMD lanes;
 //! - [`forward`]: forward kinematics by damped Newton, in SIMD lanes;
 //! - [`fields`], [`grid`], [`normalize`]: the manipulability grid, its
-//!   fields and its normalised index.
+//!   fields and its normalised index;
+//! - [`design`]: design families and batches of designs over a grid.
 //!
 //! Uses [`crate::core::numerics`] and [`crate::core::batch`]; knows no
 //! other machine.
 
 pub mod batched;
+pub mod design;
 pub mod fields;
 pub mod forward;
 pub mod geometry;

@@ -1,27 +1,58 @@
 //! The normalised measures of a grid (docs/model.md): `Π = (Mev − min) /
 //! (max − min)`, `Ω = (iso − min) / (max − min)` and `M = Π·Ω`, with min and
-//! max over the finite values of the normalisation set.
+//! max over the finite values of the normalisation set, or fixed ranges
+//! given by the caller (to compare grids: values outside `[0, 1]` are kept).
 
 use super::fields::{PartFields, PartGrid};
 use crate::core::batch::buffers::zeroed_if;
 use crate::core::batch::range::{finite_range, finite_ranges, normalised};
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
-use crate::core::error::Result;
+use crate::core::error::{Error, Result};
+
+/// Fixed `(min, max)` of one part's volume and isotropy, in place of the
+/// grid's own: Π and Ω of different grids are then on one scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartRanges {
+    /// `(Mev_min, Mev_max)`.
+    pub volume: (f64, f64),
+    /// `(iso_min, iso_max)`.
+    pub isotropy: (f64, f64),
+}
+
+impl PartRanges {
+    /// Checks the ranges: finite, `min <= max`. `part` names them in errors.
+    pub fn new(part: &'static str, volume: (f64, f64), isotropy: (f64, f64)) -> Result<Self> {
+        for (what, (lo, hi)) in [("volume", volume), ("isotropy", isotropy)] {
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return Err(Error::Invalid {
+                    argument: "ranges",
+                    message: format!(
+                        "the {part} {what} range ({lo}, {hi}) must be finite with min <= max"
+                    ),
+                });
+            }
+        }
+        Ok(Self { volume, isotropy })
+    }
+}
 
 /// Min and max and the normalised fields of one part. `include` is the
-/// normalisation set (`None`: every pose); the buffers are moved through.
+/// normalisation set (`None`: every pose); `fixed` replaces the set's own
+/// min and max; the buffers are moved through.
 pub fn finish_part(
     f: PartFields,
     singular_values: Option<Vec<f64>>,
     volume: Option<Vec<f64>>,
     isotropy: Option<Vec<f64>>,
     include: Option<&[bool]>,
+    fixed: Option<PartRanges>,
 ) -> Result<PartGrid> {
-    let (volume_range, isotropy_range) = match (&volume, &isotropy) {
-        (Some(v), Some(s)) => finite_ranges(v, s, include),
-        (Some(v), None) => (finite_range(v, include), None),
-        (None, Some(s)) => (None, finite_range(s, include)),
-        (None, None) => (None, None),
+    let (volume_range, isotropy_range) = match (fixed, &volume, &isotropy) {
+        (Some(r), _, _) => (Some(r.volume), Some(r.isotropy)),
+        (None, Some(v), Some(s)) => finite_ranges(v, s, include),
+        (None, Some(v), None) => (finite_range(v, include), None),
+        (None, None, Some(s)) => (None, finite_range(s, include)),
+        (None, None, None) => (None, None),
     };
     let n = volume.as_ref().or(isotropy.as_ref()).map_or(0, Vec::len);
     let mut volume_norm = zeroed_if(f.volume_norm, "the grid's volume_norm", n)?;
@@ -113,7 +144,15 @@ mod tests {
         let v = vec![4.0, 1.0, 2.0, f64::NAN, 9.0];
         let s = vec![0.5, 0.25, 1.0, 0.75, 0.1];
         let inc = [true, true, true, true, false];
-        let p = finish_part(PartFields::ALL, None, Some(v), Some(s), Some(&inc)).unwrap();
+        let p = finish_part(
+            PartFields::ALL,
+            None,
+            Some(v.clone()),
+            Some(s.clone()),
+            Some(&inc),
+            None,
+        )
+        .unwrap();
         assert_eq!(p.volume_range, Some((1.0, 4.0)));
         assert_eq!(p.isotropy_range, Some((0.25, 1.0)));
         let vn = p.volume_norm.unwrap();
@@ -121,5 +160,15 @@ mod tests {
         assert_eq!(vn[0], 1.0);
         assert!(vn[3].is_nan() && vn[4].is_nan() && idx[4].is_nan());
         assert_eq!(idx[2], (1.0 / 3.0) * 1.0);
+        // Fixed ranges: the same formula on the given scale, unclipped.
+        let r = PartRanges::new("trans", (2.0, 3.0), (0.5, 1.0)).unwrap();
+        let p = finish_part(PartFields::ALL, None, Some(v), Some(s), Some(&inc), Some(r)).unwrap();
+        assert_eq!(p.volume_range, Some((2.0, 3.0)));
+        let vn = p.volume_norm.unwrap();
+        assert_eq!((vn[0], vn[1]), (2.0, -1.0));
+        assert!(PartRanges::new("rot", (1.0, 0.0), (0.0, 1.0))
+            .unwrap_err()
+            .to_string()
+            .contains("rot volume range"));
     }
 }
