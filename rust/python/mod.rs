@@ -1,13 +1,17 @@
 //! The PyO3 binding, mirroring the core: one file per machine
-//! ([`oscillator`], [`parallel_drive`]), each registering its own functions
-//! and constants, over shared conversions ([`convert`]: arrays in and out),
+//! ([`oscillator`], [`parallel_drive`]; the oscillator's design studies in
+//! [`design`]), each registering its own functions and constants, over
+//! shared conversions ([`convert`]: arrays in and out),
 //! options ([`options`]: named choices and counts, parsed once) and errors
-//! ([`errors`]: core errors to Python exceptions, in one place). No
+//! ([`errors`]: core errors to Python exceptions, in one place) and long
+//! computations ([`progress`]: progress callbacks and Ctrl-C). No
 //! numerics here: validate, convert, release the GIL, call the core.
 
 mod convert;
+mod design;
 mod errors;
 mod module;
 mod options;
 mod oscillator;
 mod parallel_drive;
+mod progress;

@@ -3,8 +3,6 @@
 //! measures, ellipsoids, the best l5 and the manipulability grid, and the
 //! oscillator's defaults.
 
-use std::ops::ControlFlow;
-
 use numpy::{PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -13,6 +11,7 @@ use pyo3::types::PyDict;
 use super::convert::{array, fixed, give, rows, shape_str, values, vector, with_tail};
 use super::errors::{ArgShape, Locate};
 use super::options::{threads, Chunk, FieldNames, MaxIter, Opt, Samples, Threads};
+use super::progress::with_progress;
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::pool::with_threads;
 use crate::core::batch::rows::DEFAULT_CHUNK;
@@ -29,6 +28,7 @@ use crate::core::oscillator::grid::{evaluate_grid, GridAxes, GridL5, GridOptions
 use crate::core::oscillator::jacobian::SINGULAR_RCOND;
 use crate::core::oscillator::kinematics::{rotation_of, ZERO_LENGTH};
 use crate::core::oscillator::measures::{ellipsoid_at, Inputs, Part};
+use crate::core::oscillator::normalize::PartRanges;
 use crate::core::oscillator::redundancy::{
     best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES, TOLERANCE as L5_TOLERANCE,
 };
@@ -55,7 +55,7 @@ pub type GeometryArrays<'py> = (
 );
 
 /// Builds a core [`Geometry`]; errors name the field and the actuator.
-fn geometry(g: &GeometryArrays<'_>) -> PyResult<Geometry> {
+pub(super) fn geometry(g: &GeometryArrays<'_>) -> PyResult<Geometry> {
     let base = fixed::<4, 3>("base", &g.0)?;
     let platform = fixed::<4, 3>("platform", &g.1)?;
     let stroke = fixed::<4, 2>("stroke", &g.2)?;
@@ -478,6 +478,70 @@ fn part_dict<'py>(py: Python<'py>, g: PartGrid, shape: &[usize]) -> PyResult<Bou
     Ok(d)
 }
 
+/// Fixed normalisation ranges as given: `(Mev_min, Mev_max, iso_min,
+/// iso_max)` of trans, then of rot.
+pub(super) type GivenRanges = ([f64; 4], [f64; 4]);
+
+/// Checks fixed ranges (finite, min <= max); the error names the part.
+pub(super) fn ranges_of(r: GivenRanges) -> Result<[PartRanges; 2]> {
+    let part = |name, [a, b, c, d]: [f64; 4]| PartRanges::new(name, (a, b), (c, d));
+    Ok([part("trans", r.0)?, part("rot", r.1)?])
+}
+
+/// The grid axes of `manipulability_grid` and `design_sweep`: four 1-D
+/// axes and l5 (`None` mid-stroke, 0-d fixed, 1-D a fifth axis).
+pub(super) fn grid_axes(
+    z: &PyReadonlyArrayDyn<'_, f64>,
+    roll: &PyReadonlyArrayDyn<'_, f64>,
+    pitch: &PyReadonlyArrayDyn<'_, f64>,
+    yaw: &PyReadonlyArrayDyn<'_, f64>,
+    l5: Option<&PyReadonlyArrayDyn<'_, f64>>,
+) -> PyResult<GridAxes> {
+    let axes_v = [
+        axis("z", z)?,
+        axis("roll", roll)?,
+        axis("pitch", pitch)?,
+        axis("yaw", yaw)?,
+    ];
+    let shapes: Vec<[usize; 1]> = axes_v.iter().map(|a| [a.len()]).collect();
+    let names = ["z", "roll", "pitch", "yaw"];
+    let arg: Vec<ArgShape<'_>> = names
+        .iter()
+        .zip(&shapes)
+        .map(|(name, s)| ArgShape {
+            name,
+            shape: s,
+            row: 1,
+        })
+        .collect();
+    let axes = GridAxes::new(&axes_v[0], &axes_v[1], &axes_v[2], &axes_v[3]).at(&arg)?;
+    let grid_l5 = match l5 {
+        None => GridL5::Mid,
+        Some(a) => {
+            let (s, v) = values(a)?;
+            match (s.len(), v.as_slice()) {
+                (0, &[x]) => GridL5::Fixed(x),
+                (1, _) => GridL5::Axis(v),
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "l5 must be a scalar or a 1-D array, got shape {}",
+                        shape_str(&s)
+                    )))
+                }
+            }
+        }
+    };
+    let l5_len = [match &grid_l5 {
+        GridL5::Axis(v) => v.len(),
+        _ => 1,
+    }];
+    axes.at_l5(grid_l5).at(&[ArgShape {
+        name: "l5",
+        shape: &l5_len,
+        row: 1,
+    }])
+}
+
 /// The grid over the Cartesian product of four 1-D axes (and l5's, when
 /// `l5` is 1-D), as a dict of arrays of shape `(len(z), len(roll),
 /// len(pitch), len(yaw)[, len(l5)])`. A 0-d `l5` puts every pose there;
@@ -486,7 +550,8 @@ fn part_dict<'py>(py: Python<'py>, g: PartGrid, shape: &[usize]) -> PyResult<Bou
 #[pyo3(signature = (
     geometry_arrays, z, roll, pitch, yaw, l5=None, constraint=Opt(Constraint::Exact),
     normalize_over=Opt(NormalizeOver::Reachable), inputs=Opt(Inputs::FixedL5), best_l5=None,
-    samples=None, fields=None, threads=None, chunk=None, max_bytes=None, progress=None
+    samples=None, fields=None, threads=None, chunk=None, max_bytes=None, progress=None,
+    ranges=None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn manipulability_grid<'py>(
@@ -507,51 +572,10 @@ fn manipulability_grid<'py>(
     chunk: Option<Chunk>,
     max_bytes: Option<u128>,
     progress: Option<Py<PyAny>>,
+    ranges: Option<GivenRanges>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
-    let axes_v = [
-        axis("z", &z)?,
-        axis("roll", &roll)?,
-        axis("pitch", &pitch)?,
-        axis("yaw", &yaw)?,
-    ];
-    let shapes: Vec<[usize; 1]> = axes_v.iter().map(|a| [a.len()]).collect();
-    let names = ["z", "roll", "pitch", "yaw"];
-    let arg: Vec<ArgShape<'_>> = names
-        .iter()
-        .zip(&shapes)
-        .map(|(name, s)| ArgShape {
-            name,
-            shape: s,
-            row: 1,
-        })
-        .collect();
-    let axes = GridAxes::new(&axes_v[0], &axes_v[1], &axes_v[2], &axes_v[3]).at(&arg)?;
-    let grid_l5 = match &l5 {
-        None => GridL5::Mid,
-        Some(a) => {
-            let (s, v) = values(a)?;
-            match (s.len(), v.as_slice()) {
-                (0, &[x]) => GridL5::Fixed(x),
-                (1, _) => GridL5::Axis(v),
-                _ => {
-                    return Err(PyValueError::new_err(format!(
-                        "l5 must be a scalar or a 1-D array, got shape {}",
-                        shape_str(&s)
-                    )))
-                }
-            }
-        }
-    };
-    let l5_len = [match &grid_l5 {
-        GridL5::Axis(v) => v.len(),
-        _ => 1,
-    }];
-    let axes = axes.at_l5(grid_l5).at(&[ArgShape {
-        name: "l5",
-        shape: &l5_len,
-        row: 1,
-    }])?;
+    let axes = grid_axes(&z, &roll, &pitch, &yaw, l5.as_ref())?;
     let shape = axes.shape();
     let opts = GridOptions {
         constraint: constraint.0,
@@ -563,34 +587,16 @@ fn manipulability_grid<'py>(
         inputs: inputs.0,
         best_l5: best_l5.map(|o| o.0),
         samples: samples.map_or(DEFAULT_SAMPLES, |s| s.0),
+        ranges: ranges.map(ranges_of).transpose()?,
     };
-    let mut stashed: Option<PyErr> = None;
-    let result = py.detach(|| {
-        let mut on_slab = |done: usize, total: usize| {
-            Python::attach(|py| {
-                let status = py.check_signals().and_then(|()| match &progress {
-                    Some(cb) => cb.call1(py, (done, total)).map(|_| ()),
-                    None => Ok(()),
-                });
-                match status {
-                    Ok(()) => ControlFlow::Continue(()),
-                    Err(e) => {
-                        stashed = Some(e);
-                        ControlFlow::Break(())
-                    }
-                }
-            })
-        };
-        evaluate_grid(&geo, &axes, &opts, &mut on_slab)
-    });
-    let grid = match (result, stashed) {
-        (Err(Error::Cancelled), Some(e)) => return Err(e),
-        (r, _) => r.at(&[ArgShape {
-            name: "grid",
-            shape: &shape,
-            row: 1,
-        }])?,
-    };
+    let result = with_progress(py, progress.as_ref(), |on_slab| {
+        evaluate_grid(&geo, &axes, &opts, on_slab)
+    })?;
+    let grid = result.at(&[ArgShape {
+        name: "grid",
+        shape: &shape,
+        row: 1,
+    }])?;
     let d = PyDict::new(py);
     if let Some(v) = grid.lengths {
         d.set_item("lengths", array(py, v, &with_tail(&shape, &[4]))?)?;
@@ -758,9 +764,9 @@ fn forward_kinematics<'py>(
     Ok(d)
 }
 
-/// The default geometry as a dict of nested lists (`l5` a dict of its own).
-fn default_geometry(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let g = Geometry::default_oscillator();
+/// A geometry as a dict of nested lists (`l5` a dict of its own), the
+/// keyword arguments of the Python `Geometry`.
+pub(super) fn geometry_dict<'py>(py: Python<'py>, g: &Geometry) -> PyResult<Bound<'py, PyDict>> {
     let points = |p: &[nalgebra::Vector3<f64>; 4]| p.map(|v| [v.x, v.y, v.z]);
     let d = PyDict::new(py);
     d.set_item("base", points(g.base()))?;
@@ -784,7 +790,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("SINGULAR_RCOND", SINGULAR_RCOND)?;
     m.add("ZERO_LENGTH", ZERO_LENGTH)?;
-    m.add("DEFAULT_GEOMETRY", default_geometry(py)?)?;
+    m.add(
+        "DEFAULT_GEOMETRY",
+        geometry_dict(py, &Geometry::default_oscillator())?,
+    )?;
     let axes: Vec<(&str, f64, f64, usize, &str)> = DEFAULT_AXES
         .iter()
         .map(|a| (a.name, a.start, a.stop, a.count, a.unit))

@@ -19,8 +19,26 @@
 //! `l5.stroke.*` B1 and B4 follow the joint. The guide's direction is not
 //! a parameter (a unit vector is not a free scalar).
 
+use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
 use crate::core::oscillator::geometry::{Geometry, ACTUATORS, L5};
+
+/// What a batch does with a design that is not a valid geometry (or
+/// cannot be evaluated).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OnInvalid {
+    /// Raise the first one's error.
+    #[default]
+    Raise,
+    /// NaN reductions and `valid = false` (what an optimiser wants).
+    Nan,
+}
+
+impl Choice for OnInvalid {
+    const ARGUMENT: &'static str = "invalid";
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("raise", OnInvalid::Raise), ("nan", OnInvalid::Nan)];
+}
 
 /// A scalar of a geometry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
