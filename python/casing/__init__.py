@@ -8,12 +8,15 @@ docs/parallel_drive.md.
 
 from __future__ import annotations
 
-from casing import _casing, parallel_drive
+from casing import _casing, design, parallel_drive
 from casing._memory import available_memory
 from casing.forward import ForwardKinematics, forward_kinematics
+from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
 from casing.geometry import L5, NEUTRAL_POSE, Geometry
 from casing.grid import (
     FIELDS,
+    REDUCTIONS,
+    GridSummary,
     ManipulabilityGrid,
     PartGrid,
     default_axes,
@@ -42,6 +45,14 @@ from casing.redundancy import BestL5, Objective, best_l5
 __all__ = [
     "FIELDS",
     "L5",
+    "REDUCTIONS",
+    "DesignSweep",
+    "Family",
+    "GridSummary",
+    "Optimum",
+    "design",
+    "design_sweep",
+    "optimize_geometry",
     "MAX_THREADS",
     "NEUTRAL_POSE",
     "ParallelDriveArm",

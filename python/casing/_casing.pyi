@@ -26,6 +26,9 @@ _Quantity = Literal[
 ]
 _Controller = Literal["pd+ff", "pd", "computed_torque"]
 _Bool = NDArray[np.bool_]
+_Range4 = tuple[float, float, float, float]
+_Ranges = tuple[_Range4, _Range4]
+_PartArrays = tuple[_F64, _F64, _F64, _F64 | None]
 
 __all__ = [
     "__version__",
@@ -56,6 +59,13 @@ __all__ = [
     "rotation",
     "validate_geometry",
     "validate_l5",
+    "ON_INVALID",
+    "REDUCTIONS",
+    "design_family",
+    "design_geometry",
+    "design_parameters",
+    "design_sweep",
+    "grid_summary",
     "COLUMNS",
     "CONTROLLERS",
     "GRID_RTOL",
@@ -97,6 +107,39 @@ L5_SAMPLES: int
 L5_TOLERANCE: float
 FK_TOL: float
 FK_MAX_ITER: int
+REDUCTIONS: list[str]
+ON_INVALID: list[str]
+
+def design_parameters(geometry_arrays: _GeometryArrays) -> list[str]: ...
+def design_family(geometry_arrays: _GeometryArrays, params: Sequence[str]) -> list[float]: ...
+def design_geometry(
+    geometry_arrays: _GeometryArrays, params: Sequence[str], values: Sequence[float]
+) -> dict[str, Any]: ...
+def design_sweep(
+    geometry_arrays: _GeometryArrays,
+    params: Sequence[str],
+    values: _F64,
+    z: _F64,
+    roll: _F64,
+    pitch: _F64,
+    yaw: _F64,
+    l5: _F64 | None = None,
+    constraint: _Constraint = ...,
+    inputs: _Inputs = ...,
+    ranges: _Ranges | None = None,
+    by_z: bool = False,
+    invalid: Literal["raise", "nan"] = ...,
+    threads: int | None = None,
+    progress: Callable[[int, int], object] | None = None,
+) -> dict[str, Any]: ...
+def grid_summary(
+    reachable: _Bool,
+    singular: _Bool,
+    trans: _PartArrays,
+    rot: _PartArrays,
+    by_z: bool = False,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
 
 def validate_geometry(geometry_arrays: _GeometryArrays) -> None: ...
 def validate_l5(l5_arrays: _L5Arrays) -> None: ...
@@ -150,6 +193,7 @@ def manipulability_grid(
     chunk: int | None = None,
     max_bytes: int | None = None,
     progress: Callable[[int, int], object] | None = None,
+    ranges: _Ranges | None = None,
 ) -> dict[str, Any]: ...
 def best_l5(
     geometry_arrays: _GeometryArrays,

@@ -18,7 +18,15 @@ Normalisation: over the poses of the normalisation set (``"reachable"``:
 non-singular poses inside every stroke limit; ``"all"``: every non-singular
 pose) and their finite values, ``Π = (Mev − min) / (max − min)``,
 ``Ω = (iso − min) / (max − min)`` (1 where ``max == min``) and ``M = Π·Ω``.
-Outside the normalisation set ``Π``, ``Ω`` and ``M`` are NaN.
+Outside the normalisation set ``Π``, ``Ω`` and ``M`` are NaN. Those min
+and max depend on the grid, so ``M`` of two grids cannot be compared:
+``ranges=`` fixes them instead (``grid_ref.ranges`` of a reference grid, say),
+and values outside ``[0, 1]`` are kept, not clipped.
+
+``ManipulabilityGrid.summary()`` reduces a grid to the numbers a designer
+compares (reachable fraction; per part the global conditioning index, the
+worst isotropy, the smallest σ3, the mean volume and the mean index), with
+the same code as ``casing.design_sweep`` (docs/model.md, "Design studies").
 
 Memory: each field costs a fixed number of bytes per pose (below; a pose of
 a 5-D grid is one point of ``z × roll × pitch × yaw × l5``); every field
@@ -77,6 +85,14 @@ PART_FIELDS: tuple[str, ...] = tuple(f.split(".")[1] for f in FIELDS if f.starts
 #: unit ``"m"`` or ``"deg"`` (defined once, in the Rust core).
 DEFAULT_AXES: tuple[tuple[str, float, float, int, str], ...] = tuple(_casing.DEFAULT_AXES)
 
+#: The names of the per-design reductions (``ManipulabilityGrid.summary``,
+#: ``casing.design_sweep``), defined once, in the Rust core.
+REDUCTIONS: tuple[str, ...] = tuple(_casing.REDUCTIONS)
+
+#: Fixed normalisation ranges: ``(Mev_min, Mev_max, iso_min, iso_max)`` of
+#: trans, then of rot.
+Ranges = tuple[tuple[float, float, float, float], tuple[float, float, float, float]]
+
 
 def axis_values(start: float, stop: float, count: int, unit: str) -> NDArray[np.float64]:
     """``count`` evenly spaced values from ``start`` to ``stop`` (both
@@ -131,6 +147,47 @@ class PartGrid:
 
 
 @dataclass(frozen=True)
+class GridSummary:
+    """A grid reduced to the numbers a designer compares (docs/model.md).
+
+    Over the reachable poses W (every length inside its stroke), each grid
+    pose weighted equally:
+
+    - ``reachable_fraction``: ``|W|`` over the grid's poses;
+    - ``<part>.gci``: the global conditioning index (Gosselin and Angeles),
+      the mean of the isotropy σ3/σ1 over W, a reachable singular pose
+      counting 0; ``<part>.worst_isotropy``: its minimum over W, likewise;
+    - ``<part>.min_sigma3``: the smallest σ3 over the non-singular poses of
+      W, the slowest direction (m/s for ``trans``, rad/s for ``rot``);
+    - ``<part>.mean_volume``: the mean volume over them;
+    - ``<part>.mean_index``: the mean of the finite index M over them (NaN
+      when M was not computed).
+
+    An empty set gives NaN.
+
+    Attributes
+    ----------
+    reductions : dict of str to float
+        Every name of ``REDUCTIONS``; also ``summary[name]``.
+    by_z : ndarray or None, shape (len(z), len(REDUCTIONS))
+        The same per z value, with ``summary(by_z=True)``.
+    poses, reachable_count, reachable_singular_count : int
+    """
+
+    reductions: dict[str, float]
+    poses: int
+    reachable_count: int
+    reachable_singular_count: int
+    by_z: NDArray[np.float64] | None = None
+
+    def __getitem__(self, name: str) -> float:
+        try:
+            return self.reductions[name]
+        except KeyError:
+            raise KeyError(f"unknown reduction {name!r}; expected one of {REDUCTIONS}") from None
+
+
+@dataclass(frozen=True)
 class ManipulabilityGrid:
     """Manipulability over the grid ``z × roll × pitch × yaw`` (``× l5``).
 
@@ -176,6 +233,57 @@ class ManipulabilityGrid:
         when l5 is an axis."""
         four = (len(self.z), len(self.roll), len(self.pitch), len(self.yaw))
         return four + (len(self.l5),) if self.l5 is not None and self.l5.ndim == 1 else four
+
+    @property
+    def ranges(self) -> Ranges | None:
+        """The normalisation ranges ``((Mev_min, Mev_max, iso_min, iso_max)``
+        of trans, of rot), to pass as ``ranges=`` to another grid or design
+        sweep; None where a part has none (no pose qualified, or the fields
+        were not computed)."""
+        out = []
+        for part in (self.trans, self.rot):
+            if part.volume_range is None or part.isotropy_range is None:
+                return None
+            v, i = part.volume_range, part.isotropy_range
+            out.append((float(v[0]), float(v[1]), float(i[0]), float(i[1])))
+        return (out[0], out[1])
+
+    def summary(self, *, by_z: bool = False, threads: int | None = None) -> GridSummary:
+        """The grid's reductions (see :class:`GridSummary`), computed natively.
+
+        Needs the fields ``reachable``, ``singular`` and, per part,
+        ``singular_values``, ``volume`` and ``isotropy`` (``index`` for
+        ``mean_index``, NaN without); ``by_z=True`` adds them per z value.
+
+        Raises
+        ------
+        ValueError
+            A field it needs was not computed (the message names it).
+        """
+        needed: dict[str, Any] = {"reachable": self.reachable, "singular": self.singular}
+        for name in ("trans", "rot"):
+            part: PartGrid = getattr(self, name)
+            for f in ("singular_values", "volume", "isotropy"):
+                needed[f"{name}.{f}"] = getattr(part, f)
+        missing = [k for k, v in needed.items() if v is None]
+        if missing:
+            raise ValueError(
+                f"summary() needs the grid fields {', '.join(missing)}; "
+                "compute them with fields=... (or every field)"
+            )
+        parts = [
+            (p.singular_values, p.volume, p.isotropy, p.index) for p in (self.trans, self.rot)
+        ]
+        d = _casing.grid_summary(
+            self.reachable, self.singular, parts[0], parts[1], by_z=by_z, threads=threads
+        )
+        return GridSummary(
+            reductions=dict(zip(REDUCTIONS, (float(v) for v in d["values"]), strict=True)),
+            poses=int(d["poses"]),
+            reachable_count=int(d["reachable"]),
+            reachable_singular_count=int(d["reachable_singular"]),
+            by_z=d.get("by_z"),
+        )
 
     def pose(self, index: tuple[int, ...]) -> NDArray[np.float64]:
         """The pose ``(z, roll, pitch, yaw)`` at a grid multi-index (of 4, or
@@ -292,6 +400,7 @@ def manipulability_grid(
     chunk: int | None = None,
     max_bytes: int | None | Literal["available"] = "available",
     progress: Callable[[int, int], object] | None = None,
+    ranges: Ranges | None = None,
 ) -> ManipulabilityGrid:
     """Manipulability over the Cartesian product of four axes.
 
@@ -332,6 +441,12 @@ def manipulability_grid(
         Called between slabs of about a million poses. Ctrl-C interrupts the
         computation there (``KeyboardInterrupt``); an exception raised by
         ``progress`` stops it and propagates.
+    ranges : ((float, float, float, float), (float, float, float, float)), optional
+        Fixed ``(Mev_min, Mev_max, iso_min, iso_max)`` of trans and of rot in
+        place of the grid's own min and max (``grid_ref.ranges``, say), so
+        that Π, Ω and M compare between grids; values outside ``[0, 1]``
+        are kept. The grid's ``volume_range`` and ``isotropy_range`` are
+        then these. Finite, min <= max.
 
     Returns
     -------
@@ -379,6 +494,7 @@ def manipulability_grid(
         chunk,
         limit,
         progress,
+        check_ranges(ranges),
     )
     return ManipulabilityGrid(
         **axes,
@@ -394,6 +510,27 @@ def manipulability_grid(
         inputs=inputs,
         objective=objective if best else None,
     )
+
+
+def check_ranges(ranges: object) -> Ranges | None:
+    """``ranges=`` as two 4-tuples of floats (or None); TypeError or
+    ValueError naming ``ranges`` otherwise (the values are checked natively)."""
+    if ranges is None:
+        return None
+    try:
+        a = np.asarray(ranges, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(
+            f"ranges must be two (Mev_min, Mev_max, iso_min, iso_max) tuples, got "
+            f"{short_repr(ranges)}"
+        ) from None
+    if a.shape != (2, 4):
+        raise ValueError(
+            f"ranges must have shape (2, 4): (Mev_min, Mev_max, iso_min, iso_max) of trans and "
+            f"rot, got shape {a.shape}"
+        )
+    t, r = (tuple(float(x) for x in row) for row in a)
+    return ((t[0], t[1], t[2], t[3]), (r[0], r[1], r[2], r[3]))
 
 
 def _l5_axis(value: ArrayLike) -> NDArray[np.float64]:

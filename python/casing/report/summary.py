@@ -159,21 +159,15 @@ def extreme(grid: ManipulabilityGrid, part: str, which: str) -> GridIndex | None
 
 
 def gci(grid: ManipulabilityGrid, part: str) -> float | None:
-    """Global conditioning index of ``part`` over the reachable grid poses (module docs)."""
-    reach = _array(grid.reachable)
-    if not reach.any():
-        return None
-    iso = _array(getattr(grid, part).isotropy)[reach]
-    return float(np.mean(np.where(np.isfinite(iso), iso, 0.0)))
+    """Global conditioning index of ``part`` over the reachable grid poses
+    (module docs; ``ManipulabilityGrid.summary``), None without any."""
+    return _float(grid.summary()[f"{part}.gci"])
 
 
 def mean_index(grid: ManipulabilityGrid, part: str) -> float | None:
-    """Mean of ``part``'s index over the reachable, non-singular poses."""
-    m = _array(getattr(grid, part).index)
-    sel = _array(grid.reachable) & ~_array(grid.singular)
-    vals = m[sel]
-    vals = vals[np.isfinite(vals)]
-    return float(vals.mean()) if vals.size else None
+    """Mean of ``part``'s index over the reachable, non-singular poses
+    (``ManipulabilityGrid.summary``), None without any."""
+    return _float(grid.summary()[f"{part}.mean_index"])
 
 
 def part_summary(grid: ManipulabilityGrid, part: str) -> dict[str, Any]:

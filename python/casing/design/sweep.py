@@ -1,0 +1,259 @@
+"""A batch of designs over one workspace grid, reduced natively (docs/model.md).
+
+Each design is evaluated over the whole grid by the grid's own kernel, in
+parallel, and reduced as it goes to the numbers of ``GridSummary``: memory
+is proportional to the number of designs, never to designs × poses, and
+each design's numbers are, bit for bit, those of
+``manipulability_grid(family.geometry(values[d]), ...).summary()`` with the
+same options.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real
+from casing.design.family import Family
+from casing.grid import REDUCTIONS, Ranges, check_ranges, default_axes
+from casing.kinematics import Constraint
+from casing.manipulability import Inputs
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
+
+OnInvalid = Literal["raise", "nan"]
+
+_UNITS = {
+    "reachable_fraction": "1",
+    "gci": "1",
+    "worst_isotropy": "1",
+    "mean_index": "1",
+}
+
+
+def _unit(name: str) -> str:
+    part, _, what = name.partition(".")
+    if what == "min_sigma3":
+        return "m/s" if part == "trans" else "rad/s"
+    if what == "mean_volume":
+        return "(m/s)^3" if part == "trans" else "(rad/s)^3"
+    return _UNITS.get(what or name, "1")
+
+
+@dataclass(frozen=True)
+class DesignSweep:
+    """The reductions of a batch of designs (see ``GridSummary`` for each).
+
+    Attributes
+    ----------
+    family : Family
+    values : ndarray, shape (D, len(family.params))
+        The designs' parameter values.
+    reductions : ndarray, shape (D, len(REDUCTIONS))
+        Column ``k`` is reduction ``REDUCTIONS[k]``; also ``sweep[name]``
+        (shape ``(D,)``). NaN for an invalid design.
+    valid : ndarray of bool, shape (D,)
+        False for a design that is not a valid geometry (with
+        ``invalid="nan"``).
+    errors : tuple of (str or None)
+        Why each invalid design is invalid.
+    z, roll, pitch, yaw : ndarray
+        The workspace grid's axes (m, rad).
+    by_z : ndarray or None, shape (D, len(z), len(REDUCTIONS))
+        With ``by_z=True``: the reductions per z value.
+    ranges : Ranges or None
+        The fixed ranges of ``mean_index``.
+    """
+
+    family: Family
+    values: NDArray[np.float64]
+    reductions: NDArray[np.float64]
+    valid: NDArray[np.bool_]
+    errors: tuple[str | None, ...]
+    z: NDArray[np.float64]
+    roll: NDArray[np.float64]
+    pitch: NDArray[np.float64]
+    yaw: NDArray[np.float64]
+    by_z: NDArray[np.float64] | None = None
+    ranges: Ranges | None = None
+
+    def __getitem__(self, name: str) -> NDArray[np.float64]:
+        """Reduction ``name`` of every design, shape ``(D,)``."""
+        if name not in REDUCTIONS:
+            raise KeyError(f"unknown reduction {name!r}; expected one of {REDUCTIONS}")
+        out: NDArray[np.float64] = self.reductions[:, REDUCTIONS.index(name)]
+        return out
+
+    def best(self, name: str) -> int:
+        """Index of the design with the largest finite ``name`` (the first on a tie)."""
+        v = self[name]
+        if not np.isfinite(v).any():
+            raise ValueError(f"no design has a finite {name}")
+        return int(np.argmax(np.where(np.isfinite(v), v, -np.inf)))
+
+    def to_xarray(self) -> xarray.Dataset:
+        """The sweep as an ``xarray.Dataset`` with the dimension ``design``
+        (and ``z`` for ``by_z``): one variable per reduction, named with
+        ``_`` for ``.`` (``rot_gci``), the parameters as coordinates along
+        ``design`` (named as given, ``E.x``), ``valid`` and the axes as
+        attributes. Needs xarray (``pip install "casing[xarray]"``)."""
+        try:
+            import xarray as xr
+        except ImportError:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "to_xarray() needs xarray: pip install 'casing[xarray]' (or pip install xarray)"
+            ) from None
+        data: dict[str, Any] = {"valid": (("design",), self.valid)}
+        for k, name in enumerate(REDUCTIONS):
+            var = name.replace(".", "_")
+            data[var] = (("design",), self.reductions[:, k], {"units": _unit(name)})
+            if self.by_z is not None:
+                data[f"{var}_by_z"] = (("design", "z"), self.by_z[:, :, k], {"units": _unit(name)})
+        coords: dict[str, Any] = {
+            p: (("design",), self.values[:, j]) for j, p in enumerate(self.family.params)
+        }
+        coords["design"] = ("design", np.arange(len(self.values)))
+        if self.by_z is not None:
+            coords["z"] = ("z", self.z, {"units": "m"})
+        attrs: dict[str, Any] = {
+            "source": "casing.design_sweep",
+            "params": list(self.family.params),
+            "base_values": self.family.base_values.tolist(),
+            "z": self.z.tolist(),
+            "roll": self.roll.tolist(),
+            "pitch": self.pitch.tolist(),
+            "yaw": self.yaw.tolist(),
+        }
+        if self.ranges is not None:
+            attrs["trans_ranges"] = list(self.ranges[0])
+            attrs["rot_ranges"] = list(self.ranges[1])
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    a = as_real(name, value)
+    if a.ndim > 1:
+        raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {a.shape}")
+    return np.array(np.atleast_1d(a), dtype=np.float64)
+
+
+def design_values(family: Family, values: ArrayLike) -> NDArray[np.float64]:
+    """``values`` as a ``(D, len(family.params))`` float64 array (a 1-D array
+    is one design, or, for a one-parameter family, one value per design)."""
+    v = np.array(as_real("values", values), dtype=np.float64)
+    p = len(family.params)
+    if v.ndim == 1:
+        v = v.reshape(-1, 1) if p == 1 else v.reshape(1, -1)
+    if v.ndim != 2 or v.shape[1] != p:
+        raise ValueError(
+            f"values must have shape (designs, {p}), one column per parameter "
+            f"({', '.join(family.params)}), got {np.shape(values)}"
+        )
+    return v
+
+
+def design_sweep(
+    family: Family,
+    values: ArrayLike,
+    *,
+    z: ArrayLike | None = None,
+    roll: ArrayLike | None = None,
+    pitch: ArrayLike | None = None,
+    yaw: ArrayLike | None = None,
+    l5: ArrayLike | None = None,
+    constraint: Constraint = "exact",
+    inputs: Inputs = "fixed-l5",
+    ranges: Ranges | None = None,
+    by_z: bool = False,
+    invalid: OnInvalid = "raise",
+    threads: int | None = None,
+    progress: Callable[[int, int], object] | None = None,
+) -> DesignSweep:
+    """The reductions of every design of ``values`` over a workspace grid.
+
+    Parameters
+    ----------
+    family : Family
+    values : array_like, shape (D, len(family.params))
+        One design per row (see ``design_values`` for 1-D input).
+    z, roll, pitch, yaw : array_like, scalar or 1-D, optional
+        The workspace grid (m, rad), as in ``manipulability_grid``; an axis
+        left out is the default workspace's.
+    l5 : float or array_like (1-D), optional
+        As in ``manipulability_grid`` (not ``"best"``).
+    constraint, inputs : str
+        As in ``manipulability_grid``.
+    ranges : Ranges, optional
+        Fixed normalisation ranges for ``mean_index`` (``grid_ref.ranges``);
+        without them ``mean_index`` is NaN (a per-design normalisation would
+        not compare designs).
+    by_z : bool
+        Also the reductions per z value.
+    invalid : {"raise", "nan"}
+        A design that is not a valid geometry (a stroke with min > max, say):
+        raise ``ValueError`` naming its row, or give it NaN reductions and
+        ``valid = False`` (what an optimiser wants).
+    threads : int, optional
+        Worker threads; results do not depend on it.
+    progress : callable(done, total), optional
+        Called with pose evaluations done about every million; Ctrl-C
+        interrupts there (``KeyboardInterrupt``), an exception of
+        ``progress`` stops the sweep and propagates.
+
+    Returns
+    -------
+    DesignSweep
+
+    Raises
+    ------
+    ValueError
+        Bad values (shape, non-finite, invalid design with
+        ``invalid="raise"``), axes, ranges or options.
+    TypeError
+        ``family`` is not a ``Family``, or ``progress`` is not callable.
+    """
+    if not isinstance(family, Family):
+        raise TypeError(f"family must be a casing.design.Family, got {type(family).__name__}")
+    if progress is not None and not callable(progress):
+        raise TypeError("progress must be callable as progress(done, total)")
+    v = design_values(family, values)
+    defaults = default_axes()
+    axes = {
+        name: _axis(name, defaults[name] if value is None else value)
+        for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
+    }
+    l5_axis = None if l5 is None else np.array(as_real("l5", l5), dtype=np.float64)
+    r = check_ranges(ranges)
+    d = _casing.design_sweep(
+        family.base.native(),
+        list(family.params),
+        v,
+        axes["z"],
+        axes["roll"],
+        axes["pitch"],
+        axes["yaw"],
+        l5_axis,
+        constraint,
+        inputs,
+        r,
+        by_z,
+        invalid,
+        threads,
+        progress,
+    )
+    return DesignSweep(
+        family=family,
+        values=v,
+        reductions=d["values"],
+        valid=d["valid"],
+        errors=tuple(d["errors"]),
+        by_z=d.get("by_z"),
+        ranges=r,
+        **axes,
+    )
