@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from casing import _casing, design, parallel_drive
 from casing._memory import available_memory
-from casing.forward import ForwardKinematics, forward_kinematics
 from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
+from casing.forward import ForwardKinematics, forward_kinematics
 from casing.geometry import L5, NEUTRAL_POSE, Geometry
 from casing.grid import (
     FIELDS,

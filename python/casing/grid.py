@@ -260,19 +260,25 @@ class ManipulabilityGrid:
         ValueError
             A field it needs was not computed (the message names it).
         """
-        needed: dict[str, Any] = {"reachable": self.reachable, "singular": self.singular}
+        missing = [n for n in ("reachable", "singular") if getattr(self, n) is None]
+        arrays = []
         for name in ("trans", "rot"):
             part: PartGrid = getattr(self, name)
-            for f in ("singular_values", "volume", "isotropy"):
-                needed[f"{name}.{f}"] = getattr(part, f)
-        missing = [k for k, v in needed.items() if v is None]
-        if missing:
+            fs = (part.singular_values, part.volume, part.isotropy)
+            missing += [
+                f"{name}.{f}"
+                for f, a in zip(("singular_values", "volume", "isotropy"), fs, strict=True)
+                if a is None
+            ]
+            arrays.append(fs)
+        if missing or self.reachable is None or self.singular is None:
             raise ValueError(
                 f"summary() needs the grid fields {', '.join(missing)}; "
                 "compute them with fields=... (or every field)"
             )
         parts = [
-            (p.singular_values, p.volume, p.isotropy, p.index) for p in (self.trans, self.rot)
+            (_given(sv), _given(v), _given(i), p.index)
+            for (sv, v, i), p in zip(arrays, (self.trans, self.rot), strict=True)
         ]
         d = _casing.grid_summary(
             self.reachable, self.singular, parts[0], parts[1], by_z=by_z, threads=threads
@@ -510,6 +516,12 @@ def manipulability_grid(
         inputs=inputs,
         objective=objective if best else None,
     )
+
+
+def _given(a: NDArray[np.float64] | None) -> NDArray[np.float64]:
+    if a is None:  # pragma: no cover - checked by the caller
+        raise ValueError("a field summary() needs is missing")
+    return a
 
 
 def check_ranges(ranges: object) -> Ranges | None:

@@ -149,7 +149,7 @@ def optimize_geometry(
         scipy is not installed.
     """
     try:
-        from scipy.optimize import differential_evolution
+        from scipy.optimize import differential_evolution  # type: ignore[import-untyped]
     except ImportError:  # pragma: no cover - depends on the environment
         raise ImportError(
             "optimize_geometry needs scipy: pip install 'casing[design]' (or pip install scipy)"

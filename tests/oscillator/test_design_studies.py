@@ -154,8 +154,10 @@ def test_reductions_equal_numpy_on_the_full_grids(family, reference_ranges):
         for k, name in enumerate(ref.NAMES):
             assert s.reductions[d, k] == pytest.approx(want[name], rel=1e-11, abs=0), (d, name)
         for iz in range(len(AXES["z"])):
-            slab = {part: {f: (None if a is None else a[iz]) for f, a in p.items()}
-                    for part, p in parts.items()}
+            slab = {
+                part: {f: (None if a is None else a[iz]) for f, a in p.items()}
+                for part, p in parts.items()
+            }
             want_z = ref.reductions(m["reachable"][iz], m["singular"][iz], slab)
             got = s.by_z[d, iz]
             for k, name in enumerate(ref.NAMES):
@@ -176,7 +178,9 @@ def test_grid_summary_counts_reachable_singular_poses_as_zero(geo):
         assert s[name] == pytest.approx(want[name], rel=1e-12, abs=0), name
     assert s.reachable_singular_count == 1 and s.poses == reach.size
     assert s["trans.gci"] < grid.summary()["trans.gci"]
-    with pytest.raises(ValueError, match="needs the grid fields trans.singular_values, trans.volume"):
+    with pytest.raises(
+        ValueError, match="needs the grid fields trans.singular_values, trans.volume"
+    ):
         casing.manipulability_grid(geo, fields=["reachable", "singular"], **AXES).summary()
     with pytest.raises(KeyError, match="unknown reduction"):
         s["gci"]
@@ -247,8 +251,13 @@ def test_the_optimiser_finds_the_dense_sweep_optimum(fixed):
     assert best.geometry == f.geometry(best.values)
     assert best.history.shape == (41,) and np.all(np.diff(best.history) >= 0)
     rerun = optimize_geometry(
-        f, [(1.2, 1.8)], constraints={"reachable_fraction": 0.55}, seed=3, popsize=20,
-        maxiter=40, **SMALL,
+        f,
+        [(1.2, 1.8)],
+        constraints={"reachable_fraction": 0.55},
+        seed=3,
+        popsize=20,
+        maxiter=40,
+        **SMALL,
     )
     assert bits_equal(rerun.values, best.values)
 
