@@ -69,7 +69,9 @@ def main() -> None:
         design_sweep(family, values, **grid_axes)
         sweep_rates.append(designs * poses / (time.perf_counter() - t0))
     for name, r in (("grid (5 fields)", grid_rates), ("design sweep", sweep_rates)):
-        print(f"{name:16s} best {max(r) / 1e6:6.2f} M/s  median {statistics.median(r) / 1e6:6.2f} M/s")
+        print(
+            f"{name:16s} best {max(r) / 1e6:6.2f} M/s  median {statistics.median(r) / 1e6:6.2f} M/s"
+        )
     print(
         f"sweep / grid: best {max(sweep_rates) / max(grid_rates):.2f}, "
         f"median {statistics.median(sweep_rates) / statistics.median(grid_rates):.2f}"

@@ -13,12 +13,17 @@ import sys
 from collections.abc import Sequence
 from types import ModuleType
 
-from casing.cli import dynamics, info, report
+from casing.cli import design, dynamics, info, report
 from casing.cli.argv import attach_negative_values
 from casing.cli.usage import UsageError
 
 #: subcommand -> module implementing it
-SUBCOMMANDS: dict[str, ModuleType] = {"info": info, "report": report, "dynamics": dynamics}
+SUBCOMMANDS: dict[str, ModuleType] = {
+    "info": info,
+    "report": report,
+    "dynamics": dynamics,
+    "design": design,
+}
 
 
 def build_parser() -> argparse.ArgumentParser:
