@@ -369,6 +369,22 @@ def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
     return out
 
 
+def workspace_axes(
+    z: ArrayLike | None = None,
+    roll: ArrayLike | None = None,
+    pitch: ArrayLike | None = None,
+    yaw: ArrayLike | None = None,
+) -> dict[str, NDArray[np.float64]]:
+    """The grid axes ``z``, ``roll``, ``pitch``, ``yaw`` as read-only 1-D
+    float64 arrays (m, rad); an axis left out is the default workspace's.
+    A bad axis is an error naming it."""
+    defaults = default_axes()
+    return {
+        name: _axis(name, defaults[name] if value is None else value)
+        for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
+    }
+
+
 #: The largest ``max_bytes`` the native module takes; larger limits are
 #: the same as no limit.
 _MAX_BYTES_CAP = 2**128 - 1
@@ -475,11 +491,7 @@ def manipulability_grid(
     if best and l5 != "best":
         raise ValueError(f"l5 must be a number, a 1-D array, 'best' or None, got {l5!r}")
     l5_axis = None if l5 is None or best else _l5_axis(l5)
-    defaults = default_axes()
-    axes = {
-        name: _axis(name, defaults[name] if value is None else value)
-        for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
-    }
+    axes = workspace_axes(z, roll, pitch, yaw)
     limit = _byte_limit(max_bytes)
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")

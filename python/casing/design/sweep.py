@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real
 from casing.design.family import Family
-from casing.grid import REDUCTIONS, Ranges, check_ranges, default_axes
+from casing.grid import REDUCTIONS, Ranges, check_ranges, workspace_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
 
@@ -136,13 +136,6 @@ class DesignSweep:
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
-    a = as_real(name, value)
-    if a.ndim > 1:
-        raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {a.shape}")
-    return np.array(np.atleast_1d(a), dtype=np.float64)
-
-
 def design_values(family: Family, values: ArrayLike) -> NDArray[np.float64]:
     """``values`` as a ``(D, len(family.params))`` float64 array (a 1-D array
     is one design, or, for a one-parameter family, one value per design)."""
@@ -223,11 +216,7 @@ def design_sweep(
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")
     v = design_values(family, values)
-    defaults = default_axes()
-    axes = {
-        name: _axis(name, defaults[name] if value is None else value)
-        for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
-    }
+    axes = workspace_axes(z, roll, pitch, yaw)
     l5_axis = None if l5 is None else np.array(as_real("l5", l5), dtype=np.float64)
     r = check_ranges(ranges)
     d = _casing.design_sweep(
