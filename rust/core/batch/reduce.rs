@@ -6,8 +6,6 @@
 
 use rayon::prelude::*;
 
-use crate::core::error::Result;
-
 /// Count, sum, minimum and maximum of the values pushed, in push order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tally {
@@ -83,11 +81,6 @@ where
     F: Fn(&mut S, usize) -> T + Sync + Send,
 {
     range.into_par_iter().map_init(init, block).collect()
-}
-
-/// The first error of `results` in order, or their values.
-pub fn first_error<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
-    results.into_iter().collect()
 }
 
 #[cfg(test)]

@@ -148,6 +148,12 @@ fn parse(geo: &Geometry, name: &str) -> Result<Param> {
             let a = axis_of(a).ok_or_else(unknown)?;
             let (ids, pair) = actuators(&point[1..]).ok_or_else(unknown)?;
             let base = point.starts_with('B');
+            if base && pair && ids == [0, 3] {
+                return Err(bad(
+                    name,
+                    "l1 and l4 share the base joint E; vary E.<x|y|z>",
+                ));
+            }
             if base && has_l5 && ids.iter().any(|i| [0, 3].contains(i)) {
                 return Err(bad(
                     name,
@@ -416,6 +422,7 @@ mod tests {
         assert!(msg(d.clone(), &["B1.x"]).contains("'B1.x': with an l5"));
         assert!(msg(d, &["l5.anchor.z", "E.z"]).contains("'E.z': sets a scalar that 'l5.anchor.z'"));
         assert!(msg(fixed(), &["B1.x", "E.x"]).contains("'E.x'"));
+        assert!(msg(fixed(), &["B14.y"]).contains("'B14.y': l1 and l4 share the base joint E"));
         let f = Family::new(fixed(), &["l2.stroke.min"]).unwrap();
         let e = f.geometry(&[2.0]).unwrap_err().to_string();
         assert!(

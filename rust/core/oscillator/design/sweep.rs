@@ -128,7 +128,7 @@ pub fn sweep_designs(
 ) -> Result<Vec<Result<DesignSummary>>> {
     let nz = axes.shape().first().copied().unwrap_or(0);
     let n = axes.len();
-    let blocks = Blocks::new(n, nz.max(1)).or_else(|_| Blocks::new(0, 1))?;
+    let blocks = Blocks::new(n, nz.max(1))?;
     let nb = blocks.len();
     let mut errors: Vec<Option<Error>> = geos
         .iter()
