@@ -26,7 +26,11 @@ def test_a_sweep_writes_its_files_with_the_api_numbers(tmp_path, capsys):
     argv += ["--constraint", "reachable_fraction>=0.5", "--out", str(out), *WS]
     assert main(argv) == 0
     names = {p.name for p in out.iterdir()}
-    assert {"summary.json", "summary.md", "geometry.toml", "design.nc", "objective.png"} <= names
+    want = {"summary.json", "summary.md", "geometry.toml", "design.nc", "objective.png"}
+    assert want | {"compare_maps.png"} <= names
+    import matplotlib.image
+
+    assert matplotlib.image.imread(out / "compare_maps.png").shape[2] in (3, 4)
     s = json.loads((out / "summary.json").read_text())
     x, z = np.meshgrid(np.linspace(1.4, 1.7, 4), np.linspace(0.2, 0.4, 3), indexing="ij")
     family = Family(casing.Geometry.default(), ["E.x", "E.z"])

@@ -11,7 +11,10 @@ objective (``--objective``, default ``rot.gci``) is maximised subject to
 ``design.nc`` (the sweep with a ``design`` dimension; needs xarray and
 netCDF4), ``geometry.toml`` (the best design) and, for one or two swept
 parameters, ``objective.png`` (a line or a heat map with the constraint
-boundary; needs matplotlib).
+boundary), and ``compare_maps.png``: the combined indices M_R and M_T over
+roll × yaw (pitch nearest 0, z nearest the neutral height) of the base and
+the best design side by side, with their difference, all on the base
+design's ranges (needs matplotlib).
 
 Exit status 0 on success; 2 on a bad flag (the message names it); 1 when
 no design meets the constraints; 130 on Ctrl-C (the sweep stops between
@@ -174,6 +177,54 @@ def _plot(
     plt.close(fig)
 
 
+def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndarray]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from casing.geometry import NEUTRAL_POSE
+    from casing.grid import manipulability_grid
+    from casing.report.maps import cell_edges
+
+    iz = int(np.argmin(np.abs(axes["z"] - NEUTRAL_POSE[0])))
+    ip = int(np.argmin(np.abs(axes["pitch"])))
+    fields = ["trans.index", "rot.index"]
+    kw: dict[str, Any] = dict(axes)
+    ref = manipulability_grid(base, fields=fields, **kw)
+    grids = [ref, manipulability_grid(best, fields=fields, ranges=ref.ranges, **kw)]
+    roll, yaw = np.rad2deg(cell_edges(axes["roll"])), np.rad2deg(cell_edges(axes["yaw"]))
+    fig, ax = plt.subplots(2, 3, figsize=(12, 7), layout="constrained", squeeze=False)
+    for row, part in enumerate(("rot", "trans")):
+        m = [getattr(g, part).index[iz, :, ip, :] for g in grids]
+        top = (
+            float(np.nanmax(np.concatenate([x.ravel() for x in m]))) if np.isfinite(m).any() else 1
+        )
+        for col, (data, title) in enumerate(
+            ((m[0], "base"), (m[1], "best"), (m[1] - m[0], "best − base"))
+        ):
+            diff = col == 2
+            lim = float(np.nanmax(np.abs(data))) if np.isfinite(data).any() else 1.0
+            mesh = ax[row][col].pcolormesh(
+                yaw,
+                roll,
+                data,
+                cmap="RdBu_r" if diff else "viridis",
+                vmin=-lim if diff else 0.0,
+                vmax=lim if diff else top,
+            )
+            fig.colorbar(mesh, ax=ax[row][col])
+            ax[row][col].set_title(f"M_{'R' if part == 'rot' else 'T'}, {title}")
+            ax[row][col].set_xlabel("yaw (deg)")
+            ax[row][col].set_ylabel("roll (deg)")
+    fig.suptitle(
+        f"z = {axes['z'][iz]:.3g} m, pitch = {np.rad2deg(axes['pitch'][ip]):.3g}°; "
+        "indices on the base design's ranges"
+    )
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def _json(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
@@ -288,6 +339,9 @@ def run(args: argparse.Namespace) -> int:
         if importlib.util.find_spec("matplotlib"):
             _plot(out / "objective.png", sweep, grids, args.objective, constraints)
             files.append("objective.png")
+    if best_d is not None and len(geos) == 1 and importlib.util.find_spec("matplotlib"):
+        _compare(out / "compare_maps.png", geos[0], family.geometry(sweep.values[best_d]), axes)
+        files.append("compare_maps.png")
     if not args.quiet:
         best_text = (
             "none feasible"
