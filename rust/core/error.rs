@@ -13,6 +13,16 @@ pub enum Error {
         index: usize,
         value: f64,
     },
+    /// A length-valued input (m) is finite but larger in magnitude than
+    /// `limit` (the accepted range of docs/model.md, "Range of magnitudes").
+    /// `index` is the flat element index, as for [`Error::NonFinite`].
+    #[error("{argument}[{index}] is {value:e} m; its magnitude must be at most {limit:e} m")]
+    OutOfRange {
+        argument: &'static str,
+        index: usize,
+        value: f64,
+        limit: f64,
+    },
     /// A pose tilts the casing by 90° or more (`n_z = cos(roll)·cos(pitch) <= 0`),
     /// so C = (z / n_z)·n does not exist. `index` is the pose (row) index, or
     /// the element index of an angle axis.

@@ -73,6 +73,15 @@ fn describe(err: &Error, shapes: &[ArgShape<'_>]) -> String {
             "{argument}{} is {value}; it must be finite",
             element(shapes, argument, *index)
         ),
+        Error::OutOfRange {
+            argument,
+            index,
+            value,
+            limit,
+        } => format!(
+            "{argument}{} is {value:e} m; its magnitude must be at most {limit:e} m",
+            element(shapes, argument, *index)
+        ),
         Error::Tilted {
             argument,
             index,

@@ -132,6 +132,61 @@ pub fn svd3<T: Real, const C: usize, const VECTORS: bool>(j: &M3C<T, C>) -> ([T;
 pub fn svd3_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
     j: [M3C<T, C>; N],
 ) -> [([T; 3], [[T; 3]; 3]); N] {
+    let scaled = svd3_scaled_many::<T, C, N, VECTORS>(j);
+    let mut out = [([T::splat(0.0); 3], [[T::splat(0.0); 3]; 3]); N];
+    for (o, (s, u, f)) in out.iter_mut().zip(scaled) {
+        *o = ([s[0] * f, s[1] * f, s[2] * f], u);
+    }
+    out
+}
+
+/// Lanes whose rows' largest squared norm lies in `[SAFE_NORM2_MIN,
+/// SAFE_NORM2_MAX)` are decomposed as given: no sum of squares or product of
+/// two of them in the sweeps can then overflow or lose precision to
+/// underflow (entries up to 2¹⁰⁰, products of four up to about 2⁴⁰⁴).
+const SAFE_NORM2_MIN: f64 = pow2(-200);
+const SAFE_NORM2_MAX: f64 = pow2(200);
+
+/// `2^k` for `-1022 <= k <= 1023`.
+const fn pow2(k: i32) -> f64 {
+    f64::from_bits(((1023 + k) as u64) << 52)
+}
+
+/// Power-of-two factors `(up, down)`, `up·down = 1`, such that `m·up` lies
+/// in `[2⁻⁵², 2)` for any positive finite `m` (subnormals included): a
+/// binary search on the exponent with selects, so every lane runs the same
+/// operations. Both are 1 where `m` is NaN; multiplying by them is exact.
+#[inline(always)]
+pub fn pow2_scale<T: Real>(m: T) -> (T, T) {
+    let mut t = m;
+    let mut up = T::splat(1.0);
+    let mut down = T::splat(1.0);
+    for k in [512, 256, 128, 64, 32, 16, 8, 4, 2, 1] {
+        let (big, small) = (T::splat(pow2(k)), T::splat(pow2(-k)));
+        let above = big.le(t);
+        t = T::select(above, t * small, t);
+        up = T::select(above, up * small, up);
+        down = T::select(above, down * big, down);
+        let below = t.lt(small);
+        t = T::select(below, t * big, t);
+        up = T::select(below, up * big, up);
+        down = T::select(below, down * small, down);
+    }
+    (up, down)
+}
+
+/// [`svd3_many`] with each matrix first scaled by a power of two where its
+/// entries are outside the safe range (as LAPACK's `dgesvd` does), so that
+/// the singular values are right over the whole range of `f64`. Returns, per
+/// matrix, the singular values of the scaled matrix, `U`, and the factor
+/// `f` (a power of two, 1 for matrices within the safe range) such that the
+/// singular values of `J` are `f·σ`: a caller can form products of them
+/// (volumes) before scaling back. Matrices within the safe range are
+/// decomposed bitwise as without scaling.
+#[inline(always)]
+pub fn svd3_scaled_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
+    j: [M3C<T, C>; N],
+) -> [([T; 3], [[T; 3]; 3], T); N] {
     let zero = T::splat(0.0);
     let one = T::splat(1.0);
     let identity = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
@@ -139,8 +194,26 @@ pub fn svd3_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
     // saves about one sweep in twenty.
     let mut a = j;
     let mut u = [identity; N];
-    for (a, u) in a.iter_mut().zip(u.iter_mut()) {
-        presort::<T, C, VECTORS>(a, u);
+    let mut factor = [one; N];
+    for ((a, u), f) in a.iter_mut().zip(u.iter_mut()).zip(factor.iter_mut()) {
+        let largest = presort::<T, C, VECTORS>(a, u);
+        let safe = T::splat(SAFE_NORM2_MIN).le(largest) & largest.lt(T::splat(SAFE_NORM2_MAX));
+        if (!safe).any() {
+            // Rare: scale the lanes outside by a power of two (exact), and
+            // sort again (a no-op for the lanes left alone, already sorted).
+            let mut m = zero;
+            for x in a.iter().flatten() {
+                m = m.max(x.abs());
+            }
+            let scale = !safe & zero.lt(m);
+            let (up, down) = pow2_scale(m);
+            let up = T::select(scale, up, one);
+            *f = T::select(scale, down, one);
+            for x in a.iter_mut().flatten() {
+                *x = *x * up;
+            }
+            presort::<T, C, VECTORS>(a, u);
+        }
     }
     let tol2 = T::splat(JACOBI_TOL * JACOBI_TOL);
     // A matrix whose last sweep rotated no lane is finished: further sweeps
@@ -163,17 +236,22 @@ pub fn svd3_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
             break;
         }
     }
-    let mut out = [([zero; 3], identity); N];
-    for ((a, u), o) in a.iter().zip(u).zip(out.iter_mut()) {
-        *o = sorted(a, u);
+    let mut out = [([zero; 3], identity, one); N];
+    for (((a, u), o), f) in a.iter().zip(u).zip(out.iter_mut()).zip(factor) {
+        let (s, u) = sorted(a, u);
+        *o = (s, u, f);
     }
     out
 }
 
 /// Orders the rows of `a` by decreasing squared norm (a sorting network of
-/// selects), permuting the columns of `u` alike.
+/// selects), permuting the columns of `u` alike; returns the largest
+/// squared norm.
 #[inline(always)]
-fn presort<T: Real, const C: usize, const VECTORS: bool>(a: &mut M3C<T, C>, u: &mut [[T; 3]; 3]) {
+fn presort<T: Real, const C: usize, const VECTORS: bool>(
+    a: &mut M3C<T, C>,
+    u: &mut [[T; 3]; 3],
+) -> T {
     let mut norm = [dot(&a[0], &a[0]), dot(&a[1], &a[1]), dot(&a[2], &a[2])];
     for (p, q) in [(0usize, 1usize), (1, 2), (0, 1)] {
         let swap = norm[p].lt(norm[q]);
@@ -193,6 +271,7 @@ fn presort<T: Real, const C: usize, const VECTORS: bool>(a: &mut M3C<T, C>, u: &
             }
         }
     }
+    norm[0]
 }
 
 /// One Jacobi rotation of columns `p`, `q` of `Jᵀ` (rows of `a`), if they are
@@ -365,6 +444,45 @@ mod tests {
             for c in 0..3 {
                 let want = if r == c { s[r] * s[r] } else { 0.0 };
                 assert!((gram[(r, c)] - want).abs() < 1e-13 * s[0] * s[0]);
+            }
+        }
+    }
+
+    #[test]
+    fn svd_of_scaled_matrices_is_the_scaled_svd() {
+        let j: M34<f64> = [
+            [1.0, 2.0, -0.5, 0.25],
+            [0.0, -1.5, 3.0, 1.0],
+            [2.5, 0.5, 0.5, -2.0],
+        ];
+        let (s, u) = svd34::<f64, true>(&j);
+        // Entries from subnormal (2⁻¹⁰⁶⁰) to near overflow (2¹⁰²¹): exactly
+        // the scaled singular values, the same vectors.
+        for k in [-1060, -1000, -600, -200, -101, 101, 200, 600, 1000, 1021] {
+            // x·2^k in two exact steps (2^k alone may not be a normal number).
+            let times = |x: f64| x * 2f64.powi(k / 2) * 2f64.powi(k - k / 2);
+            let jk = j.map(|row| row.map(times));
+            assert!(jk[2][0] != 0.0 && jk[2][0].is_finite());
+            let (sk, uk) = svd34::<f64, true>(&jk);
+            assert_eq!(s.map(|x| times(x).to_bits()), sk.map(f64::to_bits), "2^{k}");
+            assert_eq!(u, uk, "2^{k}");
+        }
+        // Powers of ten: the same to rounding (10^k is not exact).
+        for k in [-300, -170, -77, 77, 100, 300] {
+            let f = 10f64.powi(k);
+            let (sk, _) = svd34::<f64, false>(&j.map(|row| row.map(|x| x * f)));
+            for i in 0..3 {
+                assert!((sk[i] / (s[i] * f) - 1.0).abs() < 1e-14, "10^{k}");
+            }
+        }
+        // A zero matrix stays zero; NaN stays NaN.
+        assert_eq!(svd34::<f64, false>(&[[0.0; 4]; 3]).0, [0.0; 3]);
+        assert!(svd34::<f64, false>(&[[f64::NAN; 4]; 3]).0[0].is_nan());
+        for m in [0.0, 1.0, 5e-324, 1e-300, 1e300, f64::MAX] {
+            let (up, down) = pow2_scale(m);
+            assert_eq!(up * down, 1.0);
+            if m > 0.0 {
+                assert!((2f64.powi(-52)..2.0).contains(&(m * up)), "{m:e}");
             }
         }
     }

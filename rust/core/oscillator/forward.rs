@@ -17,7 +17,7 @@
 //! and thread count.
 
 use super::batched::PerPose;
-use super::geometry::{Geometry, ACTUATORS, NEUTRAL_POSE};
+use super::geometry::{check_length, Geometry, ACTUATORS, NEUTRAL_POSE};
 use super::kinematics::{check_pose, legs_of, length_derivative_of};
 use super::pose::{Pose, Trig};
 use crate::core::batch::buffers::check_len;
@@ -258,12 +258,8 @@ fn read<P: Pack>(geo: &Geometry, input: Measured<'_>, first: usize, m: usize) ->
     let mut within_stroke = [false; MAX_LANES];
     for k in 0..m {
         let lengths = input.lengths[k];
-        if let Some(i) = lengths.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NonFinite {
-                argument: "lengths",
-                index: 4 * (first + k) + i,
-                value: lengths[i],
-            });
+        for (i, &v) in lengths.iter().enumerate() {
+            check_length("lengths", 4 * (first + k) + i, v)?;
         }
         target[k] = lengths;
         l5[k] = input.l5.at(geo, first, k)?;
@@ -612,6 +608,22 @@ mod tests {
         assert!(matches!(
             e,
             Err(Error::NonFinite {
+                argument: "lengths",
+                index: 1,
+                ..
+            })
+        ));
+        // Beyond the accepted range of lengths (docs/model.md): refused.
+        let huge = [[0.9, 1e200, 0.8, 0.9]];
+        let input = Measured {
+            lengths: &huge,
+            l5: PerPose(None),
+            initial: None,
+        };
+        let e = forward_kinematics_batch(&geo, input, Settings::default(), o.buffers(), 4);
+        assert!(matches!(
+            e,
+            Err(Error::OutOfRange {
                 argument: "lengths",
                 index: 1,
                 ..

@@ -35,7 +35,7 @@ pub struct L5 {
 impl L5 {
     /// Builds an l5, checking every value.
     ///
-    /// * `anchor`: A in the base frame (m), finite.
+    /// * `anchor`: A in the base frame (m), finite, at most [`MAX_LENGTH`] in magnitude.
     /// * `direction`: u, the guide's direction in the base frame, a unit
     ///   vector (to [`UNIT_TOLERANCE`]); used as given.
     /// * `stroke = [l5_min, l5_max]` (m): finite, `min < max` (either may be
@@ -47,9 +47,9 @@ impl L5 {
         stroke: [f64; 2],
         max_rate: f64,
     ) -> Result<Self> {
-        check_finite("l5.anchor", &anchor)?;
+        check_lengths_of("l5.anchor", &anchor)?;
         check_finite("l5.direction", &direction)?;
-        check_finite("l5.stroke", &stroke)?;
+        check_lengths_of("l5.stroke", &stroke)?;
         check_finite("l5.max_rate", &[max_rate])?;
         let norm = Vector3::from(direction).norm();
         if (norm - 1.0).abs() > UNIT_TOLERANCE {
@@ -143,8 +143,8 @@ impl Geometry {
     /// Builds a geometry, checking every value.
     ///
     /// * `base[i]`, `platform[i]`: `B_i` in the base frame and `b_i` in the
-    ///   upper-plate frame (m), finite.
-    /// * `stroke[i] = [min_length, max_length]` (m): finite, `0 <= min < max`.
+    ///   upper-plate frame (m), finite, at most [`MAX_LENGTH`] in magnitude.
+    /// * `stroke[i] = [min_length, max_length]` (m): finite, `0 <= min < max <= MAX_LENGTH`.
     /// * `max_rate[i]` (m/s): finite and positive; the weight `w_i` of the measures.
     pub fn new(
         base: [[f64; 3]; ACTUATORS],
@@ -152,9 +152,9 @@ impl Geometry {
         stroke: [[f64; 2]; ACTUATORS],
         max_rate: [f64; ACTUATORS],
     ) -> Result<Self> {
-        check_finite("base", base.as_flattened())?;
-        check_finite("platform", platform.as_flattened())?;
-        check_finite("stroke", stroke.as_flattened())?;
+        check_lengths_of("base", base.as_flattened())?;
+        check_lengths_of("platform", platform.as_flattened())?;
+        check_lengths_of("stroke", stroke.as_flattened())?;
         check_finite("max_rate", &max_rate)?;
         for (i, &[lo, hi]) in stroke.iter().enumerate() {
             if lo < 0.0 {
@@ -351,6 +351,42 @@ fn geometry_error(field: &'static str, actuator: usize, message: String) -> Erro
         actuator,
         message,
     }
+}
+
+/// Largest magnitude (m) of a length-valued input: geometry coordinates and
+/// strokes, the pose's `z`, l5, measured lengths (docs/model.md, "Range of
+/// magnitudes"). Within it no intermediate of the kinematics, of `J_ω`'s
+/// inverse (entries up to about `MAX_LENGTH²`, determinant up to about its
+/// eighth power) or of the leg lengths overflows or loses precision.
+pub const MAX_LENGTH: f64 = 1e30;
+
+/// Checks one length-valued input (m): finite and `|v| <= MAX_LENGTH`.
+/// `index` is its flat element index in `argument`.
+pub fn check_length(argument: &'static str, index: usize, v: f64) -> Result<f64> {
+    if !v.is_finite() {
+        Err(Error::NonFinite {
+            argument,
+            index,
+            value: v,
+        })
+    } else if v.abs() > MAX_LENGTH {
+        Err(Error::OutOfRange {
+            argument,
+            index,
+            value: v,
+            limit: MAX_LENGTH,
+        })
+    } else {
+        Ok(v)
+    }
+}
+
+/// [`check_length`] for every value of `values`.
+fn check_lengths_of(argument: &'static str, values: &[f64]) -> Result<()> {
+    for (index, &v) in values.iter().enumerate() {
+        check_length(argument, index, v)?;
+    }
+    Ok(())
 }
 
 fn check_finite(argument: &'static str, values: &[f64]) -> Result<()> {

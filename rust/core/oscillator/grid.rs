@@ -8,7 +8,7 @@ use std::ops::ControlFlow;
 
 use super::batched::no_l5;
 use super::fields::{Fields, Grid, NormalizeOver, PartFields};
-use super::geometry::{Geometry, ACTUATORS};
+use super::geometry::{check_length, Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::measures::Inputs;
 use super::normalize::finish_part;
@@ -52,6 +52,15 @@ fn overflow() -> Error {
     }
 }
 
+/// Checks a length-valued axis (z, l5): finite, within
+/// [`MAX_LENGTH`](super::geometry::MAX_LENGTH).
+fn check_length_axis(argument: &'static str, values: &[f64]) -> Result<()> {
+    for (index, &v) in values.iter().enumerate() {
+        check_length(argument, index, v)?;
+    }
+    Ok(())
+}
+
 fn check_axis(argument: &'static str, values: &[f64], tilt: bool) -> Result<Vec<(f64, f64)>> {
     values
         .iter()
@@ -81,7 +90,7 @@ impl GridAxes {
     /// Checks the axes: finite values, and roll and pitch within ±90° (so
     /// that `n_z = cos(roll)·cos(pitch) > 0` at every grid point).
     pub fn new(z: &[f64], roll: &[f64], pitch: &[f64], yaw: &[f64]) -> Result<Self> {
-        check_axis("z", z, false)?;
+        check_length_axis("z", z)?;
         let len = [z.len(), roll.len(), pitch.len(), yaw.len()]
             .iter()
             .try_fold(1usize, |acc, &n| acc.checked_mul(n))
@@ -101,11 +110,11 @@ impl GridAxes {
         let len = match &l5 {
             GridL5::Mid => self.len,
             GridL5::Fixed(v) => {
-                check_axis("l5", &[*v], false)?;
+                check_length_axis("l5", &[*v])?;
                 self.len
             }
             GridL5::Axis(v) => {
-                check_axis("l5", v, false)?;
+                check_length_axis("l5", v)?;
                 self.len.checked_mul(v.len()).ok_or_else(overflow)?
             }
         };

@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix3, Vector4};
 
-use super::geometry::{Geometry, ACTUATORS, ON_L5};
+use super::geometry::{check_length, Geometry, ACTUATORS, ON_L5};
 use super::pose::{Pose, Trig};
 use crate::core::error::{Error, Result};
 use crate::core::numerics::linalg::M4;
@@ -178,7 +178,7 @@ pub fn length_derivative_of<T: Real>(geo: &Geometry, t: &Trig<T>, legs: &Legs<T>
     out
 }
 
-/// Checks one pose: finite, and `n_z > 0`. `index` is its row in `argument`.
+/// Checks one pose: finite, `|z| <= MAX_LENGTH`, and `n_z > 0`. `index` is its row in `argument`.
 pub fn check_pose(argument: &'static str, index: usize, pose: &Pose) -> Result<Trig<f64>> {
     for (k, v) in pose.to_array().into_iter().enumerate() {
         if !v.is_finite() {
@@ -189,6 +189,8 @@ pub fn check_pose(argument: &'static str, index: usize, pose: &Pose) -> Result<T
             });
         }
     }
+    // z is a length: within the accepted range (docs/model.md).
+    check_length(argument, 4 * index, pose.z)?;
     let t = pose.trig();
     let n_z = t.n_z();
     if n_z <= 0.0 {
@@ -201,18 +203,11 @@ pub fn check_pose(argument: &'static str, index: usize, pose: &Pose) -> Result<T
     Ok(t)
 }
 
-/// Checks one value of l5 given per pose: finite. `index` is its flat
+/// Checks one value of l5 given per pose: finite, at most
+/// [`MAX_LENGTH`](super::geometry::MAX_LENGTH) in magnitude. `index` is its flat
 /// position in `argument`.
 pub fn check_l5(argument: &'static str, index: usize, l5: f64) -> Result<f64> {
-    if l5.is_finite() {
-        Ok(l5)
-    } else {
-        Err(Error::NonFinite {
-            argument,
-            index,
-            value: l5,
-        })
-    }
+    check_length(argument, index, l5)
 }
 
 /// Checks that no actuator is (numerically) of zero length.

@@ -16,7 +16,7 @@ use super::kinematics::{check_l5, check_lengths, check_pose, legs_of, Legs, ZERO
 use super::pose::{Pose, Trig};
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
-use crate::core::numerics::linalg::{inverse4, rcond1, svd3, svd3_many, M3C};
+use crate::core::numerics::linalg::{inverse4, pow2_scale, rcond1, svd3_scaled_many, M3C};
 use crate::core::numerics::real::{Mask, Real};
 
 /// Volume of the unit ball in `k` dimensions, `C_k` (docs/model.md):
@@ -115,6 +115,9 @@ struct Weighted<T: Real, const C: usize> {
     singular: T::Mask,
     legs_length: [T; ACTUATORS],
     centre: [T; 3],
+    /// The power of two the weights were divided by: `J'` is `rate_factor`
+    /// times `trans`, `rot`.
+    rate_factor: f64,
 }
 
 #[inline(always)]
@@ -131,8 +134,9 @@ fn weighted_of<T: Real, const C: usize>(
     // J_ω⁻¹ a5 w5). Singular lanes get zeros, so that the SVD sees finite
     // numbers; their results are replaced by NaN afterwards.
     let zero = T::splat(0.0);
+    let (w, w5, rate_factor) = weights(geo);
     let mut scale = [zero; ACTUATORS];
-    for (s, (&l, &w)) in scale.iter_mut().zip(legs.length.iter().zip(geo.max_rate())) {
+    for (s, (&l, &w)) in scale.iter_mut().zip(legs.length.iter().zip(&w)) {
         *s = l * T::splat(w);
     }
     let mut jv_w = [[zero; C]; 4];
@@ -142,7 +146,7 @@ fn weighted_of<T: Real, const C: usize>(
         }
     }
     if C > ACTUATORS {
-        let w5 = T::splat(geo.l5().map_or(0.0, |j| j.max_rate()));
+        let w5 = T::splat(w5);
         let column = j_v5_column_of(&inv, &l5_column_of(geo, legs));
         for (row, &x) in jv_w.iter_mut().zip(&column) {
             row[ACTUATORS] = T::select(singular, zero, x * w5);
@@ -154,21 +158,51 @@ fn weighted_of<T: Real, const C: usize>(
         singular,
         legs_length: legs.length,
         centre: legs.c,
+        rate_factor,
     }
 }
 
+/// The weights `w_1 … w_4` and `w5` (0 without an l5) divided by a power of
+/// two `f`, and `f`: 1 when the largest weight is within `[2⁻⁵⁰, 2⁵⁰)`, else
+/// the factor that brings it to `[1, 2)`. `J W = f·(J W/f)` exactly, so
+/// weights of any magnitude give the same `J W / f` (docs/model.md, "Range of
+/// magnitudes").
 #[inline(always)]
-fn part_of<T: Real>(s: [T; 3], singular: T::Mask) -> PartMeasures<T> {
+fn weights(geo: &Geometry) -> ([f64; ACTUATORS], f64, f64) {
+    let mut w = *geo.max_rate();
+    let mut w5 = geo.l5().map_or(0.0, |j| j.max_rate());
+    let largest = w.iter().fold(w5, |m, &x| m.max(x));
+    if (RATE_MIN..RATE_MAX).contains(&largest) {
+        return (w, w5, 1.0);
+    }
+    let (up, down) = pow2_scale(largest);
+    for x in w.iter_mut() {
+        *x *= up;
+    }
+    w5 *= up;
+    (w, w5, down)
+}
+
+/// Weights within `[RATE_MIN, RATE_MAX)` are used as given.
+const RATE_MIN: f64 = 1.0 / (1u64 << 50) as f64;
+const RATE_MAX: f64 = (1u64 << 50) as f64;
+
+/// The measures from the singular values `s` of `J'/f` (`f` a power of
+/// two): the volume's product is formed before scaling back, so that it
+/// overflows or underflows only where the true volume does.
+#[inline(always)]
+fn part_of<T: Real>(s: [T; 3], f: T, singular: T::Mask) -> PartMeasures<T> {
     let nan = T::splat(f64::NAN);
+    let volume = T::splat(C3) * s[0] * s[1] * s[2] * f * f * f;
     PartMeasures {
         // Explicit elements, not `array::map`: a closure left out of line
         // would lose the caller's SIMD target features.
         singular_values: [
-            T::select(singular, nan, s[0]),
-            T::select(singular, nan, s[1]),
-            T::select(singular, nan, s[2]),
+            T::select(singular, nan, s[0] * f),
+            T::select(singular, nan, s[1] * f),
+            T::select(singular, nan, s[2] * f),
         ],
-        volume: T::select(singular, nan, T::splat(C3) * s[0] * s[1] * s[2]),
+        volume: T::select(singular, nan, volume),
         isotropy: T::select(singular, nan, s[2] / s[0]),
     }
 }
@@ -200,7 +234,8 @@ pub fn pose_measures_of<T: Real, const C: usize>(
 ) -> PoseMeasures<T> {
     let legs = legs_of(geo, t, l5);
     let w = weighted_of::<T, C>(geo, &legs, constraint);
-    let [(trans, _), (rot, _)] = svd3_many::<T, C, 2, false>([w.trans, w.rot]);
+    let [(trans, _, ft), (rot, _, fr)] = svd3_scaled_many::<T, C, 2, false>([w.trans, w.rot]);
+    let rate = T::splat(w.rate_factor);
     let reachable = reachable_of(geo, &w.legs_length, l5);
     let mut zero_length = <T::Mask as Mask>::splat(false);
     for &l in &w.legs_length {
@@ -211,8 +246,8 @@ pub fn pose_measures_of<T: Real, const C: usize>(
         reachable,
         singular: w.singular,
         zero_length,
-        trans: part_of(trans, w.singular),
-        rot: part_of(rot, w.singular),
+        trans: part_of(trans, ft * rate, w.singular),
+        rot: part_of(rot, fr * rate, w.singular),
     }
 }
 
@@ -230,8 +265,11 @@ pub fn part_measures_of<T: Real>(
         Part::Trans => &w.trans,
         Part::Rot => &w.rot,
     };
-    let (s, _) = svd3::<T, 4, false>(j);
-    (part_of(s, w.singular), w.singular)
+    let [(s, _, f)] = svd3_scaled_many::<T, 4, 1, false>([*j]);
+    (
+        part_of(s, f * T::splat(w.rate_factor), w.singular),
+        w.singular,
+    )
 }
 
 /// The measures at one pose, l5 fixed at mid-stroke (errors name `"pose"`).
@@ -325,7 +363,9 @@ fn ellipsoid_of<const C: usize>(
         Part::Trans => &w.trans,
         Part::Rot => &w.rot,
     };
-    let (s, u) = svd3::<f64, C, true>(j);
+    let [(s, u, f)] = svd3_scaled_many::<f64, C, 1, true>([*j]);
+    let f = f * w.rate_factor;
+    let s = [s[0] * f, s[1] * f, s[2] * f];
     let nan_if = |x: f64| if w.singular { f64::NAN } else { x };
     Ok(Ellipsoid {
         centre: Vector3::from(w.centre),

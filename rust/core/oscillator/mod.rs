@@ -34,3 +34,6 @@ pub mod sweep;
 pub use geometry::{Geometry, L5};
 pub use jacobian::{Constraint, Jacobians};
 pub use pose::Pose;
+
+#[cfg(test)]
+mod range_tests;
