@@ -3,7 +3,9 @@
 //! A kernel is a value implementing [`Kernel`]: its `run::<P>` is written
 //! once over a lane type `P: Pack` and [`dispatch`] calls it with the widest
 //! lanes the CPU supports, from a function compiled for that instruction
-//! set (the pattern of `pulp::WithSimd` in faer). Batches call it once per
+//! set (the pattern of `pulp::WithSimd` in faer), or with the path the
+//! environment variable [`ISA_ENV`] (`CASING_ISA`) forces, so that every path
+//! can be tested and benchmarked on one machine. Batches call it once per
 //! chunk, so the feature check is amortised over thousands of rows.
 //!
 //! Every path performs the same IEEE-754 operations in the same order (no
@@ -32,15 +34,36 @@ pub trait Kernel {
 pub enum Isa {
     /// AVX-512F, two blocks of eight `f64` lanes (16 lanes).
     Avx512,
-    /// AVX, four `f64` lanes.
-    Avx,
-    /// Portable Rust, four `f64` lanes left to the compiler (any CPU).
+    /// AVX2 with FMA available (most laptops and AMD machines), four `f64`
+    /// lanes. No multiply-add is formed, so results are those of the others.
+    Avx2,
+    /// Portable Rust, four `f64` lanes left to the compiler (any CPU,
+    /// aarch64 included).
     Portable,
 }
 
+/// The environment variable that forces a path: `avx512`, `avx2` or
+/// `portable`, read once, at the first batched call. A path this CPU lacks,
+/// or any other value, is ignored (the widest supported path runs).
+pub const ISA_ENV: &str = "CASING_ISA";
+
 impl Isa {
     /// Every path, widest first.
-    pub const ALL: [Isa; 3] = [Isa::Avx512, Isa::Avx, Isa::Portable];
+    pub const ALL: [Isa; 3] = [Isa::Avx512, Isa::Avx2, Isa::Portable];
+
+    /// The path's name, as [`ISA_ENV`] spells it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Isa::Avx512 => "avx512",
+            Isa::Avx2 => "avx2",
+            Isa::Portable => "portable",
+        }
+    }
+
+    /// The path named `name` (as [`Isa::name`]), if any.
+    pub fn from_name(name: &str) -> Option<Isa> {
+        Isa::ALL.into_iter().find(|isa| isa.name() == name)
+    }
 
     /// True when this CPU can run the path.
     pub fn supported(self) -> bool {
@@ -48,10 +71,28 @@ impl Isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx => std::arch::is_x86_feature_detected!("avx"),
+            Isa::Avx2 => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+            }
             #[cfg(not(target_arch = "x86_64"))]
-            Isa::Avx512 | Isa::Avx => false,
+            Isa::Avx512 | Isa::Avx2 => false,
             Isa::Portable => true,
+        }
+    }
+
+    /// The path [`dispatch`] runs: the one [`ISA_ENV`] names if this CPU
+    /// supports it, else [`Isa::detected`]. Decided once per process.
+    pub fn active() -> Isa {
+        static ACTIVE: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *ACTIVE.get_or_init(|| Isa::chosen(std::env::var(ISA_ENV).ok().as_deref()))
+    }
+
+    /// The path for a value of [`ISA_ENV`] (`None`: unset).
+    fn chosen(env: Option<&str>) -> Isa {
+        match env.and_then(Isa::from_name) {
+            Some(isa) if isa.supported() => isa,
+            _ => Isa::detected(),
         }
     }
 
@@ -67,7 +108,7 @@ impl Isa {
     pub const fn lanes(self) -> usize {
         match self {
             Isa::Avx512 => 16,
-            Isa::Avx | Isa::Portable => 4,
+            Isa::Avx2 | Isa::Portable => 4,
         }
     }
 }
@@ -75,12 +116,13 @@ impl Isa {
 /// The most lanes any path uses: a kernel's scratch arrays can be this long.
 pub const MAX_LANES: usize = 16;
 
-/// Runs `kernel` on the widest path this CPU supports.
+/// Runs `kernel` on the widest path this CPU supports (or the one
+/// [`ISA_ENV`] forces).
 #[inline]
 pub fn dispatch<K: Kernel>(kernel: K) -> K::Output {
-    match run_on(Isa::detected(), kernel) {
+    match run_on(Isa::active(), kernel) {
         Ok(out) => out,
-        // `detected()` only returns supported paths, and Portable always is.
+        // `active()` only returns supported paths, and Portable always is.
         Err(kernel) => kernel.run::<Lanes<4>>(),
     }
 }
@@ -95,8 +137,8 @@ pub fn run_on<K: Kernel>(isa: Isa, kernel: K) -> Result<K::Output, K> {
         // SAFETY: AVX-512F is supported, checked above.
         Isa::Avx512 => unsafe { avx512(kernel) },
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: AVX is supported, checked above.
-        Isa::Avx => unsafe { avx(kernel) },
+        // SAFETY: AVX2 and FMA are supported, checked above.
+        Isa::Avx2 => unsafe { avx2(kernel) },
         _ => kernel.run::<Lanes<4>>(),
     })
 }
@@ -111,8 +153,8 @@ fn avx512<K: Kernel>(kernel: K) -> K::Output {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn avx<K: Kernel>(kernel: K) -> K::Output {
+#[target_feature(enable = "avx2,fma")]
+fn avx2<K: Kernel>(kernel: K) -> K::Output {
     kernel.run::<F64x4>()
 }
 
@@ -142,6 +184,22 @@ mod tests {
             }
         }
         assert!(Isa::Portable.supported());
-        assert_eq!(dispatch(Width), Isa::detected().lanes());
+        assert_eq!(dispatch(Width), Isa::active().lanes());
+    }
+
+    #[test]
+    fn the_environment_forces_a_supported_path() {
+        for isa in Isa::ALL {
+            assert_eq!(Isa::from_name(isa.name()), Some(isa));
+            let want = if isa.supported() {
+                isa
+            } else {
+                Isa::detected()
+            };
+            assert_eq!(Isa::chosen(Some(isa.name())), want);
+        }
+        assert_eq!(Isa::chosen(None), Isa::detected());
+        assert_eq!(Isa::chosen(Some("AVX512 ")), Isa::detected());
+        assert_eq!(Isa::chosen(Some("portable")), Isa::Portable);
     }
 }

@@ -291,6 +291,12 @@ fn rotate_pair<T: Real, const C: usize, const VECTORS: bool>(
     let gamma = dot(&a[p], &a[q]);
     // |γ| > tol·√(αβ), without the square root.
     let rotate = (tol2 * alpha * beta).lt(gamma * gamma);
+    if !rotate.any() {
+        // No lane of the block needs this rotation (about a quarter of them
+        // near convergence): its square roots and division are skipped. The
+        // lanes would have kept their columns anyway, so no bit changes.
+        return rotate;
+    }
     // Rutishauser's rotation, t = sign(ζ) / (|ζ| + √(1 + ζ²)) with
     // ζ = (β − α) / 2γ. With r = √(d² + 4γ²), d = β − α and m = |d| + r,
     // t = ±2γ / m and c = 1/√(1 + t²) = m / √(2 r m): two square roots and

@@ -12,8 +12,8 @@
 //! [`super`](crate::core::numerics), and the only code that names these
 //! types is [`super::dispatch`], which hands them to a kernel only from a
 //! function compiled with `#[target_feature(enable = "avx512f")]` (or
-//! `"avx"`), called only after `is_x86_feature_detected!` confirmed the
-//! feature. Code outside the crate cannot obtain a value of these types in
+//! `"avx2,fma"`, which imply AVX), called only after
+//! `is_x86_feature_detected!` confirmed the feature. Code outside the crate cannot obtain a value of these types in
 //! any other way (a `compile_fail` doc test of `numerics` checks that the
 //! path is private).
 
