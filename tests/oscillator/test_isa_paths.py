@@ -1,0 +1,54 @@
+"""Every instruction-set path this CPU has (forced with CASING_ISA) gives
+bitwise the same grid, measures, forward kinematics and best l5."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+SCRIPT = r"""
+import sys
+import numpy as np
+import casing
+
+geo = casing.Geometry.default()
+rng = np.random.default_rng(7)
+poses = np.column_stack([
+    rng.uniform(0.6, 1.0, 203), rng.uniform(-0.15, 0.15, (203, 3))
+])
+g = casing.manipulability_grid(
+    geo, z=np.linspace(0.6, 1.0, 3), roll=np.linspace(-0.2, 0.2, 5),
+    pitch=np.linspace(-0.2, 0.2, 7), yaw=np.linspace(-0.3, 0.3, 6), threads=2,
+)
+m = casing.manipulability(geo, poses)
+m5 = casing.manipulability(geo, poses, inputs="with-l5")
+fk = casing.forward_kinematics(geo, casing.inverse_kinematics(geo, poses))
+out = [g.trans.isotropy, g.rot.volume, g.trans.singular_values, m.trans.singular_values,
+       m.rot.isotropy, m5.rot.singular_values, m5.trans.volume, fk.poses]
+np.save(sys.argv[1], np.concatenate([np.ravel(a) for a in out]))
+"""
+
+
+def run(isa: str, path: str) -> np.ndarray:
+    env = {**os.environ, "CASING_ISA": isa}
+    subprocess.run([sys.executable, "-c", SCRIPT, path], env=env, check=True)
+    return np.load(path)
+
+
+def test_every_path_gives_the_same_bits(tmp_path):
+    results = {isa: run(isa, str(tmp_path / f"{isa}.npy")) for isa in ("avx512", "avx2", "portable")}
+    want = results["portable"].view(np.uint64)
+    assert np.isfinite(results["portable"]).mean() > 0.9
+    for isa, got in results.items():
+        np.testing.assert_array_equal(got.view(np.uint64), want, err_msg=isa)
+
+
+@pytest.mark.parametrize("value", ["bogus", ""])
+def test_unknown_values_fall_back_to_the_detected_path(tmp_path, value):
+    got = run(value, str(tmp_path / "x.npy"))
+    want = run("portable", str(tmp_path / "p.npy"))
+    np.testing.assert_array_equal(got.view(np.uint64), want.view(np.uint64))
