@@ -9,10 +9,13 @@ It times, in one run and on the same machine, ``casing.manipulability_grid``
 (the Rust core), the vectorised NumPy implementation in
 ``tests/reference/oscillator.py`` and a plain Python loop calling that
 reference one pose at a time, checks that they agree, and prints the rates
-and the ratios; then forward kinematics (``casing.forward_kinematics`` of
-10⁶ poses against the reference's vectorised NumPy Newton, the contenders
-interleaved, best and median); then the parallel-drive arm's inverse
-dynamics (``benches/compare_arm.py``). Best of ``--repeat`` runs for each.
+and the ratios (first the grid of the four measures against a Numba kernel
+of the same pipeline, ``benches/numba_grid.py``, when Numba is installed;
+``CASING_ISA`` picks casing's instruction set); then forward kinematics
+(``casing.forward_kinematics`` of 10⁶ poses against the reference's
+vectorised NumPy Newton, the contenders interleaved, best and median);
+then the parallel-drive arm's inverse dynamics (``benches/compare_arm.py``).
+Best of ``--repeat`` runs for each.
 """
 
 from __future__ import annotations
@@ -161,16 +164,72 @@ def forward(args: argparse.Namespace) -> None:
     )
 
 
+FOUR = ["trans.volume", "trans.isotropy", "rot.volume", "rot.isotropy"]
+
+
+def kernel(args: argparse.Namespace) -> None:
+    """The grid with the four measures: casing against a Numba kernel of the
+    same pipeline (benches/numba_grid.py), interleaved run by run; best and
+    median of each. Skipped, with a note, when Numba is not installed."""
+    try:
+        from numba_grid import grid_measures
+    except ImportError:
+        print("four measures against Numba: skipped (numba is not installed)")
+        return
+    geo = casing.Geometry.default()
+    shape = (4, 10, 25, 50) if args.quick else (10, 20, 50, 100)
+    axes = grid_axes(shape)
+    n = int(np.prod(shape))
+    arrays = (np.asarray(geo.base), np.asarray(geo.platform), np.asarray(geo.max_rate))
+    isa = os.environ.get("CASING_ISA", "detected")
+    print(f"casing grid, fields={FOUR}: {n:,} poses, CASING_ISA={isa}, threads={args.threads}")
+    grid_measures(*arrays, *(a[:2] for a in axes.values()))  # compile first
+    times: dict[str, list[float]] = {"casing": [], "every": [], "numba": []}
+    g = got = None
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        g = casing.manipulability_grid(geo, **axes, threads=args.threads, fields=FOUR)
+        times["casing"].append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        casing.manipulability_grid(geo, **axes, threads=args.threads)
+        times["every"].append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        got = grid_measures(*arrays, *axes.values())
+        times["numba"].append(time.perf_counter() - t0)
+    assert g is not None and got is not None
+    err = np.nanmax(np.abs(got[:, 1] - g.trans.isotropy.ravel()))
+    assert err < 1e-9, err
+    print(f"  {'':32s} {'best poses/s':>14s} {'median':>14s} {'casing is':>12s}")
+    for key, name in (
+        ("casing", "casing, four measures"),
+        ("every", "casing, every field"),
+        ("numba", "Numba kernel, four measures"),
+    ):
+        best, median = n / min(times[key]), n / float(np.median(times[key]))
+        ratio = min(times[key]) / min(times["casing"])
+        print(f"  {name:32s} {best:14,.0f} {median:14,.0f} {ratio:10.1f}x")
+    ratios = [b / a for a, b in zip(times["casing"], times["numba"], strict=True)]
+    print(
+        f"  (Numba / casing run by run: best {max(ratios):.1f}x, median {np.median(ratios):.1f}x)"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller problems")
     parser.add_argument("--threads", type=int, default=None, help="worker threads for casing")
     parser.add_argument("--repeat", type=int, default=5, help="runs per measurement (best of)")
+    parser.add_argument(
+        "--only-kernel", action="store_true", help="only the four-measure grid against Numba"
+    )
     args = parser.parse_args()
     print(
         f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
         f"Python {platform.python_version()}, NumPy {np.__version__}, casing {casing.__version__}"
     )
+    kernel(args)
+    if args.only_kernel:
+        return
     oscillator(args)
     forward(args)
     import compare_arm
