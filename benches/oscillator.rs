@@ -6,13 +6,16 @@ use std::hint::black_box;
 use std::ops::ControlFlow;
 
 use casing::core::batch::rows::DEFAULT_CHUNK;
+use casing::core::numerics::dispatch::{run_on, Isa, Kernel};
+use casing::core::numerics::real::Pack;
 use casing::core::oscillator::batched::{inverse_kinematics_batch, PerPose};
 use casing::core::oscillator::fields::Fields;
 use casing::core::oscillator::forward::{
     forward_kinematics_batch, ForwardBuffers, Measured, Settings,
 };
 use casing::core::oscillator::grid::{evaluate_grid, GridAxes, GridOptions};
-use casing::core::oscillator::measures::manipulability;
+use casing::core::oscillator::measures::{manipulability, pose_measures_of};
+use casing::core::oscillator::pose::Trig;
 use casing::core::oscillator::redundancy::{
     best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES,
 };
@@ -56,6 +59,79 @@ fn grid(c: &mut Criterion) {
             })
         })
     });
+    g.finish();
+}
+
+/// The per-pose kernel alone (no output written) over `trig`, in blocks of
+/// the path's lanes: what the grid's time per pose is bounded by.
+struct KernelOnly<'a> {
+    geo: &'a Geometry,
+    trig: &'a [Trig<f64>],
+}
+
+impl Kernel for KernelOnly<'_> {
+    type Output = f64;
+    #[inline(always)]
+    fn run<P: Pack>(self) -> f64 {
+        let width = P::splat(0.0).store().as_ref().len();
+        let mut sum = P::splat(0.0);
+        let l5 = P::splat(self.geo.default_l5());
+        for block in self.trig.chunks_exact(width) {
+            // A macro, not a closure: a closure left out of line would lose
+            // the path's target features.
+            macro_rules! lanes {
+                ($field:ident) => {{
+                    let mut a = P::splat(0.0).store();
+                    for (x, t) in a.as_mut().iter_mut().zip(block) {
+                        *x = t.$field;
+                    }
+                    P::load(&a)
+                }};
+            }
+            let t = Trig {
+                z: lanes!(z),
+                sr: lanes!(sr),
+                cr: lanes!(cr),
+                sp: lanes!(sp),
+                cp: lanes!(cp),
+                sy: lanes!(sy),
+                cy: lanes!(cy),
+            };
+            let m = pose_measures_of::<P, 4>(self.geo, &t, l5, Constraint::Exact);
+            sum = sum + m.trans.isotropy + m.rot.volume;
+        }
+        sum.store().as_ref().iter().sum()
+    }
+}
+
+/// The kernel alone on every instruction-set path this CPU has, the paths
+/// interleaved sample by sample within one process (one thread).
+fn kernel_paths(c: &mut Criterion) {
+    let geo = Geometry::default_oscillator();
+    let trig: Vec<Trig<f64>> = workspace_poses(16 * 4096)
+        .into_iter()
+        .map(|p| Pose::from_array(p).trig())
+        .collect();
+    let mut g = c.benchmark_group("kernel");
+    g.throughput(Throughput::Elements(trig.len() as u64));
+    g.sample_size(20);
+    for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
+        g.bench_function(
+            format!("{} poses, one thread, {}", trig.len(), isa.name()),
+            |b| {
+                b.iter(|| {
+                    run_on(
+                        isa,
+                        KernelOnly {
+                            geo: &geo,
+                            trig: black_box(&trig),
+                        },
+                    )
+                    .ok()
+                })
+            },
+        );
+    }
     g.finish();
 }
 
@@ -150,5 +226,5 @@ fn best_l5(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, one_pose, grid, forward, best_l5);
+criterion_group!(benches, one_pose, kernel_paths, grid, forward, best_l5);
 criterion_main!(benches);
