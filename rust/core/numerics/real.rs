@@ -121,10 +121,31 @@ impl Real for f64 {
 #[repr(transparent)]
 pub struct Lanes<const W: usize>(pub [f64; W]);
 
-/// `W` independent booleans.
+/// `W` independent booleans, each all ones (true) or all zeros (false) in
+/// 64 bits, so that comparisons and selects compile to vector compares and
+/// bitwise blends on any CPU (an array of `bool` became a branch per lane).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(transparent)]
-pub struct LaneMask<const W: usize>(pub [bool; W]);
+pub struct LaneMask<const W: usize>(pub [u64; W]);
+
+impl<const W: usize> LaneMask<W> {
+    /// Lane `k` as a boolean.
+    #[inline(always)]
+    pub fn lane(self, k: usize) -> bool {
+        self.0[k] != 0
+    }
+    /// The lanes as booleans.
+    #[inline(always)]
+    pub fn bools(self) -> [bool; W] {
+        self.0.map(|m| m != 0)
+    }
+}
+
+/// All ones where `b`, else zero.
+#[inline(always)]
+fn bits(b: bool) -> u64 {
+    (b as u64).wrapping_neg()
+}
 
 impl<const W: usize> Lanes<W> {
     #[inline(always)]
@@ -145,9 +166,9 @@ impl<const W: usize> Lanes<W> {
     }
     #[inline(always)]
     fn test(self, other: Self, f: impl Fn(f64, f64) -> bool) -> LaneMask<W> {
-        let mut out = [false; W];
+        let mut out = [0; W];
         for ((m, x), y) in out.iter_mut().zip(self.0).zip(other.0) {
-            *m = f(x, y);
+            *m = bits(f(x, y));
         }
         LaneMask(out)
     }
@@ -216,11 +237,11 @@ impl<const W: usize> Not for LaneMask<W> {
 impl<const W: usize> Mask for LaneMask<W> {
     #[inline(always)]
     fn splat(value: bool) -> Self {
-        LaneMask([value; W])
+        LaneMask([bits(value); W])
     }
     #[inline(always)]
     fn any(self) -> bool {
-        self.0.iter().any(|&b| b)
+        self.0.iter().fold(0, |acc, &m| acc | m) != 0
     }
 }
 
@@ -256,19 +277,18 @@ impl<const W: usize> Real for Lanes<W> {
     }
     #[inline(always)]
     fn is_finite(self) -> LaneMask<W> {
-        let mut out = [false; W];
+        let mut out = [0; W];
         for (m, x) in out.iter_mut().zip(self.0) {
-            *m = x.is_finite();
+            *m = bits(x.is_finite());
         }
         LaneMask(out)
     }
     #[inline(always)]
     fn select(mask: LaneMask<W>, a: Self, b: Self) -> Self {
+        // A bitwise blend: exactly `a` or `b`, NaN payloads included.
         let mut out = b.0;
         for ((o, m), x) in out.iter_mut().zip(mask.0).zip(a.0) {
-            if m {
-                *o = x;
-            }
+            *o = f64::from_bits((x.to_bits() & m) | (o.to_bits() & !m));
         }
         Lanes(out)
     }
@@ -286,7 +306,7 @@ impl<const W: usize> Pack for Lanes<W> {
     }
     #[inline(always)]
     fn mask_lane(m: LaneMask<W>, lane: usize) -> bool {
-        m.0[lane]
+        m.lane(lane)
     }
 }
 
@@ -305,12 +325,12 @@ mod tests {
             assert_eq!(s.0[k].to_bits(), want.to_bits(), "lane {k}");
         }
         let m = a.lt(b);
-        assert_eq!(m.0, [false, true, false, false]);
+        assert_eq!(m.bools(), [false, true, false, false]);
         let sel = Lanes::select(m, a, b);
         assert_eq!(sel.0[1], -2.0);
         assert!(sel.0[3].is_nan());
         assert!(m.any());
         assert!(!(!<LaneMask<4> as Mask>::splat(true) & m).any());
-        assert_eq!(b.is_finite().0, [true, true, true, false]);
+        assert_eq!(b.is_finite().bools(), [true, true, true, false]);
     }
 }

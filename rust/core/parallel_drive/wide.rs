@@ -71,7 +71,7 @@ impl<const W: usize> Wide for Lanes<W> {
     }
     #[inline(always)]
     fn mask_lane(m: LaneMask<W>, k: usize) -> bool {
-        m.0[k]
+        m.lane(k)
     }
 }
 
