@@ -5,7 +5,7 @@
 use super::geometry::{Geometry, L5, MAX_LENGTH};
 use super::jacobian::Constraint;
 use super::kinematics::inverse_kinematics;
-use super::measures::{ellipsoid_at, manipulability_at, Inputs, Part, PoseMeasures};
+use super::measures::{ellipsoid_at, manipulability_at, Inputs, Part, PartMeasures, PoseMeasures};
 use super::pose::Pose;
 use crate::core::error::Error;
 
@@ -49,60 +49,55 @@ fn measures(geo: &Geometry, p: [f64; 4], s: f64, inputs: Inputs) -> PoseMeasures
 
 const INPUTS: [Inputs; 2] = [Inputs::FixedL5, Inputs::WithL5];
 
-#[test]
-fn rates_scaled_by_powers_of_two_scale_the_results_exactly() {
-    let base = scaled(1.0, 1.0);
-    for k in [-1000, -300, -60, 60, 300, 1000] {
-        let f = 2f64.powi(k);
-        let geo = scaled(1.0, f);
-        for inputs in INPUTS {
-            for p in POSES {
-                let (a, b) = (
-                    measures(&base, p, 1.0, inputs),
-                    measures(&geo, p, 1.0, inputs),
-                );
-                for (x, y) in [(a.trans, b.trans), (a.rot, b.rot)] {
-                    assert_eq!(x.isotropy.to_bits(), y.isotropy.to_bits(), "2^{k}");
-                    for i in 0..3 {
-                        assert_eq!(
-                            (x.singular_values[i] * f).to_bits(),
-                            y.singular_values[i].to_bits()
-                        );
-                    }
-                    // The true volume, rounded: inf where it overflows, 0 where it underflows.
-                    let want = x.volume * f * f * f;
-                    assert_eq!(want, y.volume, "2^{k}");
-                    assert!(y.isotropy > 0.1 && y.singular_values[2] > 0.0);
-                }
-            }
+/// `check(unscaled, scaled)` for both parts of every test pose and both
+/// inputs, with every rate times `f`.
+fn for_rates_times(f: f64, check: impl Fn(PartMeasures<f64>, PartMeasures<f64>)) {
+    let (base, geo) = (scaled(1.0, 1.0), scaled(1.0, f));
+    for inputs in INPUTS {
+        for p in POSES {
+            let (a, b) = (
+                measures(&base, p, 1.0, inputs),
+                measures(&geo, p, 1.0, inputs),
+            );
+            check(a.trans, b.trans);
+            check(a.rot, b.rot);
         }
     }
 }
 
 #[test]
+fn rates_scaled_by_powers_of_two_scale_the_results_exactly() {
+    for k in [-1000, -300, -60, 60, 300, 1000] {
+        let f = 2f64.powi(k);
+        for_rates_times(f, |x, y| {
+            assert_eq!(x.isotropy.to_bits(), y.isotropy.to_bits(), "2^{k}");
+            for i in 0..3 {
+                assert_eq!(
+                    (x.singular_values[i] * f).to_bits(),
+                    y.singular_values[i].to_bits()
+                );
+            }
+            // The true volume, rounded: inf where it overflows, 0 where it underflows.
+            assert_eq!(x.volume * f * f * f, y.volume, "2^{k}");
+            assert!(y.isotropy > 0.1 && y.singular_values[2] > 0.0);
+        });
+    }
+}
+
+#[test]
 fn rates_scaled_by_powers_of_ten_keep_the_isotropy() {
-    let base = scaled(1.0, 1.0);
     for k in [-300, -170, -100, 100, 200, 300] {
         let f = 10f64.powi(k);
-        let geo = scaled(1.0, f);
-        for inputs in INPUTS {
-            for p in POSES {
-                let (a, b) = (
-                    measures(&base, p, 1.0, inputs),
-                    measures(&geo, p, 1.0, inputs),
+        let rel = |u: f64, v: f64| ((u - v) / u).abs();
+        for_rates_times(f, |x, y| {
+            assert!(rel(x.isotropy, y.isotropy) < 1e-14, "10^{k}");
+            for i in 0..3 {
+                assert!(
+                    rel(x.singular_values[i] * f, y.singular_values[i]) < 1e-14,
+                    "10^{k}"
                 );
-                for (x, y) in [(a.trans, b.trans), (a.rot, b.rot)] {
-                    let rel = |u: f64, v: f64| ((u - v) / u).abs();
-                    assert!(rel(x.isotropy, y.isotropy) < 1e-14, "10^{k}");
-                    for i in 0..3 {
-                        assert!(
-                            rel(x.singular_values[i] * f, y.singular_values[i]) < 1e-14,
-                            "10^{k}"
-                        );
-                    }
-                }
             }
-        }
+        });
     }
 }
 
