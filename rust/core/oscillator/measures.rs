@@ -164,7 +164,7 @@ fn weighted_of<T: Real, const C: usize>(
 
 /// The weights `w_1 … w_4` and `w5` (0 without an l5) divided by a power of
 /// two `f`, and `f`: 1 when the largest weight is within `[2⁻⁵⁰, 2⁵⁰)`, else
-/// the factor that brings it to `[1, 2)`. `J W = f·(J W/f)` exactly, so
+/// the factor that brings it into `[1/2, 2)`. `J W = f·(J W/f)` exactly, so
 /// weights of any magnitude give the same `J W / f` (docs/model.md, "Range of
 /// magnitudes").
 #[inline(always)]
