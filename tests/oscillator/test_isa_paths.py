@@ -40,7 +40,8 @@ def run(isa: str, path: str) -> np.ndarray:
 
 
 def test_every_path_gives_the_same_bits(tmp_path):
-    results = {isa: run(isa, str(tmp_path / f"{isa}.npy")) for isa in ("avx512", "avx2", "portable")}
+    paths = ("avx512", "avx2", "portable")
+    results = {isa: run(isa, str(tmp_path / f"{isa}.npy")) for isa in paths}
     want = results["portable"].view(np.uint64)
     assert np.isfinite(results["portable"]).mean() > 0.9
     for isa, got in results.items():
