@@ -18,7 +18,11 @@ def as_real(name: str, value: ArrayLike) -> NDArray[np.float64]:
     Integer, boolean and float32 input is converted; strides and read-only
     flags are kept (the native layer reads any layout). Complex, string and
     object input raises ``TypeError``; ragged sequences raise ``ValueError``.
+    A dask collection (or an xarray object backed by one) raises
+    ``TypeError`` instead of being computed into memory behind the caller's
+    back (see ``refuse_lazy``).
     """
+    refuse_lazy(name, value)
     try:
         arr = np.asarray(value)
     except (ValueError, TypeError) as exc:
@@ -29,6 +33,26 @@ def as_real(name: str, value: ArrayLike) -> NDArray[np.float64]:
     if kind not in "biuf":
         raise TypeError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
     return arr.astype(np.float64, copy=False)
+
+
+def is_lazy(value: object) -> bool:
+    """True for a dask collection, or an xarray object backed by one (the
+    dask protocol, without importing dask)."""
+    graph = getattr(value, "__dask_graph__", None)
+    try:
+        return callable(graph) and graph() is not None
+    except Exception:  # pragma: no cover - a broken collection is not ours to judge
+        return False
+
+
+def refuse_lazy(name: str, value: object) -> None:
+    """``TypeError`` naming ``name`` when ``value`` is lazy (``is_lazy``)."""
+    if is_lazy(value):
+        raise TypeError(
+            f"{name} is a dask array (or backed by one); casing computes in memory and does "
+            f"not compute it silently: pass {name}.compute() (it must fit in memory), or use "
+            "casing.dask (lazy grids, batches on a cluster)"
+        )
 
 
 _REPR = reprlib.Repr()

@@ -1,0 +1,456 @@
+"""A manipulability grid as lazy Dask arrays, normalised over the whole grid.
+
+The grid is cut into blocks of whole sub-grids (slices of the axes); each
+block is one ``casing.manipulability_grid`` call, the native kernel, run by
+``dask.array.map_blocks`` wherever Dask schedules it. A pose's measures do
+not depend on the other poses of its block, so every raw field (lengths,
+flags, singular values, volumes, isotropies, best l5) is bitwise the
+in-memory grid's.
+
+The normalised fields ``Π``, ``Ω`` and ``M = Π·Ω`` need the min and max over
+the whole normalisation set, so they are a reduction in two passes: the
+first computes each block's min and max (tiny results, the blocks are then
+dropped) and reduces them over the grid, exactly (min and max do not round);
+the second evaluates the blocks again and normalises each with the global
+ranges. The formula is the native one, ``(x − min) / (max − min)`` (1 where
+``max == min``, NaN outside the normalisation set), one IEEE-754
+subtraction, subtraction and division per value, each correctly rounded in
+NumPy as in Rust (no fused or extended-precision step can enter a chain of
+single operations), and ``M = Π·Ω`` is one multiplication: every field
+equals ``manipulability_grid``'s bit for bit. Memory stays bounded by a few
+blocks per worker, however large the grid; the price of the normalised
+fields is a second pass of the kernel.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import dask.array as da
+import numpy as np
+import xarray as xr
+from numpy.typing import ArrayLike, NDArray
+
+from casing._arrays import as_real
+from casing.geometry import Geometry, check_geometry
+from casing import grid as in_memory
+from casing.grid import FIELDS, ManipulabilityGrid, NormalizeOver, default_axes
+from casing.kinematics import Constraint
+from casing.manipulability import Inputs
+from casing.redundancy import Objective
+
+#: Poses per block when ``chunks`` is not given (about 160 MB of fields).
+BLOCK_POSES = 1 << 20
+
+_AXES = ("z", "roll", "pitch", "yaw")
+_PARTS = ("trans", "rot")
+_NORMALISED = ("volume_norm", "isotropy_norm", "index")
+#: Values per pose of each raw field in a block's stack.
+_WIDTH = {"lengths": 4, "singular_values": 3}
+#: The per-block statistics: per part, min of volume, −max of volume, min
+#: of isotropy, −max of isotropy (so one ``min`` reduces them all).
+_STATS = 4 * len(_PARTS)
+
+
+@dataclass(frozen=True)
+class _Study:
+    """What every block needs: the design, the axes and the options."""
+
+    geometry: Geometry
+    axes: tuple[NDArray[np.float64], ...]
+    l5: NDArray[np.float64] | Literal["best"] | None
+    options: Mapping[str, Any]
+
+    @property
+    def five(self) -> bool:
+        return isinstance(self.l5, np.ndarray) and self.l5.ndim == 1
+
+    def block(self, location: Sequence[tuple[int, int]], fields: Sequence[str]) -> ManipulabilityGrid:
+        """The grid of one block: the axes sliced at ``location``."""
+        sub = [a[lo:hi] for a, (lo, hi) in zip(self.axes, location, strict=False)]
+        l5: Any = self.l5
+        if self.five:
+            lo, hi = location[4]
+            l5 = self.l5[lo:hi]  # type: ignore[index]
+        return in_memory.manipulability_grid(
+            self.geometry,
+            **dict(zip(_AXES, sub, strict=False)),
+            l5=l5,
+            fields=list(fields),
+            **self.options,
+        )
+
+
+def _field(g: ManipulabilityGrid, name: str) -> NDArray[Any]:
+    if "." in name:
+        part, f = name.split(".")
+        v = getattr(getattr(g, part), f)
+    else:
+        v = getattr(g, name)
+    if v is None:  # pragma: no cover - every block asks for what it reads
+        raise RuntimeError(f"the block did not compute {name}")
+    return np.asarray(v)
+
+
+def _stack(g: ManipulabilityGrid, names: Sequence[str]) -> NDArray[np.float64]:
+    """The named fields of a block as one float64 array, a trailing axis of
+    slots (flags become 0/1, exactly)."""
+    shape = g.shape
+    pieces = [_field(g, n).reshape(*shape, -1).astype(np.float64) for n in names]
+    return np.concatenate(pieces, axis=-1)
+
+
+def _location(block_info: Any, ndim: int) -> list[tuple[int, int]]:
+    loc: list[tuple[int, int]] = block_info[None]["array-location"]
+    return loc[:ndim]
+
+
+def _raw_block(
+    study: _Study, native: tuple[str, ...], stacked: tuple[str, ...], block_info: Any = None
+) -> NDArray[np.float64]:
+    ndim = 5 if study.five else 4
+    g = study.block(_location(block_info, ndim), native)
+    return _stack(g, stacked)
+
+
+def _finite_min(x: NDArray[np.float64], include: NDArray[np.bool_] | None) -> float:
+    ok = np.isfinite(x) if include is None else np.isfinite(x) & include
+    return float(x[ok].min()) if ok.any() else np.inf
+
+
+def _stats_block(
+    raw: NDArray[np.float64], slots: Mapping[str, int], include_slot: int | None
+) -> NDArray[np.float64]:
+    include = None if include_slot is None else raw[..., include_slot] != 0
+    out = np.full(_STATS, np.inf)
+    for p, part in enumerate(_PARTS):
+        for q, f in enumerate(("volume", "isotropy")):
+            k = slots.get(f"{part}.{f}")
+            if k is None:
+                continue
+            x = raw[..., k]
+            out[4 * p + 2 * q] = _finite_min(x, include)
+            out[4 * p + 2 * q + 1] = _finite_min(-x, include)
+    return out.reshape((1,) * (raw.ndim - 1) + (_STATS,))
+
+
+def _normalised(
+    x: NDArray[np.float64], include: NDArray[np.bool_] | None, lo: float, neg_hi: float
+) -> NDArray[np.float64]:
+    """The native min–max normalisation of ``x`` with the grid's range."""
+    out = np.full(x.shape, np.nan)
+    if lo == np.inf:  # no pose of the normalisation set has a finite value
+        return out
+    hi = -neg_hi
+    ok = np.isfinite(x) if include is None else np.isfinite(x) & include
+    if hi == lo:
+        out[ok] = 1.0
+    else:
+        out[ok] = (x[ok] - lo) / (hi - lo)
+    return out
+
+
+def _norm_block(
+    study: _Study,
+    native: tuple[str, ...],
+    wanted: tuple[str, ...],
+    ranges: NDArray[np.float64],
+    block_info: Any = None,
+) -> NDArray[np.float64]:
+    ndim = 5 if study.five else 4
+    g = study.block(_location(block_info, ndim), native)
+    over_reachable = study.options["normalize_over"] == "reachable"
+    include = np.asarray(g.reachable) if over_reachable else None
+    out = []
+    for name in wanted:
+        part, f = name.split(".")
+        p = _PARTS.index(part)
+        pg = getattr(g, part)
+        pi = omega = None
+        if f in ("volume_norm", "index"):
+            pi = _normalised(pg.volume, include, ranges[4 * p], ranges[4 * p + 1])
+        if f in ("isotropy_norm", "index"):
+            omega = _normalised(pg.isotropy, include, ranges[4 * p + 2], ranges[4 * p + 3])
+        if f == "volume_norm":
+            out.append(pi)
+        elif f == "isotropy_norm":
+            out.append(omega)
+        else:
+            out.append(pi * omega)  # type: ignore[operator]
+    return np.stack(out, axis=-1)
+
+
+def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    a = as_real(name, value)
+    if a.ndim > 1:
+        raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {a.shape}")
+    out = np.array(np.atleast_1d(a), dtype=np.float64)
+    out.setflags(write=False)
+    return out
+
+
+def _auto_chunks(shape: Sequence[int], poses: int) -> tuple[int, ...]:
+    """Block sizes along each axis: trailing axes whole while a block stays
+    within ``poses``, the first axis that does not fit split, leading axes 1."""
+    out = [1] * len(shape)
+    size = 1
+    for k in range(len(shape) - 1, -1, -1):
+        if size * shape[k] <= poses:
+            out[k] = shape[k]
+            size *= shape[k]
+        else:
+            out[k] = max(1, poses // size)
+            break
+    return tuple(out)
+
+
+def _chunk_sizes(
+    names: Sequence[str], shape: Sequence[int], chunks: Mapping[str, int] | None
+) -> tuple[int, ...]:
+    if chunks is None:
+        return _auto_chunks(shape, BLOCK_POSES)
+    if not isinstance(chunks, Mapping):
+        raise TypeError(f"chunks must be a mapping of axis name to block size, got {chunks!r}")
+    unknown = sorted(set(chunks) - set(names))
+    if unknown:
+        raise ValueError(f"chunks names unknown axes {unknown}; the axes are {list(names)}")
+    out = []
+    for name, n in zip(names, shape, strict=True):
+        c = chunks.get(name, n)
+        if not isinstance(c, (int, np.integer)) or isinstance(c, bool) or c < 1:
+            raise ValueError(f"chunks[{name!r}] must be a positive int, got {c!r}")
+        out.append(min(int(c), n))
+    return tuple(out)
+
+
+def _split(n: int, c: int) -> tuple[int, ...]:
+    return (c,) * (n // c) + ((n % c,) if n % c else ())
+
+
+def manipulability_grid(
+    geometry: Geometry,
+    *,
+    z: ArrayLike | None = None,
+    roll: ArrayLike | None = None,
+    pitch: ArrayLike | None = None,
+    yaw: ArrayLike | None = None,
+    l5: ArrayLike | Literal["best"] | None = None,
+    constraint: Constraint = "exact",
+    normalize_over: NormalizeOver = "reachable",
+    inputs: Inputs = "fixed-l5",
+    objective: Objective = "margin",
+    samples: int | None = None,
+    fields: Sequence[str] | None = None,
+    chunks: Mapping[str, int] | None = None,
+    threads: int | None = None,
+) -> xr.Dataset:
+    """``casing.manipulability_grid`` as a lazy, Dask-backed ``xarray.Dataset``.
+
+    Nothing is computed but a few poses that check the arguments; the
+    fields are computed block by block when asked for (``.compute()``,
+    ``.to_zarr(...)``, a reduction of ``casing.dask``), on the threads of
+    the current Dask scheduler or on a ``dask.distributed`` cluster when a
+    ``Client`` is active. Each computed value is bitwise the in-memory
+    grid's (module docs).
+
+    Parameters
+    ----------
+    geometry, z, roll, pitch, yaw, l5, constraint, normalize_over, inputs, objective, samples, fields
+        As in ``casing.manipulability_grid``.
+    chunks : mapping of str to int, optional
+        Block size (grid points) along each axis (``"z"``, ``"roll"``,
+        ``"pitch"``, ``"yaw"``, and ``"l5"`` when l5 is an axis); an axis
+        left out is whole. Default: the trailing axes whole and the leading
+        ones split so that a block has at most ``BLOCK_POSES`` poses.
+        Results do not depend on it.
+    threads : int, optional
+        Native worker threads per block (the Rust pool's ``threads=``,
+        default all cores); see docs/architecture.md for how they share the
+        cores with Dask's own workers and threads. Results do not depend on
+        it.
+
+    Returns
+    -------
+    xarray.Dataset
+        The variables, coordinates and attributes of
+        ``ManipulabilityGrid.to_xarray()`` (every array a dask array), except
+        that the normalisation ranges, computed by the reduction, are lazy
+        variables ``<part>_volume_range`` and ``<part>_isotropy_range`` of
+        dimension ``bound`` (``min``, ``max``; NaN where no pose qualified)
+        instead of attributes. ``attrs["source"]`` is
+        ``"casing.dask.manipulability_grid"``.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As ``casing.manipulability_grid`` for its arguments (checked now);
+        bad ``chunks``. A zero-length actuator at a grid point is reported
+        when its block is computed.
+    """
+    geo = check_geometry(geometry)
+    defaults = default_axes()
+    axes = tuple(
+        _axis(name, defaults[name] if value is None else value)
+        for name, value in zip(_AXES, (z, roll, pitch, yaw), strict=True)
+    )
+    best = isinstance(l5, str)
+    l5v: NDArray[np.float64] | Literal["best"] | None
+    if l5 is None or best:
+        l5v = l5  # type: ignore[assignment]
+    else:
+        l5v = np.array(as_real("l5", l5), dtype=np.float64)
+    options = {
+        "constraint": constraint,
+        "normalize_over": normalize_over,
+        "inputs": inputs,
+        "objective": objective,
+        "samples": samples,
+        "threads": threads,
+    }
+    study = _Study(geo, axes, l5v, options)
+    if isinstance(fields, str):
+        raise TypeError(f"fields must be a sequence of field names, got {fields!r}")
+    chosen = tuple(FIELDS if fields is None else fields)
+    _check(study, chosen)
+    five = study.five
+    names = _AXES + ("l5",) if five else _AXES
+    shape = tuple(len(a) for a in axes) + ((len(l5v),) if five else ())  # type: ignore[arg-type]
+    sizes = _chunk_sizes(names, shape, chunks)
+    block_chunks = tuple(_split(n, c) for n, c in zip(shape, sizes, strict=True))
+    return _dataset(study, chosen, names, block_chunks, best)
+
+
+def _check(study: _Study, fields: Sequence[str]) -> None:
+    """Every argument checked by the native grid on a few poses: each axis
+    whole against the first point of the others."""
+    for k in range(len(_AXES)):
+        loc = [(0, min(1, len(a))) for a in study.axes]
+        loc[k] = (0, len(study.axes[k]))
+        if study.five:
+            loc.append((0, min(1, len(study.l5))))  # type: ignore[arg-type]
+        study.block(loc, fields)
+    if study.five:
+        loc = [(0, min(1, len(a))) for a in study.axes] + [(0, len(study.l5))]  # type: ignore[arg-type]
+        study.block(loc, fields)
+
+
+def _dataset(
+    study: _Study,
+    fields: Sequence[str],
+    names: tuple[str, ...],
+    block_chunks: tuple[tuple[int, ...], ...],
+    best: bool,
+) -> xr.Dataset:
+    over_reachable = study.options["normalize_over"] == "reachable"
+    wanted_norm = tuple(f for f in fields if f.split(".")[-1] in _NORMALISED)
+    needs: set[str] = set()
+    for f in wanted_norm:
+        part, what = f.split(".")
+        if what in ("volume_norm", "index"):
+            needs.add(f"{part}.volume")
+        if what in ("isotropy_norm", "index"):
+            needs.add(f"{part}.isotropy")
+    norm_native = tuple(sorted(needs)) + (("reachable",) if over_reachable else ())
+    raw_wanted = [f for f in fields if f.split(".")[-1] not in _NORMALISED]
+    stacked = tuple(dict.fromkeys([*raw_wanted, *norm_native]))
+    if best:
+        stacked += ("best_l5",)
+    raw_native = tuple(f for f in stacked if f != "best_l5")
+
+    slots: dict[str, tuple[int, int]] = {}
+    k = 0
+    for name in stacked:
+        w = _WIDTH.get(name.split(".")[-1], 1)
+        slots[name] = (k, k + w)
+        k += w
+    raw = da.map_blocks(
+        _raw_block,
+        study,
+        raw_native,
+        stacked,
+        chunks=(*block_chunks, (k,)),
+        dtype=np.float64,
+        meta=np.empty((0,) * (len(names) + 1)),
+        name="casing-grid-raw",
+    ) if stacked else None
+
+    dims = names
+    data: dict[str, Any] = {}
+    for name in raw_wanted + (["best_l5"] if best else []):
+        lo, hi = slots[name]
+        if name == "lengths":
+            data["lengths"] = ((*dims, "actuator"), raw[..., lo:hi], {"units": "m"})  # type: ignore[index]
+        elif name in ("reachable", "singular"):
+            data[name] = (dims, raw[..., lo] != 0)  # type: ignore[index]
+        elif name == "best_l5":
+            data[name] = (dims, raw[..., lo], {"units": "m"})  # type: ignore[index]
+        else:
+            part, f = name.split(".")
+            vdims = (*dims, "sigma") if f == "singular_values" else dims
+            v = raw[..., lo:hi] if f == "singular_values" else raw[..., lo]  # type: ignore[index]
+            data[f"{part}_{f}"] = (vdims, v)
+
+    if wanted_norm:
+        one = {n: s[0] for n, s in slots.items()}
+        include_slot = one["reachable"] if over_reachable else None
+        stats = da.map_blocks(
+            _stats_block,
+            raw,
+            one,
+            include_slot,
+            chunks=(*((1,) * len(c) for c in block_chunks), (_STATS,)),
+            dtype=np.float64,
+            meta=np.empty((0,) * (len(names) + 1)),
+            name="casing-grid-stats",
+        )
+        ranges = stats.min(axis=tuple(range(len(names))))
+        ranges_value = ranges.to_delayed().ravel()[0]
+        norm = da.map_blocks(
+            _norm_block,
+            study,
+            norm_native,
+            wanted_norm,
+            ranges_value,
+            chunks=(*block_chunks, (len(wanted_norm),)),
+            dtype=np.float64,
+            meta=np.empty((0,) * (len(names) + 1)),
+            name="casing-grid-norm",
+        )
+        for j, name in enumerate(wanted_norm):
+            part, f = name.split(".")
+            data[f"{part}_{f}"] = (dims, norm[..., j])
+        for p, part in enumerate(_PARTS):
+            if not any(f.startswith(f"{part}.") for f in wanted_norm):
+                continue
+            for q, what in enumerate(("volume", "isotropy")):
+                lo_, neg_hi = ranges[4 * p + 2 * q], ranges[4 * p + 2 * q + 1]
+                bound = da.stack([lo_, -neg_hi])
+                data[f"{part}_{what}_range"] = (
+                    ("bound",),
+                    da.where(da.isinf(bound), np.nan, bound),
+                )
+
+    attrs: dict[str, Any] = {
+        "constraint": study.options["constraint"],
+        "normalize_over": study.options["normalize_over"],
+        "inputs": study.options["inputs"],
+        "source": "casing.dask.manipulability_grid",
+    }
+    if best:
+        attrs["objective"] = study.options["objective"]
+    if isinstance(study.l5, np.ndarray) and study.l5.ndim == 0:
+        attrs["l5"] = float(study.l5)
+    coords: dict[str, Any] = {
+        n: (n, a, {"units": "m" if n == "z" else "rad"})
+        for n, a in zip(_AXES, study.axes, strict=True)
+    }
+    if study.five:
+        coords["l5"] = ("l5", study.l5, {"units": "m"})
+    if "lengths" in raw_wanted:
+        coords["actuator"] = ("actuator", np.array(["l1", "l2", "l3", "l4"]))
+    if any(name.endswith("_range") for name in data):
+        coords["bound"] = ("bound", np.array(["min", "max"]))
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
