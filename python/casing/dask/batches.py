@@ -15,9 +15,9 @@ worker from a row of parameters, evaluated over one set of poses.
 
 from __future__ import annotations
 
-import functools
 import uuid
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -38,6 +38,18 @@ def _concatenate(results: Sequence[Any]) -> Any:
         keys = list(results[0])
         return {k: _concatenate([r[k] for r in results]) for k in keys}
     return list(results)
+
+
+@dataclass(frozen=True)
+class _Call:
+    """``fn(batch, *args, **kwargs)``: what one task runs (it pickles)."""
+
+    fn: Callable[..., Any]
+    args: tuple[Any, ...]
+    kwargs: Mapping[str, Any]
+
+    def __call__(self, batch: Any) -> Any:
+        return self.fn(batch, *self.args, **self.kwargs)
 
 
 def _batches(n: int, batch: int) -> list[slice]:
@@ -104,7 +116,7 @@ def map_batches(
         )
     if not callable(fn):
         raise TypeError(f"fn must be callable, got {type(fn).__name__}")
-    call = functools.partial(fn, *args, **(kwargs or {}))
+    call = _Call(fn, tuple(args), dict(kwargs or {}))
     cuts = _batches(len(items), batch)
     if client is None:
         results = [call(items[s]) for s in cuts]
