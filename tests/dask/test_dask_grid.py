@@ -68,9 +68,7 @@ def test_every_field_is_lazy_and_bitwise_the_in_memory_grid():
 def test_per_block_normalisation_would_differ():
     # Why the reduction: normalised per block, the index differs.
     grid = casing.manipulability_grid(GEO, **AXES, fields=["trans.index"])
-    block = casing.manipulability_grid(
-        GEO, **{**AXES, "z": AXES["z"][:2]}, fields=["trans.index"]
-    )
+    block = casing.manipulability_grid(GEO, **{**AXES, "z": AXES["z"][:2]}, fields=["trans.index"])
     diff = np.nanmax(np.abs(block.trans.index - grid.trans.index[:2]))
     assert diff > 1e-3
 

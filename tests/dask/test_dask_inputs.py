@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import dask
 import dask.array as da
 import numpy as np
@@ -51,7 +54,11 @@ CALLS = {
         (3, 4),
     ),
     "best_l5": ("poses", lambda x: casing.best_l5(GEO, x), (3, 4)),
-    "Geometry": ("base", lambda x: casing.Geometry(x, GEO.platform, GEO.stroke, GEO.max_rate), (4, 3)),
+    "Geometry": (
+        "base",
+        lambda x: casing.Geometry(x, GEO.platform, GEO.stroke, GEO.max_rate),
+        (4, 3),
+    ),
     "arm.mass_matrix": ("q", lambda x: ARM.mass_matrix(x), (2, 3)),
     "arm.coriolis": ("qd", lambda x: ARM.coriolis(Q, x), (2, 3)),
     "arm.gravity": ("q", lambda x: ARM.gravity(x), (2, 3)),
@@ -78,3 +85,13 @@ def test_an_xarray_object_backed_by_dask_is_refused_but_not_one_in_memory():
 def test_a_computed_dask_array_is_the_numpy_result():
     x = da.from_array(POSES, chunks=2)
     np.testing.assert_array_equal(casing.inverse_kinematics(GEO, x.compute()), LENGTHS)
+
+
+def test_import_casing_does_not_import_dask():
+    code = (
+        "import sys, casing\n"
+        "casing.manipulability_grid(casing.Geometry.default(), z=0.8)\n"
+        "bad = sorted(m for m in ('dask', 'distributed', 'zarr', 'xarray') if m in sys.modules)\n"
+        "assert not bad, bad\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -29,6 +29,7 @@ from casing.geometry import Geometry
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs, manipulability
 
+
 def _concatenate(results: Sequence[Any]) -> Any:
     """Arrays joined along axis 0; mappings of arrays joined key by key;
     anything else left as the list."""

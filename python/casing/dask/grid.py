@@ -33,9 +33,9 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
+from casing import grid as in_memory
 from casing._arrays import as_real
 from casing.geometry import Geometry, check_geometry
-from casing import grid as in_memory
 from casing.grid import FIELDS, ManipulabilityGrid, NormalizeOver, default_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
@@ -67,7 +67,9 @@ class _Study:
     def five(self) -> bool:
         return isinstance(self.l5, np.ndarray) and self.l5.ndim == 1
 
-    def block(self, location: Sequence[tuple[int, int]], fields: Sequence[str]) -> ManipulabilityGrid:
+    def block(
+        self, location: Sequence[tuple[int, int]], fields: Sequence[str]
+    ) -> ManipulabilityGrid:
         """The grid of one block: the axes sliced at ``location``."""
         sub = [a[lo:hi] for a, (lo, hi) in zip(self.axes, location, strict=False)]
         l5: Any = self.l5
@@ -76,7 +78,10 @@ class _Study:
             l5 = self.l5[lo:hi]  # type: ignore[index]
         return in_memory.manipulability_grid(
             self.geometry,
-            **dict(zip(_AXES, sub, strict=False)),
+            z=sub[0],
+            roll=sub[1],
+            pitch=sub[2],
+            yaw=sub[3],
             l5=l5,
             fields=list(fields),
             **self.options,
@@ -163,22 +168,16 @@ def _norm_block(
     g = study.block(_location(block_info, ndim), native)
     over_reachable = study.options["normalize_over"] == "reachable"
     include = np.asarray(g.reachable) if over_reachable else None
-    out = []
+    out: list[NDArray[np.float64]] = []
     for name in wanted:
         part, f = name.split(".")
         p = _PARTS.index(part)
         pg = getattr(g, part)
-        pi = omega = None
         if f in ("volume_norm", "index"):
             pi = _normalised(pg.volume, include, ranges[4 * p], ranges[4 * p + 1])
         if f in ("isotropy_norm", "index"):
             omega = _normalised(pg.isotropy, include, ranges[4 * p + 2], ranges[4 * p + 3])
-        if f == "volume_norm":
-            out.append(pi)
-        elif f == "isotropy_norm":
-            out.append(omega)
-        else:
-            out.append(pi * omega)  # type: ignore[operator]
+        out.append(pi if f == "volume_norm" else omega if f == "isotropy_norm" else pi * omega)
     return np.stack(out, axis=-1)
 
 
@@ -257,7 +256,9 @@ def manipulability_grid(
 
     Parameters
     ----------
-    geometry, z, roll, pitch, yaw, l5, constraint, normalize_over, inputs, objective, samples, fields
+    geometry, z, roll, pitch, yaw, l5, constraint, normalize_over
+        As in ``casing.manipulability_grid``.
+    inputs, objective, samples, fields
         As in ``casing.manipulability_grid``.
     chunks : mapping of str to int, optional
         Block size (grid points) along each axis (``"z"``, ``"roll"``,
@@ -365,16 +366,20 @@ def _dataset(
         w = _WIDTH.get(name.split(".")[-1], 1)
         slots[name] = (k, k + w)
         k += w
-    raw = da.map_blocks(
-        _raw_block,
-        study,
-        raw_native,
-        stacked,
-        chunks=(*block_chunks, (k,)),
-        dtype=np.float64,
-        meta=np.empty((0,) * (len(names) + 1)),
-        name="casing-grid-raw",
-    ) if stacked else None
+    raw = (
+        da.map_blocks(
+            _raw_block,
+            study,
+            raw_native,
+            stacked,
+            chunks=(*block_chunks, (k,)),
+            dtype=np.float64,
+            meta=np.empty((0,) * (len(names) + 1)),
+            name="casing-grid-raw",
+        )
+        if stacked
+        else None
+    )
 
     dims = names
     data: dict[str, Any] = {}
@@ -453,4 +458,3 @@ def _dataset(
     if any(name.endswith("_range") for name in data):
         coords["bound"] = ("bound", np.array(["min", "max"]))
     return xr.Dataset(data, coords=coords, attrs=attrs)
-

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from typing import Any
 
-import dask
+import dask.base
 import numpy as np
 import xarray as xr
 
@@ -68,7 +68,8 @@ def gci(ds: xr.Dataset, part: str) -> xr.DataArray:
     reach, iso = _reachable_isotropy(ds, part)
     total = xr.where(reach, iso, 0.0).sum()
     count = reach.sum()
-    return xr.where(count > 0, total / count.where(count > 0), np.nan)
+    out: xr.DataArray = xr.where(count > 0, total / count.where(count > 0), np.nan)
+    return out
 
 
 def worst_isotropy(ds: xr.Dataset, part: str) -> xr.DataArray:
@@ -76,7 +77,8 @@ def worst_isotropy(ds: xr.Dataset, part: str) -> xr.DataArray:
     NaN when no pose is reachable)."""
     reach, iso = _reachable_isotropy(ds, part)
     least = xr.where(reach, iso, np.inf).min()
-    return xr.where(np.isinf(least), np.nan, least)
+    out: xr.DataArray = xr.where(np.isinf(least), np.nan, least)
+    return out
 
 
 def summary(ds: xr.Dataset) -> dict[str, Any]:
@@ -89,7 +91,7 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         **{f"{p}.gci": gci(ds, p) for p in _PARTS},
         **{f"{p}.worst_isotropy": worst_isotropy(ds, p) for p in _PARTS},
     }
-    (values,) = dask.compute(lazy)
+    (values,) = dask.base.compute(lazy)
     out: dict[str, Any] = {
         "poses": int(ds["reachable"].size),
         "reachable_fraction": float(values["reachable_fraction"]),

@@ -33,9 +33,7 @@ def to_zarr(ds: xr.Dataset, store: str | os.PathLike[str], **kwargs: Any) -> Any
     -------
     What ``Dataset.to_zarr`` returns (a delayed write with ``compute=False``).
     """
-    labels = {
-        name: c.astype(object) for name, c in ds.coords.items() if c.dtype.kind == "U"
-    }
+    labels = {name: c.astype(object) for name, c in ds.coords.items() if c.dtype.kind == "U"}
     kwargs.setdefault("consolidated", False)
     return ds.assign_coords(labels).to_zarr(os.fspath(store), **kwargs)
 
@@ -44,8 +42,6 @@ def open_zarr(store: str | os.PathLike[str], **kwargs: Any) -> xr.Dataset:
     """The grid in ``store``, lazily (dask arrays, the store's chunks); label
     coordinates back as fixed-width strings."""
     kwargs.setdefault("consolidated", False)
-    ds = xr.open_zarr(os.fspath(store), **kwargs)
-    labels = {
-        name: c.astype(str) for name, c in ds.coords.items() if c.dtype == np.dtype(object)
-    }
+    ds: xr.Dataset = xr.open_zarr(os.fspath(store), **kwargs)
+    labels = {name: c.astype(str) for name, c in ds.coords.items() if c.dtype == np.dtype(object)}
     return ds.assign_coords(labels)
