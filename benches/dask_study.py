@@ -149,7 +149,7 @@ def main() -> None:
             n_workers=a.workers,
             threads_per_worker=a.threads_per_worker,
             processes=True,
-            dashboard_address=None,
+            dashboard_address="127.0.0.1:0",
         ) as cluster,
         Client(cluster) as client,
     ):

@@ -33,8 +33,8 @@ def client():
         n_workers=2,
         threads_per_worker=1,
         processes=True,
-        dashboard_address=None,
-        worker_dashboard_address=None,
+        # Any free port: 8787 may be another cluster's on a shared machine.
+        dashboard_address="127.0.0.1:0",
     )
     c = distributed.Client(cluster)
     try:
