@@ -148,6 +148,23 @@ def test_a_worker_killed_mid_sweep_changes_nothing(client, tmp_path):
     np.testing.assert_array_equal(bits(got), bits(want))
 
 
+def test_client_map_is_an_optimisers_parallel_map(client):
+    from scipy.optimize import differential_evolution
+
+    def cost(x):
+        # Minus the rotational isotropy at the neutral pose of a scaled platform.
+        m = casing.manipulability(scaled_platform(x), [0.8, 0.0, 0.0, 0.0], threads=1)
+        return -float(m.rot.isotropy)
+
+    mapper = cd.ClientMap(client, batch=3)
+    assert mapper(abs, [-1, 2, -3, 4, -5]) == [1, 2, 3, 4, 5]
+    assert mapper(abs, []) == []
+    kw = {"bounds": [(0.8, 1.2)], "seed": 1, "maxiter": 3, "popsize": 4, "polish": False}
+    remote = differential_evolution(cost, workers=mapper, updating="deferred", **kw)
+    local = differential_evolution(cost, workers=map, updating="deferred", **kw)
+    assert remote.x[0] == local.x[0] and remote.fun == local.fun
+
+
 def test_a_batch_that_raises_names_its_error(client):
     def broken(params):
         raise ValueError(f"design {params[0, 0]} is broken")

@@ -12,7 +12,8 @@ distributed, zarr, xarray); ``import casing`` alone never imports them.
   that never hold the grid.
 - ``map_batches``: batches of any function on a ``distributed.Client``'s
   workers, gathered in order, surviving a worker that dies;
-  ``geometry_study``: many designs over one set of poses with it.
+  ``geometry_study``: many designs over one set of poses with it;
+  ``ClientMap``: the same as the parallel map an optimiser takes.
 
 How threads are shared between Dask's workers and the native pool is in
 docs/architecture.md ("Scale-out on Dask").
@@ -28,13 +29,14 @@ except ImportError as exc:  # pragma: no cover - depends on the environment
         f"casing.dask needs dask and xarray ({exc}): pip install 'casing[dask]'"
     ) from None
 
-from casing.dask.batches import geometry_study, map_batches
+from casing.dask.batches import ClientMap, geometry_study, map_batches
 from casing.dask.grid import BLOCK_POSES, manipulability_grid
 from casing.dask.reductions import gci, reachable_fraction, summary, worst_isotropy
 from casing.dask.store import open_zarr, to_zarr
 
 __all__ = [
     "BLOCK_POSES",
+    "ClientMap",
     "gci",
     "geometry_study",
     "manipulability_grid",

@@ -138,6 +138,48 @@ def map_batches(
     return (combine or _concatenate)(results)
 
 
+@dataclass(frozen=True)
+class _Each:
+    """``[fn(x) for x in batch]``: a batch of single evaluations."""
+
+    fn: Callable[[Any], Any]
+
+    def __call__(self, batch: Sequence[Any]) -> list[Any]:
+        return [self.fn(x) for x in batch]
+
+
+def _flatten(results: list[list[Any]]) -> list[Any]:
+    return [x for r in results for x in r]
+
+
+class ClientMap:
+    """A map-like callable over a cluster: ``ClientMap(client, batch)(fn,
+    iterable)`` is ``list(map(fn, iterable))`` computed in batches on the
+    workers (``map_batches``), in order.
+
+    It is what optimisers that evaluate a population at once take as their
+    parallel map, e.g. ``scipy.optimize.differential_evolution(...,
+    workers=ClientMap(client, 4), updating="deferred")``.
+    """
+
+    def __init__(self, client: Any, batch: int = 1, retries: int = 2) -> None:
+        self.client, self.batch, self.retries = client, batch, retries
+
+    def __call__(self, fn: Callable[[Any], Any], iterable: Any) -> list[Any]:
+        items = list(iterable)
+        if not items:
+            return []
+        out: list[Any] = map_batches(
+            self.client,
+            _Each(fn),
+            items,
+            batch=self.batch,
+            retries=self.retries,
+            combine=_flatten,
+        )
+        return out
+
+
 def _evaluate_designs(
     params: NDArray[np.float64],
     build: Callable[[NDArray[np.float64]], Geometry],

@@ -103,8 +103,13 @@ def _stack(g: ManipulabilityGrid, names: Sequence[str]) -> NDArray[np.float64]:
     """The named fields of a block as one float64 array, a trailing axis of
     slots (flags become 0/1, exactly)."""
     shape = g.shape
-    pieces = [_field(g, n).reshape(*shape, -1).astype(np.float64) for n in names]
-    return np.concatenate(pieces, axis=-1)
+    pieces = [_field(g, n).reshape(*shape, -1) for n in names]
+    out = np.empty((*shape, sum(p.shape[-1] for p in pieces)))
+    k = 0
+    for p in pieces:
+        out[..., k : k + p.shape[-1]] = p
+        k += p.shape[-1]
+    return out
 
 
 def _location(block_info: Any, ndim: int) -> list[tuple[int, int]]:

@@ -2,10 +2,12 @@
 
 They take the Dataset of ``casing.dask.manipulability_grid`` (lazy), one
 read back from Zarr, or ``ManipulabilityGrid.to_xarray()`` (in memory), and
-return 0-d ``xarray.DataArray`` values: lazy for a lazy Dataset, so that
-several are computed in one pass with ``dask.compute`` (see ``summary``).
-Each block is reduced where it is computed and only its partial sums,
-counts and minima travel.
+return 0-d ``xarray.DataArray`` values, lazy for a lazy Dataset. Each block
+is reduced, in the task that reads it, to a few numbers (its reachable
+count and, per part, the sum and the least of its isotropies), and only
+those travel: the grid's blocks are dropped as soon as they are read, so
+memory does not grow with the grid. ``summary`` computes every reduction
+in that one pass.
 
 Definitions (those of ``casing report``'s summary):
 
@@ -29,11 +31,13 @@ optimization of robotic manipulators", J. Mech. Des. 113(3), 220-226, 1991.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
-import dask.base
+import dask.array as da
 import numpy as np
 import xarray as xr
+from numpy.typing import NDArray
 
 _PARTS = ("trans", "rot")
 
@@ -50,52 +54,84 @@ def _part(part: str) -> str:
     return part
 
 
-def _reachable_isotropy(ds: xr.Dataset, part: str) -> tuple[xr.DataArray, xr.DataArray]:
+def _block_stats(reach: NDArray[np.bool_], *isotropies: NDArray[np.float64]) -> NDArray[np.float64]:
+    """One block's reachable count, then per part the sum and the least of
+    the isotropy over the reachable poses (singular ones as 0)."""
+    out = [float(np.count_nonzero(reach))]
+    for iso in isotropies:
+        v = np.where(np.isfinite(iso), iso, 0.0)[reach]
+        out += [float(v.sum()), float(v.min()) if v.size else np.inf]
+    return np.array(out).reshape((1,) * reach.ndim + (len(out),))
+
+
+def _stats(ds: xr.Dataset, parts: Sequence[str]) -> tuple[Any, Any, Any, int]:
+    """The grid's reachable count, per-part isotropy sums and minima (dask
+    arrays, or NumPy for an in-memory Dataset) and its number of poses."""
     reach = _need(ds, "reachable")
-    iso = _need(ds, f"{_part(part)}_isotropy")
-    return reach, xr.where(np.isfinite(iso), iso, 0.0)
+    isos = [_need(ds, f"{_part(p)}_isotropy").transpose(*reach.dims) for p in parts]
+    arrays = [da.asarray(reach.data)]
+    arrays += [da.asarray(i.data).rechunk(arrays[0].chunks) for i in isos]
+    width = 1 + 2 * len(parts)
+    blocks = da.map_blocks(
+        _block_stats,
+        *arrays,
+        new_axis=reach.ndim,
+        chunks=(*((1,) * len(c) for c in arrays[0].chunks), (width,)),
+        dtype=np.float64,
+        meta=np.empty((0,) * (reach.ndim + 1)),
+        name="casing-grid-summary",
+    )
+    axes = tuple(range(reach.ndim))
+    return (
+        blocks[..., 0].sum(axis=axes),
+        blocks[..., 1::2].sum(axis=axes),
+        blocks[..., 2::2].min(axis=axes),
+        int(reach.size),
+    )
+
+
+def _value(x: Any) -> xr.DataArray:
+    return xr.DataArray(x)
+
+
+def _gci(count: Any, total: Any) -> Any:
+    return da.where(count > 0, total / da.maximum(count, 1), np.nan)
+
+
+def _worst(least: Any) -> Any:
+    return da.where(da.isinf(least), np.nan, least)
 
 
 def reachable_fraction(ds: xr.Dataset) -> xr.DataArray:
     """Reachable poses / poses (0-d; needs the field ``reachable``)."""
-    reach = _need(ds, "reachable")
-    return reach.sum() / reach.size
+    count, _, _, n = _stats(ds, ())
+    return _value(count / n)
 
 
 def gci(ds: xr.Dataset, part: str) -> xr.DataArray:
     """Global conditioning index of ``part`` (module docs; 0-d, NaN when no
     pose is reachable; needs ``reachable`` and ``<part>_isotropy``)."""
-    reach, iso = _reachable_isotropy(ds, part)
-    total = xr.where(reach, iso, 0.0).sum()
-    count = reach.sum()
-    out: xr.DataArray = xr.where(count > 0, total / count.where(count > 0), np.nan)
-    return out
+    count, total, _, _ = _stats(ds, (part,))
+    return _value(_gci(count, total[0]))
 
 
 def worst_isotropy(ds: xr.Dataset, part: str) -> xr.DataArray:
     """Least isotropy of ``part`` over the reachable poses (module docs; 0-d,
     NaN when no pose is reachable)."""
-    reach, iso = _reachable_isotropy(ds, part)
-    least = xr.where(reach, iso, np.inf).min()
-    out: xr.DataArray = xr.where(np.isinf(least), np.nan, least)
-    return out
+    _, _, least, _ = _stats(ds, (part,))
+    return _value(_worst(least[0]))
 
 
 def summary(ds: xr.Dataset) -> dict[str, Any]:
-    """The reductions of both parts, computed together in one pass over the
-    grid: ``{"poses", "reachable_fraction", "trans": {"gci",
-    "worst_isotropy"}, "rot": {...}}`` as Python numbers (NaN where
-    undefined)."""
-    lazy = {
-        "reachable_fraction": reachable_fraction(ds),
-        **{f"{p}.gci": gci(ds, p) for p in _PARTS},
-        **{f"{p}.worst_isotropy": worst_isotropy(ds, p) for p in _PARTS},
-    }
-    (values,) = dask.base.compute(lazy)
-    out: dict[str, Any] = {
-        "poses": int(ds["reachable"].size),
-        "reachable_fraction": float(values["reachable_fraction"]),
-    }
-    for p in _PARTS:
-        out[p] = {k: float(values[f"{p}.{k}"]) for k in ("gci", "worst_isotropy")}
+    """Every reduction of both parts, in one pass over the grid:
+    ``{"poses", "reachable_fraction", "trans": {"gci", "worst_isotropy"},
+    "rot": {...}}`` as Python numbers (NaN where undefined)."""
+    count, total, least, n = _stats(ds, _PARTS)
+    c, t, m = da.compute(count, total, least)
+    out: dict[str, Any] = {"poses": n, "reachable_fraction": float(c) / n}
+    for k, p in enumerate(_PARTS):
+        out[p] = {
+            "gci": float(t[k] / c) if c > 0 else float("nan"),
+            "worst_isotropy": float(m[k]) if np.isfinite(m[k]) else float("nan"),
+        }
     return out
