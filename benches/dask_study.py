@@ -18,8 +18,9 @@ fields: a second pass of the kernel) to a Zarr store in DIR.
 The single-process reference computes the same reductions of an in-memory
 ``casing.manipulability_grid`` (every core, ``threads=None``) over a slab of
 the same grid small enough to fit (``--reference-poses``), interleaved with
-cluster runs of the same slab, best and median of ``--repeat``. The
-efficiency is the cluster's pose rate over the in-process one on the same
+cluster runs of the same slab and with the in-memory grid alone (no
+reductions: the kernel's own rate), best and median of ``--repeat``. The
+efficiency is the cluster's pose rate over the in-process ones on the same
 cores. Peak memory: the resident set of this process and of every worker
 process, summed, sampled every 0.1 s; and each process's own peak.
 """
@@ -98,6 +99,11 @@ def in_process(geo: casing.Geometry, axes: dict[str, np.ndarray]) -> dict[str, A
     return cd.summary(grid.to_xarray())
 
 
+def kernel_only(geo: casing.Geometry, axes: dict[str, np.ndarray]) -> None:
+    """The in-memory grid alone (all cores), without the reductions."""
+    casing.manipulability_grid(geo, **axes, fields=FIELDS)
+
+
 def on_cluster(geo: casing.Geometry, axes: dict[str, np.ndarray], threads: int) -> dict[str, Any]:
     ds = cd.manipulability_grid(geo, **axes, fields=FIELDS, threads=threads)
     return cd.summary(ds)
@@ -156,8 +162,10 @@ def main() -> None:
         # Warm up the workers (imports, pools), then interleave the contenders
         # on the reference slab.
         on_cluster(geo, axes_for(1e5), threads)
-        local_t, cluster_t = [], []
+        local_t, cluster_t, kernel_t = [], [], []
         for _ in range(a.repeat):
+            t, _ = timed(kernel_only, geo, ref)
+            kernel_t.append(t)
             t, want = timed(in_process, geo, ref)
             local_t.append(t)
             t, got = timed(on_cluster, geo, ref, threads)
@@ -167,6 +175,7 @@ def main() -> None:
                 assert got[p]["worst_isotropy"] == want[p]["worst_isotropy"]
                 assert abs(got[p]["gci"] - want[p]["gci"]) <= 1e-12 * abs(want[p]["gci"])
         rate = [n_ref / t for t in local_t]
+        krate = [n_ref / t for t in kernel_t]
         crate = [n_ref / t for t in cluster_t]
         print(f"\nreference slab: {n_ref:.3e} poses, {a.repeat} interleaved runs each")
         print(
@@ -174,12 +183,18 @@ def main() -> None:
             f"median {statistics.median(rate) / 1e6:.2f}"
         )
         print(
+            f"  in process, the grid alone (no reductions): best {max(krate) / 1e6:.2f} "
+            f"M poses/s, median {statistics.median(krate) / 1e6:.2f}"
+        )
+        print(
             f"  on the cluster:      best {max(crate) / 1e6:.2f} M poses/s, "
             f"median {statistics.median(crate) / 1e6:.2f}"
         )
         print(
             f"  efficiency: best/best {max(crate) / max(rate):.0%}, "
-            f"median/median {statistics.median(crate) / statistics.median(rate):.0%}"
+            f"median/median {statistics.median(crate) / statistics.median(rate):.0%}; "
+            f"against the grid alone {max(crate) / max(krate):.0%}, "
+            f"{statistics.median(crate) / statistics.median(krate):.0%}"
         )
         client.run(lambda: None)
         with PeakRss() as peak:
@@ -187,7 +202,8 @@ def main() -> None:
         print(f"\nstudy on the cluster: {t:.1f} s, {n / t / 1e6:.2f} M poses/s")
         print(
             f"  efficiency against the best in-process rate {n / t / max(rate):.0%}, "
-            f"the median {n / t / statistics.median(rate):.0%}"
+            f"the median {n / t / statistics.median(rate):.0%}; against the grid alone "
+            f"{n / t / max(krate):.0%}, {n / t / statistics.median(krate):.0%}"
         )
         print(f"  peak RSS, this process and the workers summed: {peak.peak / 1e9:.2f} GB")
         print(f"  result: {s}")

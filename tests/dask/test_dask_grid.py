@@ -169,7 +169,7 @@ def test_reductions_name_a_missing_field():
 def test_a_reduction_computes_only_the_raw_pass():
     # GCI needs isotropy and reachable only: no normalisation pass, no range.
     calls = []
-    original = cd.grid._Study.block
+    original = cd.blocks.Study.block
 
     def counting(self, location, fields):
         calls.append(tuple(fields))
@@ -177,7 +177,7 @@ def test_a_reduction_computes_only_the_raw_pass():
 
     ds = cd.manipulability_grid(GEO, **AXES, chunks=CHUNKS)
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(cd.grid._Study, "block", counting)
+        mp.setattr(cd.blocks.Study, "block", counting)
         with dask.config.set(scheduler="synchronous"):
             cd.gci(ds, "rot").compute()
     assert len(calls) == 3 * 3 * 2 * 2  # one native call per block

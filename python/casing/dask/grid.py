@@ -25,7 +25,6 @@ fields is a second pass of the kernel.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any, Literal
 
 import dask.array as da
@@ -33,157 +32,26 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
-from casing import grid as in_memory
 from casing._arrays import as_real
+from casing.dask.blocks import (
+    AXES,
+    NORMALISED,
+    PARTS,
+    STATS,
+    WIDTH,
+    Study,
+    norm_block,
+    raw_block,
+    stats_block,
+)
 from casing.geometry import Geometry, check_geometry
-from casing.grid import FIELDS, ManipulabilityGrid, NormalizeOver, default_axes
+from casing.grid import FIELDS, NormalizeOver, default_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
 from casing.redundancy import Objective
 
 #: Poses per block when ``chunks`` is not given (about 160 MB of fields).
 BLOCK_POSES = 1 << 20
-
-_AXES = ("z", "roll", "pitch", "yaw")
-_PARTS = ("trans", "rot")
-_NORMALISED = ("volume_norm", "isotropy_norm", "index")
-#: Values per pose of each raw field in a block's stack.
-_WIDTH = {"lengths": 4, "singular_values": 3}
-#: The per-block statistics: per part, min of volume, −max of volume, min
-#: of isotropy, −max of isotropy (so one ``min`` reduces them all).
-_STATS = 4 * len(_PARTS)
-
-
-@dataclass(frozen=True)
-class _Study:
-    """What every block needs: the design, the axes and the options."""
-
-    geometry: Geometry
-    axes: tuple[NDArray[np.float64], ...]
-    l5: NDArray[np.float64] | Literal["best"] | None
-    options: Mapping[str, Any]
-
-    @property
-    def five(self) -> bool:
-        return isinstance(self.l5, np.ndarray) and self.l5.ndim == 1
-
-    def block(
-        self, location: Sequence[tuple[int, int]], fields: Sequence[str]
-    ) -> ManipulabilityGrid:
-        """The grid of one block: the axes sliced at ``location``."""
-        sub = [a[lo:hi] for a, (lo, hi) in zip(self.axes, location, strict=False)]
-        l5: Any = self.l5
-        if self.five:
-            lo, hi = location[4]
-            l5 = self.l5[lo:hi]  # type: ignore[index]
-        return in_memory.manipulability_grid(
-            self.geometry,
-            z=sub[0],
-            roll=sub[1],
-            pitch=sub[2],
-            yaw=sub[3],
-            l5=l5,
-            fields=list(fields),
-            **self.options,
-        )
-
-
-def _field(g: ManipulabilityGrid, name: str) -> NDArray[Any]:
-    if "." in name:
-        part, f = name.split(".")
-        v = getattr(getattr(g, part), f)
-    else:
-        v = getattr(g, name)
-    if v is None:  # pragma: no cover - every block asks for what it reads
-        raise RuntimeError(f"the block did not compute {name}")
-    return np.asarray(v)
-
-
-def _stack(g: ManipulabilityGrid, names: Sequence[str]) -> NDArray[np.float64]:
-    """The named fields of a block as one float64 array, a trailing axis of
-    slots (flags become 0/1, exactly)."""
-    shape = g.shape
-    pieces = [_field(g, n).reshape(*shape, -1) for n in names]
-    out = np.empty((*shape, sum(p.shape[-1] for p in pieces)))
-    k = 0
-    for p in pieces:
-        out[..., k : k + p.shape[-1]] = p
-        k += p.shape[-1]
-    return out
-
-
-def _location(block_info: Any, ndim: int) -> list[tuple[int, int]]:
-    loc: list[tuple[int, int]] = block_info[None]["array-location"]
-    return loc[:ndim]
-
-
-def _raw_block(
-    study: _Study, native: tuple[str, ...], stacked: tuple[str, ...], block_info: Any = None
-) -> NDArray[np.float64]:
-    ndim = 5 if study.five else 4
-    g = study.block(_location(block_info, ndim), native)
-    return _stack(g, stacked)
-
-
-def _finite_min(x: NDArray[np.float64], include: NDArray[np.bool_] | None) -> float:
-    ok = np.isfinite(x) if include is None else np.isfinite(x) & include
-    return float(x[ok].min()) if ok.any() else np.inf
-
-
-def _stats_block(
-    raw: NDArray[np.float64], slots: Mapping[str, int], include_slot: int | None
-) -> NDArray[np.float64]:
-    include = None if include_slot is None else raw[..., include_slot] != 0
-    out = np.full(_STATS, np.inf)
-    for p, part in enumerate(_PARTS):
-        for q, f in enumerate(("volume", "isotropy")):
-            k = slots.get(f"{part}.{f}")
-            if k is None:
-                continue
-            x = raw[..., k]
-            out[4 * p + 2 * q] = _finite_min(x, include)
-            out[4 * p + 2 * q + 1] = _finite_min(-x, include)
-    return out.reshape((1,) * (raw.ndim - 1) + (_STATS,))
-
-
-def _normalised(
-    x: NDArray[np.float64], include: NDArray[np.bool_] | None, lo: float, neg_hi: float
-) -> NDArray[np.float64]:
-    """The native min–max normalisation of ``x`` with the grid's range."""
-    out = np.full(x.shape, np.nan)
-    if lo == np.inf:  # no pose of the normalisation set has a finite value
-        return out
-    hi = -neg_hi
-    ok = np.isfinite(x) if include is None else np.isfinite(x) & include
-    if hi == lo:
-        out[ok] = 1.0
-    else:
-        out[ok] = (x[ok] - lo) / (hi - lo)
-    return out
-
-
-def _norm_block(
-    study: _Study,
-    native: tuple[str, ...],
-    wanted: tuple[str, ...],
-    ranges: NDArray[np.float64],
-    block_info: Any = None,
-) -> NDArray[np.float64]:
-    ndim = 5 if study.five else 4
-    g = study.block(_location(block_info, ndim), native)
-    over_reachable = study.options["normalize_over"] == "reachable"
-    include = np.asarray(g.reachable) if over_reachable else None
-    out: list[NDArray[np.float64]] = []
-    for name in wanted:
-        part, f = name.split(".")
-        p = _PARTS.index(part)
-        pg = getattr(g, part)
-        if f in ("volume_norm", "index"):
-            pi = _normalised(pg.volume, include, ranges[4 * p], ranges[4 * p + 1])
-        if f in ("isotropy_norm", "index"):
-            omega = _normalised(pg.isotropy, include, ranges[4 * p + 2], ranges[4 * p + 3])
-        out.append(pi if f == "volume_norm" else omega if f == "isotropy_norm" else pi * omega)
-    return np.stack(out, axis=-1)
 
 
 def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
@@ -299,7 +167,7 @@ def manipulability_grid(
     defaults = default_axes()
     axes = tuple(
         _axis(name, defaults[name] if value is None else value)
-        for name, value in zip(_AXES, (z, roll, pitch, yaw), strict=True)
+        for name, value in zip(AXES, (z, roll, pitch, yaw), strict=True)
     )
     best = isinstance(l5, str)
     l5v: NDArray[np.float64] | Literal["best"] | None
@@ -315,23 +183,23 @@ def manipulability_grid(
         "samples": samples,
         "threads": threads,
     }
-    study = _Study(geo, axes, l5v, options)
+    study = Study(geo, axes, l5v, options)
     if isinstance(fields, str):
         raise TypeError(f"fields must be a sequence of field names, got {fields!r}")
     chosen = tuple(FIELDS if fields is None else fields)
     _check(study, chosen)
     five = study.five
-    names = _AXES + ("l5",) if five else _AXES
+    names = AXES + ("l5",) if five else AXES
     shape = tuple(len(a) for a in axes) + ((len(l5v),) if five else ())  # type: ignore[arg-type]
     sizes = _chunk_sizes(names, shape, chunks)
     block_chunks = tuple(_split(n, c) for n, c in zip(shape, sizes, strict=True))
     return _dataset(study, chosen, names, block_chunks, best)
 
 
-def _check(study: _Study, fields: Sequence[str]) -> None:
+def _check(study: Study, fields: Sequence[str]) -> None:
     """Every argument checked by the native grid on a few poses: each axis
     whole against the first point of the others."""
-    for k in range(len(_AXES)):
+    for k in range(len(AXES)):
         loc = [(0, min(1, len(a))) for a in study.axes]
         loc[k] = (0, len(study.axes[k]))
         if study.five:
@@ -343,14 +211,14 @@ def _check(study: _Study, fields: Sequence[str]) -> None:
 
 
 def _dataset(
-    study: _Study,
+    study: Study,
     fields: Sequence[str],
     names: tuple[str, ...],
     block_chunks: tuple[tuple[int, ...], ...],
     best: bool,
 ) -> xr.Dataset:
     over_reachable = study.options["normalize_over"] == "reachable"
-    wanted_norm = tuple(f for f in fields if f.split(".")[-1] in _NORMALISED)
+    wanted_norm = tuple(f for f in fields if f.split(".")[-1] in NORMALISED)
     needs: set[str] = set()
     for f in wanted_norm:
         part, what = f.split(".")
@@ -359,7 +227,7 @@ def _dataset(
         if what in ("isotropy_norm", "index"):
             needs.add(f"{part}.isotropy")
     norm_native = tuple(sorted(needs)) + (("reachable",) if over_reachable else ())
-    raw_wanted = [f for f in fields if f.split(".")[-1] not in _NORMALISED]
+    raw_wanted = [f for f in fields if f.split(".")[-1] not in NORMALISED]
     stacked = tuple(dict.fromkeys([*raw_wanted, *norm_native]))
     if best:
         stacked += ("best_l5",)
@@ -368,12 +236,12 @@ def _dataset(
     slots: dict[str, tuple[int, int]] = {}
     k = 0
     for name in stacked:
-        w = _WIDTH.get(name.split(".")[-1], 1)
+        w = WIDTH.get(name.split(".")[-1], 1)
         slots[name] = (k, k + w)
         k += w
     raw = (
         da.map_blocks(
-            _raw_block,
+            raw_block,
             study,
             raw_native,
             stacked,
@@ -406,11 +274,11 @@ def _dataset(
         one = {n: s[0] for n, s in slots.items()}
         include_slot = one["reachable"] if over_reachable else None
         stats = da.map_blocks(
-            _stats_block,
+            stats_block,
             raw,
             one,
             include_slot,
-            chunks=(*((1,) * len(c) for c in block_chunks), (_STATS,)),
+            chunks=(*((1,) * len(c) for c in block_chunks), (STATS,)),
             dtype=np.float64,
             meta=np.empty((0,) * (len(names) + 1)),
             name="casing-grid-stats",
@@ -418,7 +286,7 @@ def _dataset(
         ranges = stats.min(axis=tuple(range(len(names))))
         ranges_value = ranges.to_delayed().ravel()[0]
         norm = da.map_blocks(
-            _norm_block,
+            norm_block,
             study,
             norm_native,
             wanted_norm,
@@ -431,7 +299,7 @@ def _dataset(
         for j, name in enumerate(wanted_norm):
             part, f = name.split(".")
             data[f"{part}_{f}"] = (dims, norm[..., j])
-        for p, part in enumerate(_PARTS):
+        for p, part in enumerate(PARTS):
             if not any(f.startswith(f"{part}.") for f in wanted_norm):
                 continue
             for q, what in enumerate(("volume", "isotropy")):
@@ -454,7 +322,7 @@ def _dataset(
         attrs["l5"] = float(study.l5)
     coords: dict[str, Any] = {
         n: (n, a, {"units": "m" if n == "z" else "rad"})
-        for n, a in zip(_AXES, study.axes, strict=True)
+        for n, a in zip(AXES, study.axes, strict=True)
     }
     if study.five:
         coords["l5"] = ("l5", study.l5, {"units": "m"})
