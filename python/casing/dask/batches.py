@@ -24,7 +24,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
-from casing._arrays import as_real
+from casing._arrays import as_real, is_lazy
 from casing.geometry import Geometry
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs, manipulability
@@ -109,8 +109,7 @@ def map_batches(
     ValueError
         ``batch`` is not a positive int.
     """
-    graph = getattr(items, "__dask_graph__", None)
-    if callable(graph) and graph() is not None:
+    if is_lazy(items):
         raise TypeError(
             "items is a dask collection; map_batches sends slices of a NumPy array or a "
             "list to the workers: pass items.compute() or build the inputs in fn"

@@ -59,8 +59,8 @@ def _block_stats(reach: NDArray[np.bool_], *isotropies: NDArray[np.float64]) -> 
     the isotropy over the reachable poses (singular ones as 0)."""
     out = [float(np.count_nonzero(reach))]
     for iso in isotropies:
-        v = np.where(np.isfinite(iso), iso, 0.0)[reach]
-        out += [float(v.sum()), float(v.min()) if v.size else np.inf]
+        v = np.where(np.isfinite(iso), iso, 0.0)
+        out += [float(v.sum(where=reach)), float(v.min(where=reach, initial=np.inf))]
     return np.array(out).reshape((1,) * reach.ndim + (len(out),))
 
 
@@ -69,6 +69,10 @@ def _stats(ds: xr.Dataset, parts: Sequence[str]) -> tuple[Any, Any, Any, int]:
     arrays, or NumPy for an in-memory Dataset) and its number of poses."""
     reach = _need(ds, "reachable")
     isos = [_need(ds, f"{_part(p)}_isotropy").transpose(*reach.dims) for p in parts]
+    if not any(isinstance(v.data, da.Array) for v in (reach, *isos)):
+        # In memory: the grid is one block, reduced here.
+        flat = _block_stats(np.asarray(reach), *(np.asarray(i) for i in isos)).ravel()
+        return flat[0], flat[1::2], flat[2::2], int(reach.size)
     arrays = [da.asarray(reach.data)]
     arrays += [da.asarray(i.data).rechunk(arrays[0].chunks) for i in isos]
     width = 1 + 2 * len(parts)
@@ -95,11 +99,11 @@ def _value(x: Any) -> xr.DataArray:
 
 
 def _gci(count: Any, total: Any) -> Any:
-    return da.where(count > 0, total / da.maximum(count, 1), np.nan)
+    return np.where(count > 0, total / np.maximum(count, 1), np.nan)
 
 
 def _worst(least: Any) -> Any:
-    return da.where(da.isinf(least), np.nan, least)
+    return np.where(np.isinf(least), np.nan, least)
 
 
 def reachable_fraction(ds: xr.Dataset) -> xr.DataArray:
@@ -127,7 +131,7 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
     ``{"poses", "reachable_fraction", "trans": {"gci", "worst_isotropy"},
     "rot": {...}}`` as Python numbers (NaN where undefined)."""
     count, total, least, n = _stats(ds, _PARTS)
-    c, t, m = da.compute(count, total, least)
+    c, t, m = da.compute(count, total, least)  # one pass (NumPy values pass through)
     out: dict[str, Any] = {"poses": n, "reachable_fraction": float(c) / n}
     for k, p in enumerate(_PARTS):
         out[p] = {
