@@ -182,3 +182,61 @@ def test_map_batches_refuses_dask_items_and_bad_batches(client):
         cd.map_batches(client, len, np.ones((4, 2)), batch=0)
     with pytest.raises(TypeError, match="fn"):
         cd.map_batches(client, 3, np.ones((4, 2)), batch=1)  # type: ignore[arg-type]
+
+
+# ------------------------------------------------- design sweeps and the optimiser
+
+from casing.design import Family, design_sweep, optimize_geometry  # noqa: E402
+
+DESIGN_AXES = {
+    "z": np.linspace(0.6, 1.0, 3),
+    "roll": np.deg2rad(np.linspace(-10, 10, 5)),
+    "pitch": np.deg2rad(np.linspace(-10, 10, 5)),
+    "yaw": np.deg2rad(np.linspace(-15, 15, 5)),
+}
+
+
+def test_a_design_sweep_on_the_cluster_is_bitwise_the_local_one(client):
+    family = Family(GEO, ["E.x", "l3.stroke.min"])
+    values = np.column_stack([np.linspace(1.3, 1.8, 9), np.full(9, 0.45)])
+    values[4, 1] = 5.0  # not a valid geometry: min > max
+    ref = casing.manipulability_grid(GEO, **DESIGN_AXES)
+    kw = dict(DESIGN_AXES, ranges=ref.ranges, by_z=True, invalid="nan", threads=1)
+    local = design_sweep(family, values, **kw)
+    remote = design_sweep(family, values, client=client, batch=2, **kw)
+    np.testing.assert_array_equal(
+        remote.reductions.view(np.uint64), local.reductions.view(np.uint64)
+    )
+    np.testing.assert_array_equal(remote.by_z.view(np.uint64), local.by_z.view(np.uint64))
+    np.testing.assert_array_equal(remote.valid, local.valid)
+    assert remote.errors == local.errors and not remote.valid[4]
+    # invalid="raise" names the row of the whole batch, as the local path does
+    with pytest.raises(ValueError, match=r"^values\[4\]: .*l3.stroke.min=5") as got:
+        design_sweep(family, values, client=client, batch=2, **{**kw, "invalid": "raise"})
+    with pytest.raises(ValueError, match=r"^values\[4\]: ") as want:
+        design_sweep(family, values, **{**kw, "invalid": "raise"})
+    assert str(got.value) == str(want.value)
+
+
+def test_the_optimiser_on_the_cluster_is_the_local_run(client):
+    family = Family(GEO, ["E.x"])
+    kw = dict(
+        DESIGN_AXES,
+        objective="rot.gci",
+        constraints={"reachable_fraction": 0.5},
+        seed=3,
+        popsize=6,
+        maxiter=4,
+        threads=1,
+    )
+    local = optimize_geometry(family, [(1.3, 1.8)], **kw)
+    remote = optimize_geometry(family, [(1.3, 1.8)], client=client, **kw)
+    np.testing.assert_array_equal(remote.values, local.values)
+    assert remote.objective == local.objective
+    np.testing.assert_array_equal(remote.history, local.history)
+
+
+def test_client_only_options_are_refused_without_a_client():
+    family = Family(GEO, ["E.x"])
+    with pytest.raises(ValueError, match="batch= is the designs per task"):
+        design_sweep(family, [1.5], batch=2, **DESIGN_AXES)

@@ -109,6 +109,7 @@ def optimize_geometry(
     tol: float = 0.0,
     threads: int | None = None,
     callback: Callable[[int, float], object] | None = None,
+    client: Any = None,
 ) -> Optimum:
     """Maximises one reduction over ``bounds``, subject to lower bounds on others.
 
@@ -136,6 +137,9 @@ def optimize_geometry(
         Worker threads of each sweep.
     callback : callable(generation, best), optional
         Called after each generation with the best feasible objective so far.
+    client : distributed.Client, optional
+        Evaluates each generation on a Dask cluster (``design_sweep``'s
+        ``client``); the run is bitwise the local one.
 
     Returns
     -------
@@ -174,6 +178,7 @@ def optimize_geometry(
         "inputs": inputs,
         "ranges": ranges,
         "threads": threads,
+        "client": client,
     }
     best: dict[str, Any] = {"score": np.inf, "values": None, "reductions": None}
     history: list[float] = []

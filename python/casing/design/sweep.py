@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real
 from casing.design.family import Family
+from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, Ranges, check_ranges, workspace_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
@@ -167,6 +168,8 @@ def design_sweep(
     invalid: OnInvalid = "raise",
     threads: int | None = None,
     progress: Callable[[int, int], object] | None = None,
+    client: Any = None,
+    batch: int | None = None,
 ) -> DesignSweep:
     """The reductions of every design of ``values`` over a workspace grid.
 
@@ -197,7 +200,17 @@ def design_sweep(
     progress : callable(done, total), optional
         Called with pose evaluations done about every million; Ctrl-C
         interrupts there (``KeyboardInterrupt``), an exception of
-        ``progress`` stops the sweep and propagates.
+        ``progress`` stops the sweep and propagates. Not with ``client``.
+    client : distributed.Client, optional
+        Runs the designs on a Dask cluster (the ``dask`` extra), ``batch``
+        designs per task, each task a native sweep on its worker using
+        ``threads`` native threads there (docs/architecture.md, "Scale-out
+        on Dask"); a task whose worker dies is run again elsewhere. The
+        result is bitwise the local one: each design is reduced on its own,
+        whatever the batch.
+    batch : int, optional
+        Designs per task with ``client`` (default: the designs split into
+        about four tasks per worker).
 
     Returns
     -------
@@ -219,23 +232,15 @@ def design_sweep(
     axes = workspace_axes(z, roll, pitch, yaw)
     l5_axis = None if l5 is None else np.array(as_real("l5", l5), dtype=np.float64)
     r = check_ranges(ranges)
-    d = _casing.design_sweep(
-        family.base.native(),
-        list(family.params),
-        v,
-        axes["z"],
-        axes["roll"],
-        axes["pitch"],
-        axes["yaw"],
-        l5_axis,
-        constraint,
-        inputs,
-        r,
-        by_z,
-        invalid,
-        threads,
-        progress,
-    )
+    task = _Task(family.base, tuple(family.params), axes, l5_axis, constraint, inputs, r, by_z)
+    if client is None:
+        if batch is not None:
+            raise ValueError("batch= is the designs per task of a client=: give a client")
+        d = task(v, invalid, threads, progress)
+    else:
+        if progress is not None:
+            raise ValueError("progress= is not called with client= (use the Dask dashboard)")
+        d = _on_client(client, task, v, invalid, threads, batch)
     return DesignSweep(
         family=family,
         values=v,
@@ -246,3 +251,86 @@ def design_sweep(
         ranges=r,
         **axes,
     )
+
+
+@dataclass(frozen=True)
+class _Task:
+    """A native sweep of rows of designs (pickled to Dask workers)."""
+
+    base: Geometry
+    params: tuple[str, ...]
+    axes: dict[str, NDArray[np.float64]]
+    l5: NDArray[np.float64] | None
+    constraint: Constraint
+    inputs: Inputs
+    ranges: Ranges | None
+    by_z: bool
+
+    def __call__(
+        self,
+        rows: NDArray[np.float64],
+        invalid: OnInvalid,
+        threads: int | None,
+        progress: Callable[[int, int], object] | None = None,
+    ) -> dict[str, Any]:
+        d: dict[str, Any] = _casing.design_sweep(
+            self.base.native(),
+            list(self.params),
+            rows,
+            self.axes["z"],
+            self.axes["roll"],
+            self.axes["pitch"],
+            self.axes["yaw"],
+            self.l5,
+            self.constraint,
+            self.inputs,
+            self.ranges,
+            self.by_z,
+            invalid,
+            threads,
+            progress,
+        )
+        return d
+
+
+def _on_client(
+    client: Any,
+    task: _Task,
+    v: NDArray[np.float64],
+    invalid: OnInvalid,
+    threads: int | None,
+    batch: int | None,
+) -> dict[str, Any]:
+    """``task`` over the rows of ``v`` on a Dask cluster, in order."""
+    # The dask extra is needed only here; casing.dask does not import casing.design.
+    from casing.dask.batches import map_batches
+
+    if batch is None:
+        workers = max(1, len(client.scheduler_info().get("workers", {})))
+        batch = max(1, -(-len(v) // (4 * workers)))
+    parts = map_batches(
+        client,
+        _run_rows,
+        v,
+        batch=batch,
+        args=(task, threads),
+        combine=list,
+    )
+    d: dict[str, Any] = {
+        "values": np.concatenate([p["values"] for p in parts]),
+        "valid": np.concatenate([p["valid"] for p in parts]),
+        "errors": [e for p in parts for e in p["errors"]],
+    }
+    if task.by_z:
+        d["by_z"] = np.concatenate([p["by_z"] for p in parts])
+    bad = np.flatnonzero(~d["valid"])
+    if invalid == "raise" and bad.size:
+        k = int(bad[0])
+        raise ValueError(f"values[{k}]: {d['errors'][k]}")
+    return d
+
+
+def _run_rows(rows: NDArray[np.float64], task: _Task, threads: int | None) -> dict[str, Any]:
+    """One batch on a worker: invalid designs are reported, not raised, so
+    that the caller names the row of the whole batch."""
+    return task(rows, "nan", threads)
