@@ -313,3 +313,56 @@ def test_best_l5(geo, p, objective, constraint, samples, threads):
     if best is not None:
         lead = lead_shape(p, 4)
         assert best.l5.shape == best.objective.shape == best.reachable.shape == lead
+
+
+# ------------------------------------------------------------------ design studies
+
+from casing.design import Family, design_sweep  # noqa: E402
+
+param_names = weighted(
+    (
+        4,
+        st.lists(
+            st.sampled_from(
+                [
+                    "E.x",
+                    "E.z",
+                    "b23.y",
+                    "l3.stroke.max",
+                    "l4.max_rate",
+                    "l5.stroke.min",
+                    "B2.x",
+                    "l14",
+                ]
+            ),
+            min_size=1,
+            max_size=3,
+            unique=True,
+        ),
+    ),
+    (1, st.lists(st.text(max_size=8), max_size=2)),
+    (1, python_values),
+)
+small_axis = weighted((3, st.just([0.8])), (1, axes_values(z)))
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(
+    geometries,
+    param_names,
+    hostile(None, st.floats(-0.5, 2.0)),
+    small_axis,
+    kwargs_of(invalid=option("raise", "nan"), by_z=st.booleans(), threads=thread_counts),
+)
+def test_design_sweep(geo, params, values, zs, kwargs):
+    family = exercise("Family", lambda: Family(geo, params))
+    if family is None:
+        return
+    sweep = exercise(
+        "design_sweep",
+        lambda: design_sweep(family, values, z=zs, roll=0.0, pitch=[0.0, 0.1], yaw=0.0, **kwargs),
+    )
+    if sweep is not None:
+        assert sweep.reductions.shape == (len(sweep.values), len(casing.REDUCTIONS))
+        assert sweep.valid.shape == (len(sweep.values),)
+        assert np.isnan(sweep.reductions[~sweep.valid]).all()
