@@ -89,3 +89,49 @@ def test_optimize_and_compare(tmp_path):
 def test_bad_flags_exit_2_naming_the_flag(tmp_path, capsys, flags, named):
     assert main(["design", *flags, "--out", str(tmp_path / "x"), *WS[:2]]) == 2
     assert named in capsys.readouterr().err
+
+
+def test_a_failure_while_writing_leaves_the_folder_as_it_was(tmp_path, monkeypatch):
+    """Files go into a staging folder and are moved in with summary.json last."""
+    import casing.cli.design as cli_design
+
+    out = tmp_path / "d"
+    argv = ["design", "--param", "E.x=1.4:1.7:2", "-q", "--out", str(out), *WS]
+    assert main(argv) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert not [n for n in before if n.startswith(".partial")]
+
+    def fails(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(cli_design, "_compare", fails)
+    argv2 = ["design", "--param", "E.x=1.5:1.8:2", "-q", "--out", str(out), *WS]
+    with pytest.raises(RuntimeError, match="disk full"):
+        main(argv2)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    fresh = tmp_path / "new"
+    with pytest.raises(RuntimeError):
+        main(["design", "--param", "E.x=1.5:1.8:2", "-q", "--out", str(fresh), *WS])
+    assert not fresh.exists()
+
+
+def test_the_optimiser_reports_progress_per_generation(tmp_path, monkeypatch):
+    import casing.cli.design as cli_design
+
+    calls = []
+
+    class Bar:
+        def __init__(self, label):
+            pass
+
+        def __call__(self, done, total):
+            calls.append((done, total))
+
+        def close(self):
+            pass
+
+    monkeypatch.setattr(cli_design, "ProgressBar", Bar)
+    argv = ["design", "--param", "E.x=1.4:1.7", "--optimize", "--generations", "3"]
+    argv += ["--population", "4", "--seed", "1", "--out", str(tmp_path / "o"), *WS]
+    assert main(argv) == 0
+    assert calls == [(1, 3), (2, 3), (3, 3)]

@@ -16,9 +16,15 @@ roll × yaw (pitch nearest 0, z nearest the neutral height) of the base and
 the best design side by side, with their difference, all on the base
 design's ranges (needs matplotlib).
 
+The files are written into a staging folder inside ``--out`` and moved in
+with ``summary.json`` last (as ``casing report`` does): a folder with
+``summary.json`` holds the whole study it describes, and an error or
+Ctrl-C leaves ``--out`` as it was. A progress bar shows the sweep's pose
+evaluations, or the optimiser's generations.
+
 Exit status 0 on success; 2 on a bad flag (the message names it); 1 when
 no design meets the constraints; 130 on Ctrl-C (the sweep stops between
-slabs; files already written are kept).
+slabs).
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.grid import REDUCTIONS, manipulability_grid
 from casing.plot.maps import cell_edges
+from casing.report.atomic import Staging
 from casing.report.progress import ProgressBar
 from casing.report.workspace import DEFAULT_FLAGS, Workspace
 
@@ -281,6 +288,7 @@ def run(args: argparse.Namespace) -> int:
                 seed=args.seed,
                 popsize=args.population,
                 maxiter=args.generations,
+                callback=None if bar is None else (lambda g, _: bar(g, args.generations)),
                 **opts,
             )
             sweep = design_sweep(family, best.values[None, :], invalid="nan", **opts)
@@ -293,52 +301,58 @@ def run(args: argparse.Namespace) -> int:
             bar.close()
     ok = _feasible(sweep, constraints)
     obj = np.where(ok, np.nan_to_num(sweep[args.objective], nan=-np.inf), -np.inf)
-    out.mkdir(parents=True, exist_ok=True)
-    files = []
-    designs: list[dict[str, Any]] = [
-        {
-            "values": dict(zip(family.params, map(float, sweep.values[d]), strict=True)),
-            "geometry": args.geometry[d] if len(geos) > 1 else None,
-            "valid": bool(sweep.valid[d]),
-            "feasible": bool(ok[d]),
-            "reductions": {n: _json(sweep.reductions[d, k]) for k, n in enumerate(REDUCTIONS)},
+    # Written into a staging folder and moved in with summary.json last, as
+    # casing report does: an error or Ctrl-C leaves --out as it was.
+    with Staging(out) as stage:
+        folder = stage.path
+        files = []
+        designs: list[dict[str, Any]] = [
+            {
+                "values": dict(zip(family.params, map(float, sweep.values[d]), strict=True)),
+                "geometry": args.geometry[d] if len(geos) > 1 else None,
+                "valid": bool(sweep.valid[d]),
+                "feasible": bool(ok[d]),
+                "reductions": {n: _json(sweep.reductions[d, k]) for k, n in enumerate(REDUCTIONS)},
+            }
+            for d in range(len(sweep.values))
+        ]
+        best_d = int(np.argmax(obj)) if ok.any() else None
+        summary = {
+            "workspace": ws.flags(),
+            "params": [{"name": n, "low": lo, "high": hi, "count": c} for n, lo, hi, c in params],
+            "objective": args.objective,
+            "constraints": constraints,
+            "mode": "compare" if len(geos) > 1 else "optimize" if args.optimize else "sweep",
+            "best": None if best_d is None else designs[best_d],
+            "designs": designs,
         }
-        for d in range(len(sweep.values))
-    ]
-    best_d = int(np.argmax(obj)) if ok.any() else None
-    summary = {
-        "workspace": ws.flags(),
-        "params": [{"name": n, "low": lo, "high": hi, "count": c} for n, lo, hi, c in params],
-        "objective": args.objective,
-        "constraints": constraints,
-        "mode": "compare" if len(geos) > 1 else "optimize" if args.optimize else "sweep",
-        "best": None if best_d is None else designs[best_d],
-        "designs": designs,
-    }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
-    files.append("summary.json")
-    lines = [f"# casing design: {summary['mode']}", "", f"workspace: `{ws.flags()}`", ""]
-    lines += ["| design | " + " | ".join(family.params) + " | feasible | " + args.objective + " |"]
-    lines += ["|---" * (len(family.params) + 3) + "|"]
-    for d, rec in enumerate(designs):
-        v = " | ".join(f"{x:.6g}" for x in rec["values"].values())
-        r = rec["reductions"][args.objective]
-        lines.append(f"| {d} | {v}{' | ' if v else ''}{rec['feasible']} | {r} |")
-    (out / "summary.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
-    files.append("summary.md")
-    if best_d is not None and len(geos) == 1:
-        family.geometry(sweep.values[best_d]).to_file(out / "geometry.toml")
-        files.append("geometry.toml")
-    if all(importlib.util.find_spec(m) for m in ("xarray", "netCDF4")):
-        sweep.to_xarray().to_netcdf(out / "design.nc")
-        files.append("design.nc")
-    if not args.optimize and len(geos) == 1 and 1 <= len(params) <= 2:
-        if importlib.util.find_spec("matplotlib"):
-            _plot(out / "objective.png", sweep, grids, args.objective, constraints)
-            files.append("objective.png")
-    if best_d is not None and len(geos) == 1 and importlib.util.find_spec("matplotlib"):
-        _compare(out / "compare_maps.png", geos[0], family.geometry(sweep.values[best_d]), axes)
-        files.append("compare_maps.png")
+        (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+        files.append("summary.json")
+        lines = [f"# casing design: {summary['mode']}", "", f"workspace: `{ws.flags()}`", ""]
+        header = " | ".join(family.params)
+        lines += [f"| design | {header} | feasible | {args.objective} |"]
+        lines += ["|---" * (len(family.params) + 3) + "|"]
+        for d, rec in enumerate(designs):
+            v = " | ".join(f"{x:.6g}" for x in rec["values"].values())
+            r = rec["reductions"][args.objective]
+            lines.append(f"| {d} | {v}{' | ' if v else ''}{rec['feasible']} | {r} |")
+        (folder / "summary.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+        files.append("summary.md")
+        if best_d is not None and len(geos) == 1:
+            family.geometry(sweep.values[best_d]).to_file(folder / "geometry.toml")
+            files.append("geometry.toml")
+        if all(importlib.util.find_spec(m) for m in ("xarray", "netCDF4")):
+            sweep.to_xarray().to_netcdf(folder / "design.nc")
+            files.append("design.nc")
+        if not args.optimize and len(geos) == 1 and 1 <= len(params) <= 2:
+            if importlib.util.find_spec("matplotlib"):
+                _plot(folder / "objective.png", sweep, grids, args.objective, constraints)
+                files.append("objective.png")
+        if best_d is not None and len(geos) == 1 and importlib.util.find_spec("matplotlib"):
+            best_geo = family.geometry(sweep.values[best_d])
+            _compare(folder / "compare_maps.png", geos[0], best_geo, axes)
+            files.append("compare_maps.png")
+        stage.commit(files, marker="summary.json")
     if not args.quiet:
         best_text = (
             "none feasible"
