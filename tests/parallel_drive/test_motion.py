@@ -393,3 +393,25 @@ def test_pd_gains_bad_input() -> None:
             kd=1.0,
             controller="computed_torque",
         )
+
+
+def test_forward_dynamics_that_overflow_are_nan_and_flagged():
+    """Rates near 1e300 rad/s overflow C q̇: NaN and the flag, never infinities.
+
+    (Not on a linearised arm, whose C vanishes: a random one.)"""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NonPhysicalInertiaWarning)
+        arm = random_arm(0, ParallelDriveArm)[0]
+    q = np.zeros((2, 3))
+    qd = np.array([[0.0, 0.0, 1e300], [0.1, 0.2, 0.3]])
+    fd = arm.forward_dynamics(q, qd, np.zeros(3))
+    assert fd.singular.tolist() == [True, False]
+    assert np.isnan(fd.qdd[0]).all() and np.isfinite(fd.qdd[1]).all()
+
+
+def test_gains_that_overflow_are_a_value_error():
+    arm = ParallelDriveArm.realisable()
+    with pytest.raises(ValueError, match=r"omega\[0\] = 1e\+200 .* give gains that overflow"):
+        arm.pd_gains(1e200)
+    kp, kd = arm.pd_gains(10.0)
+    assert np.isfinite(kp).all() and np.isfinite(kd).all()
