@@ -1,6 +1,6 @@
-"""An independent reference for the parallel-drive arm, written from docs/parallel_drive.md,
-the seed paper 000 and the wrist convention of docs/parallel_drive.md, not
-from the Rust code.
+"""An independent reference for the parallel-drive arm, written from the
+paper (Choi, Lee and Jeong, 1989), its corrections and the wrist convention
+in docs/parallel_drive.md, not from the Rust code.
 
 Where the package sums closed-form per-link terms (3-DOF) or builds link
 Jacobians in the frame that turns with q1 and differentiates them with dual
