@@ -46,22 +46,13 @@ from casing.dask.blocks import (
     stats_block,
 )
 from casing.geometry import Geometry, check_geometry
-from casing.grid import FIELDS, NormalizeOver, default_axes
+from casing.grid import FIELDS, NormalizeOver, workspace_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
 from casing.redundancy import Objective
 
 #: Poses per block when ``chunks`` is not given (about 160 MB of fields).
 BLOCK_POSES = 1 << 20
-
-
-def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
-    a = as_real(name, value)
-    if a.ndim > 1:
-        raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {a.shape}")
-    out = np.array(np.atleast_1d(a), dtype=np.float64)
-    out.setflags(write=False)
-    return out
 
 
 def _auto_chunks(shape: Sequence[int], poses: int) -> tuple[int, ...]:
@@ -165,11 +156,8 @@ def manipulability_grid(
         when its block is computed.
     """
     geo = check_geometry(geometry)
-    defaults = default_axes()
-    axes = tuple(
-        _axis(name, defaults[name] if value is None else value)
-        for name, value in zip(AXES, (z, roll, pitch, yaw), strict=True)
-    )
+    given = workspace_axes(z, roll, pitch, yaw)
+    axes = tuple(given[name] for name in AXES)
     best = isinstance(l5, str)
     l5v: NDArray[np.float64] | Literal["best"] | None
     if l5 is None or best:
