@@ -8,6 +8,9 @@ docs/parallel_drive.md.
 
 from __future__ import annotations
 
+import os
+import warnings
+
 from casing import _casing, design, parallel_drive
 from casing._memory import available_memory
 from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
@@ -53,6 +56,7 @@ __all__ = [
     "design",
     "design_sweep",
     "optimize_geometry",
+    "ISA",
     "MAX_THREADS",
     "NEUTRAL_POSE",
     "ParallelDriveArm",
@@ -90,3 +94,18 @@ __version__: str = _casing.__version__
 #: ValueError naming ``threads``); pools of at most four sizes are kept
 #: between calls (defined in the Rust core).
 MAX_THREADS: int = _casing.MAX_THREADS
+
+#: The instruction-set path of the batched kernels in this process
+#: (``"avx512"``, ``"avx2"`` or ``"portable"``): the widest this CPU
+#: supports, or the one the environment variable ``CASING_ISA`` names (read
+#: once, at import). Results are bitwise the same on every path.
+ISA: str = _casing.ISA
+
+_FORCED = os.environ.get("CASING_ISA", "")
+if _FORCED and _FORCED != ISA:
+    warnings.warn(
+        f"CASING_ISA={_FORCED!r} is not a path this CPU runs "
+        f"(supported here: {', '.join(_casing.ISA_SUPPORTED)}); using {ISA!r}",
+        RuntimeWarning,
+        stacklevel=2,
+    )

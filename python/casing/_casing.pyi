@@ -42,6 +42,8 @@ __all__ = [
     "L5_SAMPLES",
     "L5_TOLERANCE",
     "MAX_THREADS",
+    "ISA",
+    "ISA_SUPPORTED",
     "NEUTRAL_POSE",
     "NORMALIZE_OVER",
     "OBJECTIVES",
@@ -89,6 +91,8 @@ __all__ = [
 
 __version__: str
 MAX_THREADS: int
+ISA: str
+ISA_SUPPORTED: list[str]
 
 # --- casing oscillator (rust/python/oscillator.rs) ----------------------------
 

@@ -53,3 +53,25 @@ def test_unknown_values_fall_back_to_the_detected_path(tmp_path, value):
     got = run(value, str(tmp_path / "x.npy"))
     want = run("portable", str(tmp_path / "p.npy"))
     np.testing.assert_array_equal(got.view(np.uint64), want.view(np.uint64))
+
+
+def isa_of(value: str) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "CASING_ISA": value}
+    code = "import casing; print(casing.ISA)"
+    return subprocess.run(
+        [sys.executable, "-W", "always", "-c", code],
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+
+
+def test_the_forced_path_is_reported_and_a_bad_value_warns():
+    detected = isa_of("").stdout.strip()
+    assert detected in ("avx512", "avx2", "portable")
+    forced = isa_of("portable")
+    assert forced.stdout.strip() == "portable" and "CASING_ISA" not in forced.stderr
+    bad = isa_of("avx-512")
+    assert bad.stdout.strip() == detected
+    assert "RuntimeWarning: CASING_ISA='avx-512' is not a path this CPU runs" in bad.stderr

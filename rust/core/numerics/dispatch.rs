@@ -43,8 +43,10 @@ pub enum Isa {
 }
 
 /// The environment variable that forces a path: `avx512`, `avx2` or
-/// `portable`, read once, at the first batched call. A path this CPU lacks,
-/// or any other value, is ignored (the widest supported path runs).
+/// `portable`, read once, at the first batched call (the Python module reads
+/// it at import and warns when it cannot be honoured). A path this CPU
+/// lacks, or any other value, is ignored here (the widest supported path
+/// runs).
 pub const ISA_ENV: &str = "CASING_ISA";
 
 impl Isa {
