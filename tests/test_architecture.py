@@ -178,5 +178,5 @@ def test_core_files_use_each_other_without_a_cycle():
     pruned = {m: {u for u in uses if not m.startswith(u + "::")} for m, uses in graph.items() if m}
     assert find_cycle(pruned) is None, find_cycle(pruned)
     # The graph is not empty: the check reads what it should.
-    assert "oscillator::fields" in graph["oscillator::normalize"]
+    assert "oscillator::fields" in graph["oscillator::grid_out"]
     assert "numerics::real" in graph["oscillator::measures"]

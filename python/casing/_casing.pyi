@@ -197,6 +197,7 @@ def manipulability_grid(
     max_bytes: int | None = None,
     progress: Callable[[int, int], object] | None = None,
     ranges: _Ranges | None = None,
+    out: dict[str, NDArray[Any]] | None = None,
 ) -> dict[str, Any]: ...
 def best_l5(
     geometry_arrays: _GeometryArrays,

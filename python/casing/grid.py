@@ -55,7 +55,7 @@ fields you need (``fields=``); a grid whose outputs would not fit in
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -422,6 +422,20 @@ class ManipulabilityGrid(ShortRepr):
             out.append((float(v[0]), float(v[1]), float(i[0]), float(i[1])))
         return (out[0], out[1])
 
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The grid's arrays by field name (those computed), as
+        ``manipulability_grid(out=...)`` takes them: the arrays themselves,
+        not copies."""
+        found: dict[str, Any] = {
+            "lengths": self.lengths,
+            "reachable": self.reachable,
+            "singular": self.singular,
+        }
+        for part in ("trans", "rot"):
+            p: PartGrid = getattr(self, part)
+            found.update({f"{part}.{f}": getattr(p, f) for f in PART_FIELDS})
+        return {name: a for name, a in found.items() if a is not None}
+
     def summary(self, *, by_z: bool = False, threads: int | None = None) -> GridSummary:
         """The grid's reductions (see :class:`GridSummary`), computed natively.
 
@@ -625,6 +639,7 @@ def manipulability_grid(
     max_bytes: int | None | Literal["available"] = "available",
     progress: Callable[[int, int], object] | None = None,
     ranges: Ranges | None = None,
+    out: Mapping[str, NDArray[Any]] | ManipulabilityGrid | None = None,
 ) -> ManipulabilityGrid:
     """Manipulability over the Cartesian product of four axes.
 
@@ -671,6 +686,19 @@ def manipulability_grid(
         that Π, Ω and M compare between grids; values outside ``[0, 1]``
         are kept. The grid's ``volume_range`` and ``isotropy_range`` are
         then these. Finite, min <= max.
+    out : mapping of field name to ndarray, or ManipulabilityGrid, optional
+        Arrays to write the fields into, as NumPy's ``out=``: one per field
+        computed (``fields`` defaults to out's names), each of the field's
+        shape (``grid.shape``, ``+ (4,)`` for lengths, ``+ (3,)`` for
+        singular values), float64 (bool for ``reachable`` and ``singular``),
+        C-contiguous, writeable, and sharing no memory with another. A
+        previous grid of the same shape and fields (or its ``buffers()``)
+        can be passed: a study of many grids then reuses its memory instead
+        of taking fresh pages for every grid. Every value is overwritten;
+        the returned grid holds these arrays. Only what the normalisation
+        needs but ``out`` does not hold is allocated (and counted against
+        ``max_bytes``). If the computation stops (an error, Ctrl-C), the
+        arrays are left partly written.
 
     Returns
     -------
@@ -681,10 +709,13 @@ def manipulability_grid(
     ValueError
         Bad axes (non-finite, not 1-D, tilt of 90° or more), a zero-length
         actuator at a grid point, an unknown option or field, an l5 or
-        ``inputs="with-l5"`` for a geometry without an l5.
+        ``inputs="with-l5"`` for a geometry without an l5, or an ``out``
+        array of the wrong field, shape or dtype, not C-contiguous, read-only
+        or sharing memory with another.
     TypeError
         ``geometry`` is not a ``Geometry``, ``fields`` not a sequence of
-        names, ``progress`` not callable, or an axis not numeric.
+        names, ``progress`` not callable, an axis not numeric, or ``out``
+        not a mapping of arrays.
     MemoryError
         The outputs would not fit in ``max_bytes``, or cannot be allocated.
     """
@@ -697,6 +728,9 @@ def manipulability_grid(
     limit = _byte_limit(max_bytes)
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")
+    buffers = None if out is None else _out_arrays(out)
+    if buffers is not None:
+        fields = _fields_of_out(fields, buffers)
     d = _casing.manipulability_grid(
         geo.native(),
         axes["z"],
@@ -715,6 +749,7 @@ def manipulability_grid(
         limit,
         progress,
         check_ranges(ranges),
+        buffers,
     )
     return ManipulabilityGrid(
         **axes,
@@ -731,6 +766,50 @@ def manipulability_grid(
         objective=objective if best else None,
         geometry=geo,
     )
+
+
+def _out_arrays(out: object) -> dict[str, NDArray[Any]]:
+    """The arrays of ``out=`` by field name, checked (see ``manipulability_grid``)."""
+    if isinstance(out, ManipulabilityGrid):
+        out = out.buffers()
+    if not isinstance(out, Mapping):
+        raise TypeError(
+            "out must be a mapping of field name to array, or a ManipulabilityGrid, "
+            f"got {type(out).__name__}"
+        )
+    arrays: dict[str, NDArray[Any]] = {}
+    for name, a in out.items():
+        if not isinstance(name, str) or name not in FIELDS:
+            raise ValueError(f"out: unknown field {name!r}; expected some of {', '.join(FIELDS)}")
+        if not isinstance(a, np.ndarray):
+            raise TypeError(f"out[{name!r}] must be a NumPy array, got {type(a).__name__}")
+        dtype = np.dtype(np.bool_ if name in ("reachable", "singular") else np.float64)
+        if a.dtype != dtype:
+            raise ValueError(f"out[{name!r}] has dtype {a.dtype}, expected {dtype}")
+        if not a.flags.writeable:
+            raise ValueError(f"out[{name!r}] is read-only")
+        arrays[name] = a
+    names = list(arrays)
+    for i, first in enumerate(names):
+        for second in names[i + 1 :]:
+            if np.may_share_memory(arrays[first], arrays[second]):
+                raise ValueError(f"out[{first!r}] and out[{second!r}] share memory")
+    return arrays
+
+
+def _fields_of_out(
+    fields: Sequence[str] | None, buffers: Mapping[str, NDArray[Any]]
+) -> Sequence[str]:
+    """``fields=`` given ``out=``: out's names, or the same names."""
+    if fields is None:
+        return list(buffers)
+    if isinstance(fields, str) or set(fields) != set(buffers):
+        raise ValueError(
+            "out must hold exactly the fields computed: "
+            f"fields {sorted(fields) if not isinstance(fields, str) else fields!r}, "
+            f"out {sorted(buffers)}"
+        )
+    return fields
 
 
 def _given(a: NDArray[np.float64] | None) -> NDArray[np.float64]:

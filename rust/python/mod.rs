@@ -4,12 +4,14 @@
 //! shared conversions ([`convert`]: arrays in and out),
 //! options ([`options`]: named choices and counts, parsed once) and errors
 //! ([`errors`]: core errors to Python exceptions, in one place) and long
-//! computations ([`progress`]: progress callbacks and Ctrl-C). No
+//! computations ([`progress`]: progress callbacks and Ctrl-C), and the
+//! grid's caller-given output arrays ([`grid_out`]). No
 //! numerics here: validate, convert, release the GIL, call the core.
 
 mod convert;
 mod design;
 mod errors;
+mod grid_out;
 mod module;
 mod options;
 mod oscillator;

@@ -10,6 +10,7 @@ use pyo3::types::PyDict;
 
 use super::convert::{array, fixed, give, rows, shape_str, values, vector, with_tail};
 use super::errors::{ArgShape, Locate};
+use super::grid_out::OutArrays;
 use super::options::{threads, Chunk, FieldNames, MaxIter, Opt, Samples, Threads};
 use super::progress::with_progress;
 use crate::core::batch::buffers::zeroed;
@@ -24,7 +25,9 @@ use crate::core::oscillator::forward::{
     forward_kinematics_batch, ForwardBuffers, Measured, Settings, DEFAULT_MAX_ITER, DEFAULT_TOL,
 };
 use crate::core::oscillator::geometry::{DEFAULT_AXES, NEUTRAL_POSE};
-use crate::core::oscillator::grid::{evaluate_grid, GridAxes, GridL5, GridOptions};
+use crate::core::oscillator::grid::{
+    evaluate_grid, evaluate_grid_into, GridAxes, GridL5, GridOptions,
+};
 use crate::core::oscillator::jacobian::SINGULAR_RCOND;
 use crate::core::oscillator::kinematics::{rotation_of, ZERO_LENGTH};
 use crate::core::oscillator::measures::{ellipsoid_at, Inputs, Part};
@@ -551,7 +554,7 @@ pub(super) fn grid_axes(
     geometry_arrays, z, roll, pitch, yaw, l5=None, constraint=Opt(Constraint::Exact),
     normalize_over=Opt(NormalizeOver::Reachable), inputs=Opt(Inputs::FixedL5), best_l5=None,
     samples=None, fields=None, threads=None, chunk=None, max_bytes=None, progress=None,
-    ranges=None
+    ranges=None, out=None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn manipulability_grid<'py>(
@@ -573,6 +576,7 @@ fn manipulability_grid<'py>(
     max_bytes: Option<u128>,
     progress: Option<Py<PyAny>>,
     ranges: Option<GivenRanges>,
+    out: Option<Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
     let axes = grid_axes(&z, &roll, &pitch, &yaw, l5.as_ref())?;
@@ -589,14 +593,24 @@ fn manipulability_grid<'py>(
         samples: samples.map_or(DEFAULT_SAMPLES, |s| s.0),
         ranges: ranges.map(ranges_of).transpose()?,
     };
-    let result = with_progress(py, progress.as_ref(), |on_slab| {
-        evaluate_grid(&geo, &axes, &opts, on_slab)
-    })?;
-    let grid = result.at(&[ArgShape {
+    let at = [ArgShape {
         name: "grid",
         shape: &shape,
         row: 1,
-    }])?;
+    }];
+    if let Some(out) = out {
+        let mut arrays = OutArrays::new(&out, &shape)?;
+        let buffers = arrays.grid_out()?;
+        let result = with_progress(py, progress.as_ref(), |on_slab| {
+            evaluate_grid_into(&geo, &axes, &opts, buffers, on_slab)
+        })?;
+        let rest = result.at(&at)?;
+        return arrays.into_result(py, rest, &shape);
+    }
+    let result = with_progress(py, progress.as_ref(), |on_slab| {
+        evaluate_grid(&geo, &axes, &opts, on_slab)
+    })?;
+    let grid = result.at(&at)?;
     let d = PyDict::new(py);
     if let Some(v) = grid.lengths {
         d.set_item("lengths", array(py, v, &with_tail(&shape, &[4]))?)?;

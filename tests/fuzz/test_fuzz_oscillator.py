@@ -184,6 +184,50 @@ def test_manipulability_grid(geo, zs, roll, pitch, yw, kwargs):
             assert g.pose(idx).shape == (4,)
 
 
+OUT_SHAPE = (2, 1, 2, 1)
+
+
+@st.composite
+def out_buffer(draw: st.DrawFn, name: str) -> object:
+    """For field ``name`` of an ``OUT_SHAPE`` grid: mostly the right array
+    (of its dtype, in any layout), sometimes anything hostile."""
+    tail = (4,) if name == "lengths" else (3,) if name.endswith("singular_values") else ()
+    dtype = np.bool_ if name in ("reachable", "singular") else np.float64
+    good = np.zeros(OUT_SHAPE + tail, dtype=dtype)
+    return draw(weighted((3, st.just(good)), (1, hostile(None)), (1, st.just(good[..., :1]))))
+
+
+@st.composite
+def out_mappings(draw: st.DrawFn) -> object:
+    names = draw(
+        st.lists(
+            weighted((6, st.sampled_from(casing.FIELDS)), (1, st.text(max_size=8))),
+            max_size=4,
+            unique=True,
+        )
+    )
+    out = {name: draw(out_buffer(name)) for name in names}
+    if out and draw(st.booleans()):
+        first = next(iter(out))
+        out[f"{first}x" if len(out) == 1 else list(out)[-1]] = out[first]  # a shared buffer
+    return draw(weighted((6, st.just(out)), (1, python_values)))
+
+
+@settings(max_examples=examples(200))
+@given(out_mappings(), weighted((3, st.none()), (1, field_lists)))
+def test_manipulability_grid_out(out, fields):
+    def run():
+        return casing.manipulability_grid(
+            GEO, z=[0.7, 0.8], roll=0.0, pitch=[0.0, 0.1], yaw=0.0, fields=fields, out=out
+        )
+
+    g = exercise("manipulability_grid(out=)", run)
+    if g is not None and out is not None:
+        assert isinstance(out, dict)
+        for name, a in g.buffers().items():
+            assert a is out[name], name
+
+
 @settings(max_examples=examples(200))
 @given(field_lists, normalize_over)
 def test_grid_bytes_per_pose(fields, over):

@@ -7,16 +7,18 @@
 use std::ops::ControlFlow;
 
 use super::batched::no_l5;
-use super::fields::{Fields, Grid, NormalizeOver, PartFields};
+use super::fields::{Fields, Grid, NormalizeOver, PartFields, PartGrid};
 use super::geometry::{check_length, Geometry, ACTUATORS};
+use super::grid_out::{temporary_bytes_per_pose, GridOut, PartOut};
 use super::jacobian::Constraint;
 use super::measures::Inputs;
-use super::normalize::{finish_part, PartRanges};
+use super::normalize::{finish_part, NormOut, PartRanges};
 use super::pose::Trig;
 use super::redundancy::{best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES};
 use super::sweep::{sweep_inputs, MeasureBuffers, PartBuffers, PoseSource, WithL5};
 use crate::core::batch::buffers::zeroed_if;
 use crate::core::batch::pool::with_threads;
+use crate::core::batch::range::Range;
 use crate::core::error::{Error, Result};
 
 /// Poses per slab: between slabs the caller's callback reports progress and
@@ -252,22 +254,17 @@ impl GridOptions {
     }
 }
 
-fn opt_slice<T>(v: &mut Option<Vec<T>>, range: std::ops::Range<usize>) -> Option<&mut [T]> {
-    v.as_mut().map(|b| &mut b[range])
+/// Rows `range` of an optional buffer.
+fn rows_of<'s, T>(
+    v: &'s mut Option<&mut [T]>,
+    range: std::ops::Range<usize>,
+) -> Option<&'s mut [T]> {
+    v.as_deref_mut().map(|b| &mut b[range])
 }
 
-/// Evaluates the grid. `on_slab(done, total)` is called on the calling
-/// thread after each slab of at most [`SLAB`] poses (so a binding can check
-/// for Ctrl-C there); returning `Break` cancels with [`Error::Cancelled`].
-/// Each slab runs on a pool of `opts.threads` workers.
-pub fn evaluate_grid(
-    geo: &Geometry,
-    axes: &GridAxes,
-    opts: &GridOptions,
-    on_slab: &mut dyn FnMut(usize, usize) -> ControlFlow<()>,
-) -> Result<Grid> {
-    let n = axes.len();
-    let f = opts.fields;
+/// Checks what a grid is asked for against its geometry and axes; returns
+/// the measures' inputs.
+fn check_request(geo: &Geometry, axes: &GridAxes, opts: &GridOptions) -> Result<Inputs> {
     if geo.l5().is_none() && *axes.l5() != GridL5::Mid {
         return Err(no_l5());
     }
@@ -278,56 +275,217 @@ pub fn evaluate_grid(
             message: "'best' evaluates each pose at its own l5: give no other l5".into(),
         });
     }
-    let bytes_per_pose = opts.bytes_per_pose() as u128;
-    let needed = bytes_per_pose * n as u128;
-    if let Some(limit) = opts.max_bytes {
-        if needed > limit {
-            return Err(Error::TooLarge {
-                poses: n as u128,
-                bytes_per_pose,
-                needed,
-                limit,
-            });
-        }
+    Ok(inputs)
+}
+
+/// [`Error::TooLarge`] when `bytes_per_pose` for every pose exceeds the
+/// options' limit.
+fn check_bytes(opts: &GridOptions, poses: usize, bytes_per_pose: usize) -> Result<()> {
+    let bytes_per_pose = bytes_per_pose as u128;
+    let needed = bytes_per_pose * poses as u128;
+    match opts.max_bytes {
+        Some(limit) if needed > limit => Err(Error::TooLarge {
+            poses: poses as u128,
+            bytes_per_pose,
+            needed,
+            limit,
+        }),
+        _ => Ok(()),
     }
-    let reach_needed = f.needs_reachable(opts.normalize_over);
-    let (mut lengths, mut reachable, mut singular, mut part_bufs, mut best) =
+}
+
+/// A part's buffers as `(singular_values, volume, isotropy)` for the sweep
+/// and the normalised fields' for [`finish_part`].
+type SplitPart<'a> = (
+    Option<&'a mut [f64]>,
+    Option<&'a mut [f64]>,
+    Option<&'a mut [f64]>,
+    NormOut<'a>,
+);
+
+fn split_part(p: PartOut<'_>) -> SplitPart<'_> {
+    let norm = NormOut {
+        volume_norm: p.volume_norm,
+        isotropy_norm: p.isotropy_norm,
+        index: p.index,
+    };
+    (p.singular_values, p.volume, p.isotropy, norm)
+}
+
+/// What [`evaluate_grid_into`] returns besides the fields it wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridRest {
+    /// `(volume_range, isotropy_range)` of trans and of rot.
+    pub ranges: [(Range, Range); 2],
+    /// Each pose's best l5 (m), with [`GridOptions::best_l5`].
+    pub best_l5: Option<Vec<f64>>,
+}
+
+/// Evaluates the grid into freshly allocated buffers (zeroed by the pool's
+/// workers, so that the first-touch page faults are taken in parallel).
+/// See [`evaluate_grid_into`].
+pub fn evaluate_grid(
+    geo: &Geometry,
+    axes: &GridAxes,
+    opts: &GridOptions,
+    on_slab: &mut dyn FnMut(usize, usize) -> ControlFlow<()>,
+) -> Result<Grid> {
+    let n = axes.len();
+    let f = opts.fields;
+    check_request(geo, axes, opts)?;
+    check_bytes(opts, n, opts.bytes_per_pose())?;
+    type Part = [Option<Vec<f64>>; 6];
+    let (mut lengths, mut reachable, mut singular, mut parts) =
         with_threads(opts.threads, || -> Result<_> {
-            let part = |p: PartFields| -> Result<_> {
-                Ok((
+            let part = |p: PartFields| -> Result<Part> {
+                Ok([
                     zeroed_if(p.singular_values, "the grid's singular values", 3 * n)?,
-                    zeroed_if(p.needs_volume(), "the grid's volumes", n)?,
-                    zeroed_if(p.needs_isotropy(), "the grid's isotropies", n)?,
-                ))
+                    zeroed_if(p.volume, "the grid's volumes", n)?,
+                    zeroed_if(p.isotropy, "the grid's isotropies", n)?,
+                    zeroed_if(p.volume_norm, "the grid's volume_norm", n)?,
+                    zeroed_if(p.isotropy_norm, "the grid's isotropy_norm", n)?,
+                    zeroed_if(p.index, "the grid's index", n)?,
+                ])
             };
             Ok((
                 zeroed_if(f.lengths, "the grid's lengths", ACTUATORS * n)?,
-                zeroed_if(reach_needed, "the grid's reachable flags", n)?,
+                zeroed_if(f.reachable, "the grid's reachable flags", n)?,
                 zeroed_if(f.singular, "the grid's singular flags", n)?,
                 [part(f.trans)?, part(f.rot)?],
-                zeroed_if(opts.best_l5.is_some(), "the grid's best l5", n)?,
             ))
         })??;
+    fn part_out(p: &mut [Option<Vec<f64>>; 6]) -> PartOut<'_> {
+        let [sv, v, i, vn, isn, x] = p.each_mut().map(Option::as_deref_mut);
+        PartOut {
+            singular_values: sv,
+            volume: v,
+            isotropy: i,
+            volume_norm: vn,
+            isotropy_norm: isn,
+            index: x,
+        }
+    }
+    let [pt, pr] = &mut parts;
+    let out = GridOut {
+        lengths: lengths.as_deref_mut(),
+        reachable: reachable.as_deref_mut(),
+        singular: singular.as_deref_mut(),
+        trans: part_out(pt),
+        rot: part_out(pr),
+    };
+    let rest = evaluate_grid_into(geo, axes, opts, out, on_slab)?;
+    let part_grid = |p: Part, (volume_range, isotropy_range): (Range, Range)| {
+        let [singular_values, volume, isotropy, volume_norm, isotropy_norm, index] = p;
+        PartGrid {
+            singular_values,
+            volume,
+            isotropy,
+            volume_norm,
+            isotropy_norm,
+            index,
+            volume_range,
+            isotropy_range,
+        }
+    };
+    let [pt, pr] = parts;
+    Ok(Grid {
+        shape: axes.shape(),
+        lengths,
+        reachable,
+        singular,
+        trans: part_grid(pt, rest.ranges[0]),
+        rot: part_grid(pr, rest.ranges[1]),
+        best_l5: rest.best_l5,
+    })
+}
+
+/// Evaluates the grid into `out`, one buffer of `axes.len()` rows per field
+/// of `opts.fields` (and none for the others); every value of every buffer
+/// is written, so their previous contents do not matter. Only what the
+/// normalisation needs but `out` does not hold is allocated
+/// ([`temporary_bytes_per_pose`], checked against `opts.max_bytes`).
+/// `on_slab(done, total)` is called on the calling thread after each slab of
+/// at most [`SLAB`] poses (so a binding can check for Ctrl-C there);
+/// returning `Break` cancels with [`Error::Cancelled`], leaving `out` partly
+/// written. Each slab runs on a pool of `opts.threads` workers.
+pub fn evaluate_grid_into(
+    geo: &Geometry,
+    axes: &GridAxes,
+    opts: &GridOptions,
+    out: GridOut<'_>,
+    on_slab: &mut dyn FnMut(usize, usize) -> ControlFlow<()>,
+) -> Result<GridRest> {
+    let n = axes.len();
+    let f = opts.fields;
+    let inputs = check_request(geo, axes, opts)?;
+    out.check(f, n)?;
+    let over = opts.normalize_over;
+    check_bytes(
+        opts,
+        n,
+        temporary_bytes_per_pose(f, over, opts.best_l5.is_some()),
+    )?;
+    let GridOut {
+        mut lengths,
+        reachable,
+        mut singular,
+        trans,
+        rot,
+    } = out;
+    // The temporaries: flags, volumes and isotropies the normalisation needs
+    // that the caller did not ask for, and the best l5.
+    let reach_needed = f.needs_reachable(over);
+    let temp = |p: PartFields, o: &PartOut<'_>| -> Result<_> {
+        Ok((
+            zeroed_if(
+                p.needs_volume() && o.volume.is_none(),
+                "the grid's volumes",
+                n,
+            )?,
+            zeroed_if(
+                p.needs_isotropy() && o.isotropy.is_none(),
+                "the grid's isotropies",
+                n,
+            )?,
+        ))
+    };
+    let (mut reach_tmp, mut tmp, mut best) = with_threads(opts.threads, || -> Result<_> {
+        Ok((
+            zeroed_if(
+                reach_needed && reachable.is_none(),
+                "the grid's reachable flags",
+                n,
+            )?,
+            [temp(f.trans, &trans)?, temp(f.rot, &rot)?],
+            zeroed_if(opts.best_l5.is_some(), "the grid's best l5", n)?,
+        ))
+    })??;
+    let mut reachable = reachable.or(reach_tmp.as_deref_mut());
+    let [(tv, ti), (rv, ri)] = &mut tmp;
+    let (mut t_sv, t_v, t_i, tn) = split_part(trans);
+    let (mut t_v, mut t_i) = (t_v.or(tv.as_deref_mut()), t_i.or(ti.as_deref_mut()));
+    let (mut r_sv, r_v, r_i, rn) = split_part(rot);
+    let (mut r_v, mut r_i) = (r_v.or(rv.as_deref_mut()), r_i.or(ri.as_deref_mut()));
     let chunk = opts.chunk.max(1);
     let slab = SLAB.div_ceil(chunk) * chunk;
     let mut first = 0;
     while first < n {
         let m = slab.min(n - first);
         let r = first..first + m;
-        let [(ts, tv, ti), (rs, rv, ri)] = &mut part_bufs;
+        let r3 = 3 * first..3 * (first + m);
         let out = MeasureBuffers {
-            lengths: opt_slice(&mut lengths, ACTUATORS * first..ACTUATORS * (first + m)),
-            reachable: opt_slice(&mut reachable, r.clone()),
-            singular: opt_slice(&mut singular, r.clone()),
+            lengths: rows_of(&mut lengths, ACTUATORS * first..ACTUATORS * (first + m)),
+            reachable: rows_of(&mut reachable, r.clone()),
+            singular: rows_of(&mut singular, r.clone()),
             trans: PartBuffers {
-                singular_values: opt_slice(ts, 3 * first..3 * (first + m)),
-                volume: opt_slice(tv, r.clone()),
-                isotropy: opt_slice(ti, r.clone()),
+                singular_values: rows_of(&mut t_sv, r3.clone()),
+                volume: rows_of(&mut t_v, r.clone()),
+                isotropy: rows_of(&mut t_i, r.clone()),
             },
             rot: PartBuffers {
-                singular_values: opt_slice(rs, 3 * first..3 * (first + m)),
-                volume: opt_slice(rv, r.clone()),
-                isotropy: opt_slice(ri, r),
+                singular_values: rows_of(&mut r_sv, r3),
+                volume: rows_of(&mut r_v, r.clone()),
+                isotropy: rows_of(&mut r_i, r),
             },
         };
         with_threads(opts.threads, || -> Result<()> {
@@ -371,25 +529,19 @@ pub fn evaluate_grid(
             return Err(Error::Cancelled);
         }
     }
-    let include = match opts.normalize_over {
+    let include = match over {
         NormalizeOver::Reachable => reachable.as_deref(),
         NormalizeOver::All => None,
     };
-    let [(ts, tv, ti), (rs, rv, ri)] = part_bufs;
     let [fixed_t, fixed_r] = opts.ranges.map_or([None, None], |r| r.map(Some));
-    let (trans, rot) = with_threads(opts.threads, || {
-        Ok::<_, Error>((
-            finish_part(f.trans, ts, tv, ti, include, fixed_t)?,
-            finish_part(f.rot, rs, rv, ri, include, fixed_r)?,
-        ))
+    let ranges = with_threads(opts.threads, || {
+        Ok::<_, Error>([
+            finish_part(t_v.as_deref(), t_i.as_deref(), tn, include, fixed_t)?,
+            finish_part(r_v.as_deref(), r_i.as_deref(), rn, include, fixed_r)?,
+        ])
     })??;
-    Ok(Grid {
-        shape: axes.shape(),
-        lengths,
-        reachable: if f.reachable { reachable } else { None },
-        singular,
-        trans,
-        rot,
+    Ok(GridRest {
+        ranges,
         best_l5: best,
     })
 }

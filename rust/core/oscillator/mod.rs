@@ -12,8 +12,8 @@
 //! - [`sweep`]: the measures over a list of poses or a grid, in SIMD lanes;
 //! - [`redundancy`]: the best l5 of each pose, in SIMD lanes;
 //! - [`forward`]: forward kinematics by damped Newton, in SIMD lanes;
-//! - [`fields`], [`grid`], [`normalize`]: the manipulability grid, its
-//!   fields and its normalised index;
+//! - [`fields`], [`grid`], [`grid_out`], [`normalize`]: the manipulability
+//!   grid, its fields, caller-given output buffers and its normalised index;
 //! - [`design`]: design families and batches of designs over a grid.
 //!
 //! Uses [`crate::core::numerics`] and [`crate::core::batch`]; knows no
@@ -25,6 +25,7 @@ pub mod fields;
 pub mod forward;
 pub mod geometry;
 pub mod grid;
+pub mod grid_out;
 pub mod jacobian;
 pub mod kinematics;
 pub mod measures;

@@ -3,9 +3,8 @@
 //! max over the finite values of the normalisation set, or fixed ranges
 //! given by the caller (to compare grids: values outside `[0, 1]` are kept).
 
-use super::fields::{PartFields, PartGrid};
-use crate::core::batch::buffers::zeroed_if;
-use crate::core::batch::range::{finite_range, finite_ranges, normalised};
+use crate::core::batch::buffers::check_len;
+use crate::core::batch::range::{finite_range, finite_ranges, normalised, Range};
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
 use crate::core::error::{Error, Result};
 
@@ -36,44 +35,44 @@ impl PartRanges {
     }
 }
 
-/// Min and max and the normalised fields of one part. `include` is the
-/// normalisation set (`None`: every pose); `fixed` replaces the set's own
-/// min and max; the buffers are moved through.
+/// The normalised fields of one part: `Π` into `volume_norm`, `Ω` into
+/// `isotropy_norm`, `M = Π·Ω` into `index` (each where given, `n` rows like
+/// `volume` and `isotropy`). `include` is the normalisation set (`None`:
+/// every pose); `fixed` replaces the set's own min and max. Returns the
+/// `(volume, isotropy)` ranges used.
 pub fn finish_part(
-    f: PartFields,
-    singular_values: Option<Vec<f64>>,
-    volume: Option<Vec<f64>>,
-    isotropy: Option<Vec<f64>>,
+    volume: Option<&[f64]>,
+    isotropy: Option<&[f64]>,
+    norm: NormOut<'_>,
     include: Option<&[bool]>,
     fixed: Option<PartRanges>,
-) -> Result<PartGrid> {
-    let (volume_range, isotropy_range) = match (fixed, &volume, &isotropy) {
+) -> Result<(Range, Range)> {
+    let (volume_range, isotropy_range) = match (fixed, volume, isotropy) {
         (Some(r), _, _) => (Some(r.volume), Some(r.isotropy)),
         (None, Some(v), Some(s)) => finite_ranges(v, s, include),
         (None, Some(v), None) => (finite_range(v, include), None),
         (None, None, Some(s)) => (None, finite_range(s, include)),
         (None, None, None) => (None, None),
     };
-    let n = volume.as_ref().or(isotropy.as_ref()).map_or(0, Vec::len);
-    let mut volume_norm = zeroed_if(f.volume_norm, "the grid's volume_norm", n)?;
-    let mut isotropy_norm = zeroed_if(f.isotropy_norm, "the grid's isotropy_norm", n)?;
-    let mut index = zeroed_if(f.index, "the grid's index", n)?;
+    let n = volume.or(isotropy).map_or(0, <[f64]>::len);
+    let NormOut {
+        volume_norm,
+        isotropy_norm,
+        index,
+    } = norm;
+    let any = volume_norm.is_some() || isotropy_norm.is_some() || index.is_some();
     let out = NormRows {
-        volume_norm: volume_norm.as_deref_mut(),
-        isotropy_norm: isotropy_norm.as_deref_mut(),
-        index: index.as_deref_mut(),
+        volume_norm,
+        isotropy_norm,
+        index,
         rows: n,
     };
     let kernel = |first: usize, mut o: NormRows<'_>| -> Result<()> {
         for k in 0..o.rows {
             let i = first + k;
             let inc = include.is_none_or(|m| m[i]);
-            let pi = volume
-                .as_ref()
-                .map_or(f64::NAN, |v| normalised(v[i], inc, volume_range));
-            let omega = isotropy
-                .as_ref()
-                .map_or(f64::NAN, |s| normalised(s[i], inc, isotropy_range));
+            let pi = volume.map_or(f64::NAN, |v| normalised(v[i], inc, volume_range));
+            let omega = isotropy.map_or(f64::NAN, |s| normalised(s[i], inc, isotropy_range));
             if let Some(b) = o.volume_norm.as_deref_mut() {
                 b[k] = pi;
             }
@@ -86,20 +85,23 @@ pub fn finish_part(
         }
         Ok(())
     };
-    if f.normalised() {
+    if any {
+        out.check()?;
         // The kernel cannot fail; `for_each_chunk` is shared with the sweeps.
         let _ = for_each_chunk(out, 1 << 16, &kernel);
     }
-    Ok(PartGrid {
-        singular_values,
-        volume: if f.volume { volume } else { None },
-        isotropy: if f.isotropy { isotropy } else { None },
-        volume_norm,
-        isotropy_norm,
-        index,
-        volume_range,
-        isotropy_range,
-    })
+    Ok((volume_range, isotropy_range))
+}
+
+/// Where the normalised fields of one part go (each `None` if not wanted).
+#[derive(Debug, Default)]
+pub struct NormOut<'a> {
+    /// `Π`, `N` values.
+    pub volume_norm: Option<&'a mut [f64]>,
+    /// `Ω`, `N` values.
+    pub isotropy_norm: Option<&'a mut [f64]>,
+    /// `M = Π·Ω`, `N` values.
+    pub index: Option<&'a mut [f64]>,
 }
 
 /// The normalised outputs of one part, cut into row chunks.
@@ -108,6 +110,22 @@ struct NormRows<'a> {
     isotropy_norm: Option<&'a mut [f64]>,
     index: Option<&'a mut [f64]>,
     rows: usize,
+}
+
+impl NormRows<'_> {
+    /// Every buffer holds `rows` values.
+    fn check(&self) -> Result<()> {
+        for (name, b) in [
+            ("volume_norm", &self.volume_norm),
+            ("isotropy_norm", &self.isotropy_norm),
+            ("index", &self.index),
+        ] {
+            if let Some(b) = b {
+                check_len(name, b, self.rows, 1)?;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Rows for NormRows<'_> {
@@ -144,28 +162,40 @@ mod tests {
         let v = vec![4.0, 1.0, 2.0, f64::NAN, 9.0];
         let s = vec![0.5, 0.25, 1.0, 0.75, 0.1];
         let inc = [true, true, true, true, false];
-        let p = finish_part(
-            PartFields::ALL,
-            None,
-            Some(v.clone()),
-            Some(s.clone()),
+        let (mut vn, mut sn, mut idx) = ([0.0; 5], [0.0; 5], [0.0; 5]);
+        let (vr, sr) = finish_part(
+            Some(&v),
+            Some(&s),
+            NormOut {
+                volume_norm: Some(&mut vn),
+                isotropy_norm: Some(&mut sn),
+                index: Some(&mut idx),
+            },
             Some(&inc),
             None,
         )
         .unwrap();
-        assert_eq!(p.volume_range, Some((1.0, 4.0)));
-        assert_eq!(p.isotropy_range, Some((0.25, 1.0)));
-        let vn = p.volume_norm.unwrap();
-        let idx = p.index.unwrap();
+        assert_eq!(vr, Some((1.0, 4.0)));
+        assert_eq!(sr, Some((0.25, 1.0)));
         assert_eq!(vn[0], 1.0);
+        assert_eq!(sn[1], 0.0);
         assert!(vn[3].is_nan() && vn[4].is_nan() && idx[4].is_nan());
         assert_eq!(idx[2], (1.0 / 3.0) * 1.0);
         // Fixed ranges: the same formula on the given scale, unclipped.
         let r = PartRanges::new("trans", (2.0, 3.0), (0.5, 1.0)).unwrap();
-        let p = finish_part(PartFields::ALL, None, Some(v), Some(s), Some(&inc), Some(r)).unwrap();
-        assert_eq!(p.volume_range, Some((2.0, 3.0)));
-        let vn = p.volume_norm.unwrap();
+        let out = NormOut {
+            volume_norm: Some(&mut vn),
+            ..Default::default()
+        };
+        let (vr, _) = finish_part(Some(&v), Some(&s), out, Some(&inc), Some(r)).unwrap();
+        assert_eq!(vr, Some((2.0, 3.0)));
         assert_eq!((vn[0], vn[1]), (2.0, -1.0));
+        // A buffer of the wrong length is an error, not a panic.
+        let out = NormOut {
+            index: Some(&mut idx[..4]),
+            ..Default::default()
+        };
+        assert!(finish_part(Some(&v), Some(&s), out, None, None).is_err());
         assert!(PartRanges::new("rot", (1.0, 0.0), (0.0, 1.0))
             .unwrap_err()
             .to_string()

@@ -1,0 +1,169 @@
+//! The grid's `out=`: caller-given NumPy arrays, one per requested field,
+//! checked (name, dtype, shape, C order, writeable, no overlap) and borrowed
+//! for writing while the GIL is released, then handed back in the result.
+
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use super::convert::shape_str;
+use crate::core::oscillator::fields::{PART_FIELD_NAMES, PART_NAMES, POSE_FIELD_NAMES};
+use crate::core::oscillator::grid::GridRest;
+use crate::core::oscillator::grid_out::{GridOut, PartOut};
+
+/// One borrowed buffer: float64, or bool for the flags.
+enum Buffer<'py> {
+    F64(PyReadwriteArrayDyn<'py, f64>),
+    Bool(PyReadwriteArrayDyn<'py, bool>),
+}
+
+/// The arrays of `out=`, by field name, borrowed for writing.
+pub struct OutArrays<'py> {
+    arrays: Vec<(String, Bound<'py, PyAny>, Buffer<'py>)>,
+}
+
+/// The trailing dimensions of a field (`lengths` 4, `singular_values` 3).
+fn tail(name: &str) -> Option<usize> {
+    match name {
+        "lengths" => Some(4),
+        _ if name.ends_with(".singular_values") => Some(3),
+        _ => None,
+    }
+}
+
+fn is_field(name: &str) -> bool {
+    POSE_FIELD_NAMES.contains(&name)
+        || name.split_once('.').is_some_and(|(part, field)| {
+            PART_NAMES.contains(&part) && PART_FIELD_NAMES.contains(&field)
+        })
+}
+
+fn borrow<'py, T: numpy::Element>(
+    name: &str,
+    value: &Bound<'py, PyAny>,
+    dtype: &str,
+) -> PyResult<PyReadwriteArrayDyn<'py, T>> {
+    let a = value.cast::<PyArrayDyn<T>>().map_err(|_| {
+        PyValueError::new_err(format!(
+            "out['{name}'] must be a NumPy array of dtype {dtype}"
+        ))
+    })?;
+    a.try_readwrite().map_err(|e| {
+        PyValueError::new_err(format!(
+            "out['{name}'] cannot be written: {e} (it must be writeable and share no memory \
+             with another buffer or input)"
+        ))
+    })
+}
+
+impl<'py> OutArrays<'py> {
+    /// Borrows every array of `out` for a grid of `shape`.
+    pub fn new(out: &Bound<'py, PyDict>, shape: &[usize]) -> PyResult<Self> {
+        let mut arrays = Vec::with_capacity(out.len());
+        for (key, value) in out.iter() {
+            let name: String = key
+                .extract()
+                .map_err(|_| PyTypeError::new_err("out's keys must be field names (str)"))?;
+            if !is_field(&name) {
+                return Err(PyValueError::new_err(format!(
+                    "out: unknown field '{name}'"
+                )));
+            }
+            let flag = name == "reachable" || name == "singular";
+            let buffer = if flag {
+                Buffer::Bool(borrow(&name, &value, "bool")?)
+            } else {
+                Buffer::F64(borrow(&name, &value, "float64")?)
+            };
+            let (got, c_order) = match &buffer {
+                Buffer::F64(a) => (a.shape().to_vec(), a.is_c_contiguous()),
+                Buffer::Bool(a) => (a.shape().to_vec(), a.is_c_contiguous()),
+            };
+            let mut expected = shape.to_vec();
+            expected.extend(tail(&name));
+            if got != expected {
+                return Err(PyValueError::new_err(format!(
+                    "out['{name}'] has shape {}, expected {}",
+                    shape_str(&got),
+                    shape_str(&expected)
+                )));
+            }
+            if !c_order {
+                return Err(PyValueError::new_err(format!(
+                    "out['{name}'] must be C-contiguous"
+                )));
+            }
+            arrays.push((name, value, buffer));
+        }
+        Ok(Self { arrays })
+    }
+
+    /// The core's view of the buffers.
+    pub fn grid_out(&mut self) -> PyResult<GridOut<'_>> {
+        let mut out = GridOut::default();
+        for (name, _, buffer) in &mut self.arrays {
+            let not_contiguous =
+                |_| PyValueError::new_err(format!("out['{name}'] must be C-contiguous"));
+            match buffer {
+                Buffer::Bool(a) => {
+                    let s = Some(a.as_slice_mut().map_err(not_contiguous)?);
+                    match name.as_str() {
+                        "reachable" => out.reachable = s,
+                        _ => out.singular = s,
+                    }
+                }
+                Buffer::F64(a) => {
+                    let s = Some(a.as_slice_mut().map_err(not_contiguous)?);
+                    match name.split_once('.') {
+                        None => out.lengths = s,
+                        Some((p, field)) => {
+                            let part: &mut PartOut<'_> = if p == "trans" {
+                                &mut out.trans
+                            } else {
+                                &mut out.rot
+                            };
+                            let slot = match field {
+                                "singular_values" => &mut part.singular_values,
+                                "volume" => &mut part.volume,
+                                "isotropy" => &mut part.isotropy,
+                                "volume_norm" => &mut part.volume_norm,
+                                "isotropy_norm" => &mut part.isotropy_norm,
+                                _ => &mut part.index,
+                            };
+                            *slot = s;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The result dict of the grid: the caller's arrays under their names
+    /// (the parts' in `trans` and `rot` with their ranges), and `best_l5`.
+    pub fn into_result(
+        self,
+        py: Python<'py>,
+        rest: GridRest,
+        shape: &[usize],
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let parts = [PyDict::new(py), PyDict::new(py)];
+        for (name, value, _) in self.arrays {
+            match name.split_once('.') {
+                None => d.set_item(name, value)?,
+                Some((p, field)) => parts[usize::from(p == "rot")].set_item(field, value)?,
+            }
+        }
+        for ((part, dict), (volume, isotropy)) in PART_NAMES.iter().zip(parts).zip(rest.ranges) {
+            dict.set_item("volume_range", volume)?;
+            dict.set_item("isotropy_range", isotropy)?;
+            d.set_item(part, dict)?;
+        }
+        if let Some(v) = rest.best_l5 {
+            d.set_item("best_l5", super::convert::array(py, v, shape)?)?;
+        }
+        Ok(d)
+    }
+}
