@@ -35,6 +35,7 @@ from casing.kinematics import (
     rotation,
 )
 from casing.manipulability import (
+    MEASURE_FIELDS,
     Ellipsoid,
     Inputs,
     Manipulability,
@@ -48,6 +49,7 @@ from casing.redundancy import BestL5, Objective, best_l5
 __all__ = [
     "FIELDS",
     "L5",
+    "MEASURE_FIELDS",
     "REDUCTIONS",
     "DesignSweep",
     "Family",

@@ -167,6 +167,7 @@ def manipulability(
     constraint: _Constraint = ...,
     inputs: _Inputs = ...,
     threads: int | None = None,
+    out: dict[str, NDArray[Any]] | None = None,
 ) -> dict[str, Any]: ...
 def ellipsoid(
     geometry_arrays: _GeometryArrays,

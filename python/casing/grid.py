@@ -66,6 +66,7 @@ from casing import _casing
 from casing._arrays import as_real, short_repr
 from casing._display import ShortRepr
 from casing._memory import available_memory
+from casing._out import out_arrays
 from casing.geometry import Geometry, check_geometry, geometry_name
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs, condition, yoshikawa
@@ -728,7 +729,7 @@ def manipulability_grid(
     limit = _byte_limit(max_bytes)
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")
-    buffers = None if out is None else _out_arrays(out)
+    buffers = None if out is None else out_arrays(out, FIELDS, ManipulabilityGrid)
     if buffers is not None:
         fields = _fields_of_out(fields, buffers)
     d = _casing.manipulability_grid(
@@ -766,35 +767,6 @@ def manipulability_grid(
         objective=objective if best else None,
         geometry=geo,
     )
-
-
-def _out_arrays(out: object) -> dict[str, NDArray[Any]]:
-    """The arrays of ``out=`` by field name, checked (see ``manipulability_grid``)."""
-    if isinstance(out, ManipulabilityGrid):
-        out = out.buffers()
-    if not isinstance(out, Mapping):
-        raise TypeError(
-            "out must be a mapping of field name to array, or a ManipulabilityGrid, "
-            f"got {type(out).__name__}"
-        )
-    arrays: dict[str, NDArray[Any]] = {}
-    for name, a in out.items():
-        if not isinstance(name, str) or name not in FIELDS:
-            raise ValueError(f"out: unknown field {name!r}; expected some of {', '.join(FIELDS)}")
-        if not isinstance(a, np.ndarray):
-            raise TypeError(f"out[{name!r}] must be a NumPy array, got {type(a).__name__}")
-        dtype = np.dtype(np.bool_ if name in ("reachable", "singular") else np.float64)
-        if a.dtype != dtype:
-            raise ValueError(f"out[{name!r}] has dtype {a.dtype}, expected {dtype}")
-        if not a.flags.writeable:
-            raise ValueError(f"out[{name!r}] is read-only")
-        arrays[name] = a
-    names = list(arrays)
-    for i, first in enumerate(names):
-        for second in names[i + 1 :]:
-            if np.may_share_memory(arrays[first], arrays[second]):
-                raise ValueError(f"out[{first!r}] and out[{second!r}] share memory")
-    return arrays
 
 
 def _fields_of_out(

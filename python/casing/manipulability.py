@@ -21,6 +21,7 @@ Nam, Lee and Park, "Manipulability Analysis of the Casing Oscillator".
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -30,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import broadcast_rows, short_repr
 from casing._display import ShortRepr
+from casing._out import out_arrays
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint, poses_and_l5
 
@@ -118,6 +120,29 @@ class Manipulability(ShortRepr):
     reachable: NDArray[np.bool_]
     singular: NDArray[np.bool_]
 
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The arrays by field name (``MEASURE_FIELDS``), as
+        ``manipulability(out=...)`` takes them: the arrays themselves."""
+        found: dict[str, NDArray[Any]] = {
+            "lengths": self.lengths,
+            "reachable": self.reachable,
+            "singular": self.singular,
+        }
+        for name in ("trans", "rot"):
+            part: PartMeasures = getattr(self, name)
+            for f in ("singular_values", "volume", "isotropy"):
+                found[f"{name}.{f}"] = getattr(part, f)
+        return found
+
+
+#: The fields of ``manipulability``, by the names ``out=`` uses.
+MEASURE_FIELDS: tuple[str, ...] = (
+    "lengths",
+    "reachable",
+    "singular",
+    *(f"{p}.{f}" for p in ("trans", "rot") for f in ("singular_values", "volume", "isotropy")),
+)
+
 
 def manipulability(
     geometry: Geometry,
@@ -127,6 +152,7 @@ def manipulability(
     l5: ArrayLike | None = None,
     inputs: Inputs = "fixed-l5",
     threads: int | None = None,
+    out: Mapping[str, NDArray[Any]] | Manipulability | None = None,
 ) -> Manipulability:
     """Manipulability measures at every pose (docs/model.md).
 
@@ -147,6 +173,14 @@ def manipulability(
         rate weighted by its maximum rate ``w5`` (needs an l5).
     threads : int, optional
         Worker threads (default: all cores).
+    out : mapping of field name to ndarray, or Manipulability, optional
+        Arrays to write into, as NumPy's ``out=``: one for each of
+        ``MEASURE_FIELDS``, of the (broadcast) leading shape of ``poses``
+        (``+ (4,)`` for lengths, ``+ (3,)`` for singular values), float64
+        (bool for ``reachable`` and ``singular``), C-contiguous, writeable
+        and sharing no memory with another; or a previous result of that
+        shape. Every value is overwritten and the result holds these
+        arrays; on an error they are left partly written.
 
     Returns
     -------
@@ -154,10 +188,22 @@ def manipulability(
         Arrays with the (broadcast) leading shape of ``poses``; bitwise equal
         to the corresponding entries of ``manipulability_grid`` on the same
         poses.
+
+    Raises
+    ------
+    ValueError
+        Bad poses or l5, or an ``out`` array missing, of the wrong shape or
+        dtype, not C-contiguous, read-only or sharing memory with another.
+    TypeError
+        ``out`` is not a mapping of arrays.
     """
     geo = check_geometry(geometry)
+    buffers = None if out is None else out_arrays(out, MEASURE_FIELDS, Manipulability)
+    if buffers is not None and len(buffers) != len(MEASURE_FIELDS):
+        missing = [f for f in MEASURE_FIELDS if f not in buffers]
+        raise ValueError(f"out must hold every field of the measures; missing {missing}")
     p, at = poses_and_l5(poses, l5)
-    d = _casing.manipulability(geo.native(), p, at, constraint, inputs, threads)
+    d = _casing.manipulability(geo.native(), p, at, constraint, inputs, threads, buffers)
     return Manipulability(
         trans=PartMeasures(**d["trans"]),
         rot=PartMeasures(**d["rot"]),

@@ -140,14 +140,12 @@ impl<'py> OutArrays<'py> {
         Ok(out)
     }
 
-    /// The result dict of the grid: the caller's arrays under their names
-    /// (the parts' in `trans` and `rot` with their ranges), and `best_l5`.
-    pub fn into_result(
+    /// The caller's arrays under their names, the parts' in dicts `trans`
+    /// and `rot` (returned apart, to add to).
+    fn into_dicts(
         self,
         py: Python<'py>,
-        rest: GridRest,
-        shape: &[usize],
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<(Bound<'py, PyDict>, [Bound<'py, PyDict>; 2])> {
         let d = PyDict::new(py);
         let parts = [PyDict::new(py), PyDict::new(py)];
         for (name, value, _) in self.arrays {
@@ -156,6 +154,28 @@ impl<'py> OutArrays<'py> {
                 Some((p, field)) => parts[usize::from(p == "rot")].set_item(field, value)?,
             }
         }
+        Ok((d, parts))
+    }
+
+    /// The result dict of the batch measures: the caller's arrays under
+    /// their names, the parts' in `trans` and `rot`.
+    pub fn into_measures(self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (d, parts) = self.into_dicts(py)?;
+        for (part, dict) in PART_NAMES.iter().zip(parts) {
+            d.set_item(part, dict)?;
+        }
+        Ok(d)
+    }
+
+    /// The result dict of the grid: the caller's arrays under their names
+    /// (the parts' in `trans` and `rot` with their ranges), and `best_l5`.
+    pub fn into_result(
+        self,
+        py: Python<'py>,
+        rest: GridRest,
+        shape: &[usize],
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (d, parts) = self.into_dicts(py)?;
         for ((part, dict), (volume, isotropy)) in PART_NAMES.iter().zip(parts).zip(rest.ranges) {
             dict.set_item("volume_range", volume)?;
             dict.set_item("isotropy_range", isotropy)?;

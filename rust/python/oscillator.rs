@@ -3,7 +3,7 @@
 //! measures, ellipsoids, the best l5 and the manipulability grid, and the
 //! oscillator's defaults.
 
-use numpy::{PyArrayDyn, PyReadonlyArrayDyn};
+use numpy::{PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -28,6 +28,7 @@ use crate::core::oscillator::geometry::{DEFAULT_AXES, NEUTRAL_POSE};
 use crate::core::oscillator::grid::{
     evaluate_grid, evaluate_grid_into, GridAxes, GridL5, GridOptions,
 };
+use crate::core::oscillator::grid_out::MEASURES;
 use crate::core::oscillator::jacobian::SINGULAR_RCOND;
 use crate::core::oscillator::kinematics::{rotation_of, ZERO_LENGTH};
 use crate::core::oscillator::measures::{ellipsoid_at, Inputs, Part};
@@ -321,8 +322,9 @@ fn part_arrays(n: usize) -> Result<PartArrays> {
 #[pyfunction]
 #[pyo3(signature = (
     geometry_arrays, poses, l5=None, constraint=Opt(Constraint::Exact),
-    inputs=Opt(Inputs::FixedL5), threads=None
+    inputs=Opt(Inputs::FixedL5), threads=None, out=None
 ))]
+#[allow(clippy::too_many_arguments)]
 fn manipulability<'py>(
     py: Python<'py>,
     geometry_arrays: GeometryArrays<'py>,
@@ -331,33 +333,21 @@ fn manipulability<'py>(
     constraint: Opt<Constraint>,
     inputs: Opt<Inputs>,
     threads: Option<Threads>,
+    out: Option<Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let geo = geometry(&geometry_arrays)?;
     let inputs = inputs.0.check(&geo)?;
-    let (lead, (lengths, reachable, singular, parts)) =
-        over_poses(py, &poses, l5.as_ref(), threads, |p, l5| {
-            let n = p.len();
-            let mut lengths = zeroed("the lengths", 4 * n)?;
-            let mut reachable = zeroed("the reachable flags", n)?;
-            let mut singular = zeroed("the singular flags", n)?;
-            let mut parts = [part_arrays(n)?, part_arrays(n)?];
-            let [(ts, tv, ti), (rs, rv, ri)] = &mut parts;
-            let out = MeasureBuffers {
-                lengths: Some(&mut lengths),
-                reachable: Some(&mut reachable),
-                singular: Some(&mut singular),
-                trans: PartBuffers {
-                    singular_values: Some(ts),
-                    volume: Some(tv),
-                    isotropy: Some(ti),
-                },
-                rot: PartBuffers {
-                    singular_values: Some(rs),
-                    volume: Some(rv),
-                    isotropy: Some(ri),
-                },
-            };
-            let l5 = l5.check(&geo, n)?;
+    // Caller-given arrays of the poses' leading shape (a `poses` that is not
+    // `(..., 4)` is reported by `over_poses` first).
+    let mut arrays = match (&out, poses.shape().split_last()) {
+        (Some(d), Some((&4, lead))) => Some(OutArrays::new(d, lead)?),
+        _ => None,
+    };
+    let given = arrays.as_mut().map(OutArrays::grid_out).transpose()?;
+    let (lead, owned) = over_poses(py, &poses, l5.as_ref(), threads, |p, l5| {
+        let n = p.len();
+        let l5 = l5.check(&geo, n)?;
+        let run = |out: MeasureBuffers<'_>| -> Result<()> {
             let c = constraint.0;
             match l5.0 {
                 Some(l5) => {
@@ -366,12 +356,44 @@ fn manipulability<'py>(
                         l5,
                         strict: true,
                     };
-                    sweep_inputs(&geo, &src, c, inputs, 0, n, out, DEFAULT_CHUNK)?;
+                    sweep_inputs(&geo, &src, c, inputs, 0, n, out, DEFAULT_CHUNK)
                 }
-                None => sweep_inputs(&geo, &PoseList(p), c, inputs, 0, n, out, DEFAULT_CHUNK)?,
+                None => sweep_inputs(&geo, &PoseList(p), c, inputs, 0, n, out, DEFAULT_CHUNK),
             }
-            Ok((lengths, reachable, singular, parts))
+        };
+        if let Some(g) = given {
+            g.check(MEASURES, n)?;
+            run(g.into_measures())?;
+            return Ok(None);
+        }
+        let mut lengths = zeroed("the lengths", 4 * n)?;
+        let mut reachable = zeroed("the reachable flags", n)?;
+        let mut singular = zeroed("the singular flags", n)?;
+        let mut parts = [part_arrays(n)?, part_arrays(n)?];
+        let [(ts, tv, ti), (rs, rv, ri)] = &mut parts;
+        run(MeasureBuffers {
+            lengths: Some(&mut lengths),
+            reachable: Some(&mut reachable),
+            singular: Some(&mut singular),
+            trans: PartBuffers {
+                singular_values: Some(ts),
+                volume: Some(tv),
+                isotropy: Some(ti),
+            },
+            rot: PartBuffers {
+                singular_values: Some(rs),
+                volume: Some(rv),
+                isotropy: Some(ri),
+            },
         })?;
+        Ok(Some((lengths, reachable, singular, parts)))
+    })?;
+    let Some((lengths, reachable, singular, parts)) = owned else {
+        return match arrays {
+            Some(a) => a.into_measures(py),
+            None => Err(PyValueError::new_err("internal error: no output arrays")),
+        };
+    };
     let d = PyDict::new(py);
     d.set_item("lengths", array(py, lengths, &with_tail(&lead, &[4]))?)?;
     d.set_item("reachable", array(py, reachable, &lead)?)?;

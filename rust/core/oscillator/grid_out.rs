@@ -5,6 +5,7 @@
 
 use super::fields::{Fields, NormalizeOver, PartFields, PART_NAMES};
 use super::geometry::ACTUATORS;
+use super::sweep::{MeasureBuffers, PartBuffers};
 use crate::core::error::{Error, Result};
 
 /// Buffers of one part (trans or rot), `N` poses, row-major; `None` for a
@@ -110,6 +111,46 @@ impl GridOut<'_> {
         check_one("singular", fields.singular, &self.singular, rows, 1)?;
         self.trans.check(PART_NAMES[0], fields.trans, rows)?;
         self.rot.check(PART_NAMES[1], fields.rot, rows)
+    }
+}
+
+/// The fields of the measures of a list of poses (the batch
+/// `manipulability`): lengths, flags, and each part's singular values,
+/// volume and isotropy.
+pub const MEASURES: Fields = {
+    let part = PartFields {
+        singular_values: true,
+        volume: true,
+        isotropy: true,
+        volume_norm: false,
+        isotropy_norm: false,
+        index: false,
+    };
+    Fields {
+        lengths: true,
+        reachable: true,
+        singular: true,
+        trans: part,
+        rot: part,
+    }
+};
+
+impl<'a> GridOut<'a> {
+    /// The buffers of a sweep: [`MEASURES`]' (the normalised fields', which
+    /// a sweep does not write, are dropped; [`Self::check`] them first).
+    pub fn into_measures(self) -> MeasureBuffers<'a> {
+        let part = |p: PartOut<'a>| PartBuffers {
+            singular_values: p.singular_values,
+            volume: p.volume,
+            isotropy: p.isotropy,
+        };
+        MeasureBuffers {
+            lengths: self.lengths,
+            reachable: self.reachable,
+            singular: self.singular,
+            trans: part(self.trans),
+            rot: part(self.rot),
+        }
     }
 }
 

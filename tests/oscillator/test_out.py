@@ -1,4 +1,5 @@
-"""manipulability_grid(out=...): caller-given arrays, written in place.
+"""out=: caller-given arrays, written in place, for manipulability_grid and
+the batch manipulability.
 
 The values written must be those of the reference (checked here for the
 volumes and isotropies written into garbage-filled buffers) and the same bits
@@ -216,3 +217,82 @@ def test_the_native_checks_stand_on_their_own():
         _casing.manipulability_grid(
             *args, fields=["trans.volume"], out={"trans.volume": f.astype(np.float32)}
         )
+
+
+# ---------------------------------------------------------------- the batch measures
+
+POSES = np.random.default_rng(7).uniform(
+    [0.6, -0.15, -0.15, -0.25], [1.0, 0.15, 0.15, 0.25], size=(6, 5, 4)
+)
+
+
+def batch_garbage(lead: tuple[int, ...]) -> dict[str, np.ndarray]:
+    return {n: garbage(lead, n) for n in casing.MEASURE_FIELDS}
+
+
+def test_batch_written_values_are_the_references():
+    out = batch_garbage((6, 5))
+    m = casing.manipulability(GEO, POSES, out=out)
+    for name, a in m.buffers().items():
+        assert a is out[name], name
+    want = ref.manipulability(GEO.base, GEO.platform, GEO.stroke, GEO.max_rate, POSES)
+    np.testing.assert_array_equal(out["reachable"], want["reachable"])
+    np.testing.assert_array_equal(out["singular"], want["singular"])
+    np.testing.assert_allclose(out["lengths"], want["lengths"], rtol=1e-12)
+    for part in ("trans", "rot"):
+        sv = want[part]["singular_values"]
+        assert np.all(np.abs(out[f"{part}.singular_values"] - sv) <= 1e-9 * sv[..., :1])
+        np.testing.assert_allclose(out[f"{part}.volume"], want[part]["volume"], rtol=1e-8)
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    st.sampled_from(["fixed-l5", "with-l5"]),
+    st.sampled_from([None, "scalar", "per pose"]),
+    st.sampled_from([1, 2]),
+)
+def test_batch_out_gives_the_bits_of_fresh_arrays(inputs, l5, threads):
+    at = {
+        None: None,
+        "scalar": float(np.mean(GEO.l5.stroke)),
+        "per pose": np.linspace(*GEO.l5.stroke, 5),
+    }[l5]
+    want = casing.manipulability(GEO, POSES, l5=at, inputs=inputs, threads=threads)
+    got = casing.manipulability(
+        GEO, POSES, l5=at, inputs=inputs, threads=threads, out=batch_garbage((6, 5))
+    )
+    for name, a in want.buffers().items():
+        assert np.array_equal(a.view(np.uint8), got.buffers()[name].view(np.uint8)), name
+    # a previous result is reused as it is
+    again = casing.manipulability(GEO, POSES[::-1], l5=at, inputs=inputs, out=got)
+    for name, a in again.buffers().items():
+        assert a is got.buffers()[name]
+        fresh = getattr_path(casing.manipulability(GEO, POSES[::-1], l5=at, inputs=inputs), name)
+        assert np.array_equal(a.view(np.uint8), fresh.view(np.uint8)), name
+
+
+def getattr_path(m: casing.Manipulability, name: str) -> np.ndarray:
+    return m.buffers()[name]
+
+
+def test_batch_bad_buffers_are_errors_naming_out():
+    out = batch_garbage((6, 5))
+    del out["rot.isotropy"]
+    with pytest.raises(ValueError, match=r"missing \['rot.isotropy'\]"):
+        casing.manipulability(GEO, POSES, out=out)
+    with pytest.raises(
+        ValueError, match=r"out\['lengths'\] has shape \(6, 5, 4\), expected \(5, 4\)"
+    ):
+        casing.manipulability(GEO, POSES[0], out=batch_garbage((6, 5)))
+    with pytest.raises(ValueError, match="out: unknown field 'trans.index'"):
+        casing.manipulability(
+            GEO, POSES, out={**batch_garbage((6, 5)), "trans.index": np.zeros((6, 5))}
+        )
+    grid = casing.manipulability_grid(GEO, **SMALL)
+    with pytest.raises(TypeError, match="or a Manipulability, got ManipulabilityGrid"):
+        casing.manipulability(GEO, POSES, out=grid)  # type: ignore[arg-type]
+    # a bad pose is still reported as the pose's error
+    bad = POSES.copy()
+    bad[1, 2, 0] = np.nan
+    with pytest.raises(ValueError, match=r"poses\[1, 2, 0\]"):
+        casing.manipulability(GEO, bad, out=batch_garbage((6, 5)))

@@ -1,0 +1,46 @@
+"""Checks of ``out=`` (NumPy's convention for caller-given output arrays),
+shared by ``manipulability`` and ``manipulability_grid``: names, types,
+dtypes, writeability and shared memory here; shapes and C order in the
+binding, which knows the shapes and checks everything again."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+#: The fields whose arrays are bool; every other is float64.
+FLAGS = ("reachable", "singular")
+
+
+def out_arrays(out: object, names: Sequence[str], result: type) -> dict[str, NDArray[Any]]:
+    """The arrays of ``out=`` by field name, checked: ``out`` is a mapping of
+    some of ``names`` to arrays, or a ``result`` (whose ``buffers()`` are
+    used)."""
+    if isinstance(out, result):
+        out = out.buffers()
+    if not isinstance(out, Mapping):
+        raise TypeError(
+            f"out must be a mapping of field name to array, or a {result.__name__}, "
+            f"got {type(out).__name__}"
+        )
+    arrays: dict[str, NDArray[Any]] = {}
+    for name, a in out.items():
+        if not isinstance(name, str) or name not in names:
+            raise ValueError(f"out: unknown field {name!r}; expected some of {', '.join(names)}")
+        if not isinstance(a, np.ndarray):
+            raise TypeError(f"out[{name!r}] must be a NumPy array, got {type(a).__name__}")
+        dtype = np.dtype(np.bool_ if name in FLAGS else np.float64)
+        if a.dtype != dtype:
+            raise ValueError(f"out[{name!r}] has dtype {a.dtype}, expected {dtype}")
+        if not a.flags.writeable:
+            raise ValueError(f"out[{name!r}] is read-only")
+        arrays[name] = a
+    keys = list(arrays)
+    for i, first in enumerate(keys):
+        for second in keys[i + 1 :]:
+            if np.may_share_memory(arrays[first], arrays[second]):
+                raise ValueError(f"out[{first!r}] and out[{second!r}] share memory")
+    return arrays
