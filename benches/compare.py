@@ -10,7 +10,9 @@ It times, in one run and on the same machine, ``casing.manipulability_grid``
 ``tests/reference/oscillator.py`` and a plain Python loop calling that
 reference one pose at a time, checks that they agree, and prints the rates
 and the ratios (first the grid of the four measures against a Numba kernel
-of the same pipeline, ``benches/numba_grid.py``, when Numba is installed;
+of the same pipeline, ``benches/numba_grid.py``, when Numba is installed,
+with casing's grid also timed with every field and into reused arrays,
+``out=``;
 ``CASING_ISA`` picks casing's instruction set); then forward kinematics
 (``casing.forward_kinematics`` of 10⁶ poses against the reference's
 vectorised NumPy Newton, the contenders interleaved, best and median);
@@ -184,25 +186,39 @@ def kernel(args: argparse.Namespace) -> None:
     isa = os.environ.get("CASING_ISA", "detected")
     print(f"casing grid, fields={FOUR}: {n:,} poses, CASING_ISA={isa}, threads={args.threads}")
     grid_measures(*arrays, *(a[:2] for a in axes.values()))  # compile first
-    times: dict[str, list[float]] = {"casing": [], "every": [], "numba": []}
+    times: dict[str, list[float]] = {
+        k: [] for k in ("casing", "four_out", "every", "every_out", "numba")
+    }
+    # Buffers for out=: a previous grid of each kind, whose arrays are reused.
+    four_out = casing.manipulability_grid(geo, **axes, threads=args.threads, fields=FOUR)
+    every_out = casing.manipulability_grid(geo, **axes, threads=args.threads)
     g = got = None
     for _ in range(args.repeat):
         t0 = time.perf_counter()
         g = casing.manipulability_grid(geo, **axes, threads=args.threads, fields=FOUR)
         times["casing"].append(time.perf_counter() - t0)
         t0 = time.perf_counter()
+        casing.manipulability_grid(geo, **axes, threads=args.threads, out=four_out)
+        times["four_out"].append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
         casing.manipulability_grid(geo, **axes, threads=args.threads)
         times["every"].append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        casing.manipulability_grid(geo, **axes, threads=args.threads, out=every_out)
+        times["every_out"].append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         got = grid_measures(*arrays, *axes.values())
         times["numba"].append(time.perf_counter() - t0)
     assert g is not None and got is not None
+    assert np.array_equal(four_out.trans.isotropy, g.trans.isotropy, equal_nan=True)
     err = np.nanmax(np.abs(got[:, 1] - g.trans.isotropy.ravel()))
     assert err < 1e-9, err
     print(f"  {'':32s} {'best poses/s':>14s} {'median':>14s} {'casing is':>12s}")
     for key, name in (
         ("casing", "casing, four measures"),
+        ("four_out", "casing, four measures, out="),
         ("every", "casing, every field"),
+        ("every_out", "casing, every field, out="),
         ("numba", "Numba kernel, four measures"),
     ):
         best, median = n / min(times[key]), n / float(np.median(times[key]))

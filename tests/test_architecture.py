@@ -84,7 +84,7 @@ def test_python_modules_import_without_a_cycle():
 def test_no_private_name_is_imported_across_modules():
     modules = python_modules()
     # The native module is private to the package; every wrapper imports it.
-    allowed = {"_casing", "_arrays", "_memory", "_display"}
+    allowed = {"_casing", "_arrays", "_memory", "_display", "_out"}
     bad = []
     for module, path in modules.items():
         if path.suffix == ".pyi":

@@ -15,7 +15,7 @@
 
 use super::real::{Lanes, Pack};
 #[cfg(target_arch = "x86_64")]
-use super::simd::{F64x16, F64x4};
+use super::simd::{F64x16, F64x4x2};
 
 /// A computation over lanes of `P`, run by [`dispatch`].
 ///
@@ -34,8 +34,9 @@ pub trait Kernel {
 pub enum Isa {
     /// AVX-512F, two blocks of eight `f64` lanes (16 lanes).
     Avx512,
-    /// AVX2 with FMA available (most laptops and AMD machines), four `f64`
-    /// lanes. No multiply-add is formed, so results are those of the others.
+    /// AVX2 with FMA available (most laptops and AMD machines), two blocks
+    /// of four `f64` lanes (8 lanes). No multiply-add is formed, so results
+    /// are those of the others.
     Avx2,
     /// Portable Rust, four `f64` lanes left to the compiler (any CPU,
     /// aarch64 included).
@@ -110,7 +111,8 @@ impl Isa {
     pub const fn lanes(self) -> usize {
         match self {
             Isa::Avx512 => 16,
-            Isa::Avx2 | Isa::Portable => 4,
+            Isa::Avx2 => 8,
+            Isa::Portable => 4,
         }
     }
 }
@@ -154,10 +156,13 @@ fn avx512<K: Kernel>(kernel: K) -> K::Output {
     kernel.run::<F64x16>()
 }
 
+/// AVX2: two blocks of four lanes in flight, for the same reason (on cores
+/// whose 256-bit divider is as fast per lane as the 512-bit one, this is
+/// what makes the four-lane path nearly as fast as the eight-lane one).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn avx2<K: Kernel>(kernel: K) -> K::Output {
-    kernel.run::<F64x4>()
+    kernel.run::<F64x4x2>()
 }
 
 #[cfg(test)]

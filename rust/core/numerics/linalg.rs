@@ -290,7 +290,18 @@ fn rotate_pair<T: Real, const C: usize, const VECTORS: bool>(
     let beta = dot(&a[q], &a[q]);
     let gamma = dot(&a[p], &a[q]);
     // |γ| > tol·√(αβ), without the square root.
-    let rotate = (tol2 * alpha * beta).lt(gamma * gamma);
+    let mut rotate = (tol2 * alpha * beta).lt(gamma * gamma);
+    let d = beta - alpha;
+    if !VECTORS {
+        // Singular values only: a rotation moves α and β by t·γ ≤ γ²/|d|;
+        // where that is below ε·min(α, β) the pair's norms are final to
+        // within an ulp of the smaller one (so σ_p, σ_q to half an ulp),
+        // and the rotation is skipped. This ends most sweeps one early
+        // without loosening the accuracy of σ3 relative to itself.
+        // (With vectors the directions would be off by t, so all rotate.)
+        let settled = (gamma * gamma).lt(T::splat(f64::EPSILON) * d.abs() * alpha.min(beta));
+        rotate = rotate & !settled;
+    }
     if !rotate.any() {
         // No lane of the block needs this rotation (about a quarter of them
         // near convergence): its square roots and division are skipped. The
@@ -302,7 +313,6 @@ fn rotate_pair<T: Real, const C: usize, const VECTORS: bool>(
     // t = ±2γ / m and c = 1/√(1 + t²) = m / √(2 r m): two square roots and
     // one division, the rotation's whole cost on the divider. Lanes that need
     // no rotation keep their columns bitwise unchanged (a select).
-    let d = beta - alpha;
     let two_gamma = gamma + gamma;
     let r = (d * d + two_gamma * two_gamma).sqrt();
     let m = d.abs() + r;
@@ -375,6 +385,51 @@ mod tests {
             }
         }
         out
+    }
+
+    /// Singular values without vectors skip the rotations that cannot
+    /// change a norm by an ulp of the pair's smaller one; they must stay
+    /// within a few ulp of the fully rotated ones *relative to each value*,
+    /// σ3 of ill-conditioned matrices included (the full rotation being
+    /// one-sided Jacobi to 4ε orthogonality).
+    #[test]
+    fn values_only_are_as_accurate_as_the_full_rotation() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut worst = 0.0f64;
+        for k in 0..20_000 {
+            let mut j = [[0.0f64; 4]; 3];
+            // Rows graded by up to 10^12 (κ up to about that), and some
+            // nearly equal singular values (rows of one norm, near-orthogonal).
+            let grade = [1.0, 10f64.powi(-(k % 7)), 10f64.powi(-2 * (k % 7))];
+            for (r, row) in j.iter_mut().enumerate() {
+                for x in row.iter_mut() {
+                    *x = rnd() * grade[r];
+                }
+            }
+            if k % 5 == 0 {
+                j = [
+                    [1.0, 1e-9 * rnd(), 0.0, 0.0],
+                    [0.0, 1.0, 1e-9 * rnd(), 0.0],
+                    [0.0, 0.0, 1.0, 0.3],
+                ];
+            }
+            let [(fast, _, f1)] = svd3_scaled_many::<f64, 4, 1, false>([j]);
+            let [(full, _, f2)] = svd3_scaled_many::<f64, 4, 1, true>([j]);
+            assert_eq!(f1, f2);
+            for (a, b) in fast.iter().zip(&full) {
+                worst = worst.max((a - b).abs() / b);
+            }
+        }
+        assert!(
+            worst <= 4.0 * f64::EPSILON,
+            "worst relative difference {worst:e}"
+        );
     }
 
     fn sample() -> M4<f64> {

@@ -1,6 +1,6 @@
 //! Explicit SIMD implementations of [`Real`] for x86-64: eight lanes with
 //! AVX-512F ([`F64x8`], and two of them as [`F64x16`]) and four with AVX
-//! ([`F64x4`]).
+//! ([`F64x4`], and two of them as [`F64x4x2`]).
 //!
 //! Every operation is the IEEE-754 one the scalar `f64` code performs (add,
 //! sub, mul, div, sqrt are correctly rounded in both; negation flips the sign
@@ -330,40 +330,48 @@ impl Pack for F64x4 {
     }
 }
 
-/// Two independent [`F64x8`] blocks (16 poses): straight-line code over both
-/// halves gives the out-of-order core two dependency chains to overlap.
+/// Two independent blocks of `P` (`N` lanes each) as one lane type:
+/// straight-line code over both halves gives the out-of-order core two
+/// dependency chains to overlap (the Jacobi rotations' square roots and
+/// division are long chains on the divider).
 #[derive(Clone, Copy, Debug)]
-pub struct F64x16(F64x8, F64x8);
+pub struct Two<P, const N: usize>(P, P);
 
-/// Mask of [`F64x16`].
+/// Two blocks of eight AVX-512 lanes (16 poses).
+pub type F64x16 = Two<F64x8, 8>;
+
+/// Two blocks of four AVX2 lanes (8 poses).
+pub type F64x4x2 = Two<F64x4, 4>;
+
+/// Mask of [`Two`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct M16(M8, M8);
+pub struct TwoMask<M>(M, M);
 
-impl BitAnd for M16 {
+impl<M: Mask> BitAnd for TwoMask<M> {
     type Output = Self;
     #[inline(always)]
     fn bitand(self, o: Self) -> Self {
-        M16(self.0 & o.0, self.1 & o.1)
+        TwoMask(self.0 & o.0, self.1 & o.1)
     }
 }
-impl BitOr for M16 {
+impl<M: Mask> BitOr for TwoMask<M> {
     type Output = Self;
     #[inline(always)]
     fn bitor(self, o: Self) -> Self {
-        M16(self.0 | o.0, self.1 | o.1)
+        TwoMask(self.0 | o.0, self.1 | o.1)
     }
 }
-impl Not for M16 {
+impl<M: Mask> Not for TwoMask<M> {
     type Output = Self;
     #[inline(always)]
     fn not(self) -> Self {
-        M16(!self.0, !self.1)
+        TwoMask(!self.0, !self.1)
     }
 }
-impl Mask for M16 {
+impl<M: Mask> Mask for TwoMask<M> {
     #[inline(always)]
     fn splat(value: bool) -> Self {
-        M16(M8::splat(value), M8::splat(value))
+        TwoMask(M::splat(value), M::splat(value))
     }
     #[inline(always)]
     fn any(self) -> bool {
@@ -371,104 +379,101 @@ impl Mask for M16 {
     }
 }
 
-macro_rules! binop16 {
+macro_rules! binop_two {
     ($trait:ident, $method:ident) => {
-        impl $trait for F64x16 {
+        impl<P: Pack<Array = [f64; N]>, const N: usize> $trait for Two<P, N> {
             type Output = Self;
             #[inline(always)]
             fn $method(self, o: Self) -> Self {
-                F64x16(self.0.$method(o.0), self.1.$method(o.1))
+                Two(self.0.$method(o.0), self.1.$method(o.1))
             }
         }
     };
 }
-binop16!(Add, add);
-binop16!(Sub, sub);
-binop16!(Mul, mul);
-binop16!(Div, div);
+binop_two!(Add, add);
+binop_two!(Sub, sub);
+binop_two!(Mul, mul);
+binop_two!(Div, div);
 
-impl Neg for F64x16 {
+impl<P: Pack<Array = [f64; N]>, const N: usize> Neg for Two<P, N> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        F64x16(-self.0, -self.1)
+        Two(-self.0, -self.1)
     }
 }
 
-impl Real for F64x16 {
-    type Mask = M16;
+impl<P: Pack<Array = [f64; N]>, const N: usize> Real for Two<P, N> {
+    type Mask = TwoMask<P::Mask>;
     #[inline(always)]
     fn splat(value: f64) -> Self {
-        F64x16(F64x8::splat(value), F64x8::splat(value))
+        Two(P::splat(value), P::splat(value))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        F64x16(self.0.sqrt(), self.1.sqrt())
+        Two(self.0.sqrt(), self.1.sqrt())
     }
     #[inline(always)]
     fn abs(self) -> Self {
-        F64x16(self.0.abs(), self.1.abs())
+        Two(self.0.abs(), self.1.abs())
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
-        F64x16(self.0.max(o.0), self.1.max(o.1))
+        Two(self.0.max(o.0), self.1.max(o.1))
     }
     #[inline(always)]
     fn min(self, o: Self) -> Self {
-        F64x16(self.0.min(o.0), self.1.min(o.1))
+        Two(self.0.min(o.0), self.1.min(o.1))
     }
     #[inline(always)]
-    fn lt(self, o: Self) -> M16 {
-        M16(self.0.lt(o.0), self.1.lt(o.1))
+    fn lt(self, o: Self) -> Self::Mask {
+        TwoMask(self.0.lt(o.0), self.1.lt(o.1))
     }
     #[inline(always)]
-    fn le(self, o: Self) -> M16 {
-        M16(self.0.le(o.0), self.1.le(o.1))
+    fn le(self, o: Self) -> Self::Mask {
+        TwoMask(self.0.le(o.0), self.1.le(o.1))
     }
     #[inline(always)]
-    fn is_finite(self) -> M16 {
-        M16(self.0.is_finite(), self.1.is_finite())
+    fn is_finite(self) -> Self::Mask {
+        TwoMask(self.0.is_finite(), self.1.is_finite())
     }
     #[inline(always)]
-    fn select(mask: M16, a: Self, b: Self) -> Self {
-        F64x16(
-            F64x8::select(mask.0, a.0, b.0),
-            F64x8::select(mask.1, a.1, b.1),
-        )
+    fn select(mask: Self::Mask, a: Self, b: Self) -> Self {
+        Two(P::select(mask.0, a.0, b.0), P::select(mask.1, a.1, b.1))
     }
 }
 
-/// 16 lanes as two halves.
+/// `2N` lanes as two halves.
 #[derive(Clone, Copy, Debug)]
-pub struct Array16([[f64; 8]; 2]);
+pub struct TwoArray<const N: usize>([[f64; N]; 2]);
 
-impl AsRef<[f64]> for Array16 {
+impl<const N: usize> AsRef<[f64]> for TwoArray<N> {
     fn as_ref(&self) -> &[f64] {
         self.0.as_flattened()
     }
 }
-impl AsMut<[f64]> for Array16 {
+impl<const N: usize> AsMut<[f64]> for TwoArray<N> {
     fn as_mut(&mut self) -> &mut [f64] {
         self.0.as_flattened_mut()
     }
 }
 
-impl Pack for F64x16 {
-    type Array = Array16;
+impl<P: Pack<Array = [f64; N]>, const N: usize> Pack for Two<P, N> {
+    type Array = TwoArray<N>;
     #[inline(always)]
-    fn load(a: &Array16) -> Self {
-        F64x16(F64x8::load(&a.0[0]), F64x8::load(&a.0[1]))
+    fn load(a: &TwoArray<N>) -> Self {
+        Two(P::load(&a.0[0]), P::load(&a.0[1]))
     }
     #[inline(always)]
-    fn store(self) -> Array16 {
-        Array16([self.0.store(), self.1.store()])
+    fn store(self) -> TwoArray<N> {
+        TwoArray([self.0.store(), self.1.store()])
     }
     #[inline(always)]
-    fn mask_lane(m: M16, lane: usize) -> bool {
-        if lane < 8 {
-            F64x8::mask_lane(m.0, lane)
+    fn mask_lane(m: Self::Mask, lane: usize) -> bool {
+        if lane < N {
+            P::mask_lane(m.0, lane)
         } else {
-            F64x8::mask_lane(m.1, lane - 8)
+            P::mask_lane(m.1, lane - N)
         }
     }
 }

@@ -363,7 +363,11 @@ fn ellipsoid_of<const C: usize>(
         Part::Trans => &w.trans,
         Part::Rot => &w.rot,
     };
-    let [(s, u, f)] = svd3_scaled_many::<f64, C, 1, true>([*j]);
+    // The semi-axes from the values-only decomposition, bitwise those of the
+    // batched measures (which skip rotations that cannot change a norm, see
+    // `linalg`); the directions from the one that rotates to the end.
+    let [(s, _, f)] = svd3_scaled_many::<f64, C, 1, false>([*j]);
+    let [(_, u, _)] = svd3_scaled_many::<f64, C, 1, true>([*j]);
     let f = f * w.rate_factor;
     let s = [s[0] * f, s[1] * f, s[2] * f];
     let nan_if = |x: f64| if w.singular { f64::NAN } else { x };
