@@ -15,7 +15,7 @@
 
 use super::real::{Lanes, Pack};
 #[cfg(target_arch = "x86_64")]
-use super::simd::{F64x16, F64x4x2};
+use super::simd::{F64x16, F64x4};
 
 /// A computation over lanes of `P`, run by [`dispatch`].
 ///
@@ -34,9 +34,8 @@ pub trait Kernel {
 pub enum Isa {
     /// AVX-512F, two blocks of eight `f64` lanes (16 lanes).
     Avx512,
-    /// AVX2 with FMA available (most laptops and AMD machines), two blocks
-    /// of four `f64` lanes (8 lanes). No multiply-add is formed, so results
-    /// are those of the others.
+    /// AVX2 with FMA available (most laptops and AMD machines), four `f64`
+    /// lanes. No multiply-add is formed, so results are those of the others.
     Avx2,
     /// Portable Rust, four `f64` lanes left to the compiler (any CPU,
     /// aarch64 included).
@@ -111,8 +110,7 @@ impl Isa {
     pub const fn lanes(self) -> usize {
         match self {
             Isa::Avx512 => 16,
-            Isa::Avx2 => 8,
-            Isa::Portable => 4,
+            Isa::Avx2 | Isa::Portable => 4,
         }
     }
 }
@@ -156,13 +154,13 @@ fn avx512<K: Kernel>(kernel: K) -> K::Output {
     kernel.run::<F64x16>()
 }
 
-/// AVX2: two blocks of four lanes in flight, for the same reason (on cores
-/// whose 256-bit divider is as fast per lane as the 512-bit one, this is
-/// what makes the four-lane path nearly as fast as the eight-lane one).
+/// AVX2: one block of four lanes. Two in flight (as for AVX-512) were 3–4 %
+/// slower here: sixteen ymm registers do not hold two blocks' Jacobi state,
+/// and the spills cost more than the overlap gains.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn avx2<K: Kernel>(kernel: K) -> K::Output {
-    kernel.run::<F64x4x2>()
+    kernel.run::<F64x4>()
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! Explicit SIMD implementations of [`Real`] for x86-64: eight lanes with
 //! AVX-512F ([`F64x8`], and two of them as [`F64x16`]) and four with AVX
-//! ([`F64x4`], and two of them as [`F64x4x2`]).
+//! ([`F64x4`]).
 //!
 //! Every operation is the IEEE-754 one the scalar `f64` code performs (add,
 //! sub, mul, div, sqrt are correctly rounded in both; negation flips the sign
@@ -339,9 +339,6 @@ pub struct Two<P, const N: usize>(P, P);
 
 /// Two blocks of eight AVX-512 lanes (16 poses).
 pub type F64x16 = Two<F64x8, 8>;
-
-/// Two blocks of four AVX2 lanes (8 poses).
-pub type F64x4x2 = Two<F64x4, 4>;
 
 /// Mask of [`Two`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
