@@ -16,55 +16,38 @@ pub fn merge(a: Range, b: Range) -> Range {
     }
 }
 
-/// Values per task of the parallel ranges.
-const RANGE_CHUNK: usize = 1 << 14;
-
-/// `(lo, hi)` over the finite values of `v` where `include`; `lo > hi`
-/// when there are none. Plain accumulators and selects, so the loop
-/// vectorises (an `Option` per element did not).
-#[inline]
-fn chunk_range(v: &[f64], include: Option<&[bool]>) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut widen = |x: f64, ok: bool| {
-        let ok = ok && x.is_finite();
-        lo = if ok { lo.min(x) } else { lo };
-        hi = if ok { hi.max(x) } else { hi };
-    };
-    match include {
-        None => v.iter().for_each(|&x| widen(x, true)),
-        Some(m) => v.iter().zip(m).for_each(|(&x, &inc)| widen(x, inc)),
+fn widen(r: Range, x: f64, included: bool) -> Range {
+    if included && x.is_finite() {
+        merge(r, Some((x, x)))
+    } else {
+        r
     }
-    (lo, hi)
-}
-
-fn as_range((lo, hi): (f64, f64)) -> Range {
-    (lo <= hi).then_some((lo, hi))
 }
 
 /// Min and max over the finite values of `v` where `include` (all if `None`).
 /// Exact and order-independent, so parallel reduction is deterministic.
 pub fn finite_range(v: &[f64], include: Option<&[bool]>) -> Range {
-    (0..v.len().div_ceil(RANGE_CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let r = c * RANGE_CHUNK..v.len().min((c + 1) * RANGE_CHUNK);
-            as_range(chunk_range(&v[r.clone()], include.map(|m| &m[r])))
-        })
+    v.par_iter()
+        .enumerate()
+        .fold(
+            || None,
+            |r, (i, &x)| widen(r, x, include.is_none_or(|m| m[i])),
+        )
         .reduce(|| None, merge)
 }
 
-/// [`finite_range`] of two buffers of one length.
+/// [`finite_range`] of two buffers in one pass.
 pub fn finite_ranges(v: &[f64], s: &[f64], include: Option<&[bool]>) -> (Range, Range) {
-    (0..v.len().div_ceil(RANGE_CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let r = c * RANGE_CHUNK..v.len().min((c + 1) * RANGE_CHUNK);
-            let inc = include.map(|m| &m[r.clone()]);
-            (
-                as_range(chunk_range(&v[r.clone()], inc)),
-                as_range(chunk_range(&s[r], inc)),
-            )
-        })
+    v.par_iter()
+        .zip(s.par_iter())
+        .enumerate()
+        .fold(
+            || (None, None),
+            |(rv, rs), (i, (&x, &y))| {
+                let inc = include.is_none_or(|m| m[i]);
+                (widen(rv, x, inc), widen(rs, y, inc))
+            },
+        )
         .reduce(|| (None, None), |a, b| (merge(a.0, b.0), merge(a.1, b.1)))
 }
 
@@ -112,10 +95,10 @@ mod tests {
         assert!(finite_range(&[], None).is_none());
     }
 
-    /// The chunked ranges against a plain fold, across chunk boundaries.
+    /// The parallel ranges against a plain fold.
     #[test]
     fn ranges_match_a_plain_fold() {
-        let n = 3 * RANGE_CHUNK + 17;
+        let n = 50_017;
         let v: Vec<f64> = (0..n)
             .map(|i| match i % 11 {
                 3 => f64::NAN,
@@ -124,9 +107,7 @@ mod tests {
                 _ => ((i * 7919) % 1000) as f64 - 500.0,
             })
             .collect();
-        let inc: Vec<bool> = (0..n)
-            .map(|i| i % 13 != 0 && i != 2 * RANGE_CHUNK + 1)
-            .collect();
+        let inc: Vec<bool> = (0..n).map(|i| i % 13 != 0 && i != 30_001).collect();
         let plain = |include: Option<&[bool]>| {
             let f: Vec<f64> = (0..n)
                 .filter(|&i| include.is_none_or(|m| m[i]) && v[i].is_finite())
@@ -144,8 +125,8 @@ mod tests {
         assert_eq!(b, plain(Some(&inc)).map(|(lo, hi)| (-hi, -lo)));
         // A range of one included value.
         let mut only = vec![false; n];
-        only[RANGE_CHUNK + 3] = true;
-        let x = v[RANGE_CHUNK + 3];
+        only[16_387] = true;
+        let x = v[16_387];
         assert_eq!(finite_range(&v, Some(&only)), Some((x, x)));
     }
 }
