@@ -385,6 +385,7 @@ fn manipulability<'py>(
                 volume: Some(rv),
                 isotropy: Some(ri),
             },
+            ranges: None,
         })?;
         Ok(Some((lengths, reachable, singular, parts)))
     })?;

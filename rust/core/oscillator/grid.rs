@@ -12,7 +12,7 @@ use super::geometry::{check_length, Geometry, ACTUATORS};
 use super::grid_out::{temporary_bytes_per_pose, GridOut, PartOut};
 use super::jacobian::Constraint;
 use super::measures::Inputs;
-use super::normalize::{finish_part, NormOut, PartRanges};
+use super::normalize::{finish_part, NormOut, PartRanges, RangeSink};
 use super::pose::Trig;
 use super::redundancy::{best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES};
 use super::sweep::{sweep_inputs, MeasureBuffers, PartBuffers, PoseSource, WithL5};
@@ -466,6 +466,11 @@ pub fn evaluate_grid_into(
     let (mut t_v, mut t_i) = (t_v.or(tv.as_deref_mut()), t_i.or(ti.as_deref_mut()));
     let (mut r_sv, r_v, r_i, rn) = split_part(rot);
     let (mut r_v, mut r_i) = (r_v.or(rv.as_deref_mut()), r_i.or(ri.as_deref_mut()));
+    // The normalisation ranges, gathered by the sweep as it goes, unless
+    // fixed ranges replace them or the best l5 changes the reachable flags
+    // after the sweep (then they are found from the buffers at the end).
+    let gather = opts.ranges.is_none() && opts.best_l5.is_none();
+    let sink = gather.then(|| RangeSink::new(over == NormalizeOver::Reachable));
     let chunk = opts.chunk.max(1);
     let slab = SLAB.div_ceil(chunk) * chunk;
     let mut first = 0;
@@ -487,6 +492,7 @@ pub fn evaluate_grid_into(
                 volume: rows_of(&mut r_v, r.clone()),
                 isotropy: rows_of(&mut r_i, r),
             },
+            ranges: sink.as_ref(),
         };
         with_threads(opts.threads, || -> Result<()> {
             let (c, i) = (opts.constraint, inputs);
@@ -534,10 +540,25 @@ pub fn evaluate_grid_into(
         NormalizeOver::All => None,
     };
     let [fixed_t, fixed_r] = opts.ranges.map_or([None, None], |r| r.map(Some));
+    let [gathered_t, gathered_r] = sink.map_or([None, None], |s| s.into_ranges().map(Some));
     let ranges = with_threads(opts.threads, || {
         Ok::<_, Error>([
-            finish_part(t_v.as_deref(), t_i.as_deref(), tn, include, fixed_t)?,
-            finish_part(r_v.as_deref(), r_i.as_deref(), rn, include, fixed_r)?,
+            finish_part(
+                t_v.as_deref(),
+                t_i.as_deref(),
+                tn,
+                include,
+                fixed_t,
+                gathered_t,
+            )?,
+            finish_part(
+                r_v.as_deref(),
+                r_i.as_deref(),
+                rn,
+                include,
+                fixed_r,
+                gathered_r,
+            )?,
         ])
     })??;
     Ok(GridRest {
@@ -575,6 +596,61 @@ mod tests {
     }
 
     use crate::core::oscillator::pose::Pose;
+
+    /// The ranges the sweep gathers are those of the buffers: exact min and
+    /// max over the normalisation set's finite values, for any chunk,
+    /// thread count or set of fields.
+    #[test]
+    fn gathered_ranges_are_the_buffers_ranges() {
+        use crate::core::batch::range::finite_ranges;
+        let deg = |a: f64| a.to_radians();
+        let axes = GridAxes::new(
+            &[0.45, 0.7, 1.1],
+            &[deg(-10.0), deg(0.0), deg(12.0)],
+            &[deg(-10.0), deg(5.0)],
+            &(0..37)
+                .map(|k| deg(-40.0 + 2.2 * k as f64))
+                .collect::<Vec<_>>(),
+        )
+        .unwrap();
+        let geo = Geometry::default_oscillator();
+        let run = |fields: Fields, over: NormalizeOver, chunk: usize, threads: usize| {
+            let mut opts = GridOptions::new(fields);
+            opts.normalize_over = over;
+            opts.chunk = chunk;
+            opts.threads = Some(threads);
+            evaluate_grid(&geo, &axes, &opts, &mut |_, _| ControlFlow::Continue(())).unwrap()
+        };
+        for over in [NormalizeOver::Reachable, NormalizeOver::All] {
+            let g = run(Fields::ALL, over, 4096, 1);
+            let reach = g.reachable.as_deref().unwrap();
+            assert!(reach.iter().any(|&r| r) && !reach.iter().all(|&r| r));
+            let include = (over == NormalizeOver::Reachable).then_some(reach);
+            for p in [&g.trans, &g.rot] {
+                let want = finite_ranges(
+                    p.volume.as_deref().unwrap(),
+                    p.isotropy.as_deref().unwrap(),
+                    include,
+                );
+                assert_eq!((p.volume_range, p.isotropy_range), want);
+            }
+            for (fields, chunk, threads) in [
+                (Fields::ALL, 5, 2),
+                (
+                    Fields::parse(&["trans.index", "rot.volume"]).unwrap(),
+                    64,
+                    2,
+                ),
+            ] {
+                let h = run(fields, over, chunk, threads);
+                assert_eq!(h.trans.volume_range, g.trans.volume_range);
+                assert_eq!(h.trans.isotropy_range, g.trans.isotropy_range);
+                assert_eq!(h.rot.volume_range, g.rot.volume_range);
+                let rot_iso = fields.rot.needs_isotropy().then_some(g.rot.isotropy_range);
+                assert_eq!(Some(h.rot.isotropy_range), rot_iso.or(Some(None)));
+            }
+        }
+    }
 
     #[test]
     fn axes_are_validated() {

@@ -150,6 +150,7 @@ impl<'a> GridOut<'a> {
             singular: self.singular,
             trans: part(self.trans),
             rot: part(self.rot),
+            ranges: None,
         }
     }
 }

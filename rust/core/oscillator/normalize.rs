@@ -4,7 +4,9 @@
 //! given by the caller (to compare grids: values outside `[0, 1]` are kept).
 
 use crate::core::batch::buffers::check_len;
-use crate::core::batch::range::{finite_range, finite_ranges, normalised, Range};
+use std::sync::Mutex;
+
+use crate::core::batch::range::{finite_range, finite_ranges, merge, normalised, Range};
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
 use crate::core::error::{Error, Result};
 
@@ -38,21 +40,24 @@ impl PartRanges {
 /// The normalised fields of one part: `Π` into `volume_norm`, `Ω` into
 /// `isotropy_norm`, `M = Π·Ω` into `index` (each where given, `n` rows like
 /// `volume` and `isotropy`). `include` is the normalisation set (`None`:
-/// every pose); `fixed` replaces the set's own min and max. Returns the
-/// `(volume, isotropy)` ranges used.
+/// every pose); `fixed` replaces the set's own min and max, and `gathered`
+/// is the set's own, already found by the sweep (a [`RangeSink`]). Returns
+/// the `(volume, isotropy)` ranges used.
 pub fn finish_part(
     volume: Option<&[f64]>,
     isotropy: Option<&[f64]>,
     norm: NormOut<'_>,
     include: Option<&[bool]>,
     fixed: Option<PartRanges>,
+    gathered: Option<(Range, Range)>,
 ) -> Result<(Range, Range)> {
-    let (volume_range, isotropy_range) = match (fixed, volume, isotropy) {
-        (Some(r), _, _) => (Some(r.volume), Some(r.isotropy)),
-        (None, Some(v), Some(s)) => finite_ranges(v, s, include),
-        (None, Some(v), None) => (finite_range(v, include), None),
-        (None, None, Some(s)) => (None, finite_range(s, include)),
-        (None, None, None) => (None, None),
+    let (volume_range, isotropy_range) = match (fixed, gathered, volume, isotropy) {
+        (Some(r), ..) => (Some(r.volume), Some(r.isotropy)),
+        (None, Some((vr, ir)), v, s) => (v.and(vr), s.and(ir)),
+        (None, None, Some(v), Some(s)) => finite_ranges(v, s, include),
+        (None, None, Some(v), None) => (finite_range(v, include), None),
+        (None, None, None, Some(s)) => (None, finite_range(s, include)),
+        (None, None, None, None) => (None, None),
     };
     let n = volume.or(isotropy).map_or(0, <[f64]>::len);
     let NormOut {
@@ -91,6 +96,43 @@ pub fn finish_part(
         let _ = for_each_chunk(out, 1 << 16, &kernel);
     }
     Ok((volume_range, isotropy_range))
+}
+
+/// Min and max of the volumes and isotropies of both parts over the
+/// normalisation set, gathered by the sweep while its kernel holds them
+/// (one pass less over memory): each chunk merges its own ranges in. Exact
+/// min and max are order-independent, so the result does not depend on the
+/// chunks or threads; it is what [`finish_part`] would compute from the
+/// buffers.
+#[derive(Debug)]
+pub struct RangeSink {
+    /// Only reachable poses count (else every pose).
+    pub reachable_only: bool,
+    merged: Mutex<[(Range, Range); 2]>,
+}
+
+impl RangeSink {
+    /// An empty sink.
+    pub fn new(reachable_only: bool) -> Self {
+        Self {
+            reachable_only,
+            merged: Mutex::new([(None, None); 2]),
+        }
+    }
+
+    /// Merges one chunk's `[(volume, isotropy)]` ranges of trans and rot.
+    pub fn merge(&self, chunk: [(Range, Range); 2]) {
+        // A poisoned lock (a panicking chunk) still holds valid ranges.
+        let mut m = self.merged.lock().unwrap_or_else(|e| e.into_inner());
+        for (acc, (v, s)) in m.iter_mut().zip(chunk) {
+            *acc = (merge(acc.0, v), merge(acc.1, s));
+        }
+    }
+
+    /// The merged ranges.
+    pub fn into_ranges(self) -> [(Range, Range); 2] {
+        self.merged.into_inner().unwrap_or_else(|e| e.into_inner())
+    }
 }
 
 /// Where the normalised fields of one part go (each `None` if not wanted).
@@ -173,6 +215,7 @@ mod tests {
             },
             Some(&inc),
             None,
+            None,
         )
         .unwrap();
         assert_eq!(vr, Some((1.0, 4.0)));
@@ -187,7 +230,7 @@ mod tests {
             volume_norm: Some(&mut vn),
             ..Default::default()
         };
-        let (vr, _) = finish_part(Some(&v), Some(&s), out, Some(&inc), Some(r)).unwrap();
+        let (vr, _) = finish_part(Some(&v), Some(&s), out, Some(&inc), Some(r), None).unwrap();
         assert_eq!(vr, Some((2.0, 3.0)));
         assert_eq!((vn[0], vn[1]), (2.0, -1.0));
         // A buffer of the wrong length is an error, not a panic.
@@ -195,7 +238,7 @@ mod tests {
             index: Some(&mut idx[..4]),
             ..Default::default()
         };
-        assert!(finish_part(Some(&v), Some(&s), out, None, None).is_err());
+        assert!(finish_part(Some(&v), Some(&s), out, None, None, None).is_err());
         assert!(PartRanges::new("rot", (1.0, 0.0), (0.0, 1.0))
             .unwrap_err()
             .to_string()

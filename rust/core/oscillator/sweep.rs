@@ -13,8 +13,10 @@ use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::kinematics::{check_l5, check_pose};
 use super::measures::{pose_measures_of, Inputs, PartMeasures, PoseMeasures};
+use super::normalize::RangeSink;
 use super::pose::{Pose, Trig};
 use crate::core::batch::buffers::check_len;
+use crate::core::batch::range::Range;
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
 use crate::core::error::{Error, Result};
 use crate::core::numerics::dispatch::{dispatch, Kernel, MAX_LANES};
@@ -117,6 +119,10 @@ pub struct MeasureBuffers<'a> {
     pub trans: PartBuffers<'a>,
     /// Rotational part.
     pub rot: PartBuffers<'a>,
+    /// Gathers the min and max of both parts' volumes and isotropies over
+    /// the normalisation set as the poses are evaluated (see
+    /// [`RangeSink`]).
+    pub ranges: Option<&'a RangeSink>,
 }
 
 fn check_opt<T>(name: &'static str, buf: &Option<&mut [T]>, n: usize, width: usize) -> Result<()> {
@@ -243,6 +249,7 @@ impl Rows for Chunked<'_> {
                     singular: s0,
                     trans: t0,
                     rot: q0,
+                    ranges: o.ranges,
                 },
             },
             Chunked {
@@ -253,6 +260,7 @@ impl Rows for Chunked<'_> {
                     singular: s1,
                     trans: t1,
                     rot: q1,
+                    ranges: o.ranges,
                 },
             },
         )
@@ -414,9 +422,15 @@ fn chunk_packed<P: Pack, const C: usize>(
     out: &mut MeasureBuffers<'_>,
 ) -> Result<()> {
     let mut done = 0;
+    let mut ranges = out
+        .ranges
+        .map(|sink| RangeLanes::<P>::new(sink.reachable_only));
     while done < n {
         let Block { trig: t, l5, m } = read_block::<P>(geo, src, first + done, n - done)?;
         let r = pose_measures_of::<P, C>(geo, &t, l5, constraint);
+        if let Some(acc) = ranges.as_mut() {
+            acc.add(&r);
+        }
         if r.zero_length.any() {
             let lengths = stored(&r.lengths);
             for lane in 0..m {
@@ -436,7 +450,78 @@ fn chunk_packed<P: Pack, const C: usize>(
         out.store(done, m, &r);
         done += m;
     }
+    if let (Some(acc), Some(sink)) = (ranges, out.ranges) {
+        sink.merge(acc.finish());
+    }
     Ok(())
+}
+
+/// Running min and max, lane by lane, of `[trans.volume, trans.isotropy,
+/// rot.volume, rot.isotropy]` over the finite values of the poses that
+/// count (with `reachable_only`, the reachable ones).
+struct RangeLanes<P: Pack> {
+    reachable_only: bool,
+    lo: [P; 4],
+    hi: [P; 4],
+}
+
+impl<P: Pack> RangeLanes<P> {
+    #[inline(always)]
+    fn new(reachable_only: bool) -> Self {
+        Self {
+            reachable_only,
+            lo: [P::splat(f64::INFINITY); 4],
+            hi: [P::splat(f64::NEG_INFINITY); 4],
+        }
+    }
+
+    /// Adds a block. Its padding lanes (after the first `m`) are copies of
+    /// its last pose, so counting them leaves every min and max as it is.
+    #[inline(always)]
+    fn add(&mut self, r: &PoseMeasures<P>) {
+        let counted = if self.reachable_only {
+            r.reachable
+        } else {
+            <P::Mask as Mask>::splat(true)
+        };
+        let values = [
+            r.trans.volume,
+            r.trans.isotropy,
+            r.rot.volume,
+            r.rot.isotropy,
+        ];
+        for ((lo, hi), x) in self.lo.iter_mut().zip(self.hi.iter_mut()).zip(values) {
+            let ok = counted & x.is_finite();
+            *lo = P::select(ok, lo.min(x), *lo);
+            *hi = P::select(ok, hi.max(x), *hi);
+        }
+    }
+
+    /// The ranges, `[(volume, isotropy)]` of trans and rot.
+    #[inline(always)]
+    fn finish(self) -> [(Range, Range); 2] {
+        let range = |lo: P, hi: P| -> Range {
+            let lo = lo
+                .store()
+                .as_ref()
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            let hi = hi
+                .store()
+                .as_ref()
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
+            (lo <= hi).then_some((lo, hi))
+        };
+        let [l0, l1, l2, l3] = self.lo;
+        let [h0, h1, h2, h3] = self.hi;
+        [
+            (range(l0, h0), range(l1, h1)),
+            (range(l2, h2), range(l3, h3)),
+        ]
+    }
 }
 
 #[cfg(test)]

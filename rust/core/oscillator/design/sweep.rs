@@ -93,6 +93,7 @@ impl Scratch {
                 volume: Some(&mut vr[..m]),
                 isotropy: Some(&mut ir[..m]),
             },
+            ranges: None,
         };
         sweep_inputs(geo, axes, opts.constraint, opts.inputs, q.start, m, out, m)?;
         let [index_t, index_r] = match opts.ranges {
