@@ -3,7 +3,8 @@
 The grid is the Cartesian product ``z × roll × pitch × yaw``; every array has
 shape ``(len(z), len(roll), len(pitch), len(yaw))`` (plus a trailing axis for
 lengths and singular values). It is evaluated in Rust, in parallel, with the
-GIL released, straight into the arrays returned.
+GIL released, straight into the arrays returned (or into the caller's:
+``out=``, to reuse the arrays of a previous grid).
 
 With an l5 (docs/model.md), ``l5=`` sets where it is: omitted, at
 mid-stroke; a scalar, every pose there; a 1-D array, a fifth axis, last:

@@ -1,8 +1,10 @@
 //! The manipulability grid: every pose of the Cartesian product
 //! `z × roll × pitch × yaw` (`× l5` with an l5 axis), in C order (the last
 //! axis fastest), evaluated in parallel slabs into freshly allocated
-//! buffers, then normalised (Π, Ω, M). Optionally every pose is evaluated
-//! at its best l5 (docs/model.md).
+//! buffers ([`evaluate_grid`]) or the caller's ([`evaluate_grid_into`]),
+//! then normalised (Π, Ω, M), the normalisation's min and max gathered by
+//! the sweep itself. Optionally every pose is evaluated at its best l5
+//! (docs/model.md).
 
 use std::ops::ControlFlow;
 
