@@ -6,7 +6,7 @@ binding, which knows the shapes and checks everything again."""
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -15,7 +15,15 @@ from numpy.typing import NDArray
 FLAGS = ("reachable", "singular")
 
 
-def out_arrays(out: object, names: Sequence[str], result: type) -> dict[str, NDArray[Any]]:
+class Buffered(Protocol):
+    """A result whose arrays ``out=`` can reuse."""
+
+    def buffers(self) -> dict[str, NDArray[Any]]: ...
+
+
+def out_arrays(
+    out: object, names: Sequence[str], result: type[Buffered]
+) -> dict[str, NDArray[Any]]:
     """The arrays of ``out=`` by field name, checked: ``out`` is a mapping of
     some of ``names`` to arrays, or a ``result`` (whose ``buffers()`` are
     used)."""

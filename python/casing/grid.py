@@ -773,15 +773,17 @@ def manipulability_grid(
 def _fields_of_out(
     fields: Sequence[str] | None, buffers: Mapping[str, NDArray[Any]]
 ) -> Sequence[str]:
-    """``fields=`` given ``out=``: out's names, or the same names."""
+    """``fields=`` given ``out=``: out's names, or the same names (a
+    ``fields`` that is not a sequence of names is left for the usual check)."""
     if fields is None:
         return list(buffers)
-    if isinstance(fields, str) or set(fields) != set(buffers):
-        raise ValueError(
-            "out must hold exactly the fields computed: "
-            f"fields {sorted(fields) if not isinstance(fields, str) else fields!r}, "
-            f"out {sorted(buffers)}"
-        )
+    names = fields if isinstance(fields, Sequence) and not isinstance(fields, str) else None
+    if names is not None and all(isinstance(f, str) for f in names):
+        if set(names) != set(buffers):
+            raise ValueError(
+                "out must hold exactly the fields computed: "
+                f"fields {sorted(names)}, out {sorted(buffers)}"
+            )
     return fields
 
 

@@ -192,8 +192,11 @@ def test_out_and_fields_must_agree():
     casing.manipulability_grid(GEO, **SMALL, out=out, fields=["trans.volume"])
     with pytest.raises(ValueError, match="out must hold exactly the fields computed"):
         casing.manipulability_grid(GEO, **SMALL, out=out, fields=["trans.volume", "rot.volume"])
-    with pytest.raises(ValueError, match="out must hold exactly"):
+    # fields that are not a sequence of names get the usual error
+    with pytest.raises(TypeError, match="fields must be a sequence of field names, not a string"):
         casing.manipulability_grid(GEO, **SMALL, out=out, fields="trans.volume")  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="fields must be a sequence of field names, got 5"):
+        casing.manipulability_grid(GEO, **SMALL, out=out, fields=5)  # type: ignore[arg-type]
 
 
 def test_the_native_checks_stand_on_their_own():
