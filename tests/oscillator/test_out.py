@@ -268,14 +268,10 @@ def test_batch_out_gives_the_bits_of_fresh_arrays(inputs, l5, threads):
         assert np.array_equal(a.view(np.uint8), got.buffers()[name].view(np.uint8)), name
     # a previous result is reused as it is
     again = casing.manipulability(GEO, POSES[::-1], l5=at, inputs=inputs, out=got)
+    fresh = casing.manipulability(GEO, POSES[::-1], l5=at, inputs=inputs).buffers()
     for name, a in again.buffers().items():
         assert a is got.buffers()[name]
-        fresh = getattr_path(casing.manipulability(GEO, POSES[::-1], l5=at, inputs=inputs), name)
-        assert np.array_equal(a.view(np.uint8), fresh.view(np.uint8)), name
-
-
-def getattr_path(m: casing.Manipulability, name: str) -> np.ndarray:
-    return m.buffers()[name]
+        assert np.array_equal(a.view(np.uint8), fresh[name].view(np.uint8)), name
 
 
 def test_batch_bad_buffers_are_errors_naming_out():
