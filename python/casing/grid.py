@@ -700,7 +700,9 @@ def manipulability_grid(
         the returned grid holds these arrays. Only what the normalisation
         needs but ``out`` does not hold is allocated (and counted against
         ``max_bytes``). If the computation stops (an error, Ctrl-C), the
-        arrays are left partly written.
+        arrays are left partly written. The worker threads write them with
+        the GIL released: do not read, write or resize them from another
+        thread or from ``progress`` until the call returns.
 
     Returns
     -------

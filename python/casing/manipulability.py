@@ -180,7 +180,9 @@ def manipulability(
         (bool for ``reachable`` and ``singular``), C-contiguous, writeable
         and sharing no memory with another; or a previous result of that
         shape. Every value is overwritten and the result holds these
-        arrays; on an error they are left partly written.
+        arrays; on an error they are left partly written. The worker
+        threads write them with the GIL released: do not touch them from
+        another thread until the call returns.
 
     Returns
     -------
