@@ -15,6 +15,15 @@ from reference import parallel_drive as arm_ref
 
 import casing
 
+#: A small grid of the default workspace (3 x 5 x 4 x 7 poses), shared by the
+#: grid's tests.
+SMALL_GRID = {
+    "z": np.linspace(0.6, 1.0, 3),
+    "roll": np.linspace(-10, 10, 5) * np.pi / 180,
+    "pitch": np.linspace(-10, 10, 4) * np.pi / 180,
+    "yaw": np.linspace(-15, 15, 7) * np.pi / 180,
+}
+
 # ------------------------------------------------------------ comparisons and calls
 
 

@@ -209,7 +209,8 @@ def out_mappings(draw: st.DrawFn) -> object:
     out = {name: draw(out_buffer(name)) for name in names}
     if out and draw(st.booleans()):
         first = next(iter(out))
-        out[f"{first}x" if len(out) == 1 else list(out)[-1]] = out[first]  # a shared buffer
+        # one buffer under two names (with a single name, the second is unknown)
+        out[f"{first}x" if len(out) == 1 else list(out)[-1]] = out[first]
     return draw(weighted((6, st.just(out)), (1, python_values)))
 
 

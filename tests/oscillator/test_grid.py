@@ -8,7 +8,7 @@ import textwrap
 
 import numpy as np
 import pytest
-from helpers import call, coincident_actuators, well_conditioned
+from helpers import SMALL_GRID, call, coincident_actuators, well_conditioned
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
@@ -16,14 +16,8 @@ from strategies import geometries
 
 import casing
 
-DEG = np.pi / 180
 GEO = casing.Geometry.default()
-SMALL = {
-    "z": np.linspace(0.6, 1.0, 3),
-    "roll": np.linspace(-10, 10, 5) * DEG,
-    "pitch": np.linspace(-10, 10, 4) * DEG,
-    "yaw": np.linspace(-15, 15, 7) * DEG,
-}
+SMALL = SMALL_GRID
 PART_FIELDS = ("singular_values", "volume", "isotropy", "volume_norm", "isotropy_norm", "index")
 
 

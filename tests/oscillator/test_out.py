@@ -12,20 +12,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import SMALL_GRID
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
 
 import casing
 
-DEG = np.pi / 180
 GEO = casing.Geometry.default()
-SMALL = {
-    "z": np.linspace(0.6, 1.0, 3),
-    "roll": np.linspace(-10, 10, 5) * DEG,
-    "pitch": np.linspace(-10, 10, 4) * DEG,
-    "yaw": np.linspace(-15, 15, 7) * DEG,
-}
+SMALL = SMALL_GRID
 SHAPE = (3, 5, 4, 7)
 
 
@@ -115,7 +110,8 @@ def test_only_temporaries_count_against_max_bytes():
     out = {n: garbage(SHAPE, n) for n in casing.FIELDS}
     casing.manipulability_grid(GEO, **SMALL, out=out, max_bytes=0)
     # the index alone needs volumes, isotropies and reachable flags meanwhile
-    with pytest.raises(MemoryError, match="bytes_per_pose|17|needs"):
+    # 420 poses of 17 bytes: 8 volume + 8 isotropy + 1 reachable flag
+    with pytest.raises(MemoryError, match=r"\(420 poses x 17 bytes\)"):
         casing.manipulability_grid(
             GEO, **SMALL, out={"trans.index": garbage(SHAPE, "trans.index")}, max_bytes=0
         )
