@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
 from helpers import (
@@ -93,6 +95,75 @@ def test_jacobians_match_reference(geo, p, constraint):
     assert not got.singular.any()
 
 
+def exact_inverse(a):
+    """The exact inverse of a float matrix, in rationals (Gauss-Jordan)."""
+    n = len(a)
+    m = [
+        [Fraction(float(x)) for x in row] + [Fraction(int(i == j)) for j in range(n)]
+        for i, row in enumerate(a)
+    ]
+    for k in range(n):
+        pivot = next(i for i in range(k, n) if m[i][k] != 0)
+        m[k], m[pivot] = m[pivot], m[k]
+        m[k] = [x / m[k][k] for x in m[k]]
+        for i in range(n):
+            if i != k and m[i][k] != 0:
+                f = m[i][k]
+                m[i] = [x - f * y for x, y in zip(m[i], m[k], strict=True)]
+    return np.array([[float(x) for x in row[n:]] for row in m])
+
+
+# Geometries whose J_omega has two small singular values (hypothesis found
+# the first: the adjugate inverse used before gave J_v to 1.8e-10 there,
+# pivoted elimination to about 1e-14), and random ones near singular.
+HARD = [
+    (
+        [[1, 0, 0], [0, 0, 0], [0, 0, 2.14087791e-04], [0, 0, 1e-3]],
+        [[0, 0, 0], [0, 0, 0], [1, 0, 0], [0, 0, 0]],
+        [1.0, 0.25, 0.25, 0.0],
+    ),
+    (
+        [[1, 0, 0], [0, 1, 0], [0, 0, 1e-4], [1e-4, 0, 0]],
+        [[0, 0, 0], [0, 0, 0], [1, 0, 0], [0, 1e-4, 0]],
+        [0.8, 0.1, -0.2, 0.3],
+    ),
+]
+
+
+def test_j_v_is_the_inverse_to_kappa_eps_where_singular_values_cluster():
+    """J_v = J_ω⁻¹·diag(L) against the exact inverse of the package's own
+    J_ω: within a small multiple of cond(J_ω)·ε, the accuracy of an inverse
+    by pivoted elimination, also where two singular values are small."""
+    rng = np.random.default_rng(20261213)
+    cases = list(HARD)
+    for _ in range(60):
+        base = rng.uniform(-1, 1, (4, 3))
+        platform = rng.uniform(-1, 1, (4, 3))
+        scale = 10.0 ** rng.uniform(-6, -2)
+        base[3] = base[2] + scale * rng.uniform(-1, 1, 3)
+        platform[3] = platform[2] + scale * rng.uniform(-1, 1, 3)
+        base[:, 2] = np.minimum(base[:, 2], 0.0)
+        pose = [rng.uniform(0.5, 1.5), *rng.uniform(-0.3, 0.3, 3)]
+        cases.append((base, platform, pose))
+    checked = 0
+    for base, platform, pose in cases:
+        geo = casing.Geometry(
+            base=np.array(base, float),
+            platform=np.array(platform, float),
+            stroke=np.array([[0.0, 10.0]] * 4),
+            max_rate=np.full(4, 0.5),
+        )
+        j = casing.jacobians(geo, np.array(pose))
+        if j.singular:
+            continue
+        want = exact_inverse(j.J_omega) * j.lengths
+        kappa = np.linalg.cond(j.J_omega)
+        err = np.abs(j.J_v - want).max() / np.abs(want).max()
+        assert err <= 4 * kappa * np.finfo(float).eps, (pose, kappa, err)
+        checked += 1
+    assert checked > 40
+
+
 def test_exact_model_is_the_derivative_of_inverse_kinematics():
     """J_v⁻¹ equals central differences of the package's IK along (ż, ω)."""
     rng = np.random.default_rng(20261212)
@@ -159,9 +230,11 @@ def test_exact_model_derivative_on_random_geometries():
 
 @given(geometries(), poses(n=4))
 def test_paper_j_omega_rows_are_the_corrected_formula(geo, p):
-    jac = casing.jacobians(geo, p, "paper")
     rot = ref.rotation(p[:, 1], p[:, 2], p[:, 3])
     legs, rb, c = ref.legs_from_rotation(geo.base, geo.platform, p[:, 0], rot)
+    # A zero-length actuator is refused (tested with the inputs), not a row.
+    assume(np.all(np.linalg.norm(legs, axis=-1) > 1e-6))
+    jac = casing.jacobians(geo, p, "paper")
     m = np.cross(rb, legs)
     x, y, z = c[:, None, 0], c[:, None, 1], c[:, None, 2]
     lx, ly, lz = legs[..., 0], legs[..., 1], legs[..., 2]

@@ -1,5 +1,5 @@
 //! Small dense linear algebra written over [`Real`], branch-free so that it
-//! runs lane-parallel: a 4×4 inverse, the 1-norm, and a one-sided Jacobi
+//! runs lane-parallel: 4×4 inverses (adjugate, partial pivoting), the 1-norm, and a one-sided Jacobi
 //! singular value decomposition of a 3×C matrix (3×4, and 3×5 for a machine
 //! with a fifth input).
 
@@ -58,6 +58,115 @@ pub fn inverse4<T: Real>(m: &M4<T>) -> (M4<T>, T) {
         ],
     ];
     (inv, det)
+}
+
+/// Inverse of a 4×4 matrix by Gaussian elimination with partial pivoting
+/// (as LAPACK's `dgesv` on the identity), with its determinant. Branch-free:
+/// each pivot is chosen by compare-and-swap selects down the column, so every
+/// lane runs the same operations. Entries are inf or NaN when a pivot is 0.
+/// Accurate to about `κ·ε` relative also where several singular values are
+/// small, where [`inverse4`] loses up to a factor `σ1/σ2` more; about 10 ns
+/// per pose dearer than it in the grid's kernel, hence [`inverse4_rcond`].
+#[inline(always)]
+pub fn inverse4_pivoted<T: Real>(m: &M4<T>) -> (M4<T>, T) {
+    let zero = T::splat(0.0);
+    let one = T::splat(1.0);
+    let mut a = *m;
+    let mut b = [
+        [one, zero, zero, zero],
+        [zero, one, zero, zero],
+        [zero, zero, one, zero],
+        [zero, zero, zero, one],
+    ];
+    let mut det = one;
+    let mut recip = [one; 4];
+    for k in 0..4 {
+        for i in k + 1..4 {
+            let swap = a[k][k].abs().lt(a[i][k].abs());
+            // Columns left of k are no longer read (eliminated below the
+            // diagonal), so only the rest of `a` is swapped.
+            let (ak, ai) = two_rows(&mut a, k, i);
+            swap_where(swap, &mut ak[k..], &mut ai[k..]);
+            let (bk, bi) = two_rows(&mut b, k, i);
+            swap_where(swap, bk, bi);
+            det = T::select(swap, -det, det);
+        }
+        det = det * a[k][k];
+        recip[k] = one / a[k][k];
+        for i in k + 1..4 {
+            let (ak, ai) = two_rows(&mut a, k, i);
+            let f = ai[k] * recip[k];
+            subtract_scaled(&mut ai[k + 1..], f, &ak[k + 1..]);
+            let (bk, bi) = two_rows(&mut b, k, i);
+            subtract_scaled(bi, f, bk);
+        }
+    }
+    // Back substitution, U·X = b, a row at a time from the last.
+    let mut x = b;
+    for k in (0..4).rev() {
+        for j in 0..4 {
+            let mut s = b[k][j];
+            for l in k + 1..4 {
+                s = s - a[k][l] * x[l][j];
+            }
+            x[k][j] = s * recip[k];
+        }
+    }
+    (x, det)
+}
+
+/// Rows `k < i` of `m`, both writable.
+#[inline(always)]
+fn two_rows<T>(m: &mut [[T; 4]; 4], k: usize, i: usize) -> (&mut [T; 4], &mut [T; 4]) {
+    let (top, bottom) = m.split_at_mut(i);
+    (&mut top[k], &mut bottom[0])
+}
+
+/// Exchanges `x` and `y` entry by entry in the lanes of `swap`.
+#[inline(always)]
+fn swap_where<T: Real>(swap: T::Mask, x: &mut [T], y: &mut [T]) {
+    for (p, q) in x.iter_mut().zip(y.iter_mut()) {
+        let (a, b) = (*p, *q);
+        *p = T::select(swap, b, a);
+        *q = T::select(swap, a, b);
+    }
+}
+
+/// `y ← y − f·x`, entry by entry.
+#[inline(always)]
+fn subtract_scaled<T: Real>(y: &mut [T], f: T, x: &[T]) {
+    for (p, &q) in y.iter_mut().zip(x) {
+        *p = *p - f * q;
+    }
+}
+
+/// Lanes whose `rcond` from the adjugate is below this take the pivoted
+/// inverse in [`inverse4_rcond`].
+pub const PIVOTED_BELOW_RCOND: f64 = 1e-3;
+
+/// `J⁻¹` and its `rcond` ([`rcond1`]) for the kernels: the adjugate
+/// ([`inverse4`]) where `rcond ≥ 10⁻³`, [`inverse4_pivoted`] (and its
+/// `rcond`) elsewhere. The choice is each lane's own, so the bits do not
+/// depend on the lanes beside it; a block pays for the elimination only
+/// when one of its lanes needs it. At `κ ≤ 10³` the adjugate's error,
+/// at most about `(σ1/σ2)·κ·ε`, is below `10⁶·ε`, and in practice (tested)
+/// within `κ·ε`.
+#[inline(always)]
+pub fn inverse4_rcond<T: Real>(m: &M4<T>) -> (M4<T>, T) {
+    let (adjugate, _) = inverse4(m);
+    let rcond = rcond1(m, &adjugate);
+    let ill = !T::splat(PIVOTED_BELOW_RCOND).le(rcond);
+    if !ill.any() {
+        return (adjugate, rcond);
+    }
+    let (pivoted, _) = inverse4_pivoted(m);
+    let mut inv = adjugate;
+    for (row, p_row) in inv.iter_mut().zip(&pivoted) {
+        for (x, &p) in row.iter_mut().zip(p_row) {
+            *x = T::select(ill, p, *x);
+        }
+    }
+    (inv, T::select(ill, rcond1(m, &pivoted), rcond))
 }
 
 /// The matrix 1-norm: the largest column sum of absolute values.
@@ -455,6 +564,94 @@ mod tests {
             }
         }
         assert!(rcond1(&a, &inv) > 0.0 && rcond1(&a, &inv) <= 1.0);
+    }
+
+    /// Two small singular values (σ = 2.2, 0.94, 1.9e-4, 4e-5; a degenerate
+    /// geometry's `J_ω` that hypothesis found): the pivoted inverse is the
+    /// residual-small one, and `inverse4_rcond` takes it there.
+    #[test]
+    fn pivoted_inverse_where_singular_values_cluster() {
+        let a = [
+            [
+                8.79308047e-01,
+                2.31728071e-01,
+                -7.75475794e-01,
+                -2.63534573e-01,
+            ],
+            [1.13464997e+00, 2.99019495e-01, 2.89723703e-01, 0.0],
+            [
+                1.13443588e+00,
+                2.99019495e-01,
+                2.89931135e-01,
+                -5.55111512e-17,
+            ],
+            [1.13364997e+00, 2.99019495e-01, 2.89723703e-01, 0.0],
+        ];
+        let residual = |inv: &M4<f64>| {
+            let p = mul4(&a, inv);
+            let mut worst = 0.0f64;
+            for (i, row) in p.iter().enumerate() {
+                for (j, &x) in row.iter().enumerate() {
+                    worst = worst.max((x - if i == j { 1.0 } else { 0.0 }).abs());
+                }
+            }
+            worst / norm1(inv)
+        };
+        let (pivoted, det) = inverse4_pivoted(&a);
+        let (adjugate, det_adj) = inverse4(&a);
+        assert!((det - det_adj).abs() <= 1e-6 * det_adj.abs());
+        assert!(residual(&pivoted) < 1e-15, "{:e}", residual(&pivoted));
+        assert!(residual(&pivoted) < residual(&adjugate) / 10.0);
+        let (inv, rcond) = inverse4_rcond(&a);
+        assert!(rcond < PIVOTED_BELOW_RCOND);
+        assert_eq!(inv, pivoted);
+        assert_eq!(rcond, rcond1(&a, &pivoted));
+        // Well conditioned: the adjugate, and both inverses agree.
+        let b = sample();
+        let (inv, rcond) = inverse4_rcond(&b);
+        assert_eq!((inv, rcond), (inverse4(&b).0, rcond1(&b, &inverse4(&b).0)));
+        let (p, _) = inverse4_pivoted(&b);
+        for (x, y) in p.iter().flatten().zip(inv.iter().flatten()) {
+            assert!((x - y).abs() < 1e-14, "{x} {y}");
+        }
+        // Singular: rcond 0 either way.
+        let mut c = sample();
+        c[3] = [2.0 * c[0][0], 2.0 * c[0][1], 2.0 * c[0][2], 2.0 * c[0][3]];
+        assert_eq!(inverse4_rcond(&[[0.0; 4]; 4]).1, 0.0);
+        assert!(inverse4_rcond(&c).1 < 1e-12);
+    }
+
+    /// Each lane takes the inverse its own `rcond` calls for: lanes of a
+    /// block that mixes a well- and an ill-conditioned matrix give the bits
+    /// of each matrix alone.
+    #[test]
+    fn inverse_choice_is_per_lane() {
+        let well = sample();
+        let mut ill = sample();
+        ill[3] = [ill[0][0], ill[0][1] * (1.0 + 1e-9), ill[0][2], ill[0][3]];
+        let mats = [well, ill, well, ill];
+        let mut lanes = [[Lanes([0.0; 4]); 4]; 4];
+        for (k, m) in mats.iter().enumerate() {
+            for r in 0..4 {
+                for c in 0..4 {
+                    lanes[r][c].0[k] = m[r][c];
+                }
+            }
+        }
+        let (inv, rcond) = inverse4_rcond::<Lanes<4>>(&lanes);
+        for (k, m) in mats.iter().enumerate() {
+            let (want, want_rcond) = inverse4_rcond(m);
+            assert_eq!(rcond.0[k].to_bits(), want_rcond.to_bits());
+            for r in 0..4 {
+                for c in 0..4 {
+                    assert_eq!(inv[r][c].0[k].to_bits(), want[r][c].to_bits());
+                }
+            }
+        }
+        assert!(rcond.0[0] >= PIVOTED_BELOW_RCOND && rcond.0[1] < PIVOTED_BELOW_RCOND);
+        // An all-well block is the adjugate's bits.
+        let (adj, _) = inverse4(&well);
+        assert_eq!(inverse4_rcond(&well).0, adj);
     }
 
     #[test]

@@ -23,7 +23,7 @@ use super::kinematics::{check_l5, check_lengths, check_pose, legs_of, Legs};
 use super::pose::Pose;
 use crate::core::choice::Choice;
 use crate::core::error::Result;
-use crate::core::numerics::linalg::{inverse4, rcond1, M34, M3C, M4};
+use crate::core::numerics::linalg::{inverse4_rcond, M34, M3C, M4};
 use crate::core::numerics::real::Real;
 use crate::core::numerics::vec3::{cross, dot, M3, V3};
 
@@ -100,8 +100,7 @@ pub fn j_omega_of<T: Real>(legs: &Legs<T>, map: &TaskMap<T>) -> M4<T> {
 /// number of `J_ω`. Not yet masked: see [`is_singular`].
 #[inline(always)]
 pub fn j_v_of<T: Real>(j_omega: &M4<T>, length: &[T; ACTUATORS]) -> (M4<T>, T) {
-    let (inv, _det) = inverse4(j_omega);
-    let rcond = rcond1(j_omega, &inv);
+    let (inv, rcond) = inverse4_rcond(j_omega);
     let mut j_v = inv;
     for row in j_v.iter_mut() {
         for (x, &l) in row.iter_mut().zip(length) {
@@ -240,7 +239,7 @@ pub fn jacobians_at(
     let (j_v5, j_t5, j_r5) = match geo.l5() {
         None => (None, None, None),
         Some(_) => {
-            let (inv, _) = inverse4(&j_omega);
+            let (inv, _) = inverse4_rcond(&j_omega);
             let column = j_v5_column_of(&inv, &l5_column_of(geo, &legs));
             let j_v5 = with_column(&j_v, &column);
             let j_t5 = j_t_cols_of(&map, &j_v5);

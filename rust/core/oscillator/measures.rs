@@ -16,7 +16,7 @@ use super::kinematics::{check_l5, check_lengths, check_pose, legs_of, Legs, ZERO
 use super::pose::{Pose, Trig};
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
-use crate::core::numerics::linalg::{inverse4, pow2_scale, rcond1, svd3_scaled_many, M3C};
+use crate::core::numerics::linalg::{inverse4_rcond, pow2_scale, svd3_scaled_many, M3C};
 use crate::core::numerics::real::{Mask, Real};
 
 /// Volume of the unit ball in `k` dimensions, `C_k` (docs/model.md):
@@ -128,8 +128,8 @@ fn weighted_of<T: Real, const C: usize>(
 ) -> Weighted<T, C> {
     let map = task_map_of(legs, constraint);
     let j_omega = j_omega_of(legs, &map);
-    let (inv, _det) = inverse4(&j_omega);
-    let singular = is_singular(rcond1(&j_omega, &inv));
+    let (inv, rcond) = inverse4_rcond(&j_omega);
+    let singular = is_singular(rcond);
     // J_v W = J_ω⁻¹ diag(L ∘ w) (and, with a fifth input, the column
     // J_ω⁻¹ a5 w5). Singular lanes get zeros, so that the SVD sees finite
     // numbers; their results are replaced by NaN afterwards.
