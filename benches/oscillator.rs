@@ -189,7 +189,14 @@ fn forward(c: &mut Criterion) {
         })
     });
     g.finish();
-    assert!(conv.iter().all(|&c| c));
+    // Only when the bench ran: a filter (`cargo bench -- kernel`) skips it
+    // and leaves the buffers as they were.
+    if it.iter().any(|&i| i > 0) {
+        assert!(
+            conv.iter().all(|&c| c),
+            "forward kinematics did not converge"
+        );
+    }
 }
 
 fn best_l5(c: &mut Criterion) {

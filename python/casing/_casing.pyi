@@ -152,6 +152,7 @@ def inverse_kinematics(
     poses: _F64,
     l5: _F64 | None = None,
     threads: int | None = None,
+    out: _F64 | None = None,
 ) -> _F64: ...
 def jacobians(
     geometry_arrays: _GeometryArrays,

@@ -1,7 +1,10 @@
-"""Checks of ``out=`` (NumPy's convention for caller-given output arrays),
-shared by ``manipulability`` and ``manipulability_grid``: names, types,
-dtypes, writeability and shared memory here; shapes and C order in the
-binding, which knows the shapes and checks everything again."""
+"""Checks of ``out=`` (NumPy's convention for caller-given output arrays).
+
+``manipulability`` and ``manipulability_grid`` take a mapping of field
+names to arrays (names, types, dtypes, writeability and shared memory are
+checked here; shapes and C order in the binding, which knows the shapes and
+checks everything again); ``inverse_kinematics`` takes one array, checked
+whole here and again in the binding."""
 
 from __future__ import annotations
 
@@ -52,3 +55,23 @@ def out_arrays(
             if np.may_share_memory(arrays[first], arrays[second]):
                 raise ValueError(f"out[{first!r}] and out[{second!r}] share memory")
     return arrays
+
+
+def check_array_out(
+    out: object, shape: tuple[int, ...], inputs: dict[str, NDArray[np.float64] | None]
+) -> None:
+    """Checks a single float64 ``out=`` array of ``shape`` against the
+    (broadcast) ``inputs`` it must not overlap."""
+    if not isinstance(out, np.ndarray):
+        raise TypeError(f"out must be a NumPy array, got {type(out).__name__}")
+    if out.dtype != np.float64:
+        raise ValueError(f"out has dtype {out.dtype}, expected float64")
+    if out.shape != shape:
+        raise ValueError(f"out has shape {out.shape}, expected {shape}")
+    if not out.flags.c_contiguous:
+        raise ValueError("out must be C-contiguous")
+    if not out.flags.writeable:
+        raise ValueError("out is read-only")
+    for name, a in inputs.items():
+        if a is not None and np.may_share_memory(out, a):
+            raise ValueError(f"out shares memory with {name}")

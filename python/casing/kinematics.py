@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real, broadcast_rows
 from casing._display import ShortRepr
+from casing._out import check_array_out
 from casing.geometry import Geometry, check_geometry
 
 #: The casing constraint model: ``"exact"`` (C on the casing line; agrees with
@@ -68,6 +69,7 @@ def inverse_kinematics(
     l5: ArrayLike | None = None,
     *,
     threads: int | None = None,
+    out: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
     """Actuator lengths ``L_i = |C + R b_i - B_i|``.
 
@@ -83,11 +85,22 @@ def inverse_kinematics(
     threads : int, optional
         Worker threads, 1 to ``casing.MAX_THREADS`` (default: all cores, or
         ``RAYON_NUM_THREADS``).
+    out : ndarray, optional
+        An array to write the lengths into instead of a new one (NumPy's
+        convention): float64, of the result's shape ``(..., 4)``, C-contiguous,
+        writeable, and sharing no memory with ``poses`` or ``l5``. Every
+        value is overwritten and ``out`` itself is returned. A contiguous
+        slice of a larger array (a whole study's lengths, filled batch by
+        batch) is written in place, without the copy of a new result. The
+        workers write it with the GIL released: do not touch it from another
+        thread until the call returns. After an error its contents are
+        unspecified.
 
     Returns
     -------
     ndarray, shape (..., 4)
         Lengths of l1..l4 (m); ``...`` is the broadcast leading shape.
+        ``out`` when given.
 
     Raises
     ------
@@ -95,16 +108,22 @@ def inverse_kinematics(
         For a wrong last axis, a non-finite pose or l5, a tilt of 90° or more
         (``cos(roll)·cos(pitch) <= 0``), a zero-length actuator, or an l5
         for a geometry without one; the message names ``poses`` or ``l5``
-        and the first bad index. Also a bad ``threads``.
+        and the first bad index. Also a bad ``threads``, and an ``out`` of
+        the wrong dtype, shape or layout, read-only, or sharing memory with
+        an input (the message names ``out``).
     TypeError
-        For a non-numeric dtype or ``geometry`` not a ``Geometry``.
+        For a non-numeric dtype, ``geometry`` not a ``Geometry``, or
+        ``out`` not a NumPy array.
     MemoryError
         When the copy of ``poses`` or the output cannot be allocated (every
         batched function does the same).
     """
     geo = check_geometry(geometry)
     p, at = poses_and_l5(poses, l5)
-    return _casing.inverse_kinematics(geo.native(), p, at, threads)
+    if out is not None and p.ndim >= 1 and p.shape[-1] == 4:
+        # (A poses array of the wrong shape is reported by the native layer.)
+        check_array_out(out, p.shape, {"poses": p, "l5": at})
+    return _casing.inverse_kinematics(geo.native(), p, at, threads, out)
 
 
 @dataclass(frozen=True, repr=False)

@@ -3,12 +3,14 @@
 //! measures, ellipsoids, the best l5 and the manipulability grid, and the
 //! oscillator's defaults.
 
-use numpy::{PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use numpy::{
+    PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{array, fixed, give, rows, shape_str, values, vector, with_tail};
+use super::convert::{array, fixed, give, rows, shape_error, shape_str, values, vector, with_tail};
 use super::errors::{ArgShape, Locate};
 use super::grid_out::OutArrays;
 use super::options::{threads, Chunk, FieldNames, MaxIter, Opt, Samples, Threads};
@@ -194,22 +196,66 @@ fn rotation<'py>(
 }
 
 /// Actuator lengths `(..., 4)` for poses `(..., 4)` (with l5 `(...)`, or at
-/// mid-stroke).
+/// mid-stroke), into `out` when given (float64, the poses' shape, C order,
+/// writeable, sharing no memory with an input), which is then returned.
 #[pyfunction]
-#[pyo3(signature = (geometry_arrays, poses, l5=None, threads=None))]
+#[pyo3(signature = (geometry_arrays, poses, l5=None, threads=None, out=None))]
 fn inverse_kinematics<'py>(
     py: Python<'py>,
     geometry_arrays: GeometryArrays<'py>,
     poses: PyReadonlyArrayDyn<'py, f64>,
     l5: Option<PyReadonlyArrayDyn<'py, f64>>,
     threads: Option<Threads>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    out: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let geo = geometry(&geometry_arrays)?;
-    let (lead, lengths) = over_poses(py, &poses, l5.as_ref(), threads, |p, l5| {
-        let mut lengths = zeroed("the lengths", 4 * p.len())?;
-        inverse_kinematics_batch(&geo, p, l5, &mut lengths, DEFAULT_CHUNK).map(|()| lengths)
+    let Some(given) = out else {
+        let (lead, lengths) = over_poses(py, &poses, l5.as_ref(), threads, |p, l5| {
+            let mut lengths = zeroed("the lengths", 4 * p.len())?;
+            inverse_kinematics_batch(&geo, p, l5, &mut lengths, DEFAULT_CHUNK).map(|()| lengths)
+        })?;
+        return Ok(array(py, lengths, &with_tail(&lead, &[4]))?.into_any());
+    };
+    if poses.shape().last() != Some(&4) {
+        return Err(shape_error("poses", "(..., 4)", poses.shape()));
+    }
+    let mut buffer = lengths_out(&given, poses.shape())?;
+    let lengths = buffer.as_slice_mut().map_err(|_| not_c_order())?;
+    over_poses(py, &poses, l5.as_ref(), threads, |p, l5| {
+        inverse_kinematics_batch(&geo, p, l5, lengths, DEFAULT_CHUNK)
     })?;
-    array(py, lengths, &with_tail(&lead, &[4]))
+    drop(buffer);
+    Ok(given)
+}
+
+/// `out` of [`inverse_kinematics`], borrowed for writing: float64, of the
+/// poses' shape (`(..., 4)`, as the lengths), in C order.
+fn lengths_out<'py>(
+    out: &Bound<'py, PyAny>,
+    shape: &[usize],
+) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    let a = out
+        .cast::<PyArrayDyn<f64>>()
+        .map_err(|_| PyTypeError::new_err("out must be a NumPy array of dtype float64"))?;
+    if a.shape() != shape {
+        return Err(PyValueError::new_err(format!(
+            "out has shape {}, expected {} (the poses' shape)",
+            shape_str(a.shape()),
+            shape_str(shape)
+        )));
+    }
+    if !a.is_c_contiguous() {
+        return Err(not_c_order());
+    }
+    a.try_readwrite().map_err(|e| {
+        PyValueError::new_err(format!(
+            "out cannot be written: {e} (it must be writeable and share no memory with an input)"
+        ))
+    })
+}
+
+fn not_c_order() -> PyErr {
+    PyValueError::new_err("out must be C-contiguous")
 }
 
 /// The outputs of [`jacobians`], in the order of [`JacobianBuffers`].

@@ -64,6 +64,38 @@ def test_inverse_kinematics(geo, p, threads):
         assert out.shape == (*lead_shape(p, 4), 4) and out.dtype == np.float64
 
 
+@st.composite
+def lengths_out(draw: st.DrawFn) -> object:
+    """Mostly a float64 array of 2 × 3 × 4 lengths (sometimes a view, of
+    another dtype, read-only or shaped wrong), sometimes anything hostile."""
+    good = np.zeros((2, 3, 4))
+    read_only = np.zeros((2, 3, 4))
+    read_only.flags.writeable = False
+    return draw(
+        weighted(
+            (4, st.just(good)),
+            (1, st.just(np.zeros((2, 3, 8))[..., ::2])),
+            (1, st.just(good.astype(np.float32))),
+            (1, st.just(read_only)),
+            (1, st.just(good[:1])),
+            (1, hostile(None)),
+        )
+    )
+
+
+@settings(max_examples=examples(200))
+@given(lengths_out(), thread_counts)
+def test_inverse_kinematics_out(out, threads):
+    p = np.tile([0.8, 0.01, -0.02, 0.1], (2, 3, 1))
+
+    def run():
+        return casing.inverse_kinematics(GEO, p, threads=threads, out=out)
+
+    got = exercise("inverse_kinematics(out=)", run)
+    if got is not None:
+        assert got is out
+
+
 @settings(max_examples=examples(300))
 @given(geometries, poses, constraints, thread_counts)
 def test_jacobians(geo, p, constraint, threads):

@@ -291,3 +291,79 @@ def test_batch_bad_buffers_are_errors_naming_out():
     bad[1, 2, 0] = np.nan
     with pytest.raises(ValueError, match=r"poses\[1, 2, 0\]"):
         casing.manipulability(GEO, bad, out=batch_garbage((6, 5)))
+
+
+# ---------------------------------------------------------------- inverse kinematics
+
+
+def test_inverse_kinematics_writes_the_references_into_out():
+    lo, hi = GEO.l5.stroke
+    for l5 in (None, 0.5 * (lo + hi), np.linspace(lo, hi, 5)):
+        at = 0.5 * (lo + hi) if l5 is None else l5
+        want = ref.inverse_kinematics_l5(
+            GEO.base, GEO.platform, GEO.l5.anchor, GEO.l5.direction, POSES, at
+        )
+        out = np.full(POSES.shape, -1e300)
+        got = casing.inverse_kinematics(GEO, POSES, l5, out=out)
+        assert got is out
+        np.testing.assert_allclose(out, want, rtol=1e-12)
+        fresh = casing.inverse_kinematics(GEO, POSES, l5)
+        assert np.array_equal(out.view(np.uint8), fresh.view(np.uint8))
+    # the same array again, for other poses, threads 1 and 2
+    for threads in (1, 2):
+        again = casing.inverse_kinematics(GEO, POSES[::-1], out=out, threads=threads)
+        assert again is out
+        assert np.array_equal(out, casing.inverse_kinematics(GEO, POSES[::-1]))
+    # one pose: out of shape (4,)
+    one = np.empty(4)
+    casing.inverse_kinematics(GEO, POSES[0, 0], out=one)
+    assert np.array_equal(one, casing.inverse_kinematics(GEO, POSES[0, 0]))
+
+
+def test_inverse_kinematics_bad_out_is_an_error_naming_out():
+    ok = np.zeros(POSES.shape)
+    read_only = np.zeros(POSES.shape)
+    read_only.flags.writeable = False
+    cases = [
+        (np.zeros(POSES.shape, np.float32), ValueError, "out has dtype float32, expected float64"),
+        (np.zeros((6, 4)), ValueError, r"out has shape \(6, 4\), expected \(6, 5, 4\)"),
+        (np.zeros((6, 5, 8))[..., ::2], ValueError, "out must be C-contiguous"),
+        (np.asfortranarray(ok), ValueError, "out must be C-contiguous"),
+        (read_only, ValueError, "out is read-only"),
+        (ok.tolist(), TypeError, "out must be a NumPy array, got list"),
+    ]
+    for out, error, message in cases:
+        with pytest.raises(error, match=message):
+            casing.inverse_kinematics(GEO, POSES, out=out)  # type: ignore[arg-type]
+    poses = POSES.copy()
+    with pytest.raises(ValueError, match="out shares memory with poses"):
+        casing.inverse_kinematics(GEO, poses, out=poses)
+    # the poses' own errors come first, and keep their words
+    with pytest.raises(ValueError, match="poses"):
+        casing.inverse_kinematics(GEO, POSES[..., :3], out=ok)
+    bad = POSES.copy()
+    bad[2, 3, 1] = np.inf
+    with pytest.raises(ValueError, match=r"poses\[2, 3, 1\]"):
+        casing.inverse_kinematics(GEO, bad, out=ok)
+
+
+def test_inverse_kinematics_binding_checks_out_itself():
+    """The native layer does not trust its caller: the same checks again."""
+    from casing import _casing
+
+    geo = GEO.native()
+    read_only = np.zeros(POSES.shape)
+    read_only.flags.writeable = False
+    poses = POSES.copy()
+    cases = [
+        ([0.0] * 4, TypeError, "out must be a NumPy array of dtype float64"),
+        (np.zeros(POSES.shape, np.float32), TypeError, "dtype float64"),
+        (np.zeros((6, 4)), ValueError, r"out has shape \(6, 4\), expected \(6, 5, 4\)"),
+        (np.zeros((6, 5, 8))[..., ::2], ValueError, "out must be C-contiguous"),
+        (read_only, ValueError, "out cannot be written"),
+        (poses, ValueError, "out cannot be written"),
+    ]
+    for out, error, message in cases:
+        with pytest.raises(error, match=message):
+            _casing.inverse_kinematics(geo, poses, None, None, out)
+    assert np.array_equal(poses, POSES)
