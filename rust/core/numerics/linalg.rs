@@ -1,7 +1,8 @@
 //! Small dense linear algebra written over [`Real`], branch-free so that it
-//! runs lane-parallel: 4×4 inverses (adjugate, partial pivoting), the 1-norm, and a one-sided Jacobi
-//! singular value decomposition of a 3×C matrix (3×4, and 3×5 for a machine
-//! with a fifth input).
+//! runs lane-parallel: 4×4 inverses (the adjugate, and elimination with
+//! partial pivoting), the 1-norm, and a one-sided Jacobi singular value
+//! decomposition of a 3×C matrix (3×4, and 3×5 for a machine with a fifth
+//! input).
 
 use super::real::{Mask, Real};
 
@@ -149,8 +150,8 @@ pub const PIVOTED_BELOW_RCOND: f64 = 1e-3;
 /// `rcond`) elsewhere. The choice is each lane's own, so the bits do not
 /// depend on the lanes beside it; a block pays for the elimination only
 /// when one of its lanes needs it. At `κ ≤ 10³` the adjugate's error,
-/// at most about `(σ1/σ2)·κ·ε`, is below `10⁶·ε`, and in practice (tested)
-/// within `κ·ε`.
+/// at most about `(σ1/σ2)·κ·ε`, is below `10⁶·ε`, and in the tests within
+/// `4·κ·ε` (against exact rational inverses).
 #[inline(always)]
 pub fn inverse4_rcond<T: Real>(m: &M4<T>) -> (M4<T>, T) {
     let (adjugate, _) = inverse4(m);
