@@ -115,7 +115,7 @@ def exact_inverse(a):
 
 # Geometries whose J_omega has two small singular values (hypothesis found
 # the first: the adjugate inverse used before gave J_v to 1.8e-10 there,
-# pivoted elimination to about 1e-14), and random ones near singular.
+# pivoted elimination to 7.5e-14), and random ones near singular.
 HARD = [
     (
         [[1, 0, 0], [0, 0, 0], [0, 0, 2.14087791e-04], [0, 0, 1e-3]],
