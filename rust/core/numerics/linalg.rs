@@ -141,22 +141,52 @@ fn subtract_scaled<T: Real>(y: &mut [T], f: T, x: &[T]) {
     }
 }
 
-/// Lanes whose `rcond` from the adjugate is below this take the pivoted
-/// inverse in [`inverse4_rcond`].
-pub const PIVOTED_BELOW_RCOND: f64 = 1e-3;
+/// Lanes whose Hadamard ratio ([`hadamard_ratio`]) is below this take the
+/// pivoted inverse in [`inverse4_rcond`].
+pub const PIVOTED_BELOW_HADAMARD: f64 = 1e-3;
+
+/// `|det m| / Π_j max_i |m_ij|`: at most 16, and small where the matrix
+/// with its columns scaled to unit size is nearly singular, quadratically so
+/// where two singular values are small. Scaling a column by a power of two
+/// leaves it bitwise unchanged (the determinant and the column's largest
+/// entry scale alike, exactly), so the choice it makes does not depend on
+/// the machine's size or on the units of `J_ω`'s columns (m and m²).
+#[inline(always)]
+pub fn hadamard_ratio<T: Real>(m: &M4<T>, det: T) -> T {
+    det.abs() / column_maxima_product(m)
+}
+
+/// `Π_j max_i |m_ij|`.
+#[inline(always)]
+fn column_maxima_product<T: Real>(m: &M4<T>) -> T {
+    let mut product = T::splat(1.0);
+    for j in 0..4 {
+        let column = m[0][j]
+            .abs()
+            .max(m[1][j].abs())
+            .max(m[2][j].abs())
+            .max(m[3][j].abs());
+        product = product * column;
+    }
+    product
+}
 
 /// `J⁻¹` and its `rcond` ([`rcond1`]) for the kernels: the adjugate
-/// ([`inverse4`]) where `rcond ≥ 10⁻³`, [`inverse4_pivoted`] (and its
+/// ([`inverse4`]) where the Hadamard ratio is at least `10⁻³` (every pose
+/// of the default workspace: 0.9 to 4.2), [`inverse4_pivoted`] (and its
 /// `rcond`) elsewhere. The choice is each lane's own, so the bits do not
-/// depend on the lanes beside it; a block pays for the elimination only
-/// when one of its lanes needs it. At `κ ≤ 10³` the adjugate's error,
-/// at most about `(σ1/σ2)·κ·ε`, is below `10⁶·ε`, and in the tests within
-/// `4·κ·ε` (against exact rational inverses).
+/// depend on the lanes beside it, and it is the same for a geometry scaled
+/// by a power of two; a block pays for the elimination only when one of
+/// its lanes needs it. Both inverses are within `4·κ·ε` of exact rational
+/// inverses in the tests, near-singular poses included.
 #[inline(always)]
 pub fn inverse4_rcond<T: Real>(m: &M4<T>) -> (M4<T>, T) {
-    let (adjugate, _) = inverse4(m);
+    let (adjugate, det) = inverse4(m);
     let rcond = rcond1(m, &adjugate);
-    let ill = !T::splat(PIVOTED_BELOW_RCOND).le(rcond);
+    // The ratio's test without its division (the divider is the kernel's
+    // bottleneck); NaN lanes count as ill.
+    let bound = T::splat(PIVOTED_BELOW_HADAMARD) * column_maxima_product(m);
+    let ill = !bound.le(det.abs());
     if !ill.any() {
         return (adjugate, rcond);
     }
@@ -604,7 +634,7 @@ mod tests {
         assert!(residual(&pivoted) < 1e-15, "{:e}", residual(&pivoted));
         assert!(residual(&pivoted) < residual(&adjugate) / 10.0);
         let (inv, rcond) = inverse4_rcond(&a);
-        assert!(rcond < PIVOTED_BELOW_RCOND);
+        assert!(hadamard_ratio(&a, det_adj) < PIVOTED_BELOW_HADAMARD);
         assert_eq!(inv, pivoted);
         assert_eq!(rcond, rcond1(&a, &pivoted));
         // Well conditioned: the adjugate, and both inverses agree.
@@ -649,7 +679,14 @@ mod tests {
                 }
             }
         }
-        assert!(rcond.0[0] >= PIVOTED_BELOW_RCOND && rcond.0[1] < PIVOTED_BELOW_RCOND);
+        let h = |m: &M4<f64>| hadamard_ratio(m, inverse4(m).1);
+        assert!(h(&well) >= PIVOTED_BELOW_HADAMARD && h(&ill) < PIVOTED_BELOW_HADAMARD);
+        // A column scaled by a power of two: the same ratio, bit for bit.
+        let mut scaled = ill;
+        for row in scaled.iter_mut() {
+            row[2] *= 0.125;
+        }
+        assert_eq!(h(&scaled).to_bits(), h(&ill).to_bits());
         // An all-well block is the adjugate's bits.
         let (adj, _) = inverse4(&well);
         assert_eq!(inverse4_rcond(&well).0, adj);

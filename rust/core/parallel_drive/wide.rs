@@ -260,10 +260,13 @@ mod tests {
         };
         let (s, c) = (wide * wide).sin_cos();
         let y = s * c / (wide + Tangent::splat(2.0)) - wide.abs().sqrt();
+        // Bits must agree, except that a NaN's sign and payload are not
+        // specified (an optimised build may flip the sign of one).
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
         for (k, &x) in xs.iter().enumerate() {
             let one = f(Tangent { re: x, dt: 1.0 });
-            assert_eq!(y.re.lane(k).to_bits(), one.re.to_bits(), "lane {k}");
-            assert_eq!(y.dt.lane(k).to_bits(), one.dt.to_bits(), "lane {k}");
+            assert!(same(y.re.lane(k), one.re), "lane {k}");
+            assert!(same(y.dt.lane(k), one.dt), "lane {k}");
         }
     }
 }
