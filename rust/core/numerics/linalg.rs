@@ -159,14 +159,10 @@ pub fn hadamard_ratio<T: Real>(m: &M4<T>, det: T) -> T {
 /// `Π_j max_i |m_ij|`.
 #[inline(always)]
 fn column_maxima_product<T: Real>(m: &M4<T>) -> T {
+    let [r0, r1, r2, r3] = m;
     let mut product = T::splat(1.0);
-    for j in 0..4 {
-        let column = m[0][j]
-            .abs()
-            .max(m[1][j].abs())
-            .max(m[2][j].abs())
-            .max(m[3][j].abs());
-        product = product * column;
+    for (((a, b), c), d) in r0.iter().zip(r1).zip(r2).zip(r3) {
+        product = product * a.abs().max(b.abs()).max(c.abs()).max(d.abs());
     }
     product
 }
