@@ -141,22 +141,17 @@ fn subtract_scaled<T: Real>(y: &mut [T], f: T, x: &[T]) {
     }
 }
 
-/// Lanes whose Hadamard ratio ([`hadamard_ratio`]) is below this take the
-/// pivoted inverse in [`inverse4_rcond`].
+/// Lanes whose Hadamard ratio `|det m| / Π_j max_i |m_ij|` is below this
+/// take the pivoted inverse in [`inverse4_rcond`]. The ratio is at most 16,
+/// and small where the matrix with its columns scaled to unit size is nearly
+/// singular, quadratically so where two singular values are small. Scaling a
+/// column by a power of two leaves it bitwise unchanged (the determinant and
+/// the column's largest entry scale alike, exactly), so the choice does not
+/// depend on the machine's size or on the units of `J_ω`'s columns (m and
+/// m²).
 pub const PIVOTED_BELOW_HADAMARD: f64 = 1e-3;
 
-/// `|det m| / Π_j max_i |m_ij|`: at most 16, and small where the matrix
-/// with its columns scaled to unit size is nearly singular, quadratically so
-/// where two singular values are small. Scaling a column by a power of two
-/// leaves it bitwise unchanged (the determinant and the column's largest
-/// entry scale alike, exactly), so the choice it makes does not depend on
-/// the machine's size or on the units of `J_ω`'s columns (m and m²).
-#[inline(always)]
-pub fn hadamard_ratio<T: Real>(m: &M4<T>, det: T) -> T {
-    det.abs() / column_maxima_product(m)
-}
-
-/// `Π_j max_i |m_ij|`.
+/// `Π_j max_i |m_ij|`, the Hadamard ratio's denominator.
 #[inline(always)]
 fn column_maxima_product<T: Real>(m: &M4<T>) -> T {
     let [r0, r1, r2, r3] = m;
@@ -591,6 +586,11 @@ mod tests {
             }
         }
         assert!(rcond1(&a, &inv) > 0.0 && rcond1(&a, &inv) <= 1.0);
+    }
+
+    /// The Hadamard ratio of [`PIVOTED_BELOW_HADAMARD`].
+    fn hadamard_ratio(m: &M4<f64>, det: f64) -> f64 {
+        det.abs() / column_maxima_product(m)
     }
 
     /// Two small singular values (σ = 2.2, 0.94, 1.9e-4, 4e-5; a degenerate

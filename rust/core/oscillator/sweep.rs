@@ -500,19 +500,14 @@ impl<P: Pack> RangeLanes<P> {
     /// The ranges, `[(volume, isotropy)]` of trans and rot.
     #[inline(always)]
     fn finish(self) -> [(Range, Range); 2] {
+        let fold = |v: P, init: f64, f: fn(f64, f64) -> f64| {
+            v.store().as_ref().iter().copied().fold(init, f)
+        };
         let range = |lo: P, hi: P| -> Range {
-            let lo = lo
-                .store()
-                .as_ref()
-                .iter()
-                .copied()
-                .fold(f64::INFINITY, f64::min);
-            let hi = hi
-                .store()
-                .as_ref()
-                .iter()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max);
+            let (lo, hi) = (
+                fold(lo, f64::INFINITY, f64::min),
+                fold(hi, f64::NEG_INFINITY, f64::max),
+            );
             (lo <= hi).then_some((lo, hi))
         };
         let [l0, l1, l2, l3] = self.lo;
