@@ -82,8 +82,12 @@ os.replace = replace
 """,
 }
 
+#: Every script starts with SIGINT raising KeyboardInterrupt, as in a
+#: terminal: a test run started in the background (``nohup ... &``) hands its
+#: children an ignored SIGINT, which Python would keep.
 PRELUDE = """
-import sys, time
+import signal, sys, time
+signal.signal(signal.SIGINT, signal.default_int_handler)
 marked = []
 def mark():
     if not marked:

@@ -203,7 +203,9 @@ def test_progress_reports_and_can_stop():
 def test_ctrl_c_interrupts_a_long_grid():
     script = textwrap.dedent(
         """
-        import sys, numpy as np, casing
+        import signal, sys, numpy as np, casing
+        # as in a terminal, even under a test run started with nohup ... &
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         ax = np.linspace(-0.17, 0.17, 400)
         try:
             print("start", flush=True)
