@@ -27,6 +27,8 @@ from casing.grid import (
     manipulability_grid,
 )
 from casing.kinematics import (
+    JACOBIAN5_FIELDS,
+    JACOBIAN_FIELDS,
     SINGULAR_RCOND,
     Constraint,
     Jacobians,
@@ -48,6 +50,8 @@ from casing.redundancy import BestL5, Objective, best_l5
 
 __all__ = [
     "FIELDS",
+    "JACOBIAN5_FIELDS",
+    "JACOBIAN_FIELDS",
     "L5",
     "MEASURE_FIELDS",
     "REDUCTIONS",

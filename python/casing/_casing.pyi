@@ -160,6 +160,7 @@ def jacobians(
     l5: _F64 | None = None,
     constraint: _Constraint = ...,
     threads: int | None = None,
+    out: dict[str, NDArray[Any]] | None = None,
 ) -> dict[str, Any]: ...
 def manipulability(
     geometry_arrays: _GeometryArrays,

@@ -1,7 +1,7 @@
 """Checks of ``out=`` (NumPy's convention for caller-given output arrays).
 
-``manipulability`` and ``manipulability_grid`` take a mapping of field
-names to arrays (names, types, dtypes, writeability and shared memory are
+``manipulability``, ``manipulability_grid`` and ``jacobians`` take a
+mapping of field names to arrays (names, types, dtypes, writeability and shared memory are
 checked here; shapes and C order in the binding, which knows the shapes and
 checks everything again); ``inverse_kinematics`` takes one array, checked
 whole here and again in the binding."""

@@ -57,6 +57,30 @@ fn borrow<'py, T: numpy::Element>(
     })
 }
 
+/// `out[name]` borrowed for writing and checked: dtype `dtype` (`T`'s
+/// name), shape `expected`, C order.
+pub(super) fn checked<'py, T: numpy::Element>(
+    name: &str,
+    value: &Bound<'py, PyAny>,
+    dtype: &str,
+    expected: &[usize],
+) -> PyResult<PyReadwriteArrayDyn<'py, T>> {
+    let a = borrow::<T>(name, value, dtype)?;
+    if a.shape() != expected {
+        return Err(PyValueError::new_err(format!(
+            "out['{name}'] has shape {}, expected {}",
+            shape_str(a.shape()),
+            shape_str(expected)
+        )));
+    }
+    if !a.is_c_contiguous() {
+        return Err(PyValueError::new_err(format!(
+            "out['{name}'] must be C-contiguous"
+        )));
+    }
+    Ok(a)
+}
+
 impl<'py> OutArrays<'py> {
     /// Borrows every array of `out` for a grid of `shape`.
     pub fn new(out: &Bound<'py, PyDict>, shape: &[usize]) -> PyResult<Self> {
@@ -70,30 +94,13 @@ impl<'py> OutArrays<'py> {
                     "out: unknown field '{name}'"
                 )));
             }
-            let flag = name == "reachable" || name == "singular";
-            let buffer = if flag {
-                Buffer::Bool(borrow(&name, &value, "bool")?)
-            } else {
-                Buffer::F64(borrow(&name, &value, "float64")?)
-            };
-            let (got, c_order) = match &buffer {
-                Buffer::F64(a) => (a.shape().to_vec(), a.is_c_contiguous()),
-                Buffer::Bool(a) => (a.shape().to_vec(), a.is_c_contiguous()),
-            };
             let mut expected = shape.to_vec();
             expected.extend(tail(&name));
-            if got != expected {
-                return Err(PyValueError::new_err(format!(
-                    "out['{name}'] has shape {}, expected {}",
-                    shape_str(&got),
-                    shape_str(&expected)
-                )));
-            }
-            if !c_order {
-                return Err(PyValueError::new_err(format!(
-                    "out['{name}'] must be C-contiguous"
-                )));
-            }
+            let buffer = if name == "reachable" || name == "singular" {
+                Buffer::Bool(checked(&name, &value, "bool", &expected)?)
+            } else {
+                Buffer::F64(checked(&name, &value, "float64", &expected)?)
+            };
             arrays.push((name, value, buffer));
         }
         Ok(Self { arrays })

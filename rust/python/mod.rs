@@ -1,17 +1,20 @@
 //! The PyO3 binding, mirroring the core: one file per machine
 //! ([`oscillator`], [`parallel_drive`]; the oscillator's design studies in
-//! [`design`]), each registering its own functions and constants, over
-//! shared conversions ([`convert`]: arrays in and out),
-//! options ([`options`]: named choices and counts, parsed once) and errors
+//! [`design`]), each registering its own functions and constants (the
+//! oscillator's batch Jacobians, in [`jacobians`], among its own), over
+//! shared conversions ([`convert`]: arrays in and out), options
+//! ([`options`]: named choices and counts, parsed once) and errors
 //! ([`errors`]: core errors to Python exceptions, in one place) and long
 //! computations ([`progress`]: progress callbacks and Ctrl-C), and the
-//! grid's caller-given output arrays ([`grid_out`]). No
-//! numerics here: validate, convert, release the GIL, call the core.
+//! caller-given output arrays (`out=`) of the grid and the batch measures
+//! ([`grid_out`]). No numerics here: validate, convert, release the GIL,
+//! call the core.
 
 mod convert;
 mod design;
 mod errors;
 mod grid_out;
+mod jacobians;
 mod module;
 mod options;
 mod oscillator;

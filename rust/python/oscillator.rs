@@ -1,7 +1,7 @@
 //! Python entry points for the casing oscillator (docs/model.md): the
-//! geometry check, rotation, inverse and forward kinematics, Jacobians,
-//! measures, ellipsoids, the best l5 and the manipulability grid, and the
-//! oscillator's defaults.
+//! geometry check, rotation, inverse and forward kinematics, measures,
+//! ellipsoids, the best l5 and the manipulability grid, and the
+//! oscillator's defaults (the batch Jacobians are in `jacobians.rs`).
 
 use numpy::{
     PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
@@ -19,9 +19,7 @@ use crate::core::batch::buffers::zeroed;
 use crate::core::batch::pool::with_threads;
 use crate::core::batch::rows::DEFAULT_CHUNK;
 use crate::core::choice::Choice;
-use crate::core::oscillator::batched::{
-    inverse_kinematics_batch, jacobians_batch, JacobianBuffers, PerPose,
-};
+use crate::core::oscillator::batched::{inverse_kinematics_batch, PerPose};
 use crate::core::oscillator::fields::{Fields, NormalizeOver, PartGrid};
 use crate::core::oscillator::forward::{
     forward_kinematics_batch, ForwardBuffers, Measured, Settings, DEFAULT_MAX_ITER, DEFAULT_TOL,
@@ -116,7 +114,7 @@ fn per_pose(
 /// Reads `poses` `(..., 4)` and one l5 per pose (or none), runs `f` on them
 /// with the GIL released, on a pool of `threads`, and returns the leading
 /// shape and `f`'s result; errors are located against `poses` and `l5`.
-fn over_poses<T: Send>(
+pub(super) fn over_poses<T: Send>(
     py: Python<'_>,
     poses: &PyReadonlyArrayDyn<'_, f64>,
     l5: Option<&PyReadonlyArrayDyn<'_, f64>>,
@@ -256,100 +254,6 @@ fn lengths_out<'py>(
 
 fn not_c_order() -> PyErr {
     PyValueError::new_err("out must be C-contiguous")
-}
-
-/// The outputs of [`jacobians`], in the order of [`JacobianBuffers`].
-type JacobianArrays = (
-    [Vec<f64>; 8],         // J_b, G, J_omega, J_v, J_T, J_R, lengths, rcond
-    Vec<bool>,             // singular
-    Option<[Vec<f64>; 3]>, // J_v5, J_T5, J_R5
-);
-
-/// Values per pose of each float output of [`jacobians`], with its name
-/// and trailing shape.
-const JACOBIAN_FIELDS: [(&str, &[usize]); 8] = [
-    ("J_b", &[4, 6]),
-    ("G", &[6, 4]),
-    ("J_omega", &[4, 4]),
-    ("J_v", &[4, 4]),
-    ("J_T", &[3, 4]),
-    ("J_R", &[3, 4]),
-    ("lengths", &[4]),
-    ("rcond", &[]),
-];
-
-/// The l5 Jacobians of a geometry with an l5, with their trailing shapes.
-const JACOBIAN5_FIELDS: [(&str, &[usize]); 3] =
-    [("J_v5", &[4, 5]), ("J_T5", &[3, 5]), ("J_R5", &[3, 5])];
-
-/// Every Jacobian for poses `(..., 4)` (with l5 `(...)`, or at mid-stroke),
-/// as a dict of arrays; `J_v5`, `J_T5`, `J_R5` with an l5.
-#[pyfunction]
-#[pyo3(signature = (geometry_arrays, poses, l5=None, constraint=Opt(Constraint::Exact), threads=None))]
-fn jacobians<'py>(
-    py: Python<'py>,
-    geometry_arrays: GeometryArrays<'py>,
-    poses: PyReadonlyArrayDyn<'py, f64>,
-    l5: Option<PyReadonlyArrayDyn<'py, f64>>,
-    constraint: Opt<Constraint>,
-    threads: Option<Threads>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let geo = geometry(&geometry_arrays)?;
-    let has_l5 = geo.l5().is_some();
-    let (lead, (f, singular, f5)) = over_poses(
-        py,
-        &poses,
-        l5.as_ref(),
-        threads,
-        |p, l5| -> Result<JacobianArrays> {
-            let n = p.len();
-            let mut f: [Vec<f64>; 8] = Default::default();
-            for (buf, (_, tail)) in f.iter_mut().zip(JACOBIAN_FIELDS) {
-                *buf = zeroed("the Jacobians", n * tail.iter().product::<usize>())?;
-            }
-            let mut f5: Option<[Vec<f64>; 3]> = None;
-            if has_l5 {
-                let mut b: [Vec<f64>; 3] = Default::default();
-                for (buf, (_, tail)) in b.iter_mut().zip(JACOBIAN5_FIELDS) {
-                    *buf = zeroed("the Jacobians", n * tail.iter().product::<usize>())?;
-                }
-                f5 = Some(b);
-            }
-            let mut singular = zeroed("the singular flags", n)?;
-            let [j_b, g, j_omega, j_v, j_t, j_r, lengths, rcond] = &mut f;
-            let (j_v5, j_t5, j_r5) = match &mut f5 {
-                Some([a, b, c]) => (Some(&mut a[..]), Some(&mut b[..]), Some(&mut c[..])),
-                None => (None, None, None),
-            };
-            let out = JacobianBuffers {
-                j_b,
-                g,
-                j_omega,
-                j_v,
-                j_t,
-                j_r,
-                lengths,
-                rcond,
-                singular: &mut singular,
-                j_v5,
-                j_t5,
-                j_r5,
-            };
-            jacobians_batch(&geo, p, l5, constraint.0, out, DEFAULT_CHUNK)?;
-            Ok((f, singular, f5))
-        },
-    )?;
-    let d = PyDict::new(py);
-    for (v, (name, tail)) in f.into_iter().zip(JACOBIAN_FIELDS) {
-        d.set_item(name, array(py, v, &with_tail(&lead, tail))?)?;
-    }
-    d.set_item("singular", array(py, singular, &lead)?)?;
-    if let Some(f5) = f5 {
-        for (v, (name, tail)) in f5.into_iter().zip(JACOBIAN5_FIELDS) {
-            d.set_item(name, array(py, v, &with_tail(&lead, tail))?)?;
-        }
-    }
-    Ok(d)
 }
 
 /// One part's measures for `n` poses: singular values, volume, isotropy.
@@ -898,7 +802,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate_l5, m)?)?;
     m.add_function(wrap_pyfunction!(rotation, m)?)?;
     m.add_function(wrap_pyfunction!(inverse_kinematics, m)?)?;
-    m.add_function(wrap_pyfunction!(jacobians, m)?)?;
+    m.add_function(wrap_pyfunction!(super::jacobians::jacobians, m)?)?;
     m.add_function(wrap_pyfunction!(manipulability, m)?)?;
     m.add_function(wrap_pyfunction!(ellipsoid, m)?)?;
     m.add_function(wrap_pyfunction!(grid_bytes_per_pose, m)?)?;

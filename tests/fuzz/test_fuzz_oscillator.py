@@ -107,6 +107,46 @@ def test_jacobians(geo, p, constraint, threads):
         assert np.isnan(jac.J_v[jac.singular]).all()
 
 
+JACOBIAN_TAILS = casing.jacobians(GEO, [0.8, 0.01, -0.02, 0.1]).buffers()
+
+
+@st.composite
+def jacobian_outs(draw: st.DrawFn) -> object:
+    """Mostly an array for every Jacobian of 2 × 3 poses, each of them
+    sometimes wrong (hostile, of the wrong shape or layout), a field
+    sometimes missing or unknown; sometimes anything hostile."""
+    out: dict[object, object] = {}
+    for name, one in JACOBIAN_TAILS.items():
+        good = np.zeros((2, 3, *one.shape), dtype=one.dtype)
+        if draw(st.integers(0, 30)) > 0:
+            out[name] = draw(
+                weighted(
+                    (12, st.just(good)),
+                    (1, hostile(None)),
+                    (1, st.just(good[:1])),
+                    (1, st.just(np.asfortranarray(good))),
+                )
+            )
+    if draw(st.integers(0, 15)) == 0:
+        out[draw(weighted((1, st.text(max_size=8)), (1, python_values)))] = np.zeros((2, 3))
+    return draw(weighted((8, st.just(out)), (1, python_values)))
+
+
+@settings(max_examples=examples(200))
+@given(jacobian_outs(), thread_counts)
+def test_jacobians_out(out, threads):
+    p = np.tile([0.8, 0.01, -0.02, 0.1], (2, 3, 1))
+
+    def run():
+        return casing.jacobians(GEO, p, threads=threads, out=out)
+
+    got = exercise("jacobians(out=)", run)
+    if got is not None:
+        assert isinstance(out, dict)
+        for name, a in got.buffers().items():
+            assert a is out[name], name
+
+
 @settings(max_examples=examples(300))
 @given(geometries, poses, constraints, thread_counts)
 def test_manipulability(geo, p, constraint, threads):

@@ -1,5 +1,5 @@
-"""out=: caller-given arrays, written in place, for manipulability_grid and
-the batch manipulability.
+"""out=: caller-given arrays, written in place, for manipulability_grid, the
+batch manipulability, inverse_kinematics and jacobians.
 
 The values written must be those of the reference (checked here for the
 volumes and isotropies written into garbage-filled buffers) and the same bits
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import SMALL_GRID
+from helpers import SMALL_GRID, coincident_actuators
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference import oscillator as ref
@@ -366,4 +366,166 @@ def test_inverse_kinematics_binding_checks_out_itself():
     for out, error, message in cases:
         with pytest.raises(error, match=message):
             _casing.inverse_kinematics(geo, poses, None, None, out)
+    assert np.array_equal(poses, POSES)
+
+
+# ---------------------------------------------------------------- Jacobians
+
+
+def jacobian_garbage(geo: casing.Geometry, lead: tuple[int, ...]) -> dict[str, np.ndarray]:
+    """Arrays of every Jacobian field's shape and dtype, all values wrong."""
+    one = casing.jacobians(geo, POSES[0, 0]).buffers()  # each field's own tail
+    return {
+        name: np.ones(lead + a.shape, bool) if a.dtype == bool else np.full(lead + a.shape, -1e300)
+        for name, a in one.items()
+    }
+
+
+def test_jacobians_written_values_are_the_references():
+    out = jacobian_garbage(GEO, (6, 5))
+    assert sorted(out) == sorted(casing.JACOBIAN_FIELDS + casing.JACOBIAN5_FIELDS)
+    j = casing.jacobians(GEO, POSES, out=out)
+    for name, a in j.buffers().items():
+        assert a is out[name], name
+    want = ref.jacobians(GEO.base, GEO.platform, POSES)
+    want5 = ref.jacobians_l5(
+        GEO.base, GEO.platform, GEO.l5.anchor, GEO.l5.direction, POSES, GEO.l5.mid
+    )
+    assert not out["singular"].any()
+    for name in ("J_b", "G", "J_omega", "J_v", "J_T", "J_R", "lengths", "rcond"):
+        np.testing.assert_allclose(out[name], want[name], rtol=1e-9, atol=1e-12, err_msg=name)
+    for name in casing.JACOBIAN5_FIELDS:
+        np.testing.assert_allclose(out[name], want5[name], rtol=1e-9, atol=1e-12, err_msg=name)
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    st.sampled_from(["with an l5", "without"]),
+    st.sampled_from([None, "scalar", "per pose"]),
+    st.sampled_from(["exact", "paper"]),
+    st.sampled_from([1, 2]),
+)
+def test_jacobians_out_gives_the_bits_of_fresh_arrays(which, l5, constraint, threads):
+    geo = GEO if which == "with an l5" else GEO.without_l5()
+    at = {
+        None: None,
+        "scalar": float(np.mean(GEO.l5.stroke)),
+        "per pose": np.linspace(*GEO.l5.stroke, 5),
+    }[l5 if geo.l5 is not None else None]
+    kw = {"l5": at, "constraint": constraint, "threads": threads}
+    want = casing.jacobians(geo, POSES, **kw)
+    got = casing.jacobians(geo, POSES, **kw, out=jacobian_garbage(geo, (6, 5)))
+    assert sorted(got.buffers()) == sorted(want.buffers())
+    for name, a in want.buffers().items():
+        assert np.array_equal(a.view(np.uint8), got.buffers()[name].view(np.uint8)), name
+    # a previous result is reused as it is, for other poses
+    again = casing.jacobians(geo, POSES[::-1], **kw, out=got)
+    fresh = casing.jacobians(geo, POSES[::-1], **kw).buffers()
+    for name, a in again.buffers().items():
+        assert a is got.buffers()[name]
+        assert np.array_equal(a.view(np.uint8), fresh[name].view(np.uint8)), name
+
+
+def test_jacobians_singular_poses_overwrite_garbage():
+    # Singular poses (two actuators on one another): NaN Jacobians and the
+    # flag, written over arrays that held numbers and the opposite flag.
+    geo = coincident_actuators()
+    poses = np.array([[0.8, 0.0, 0.0, 0.0], [0.9, 0.05, 0.02, 0.1]])
+    want = casing.jacobians(geo, poses)
+    assert want.singular.all() and np.isnan(want.J_v).all()
+    out = jacobian_garbage(geo, (2,))
+    out["singular"][:] = False
+    got = casing.jacobians(geo, poses, out=out)
+    for name, a in want.buffers().items():
+        assert np.array_equal(a.view(np.uint8), got.buffers()[name].view(np.uint8)), name
+
+
+def test_jacobians_bad_out_is_an_error_naming_out():
+    def bad(**change: object) -> dict[str, object]:
+        return {**jacobian_garbage(GEO, (6, 5)), **change}
+
+    read_only = np.zeros((6, 5, 4, 4))
+    read_only.flags.writeable = False
+    missing = jacobian_garbage(GEO, (6, 5))
+    del missing["J_R5"]
+    shared = np.zeros((6, 5, 4, 4))
+    cases = [
+        ([np.zeros(3)], TypeError, "out must be a mapping of field name to array, or a Jacobians"),
+        (missing, ValueError, r"missing \['J_R5'\]"),
+        (bad(J_x=np.zeros(3)), ValueError, "out: unknown field 'J_x'"),
+        (bad(J_v=np.zeros((6, 5, 4, 4), np.float32)), ValueError, "dtype float32"),
+        (bad(singular=np.zeros((6, 5))), ValueError, r"out\['singular'\] has dtype float64"),
+        (
+            bad(J_v=np.zeros((6, 5, 4, 5))),
+            ValueError,
+            r"out\['J_v'\] has shape \(6, 5, 4, 5\), expected \(6, 5, 4, 4\)",
+        ),
+        (bad(J_v=np.zeros((6, 5, 4, 8))[..., ::2]), ValueError, r"out\['J_v'\] must be C-contig"),
+        (bad(J_v=read_only), ValueError, r"out\['J_v'\] is read-only"),
+        (bad(J_v=shared, J_omega=shared), ValueError, "share memory"),
+        (bad(J_v=[[0.0]]), TypeError, r"out\['J_v'\] must be a NumPy array"),
+    ]
+    for out, error, message in cases:
+        with pytest.raises(error, match=message):
+            casing.jacobians(GEO, POSES, out=out)  # type: ignore[arg-type]
+    # the l5 Jacobians only where there is an l5
+    with pytest.raises(ValueError, match=r"\['J_v5', 'J_T5', 'J_R5'\] only for a geometry"):
+        casing.jacobians(GEO.without_l5(), POSES, out=jacobian_garbage(GEO, (6, 5)))
+    with pytest.raises(TypeError, match="or a Jacobians, got Manipulability"):
+        casing.jacobians(GEO, POSES, out=casing.manipulability(GEO, POSES))  # type: ignore[arg-type]
+    # an out array that is the poses' own memory
+    poses = np.zeros((6, 5, 4)) + POSES
+    with pytest.raises(ValueError, match=r"out\['lengths'\] shares memory with poses"):
+        casing.jacobians(GEO, poses, out=bad(lengths=poses))
+    # the poses' own errors keep their words
+    wrong = POSES.copy()
+    wrong[2, 3, 1] = np.inf
+    with pytest.raises(ValueError, match=r"poses\[2, 3, 1\]"):
+        casing.jacobians(GEO, wrong, out=jacobian_garbage(GEO, (6, 5)))
+    with pytest.raises(ValueError, match="poses"):
+        casing.jacobians(GEO, POSES[..., :3], out=jacobian_garbage(GEO, (6, 5)))
+
+
+def test_jacobians_binding_checks_out_itself():
+    """The native layer does not trust its caller: the same checks again."""
+    from casing import _casing
+
+    def call(geo: casing.Geometry, out: dict[str, object], poses: np.ndarray = POSES) -> None:
+        _casing.jacobians(geo.native(), poses, None, "exact", None, out)
+
+    read_only = np.zeros((6, 5, 4, 4))
+    read_only.flags.writeable = False
+    missing = jacobian_garbage(GEO, (6, 5))
+    del missing["rcond"]
+    same = np.zeros((6, 5, 4, 4))
+    poses = POSES.copy()
+    cases = [
+        (GEO, missing, ValueError, "out must hold every field of the Jacobians; missing 'rcond'"),
+        (GEO.without_l5(), jacobian_garbage(GEO, (6, 5)), ValueError, "the geometry has no l5"),
+        (GEO, {**missing, 3: np.zeros(3)}, TypeError, "out's keys must be field names"),
+        (GEO, {**jacobian_garbage(GEO, (6, 5)), "J_v": read_only}, ValueError, "cannot be written"),
+        (
+            GEO,
+            {**jacobian_garbage(GEO, (6, 5)), "J_v": same, "J_omega": same},
+            ValueError,
+            "cannot be written",
+        ),
+        (
+            GEO,
+            {**jacobian_garbage(GEO, (6, 5)), "G": np.zeros((6, 5, 4, 6))},
+            ValueError,
+            r"out\['G'\] has shape \(6, 5, 4, 6\), expected \(6, 5, 6, 4\)",
+        ),
+        (
+            GEO,
+            {**jacobian_garbage(GEO, (6, 5)), "singular": np.zeros((6, 5))},
+            ValueError,
+            r"out\['singular'\] must be a NumPy array of dtype bool",
+        ),
+    ]
+    for geo, out, error, message in cases:
+        with pytest.raises(error, match=message):
+            call(geo, out)
+    with pytest.raises(ValueError, match=r"out\['lengths'\] cannot be written"):
+        call(GEO, {**jacobian_garbage(GEO, (6, 5)), "lengths": poses}, poses)
     assert np.array_equal(poses, POSES)
