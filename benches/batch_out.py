@@ -3,7 +3,8 @@ arrays, reused), interleaved, on the installed casing.
 
     python benches/batch_out.py [--poses 200000] [--repeat 7] [--threads 2]
 
-For each of ``inverse_kinematics``, ``manipulability`` and ``jacobians``
+For each of ``inverse_kinematics``, ``manipulability``, ``jacobians`` and
+``forward_kinematics`` (of the poses' lengths)
 (the default geometry, which has an l5, so ``jacobians`` also gives the
 l5 Jacobians), prints the best and the median time per pose of each way and
 their ratio, the two ways run in turn in every repeat so that the machine's
@@ -42,6 +43,7 @@ def main() -> None:
     ik_out = casing.inverse_kinematics(geo, poses, threads=t)
     m_out = casing.manipulability(geo, poses, threads=t)
     j_out = casing.jacobians(geo, poses, threads=t)
+    fk_out = casing.forward_kinematics(geo, ik_out, threads=t)
     calls: list[tuple[str, Callable[[], object], Callable[[], object]]] = [
         (
             "inverse_kinematics",
@@ -57,6 +59,11 @@ def main() -> None:
             "jacobians",
             lambda: casing.jacobians(geo, poses, threads=t),
             lambda: casing.jacobians(geo, poses, threads=t, out=j_out),
+        ),
+        (
+            "forward_kinematics",
+            lambda: casing.forward_kinematics(geo, ik_out, threads=t),
+            lambda: casing.forward_kinematics(geo, ik_out, threads=t, out=fk_out),
         ),
     ]
     print(f"{n} poses, threads {t or 'all'}, best / median of {args.repeat} (ns per pose)")

@@ -24,6 +24,12 @@ SMALL_GRID = {
     "yaw": np.linspace(-15, 15, 7) * np.pi / 180,
 }
 
+#: 6 x 5 poses of the default workspace, shared by the batch functions'
+#: out= tests.
+BATCH_POSES = np.random.default_rng(7).uniform(
+    [0.6, -0.15, -0.15, -0.25], [1.0, 0.15, 0.15, 0.25], size=(6, 5, 4)
+)
+
 # ------------------------------------------------------------ comparisons and calls
 
 

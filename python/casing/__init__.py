@@ -14,7 +14,7 @@ import warnings
 from casing import _casing, design, parallel_drive
 from casing._memory import available_memory
 from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
-from casing.forward import ForwardKinematics, forward_kinematics
+from casing.forward import FK_FIELDS, ForwardKinematics, forward_kinematics
 from casing.geometry import L5, NEUTRAL_POSE, Geometry
 from casing.grid import (
     FIELDS,
@@ -50,6 +50,7 @@ from casing.redundancy import BestL5, Objective, best_l5
 
 __all__ = [
     "FIELDS",
+    "FK_FIELDS",
     "JACOBIAN5_FIELDS",
     "JACOBIAN_FIELDS",
     "L5",

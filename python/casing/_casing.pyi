@@ -218,6 +218,7 @@ def forward_kinematics(
     tol: float = ...,
     max_iter: int | None = None,
     threads: int | None = None,
+    out: dict[str, NDArray[Any]] | None = None,
 ) -> dict[str, Any]: ...
 
 # --- parallel-drive arm (rust/python/parallel_drive.rs) -----------------------

@@ -1,10 +1,11 @@
 """Checks of ``out=`` (NumPy's convention for caller-given output arrays).
 
-``manipulability``, ``manipulability_grid`` and ``jacobians`` take a
-mapping of field names to arrays (names, types, dtypes, writeability and shared memory are
-checked here; shapes and C order in the binding, which knows the shapes and
-checks everything again); ``inverse_kinematics`` takes one array, checked
-whole here and again in the binding."""
+``manipulability``, ``manipulability_grid``, ``jacobians`` and
+``forward_kinematics`` take a mapping of field names to arrays (names,
+types, dtypes, writeability and shared memory are checked here; shapes and
+C order in the binding, which knows the shapes and checks everything
+again); ``inverse_kinematics`` takes one array, checked whole here and again
+in the binding."""
 
 from __future__ import annotations
 
@@ -12,9 +13,10 @@ from collections.abc import Mapping, Sequence
 from typing import Any, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import DTypeLike, NDArray
 
-#: The fields whose arrays are bool; every other is float64.
+#: The fields whose arrays are bool, unless a function says otherwise;
+#: every other is float64.
 FLAGS = ("reachable", "singular")
 
 
@@ -25,11 +27,15 @@ class Buffered(Protocol):
 
 
 def out_arrays(
-    out: object, names: Sequence[str], result: type[Buffered]
+    out: object,
+    names: Sequence[str],
+    result: type[Buffered],
+    dtypes: Mapping[str, DTypeLike] | None = None,
 ) -> dict[str, NDArray[Any]]:
     """The arrays of ``out=`` by field name, checked: ``out`` is a mapping of
     some of ``names`` to arrays, or a ``result`` (whose ``buffers()`` are
-    used)."""
+    used). Each array's dtype is ``dtypes[name]``, or without ``dtypes``
+    bool for ``FLAGS`` and float64 for the rest."""
     if isinstance(out, result):
         out = out.buffers()
     if not isinstance(out, Mapping):
@@ -43,7 +49,10 @@ def out_arrays(
             raise ValueError(f"out: unknown field {name!r}; expected some of {', '.join(names)}")
         if not isinstance(a, np.ndarray):
             raise TypeError(f"out[{name!r}] must be a NumPy array, got {type(a).__name__}")
-        dtype = np.dtype(np.bool_ if name in FLAGS else np.float64)
+        if dtypes is not None:
+            dtype = np.dtype(dtypes[name])
+        else:
+            dtype = np.dtype(np.bool_ if name in FLAGS else np.float64)
         if a.dtype != dtype:
             raise ValueError(f"out[{name!r}] has dtype {a.dtype}, expected {dtype}")
         if not a.flags.writeable:
@@ -55,6 +64,24 @@ def out_arrays(
             if np.may_share_memory(arrays[first], arrays[second]):
                 raise ValueError(f"out[{first!r}] and out[{second!r}] share memory")
     return arrays
+
+
+def every_field(arrays: Mapping[str, object], fields: Sequence[str], what: str) -> None:
+    """Checks that ``arrays`` holds every one of ``fields`` (of ``what``,
+    for the message)."""
+    missing = [f for f in fields if f not in arrays]
+    if missing:
+        raise ValueError(f"out must hold every field of {what}; missing {missing}")
+
+
+def apart_from_inputs(
+    arrays: Mapping[str, NDArray[Any]], inputs: Mapping[str, NDArray[Any] | None]
+) -> None:
+    """Checks that no array of ``out=`` shares memory with an input."""
+    for name, a in arrays.items():
+        for arg, v in inputs.items():
+            if v is not None and np.may_share_memory(a, v):
+                raise ValueError(f"out[{name!r}] shares memory with {arg}")
 
 
 def check_array_out(

@@ -14,7 +14,9 @@ the solver finds the mode of the working machine, plate above the base
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,6 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import broadcast_rows, short_repr
 from casing._display import ShortRepr
+from casing._out import apart_from_inputs, every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
 
 #: Default largest residual of a converged pose (m).
@@ -57,6 +60,22 @@ class ForwardKinematics(ShortRepr):
     residual: NDArray[np.float64]
     within_stroke: NDArray[np.bool_]
 
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The arrays by field name (``FK_FIELDS``), as
+        ``forward_kinematics(out=...)`` takes them: the arrays themselves."""
+        return {name: getattr(self, name) for name in FK_FIELDS}
+
+
+#: The fields of ``forward_kinematics``, by the names ``out=`` uses, with
+#: their dtypes.
+FK_FIELDS: dict[str, type[np.generic]] = {
+    "poses": np.float64,
+    "converged": np.bool_,
+    "iterations": np.int64,
+    "residual": np.float64,
+    "within_stroke": np.bool_,
+}
+
 
 def forward_kinematics(
     geometry: Geometry,
@@ -67,6 +86,7 @@ def forward_kinematics(
     max_iter: int = FK_MAX_ITER,
     *,
     threads: int | None = None,
+    out: Mapping[str, NDArray[Any]] | ForwardKinematics | None = None,
 ) -> ForwardKinematics:
     """The poses whose actuator lengths are ``lengths`` (module docs).
 
@@ -88,23 +108,45 @@ def forward_kinematics(
         Most Newton steps per pose (default 50).
     threads : int, optional
         Worker threads (default: all cores). Results do not depend on it.
+    out : mapping of field name to ndarray, or ForwardKinematics, optional
+        Arrays to write into, as NumPy's ``out=``: one for each of
+        ``FK_FIELDS`` (``poses`` of the lengths' broadcast shape
+        ``(..., 4)``, the others of its leading shape), of the dtype
+        ``FK_FIELDS`` gives, C-contiguous, writeable and sharing no memory
+        with another or with an input; or a previous result of that shape.
+        A stream of measured lengths solved batch by batch can so fill
+        contiguous slices of arrays for the whole record. Every value is
+        overwritten and the result holds these arrays. The workers write
+        them with the GIL released: do not touch them from another thread
+        until the call returns. After an error their contents are
+        unspecified.
 
     Returns
     -------
     ForwardKinematics
-        Arrays with the broadcast leading shape.
+        Arrays with the broadcast leading shape; ``out``'s arrays when given.
 
     Raises
     ------
     ValueError
         A wrong last axis, a non-finite length, l5 or starting pose (the
         message names the argument and the first bad index), a bad ``tol``
-        or ``max_iter``, an l5 for a geometry without one.
+        or ``max_iter``, an l5 for a geometry without one; an ``out`` array
+        missing, unknown, of the wrong dtype or shape, not C-contiguous,
+        read-only or sharing memory with another or with an input (the
+        message names ``out`` and the field).
     TypeError
-        ``tol`` not a number, non-numeric arrays, ``geometry`` not a ``Geometry``.
+        ``tol`` not a number, non-numeric arrays, ``geometry`` not a
+        ``Geometry``, ``out`` not a mapping of arrays or a
+        ``ForwardKinematics``.
     """
     geo = check_geometry(geometry)
     lengths_b, other = broadcast_rows("lengths", lengths, {"l5": l5}, {"initial": initial})
+    buffers = None
+    if out is not None:
+        buffers = out_arrays(out, list(FK_FIELDS), ForwardKinematics, FK_FIELDS)
+        every_field(buffers, list(FK_FIELDS), "the forward kinematics")
+        apart_from_inputs(buffers, {"lengths": lengths_b, **other})
     d = _casing.forward_kinematics(
         geo.native(),
         lengths_b,
@@ -113,6 +155,7 @@ def forward_kinematics(
         _tolerance(tol),
         max_iter,
         threads,
+        buffers,
     )
     return ForwardKinematics(**d)
 

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real, broadcast_rows
 from casing._display import ShortRepr
-from casing._out import check_array_out, out_arrays
+from casing._out import apart_from_inputs, check_array_out, every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
 
 #: The casing constraint model: ``"exact"`` (C on the casing line; agrees with
@@ -271,12 +271,7 @@ def jacobians(
         extra = [f for f in buffers if f not in expected]
         if extra:
             raise ValueError(f"out: {extra} only for a geometry with an l5")
-        missing = [f for f in expected if f not in buffers]
-        if missing:
-            raise ValueError(f"out must hold every field of the Jacobians; missing {missing}")
-        for name, a in buffers.items():
-            for arg, v in (("poses", p), ("l5", at)):
-                if v is not None and np.may_share_memory(a, v):
-                    raise ValueError(f"out[{name!r}] shares memory with {arg}")
+        every_field(buffers, expected, "the Jacobians")
+        apart_from_inputs(buffers, {"poses": p, "l5": at})
     d = _casing.jacobians(geo.native(), p, at, constraint, threads, buffers)
     return Jacobians(**d)

@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import broadcast_rows, short_repr
 from casing._display import ShortRepr
-from casing._out import out_arrays
+from casing._out import every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint, poses_and_l5
 
@@ -201,9 +201,8 @@ def manipulability(
     """
     geo = check_geometry(geometry)
     buffers = None if out is None else out_arrays(out, MEASURE_FIELDS, Manipulability)
-    if buffers is not None and len(buffers) != len(MEASURE_FIELDS):
-        missing = [f for f in MEASURE_FIELDS if f not in buffers]
-        raise ValueError(f"out must hold every field of the measures; missing {missing}")
+    if buffers is not None:
+        every_field(buffers, MEASURE_FIELDS, "the measures")
     p, at = poses_and_l5(poses, l5)
     d = _casing.manipulability(geo.native(), p, at, constraint, inputs, threads, buffers)
     return Manipulability(

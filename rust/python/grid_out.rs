@@ -1,6 +1,7 @@
 //! The grid's `out=`: caller-given NumPy arrays, one per requested field,
 //! checked (name, dtype, shape, C order, writeable, no overlap) and borrowed
-//! for writing while the GIL is released, then handed back in the result.
+//! for writing while the GIL is released, then handed back in the result;
+//! and the checks that the other batch functions' `out=` share.
 
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -79,6 +80,40 @@ pub(super) fn checked<'py, T: numpy::Element>(
         )));
     }
     Ok(a)
+}
+
+/// Checks that every key of `out` is a str among `known`; `hint(name)` is
+/// added to the message of an unknown one (why it is not known here).
+pub(super) fn known_names(
+    out: &Bound<'_, PyDict>,
+    known: &[&str],
+    hint: impl Fn(&str) -> &'static str,
+) -> PyResult<()> {
+    for key in out.keys() {
+        let name: String = key
+            .extract()
+            .map_err(|_| PyTypeError::new_err("out's keys must be field names (str)"))?;
+        if !known.contains(&name.as_str()) {
+            return Err(PyValueError::new_err(format!(
+                "out: unknown field '{name}'{}",
+                hint(&name)
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// `out[name]`, or an error naming it missing from every field of `what`.
+pub(super) fn required<'py>(
+    out: &Bound<'py, PyDict>,
+    name: &str,
+    what: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    out.get_item(name)?.ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "out must hold every field of {what}; missing '{name}'"
+        ))
+    })
 }
 
 impl<'py> OutArrays<'py> {

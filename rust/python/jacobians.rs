@@ -4,12 +4,12 @@
 //! while the GIL is released, then handed back in the result).
 
 use numpy::{PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::convert::{array, with_tail};
-use super::grid_out::checked;
+use super::grid_out::{checked, known_names, required};
 use super::options::{Opt, Threads};
 use super::oscillator::{geometry, over_poses, GeometryArrays};
 use crate::core::batch::buffers::zeroed;
@@ -118,28 +118,15 @@ fn borrow_all<'py>(
     Vec<PyReadwriteArrayDyn<'py, f64>>,
     PyReadwriteArrayDyn<'py, bool>,
 )> {
-    for key in out.keys() {
-        let name: String = key
-            .extract()
-            .map_err(|_| PyTypeError::new_err("out's keys must be field names (str)"))?;
-        if name != SINGULAR && !fields.iter().any(|(f, _)| *f == name) {
-            let why = if JACOBIAN5_FIELDS.iter().any(|(f, _)| *f == name) {
-                " (the geometry has no l5)"
-            } else {
-                ""
-            };
-            return Err(PyValueError::new_err(format!(
-                "out: unknown field '{name}'{why}"
-            )));
+    let names: Vec<&str> = fields.iter().map(|(f, _)| *f).chain([SINGULAR]).collect();
+    known_names(out, &names, |name| {
+        if JACOBIAN5_FIELDS.iter().any(|(f, _)| *f == name) {
+            " (the geometry has no l5)"
+        } else {
+            ""
         }
-    }
-    let get = |name: &str| -> PyResult<Bound<'py, PyAny>> {
-        out.get_item(name)?.ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "out must hold every field of the Jacobians; missing '{name}'"
-            ))
-        })
-    };
+    })?;
+    let get = |name: &str| required(out, name, "the Jacobians");
     let floats = fields
         .iter()
         .map(|(name, tail)| checked(name, &get(name)?, "float64", &with_tail(lead, tail)))

@@ -1,18 +1,20 @@
 //! The PyO3 binding, mirroring the core: one file per machine
 //! ([`oscillator`], [`parallel_drive`]; the oscillator's design studies in
 //! [`design`]), each registering its own functions and constants (the
-//! oscillator's batch Jacobians, in [`jacobians`], among its own), over
+//! oscillator's batch Jacobians, in [`jacobians`], and forward kinematics,
+//! in [`forward`], among its own), over
 //! shared conversions ([`convert`]: arrays in and out), options
 //! ([`options`]: named choices and counts, parsed once) and errors
 //! ([`errors`]: core errors to Python exceptions, in one place) and long
 //! computations ([`progress`]: progress callbacks and Ctrl-C), and the
-//! caller-given output arrays (`out=`) of the grid and the batch measures
-//! ([`grid_out`]). No numerics here: validate, convert, release the GIL,
+//! caller-given output arrays (`out=`) of the grid and the batch measures,
+//! and the checks every `out=` shares ([`grid_out`]). No numerics here: validate, convert, release the GIL,
 //! call the core.
 
 mod convert;
 mod design;
 mod errors;
+mod forward;
 mod grid_out;
 mod jacobians;
 mod module;

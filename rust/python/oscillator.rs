@@ -1,7 +1,8 @@
 //! Python entry points for the casing oscillator (docs/model.md): the
-//! geometry check, rotation, inverse and forward kinematics, measures,
-//! ellipsoids, the best l5 and the manipulability grid, and the
-//! oscillator's defaults (the batch Jacobians are in `jacobians.rs`).
+//! geometry check, rotation, inverse kinematics, measures, ellipsoids, the
+//! best l5 and the manipulability grid, and the oscillator's defaults (the
+//! batch Jacobians are in `jacobians.rs`, forward kinematics in
+//! `forward.rs`).
 
 use numpy::{
     PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
@@ -13,7 +14,7 @@ use pyo3::types::PyDict;
 use super::convert::{array, fixed, give, rows, shape_error, shape_str, values, vector, with_tail};
 use super::errors::{ArgShape, Locate};
 use super::grid_out::OutArrays;
-use super::options::{threads, Chunk, FieldNames, MaxIter, Opt, Samples, Threads};
+use super::options::{threads, Chunk, FieldNames, Opt, Samples, Threads};
 use super::progress::with_progress;
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::pool::with_threads;
@@ -21,9 +22,7 @@ use crate::core::batch::rows::DEFAULT_CHUNK;
 use crate::core::choice::Choice;
 use crate::core::oscillator::batched::{inverse_kinematics_batch, PerPose};
 use crate::core::oscillator::fields::{Fields, NormalizeOver, PartGrid};
-use crate::core::oscillator::forward::{
-    forward_kinematics_batch, ForwardBuffers, Measured, Settings, DEFAULT_MAX_ITER, DEFAULT_TOL,
-};
+use crate::core::oscillator::forward::{DEFAULT_MAX_ITER, DEFAULT_TOL};
 use crate::core::oscillator::geometry::{DEFAULT_AXES, NEUTRAL_POSE};
 use crate::core::oscillator::grid::{
     evaluate_grid, evaluate_grid_into, GridAxes, GridL5, GridOptions,
@@ -95,7 +94,7 @@ fn validate_l5(l5_arrays: L5Arrays<'_>) -> PyResult<()> {
 }
 
 /// One l5 per pose of leading shape `lead`, or `None`.
-fn per_pose(
+pub(super) fn per_pose(
     l5: Option<&PyReadonlyArrayDyn<'_, f64>>,
     lead: &[usize],
 ) -> PyResult<Option<Vec<f64>>> {
@@ -651,106 +650,6 @@ fn best_l5<'py>(
     Ok(d)
 }
 
-/// The poses of measured lengths `(..., 4)` (with l5 `(...)` or at
-/// mid-stroke; from `initial` `(..., 4)` or the neutral pose), as a dict of
-/// `poses`, `converged`, `iterations`, `residual` and `within_stroke`.
-#[pyfunction]
-#[pyo3(signature = (
-    geometry_arrays, lengths, l5=None, initial=None, tol=DEFAULT_TOL, max_iter=None, threads=None
-))]
-#[allow(clippy::too_many_arguments)]
-fn forward_kinematics<'py>(
-    py: Python<'py>,
-    geometry_arrays: GeometryArrays<'py>,
-    lengths: PyReadonlyArrayDyn<'py, f64>,
-    l5: Option<PyReadonlyArrayDyn<'py, f64>>,
-    initial: Option<PyReadonlyArrayDyn<'py, f64>>,
-    tol: f64,
-    max_iter: Option<MaxIter>,
-    threads: Option<Threads>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let geo = geometry(&geometry_arrays)?;
-    let threads = self::threads(threads);
-    let (lead, rows_l) = rows::<[f64; 4]>("lengths", &lengths, threads)?;
-    let l5 = per_pose(l5.as_ref(), &lead)?;
-    let start = match &initial {
-        None => None,
-        Some(a) => {
-            let (lead_i, p) = rows::<[f64; 4]>("initial", a, threads)?;
-            if lead_i != lead {
-                give(p);
-                return Err(PyValueError::new_err(format!(
-                    "initial must have the shape of lengths, {}, got {} (broadcast it first)",
-                    shape_str(&with_tail(&lead, &[4])),
-                    shape_str(&with_tail(&lead_i, &[4]))
-                )));
-            }
-            Some(p)
-        }
-    };
-    let settings = Settings {
-        tol,
-        max_iter: max_iter.map_or(DEFAULT_MAX_ITER, |m| m.0),
-    };
-    type Out = (Vec<f64>, Vec<bool>, Vec<i64>, Vec<f64>, Vec<bool>);
-    let result = py.detach(|| -> Result<Out> {
-        let n = rows_l.len();
-        let r = with_threads(threads, || -> Result<Out> {
-            let mut o: Out = (
-                zeroed("the poses", 4 * n)?,
-                zeroed("the convergence flags", n)?,
-                zeroed("the iteration counts", n)?,
-                zeroed("the residuals", n)?,
-                zeroed("the stroke flags", n)?,
-            );
-            let input = Measured {
-                lengths: &rows_l,
-                l5: PerPose(l5.as_deref()),
-                initial: start.as_deref(),
-            };
-            let out = ForwardBuffers {
-                poses: &mut o.0,
-                converged: &mut o.1,
-                iterations: &mut o.2,
-                residual: &mut o.3,
-                within_stroke: &mut o.4,
-            };
-            forward_kinematics_batch(&geo, input, settings, out, DEFAULT_CHUNK)?;
-            Ok(o)
-        });
-        r.and_then(|r| r)
-    });
-    give(rows_l);
-    if let Some(p) = start {
-        give(p);
-    }
-    let full = with_tail(&lead, &[4]);
-    let (poses, converged, iterations, residual, within) = result.at(&[
-        ArgShape {
-            name: "lengths",
-            shape: &full,
-            row: 4,
-        },
-        ArgShape {
-            name: "initial",
-            shape: &full,
-            row: 4,
-        },
-        ArgShape {
-            name: "l5",
-            shape: &lead,
-            row: 1,
-        },
-    ])?;
-    let d = PyDict::new(py);
-    d.set_item("poses", array(py, poses, &full)?)?;
-    d.set_item("converged", array(py, converged, &lead)?)?;
-    d.set_item("iterations", array(py, iterations, &lead)?)?;
-    d.set_item("residual", array(py, residual, &lead)?)?;
-    d.set_item("within_stroke", array(py, within, &lead)?)?;
-    Ok(d)
-}
-
 /// A geometry as a dict of nested lists (`l5` a dict of its own), the
 /// keyword arguments of the Python `Geometry`.
 pub(super) fn geometry_dict<'py>(py: Python<'py>, g: &Geometry) -> PyResult<Bound<'py, PyDict>> {
@@ -808,6 +707,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grid_bytes_per_pose, m)?)?;
     m.add_function(wrap_pyfunction!(manipulability_grid, m)?)?;
     m.add_function(wrap_pyfunction!(best_l5, m)?)?;
-    m.add_function(wrap_pyfunction!(forward_kinematics, m)?)?;
+    m.add_function(wrap_pyfunction!(super::forward::forward_kinematics, m)?)?;
     Ok(())
 }

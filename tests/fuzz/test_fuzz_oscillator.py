@@ -107,17 +107,15 @@ def test_jacobians(geo, p, constraint, threads):
         assert np.isnan(jac.J_v[jac.singular]).all()
 
 
-JACOBIAN_TAILS = casing.jacobians(GEO, [0.8, 0.01, -0.02, 0.1]).buffers()
-
-
 @st.composite
-def jacobian_outs(draw: st.DrawFn) -> object:
-    """Mostly an array for every Jacobian of 2 × 3 poses, each of them
-    sometimes wrong (hostile, of the wrong shape or layout), a field
-    sometimes missing or unknown; sometimes anything hostile."""
+def every_field_outs(draw: st.DrawFn, one: dict[str, np.ndarray]) -> object:
+    """Mostly an array for every field of a result ``one`` (of one pose), for
+    2 × 3 poses, each of them sometimes wrong (hostile, of the wrong shape or
+    layout), a field sometimes missing or unknown; sometimes anything
+    hostile."""
     out: dict[object, object] = {}
-    for name, one in JACOBIAN_TAILS.items():
-        good = np.zeros((2, 3, *one.shape), dtype=one.dtype)
+    for name, field in one.items():
+        good = np.zeros((2, 3, *field.shape), dtype=field.dtype)
         if draw(st.integers(0, 30)) > 0:
             out[name] = draw(
                 weighted(
@@ -132,8 +130,11 @@ def jacobian_outs(draw: st.DrawFn) -> object:
     return draw(weighted((8, st.just(out)), (1, python_values)))
 
 
+ONE_POSE = np.array([0.8, 0.01, -0.02, 0.1])
+
+
 @settings(max_examples=examples(200))
-@given(jacobian_outs(), thread_counts)
+@given(every_field_outs(casing.jacobians(GEO, ONE_POSE).buffers()), thread_counts)
 def test_jacobians_out(out, threads):
     p = np.tile([0.8, 0.01, -0.02, 0.1], (2, 3, 1))
 
@@ -141,7 +142,27 @@ def test_jacobians_out(out, threads):
         return casing.jacobians(GEO, p, threads=threads, out=out)
 
     got = exercise("jacobians(out=)", run)
-    if got is not None:
+    if got is not None and out is not None:
+        assert isinstance(out, dict)
+        for name, a in got.buffers().items():
+            assert a is out[name], name
+
+
+@settings(max_examples=examples(200))
+@given(
+    every_field_outs(
+        casing.forward_kinematics(GEO, casing.inverse_kinematics(GEO, ONE_POSE)).buffers()
+    ),
+    thread_counts,
+)
+def test_forward_kinematics_out(out, threads):
+    lengths = np.tile(casing.inverse_kinematics(GEO, ONE_POSE), (2, 3, 1))
+
+    def run():
+        return casing.forward_kinematics(GEO, lengths, threads=threads, out=out)
+
+    got = exercise("forward_kinematics(out=)", run)
+    if got is not None and out is not None:
         assert isinstance(out, dict)
         for name, a in got.buffers().items():
             assert a is out[name], name
