@@ -3,8 +3,9 @@ arrays, reused), interleaved, on the installed casing.
 
     python benches/batch_out.py [--poses 200000] [--repeat 7] [--threads 2]
 
-For each of ``inverse_kinematics``, ``manipulability``, ``jacobians`` and
-``forward_kinematics`` (of the poses' lengths)
+For each of ``inverse_kinematics``, ``manipulability``, ``jacobians``,
+``forward_kinematics`` (of the poses' lengths) and ``best_l5`` (of a tenth
+of the poses)
 (the default geometry, which has an l5, so ``jacobians`` also gives the
 l5 Jacobians), prints the best and the median time per pose of each way and
 their ratio, the two ways run in turn in every repeat so that the machine's
@@ -44,6 +45,8 @@ def main() -> None:
     m_out = casing.manipulability(geo, poses, threads=t)
     j_out = casing.jacobians(geo, poses, threads=t)
     fk_out = casing.forward_kinematics(geo, ik_out, threads=t)
+    tenth = poses[: n // 10]
+    best_out = casing.best_l5(geo, tenth, threads=t)
     calls: list[tuple[str, Callable[[], object], Callable[[], object]]] = [
         (
             "inverse_kinematics",
@@ -65,15 +68,21 @@ def main() -> None:
             lambda: casing.forward_kinematics(geo, ik_out, threads=t),
             lambda: casing.forward_kinematics(geo, ik_out, threads=t, out=fk_out),
         ),
+        (
+            "best_l5",
+            lambda: casing.best_l5(geo, tenth, threads=t),
+            lambda: casing.best_l5(geo, tenth, threads=t, out=best_out),
+        ),
     ]
     print(f"{n} poses, threads {t or 'all'}, best / median of {args.repeat} (ns per pose)")
     for name, fresh, reused in calls:
+        count = len(tenth) if name == "best_l5" else n
         times: dict[str, list[float]] = {"new arrays": [], "out=": []}
         for _ in range(args.repeat):
             for label, f in (("new arrays", fresh), ("out=", reused)):
                 t0 = time.perf_counter()
                 f()
-                times[label].append((time.perf_counter() - t0) / n * 1e9)
+                times[label].append((time.perf_counter() - t0) / count * 1e9)
         best = {k: min(v) for k, v in times.items()}
         median = {k: float(np.median(v)) for k, v in times.items()}
         print(

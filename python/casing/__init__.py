@@ -46,9 +46,10 @@ from casing.manipulability import (
     manipulability,
 )
 from casing.parallel_drive import ParallelDriveArm, SixAxisArm
-from casing.redundancy import BestL5, Objective, best_l5
+from casing.redundancy import BEST_L5_FIELDS, BestL5, Objective, best_l5
 
 __all__ = [
+    "BEST_L5_FIELDS",
     "FIELDS",
     "FK_FIELDS",
     "JACOBIAN5_FIELDS",

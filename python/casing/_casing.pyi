@@ -209,6 +209,7 @@ def best_l5(
     constraint: _Constraint = ...,
     samples: int | None = None,
     threads: int | None = None,
+    out: dict[str, NDArray[Any]] | None = None,
 ) -> dict[str, Any]: ...
 def forward_kinematics(
     geometry_arrays: _GeometryArrays,

@@ -22,8 +22,9 @@ not the global one.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,6 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real
 from casing._display import ShortRepr
+from casing._out import apart_from_inputs, every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint
 
@@ -63,6 +65,19 @@ class BestL5(ShortRepr):
     objective: NDArray[np.float64]
     reachable: NDArray[np.bool_]
 
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The arrays by field name (``BEST_L5_FIELDS``), as
+        ``best_l5(out=...)`` takes them: the arrays themselves."""
+        return {name: getattr(self, name) for name in BEST_L5_FIELDS}
+
+
+#: The fields of ``best_l5``, by the names ``out=`` uses, with their dtypes.
+BEST_L5_FIELDS: dict[str, type[np.generic]] = {
+    "l5": np.float64,
+    "objective": np.float64,
+    "reachable": np.bool_,
+}
+
 
 def best_l5(
     geometry: Geometry,
@@ -72,6 +87,7 @@ def best_l5(
     *,
     samples: int | None = None,
     threads: int | None = None,
+    out: Mapping[str, NDArray[Any]] | BestL5 | None = None,
 ) -> BestL5:
     """The l5 that maximises ``objective`` at each pose (module docs).
 
@@ -89,20 +105,41 @@ def best_l5(
         Samples of l5's stroke, at least 2 (default ``L5_SAMPLES`` = 33).
     threads : int, optional
         Worker threads (default: all cores). Results do not depend on it.
+    out : mapping of field name to ndarray, or BestL5, optional
+        Arrays to write into, as NumPy's ``out=``: one for each of
+        ``BEST_L5_FIELDS``, of the leading shape of ``poses`` and the dtype
+        ``BEST_L5_FIELDS`` gives, C-contiguous, writeable and sharing no
+        memory with another or with ``poses``; or a previous result of that
+        shape (for filling slices of a study's arrays batch by batch; the
+        search over l5 costs far more than new arrays). Every value is
+        overwritten and the result holds these arrays. The workers write
+        them with the GIL released: do not touch them from another thread
+        until the call returns. After an error their contents are
+        unspecified.
 
     Returns
     -------
     BestL5
-        Arrays with the leading shape of ``poses``.
+        Arrays with the leading shape of ``poses``; ``out``'s arrays when
+        given.
 
     Raises
     ------
     ValueError
         A geometry without an l5, bad poses (as ``inverse_kinematics``), an
-        unknown objective, fewer than 2 samples.
+        unknown objective, fewer than 2 samples; an ``out`` array missing,
+        unknown, of the wrong dtype or shape, not C-contiguous, read-only or
+        sharing memory with another or with ``poses`` (the message names
+        ``out`` and the field).
+    TypeError
+        ``out`` not a mapping of arrays or a ``BestL5``.
     """
     geo = check_geometry(geometry)
-    d = _casing.best_l5(
-        geo.native(), as_real("poses", poses), objective, constraint, samples, threads
-    )
+    p = as_real("poses", poses)
+    buffers = None
+    if out is not None:
+        buffers = out_arrays(out, list(BEST_L5_FIELDS), BestL5, BEST_L5_FIELDS)
+        every_field(buffers, list(BEST_L5_FIELDS), "the best l5")
+        apart_from_inputs(buffers, {"poses": p})
+    d = _casing.best_l5(geo.native(), p, objective, constraint, samples, threads, buffers)
     return BestL5(**d)

@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 
 use super::convert::{array, give, rows, shape_str, with_tail};
 use super::errors::{ArgShape, Locate};
-use super::grid_out::{checked, known_names, required};
+use super::grid_out::{checked, given_arrays, known_names, required};
 use super::options::{threads, MaxIter, Threads};
 use super::oscillator::{geometry, per_pose, GeometryArrays};
 use crate::core::batch::buffers::zeroed;
@@ -149,16 +149,14 @@ pub(super) fn forward_kinematics<'py>(
         },
     ])?;
     drop(given);
-    let d = PyDict::new(py);
     let Some((poses, converged, iterations, residual, within)) = owned else {
         // Written into the caller's arrays, which the result holds.
-        if let Some(out) = &out {
-            for name in FIELDS {
-                d.set_item(name, required(out, name, "the forward kinematics")?)?;
-            }
-        }
-        return Ok(d);
+        return match &out {
+            Some(out) => given_arrays(out, FIELDS),
+            None => Err(PyValueError::new_err("internal error: no output arrays")),
+        };
     };
+    let d = PyDict::new(py);
     d.set_item("poses", array(py, poses, &full)?)?;
     d.set_item("converged", array(py, converged, &lead)?)?;
     d.set_item("iterations", array(py, iterations, &lead)?)?;

@@ -116,6 +116,19 @@ pub(super) fn required<'py>(
     })
 }
 
+/// The result of a call that wrote into `out`: a new dict of the caller's
+/// arrays under `names` (every one of them checked present before).
+pub(super) fn given_arrays<'py>(
+    out: &Bound<'py, PyDict>,
+    names: impl IntoIterator<Item = &'py str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(out.py());
+    for name in names {
+        d.set_item(name, out.get_item(name)?)?;
+    }
+    Ok(d)
+}
+
 impl<'py> OutArrays<'py> {
     /// Borrows every array of `out` for a grid of `shape`.
     pub fn new(out: &Bound<'py, PyDict>, shape: &[usize]) -> PyResult<Self> {

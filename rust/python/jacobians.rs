@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::convert::{array, with_tail};
-use super::grid_out::{checked, known_names, required};
+use super::grid_out::{checked, given_arrays, known_names, required};
 use super::options::{Opt, Threads};
 use super::oscillator::{geometry, over_poses, GeometryArrays};
 use crate::core::batch::buffers::zeroed;
@@ -69,11 +69,7 @@ pub(super) fn jacobians<'py>(
             jacobians_batch(&geo, p, l5, constraint.0, buffers, DEFAULT_CHUNK)
         })?;
         drop((floats, singular));
-        let d = PyDict::new(py);
-        for name in fields.iter().map(|(name, _)| *name).chain([SINGULAR]) {
-            d.set_item(name, out.get_item(name)?)?;
-        }
-        return Ok(d);
+        return given_arrays(out, fields.iter().map(|(name, _)| *name).chain([SINGULAR]));
     }
     let (lead, (floats, singular)) = over_poses(
         py,

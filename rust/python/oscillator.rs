@@ -1,8 +1,8 @@
 //! Python entry points for the casing oscillator (docs/model.md): the
-//! geometry check, rotation, inverse kinematics, measures, ellipsoids, the
-//! best l5 and the manipulability grid, and the oscillator's defaults (the
-//! batch Jacobians are in `jacobians.rs`, forward kinematics in
-//! `forward.rs`).
+//! geometry check, rotation, inverse kinematics, measures, ellipsoids and
+//! the manipulability grid, and the oscillator's defaults (the batch
+//! Jacobians are in `jacobians.rs`, forward kinematics in `forward.rs`, the
+//! best l5 in `redundancy.rs`).
 
 use numpy::{
     PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
@@ -32,9 +32,7 @@ use crate::core::oscillator::jacobian::SINGULAR_RCOND;
 use crate::core::oscillator::kinematics::{rotation_of, ZERO_LENGTH};
 use crate::core::oscillator::measures::{ellipsoid_at, Inputs, Part};
 use crate::core::oscillator::normalize::PartRanges;
-use crate::core::oscillator::redundancy::{
-    best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES, TOLERANCE as L5_TOLERANCE,
-};
+use crate::core::oscillator::redundancy::{Objective, DEFAULT_SAMPLES, TOLERANCE as L5_TOLERANCE};
 use crate::core::oscillator::sweep::{sweep_inputs, MeasureBuffers, PartBuffers, PoseList, WithL5};
 use crate::core::oscillator::{Constraint, Geometry, Pose, L5};
 use crate::core::{Error, Result};
@@ -601,55 +599,6 @@ fn manipulability_grid<'py>(
     Ok(d)
 }
 
-/// The best l5 of every pose `(..., 4)`, as a dict of `l5`, `objective`
-/// and `reachable`, each of the poses' leading shape.
-#[pyfunction]
-#[pyo3(signature = (
-    geometry_arrays, poses, objective=Opt(Objective::Margin), constraint=Opt(Constraint::Exact),
-    samples=None, threads=None
-))]
-fn best_l5<'py>(
-    py: Python<'py>,
-    geometry_arrays: GeometryArrays<'py>,
-    poses: PyReadonlyArrayDyn<'py, f64>,
-    objective: Opt<Objective>,
-    constraint: Opt<Constraint>,
-    samples: Option<Samples>,
-    threads: Option<Threads>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let geo = geometry(&geometry_arrays)?;
-    let samples = samples.map_or(DEFAULT_SAMPLES, |s| s.0);
-    let (lead, (l5, value, reachable)) = over_poses(py, &poses, None, threads, |p, _| {
-        let n = p.len();
-        let mut l5 = zeroed("the best l5", n)?;
-        let mut value = zeroed("the objectives", n)?;
-        let mut reachable = zeroed("the reachable flags", n)?;
-        let out = BestBuffers {
-            l5: Some(&mut l5),
-            value: Some(&mut value),
-            reachable: Some(&mut reachable),
-        };
-        let src = PoseList(p);
-        best_l5_batch(
-            &geo,
-            &src,
-            objective.0,
-            constraint.0,
-            samples,
-            0,
-            n,
-            out,
-            DEFAULT_CHUNK,
-        )?;
-        Ok((l5, value, reachable))
-    })?;
-    let d = PyDict::new(py);
-    d.set_item("l5", array(py, l5, &lead)?)?;
-    d.set_item("objective", array(py, value, &lead)?)?;
-    d.set_item("reachable", array(py, reachable, &lead)?)?;
-    Ok(d)
-}
-
 /// A geometry as a dict of nested lists (`l5` a dict of its own), the
 /// keyword arguments of the Python `Geometry`.
 pub(super) fn geometry_dict<'py>(py: Python<'py>, g: &Geometry) -> PyResult<Bound<'py, PyDict>> {
@@ -706,7 +655,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ellipsoid, m)?)?;
     m.add_function(wrap_pyfunction!(grid_bytes_per_pose, m)?)?;
     m.add_function(wrap_pyfunction!(manipulability_grid, m)?)?;
-    m.add_function(wrap_pyfunction!(best_l5, m)?)?;
+    m.add_function(wrap_pyfunction!(super::redundancy::best_l5, m)?)?;
     m.add_function(wrap_pyfunction!(super::forward::forward_kinematics, m)?)?;
     Ok(())
 }

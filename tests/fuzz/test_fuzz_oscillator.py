@@ -168,6 +168,21 @@ def test_forward_kinematics_out(out, threads):
             assert a is out[name], name
 
 
+@settings(max_examples=examples(100))
+@given(every_field_outs(casing.best_l5(GEO, ONE_POSE).buffers()), thread_counts)
+def test_best_l5_out(out, threads):
+    p = np.tile(ONE_POSE, (2, 3, 1))
+
+    def run():
+        return casing.best_l5(GEO, p, samples=3, threads=threads, out=out)
+
+    got = exercise("best_l5(out=)", run)
+    if got is not None and out is not None:
+        assert isinstance(out, dict)
+        for name, a in got.buffers().items():
+            assert a is out[name], name
+
+
 @settings(max_examples=examples(300))
 @given(geometries, poses, constraints, thread_counts)
 def test_manipulability(geo, p, constraint, threads):

@@ -1,5 +1,5 @@
 """out=: caller-given arrays, written in place, for inverse_kinematics,
-jacobians and forward_kinematics.
+jacobians, forward_kinematics and best_l5.
 
 The values written into garbage-filled arrays must be the NumPy reference's
 and the same bits as new arrays; a previous result is reused as it is; bad
@@ -429,3 +429,120 @@ def test_forward_kinematics_binding_checks_out_itself():
         with pytest.raises(error, match=message):
             call(out)
     assert np.array_equal(lengths, LENGTHS)
+
+
+# ---------------------------------------------------------------- the best l5
+
+
+def best_garbage(lead: tuple[int, ...]) -> dict[str, np.ndarray]:
+    """Arrays of every field's shape and dtype, all values wrong."""
+    return {
+        "l5": np.full(lead, -1e300),
+        "objective": np.full(lead, -1e300),
+        "reachable": np.zeros(lead, bool),
+    }
+
+
+def test_best_l5_written_values_are_the_references():
+    poses = POSES.copy()
+    poses[0, 0] = [1.3, 0.0, 0.0, 0.0]  # too high for any l5
+    out = best_garbage((6, 5))
+    assert sorted(out) == sorted(casing.BEST_L5_FIELDS)
+    b = casing.best_l5(GEO, poses, out=out)
+    for name, a in b.buffers().items():
+        assert a is out[name], name
+    ok = out["reachable"]
+    assert not ok[0, 0] and ok.sum() > 20
+    assert np.isnan(out["l5"][~ok]).all() and np.isnan(out["objective"][~ok]).all()
+    # the margin written is the reference's margin at the l5 written
+    lengths = ref.inverse_kinematics_l5(
+        GEO.base, GEO.platform, GEO.l5.anchor, GEO.l5.direction, poses[ok], out["l5"][ok]
+    )
+    want = ref.margin(GEO.stroke, GEO.l5.stroke, lengths, out["l5"][ok])
+    np.testing.assert_allclose(out["objective"][ok], want, rtol=0, atol=1e-12)
+
+
+@settings(max_examples=10, deadline=None)
+@given(
+    st.sampled_from(casing.redundancy.OBJECTIVES),
+    st.sampled_from([1, 2]),
+    st.sampled_from([None, 5]),
+)
+def test_best_l5_out_gives_the_bits_of_fresh_arrays(objective, threads, samples):
+    kw = {"threads": threads, "samples": samples}
+    want = casing.best_l5(GEO, POSES, objective, **kw)
+    got = casing.best_l5(GEO, POSES, objective, **kw, out=best_garbage((6, 5)))
+    for name, a in want.buffers().items():
+        assert same_bits(a, got.buffers()[name]), name
+    # a previous result is reused as it is, for other poses
+    again = casing.best_l5(GEO, POSES[::-1], objective, **kw, out=got)
+    fresh = casing.best_l5(GEO, POSES[::-1], objective, **kw).buffers()
+    for name, a in again.buffers().items():
+        assert a is got.buffers()[name]
+        assert same_bits(a, fresh[name]), name
+
+
+def test_best_l5_bad_out_is_an_error_naming_out():
+    def bad(**change: object) -> dict[str, object]:
+        return {**best_garbage((6, 5)), **change}
+
+    read_only = np.zeros((6, 5))
+    read_only.flags.writeable = False
+    missing = best_garbage((6, 5))
+    del missing["objective"]
+    shared = np.zeros((6, 5))
+    cases = [
+        ((), TypeError, "or a BestL5, got tuple"),
+        (missing, ValueError, r"best l5; missing \['objective'\]"),
+        (bad(margin=np.zeros((6, 5))), ValueError, "out: unknown field 'margin'"),
+        (bad(reachable=np.zeros((6, 5))), ValueError, "dtype float64, expected bool"),
+        (bad(l5=read_only), ValueError, r"out\['l5'\] is read-only"),
+        (bad(l5=np.zeros((5, 6))), ValueError, r"out\['l5'\] has shape \(5, 6\)"),
+        (bad(l5=np.zeros((6, 10))[:, ::2]), ValueError, "C-contiguous"),
+        (bad(l5=shared, objective=shared), ValueError, "share memory"),
+    ]
+    for out, error, message in cases:
+        with pytest.raises(error, match=message):
+            casing.best_l5(GEO, POSES, out=out)  # type: ignore[arg-type]
+    poses = POSES.copy()
+    with pytest.raises(ValueError, match=r"out\['l5'\] shares memory with poses"):
+        casing.best_l5(GEO, poses, out=bad(l5=poses[..., 0]))
+    # the poses' and the geometry's own errors keep their words
+    wrong = POSES.copy()
+    wrong[4, 1, 2] = np.nan
+    with pytest.raises(ValueError, match=r"poses\[4, 1, 2\]"):
+        casing.best_l5(GEO, wrong, out=best_garbage((6, 5)))
+    with pytest.raises(ValueError, match="l5"):
+        casing.best_l5(GEO.without_l5(), POSES, out=best_garbage((6, 5)))
+
+
+def test_best_l5_binding_checks_out_itself():
+    """The native layer does not trust its caller: the same checks again."""
+    from casing import _casing
+
+    poses = POSES.copy()
+
+    def call(out: dict[object, object]) -> None:
+        _casing.best_l5(GEO.native(), poses, "margin", "exact", None, None, out)
+
+    missing = best_garbage((6, 5))
+    del missing["reachable"]
+    cases = [
+        (missing, ValueError, "best l5; missing 'reachable'"),
+        ({**best_garbage((6, 5)), "x": 1}, ValueError, "out: unknown field 'x'"),
+        (
+            {**best_garbage((6, 5)), "reachable": np.zeros((6, 5))},
+            ValueError,
+            r"out\['reachable'\] must be a NumPy array of dtype bool",
+        ),
+        (
+            {**best_garbage((6, 5)), "l5": np.zeros(30)},
+            ValueError,
+            r"out\['l5'\] has shape \(30,\), expected \(6, 5\)",
+        ),
+        ({**best_garbage((6, 5)), "l5": poses[..., 0]}, ValueError, "cannot be written"),
+    ]
+    for out, error, message in cases:
+        with pytest.raises(error, match=message):
+            call(out)
+    assert np.array_equal(poses, POSES)
