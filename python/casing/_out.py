@@ -1,11 +1,11 @@
 """Checks of ``out=`` (NumPy's convention for caller-given output arrays).
 
 ``manipulability``, ``manipulability_grid``, ``jacobians``,
-``forward_kinematics`` and ``best_l5`` take a mapping of field names to arrays (names,
-types, dtypes, writeability and shared memory are checked here; shapes and
-C order in the binding, which knows the shapes and checks everything
-again); ``inverse_kinematics`` takes one array, checked whole here and again
-in the binding."""
+``forward_kinematics`` and ``best_l5`` take a mapping of field names to
+arrays (names, types, dtypes, writeability and shared memory are checked
+here; shapes and C order in the binding, which knows the shapes and checks
+everything again); ``inverse_kinematics`` takes one array, checked whole
+here and again in the binding."""
 
 from __future__ import annotations
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -67,14 +68,16 @@ class ForwardKinematics(ShortRepr):
 
 
 #: The fields of ``forward_kinematics``, by the names ``out=`` uses, with
-#: their dtypes.
-FK_FIELDS: dict[str, type[np.generic]] = {
-    "poses": np.float64,
-    "converged": np.bool_,
-    "iterations": np.int64,
-    "residual": np.float64,
-    "within_stroke": np.bool_,
-}
+#: their dtypes (read-only).
+FK_FIELDS: Mapping[str, type[np.generic]] = MappingProxyType(
+    {
+        "poses": np.float64,
+        "converged": np.bool_,
+        "iterations": np.int64,
+        "residual": np.float64,
+        "within_stroke": np.bool_,
+    }
+)
 
 
 def forward_kinematics(

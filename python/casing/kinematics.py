@@ -239,10 +239,9 @@ def jacobians(
         is overwritten and the result holds these arrays. With about 110
         values per pose (160 with an l5), reusing them saves the new arrays'
         first-touch page faults, which cost more than the Jacobians
-        themselves (2.3x faster on 10⁶ poses). The workers
-        write them with the GIL released: do not touch them from another
-        thread until the call returns. After an error their contents are
-        unspecified.
+        themselves (2.3–2.6× faster on 10⁶ poses). The workers write them
+        with the GIL released: do not touch them from another thread until
+        the call returns. After an error their contents are unspecified.
 
     Returns
     -------

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any, Literal
 
 import numpy as np
@@ -71,12 +72,15 @@ class BestL5(ShortRepr):
         return {name: getattr(self, name) for name in BEST_L5_FIELDS}
 
 
-#: The fields of ``best_l5``, by the names ``out=`` uses, with their dtypes.
-BEST_L5_FIELDS: dict[str, type[np.generic]] = {
-    "l5": np.float64,
-    "objective": np.float64,
-    "reachable": np.bool_,
-}
+#: The fields of ``best_l5``, by the names ``out=`` uses, with their dtypes
+#: (read-only).
+BEST_L5_FIELDS: Mapping[str, type[np.generic]] = MappingProxyType(
+    {
+        "l5": np.float64,
+        "objective": np.float64,
+        "reachable": np.bool_,
+    }
+)
 
 
 def best_l5(
