@@ -202,12 +202,14 @@ class Kinematics:
     p: F64  # (N, L, 3)
     jv: F64  # (N, L, 3, n)
     jb: F64  # (N, L, 3, n)
-    djv: F64  # (N, L, 3, n, n)
-    djb: F64  # (N, L, 3, n, n)
+    djv: F64 | None  # (N, L, 3, n, n); None unless asked for
+    djb: F64 | None  # (N, L, 3, n, n); None unless asked for
 
 
-def kinematics(table: F64, q: F64) -> Kinematics:
-    """Link kinematics of the arm of ``table`` at joint angles ``q`` (N, n)."""
+def kinematics(table: F64, q: F64, slopes: bool = True) -> Kinematics:
+    """Link kinematics of the arm of ``table`` at joint angles ``q`` (N, n);
+    without ``slopes``, not the q-derivatives of the Jacobians (the energies
+    and D need none, and they are most of the cost)."""
     n = q.shape[-1]
     c = _compiled(n)
     links = len(c.rows)
@@ -216,13 +218,15 @@ def kinematics(table: F64, q: F64) -> Kinematics:
     samples = q.shape[0]
     p = c.p(*args).reshape(samples, links, 3)
     jv = c.dp(*args).reshape(samples, links, n, 3).transpose(0, 1, 3, 2)
-    djv = c.ddp(*args).reshape(samples, links, n, n, 3).transpose(0, 1, 4, 2, 3)
     r = c.r(*args).reshape(samples, links, 3, 3)
     dr = c.dr(*args).reshape(samples, links, n, 3, 3)
-    ddr = c.ddr(*args).reshape(samples, links, n, n, 3, 3)
     rt = np.swapaxes(r, -1, -2)
     # ω_b per unit q̇_k = vee(Rᵀ ∂R/∂q_k); its q_m-derivative adds ∂Rᵀ/∂q_m ∂R/∂q_k.
     jb = _vee(rt[:, :, None] @ dr).transpose(0, 1, 3, 2)
+    if not slopes:
+        return Kinematics(p, jv, jb, None, None)
+    djv = c.ddp(*args).reshape(samples, links, n, n, 3).transpose(0, 1, 4, 2, 3)
+    ddr = c.ddr(*args).reshape(samples, links, n, n, 3, 3)
     drt = np.swapaxes(dr, -1, -2)
     djb = _vee(rt[:, :, None, None] @ ddr + drt[:, :, None, :] @ dr[:, :, :, None])
     djb = djb.transpose(0, 1, 4, 2, 3)  # (N, L, 3, k, m)
@@ -240,21 +244,28 @@ def _com_moments(table: F64, about_o: tuple[bool, ...]) -> tuple[F64, F64]:
     return m, moments
 
 
-def mass_matrix_and_slopes(table: F64, i1a: float, q: F64) -> tuple[F64, F64]:
-    """D (N, n, n) and ``∂D_ij/∂q_m`` (N, n, n, m)."""
-    kin = kinematics(table, q)
-    m, moments = _com_moments(table, _compiled(q.shape[-1]).about_o)
+def _mass(table: F64, i1a: float, kin: Kinematics) -> F64:
+    """D (N, n, n) from the link Jacobians."""
+    m, moments = _com_moments(table, _compiled(kin.jv.shape[-1]).about_o)
     d = np.einsum("l,slik,slij->skj", m, kin.jv, kin.jv)
     d += np.einsum("la,slak,slaj->skj", moments, kin.jb, kin.jb)
     d[:, 0, 0] += i1a
+    return d
+
+
+def mass_matrix_and_slopes(table: F64, i1a: float, q: F64) -> tuple[F64, F64]:
+    """D (N, n, n) and ``∂D_ij/∂q_m`` (N, n, n, m)."""
+    kin = kinematics(table, q)
+    assert kin.djv is not None and kin.djb is not None
+    m, moments = _com_moments(table, _compiled(q.shape[-1]).about_o)
     dd = np.einsum("l,slikm,slij->skjm", m, kin.djv, kin.jv)
     dd += np.einsum("la,slakm,slaj->skjm", moments, kin.djb, kin.jb)
     dd = dd + np.swapaxes(dd, 1, 2)
-    return d, dd
+    return _mass(table, i1a, kin), dd
 
 
 def mass_matrix(table: F64, i1a: float, q: F64) -> F64:
-    return mass_matrix_and_slopes(table, i1a, q)[0]
+    return _mass(table, i1a, kinematics(table, q, slopes=False))
 
 
 def coriolis(table: F64, i1a: float, q: F64, qd: F64) -> F64:
@@ -265,24 +276,31 @@ def coriolis(table: F64, i1a: float, q: F64, qd: F64) -> F64:
     return np.einsum("sijk,sk->sij", gamma, qd)
 
 
-def potential_energy(table: F64, g: float, q: F64) -> F64:
-    kin = kinematics(table, q)
+def _potential(table: F64, g: float, kin: Kinematics) -> F64:
     return g * np.einsum("l,sl->s", table[:, 3], kin.p[:, :, 2])
 
 
+def potential_energy(table: F64, g: float, q: F64) -> F64:
+    return _potential(table, g, kinematics(table, q, slopes=False))
+
+
 def gravity(table: F64, g: float, q: F64) -> F64:
-    kin = kinematics(table, q)
+    kin = kinematics(table, q, slopes=False)
     return g * np.einsum("l,slk->sk", table[:, 3], kin.jv[:, :, 2, :])
 
 
-def kinetic_energy(table: F64, i1a: float, q: F64, qd: F64) -> F64:
+def _kinetic(table: F64, i1a: float, kin: Kinematics, qd: F64) -> F64:
     """T from the link velocities directly (not through D)."""
-    kin = kinematics(table, q)
-    m, moments = _com_moments(table, _compiled(q.shape[-1]).about_o)
+    m, moments = _com_moments(table, _compiled(kin.jv.shape[-1]).about_o)
     v = np.einsum("slik,sk->sli", kin.jv, qd)
     w = np.einsum("slik,sk->sli", kin.jb, qd)
     t = 0.5 * np.einsum("l,sli->s", m, v**2) + 0.5 * np.einsum("la,sla->s", moments, w**2)
     return t + 0.5 * i1a * qd[:, 0] ** 2
+
+
+def kinetic_energy(table: F64, i1a: float, q: F64, qd: F64) -> F64:
+    """T from the link velocities directly (not through D)."""
+    return _kinetic(table, i1a, kinematics(table, q, slopes=False), qd)
 
 
 def inverse_dynamics(table: F64, i1a: float, g: float, q: F64, qd: F64, qdd: F64) -> F64:
@@ -305,10 +323,14 @@ def euler_lagrange(
     n = q.shape[-1]
     eye = np.eye(n)
 
+    def kin(qq: F64) -> Kinematics:
+        # each configuration's kinematics once, for every energy taken there
+        return kinematics(table, qq, slopes=False)
+
     def momentum(qq: F64, vv: F64) -> F64:
+        k = kin(qq)
         cols = [
-            (kinetic_energy(table, i1a, qq, vv + e) - kinetic_energy(table, i1a, qq, vv - e)) / 2
-            for e in eye
+            (_kinetic(table, i1a, k, vv + e) - _kinetic(table, i1a, k, vv - e)) / 2 for e in eye
         ]
         return np.stack(cols, axis=-1)
 
@@ -316,23 +338,12 @@ def euler_lagrange(
         return q + qd * t + 0.5 * qdd * t * t, qd + qdd * t
 
     dpdt = (momentum(*at(h)) - momentum(*at(-h))) / (2 * h)
-    dtdq = np.stack(
-        [
-            (kinetic_energy(table, i1a, q + h * e, qd) - kinetic_energy(table, i1a, q - h * e, qd))
-            / (2 * h)
-            for e in eye
-        ],
-        axis=-1,
-    )
-    dpdq = np.stack(
-        [
-            (potential_energy(table, g, q + h * e) - potential_energy(table, g, q - h * e))
-            / (2 * h)
-            for e in eye
-        ],
-        axis=-1,
-    )
-    return dpdt - dtdq + dpdq
+    dtdq, dpdq = [], []
+    for e in eye:
+        up, down = kin(q + h * e), kin(q - h * e)
+        dtdq.append((_kinetic(table, i1a, up, qd) - _kinetic(table, i1a, down, qd)) / (2 * h))
+        dpdq.append((_potential(table, g, up) - _potential(table, g, down)) / (2 * h))
+    return dpdt - np.stack(dtdq, axis=-1) + np.stack(dpdq, axis=-1)
 
 
 # ---------------------------------------------------------------- test data
