@@ -7,6 +7,9 @@ every other outcome fails (see ``hostile.exercise``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 from hostile import (
     arrays,
@@ -133,19 +136,25 @@ def every_field_outs(draw: st.DrawFn, one: dict[str, np.ndarray]) -> object:
 ONE_POSE = np.array([0.8, 0.01, -0.02, 0.1])
 
 
-@settings(max_examples=examples(200))
-@given(every_field_outs(casing.jacobians(GEO, ONE_POSE).buffers()), thread_counts)
-def test_jacobians_out(out, threads):
-    p = np.tile([0.8, 0.01, -0.02, 0.1], (2, 3, 1))
-
-    def run():
-        return casing.jacobians(GEO, p, threads=threads, out=out)
-
-    got = exercise("jacobians(out=)", run)
+def exercise_out(label: str, run: Callable[[], Any], out: object) -> None:
+    """``exercise(label, run)``; a result computed into a dict ``out`` holds
+    the caller's arrays themselves."""
+    got = exercise(label, run)
     if got is not None and out is not None:
         assert isinstance(out, dict)
         for name, a in got.buffers().items():
             assert a is out[name], name
+
+
+@settings(max_examples=examples(200))
+@given(every_field_outs(casing.jacobians(GEO, ONE_POSE).buffers()), thread_counts)
+def test_jacobians_out(out, threads):
+    p = np.tile(ONE_POSE, (2, 3, 1))
+
+    def run():
+        return casing.jacobians(GEO, p, threads=threads, out=out)
+
+    exercise_out("jacobians(out=)", run, out)
 
 
 @settings(max_examples=examples(200))
@@ -161,11 +170,7 @@ def test_forward_kinematics_out(out, threads):
     def run():
         return casing.forward_kinematics(GEO, lengths, threads=threads, out=out)
 
-    got = exercise("forward_kinematics(out=)", run)
-    if got is not None and out is not None:
-        assert isinstance(out, dict)
-        for name, a in got.buffers().items():
-            assert a is out[name], name
+    exercise_out("forward_kinematics(out=)", run, out)
 
 
 @settings(max_examples=examples(100))
@@ -176,11 +181,7 @@ def test_best_l5_out(out, threads):
     def run():
         return casing.best_l5(GEO, p, samples=3, threads=threads, out=out)
 
-    got = exercise("best_l5(out=)", run)
-    if got is not None and out is not None:
-        assert isinstance(out, dict)
-        for name, a in got.buffers().items():
-            assert a is out[name], name
+    exercise_out("best_l5(out=)", run, out)
 
 
 @settings(max_examples=examples(300))
