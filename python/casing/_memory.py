@@ -10,12 +10,20 @@ The least of three limits, each where it can be read (Linux):
   kills the process instead of failing an allocation;
 - the address space left under ``RLIMIT_AS`` (``ulimit -v``): its soft limit
   less the process's ``VmSize``.
+
+``check_fits`` is the one size check of the package: every function and
+command that can be asked for more than fits computes what it will hold from
+its arguments' shapes (never materialising them: a broadcast view of 10¹²
+rows is a size, not an allocation), and calls it before allocating. Its
+``MemoryError`` gives the sizes in GB (``format_gb``) and what to reduce.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Literal
 
 #: Where the cgroup file systems are mounted.
 CGROUP_ROOT = Path("/sys/fs/cgroup")
@@ -124,3 +132,98 @@ def _address_space_left() -> int | None:
     except (OSError, ValueError, IndexError):
         pass
     return soft
+
+
+def format_gb(nbytes: int | float) -> str:
+    """A size for messages, in decimal gigabytes: three significant digits
+    below 1000 GB (``"7.45 GB"``, ``"0.00745 GB"``), whole ones above
+    (``"2,590,000 GB"``), a power of ten beyond 10^18 GB."""
+    if nbytes >= 10**27:
+        return f"10^{_digits(int(nbytes)) - 10} GB"
+    gb = nbytes / 1e9
+    return f"{gb:,.0f} GB" if gb >= 1000 else f"{gb:.3g} GB"
+
+
+def format_count(n: int) -> str:
+    """A count for messages: ``"1,000,000"``, a power of ten beyond 10^18
+    (a count of thousands of digits cannot be printed whole)."""
+    return f"{n:,}" if n < 10**18 else f"about 10^{_digits(n) - 1}"
+
+
+def _digits(n: int) -> int:
+    """Decimal digits of ``n > 0`` (its ``str`` may be refused above 4300 digits)."""
+    d = int((n.bit_length() - 1) * 0.30102999566398120)  # floor(log10 n) is d or d + 1
+    return d + 2 if n >= 10 ** (d + 1) else d + 1
+
+
+def fewer_values(counts: Iterable[tuple[str, int]]) -> str:
+    """``"give fewer values to --yaw (4,000), --z (3)"``: the names of the
+    counts above 1, largest first (the advice of a size refusal)."""
+    big = sorted(((n, name) for name, n in counts if n > 1), key=lambda c: -c[0])
+    return "give fewer values to " + ", ".join(f"{name} ({format_count(n)})" for n, name in big)
+
+
+#: Parts below 1/SHOWN_PER_CENT of the need are left out of the message.
+SHOWN_PER_CENT = 100
+
+
+def check_fits(
+    what: str,
+    parts: Mapping[str, int],
+    advice: str | Mapping[str, str],
+    limit: int | None | Literal["available"] = "available",
+) -> int:
+    """Refuses a computation that would need more memory than ``limit``.
+
+    Parameters
+    ----------
+    what : str
+        What needs the memory, the message's subject (``"the sweep of
+        1,000,000 designs"``).
+    parts : mapping of str to int
+        Bytes each part will hold at once (``{"designs": ..., "workspace
+        axes": ...}``), computed from shapes before anything is allocated;
+        their sum is the need. With two parts or more the message lists
+        them, largest first (those above 1 % of the need).
+    advice : str or mapping of str to str
+        What to reduce (the arguments or flags, e.g. ``fewer_values(...)``),
+        or that per part: then the advice of the largest parts, largest
+        first, joined by "; and ", down to the first part whose smaller
+        parts together would fit.
+    limit : int, None or "available"
+        Bytes available; ``"available"`` (default) is ``available_memory()``,
+        None (memory unknown) never refuses.
+
+    Returns
+    -------
+    int
+        The bytes needed (the sum of ``parts``).
+
+    Raises
+    ------
+    MemoryError
+        ``"{what} needs about N GB (part N GB, ...), more than the N GB of
+        memory available: {advice}"``.
+    """
+    need = sum(int(b) for b in parts.values())
+    room = available_memory() if isinstance(limit, str) else limit
+    if room is None or need <= room:
+        return need
+    order = sorted((name for name in parts if parts[name] > 0), key=lambda k: -parts[k])
+    shown = [k for k in order if parts[k] * SHOWN_PER_CENT >= need]
+    detail = ""
+    if len(shown) > 1:
+        detail = " (" + ", ".join(f"{k} {format_gb(parts[k])}" for k in shown) + ")"
+    if not isinstance(advice, str):
+        advised: list[str] = []
+        rest = need
+        for k in order:
+            if advised and rest <= room:
+                break
+            advised.append(k)
+            rest -= parts[k]
+        advice = "; and ".join(dict.fromkeys(advice[k] for k in advised if k in advice))
+    raise MemoryError(
+        f"{what} needs about {format_gb(need)}{detail}, more than the {format_gb(room)} "
+        f"of memory available: {advice}"
+    )

@@ -22,9 +22,11 @@ with ``summary.json`` last (as ``casing report`` does): a folder with
 Ctrl-C leaves ``--out`` as it was. A progress bar shows the sweep's pose
 evaluations, or the optimiser's generations.
 
-Exit status 0 on success; 2 on a bad flag (the message names it); 1 when
-no design meets the constraints; 130 on Ctrl-C (the sweep stops between
-slabs).
+Exit status 0 on success; 2 on a bad flag (the message names it) and on a
+study that would not fit in the memory available (computed from the flags
+before anything is allocated, see ``casing.cli.size``; the message gives the
+GB needed and the flags to reduce); 1 when no design meets the constraints;
+130 on Ctrl-C (the sweep stops between slabs).
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from casing import MAX_THREADS
+from casing.cli.size import check_design
 from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
 from casing.geometry import NEUTRAL_POSE, Geometry
@@ -257,6 +260,15 @@ def run(args: argparse.Namespace) -> int:
         family = Family(geos[0], [p[0] for p in params])
     except ValueError as exc:
         raise UsageError(f"--param: {exc}") from None
+    check_design(
+        ws,
+        params,
+        optimize=args.optimize and len(geos) == 1,
+        population=args.population,
+        generations=args.generations,
+        geometries=len(geos),
+        figures=importlib.util.find_spec("matplotlib") is not None,
+    )
     axes = ws.axes()
     bar = None if args.quiet else ProgressBar(label="casing design")
     grids = [np.linspace(lo, hi, n) for _, lo, hi, n in params]

@@ -26,6 +26,7 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import NDArray
 
+from casing.cli.size import check_dynamics
 from casing.cli.usage import UsageError
 from casing.parallel_drive import (
     CONTROLLERS,
@@ -51,6 +52,9 @@ DURATION = 2.0
 
 #: Sampling step (s) of the trajectories, and the RK4 step.
 STEP = 1e-3
+
+#: Random poses of the Table 1 check.
+CHECK_POSES = 100_000
 
 #: Errors below this (deg) are drawn at it on the tracking plot's log scale.
 FLOOR_DEG = 1e-12
@@ -233,12 +237,12 @@ def _check(arm: ParallelDriveArm) -> list[str]:
         lines += [f"    [{row[0]:9.4f} {row[1]:9.4f} {row[2]:9.4f}]" for row in d]
     lin = arm.linearized_inertias()
     lines.append("eq. (18): tau = ({:.4f} qdd1, {:.4f} qdd2, {:.4f} qdd3) N*m".format(*lin))
-    q = np.random.default_rng(0).uniform(-np.pi, np.pi, (100_000, 3))
+    q = np.random.default_rng(0).uniform(-np.pi, np.pi, (CHECK_POSES, 3))
     d = arm.mass_matrix(q)
     dev = np.abs(d - np.diag(lin)).max()
     g = np.abs(arm.gravity(q)).max()
     lines.append(
-        f"over 100000 random poses: max |D - diag(eq. 18)| = {dev:.4f} kg*m^2, "
+        f"over {CHECK_POSES} random poses: max |D - diag(eq. 18)| = {dev:.4f} kg*m^2, "
         f"max |gravity torque| = {g:.4f} N*m"
     )
     return lines
@@ -307,7 +311,18 @@ def _plot_tracking(
 
 
 def run(args: argparse.Namespace) -> int:
-    """Runs ``casing dynamics``."""
+    """Runs ``casing dynamics``: exit status 0, or 2 on a bad flag or a run
+    that would not fit in the memory available (computed from the flags
+    before anything is allocated; see ``casing.cli.size``)."""
+    controllers = list(dict.fromkeys(args.controller or CONTROLLERS))
+    check_dynamics(
+        runs=3 * len(controllers),
+        samples=round(DURATION / STEP) + 1,
+        joints=3,
+        check_poses=CHECK_POSES,
+        plot=not args.no_plot,
+        controllers=len(controllers),
+    )
     balanced, unbalanced, notes = _arms(args.i1a)
     lines = [
         f"Table 1 arm of the paper, I1a = {balanced.I1a:g} kg*m^2 (the table gives none), "
@@ -315,7 +330,6 @@ def run(args: argparse.Namespace) -> int:
     ]
     lines += [f"note: {n}" for n in notes]
     lines += _check(balanced)
-    controllers = list(dict.fromkeys(args.controller or CONTROLLERS))
     arms = {
         "Table 1": balanced,
         "realisable": ParallelDriveArm.realisable(I1a=args.i1a),

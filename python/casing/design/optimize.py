@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from casing._memory import check_fits
 from casing.design.family import Family
-from casing.design.sweep import design_sweep
+from casing.design.sweep import axis_counts, design_sweep, sweep_advice, sweep_bytes
 from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, Ranges
 from casing.kinematics import Constraint
@@ -27,6 +28,12 @@ from casing.manipulability import Inputs
 
 #: What an infeasible design scores above any feasible one.
 PENALTY = 1e10
+
+#: Bytes the optimiser holds per member of its population, and per member
+#: and parameter (scipy's population, trials and energies; measured about
+#: 450 and 30), besides the sweep of the generation; and per generation (the
+#: history).
+OPTIMIZER_BYTES: dict[str, int] = {"member": 1024, "parameter": 128, "generation": 64}
 
 
 @dataclass(frozen=True)
@@ -148,7 +155,13 @@ def optimize_geometry(
     Raises
     ------
     ValueError
-        Unknown reductions, bad bounds, axes or options.
+        Unknown reductions, bad bounds, axes or options, or ``popsize`` or
+        ``maxiter`` not a positive integer.
+    MemoryError
+        A generation (``popsize × len(params)`` designs, at least 5) would
+        not fit in the memory available (computed before anything is
+        allocated; see ``casing.design.sweep_bytes``): the message gives the
+        GB needed and what to reduce.
     ImportError
         scipy is not installed.
     """
@@ -168,6 +181,23 @@ def optimize_geometry(
         if not isinstance(bound, (int, float)) or not np.isfinite(bound):
             raise ValueError(f"constraints[{name!r}] must be a finite number, got {bound!r}")
         lower.append((k, float(bound)))
+    for name, count in (("popsize", popsize), ("maxiter", maxiter)):
+        if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+            raise ValueError(f"{name} must be a positive integer, got {count!r}")
+    members = max(5, int(popsize) * len(b))  # scipy's population
+    counts = axis_counts({"z": z, "roll": roll, "pitch": pitch, "yaw": yaw, "l5": l5})
+    parts = sweep_bytes(members, len(b), counts, client=client is not None)
+    parts["population"] = members * (
+        OPTIMIZER_BYTES["member"] + len(b) * OPTIMIZER_BYTES["parameter"]
+    )
+    parts["history"] = (int(maxiter) + 1) * OPTIMIZER_BYTES["generation"]
+    advice = sweep_advice(members, counts)
+    advice["designs"] = advice["population"] = (
+        f"give a smaller popsize ({int(popsize):,} × {len(b)} "
+        f"parameter{'' if len(b) == 1 else 's'} = {members:,} designs per generation)"
+    )
+    advice["history"] = f"give a smaller maxiter ({int(maxiter):,})"
+    check_fits(f"the optimisation of {members:,} designs per generation", parts, advice)
     grid: dict[str, Any] = {
         "z": z,
         "roll": roll,

@@ -18,10 +18,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real
+from casing._arrays import as_real, refuse_lazy
+from casing._memory import check_fits, fewer_values
 from casing.design.family import Family
 from casing.geometry import Geometry
-from casing.grid import REDUCTIONS, Ranges, check_ranges, workspace_axes
+from casing.grid import DEFAULT_AXES, REDUCTIONS, Ranges, check_ranges, workspace_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
 
@@ -140,7 +141,12 @@ class DesignSweep:
 def design_values(family: Family, values: ArrayLike) -> NDArray[np.float64]:
     """``values`` as a ``(D, len(family.params))`` float64 array (a 1-D array
     is one design, or, for a one-parameter family, one value per design)."""
-    v = np.array(as_real("values", values), dtype=np.float64)
+    return np.array(_values_view(family, values), dtype=np.float64)
+
+
+def _values_view(family: Family, values: ArrayLike) -> NDArray[np.float64]:
+    """``values`` as ``design_values`` shapes it, without a copy of a float64 array."""
+    v = as_real("values", values)
     p = len(family.params)
     if v.ndim == 1:
         v = v.reshape(-1, 1) if p == 1 else v.reshape(1, -1)
@@ -150,6 +156,87 @@ def design_values(family: Family, values: ArrayLike) -> NDArray[np.float64]:
             f"({', '.join(family.params)}), got {np.shape(values)}"
         )
     return v
+
+
+#: Bytes a sweep holds per design (measured: 1.8-1.9 kB on the caller's
+#: machine, the geometry built and kept for the workers, its streamed
+#: tallies, its reductions and its entry of the result), per design and
+#: parameter (the copies of the values), per design and z value with
+#: ``by_z``, per design on the caller with a Dask ``client`` (its reductions
+#: only), and per axis value (the axes' copies, and each angle's sine and
+#: cosine).
+SWEEP_BYTES: dict[str, int] = {
+    "design": 2560,
+    "parameter": 32,
+    "z value": 512,
+    "client design": 512,
+    "axis value": 64,
+}
+
+
+def sweep_bytes(
+    designs: int,
+    params: int,
+    axes: dict[str, int],
+    *,
+    by_z: bool = False,
+    client: bool = False,
+) -> dict[str, int]:
+    """The memory a design sweep holds, by part (bytes; see ``SWEEP_BYTES``).
+
+    Parameters
+    ----------
+    designs, params : int
+        Rows and columns of ``values``.
+    axes : dict of str to int
+        The number of values of each grid axis (``z``, ``roll``, ``pitch``,
+        ``yaw`` and, if given, ``l5``).
+    by_z, client : bool
+        As given to ``design_sweep`` (``client``: one was given).
+
+    Returns
+    -------
+    dict of str to int
+        ``"designs"``, ``"per-z reductions"`` and ``"workspace axes"``.
+    """
+    per = SWEEP_BYTES["client design" if client else "design"]
+    nz = axes.get("z", 1)
+    return {
+        "designs": designs * (per + params * SWEEP_BYTES["parameter"]),
+        "per-z reductions": designs * nz * SWEEP_BYTES["z value"] if by_z else 0,
+        "workspace axes": sum(axes.values()) * SWEEP_BYTES["axis value"],
+    }
+
+
+def _size(name: str, value: object) -> int:
+    """Elements of an array_like, from its shape (never a copy); 0 for what
+    is not an array (its conversion reports it)."""
+    refuse_lazy(name, value)
+    try:
+        return int(np.size(value))  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return 0
+
+
+def axis_counts(axes: dict[str, object]) -> dict[str, int]:
+    """The number of values of each grid axis given (array_like, or None for
+    the default workspace's; an ``l5`` of None is left out), from the shapes
+    alone: a broadcast view is never copied."""
+    defaults = {name: n for name, _, _, n, _ in DEFAULT_AXES}
+    return {
+        name: defaults[name] if value is None else _size(name, value)
+        for name, value in axes.items()
+        if value is not None or name in defaults
+    }
+
+
+def sweep_advice(designs: int, counts: dict[str, int]) -> dict[str, str]:
+    """What to reduce for each part of ``sweep_bytes``."""
+    return {
+        "designs": f"give fewer designs (rows of values: {designs:,})",
+        "per-z reductions": "give by_z=False or fewer z values",
+        "workspace axes": fewer_values(counts.items()),
+    }
 
 
 def design_sweep(
@@ -223,12 +310,25 @@ def design_sweep(
         ``invalid="raise"``), axes, ranges or options.
     TypeError
         ``family`` is not a ``Family``, or ``progress`` is not callable.
+    MemoryError
+        The sweep would not fit in the memory available
+        (``casing.available_memory()``; computed from the shapes of
+        ``values`` and the axes before anything is copied, see
+        ``sweep_bytes``): the message gives the GB needed and what to reduce.
     """
     if not isinstance(family, Family):
         raise TypeError(f"family must be a casing.design.Family, got {type(family).__name__}")
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable as progress(done, total)")
-    v = design_values(family, values)
+    view = _values_view(family, values)
+    n = len(view)
+    counts = axis_counts({"z": z, "roll": roll, "pitch": pitch, "yaw": yaw, "l5": l5})
+    check_fits(
+        f"the sweep of {n:,} design{'' if n == 1 else 's'}",
+        sweep_bytes(n, len(family.params), counts, by_z=by_z, client=client is not None),
+        sweep_advice(n, counts),
+    )
+    v = np.array(view, dtype=np.float64)
     axes = workspace_axes(z, roll, pitch, yaw)
     l5_axis = None if l5 is None else np.array(as_real("l5", l5), dtype=np.float64)
     r = check_ranges(ranges)

@@ -412,6 +412,13 @@ class _Arm:
             non-positive limits, an unknown controller, or
             ``"pd+ff"``/``"computed_torque"`` with a constant inertia that
             is not positive.
+        MemoryError
+            When the trajectories would not fit in the memory available
+            (``casing.available_memory()``): computed from the broadcast
+            shape before anything is copied (a broadcast view of 10¹²
+            trajectories is refused, not copied; see
+            :func:`~casing.parallel_drive.motion.simulation_bytes`), the
+            message gives the GB needed.
         """
         return motion.simulate(
             self,

@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real, short_repr
 from casing._display import ShortRepr
+from casing._memory import check_fits
 
 _F64 = NDArray[np.float64]
 _Bool = NDArray[np.bool_]
@@ -35,6 +36,24 @@ PD_RTOL: float = _casing.PD_RTOL
 #: Relative tolerance on the uniform spacing of ``t`` and on ``dt``
 #: dividing its step.
 GRID_RTOL: float = _casing.GRID_RTOL
+
+
+#: Copies of a ``(..., T, n)`` array :func:`simulate` holds at once: the
+#: native copies of the three desired arrays, the angles, rates and torques
+#: it returns, the error (``q_desired - q``), and a bool array (1/8).
+SIMULATE_COPIES: float = 3 + 3 + 1 + 1 / 8
+
+
+def simulation_bytes(shape: tuple[int, ...], contiguous: int = 0) -> dict[str, int]:
+    """The memory :func:`simulate` holds for desired arrays of ``shape``
+    ``(..., T, n)`` (bytes, by part; see ``SIMULATE_COPIES``), of which
+    ``contiguous`` (0 to 3) are float64 C-contiguous arrays of that shape
+    already (the others are copied first)."""
+    one = 8 * int(np.prod(shape, dtype=object))
+    return {
+        "desired trajectories' copies": (3 - contiguous) * one + 3 * one,
+        "simulated trajectories": int((SIMULATE_COPIES - 3) * one),
+    }
 
 
 class _Arm(Protocol):
@@ -173,18 +192,32 @@ def simulate(
     tau_max: ArrayLike | None,
     threads: int | None,
 ) -> Simulation:
-    """:meth:`~casing.parallel_drive.ParallelDriveArm.simulate` of ``arm``."""
+    """:meth:`~casing.parallel_drive.ParallelDriveArm.simulate` of ``arm``;
+    ``MemoryError`` before anything is allocated for trajectories that would
+    not fit (``simulation_bytes``)."""
     n = arm.DOF
     t_ = np.ascontiguousarray(as_real("t", t))
     desired = {"q_desired": q_desired, "qd_desired": qd_desired, "qdd_desired": qdd_desired}
     real = [as_real(name, a) for name, a in desired.items()]
     try:
-        q_d, qd_d, qdd_d = (np.ascontiguousarray(a) for a in np.broadcast_arrays(*real))
+        full = np.broadcast_shapes(*(a.shape for a in real))
     except ValueError:
         shapes = ", ".join(f"{k} {a.shape}" for k, a in zip(desired, real, strict=True))
         raise ValueError(
             f"q_desired, qd_desired and qdd_desired do not broadcast: {shapes}"
         ) from None
+    if len(full) >= 2:
+        # Checked from the shapes before the broadcast arrays are copied.
+        kept = sum(a.shape == full and a.flags.c_contiguous for a in real)
+        batch = int(np.prod(full[:-2], dtype=object))
+        check_fits(
+            f"the simulation of {batch:,} trajector{'y' if batch == 1 else 'ies'} of "
+            f"{full[-2]:,} samples",
+            simulation_bytes(full, kept),
+            "give fewer trajectories (the leading axes of q_desired, qd_desired and "
+            "qdd_desired) or fewer samples (t)",
+        )
+    q_d, qd_d, qdd_d = (np.ascontiguousarray(a) for a in np.broadcast_arrays(*real))
     # The rest of the shapes (T = len(t) >= 2) are checked by the native layer.
     if q_d.ndim < 2 or q_d.shape[-1] != n or q_d.shape[-2] == 0:
         raise ValueError(f"q_desired must have shape (..., T, {n}) with T >= 2, got {q_d.shape}")

@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from casing._display import ShortRepr
-from casing._memory import available_memory
+from casing._memory import available_memory, check_fits, fewer_values
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid, NormalizeOver, grid_bytes_per_pose, manipulability_grid
 from casing.kinematics import Constraint
@@ -79,24 +79,21 @@ REPORT_BYTES_PER_POSE: int = grid_bytes_per_pose() + 64
 
 
 def check_size(workspace: Workspace, limit: int | None) -> None:
-    """Refuses a workspace whose report would need more than ``limit`` bytes.
+    """Refuses a workspace whose report would need more than ``limit`` bytes
+    (``casing.available_memory()`` when written; None: unknown, never refused).
 
     Raises
     ------
     MemoryError
-        Naming the workspace's flags, its poses, the bytes needed and
-        ``limit``, and the flags to give fewer values.
+        Naming the workspace's flags, its poses, the GB needed and
+        ``limit``, and the flags to give fewer values, largest first.
     """
     poses = workspace.poses
-    need = poses * REPORT_BYTES_PER_POSE
-    if limit is None or need <= limit:
-        return
-    counts = sorted(((getattr(workspace, name).count, name) for name in AXES), reverse=True)
-    largest = ", ".join(f"--{name} ({count:,})" for count, name in counts if count > 1)
-    raise MemoryError(
-        f"the workspace {workspace.flags()} has {poses:,} poses; its report needs about "
-        f"{need / 1e9:.3g} GB, more than the {limit / 1e9:.3g} GB of memory available: "
-        f"give fewer values to {largest}"
+    check_fits(
+        f"the workspace {workspace.flags()} has {poses:,} poses; its report",
+        {"report": poses * REPORT_BYTES_PER_POSE},
+        fewer_values((f"--{name}", getattr(workspace, name).count) for name in AXES),
+        limit,
     )
 
 
