@@ -24,6 +24,7 @@ from casing.cli.usage import UsageError
 from casing.design.optimize import OPTIMIZER_BYTES
 from casing.design.sweep import sweep_bytes
 from casing.grid import grid_bytes_per_pose
+from casing.parallel_drive.motion import simulation_bytes
 from casing.report.workspace import AXES, Workspace
 
 #: Bytes ``casing design`` holds besides its sweep (``casing.design.sweep_bytes``):
@@ -45,11 +46,12 @@ DESIGN_BYTES: dict[str, int] = {
 COMPARE_FIELDS: tuple[str, ...] = ("trans.index", "rot.index")
 
 
-def refuse_too_large(what: str, parts: Mapping[str, int], advice: Mapping[str, str]) -> None:
+def refuse_too_large(what: str, parts: Mapping[str, int], advice: Mapping[str, str]) -> int:
     """``casing._memory.check_fits`` against the memory available, as a
-    usage error (exit status 2): ``too large: WHAT needs about N GB ...``."""
+    usage error (exit status 2): ``too large: WHAT needs about N GB ...``;
+    returns the bytes needed."""
     try:
-        check_fits(what, parts, advice)
+        return check_fits(what, parts, advice)
     except MemoryError as exc:
         raise UsageError(f"too large: {exc}") from None
 
@@ -67,8 +69,9 @@ def check_design(
     generations: int,
     geometries: int,
     figures: bool,
-) -> None:
-    """Refuses (``UsageError``) a ``casing design`` study that would not fit.
+) -> int:
+    """Refuses (``UsageError``) a ``casing design`` study that would not fit;
+    returns the bytes it needs.
 
     Parameters
     ----------
@@ -86,6 +89,11 @@ def check_design(
     figures : bool
         Whether the figures are drawn (matplotlib is installed): the
         comparison maps evaluate two grids over the workspace.
+
+    Returns
+    -------
+    int
+        The bytes the study needs.
     """
     counts = {name: getattr(workspace, name).count for name in AXES}
     axis_flags = {f"--{name}": n for name, n in counts.items()}
@@ -131,27 +139,29 @@ def check_design(
         "comparison maps": fewer_values(axis_flags.items()),
         "figures": "free some memory (the figures need about this whatever the flags)",
     }
-    refuse_too_large(what, parts, advice)
+    return refuse_too_large(what, parts, advice)
 
 
 #: Bytes ``casing dynamics`` holds per random pose of the Table 1 check (the
-#: poses, D and its deviation from diag(eq. 18), the gravity torques), and
-#: for the figures whatever their size.
-DYNAMICS_BYTES: dict[str, int] = {"check pose": 288, "figures": 32 << 20}
+#: poses and their native copy, D and its deviation from diag(eq. 18), the
+#: gravity torques; measured about 320 at peak), and for the figures
+#: whatever their size.
+DYNAMICS_BYTES: dict[str, int] = {"check pose": 448, "figures": 32 << 20}
 
 
 def check_dynamics(
     *, runs: int, samples: int, joints: int, check_poses: int, plot: bool, controllers: int
-) -> None:
+) -> int:
     """Refuses (``UsageError``) a ``casing dynamics`` run that would not fit:
     ``runs`` simulations (arms × ``--controller``) of ``samples`` steps of
     ``joints`` joints, each held while it runs (``simulation_bytes``) and its
     result kept (angles, rates, torques, errors and saturation flags), and
-    ``check_poses`` random poses of the Table 1 check."""
+    ``check_poses`` random poses of the Table 1 check; returns the bytes
+    needed."""
     one = 8 * samples * joints
     parts = {
         "trajectories": runs * int(4.125 * one) + 3 * one,
-        "simulation": 10 * one,
+        "simulation": sum(simulation_bytes((samples, joints)).values()),
         "check poses": check_poses * DYNAMICS_BYTES["check pose"],
         "figures": DYNAMICS_BYTES["figures"] if plot else 0,
     }
@@ -162,7 +172,7 @@ def check_dynamics(
         "check poses": "free some memory (the check's poses are fixed)",
         "figures": "give --no-plot",
     }
-    refuse_too_large(
+    return refuse_too_large(
         f"the study of {_plural(runs, 'trajectory', 'trajectories')} of "
         f"{format_count(samples)} steps and {_plural(check_poses, 'check pose')}",
         parts,

@@ -40,8 +40,10 @@ GRID_RTOL: float = _casing.GRID_RTOL
 
 #: Copies of a ``(..., T, n)`` array :func:`simulate` holds at once: the
 #: native copies of the three desired arrays, the angles, rates and torques
-#: it returns, the error (``q_desired - q``), and a bool array (1/8).
-SIMULATE_COPIES: float = 3 + 3 + 1 + 1 / 8
+#: it returns, the error (``q_desired - q``), the saturation flags (1/8),
+#: and 3/8 for the start states, ``t`` and the allocator (measured: 10.1
+#: copies at peak with the three desired arrays copied first).
+SIMULATE_COPIES: float = 3 + 3 + 1 + 1 / 8 + 3 / 8
 
 
 def simulation_bytes(shape: tuple[int, ...], contiguous: int = 0) -> dict[str, int]:

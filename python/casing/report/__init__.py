@@ -40,6 +40,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from casing._display import ShortRepr
 from casing._memory import available_memory, check_fits, fewer_values
 from casing.geometry import Geometry
@@ -49,7 +51,15 @@ from casing.report import files
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
-from casing.report.l5 import L5Study, l5_record, l5_study, l5_values, plot_l5
+from casing.report.l5 import (
+    PITCH_LIMIT,
+    PITCH_STEP,
+    L5Study,
+    l5_record,
+    l5_study,
+    l5_values,
+    plot_l5,
+)
 from casing.report.maps import MapScale, plot_maps
 from casing.report.markdown import to_markdown
 from casing.report.slices import choose_slices
@@ -78,9 +88,23 @@ REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4")
 REPORT_BYTES_PER_POSE: int = grid_bytes_per_pose() + 64
 
 
-def check_size(workspace: Workspace, limit: int | None) -> None:
+#: The fields of the l5 study's grid (``casing.report.l5``).
+_L5_FIELDS = ("reachable", "rot.isotropy", "rot.index")
+
+#: Memory the l5 study needs per grid pose (roll × pitch × yaw at one
+#: height) and l5 value: its grid, and the isotropy with singular poses as 0.
+L5_BYTES_PER_POSE: int = grid_bytes_per_pose(_L5_FIELDS) + 16
+
+#: Memory the l5 study needs per l5 value besides its grid: the pitch range
+#: is searched over ``PITCH_LIMIT / PITCH_STEP`` pitches (poses, lengths and
+#: masks, about 160 bytes each).
+L5_BYTES_PER_VALUE: int = 160 * int(np.ceil(PITCH_LIMIT / PITCH_STEP))
+
+
+def check_size(workspace: Workspace, limit: int | None, *, l5: AxisSpec | None = None) -> None:
     """Refuses a workspace whose report would need more than ``limit`` bytes
-    (``casing.available_memory()`` when written; None: unknown, never refused).
+    (``casing.available_memory()`` when written; None: unknown, never
+    refused), with the l5 study over ``l5``'s values if given.
 
     Raises
     ------
@@ -89,11 +113,15 @@ def check_size(workspace: Workspace, limit: int | None) -> None:
         ``limit``, and the flags to give fewer values, largest first.
     """
     poses = workspace.poses
+    counts = [(f"--{name}", getattr(workspace, name).count) for name in AXES]
+    parts = {"report": poses * REPORT_BYTES_PER_POSE}
+    advice = {"report": fewer_values(counts)}
+    if l5 is not None:
+        slice_poses = poses // workspace.z.count
+        parts["l5 study"] = l5.count * (slice_poses * L5_BYTES_PER_POSE + L5_BYTES_PER_VALUE)
+        advice["l5 study"] = fewer_values([("--l5", l5.count), *counts[1:]])
     check_fits(
-        f"the workspace {workspace.flags()} has {poses:,} poses; its report",
-        {"report": poses * REPORT_BYTES_PER_POSE},
-        fewer_values((f"--{name}", getattr(workspace, name).count) for name in AXES),
-        limit,
+        f"the workspace {workspace.flags()} has {poses:,} poses; its report", parts, advice, limit
     )
 
 
@@ -206,8 +234,10 @@ def write_report(
         raise TypeError(f"geometry_source must be a str, got {type(geometry_source).__name__}")
     if geometry_source is None:
         geometry_source = "default" if geo == Geometry.default() else "custom"
+    if l5 is not None and geo.l5 is None:
+        raise ValueError("the geometry has no l5 actuator")
+    check_size(ws, available_memory(), l5=l5)
     l5_axis = None if l5 is None else l5_values(geo, l5.values())
-    check_size(ws, available_memory())
     folder = Path(out)
 
     with Staging(folder) as stage:
