@@ -134,3 +134,24 @@ def test_a_binary_geometry_file_exits_2(tmp_path, capsys):
     path.write_bytes(b"\xff\xfe\x00")
     assert main(["info", "--geometry", str(path)]) == 2
     assert "not UTF-8" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("param", "message"),
+    [
+        ("E.x=1:2:0", "--param E.x: need finite LO < HI and COUNT >= 1, got '1:2:0'"),
+        ("E.x=1:2:-3", "--param E.x: need finite LO < HI and COUNT >= 1, got '1:2:-3'"),
+        ("E.x=2:1:3", "--param E.x: need finite LO < HI and COUNT >= 1, got '2:1:3'"),
+        ("E.x=1:2:1.5", "--param: expected NAME=LO:HI[:COUNT], got 'E.x=1:2:1.5'"),
+        ("E.x=1:2:" + "9" * 5000, "--param: expected NAME=LO:HI[:COUNT], got 'E.x=1:2:999"),
+        ("x" * 500 + "=1:2:0", "--param xxx"),
+        ("E.x=1:2:1" + "0" * 1000, "too large: the sweep of about 10^1000 designs"),
+    ],
+)
+def test_bad_design_counts_exit_2_naming_the_flag(tmp_path, capsys, param, message):
+    out = tmp_path / "d"
+    assert main(["design", "--param", param, "--out", str(out), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("casing design: error: ") and message in err, err
+    assert len(err) < 400  # the value is cut, not printed whole
+    assert not out.exists()

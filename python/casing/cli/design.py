@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from casing import MAX_THREADS
+from casing._arrays import short_repr
 from casing.cli.size import check_design
 from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
@@ -105,9 +106,12 @@ def parse_param(text: str) -> tuple[str, float, float, int]:
         lo, hi = float(parts[0]), float(parts[1])
         count = int(parts[2]) if len(parts) == 3 else DEFAULT_COUNT
     except ValueError:
-        raise UsageError(f"--param: expected NAME=LO:HI[:COUNT], got {text!r}") from None
+        raise UsageError(f"--param: expected NAME=LO:HI[:COUNT], got {short_repr(text)}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi) or count < 1:
-        raise UsageError(f"--param {name}: need finite LO < HI and COUNT >= 1, got {rng!r}")
+        raise UsageError(
+            f"--param {short_repr(name)[1:-1]}: need finite LO < HI and COUNT >= 1, "
+            f"got {short_repr(rng)}"
+        )
     return name.strip(), lo, hi, count
 
 
