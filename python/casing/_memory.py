@@ -134,14 +134,14 @@ def _address_space_left() -> int | None:
     return soft
 
 
-def format_gb(nbytes: int | float) -> str:
-    """A size for messages, in decimal gigabytes: three significant digits
-    below 1000 GB (``"7.45 GB"``, ``"0.00745 GB"``), whole ones above
+def format_gb(nbytes: int | float, digits: int = 3) -> str:
+    """A size for messages, in decimal gigabytes: ``digits`` significant
+    digits below 1000 GB (``"7.45 GB"``, ``"0.00745 GB"``), whole ones above
     (``"2,590,000 GB"``), a power of ten beyond 10^18 GB."""
     if nbytes >= 10**27:
         return f"10^{_digits(int(nbytes)) - 10} GB"
     gb = nbytes / 1e9
-    return f"{gb:,.0f} GB" if gb >= 1000 else f"{gb:.3g} GB"
+    return f"{gb:,.0f} GB" if gb >= 1000 else f"{gb:.{digits}g} GB"
 
 
 def format_count(n: int) -> str:
@@ -223,7 +223,10 @@ def check_fits(
             advised.append(k)
             rest -= parts[k]
         advice = "; and ".join(dict.fromkeys(advice[k] for k in advised if k in advice))
+    digits = 3  # more where the need and the room would read the same
+    while digits < 9 and format_gb(need, digits) == format_gb(room, digits):
+        digits += 1
     raise MemoryError(
-        f"{what} needs about {format_gb(need)}{detail}, more than the {format_gb(room)} "
-        f"of memory available: {advice}"
+        f"{what} needs about {format_gb(need, digits)}{detail}, more than the "
+        f"{format_gb(room, digits)} of memory available: {advice}"
     )

@@ -300,6 +300,9 @@ def test_check_fits_lists_the_parts_and_the_advice_that_matters():
         check_fits("x", parts, advice, limit=2 * 10**9)
     assert str(exc.value).endswith("available: fewer a; and fewer b")
     with pytest.raises(MemoryError) as exc:
+        check_fits("x", {"a": 51_812_345}, "fewer", limit=51_798_765)
+    assert str(exc.value).startswith("x needs about 0.05181 GB, more than the 0.0518 GB ")
+    with pytest.raises(MemoryError) as exc:
         check_fits("x", {"a": 10**12}, "one advice", limit=0)
     assert str(exc.value) == (
         "x needs about 1,000 GB, more than the 0 GB of memory available: one advice"
