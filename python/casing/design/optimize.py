@@ -160,7 +160,7 @@ def optimize_geometry(
     MemoryError
         A generation (``popsize × len(params)`` designs, at least 5) would
         not fit in the memory available (computed before anything is
-        allocated; see ``casing.design.sweep_bytes``): the message gives the
+        allocated; see ``casing.design.sweep.sweep_bytes``): the message gives the
         GB needed and what to reduce.
     ImportError
         scipy is not installed.
