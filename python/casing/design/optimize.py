@@ -165,12 +165,6 @@ def optimize_geometry(
     ImportError
         scipy is not installed.
     """
-    try:
-        from scipy.optimize import differential_evolution  # type: ignore[import-untyped]
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise ImportError(
-            "optimize_geometry needs scipy: pip install 'casing[design]' (or pip install scipy)"
-        ) from None
     if not isinstance(family, Family):
         raise TypeError(f"family must be a casing.design.Family, got {type(family).__name__}")
     b = _bounds(family, bounds)
@@ -198,6 +192,12 @@ def optimize_geometry(
     )
     advice["history"] = f"give a smaller maxiter ({int(maxiter):,})"
     check_fits(f"the optimisation of {members:,} designs per generation", parts, advice)
+    try:
+        from scipy.optimize import differential_evolution  # type: ignore[import-untyped]
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "optimize_geometry needs scipy: pip install 'casing[design]' (or pip install scipy)"
+        ) from None
     grid: dict[str, Any] = {
         "z": z,
         "roll": roll,
