@@ -22,9 +22,11 @@ with ``summary.json`` last (as ``casing report`` does): a folder with
 Ctrl-C leaves ``--out`` as it was. A progress bar shows the sweep's pose
 evaluations, or the optimiser's generations.
 
-Exit status 0 on success; 2 on a bad flag (the message names it); 1 when
-no design meets the constraints; 130 on Ctrl-C (the sweep stops between
-slabs).
+Exit status 0 on success; 2 on a bad flag (the message names it) and on a
+study that would not fit in the memory available (computed from the flags
+before anything is allocated, see ``casing.cli.size``; the message gives the
+GB needed and the flags to reduce); 1 when no design meets the constraints;
+130 on Ctrl-C (the sweep stops between slabs).
 """
 
 from __future__ import annotations
@@ -39,6 +41,8 @@ from typing import Any
 import numpy as np
 
 from casing import MAX_THREADS
+from casing._arrays import short_repr
+from casing.cli.size import check_design
 from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
 from casing.geometry import NEUTRAL_POSE, Geometry
@@ -102,9 +106,12 @@ def parse_param(text: str) -> tuple[str, float, float, int]:
         lo, hi = float(parts[0]), float(parts[1])
         count = int(parts[2]) if len(parts) == 3 else DEFAULT_COUNT
     except ValueError:
-        raise UsageError(f"--param: expected NAME=LO:HI[:COUNT], got {text!r}") from None
+        raise UsageError(f"--param: expected NAME=LO:HI[:COUNT], got {short_repr(text)}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi) or count < 1:
-        raise UsageError(f"--param {name}: need finite LO < HI and COUNT >= 1, got {rng!r}")
+        raise UsageError(
+            f"--param {short_repr(name)[1:-1]}: need finite LO < HI and COUNT >= 1, "
+            f"got {short_repr(rng)}"
+        )
     return name.strip(), lo, hi, count
 
 
@@ -257,6 +264,15 @@ def run(args: argparse.Namespace) -> int:
         family = Family(geos[0], [p[0] for p in params])
     except ValueError as exc:
         raise UsageError(f"--param: {exc}") from None
+    check_design(
+        ws,
+        params,
+        optimize=args.optimize and len(geos) == 1,
+        population=args.population,
+        generations=args.generations,
+        geometries=len(geos),
+        figures=importlib.util.find_spec("matplotlib") is not None,
+    )
     axes = ws.axes()
     bar = None if args.quiet else ProgressBar(label="casing design")
     grids = [np.linspace(lo, hi, n) for _, lo, hi, n in params]
