@@ -14,7 +14,8 @@ parameters, ``objective.png`` (a line or a heat map with the constraint
 boundary), and ``compare_maps.png``: the combined indices M_R and M_T over
 roll × yaw (pitch nearest 0, z nearest the neutral height) of the base and
 the best design side by side, with their difference, all on the base
-design's ranges (needs matplotlib).
+design's ranges (needs matplotlib); and ``design.html``, the study as one
+interactive page for a browser (needs bokeh; not with ``--no-html``).
 
 The files are written into a staging folder inside ``--out`` and moved in
 with ``summary.json`` last (as ``casing report`` does): a folder with
@@ -43,6 +44,7 @@ from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.grid import REDUCTIONS, manipulability_grid
+from casing.plot.explore import MAX_PAGE_BYTES
 from casing.plot.maps import cell_edges
 from casing.report.atomic import Staging
 from casing.report.progress import ProgressBar
@@ -88,6 +90,7 @@ def add_parser(sub: Any) -> None:
     for name in ("z", "roll", "pitch", "yaw"):
         p.add_argument(f"--{name}", metavar="START:STOP:COUNT", default=DEFAULT_FLAGS[name])
     p.add_argument("--out", metavar="DIR", default=DEFAULT_OUT)
+    p.add_argument("--no-html", dest="html", action="store_false", help="do not write design.html")
     p.add_argument("--threads", metavar="N", type=int)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
@@ -229,6 +232,42 @@ def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndar
     plt.close(fig)
 
 
+def _check_page(ws: Workspace) -> None:
+    """``design.html``'s two maps must fit a browser: a usage error naming the
+    flags to give fewer values otherwise (before the sweep)."""
+    from casing.plot.explore import PageTooLarge, check_page
+    from casing.plot.explore_data import GRID_FIELDS
+
+    thin = "give fewer values to --z, --roll, --pitch or --yaw, or pass --no-html"
+    try:
+        check_page(ws.poses, len(GRID_FIELDS), 2, MAX_PAGE_BYTES, thin)
+    except PageTooLarge as exc:
+        raise UsageError(f"workspace {ws.flags()}: {exc}") from None
+
+
+def _write_page(
+    path: Path,
+    sweep: DesignSweep,
+    args: argparse.Namespace,
+    constraints: dict[str, float],
+    best_geo: Geometry | None,
+    n_geometries: int,
+) -> None:
+    """``design.html`` (``casing.plot.explore_design``)."""
+    from casing.plot.explore_design import design_page
+
+    page = design_page(
+        sweep,
+        objective=args.objective,
+        constraints=constraints,
+        best_geometry=best_geo,
+        labels=list(args.geometry) if n_geometries > 1 else None,
+        title=f"casing design: {args.objective}",
+        threads=args.threads,
+    )
+    page.save(path)
+
+
 def _json(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
@@ -257,6 +296,8 @@ def run(args: argparse.Namespace) -> int:
         family = Family(geos[0], [p[0] for p in params])
     except ValueError as exc:
         raise UsageError(f"--param: {exc}") from None
+    if args.html:
+        _check_page(ws)
     axes = ws.axes()
     bar = None if args.quiet else ProgressBar(label="casing design")
     grids = [np.linspace(lo, hi, n) for _, lo, hi, n in params]
@@ -352,6 +393,12 @@ def run(args: argparse.Namespace) -> int:
             best_geo = family.geometry(sweep.values[best_d])
             _compare(folder / "compare_maps.png", geos[0], best_geo, axes)
             files.append("compare_maps.png")
+        if args.html and importlib.util.find_spec("bokeh"):
+            best_geo = None
+            if best_d is not None and len(geos) > 1:
+                best_geo = geos[best_d]
+            _write_page(folder / "design.html", sweep, args, constraints, best_geo, len(geos))
+            files.append("design.html")
         stage.commit(files, marker="summary.json")
     if not args.quiet:
         best_text = (

@@ -7,7 +7,8 @@ follow its flag directly (``--roll -10:10:41``).
 Exit status 0 on success; 2 on a bad flag or geometry file (the message names
 the flag or the TOML key), on a workspace whose report would not fit in the
 memory available (checked from the counts before anything is allocated; the
-message names the flags to give fewer values) and on ``--threads`` beyond
+message names the flags to give fewer values) or whose ``report.html`` would
+be too large for a browser (likewise; or ``--no-html``) and on ``--threads`` beyond
 ``casing.MAX_THREADS``; 1 if the optional dependencies are missing; 130 on
 Ctrl-C (143 on SIGTERM). The first Ctrl-C ends the command at once in any
 stage: the staging folder is removed and the output folder is left as it was
@@ -38,6 +39,7 @@ from casing.grid import NORMALIZE_OVER
 from casing.kinematics import CONSTRAINTS
 from casing.report import REQUIRES, GridError, write_report
 from casing.report.atomic import discard_all
+from casing.report.html import PageTooLarge
 from casing.report.maps import MAP_SCALES
 from casing.report.progress import ProgressBar
 from casing.report.workspace import DEFAULT_FLAGS, AxisSpec, Workspace, parse_axis
@@ -98,6 +100,12 @@ def add_parser(sub: Any) -> None:
         default="grid",
         help="colour scale of the Fig. 2 maps: the part's range over the whole grid "
         "(default; maps compare) or each map's own range (a slice's detail)",
+    )
+    p.add_argument(
+        "--no-html",
+        dest="html",
+        action="store_false",
+        help="do not write report.html, the interactive page",
     )
     p.add_argument(
         "--out", metavar="DIR", default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})"
@@ -238,8 +246,11 @@ def run(args: argparse.Namespace) -> int:
                 progress=bar,
                 l5=l5,
                 map_scale=args.map_scale,
+                html=args.html,
             )
     except GridError as exc:
+        raise UsageError(f"workspace {ws.flags()}: {exc}") from None
+    except PageTooLarge as exc:
         raise UsageError(f"workspace {ws.flags()}: {exc}") from None
     except MemoryError as exc:
         raise UsageError(f"workspace too large: {exc}") from None

@@ -35,7 +35,9 @@ function fmt(v, digits) {
   return String(Number(v.toPrecision(digits)));
 }
 function unitText(u) { return (u === "" || u === "1") ? "" : " " + u; }
-function axisText(a, i) { return a.name + " = " + fmt(a.values[i], 6) + (a.unit === "°" ? "°" : " " + a.unit); }
+function axisText(a, i) {
+  return a.name + " = " + fmt(a.values[i], 6) + (a.unit === "°" ? "°" : " " + a.unit);
+}
 function field() { return meta.fields[meta.field_keys.indexOf(field_sel.value)]; }
 function held(k) {
   const m = meta.slider_axes.indexOf(axes[k].name);

@@ -13,7 +13,9 @@ workspace and writes into one folder (names in ``casing.report.files``):
 - ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
 - ``geometry.toml``, the geometry used;
 - with ``l5=``, ``l5_pitch.png`` and the summary's ``l5`` section: the
-  reachable pitch range, GCI and mean M_R over l5 (``casing.report.l5``).
+  reachable pitch range, GCI and mean M_R over l5 (``casing.report.l5``);
+- ``report.html``, the whole report as one interactive, self-contained page
+  (``casing.report.html``; not with ``html=False``).
 
 The folder is written atomically (``casing.report.atomic``): every file goes
 into a staging folder first, and the commit moves ``summary.json`` in last.
@@ -24,7 +26,7 @@ size is checked before anything is allocated: a report needs about
 memory available (``casing.available_memory``) is refused with
 ``MemoryError``.
 
-Needs the optional dependencies matplotlib, xarray and netCDF4
+Needs the optional dependencies matplotlib, xarray, netCDF4 and bokeh
 (``pip install "casing[report]"``); they are imported only when a report is
 written, so ``import casing`` does not need them.
 """
@@ -49,6 +51,7 @@ from casing.report import files
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
+from casing.report.html import check_page_size, write_report_html
 from casing.report.l5 import L5Study, l5_record, l5_study, l5_values, plot_l5
 from casing.report.maps import MapScale, plot_maps
 from casing.report.markdown import to_markdown
@@ -69,7 +72,7 @@ __all__ = [
 ]
 
 #: Import names of the optional dependencies a report needs.
-REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4")
+REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4", "bokeh")
 
 
 #: Memory a report needs per grid pose (bytes): the grid with every field,
@@ -138,6 +141,7 @@ def write_report(
     progress: Callable[[int, int], object] | None = None,
     l5: AxisSpec | None = None,
     map_scale: MapScale = "grid",
+    html: bool = True,
 ) -> Report:
     """Computes the grid and writes the report into the folder ``out``.
 
@@ -170,7 +174,9 @@ def write_report(
     map_scale : {"grid", "slice"}
         The colour scale of the Fig. 2 maps: the part's range over the whole
         grid (maps compare) or each map's own range (see
-        ``casing.report.maps``).
+        ``casing.report.maps``); also the one ``report.html`` first shows.
+    html : bool
+        Write ``report.html`` (default True).
 
     Returns
     -------
@@ -187,6 +193,10 @@ def write_report(
         The report would not fit in the memory available (checked from the
         workspace's counts before anything is allocated), or an allocation
         failed.
+    casing.report.html.PageTooLarge
+        ``report.html`` could be larger than a browser opens comfortably
+        (checked from the workspace's counts before anything is computed; a
+        ``ValueError``).
     KeyboardInterrupt
         On Ctrl-C; the folder is left as it was. Ctrl-C while ``grid.nc``
         is written is raised once the file is written (see
@@ -211,6 +221,8 @@ def write_report(
         geometry_source = "default" if geo == Geometry.default() else "custom"
     l5_axis = None if l5 is None else l5_values(geo, l5.values())
     check_size(ws, available_memory())
+    if html:
+        check_page_size(ws)
     folder = Path(out)
 
     with Staging(folder) as stage:
@@ -235,7 +247,17 @@ def write_report(
             axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
             study = l5_study(geo, l5_axis, axes_rad, constraint=constraint, threads=threads)
         written, summary = _write_files(
-            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid, study, map_scale
+            stage.path,
+            grid,
+            geo,
+            ws,
+            geometry_source,
+            constraint,
+            t0,
+            t_grid,
+            study,
+            map_scale,
+            html,
         )
         stage.commit(written, marker=files.SUMMARY_JSON)
     return Report(out=folder, files=tuple(written), summary=summary, grid=grid)
@@ -252,6 +274,7 @@ def _write_files(
     t_grid: float,
     study: L5Study | None,
     map_scale: MapScale,
+    html: bool = True,
 ) -> tuple[list[str], dict[str, Any]]:
     """Writes every file of the report into ``folder``; returns their names
     and the summary."""
@@ -273,6 +296,8 @@ def _write_files(
         plot_l5(study, folder / files.L5_PNG)
         written.append(files.L5_PNG)
     written += [files.SUMMARY_JSON, files.SUMMARY_MD]
+    if html:
+        written.append(files.REPORT_HTML)
 
     summary = summarize(
         grid,
@@ -288,4 +313,6 @@ def _write_files(
     text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
     (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
     (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
+    if html:
+        write_report_html(folder / files.REPORT_HTML, grid, summary, folder, scale=map_scale)
     return written, summary

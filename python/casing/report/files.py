@@ -57,6 +57,8 @@ SUMMARY_JSON = "summary.json"
 SUMMARY_MD = "summary.md"
 GRID_NC = "grid.nc"
 GEOMETRY_TOML = "geometry.toml"
+#: The whole report as one interactive, self-contained page (``casing.report.html``).
+REPORT_HTML = "report.html"
 
 #: Every file of a report, with a one-line description.
 FILES: dict[str, str] = {
@@ -73,6 +75,8 @@ FILES: dict[str, str] = {
     SUMMARY_MD: "the summary, human-readable",
     GRID_NC: "the whole grid (every field) as NetCDF, dims (z, roll, pitch, yaw), radians",
     GEOMETRY_TOML: "the geometry used (casing report --geometry reads it back)",
+    REPORT_HTML: "the whole report as one interactive page for a browser (no network): maps of "
+    "any field over any two axes with sliders for the others, hover readouts, the summary",
 }
 
 #: The files ``--l5`` adds, with a one-line description.

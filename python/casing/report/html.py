@@ -1,0 +1,191 @@
+"""``report.html``: the whole report as one interactive page.
+
+The page holds the maps of ``casing.plot.explore`` over the report's grid
+(any field over any two axes, a slider for every other one, unreachable
+poses hatched and singular ones red as in the PNG maps, hover readouts in
+degrees and metres; the colour scale first chosen is ``--map-scale``'s), the
+summary (every number of ``summary.json`` shown there, to four significant
+digits, with the exact value in the cell's ``data-value``), the geometry,
+and the two ellipsoid pictures, inlined. It needs no network and no server,
+and opens in any current browser.
+
+A page larger than ``casing.plot.explore.MAX_PAGE_BYTES`` is refused before
+the grid is computed (:func:`check_page_size`): the message names the axes to
+give fewer values, or ``--no-html``.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from casing.grid import ManipulabilityGrid
+from casing.plot.explore import (
+    MAX_PAGE_BYTES,
+    PageTooLarge,
+    check_page,
+    number_cell,
+    readout_block,
+    render_page,
+)
+from casing.plot.explore_data import GRID_FIELDS
+from casing.report import files
+from casing.report.workspace import AXES, Workspace
+
+#: The summary's sections shown as tables, with their headings.
+SECTIONS: tuple[tuple[str, str], ...] = (
+    ("trans", "M_T: translational (J'_T)"),
+    ("rot", "M_R: rotational (J'_R)"),
+    ("neutral", "The neutral pose"),
+    ("maps", "The PNG maps' slices"),
+    ("l5", "l5 study"),
+)
+#: The top-level numbers of ``summary.json`` shown first.
+OVERVIEW: tuple[str, ...] = (
+    "poses",
+    "reachable_count",
+    "reachable_fraction",
+    "singular_count",
+    "singular_reachable_count",
+)
+
+
+def check_page_size(workspace: Workspace, max_bytes: int | None = MAX_PAGE_BYTES) -> None:
+    """Refuses a workspace whose ``report.html`` could exceed ``max_bytes``.
+
+    Raises
+    ------
+    PageTooLarge
+        Naming the workspace, the page's size bound, and the flags to give
+        fewer values (largest first), or ``--no-html``.
+    """
+    counts = sorted(((getattr(workspace, name).count, name) for name in AXES), reverse=True)
+    largest = ", ".join(f"--{name} ({count:,})" for count, name in counts if count > 1)
+    check_page(
+        workspace.poses,
+        len(GRID_FIELDS),
+        1,
+        max_bytes,
+        f"give fewer values to {largest}, or pass --no-html",
+    )
+
+
+def _flatten(value: Any, key: str) -> Iterator[tuple[str, Any]]:
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _flatten(v, f"{key}.{k}")
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            yield from _flatten(v, f"{key}.{i}")
+    else:
+        yield key, value
+
+
+def _table(rows: list[tuple[str, str, Any]], table_id: str) -> str:
+    """``(label, key, value)`` rows as a table of number cells."""
+    body = "".join(
+        f"<tr><th>{html.escape(label)}</th>{number_cell(key, v)}</tr>" for label, key, v in rows
+    )
+    return f'<table class="casing" id="{table_id}">{body}</table>'
+
+
+def summary_html(summary: dict[str, Any]) -> str:
+    """The summary as tables: the overview, each part, the neutral pose, the
+    maps' slices, l5 (when studied), the options and the geometry."""
+    out = ["<h2>Summary</h2>"]
+    ws = summary["workspace"]
+    opts = summary["options"]
+    out.append(
+        f"<p>Workspace <code>{html.escape(ws['flags'])}</code>; constraint "
+        f"<code>{html.escape(opts['constraint'])}</code>, normalised over "
+        f"<code>{html.escape(opts['normalize_over'])}</code>; geometry "
+        f"<code>{html.escape(str(summary['geometry']['source']))}</code>; casing "
+        f"{html.escape(str(summary['casing_version']))}.</p>"
+    )
+    out.append(_table([(k, k, summary[k]) for k in OVERVIEW], "casing-summary"))
+    for section, heading in SECTIONS:
+        if summary.get(section) is None:
+            continue
+        rows = [
+            (key.split(".", 1)[1], key, v)
+            for key, v in _flatten(summary[section], section)
+            if not isinstance(v, str)
+        ]
+        out.append(f"<h3>{html.escape(heading)}</h3>")
+        out.append(_table(rows, f"casing-summary-{section}"))
+    notes = summary["maps"].get("notes") or []
+    out += [f"<p>Note: {html.escape(n)}</p>" for n in notes]
+    out.append("<h3>Geometry (m, m/s)</h3>")
+    head = "<tr><th>actuator</th><th>base x, y, z</th><th>platform x, y, z</th>"
+    head += "<th>stroke</th><th>max rate</th></tr>"
+    body = []
+    for i, act in enumerate(summary["geometry"]["actuators"]):
+        key = f"geometry.actuators.{i}"
+        cells = [f"<th>{html.escape(act['name'])}</th>"]
+        for what in ("base", "platform", "stroke"):
+            cells.append(
+                "<td><table><tr>"
+                + "".join(number_cell(f"{key}.{what}.{j}", v) for j, v in enumerate(act[what]))
+                + "</tr></table></td>"
+            )
+        cells.append(number_cell(f"{key}.max_rate", act["max_rate"]))
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    out.append(f'<table class="casing" id="casing-geometry">{head}{"".join(body)}</table>')
+    l5 = summary["geometry"].get("l5")
+    if l5 is not None:
+        out.append(
+            _table([(k, k, v) for k, v in _flatten(l5, "geometry.l5")], "casing-geometry-l5")
+        )
+    defs = "".join(
+        f"<li><b>{html.escape(k)}</b>: {html.escape(v)}</li>"
+        for k, v in summary["definitions"].items()
+    )
+    out.append(f"<h3>Definitions</h3><ul>{defs}</ul>")
+    return "\n".join(out)
+
+
+def ellipsoids_html(folder: Path) -> str:
+    """The ellipsoid pictures of the report folder, inlined as PNG data."""
+    out = ["<h2>Ellipsoids</h2>"]
+    for part, name in files.ELLIPSOIDS.items():
+        path = folder / name
+        if not path.exists():
+            continue
+        data = base64.b64encode(path.read_bytes()).decode("ascii")
+        out.append(
+            f'<figure><img class="casing" id="casing-ellipsoids-{part}" alt="{html.escape(name)}" '
+            f'src="data:image/png;base64,{data}"><figcaption>{html.escape(files.FILES[name])}'
+            "</figcaption></figure>"
+        )
+    return "\n".join(out)
+
+
+def write_report_html(
+    path: Path,
+    grid: ManipulabilityGrid,
+    summary: dict[str, Any],
+    folder: Path,
+    *,
+    scale: str = "grid",
+) -> None:
+    """Writes ``report.html`` for ``grid`` and its ``summary`` to ``path``,
+    inlining the ellipsoid pictures found in ``folder``."""
+    from casing.plot.explore_view import map_view
+
+    view = map_view({"grid": grid}, scale=scale)
+    title = f"casing report: {summary['workspace']['flags']}"
+    blocks: list[Any] = [
+        "<p>The manipulability of the geometry over the whole workspace: pick a field and "
+        "two axes, move the sliders for the others.</p>",
+        view.layout,
+        readout_block(),
+        summary_html(summary),
+        ellipsoids_html(folder),
+    ]
+    path.write_text(render_page(title, blocks, [view.callback]), encoding="utf-8")
+
+
+__all__ = ["PageTooLarge", "check_page_size", "summary_html", "write_report_html"]
