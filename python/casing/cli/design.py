@@ -44,7 +44,7 @@ from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.grid import REDUCTIONS, manipulability_grid
-from casing.plot.explore import MAX_PAGE_BYTES
+from casing.plot.explorer import MAX_PAGE_BYTES
 from casing.plot.maps import cell_edges
 from casing.report.atomic import Staging
 from casing.report.progress import ProgressBar
@@ -235,7 +235,7 @@ def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndar
 def _check_page(ws: Workspace) -> None:
     """``design.html``'s two maps must fit a browser: a usage error naming the
     flags to give fewer values otherwise (before the sweep)."""
-    from casing.plot.explore import PageTooLarge, check_page
+    from casing.plot.explorer import PageTooLarge, check_page
     from casing.plot.explore_data import GRID_FIELDS
 
     thin = "give fewer values to --z, --roll, --pitch or --yaw, or pass --no-html"

@@ -10,22 +10,29 @@ combine, restyle and save them; ``casing report`` is built from them.
   per-slice colour scale and optional contours;
 - :func:`stroke_map`: which actuator's stroke limit binds, with the margin;
 - :func:`plot_ellipsoid` (also ``Ellipsoid.plot``): an ellipsoid on 3-D
-  axes fitted to it.
+  axes fitted to it;
+- :func:`explore`: the interactive page of a grid (or of a design sweep)
+  for a browser or Jupyter, one self-contained HTML file
+  (``casing.plot.explorer``; bokeh).
 
 matplotlib (``pip install "casing[report]"``) is imported only when a
 figure is drawn: ``import casing`` and ``import casing.plot`` do not need
-it. Figures made here use no pyplot, so the caller's backend is left alone.
+it (bokeh only when a page is built). Figures made here use no pyplot, so the caller's backend is left alone.
 """
 
 from __future__ import annotations
 
 from casing.plot.ellipsoid import EllipsoidPlot, fitted_limits, plot_ellipsoid
+from casing.plot.explorer import Explorer, PageTooLarge, explore
 from casing.plot.maps import MapPlot, grid_map
 from casing.plot.stroke import stroke_map
 
 __all__ = [
     "EllipsoidPlot",
+    "Explorer",
     "MapPlot",
+    "PageTooLarge",
+    "explore",
     "fitted_limits",
     "grid_map",
     "plot_ellipsoid",

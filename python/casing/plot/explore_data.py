@@ -1,4 +1,4 @@
-"""The grid data of an interactive page, packed compactly (``casing.plot.explore``).
+"""The grid data of an interactive page, packed compactly (``casing.plot.explorer``).
 
 Every field is stored as one ``uint16`` code per pose, quantised linearly
 between the field's finite minimum and maximum over the grid (``LEVELS``

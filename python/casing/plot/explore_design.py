@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, ManipulabilityGrid, manipulability_grid
-from casing.plot.explore import (
+from casing.plot.explorer import (
     MAX_PAGE_BYTES,
     Explorer,
     check_page,
@@ -355,7 +355,7 @@ def design_page(
 
     Raises
     ------
-    casing.plot.explore.PageTooLarge
+    casing.plot.explorer.PageTooLarge
         Before any grid is computed.
     ValueError
         An unknown objective or constrained reduction.

@@ -1,4 +1,4 @@
-"""The one JavaScript callback of an interactive page's maps (``casing.plot.explore``).
+"""The one JavaScript callback of an interactive page's maps (``casing.plot.explorer``).
 
 It runs in the browser on every change of a control and on hover. From the
 packed grid (one ``uint16`` column per field and a ``flags`` column, C

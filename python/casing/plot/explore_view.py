@@ -1,4 +1,4 @@
-"""The maps of an interactive page as Bokeh models (``casing.plot.explore``).
+"""The maps of an interactive page as Bokeh models (``casing.plot.explorer``).
 
 One map per panel (a grid; two for a design's base and best), side by side,
 sharing one set of controls: the field, the two map axes, the colour scale

@@ -1,6 +1,6 @@
 """``report.html``: the whole report as one interactive page.
 
-The page holds the maps of ``casing.plot.explore`` over the report's grid
+The page holds the maps of ``casing.plot.explorer`` over the report's grid
 (any field over any two axes, a slider for every other one, unreachable
 poses hatched and singular ones red as in the PNG maps, hover readouts in
 degrees and metres; the colour scale first chosen is ``--map-scale``'s), the
@@ -9,7 +9,7 @@ digits, with the exact value in the cell's ``data-value``), the geometry,
 and the two ellipsoid pictures, inlined. It needs no network and no server,
 and opens in any current browser.
 
-A page larger than ``casing.plot.explore.MAX_PAGE_BYTES`` is refused before
+A page larger than ``casing.plot.explorer.MAX_PAGE_BYTES`` is refused before
 the grid is computed (:func:`check_page_size`): the message names the axes to
 give fewer values, or ``--no-html``.
 """
@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from casing.grid import ManipulabilityGrid
-from casing.plot.explore import (
+from casing.plot.explorer import (
     MAX_PAGE_BYTES,
     PageTooLarge,
     check_page,
