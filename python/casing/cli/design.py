@@ -235,8 +235,8 @@ def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndar
 def _check_page(ws: Workspace) -> None:
     """``design.html``'s two maps must fit a browser: a usage error naming the
     flags to give fewer values otherwise (before the sweep)."""
-    from casing.plot.explorer import PageTooLarge, check_page
     from casing.plot.explore_data import GRID_FIELDS
+    from casing.plot.explorer import PageTooLarge, check_page
 
     thin = "give fewer values to --z, --roll, --pitch or --yaw, or pass --no-html"
     try:
@@ -394,10 +394,8 @@ def run(args: argparse.Namespace) -> int:
             _compare(folder / "compare_maps.png", geos[0], best_geo, axes)
             files.append("compare_maps.png")
         if args.html and importlib.util.find_spec("bokeh"):
-            best_geo = None
-            if best_d is not None and len(geos) > 1:
-                best_geo = geos[best_d]
-            _write_page(folder / "design.html", sweep, args, constraints, best_geo, len(geos))
+            shown = geos[best_d] if best_d is not None and len(geos) > 1 else None
+            _write_page(folder / "design.html", sweep, args, constraints, shown, len(geos))
             files.append("design.html")
         stage.commit(files, marker="summary.json")
     if not args.quiet:

@@ -16,8 +16,9 @@ combine, restyle and save them; ``casing report`` is built from them.
   (``casing.plot.explorer``; bokeh).
 
 matplotlib (``pip install "casing[report]"``) is imported only when a
-figure is drawn: ``import casing`` and ``import casing.plot`` do not need
-it (bokeh only when a page is built). Figures made here use no pyplot, so the caller's backend is left alone.
+figure is drawn, and bokeh only when a page is built: ``import casing``
+and ``import casing.plot`` need neither. Figures made here use no pyplot,
+so the caller's backend is left alone.
 """
 
 from __future__ import annotations

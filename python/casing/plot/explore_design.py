@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 
 from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, ManipulabilityGrid, manipulability_grid
+from casing.plot.explore_data import GRID_FIELDS
 from casing.plot.explorer import (
     MAX_PAGE_BYTES,
     Explorer,
@@ -40,7 +41,6 @@ from casing.plot.explorer import (
     readout_block,
     render_page,
 )
-from casing.plot.explore_data import GRID_FIELDS
 
 if TYPE_CHECKING:  # pragma: no cover
     from casing.design import DesignSweep
@@ -279,7 +279,12 @@ def design_grids(
 ) -> dict[str, ManipulabilityGrid]:
     """The grids of the ``base`` and ``best`` designs over the sweep's
     workspace, the best one's indices on the base one's ranges."""
-    axes = {"z": sweep.z, "roll": sweep.roll, "pitch": sweep.pitch, "yaw": sweep.yaw}
+    axes: dict[str, Any] = {
+        "z": sweep.z,
+        "roll": sweep.roll,
+        "pitch": sweep.pitch,
+        "yaw": sweep.yaw,
+    }
     ref = manipulability_grid(base, threads=threads, **axes)
     return {
         "base": ref,

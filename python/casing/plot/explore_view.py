@@ -227,7 +227,9 @@ def map_view(
     xr, yr = Range1d(0, 1), Range1d(0, 1)
     mapper = LinearColorMapper(palette=Viridis256, nan_color=NAN_COLOUR, low=0, high=1)
     cols, maps, figs = [], [], []
-    empty = {k: [] for k in ("x", "y", "w", "h", "v", "hatch", "sing", "vtext", "pose", "state")}
+    empty: dict[str, list[Any]] = {
+        k: [] for k in ("x", "y", "w", "h", "v", "hatch", "sing", "vtext", "pose", "state")
+    }
     for p, label in enumerate(panels):
         cols.append(ColumnDataSource(columns[p], name=f"casing-data-{p}"))
         src = ColumnDataSource(dict(empty), name=f"casing-map-{p}")

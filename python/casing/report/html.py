@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from casing.grid import ManipulabilityGrid
+from casing.plot.explore_data import GRID_FIELDS
 from casing.plot.explorer import (
     MAX_PAGE_BYTES,
     PageTooLarge,
@@ -31,7 +32,6 @@ from casing.plot.explorer import (
     readout_block,
     render_page,
 )
-from casing.plot.explore_data import GRID_FIELDS
 from casing.report import files
 from casing.report.workspace import AXES, Workspace
 
