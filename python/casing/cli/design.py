@@ -44,8 +44,8 @@ from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.grid import REDUCTIONS, manipulability_grid
-from casing.plot.explorer import MAX_PAGE_BYTES
 from casing.plot.maps import cell_edges
+from casing.plot.page import MAX_PAGE_BYTES
 from casing.report.atomic import Staging
 from casing.report.progress import ProgressBar
 from casing.report.workspace import DEFAULT_FLAGS, Workspace
@@ -236,7 +236,7 @@ def _check_page(ws: Workspace) -> None:
     """``design.html``'s two maps must fit a browser: a usage error naming the
     flags to give fewer values otherwise (before the sweep)."""
     from casing.plot.explore_data import GRID_FIELDS
-    from casing.plot.explorer import PageTooLarge, check_page
+    from casing.plot.page import PageTooLarge, check_page
 
     thin = "give fewer values to --z, --roll, --pitch or --yaw, or pass --no-html"
     try:

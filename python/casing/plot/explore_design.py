@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, ManipulabilityGrid, manipulability_grid
 from casing.plot.explore_data import GRID_FIELDS
-from casing.plot.explorer import (
+from casing.plot.page import (
     MAX_PAGE_BYTES,
     Explorer,
     check_page,

@@ -24,7 +24,7 @@ from typing import Any
 
 from casing.grid import ManipulabilityGrid
 from casing.plot.explore_data import GRID_FIELDS
-from casing.plot.explorer import (
+from casing.plot.page import (
     MAX_PAGE_BYTES,
     PageTooLarge,
     check_page,
