@@ -125,11 +125,10 @@ function update() {
       const h = new Float64Array(n), v = new Float64Array(n), sing = new Float64Array(n);
       const hatch = new Array(n), vtext = new Array(n), pose = new Array(n), state = new Array(n);
       let nOut = 0, nSing = 0;
-      const fixed = [];
-      for (let k = 0; k < axes.length; k++) {
-        if (k !== X && k !== Y) fixed.push(axisText(axes[k], held(k)));
-      }
-      const rest = fixed.join(", ");
+      // the pose in the grid's axis order; the map axes' parts vary per cell
+      const parts = axes.map((a, k) => (k === X || k === Y ? null : axisText(a, held(k))));
+      const xText = ax.values.map((_, i) => axisText(ax, i));
+      const yText = ay.values.map((_, j) => axisText(ay, j));
       for (let j = 0; j < ny; j++) {
         for (let i = 0; i < nx; i++) {
           const r = j * nx + i;
@@ -146,7 +145,9 @@ function update() {
           hatch[r] = reach ? " " : "/";
           sing[r] = sg ? 1 : 0;
           vtext[r] = f.label + " = " + valueText(f, val);
-          pose[r] = axisText(ax, i) + ", " + axisText(ay, j) + (rest ? ", " + rest : "");
+          parts[X] = xText[i];
+          parts[Y] = yText[j];
+          pose[r] = parts.join(", ");
           state[r] = stateText(flag);
         }
       }
