@@ -219,7 +219,7 @@ def lookup(summary, key):
 def test_the_summary_numbers_are_those_of_summary_json(page, report):
     summary = json.loads((report.out / "summary.json").read_text(encoding="utf-8"))
     cells = page.execute_script(
-        "return Array.from(document.querySelectorAll('td[data-key]'),"
+        "return Array.from(document.querySelectorAll('[data-key]'),"
         " (e) => [e.dataset.key, e.dataset.value === undefined ? null : e.dataset.value,"
         " e.textContent]);"
     )

@@ -62,19 +62,23 @@ def page_bytes(poses: int, fields: int = len(GRID_FIELDS), panels: int = 1) -> i
     return SCRIPT_BYTES + math.ceil(data)
 
 
-def number_cell(key: str, value: object) -> str:
-    """A table cell of a summary number: shown to 4 significant digits, the
-    exact value in ``data-value`` and its name in ``data-key`` (``n/a`` for
+def number_cell(key: str, value: object, tag: str = "td") -> str:
+    """A table cell (or another element, ``tag``) of a summary number: shown
+    to 4 significant digits (integers in full), the exact value in
+    ``data-value`` and its name in ``data-key`` (``n/a`` and ``null`` for
     None or NaN)."""
-    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        return f'<td class="num" data-key="{html.escape(key)}" data-value="null">n/a</td>'
+    k = html.escape(key)
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        return f'<td data-key="{html.escape(key)}">{html.escape(str(value))}</td>'
-    shown = f"{value:,}" if isinstance(value, (int, np.integer)) else f"{float(value):.4g}"
-    return (
-        f'<td class="num" data-key="{html.escape(key)}" data-value="{value!r}">'
-        f"{html.escape(shown)}</td>"
-    )
+        if value is None:
+            return f'<{tag} class="num" data-key="{k}" data-value="null">n/a</{tag}>'
+        return f'<{tag} data-key="{k}">{html.escape(str(value))}</{tag}>'
+    if isinstance(value, (int, np.integer)):
+        n = int(value)
+        return f'<{tag} class="num" data-key="{k}" data-value="{n}">{n:,}</{tag}>'
+    x = float(value)
+    if not math.isfinite(x):
+        return f'<{tag} class="num" data-key="{k}" data-value="null">n/a</{tag}>'
+    return f'<{tag} class="num" data-key="{k}" data-value="{x!r}">{x:.4g}</{tag}>'
 
 
 def render_page(title: str, blocks: Sequence[Any], ready: Sequence[Any] = ()) -> str:

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import base64
 import html
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -73,23 +72,53 @@ def check_page_size(workspace: Workspace, max_bytes: int | None = MAX_PAGE_BYTES
     )
 
 
-def _flatten(value: Any, key: str) -> Iterator[tuple[str, Any]]:
-    if isinstance(value, dict):
-        for k, v in value.items():
-            yield from _flatten(v, f"{key}.{k}")
-    elif isinstance(value, list):
-        for i, v in enumerate(value):
-            yield from _flatten(v, f"{key}.{i}")
-    else:
-        yield key, value
+def _cells(key: str, value: Any) -> str:
+    """One cell: a number, or a list of them (each its own element)."""
+    if isinstance(value, list):
+        inner = ", ".join(number_cell(f"{key}.{i}", v, "span") for i, v in enumerate(value))
+        return f'<td class="list">{inner}</td>'
+    return number_cell(key, value)
 
 
 def _table(rows: list[tuple[str, str, Any]], table_id: str) -> str:
     """``(label, key, value)`` rows as a table of number cells."""
     body = "".join(
-        f"<tr><th>{html.escape(label)}</th>{number_cell(key, v)}</tr>" for label, key, v in rows
+        f"<tr><th>{html.escape(label)}</th>{_cells(key, v)}</tr>" for label, key, v in rows
     )
     return f'<table class="casing" id="{table_id}">{body}</table>'
+
+
+def _records(records: dict[str, dict[str, Any]], key: str, table_id: str) -> str:
+    """Sub-records of a section (best, worst; trans, rot) as one table: a row
+    per record, a column per field (lists in one cell)."""
+    columns: list[str] = []
+    for rec in records.values():
+        columns += [c for c in rec if c not in columns and not isinstance(rec[c], (str, dict))]
+    head = "<tr><th></th>" + "".join(f"<th>{html.escape(c)}</th>" for c in columns) + "</tr>"
+    rows = []
+    for name, rec in records.items():
+        cells = "".join(
+            _cells(f"{key}.{name}.{c}", rec[c]) if c in rec else "<td></td>" for c in columns
+        )
+        rows.append(f"<tr><th>{html.escape(name)}</th>{cells}</tr>")
+    return f'<table class="casing" id="{table_id}">{head}{"".join(rows)}</table>'
+
+
+def _section(summary: dict[str, Any], section: str) -> str:
+    """A section: its records (dict values) in one table, its numbers in another."""
+    data = summary[section]
+    records = {k: v for k, v in data.items() if isinstance(v, dict)}
+    scalars = [
+        (k, f"{section}.{k}", v)
+        for k, v in data.items()
+        if not isinstance(v, (dict, str))
+        and not (isinstance(v, list) and not v)
+        and not (isinstance(v, list) and any(isinstance(x, (dict, str)) for x in v))
+    ]
+    out = [_table(scalars, f"casing-summary-{section}")] if scalars else []
+    if records:
+        out.append(_records(records, section, f"casing-summary-{section}-records"))
+    return "\n".join(out)
 
 
 def summary_html(summary: dict[str, Any]) -> str:
@@ -109,36 +138,21 @@ def summary_html(summary: dict[str, Any]) -> str:
     for section, heading in SECTIONS:
         if summary.get(section) is None:
             continue
-        rows = [
-            (key.split(".", 1)[1], key, v)
-            for key, v in _flatten(summary[section], section)
-            if not isinstance(v, str)
-        ]
         out.append(f"<h3>{html.escape(heading)}</h3>")
-        out.append(_table(rows, f"casing-summary-{section}"))
+        out.append(_section(summary, section))
     notes = summary["maps"].get("notes") or []
     out += [f"<p>Note: {html.escape(n)}</p>" for n in notes]
     out.append("<h3>Geometry (m, m/s)</h3>")
-    head = "<tr><th>actuator</th><th>base x, y, z</th><th>platform x, y, z</th>"
-    head += "<th>stroke</th><th>max rate</th></tr>"
-    body = []
-    for i, act in enumerate(summary["geometry"]["actuators"]):
-        key = f"geometry.actuators.{i}"
-        cells = [f"<th>{html.escape(act['name'])}</th>"]
-        for what in ("base", "platform", "stroke"):
-            cells.append(
-                "<td><table><tr>"
-                + "".join(number_cell(f"{key}.{what}.{j}", v) for j, v in enumerate(act[what]))
-                + "</tr></table></td>"
-            )
-        cells.append(number_cell(f"{key}.max_rate", act["max_rate"]))
-        body.append("<tr>" + "".join(cells) + "</tr>")
-    out.append(f'<table class="casing" id="casing-geometry">{head}{"".join(body)}</table>')
+    actuators = {a["name"]: a for a in summary["geometry"]["actuators"]}
+    keyed = {str(i): a for i, a in enumerate(summary["geometry"]["actuators"])}
+    table = _records(keyed, "geometry.actuators", "casing-geometry")
+    for i, name in enumerate(actuators):
+        table = table.replace(f"<tr><th>{i}</th>", f"<tr><th>{html.escape(name)}</th>", 1)
+    out.append(table)
     l5 = summary["geometry"].get("l5")
     if l5 is not None:
-        out.append(
-            _table([(k, k, v) for k, v in _flatten(l5, "geometry.l5")], "casing-geometry-l5")
-        )
+        rows = [(k, f"geometry.l5.{k}", v) for k, v in l5.items()]
+        out.append(_table(rows, "casing-geometry-l5"))
     defs = "".join(
         f"<li><b>{html.escape(k)}</b>: {html.escape(v)}</li>"
         for k, v in summary["definitions"].items()
