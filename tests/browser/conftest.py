@@ -41,7 +41,9 @@ def browser() -> Iterator[Any]:
             pytest.fail(f"the browser tests need Chromium in CI: {reason}")
         pytest.skip(reason)
     pytest.importorskip("bokeh")
-    os.environ["SE_MANAGER"] = "off"  # never let Selenium fetch a driver
+    # The driver is given by path, so Selenium Manager is not needed; offline,
+    # it could not download anything even if it ran.
+    os.environ["SE_OFFLINE"] = "true"
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 

@@ -204,6 +204,42 @@ def test_an_l5_axis_gets_a_slider():
     assert "casing-slider-l5" in page and "casing-slider-pitch" not in page
 
 
+def test_factorial_axes_and_the_constraint_boundary():
+    from casing.plot.explore_design import boundary_segments, factorial_axes
+
+    values = np.stack([m.ravel() for m in np.meshgrid([1, 2, 3], [10, 20], indexing="ij")], -1)
+    axes = factorial_axes(values.astype(float))
+    assert [a.tolist() for a in axes] == [[1, 2, 3], [10, 20]]
+    assert factorial_axes(values[::-1].astype(float)) is None  # not in C order
+    assert factorial_axes(values[:5].astype(float)) is None
+    # feasible: the cell (0, 0) only; its right and top edges are the boundary
+    ok = np.zeros((3, 2), bool)
+    ok[0, 0] = True
+    xs, ys = boundary_segments(ok, np.array([0.5, 1.5, 2.5, 3.5]), np.array([5.0, 15.0, 25.0]))
+    assert sorted(zip(map(tuple, xs), map(tuple, ys), strict=True)) == [
+        ((0.5, 1.5), (15.0, 15.0)),
+        ((1.5, 1.5), (5.0, 15.0)),
+    ]
+
+
+def test_design_page_of_one_parameter_and_of_compared_geometries(tmp_path):
+    fam = casing.Family(casing.Geometry.default(), ["E.x"])
+    sweep = casing.design_sweep(fam, np.array([[1.3], [1.5], [1.7]]), **SMALL)
+    page = explore(sweep, constraints={"trans.gci": float(np.sort(sweep["trans.gci"])[1])}).html
+    assert '"type":"object","name":"Span"' in page.replace(" ", "")  # the boundary
+    for name in ("casing-objective", "casing-designs", "casing-map-1"):
+        assert f'"name":"{name}"' in page.replace(" ", "")
+    a, b = tmp_path / "a.toml", tmp_path / "b.toml"
+    casing.Geometry.default().to_file(a)
+    fam.geometry([1.6]).to_file(b)
+    out = tmp_path / "cmp"
+    flags = ["--z", "0.8", "--roll", "-10:10:3", "--pitch", "0", "--yaw", "-15:15:3"]
+    argv = ["design", "--geometry", str(a), "--geometry", str(b), *flags, "--out", str(out), "-q"]
+    assert main(argv) == 0
+    text = (out / "design.html").read_text(encoding="utf-8")
+    assert str(b) in text and '"name":"casing-map-1"' in text.replace(" ", "")
+
+
 def test_explore_of_a_design_sweep():
     fam = casing.Family(casing.Geometry.default(), ["E.x", "B23.y"])
     values = np.stack(
