@@ -66,11 +66,13 @@ def set_model(driver: Any, name: str, attr: str, value: Any) -> None:
     )
 
 
-def map_data(driver: Any, panel: int = 0) -> dict[str, list[Any]]:
-    """The map source of a panel: its columns as lists (NaN as None)."""
+def map_data(driver: Any, panel: int = 0, source: str = "map") -> dict[str, list[Any]]:
+    """A source of a panel (``map``: every cell; ``hatch``, ``singular``: the
+    overlays' cells): its columns as lists (NaN as None)."""
     return driver.execute_script(
         """
-        const d = Bokeh.documents[0].get_model_by_name("casing-map-" + arguments[0]).data;
+        const name = "casing-" + arguments[1] + "-" + arguments[0];
+        const d = Bokeh.documents[0].get_model_by_name(name).data;
         const out = {};
         for (const k of Object.keys(d)) {
           const bad = (v) => typeof v === "number" && !Number.isFinite(v);
@@ -79,6 +81,7 @@ def map_data(driver: Any, panel: int = 0) -> dict[str, list[Any]]:
         return out;
         """,
         panel,
+        source,
     )
 
 

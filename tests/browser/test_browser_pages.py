@@ -140,6 +140,11 @@ def test_a_slider_moves_the_map_and_the_readout(page, report):
     reach = expected(grid.reachable, "yaw", "roll", held)
     assert not reach.all()  # the test shows some
     assert cells["hatch"] == ["/" if not r else " " for r in reach]
+    hatched = map_data(page, source="hatch")
+    pairs = sorted(zip(hatched["x"], hatched["y"], strict=True))
+    assert pairs == sorted(
+        (x, y) for x, y, r in zip(cells["x"], cells["y"], reach, strict=True) if not r
+    )
     counts = page.find_element("id", "casing-counts").text
     assert f"outside a stroke limit (hatched) {int((~reach).sum())}," in counts
 
@@ -255,6 +260,10 @@ def test_singular_poses_are_red(browser, report, tmp_path):
     want = expected(sing, "yaw", "roll", {"z": 2, "pitch": 4})
     assert cells["sing"] == [1.0 if s else 0.0 for s in want]
     assert sum(cells["sing"]) == want.sum() > 0
+    red = map_data(browser, source="singular")
+    assert sorted(zip(red["x"], red["y"], strict=True)) == sorted(
+        (x, y) for x, y, s in zip(cells["x"], cells["y"], want, strict=True) if s
+    )
     assert problems(browser) == ([], [])
     # the grid's own summary on a page of explore()
     gci = browser.find_element("css selector", 'td[data-key="rot.gci"]').get_attribute("data-value")

@@ -13,7 +13,8 @@ Arguments (``CustomJS`` args): ``meta_json`` (the page's description, see
 ``casing.plot.explore_view.meta``), ``cols`` and ``maps`` (the panels'
 sources), ``mapper``, ``bar``, ``xr``, ``yr``, ``xaxes``, ``yaxes``,
 ``field_sel``, ``x_sel``, ``y_sel``, ``scale_sel`` and ``sliders`` (in the
-order of ``meta.slider_axes``).
+order of ``meta.slider_axes``), ``hatches`` and ``singulars`` (each panel's
+overlays: the cells outside a stroke limit, and the singular ones).
 """
 
 from __future__ import annotations
@@ -152,6 +153,19 @@ function update() {
         }
       }
       maps[p].data = { x, y, w, h, v, hatch, sing, vtext, pose, state };
+      // the marked cells, each overlay drawn with one pattern or colour
+      const overlays = [
+        [hatches[p], (r) => hatch[r] === "/"],
+        [singulars[p], (r) => sing[r] === 1],
+      ];
+      for (const [src, mark] of overlays) {
+        const rows = [];
+        for (let r = 0; r < n; r++) if (mark(r)) rows.push(r);
+        src.data = {
+          x: rows.map((r) => x[r]), y: rows.map((r) => y[r]),
+          w: rows.map((r) => w[r]), h: rows.map((r) => h[r]),
+        };
+      }
       counts.push([nOut, nSing]);
     }
     if (f.categories !== null) {

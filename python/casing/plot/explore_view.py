@@ -226,7 +226,7 @@ def map_view(
     }
     xr, yr = Range1d(0, 1), Range1d(0, 1)
     mapper = LinearColorMapper(palette=Viridis256, nan_color=NAN_COLOUR, low=0, high=1)
-    cols, maps, figs = [], [], []
+    cols, maps, figs, hatches, singulars = [], [], [], [], []
     empty: dict[str, list[Any]] = {
         k: [] for k in ("x", "y", "w", "h", "v", "hatch", "sing", "vtext", "pose", "state")
     }
@@ -248,30 +248,35 @@ def map_view(
         cells = fig.rect(
             x="x", y="y", width="w", height="h", source=src, fill_color=colour, line_color=colour
         )
+        # one pattern and one colour per overlay: per-cell patterns are slow to draw
+        box: dict[str, list[float]] = {"x": [], "y": [], "w": [], "h": []}
+        sing = ColumnDataSource(dict(box), name=f"casing-singular-{p}")
         fig.rect(
             x="x",
             y="y",
             width="w",
             height="h",
-            source=src,
+            source=sing,
             fill_color=SINGULAR_COLOUR,
-            fill_alpha={"field": "sing"},
-            line_alpha=0,
+            line_color=SINGULAR_COLOUR,
         )
+        hatch = ColumnDataSource(dict(box), name=f"casing-hatch-{p}")
         fig.rect(
             x="x",
             y="y",
             width="w",
             height="h",
-            source=src,
+            source=hatch,
             fill_alpha=0,
             line_alpha=0,
-            hatch_pattern={"field": "hatch"},
+            hatch_pattern="/",
             hatch_color=HATCH_COLOUR,
             hatch_alpha=1.0,
             hatch_scale=8,
             hatch_weight=1,
         )
+        hatches.append(hatch)
+        singulars.append(sing)
         fig.grid.visible = False
         figs.append((fig, cells))
         maps[-1].tags = [label]
@@ -321,6 +326,8 @@ def map_view(
             "y_sel": select_y,
             "scale_sel": select_scale,
             "sliders": sliders,
+            "hatches": hatches,
+            "singulars": singulars,
         },
         code=CALLBACK,
     )
