@@ -212,7 +212,8 @@ def _l5_axis(text: str | None, geo: Geometry) -> AxisSpec | None:
 
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing report``; see the module docs for the exit status."""
-    missing = [m for m in REQUIRES if importlib.util.find_spec(m) is None]
+    needed = [m for m in REQUIRES if args.html or m != "bokeh"]  # bokeh: report.html
+    missing = [m for m in needed if importlib.util.find_spec(m) is None]
     if missing:
         print(
             f"casing report: error: needs {', '.join(missing)}: pip install 'casing[report]'",

@@ -1,14 +1,15 @@
-"""The grid data of an interactive page, packed compactly (``casing.plot.explorer``).
+"""The grid data of an interactive page, packed compactly (``casing.plot.explore``).
 
 Every field is stored as one ``uint16`` code per pose, quantised linearly
 between the field's finite minimum and maximum over the grid (``LEVELS``
 steps; ``NAN_CODE`` for NaN): a value is read back as ``lo + code * step``,
-within half a step (``(max - min) / 131068``, a 65,534th of the range's
-half) of the grid's float64 value, far below what a colour map or a
-five-digit readout shows. Integer fields (the binding actuator) are stored
-exactly. The flags ``reachable`` and ``singular`` are one ``uint8`` per pose
-(bit 0, bit 1). Bokeh gzips every array before base64-encoding it into the
-page, so smooth fields take less than the bound of ``page_bytes``.
+within half a step, ``(max - min) / 131068``, of the grid's float64 value:
+far below what a colour map shows, and below the fifth significant digit
+of the readout for values above a tenth of the range. Integer fields (the
+binding actuator) are stored exactly. The flags ``reachable`` and
+``singular`` are one ``uint8`` per pose (bit 0, bit 1). Bokeh gzips every
+array before base64-encoding it into the page, so smooth fields take less
+than the bound of ``casing.plot.page.page_bytes``.
 
 Nothing here imports bokeh.
 """

@@ -18,10 +18,11 @@ study's page (``casing.plot.explore_design``).
 The page needs no network and no server: Bokeh's JavaScript and every
 number are inside it. The grid is stored quantised to 16 bits per field
 and pose (``casing.plot.explore_data``: within 1/131,068 of each field's
-range of the grid's value) and gzipped, so the default workspace's page
-(123,039 poses) is about 5 MB and a 10⁶-pose grid's under 30 MB; a page
-over ``max_bytes`` (default ``MAX_PAGE_BYTES``, 64 MB, beyond which a
-browser is slow to open it, if it can) is refused with
+range of the grid's value) and gzipped: the default workspace's page
+(123,039 poses) takes about 4.5 MB, a 10⁶-pose grid's about 24 MB, and
+at most 35 MB whatever its values (``casing.plot.page.page_bytes``). A page
+that could exceed ``max_bytes`` (default ``MAX_PAGE_BYTES``, 64 MB, beyond
+which a browser is slow to open it, if it can) is refused with
 :class:`PageTooLarge` before anything is packed.
 
 Needs bokeh (``pip install "casing[report]"``), imported only when a page is
