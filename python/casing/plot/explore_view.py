@@ -341,10 +341,9 @@ def map_view(
                 callback=callback,
             )
         )
-    layout = column(
-        row(select_field, select_x, select_y, select_scale),
-        row(*sliders) if sliders else row(),
-        row(*[f for f, _ in figs]),
-        name="casing-maps",
-    )
+    rows = [row(select_field, select_x, select_y, select_scale)]
+    if sliders:
+        rows.append(row(*sliders))
+    rows.append(row(*[f for f, _ in figs]))
+    layout = column(*rows, name="casing-maps")
     return MapView(layout, callback)
