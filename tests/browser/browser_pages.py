@@ -34,14 +34,15 @@ def open_page(driver: Any, path: Path, timeout: float = 40.0) -> None:
     driver.get_log("browser")  # forget what earlier pages logged
     driver.get_log("performance")
     driver.get(path.resolve().as_uri())
-    wait(driver, "return !!(window.__casing_explore && window.__casing_explore.X >= 0)", timeout)
+    script = "return !!(window.__casing_explore && window.__casing_explore.X >= 0)"
+    wait(driver, script, timeout=timeout)
 
 
-def wait(driver: Any, script: str, timeout: float = 20.0) -> Any:
-    """Runs ``script`` until it returns something true; returns that."""
+def wait(driver: Any, script: str, *args: Any, timeout: float = 20.0) -> Any:
+    """Runs ``script`` (with ``args``) until it returns something true; returns that."""
     end = time.monotonic() + timeout
     while True:
-        got = driver.execute_script(script)
+        got = driver.execute_script(script, *args)
         if got:
             return got
         if time.monotonic() > end:

@@ -314,3 +314,28 @@ def test_design_page(browser, tmp_path):
         ok = ~np.isnan(want)
         assert np.array_equal(np.isnan(got), ~ok)
         assert np.abs(got[ok] - want[ok]).max() <= half_step(g.rot.index)
+
+
+def test_hovering_a_cell_moves_the_readout_there(page, report):
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    grid = report.grid
+    state(page, "rot.volume", "yaw", "roll", z=2, pitch=4)
+    canvases = page.execute_script(DEEP + 'return deep(document, "canvas", []);')
+    canvas = max(canvases, key=lambda c: c.size["width"] * c.size["height"])
+    before = readout(page)["index"]
+    # left of and above the map's centre: the cell differs from the sliders' pose
+    ActionChains(page).move_to_element_with_offset(canvas, -120, -100).perform()
+    wait(
+        page,
+        "return document.getElementById('casing-readout').dataset.index !== arguments[0];",
+        json.dumps(before, separators=(",", ":")),
+        timeout=10,
+    )
+    r = readout(page)
+    assert r["index"] != before
+    assert [r["index"][0], r["index"][2]] == [2, 4]  # the held axes stay
+    want = grid.rot.volume[tuple(r["index"])]
+    assert abs(float(r["values"][0]) - want) <= half_step(grid.rot.volume)
+    assert "rad³/s³" in r["texts"][0]
+    assert r["index"][1] > 4 and r["index"][3] < 6  # up is larger roll, left smaller yaw
