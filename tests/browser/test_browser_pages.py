@@ -45,9 +45,12 @@ def report(tmp_path_factory):
     return write_report(out, workspace=Workspace.parse(**WS), map_scale="slice")
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def page(browser, report):
-    open_page(browser, report.out / "report.html")
+    """The browser on report.html (opened again only when another test left it)."""
+    path = report.out / "report.html"
+    if browser.current_url != path.resolve().as_uri():
+        open_page(browser, path)
     return browser
 
 
