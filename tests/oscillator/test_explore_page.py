@@ -251,3 +251,19 @@ def test_explore_of_a_design_sweep():
         assert f'"name":"{name}"' in page.replace(" ", "")
     with pytest.raises(ValueError, match="objective"):
         explore(sweep, objective="nope")
+
+
+def test_the_memory_check_counts_the_page(tmp_path, monkeypatch):
+    import casing.report as report
+
+    ws = Workspace.parse(z="0.8", roll="-5:5:3", pitch="0", yaw="-5:5:3")
+    # enough memory for the report without its page, not with it
+    enough = ws.poses * report.REPORT_BYTES_PER_POSE
+    monkeypatch.setattr(report, "available_memory", lambda: enough)
+    with pytest.raises(MemoryError, match="give fewer values"):
+        report.write_report(tmp_path / "r", workspace=ws)
+    assert not (tmp_path / "r").exists()
+    report.check_size(ws, enough)  # without the page it fits
+    with pytest.raises(MemoryError):
+        per_pose = report.REPORT_BYTES_PER_POSE + report.HTML_BYTES_PER_POSE
+        report.check_size(ws, enough, per_pose=per_pose)

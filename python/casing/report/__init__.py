@@ -22,7 +22,8 @@ into a staging folder first, and the commit moves ``summary.json`` in last.
 A folder with ``summary.json`` holds the whole report it describes; an error
 or Ctrl-C before the commit leaves the folder as it was. The workspace's
 size is checked before anything is allocated: a report needs about
-``REPORT_BYTES_PER_POSE`` bytes per pose, and one that would not fit in the
+``REPORT_BYTES_PER_POSE`` bytes per pose (and ``HTML_BYTES_PER_POSE`` more
+with ``report.html``), and one that would not fit in the
 memory available (``casing.available_memory``) is refused with
 ``MemoryError``.
 
@@ -60,6 +61,7 @@ from casing.report.summary import summarize
 from casing.report.workspace import AXES, AxisSpec, Workspace, parse_axis
 
 __all__ = [
+    "HTML_BYTES_PER_POSE",
     "REPORT_BYTES_PER_POSE",
     "REQUIRES",
     "AxisSpec",
@@ -81,8 +83,18 @@ REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4", "bokeh")
 REPORT_BYTES_PER_POSE: int = grid_bytes_per_pose() + 64
 
 
-def check_size(workspace: Workspace, limit: int | None) -> None:
-    """Refuses a workspace whose report would need more than ``limit`` bytes.
+#: Memory ``report.html`` needs per pose on top (bytes): the packed codes and
+#: Bokeh's gzipped, base64 and JSON copies of them while the page is built
+#: (measured: 138 bytes per pose at peak for a million poses).
+HTML_BYTES_PER_POSE: int = 160
+
+
+def check_size(
+    workspace: Workspace, limit: int | None, *, per_pose: int = REPORT_BYTES_PER_POSE
+) -> None:
+    """Refuses a workspace whose report would need more than ``limit`` bytes
+    (``per_pose`` bytes per pose; with ``report.html``, add
+    ``HTML_BYTES_PER_POSE``).
 
     Raises
     ------
@@ -91,7 +103,7 @@ def check_size(workspace: Workspace, limit: int | None) -> None:
         ``limit``, and the flags to give fewer values.
     """
     poses = workspace.poses
-    need = poses * REPORT_BYTES_PER_POSE
+    need = poses * per_pose
     if limit is None or need <= limit:
         return
     counts = sorted(((getattr(workspace, name).count, name) for name in AXES), reverse=True)
@@ -220,7 +232,8 @@ def write_report(
     if geometry_source is None:
         geometry_source = "default" if geo == Geometry.default() else "custom"
     l5_axis = None if l5 is None else l5_values(geo, l5.values())
-    check_size(ws, available_memory())
+    per_pose = REPORT_BYTES_PER_POSE + (HTML_BYTES_PER_POSE if html else 0)
+    check_size(ws, available_memory(), per_pose=per_pose)
     if html:
         check_page_size(ws)
     folder = Path(out)
