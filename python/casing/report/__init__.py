@@ -13,18 +13,21 @@ workspace and writes into one folder (names in ``casing.report.files``):
 - ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
 - ``geometry.toml``, the geometry used;
 - with ``l5=``, ``l5_pitch.png`` and the summary's ``l5`` section: the
-  reachable pitch range, GCI and mean M_R over l5 (``casing.report.l5``).
+  reachable pitch range, GCI and mean M_R over l5 (``casing.report.l5``);
+- ``report.html``, the whole report as one interactive, self-contained page
+  (``casing.report.html``; not with ``html=False``).
 
 The folder is written atomically (``casing.report.atomic``): every file goes
 into a staging folder first, and the commit moves ``summary.json`` in last.
 A folder with ``summary.json`` holds the whole report it describes; an error
 or Ctrl-C before the commit leaves the folder as it was. The workspace's
 size is checked before anything is allocated: a report needs about
-``REPORT_BYTES_PER_POSE`` bytes per pose, and one that would not fit in the
+``REPORT_BYTES_PER_POSE`` bytes per pose (and ``HTML_BYTES_PER_POSE`` more
+with ``report.html``), and one that would not fit in the
 memory available (``casing.available_memory``) is refused with
 ``MemoryError``.
 
-Needs the optional dependencies matplotlib, xarray and netCDF4
+Needs the optional dependencies matplotlib, xarray, netCDF4 and bokeh
 (``pip install "casing[report]"``); they are imported only when a report is
 written, so ``import casing`` does not need them.
 """
@@ -51,6 +54,7 @@ from casing.report import files
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
 from casing.report.ellipsoids import panels, plot_ellipsoids
+from casing.report.html import check_page_size, write_report_html
 from casing.report.l5 import (
     PITCH_LIMIT,
     PITCH_STEP,
@@ -67,6 +71,7 @@ from casing.report.summary import summarize
 from casing.report.workspace import AXES, AxisSpec, Workspace, parse_axis
 
 __all__ = [
+    "HTML_BYTES_PER_POSE",
     "REPORT_BYTES_PER_POSE",
     "REQUIRES",
     "AxisSpec",
@@ -79,7 +84,7 @@ __all__ = [
 ]
 
 #: Import names of the optional dependencies a report needs.
-REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4")
+REQUIRES: tuple[str, ...] = ("matplotlib", "xarray", "netCDF4", "bokeh")
 
 
 #: Memory a report needs per grid pose (bytes): the grid with every field,
@@ -100,11 +105,23 @@ L5_BYTES_PER_POSE: int = grid_bytes_per_pose(_L5_FIELDS) + 16
 #: masks, about 160 bytes each).
 L5_BYTES_PER_VALUE: int = 160 * int(np.ceil(PITCH_LIMIT / PITCH_STEP))
 
+#: Memory ``report.html`` needs per pose on top (bytes): the packed codes and
+#: Bokeh's gzipped, base64 and JSON copies of them while the page is built
+#: (measured: 138 bytes per pose at peak for a million poses).
+HTML_BYTES_PER_POSE: int = 160
 
-def check_size(workspace: Workspace, limit: int | None, *, l5: AxisSpec | None = None) -> None:
+
+def check_size(
+    workspace: Workspace,
+    limit: int | None,
+    *,
+    l5: AxisSpec | None = None,
+    per_pose: int = REPORT_BYTES_PER_POSE,
+) -> None:
     """Refuses a workspace whose report would need more than ``limit`` bytes
     (``casing.available_memory()`` when written; None: unknown, never
-    refused), with the l5 study over ``l5``'s values if given.
+    refused): ``per_pose`` bytes per pose (with ``report.html``, add
+    ``HTML_BYTES_PER_POSE``), and the l5 study over ``l5``'s values if given.
 
     Raises
     ------
@@ -114,7 +131,7 @@ def check_size(workspace: Workspace, limit: int | None, *, l5: AxisSpec | None =
     """
     poses = workspace.poses
     counts = [(f"--{name}", getattr(workspace, name).count) for name in AXES]
-    parts = {"report": poses * REPORT_BYTES_PER_POSE}
+    parts = {"report": poses * per_pose}
     advice = {"report": fewer_values(counts)}
     if l5 is not None:
         slice_poses = poses // workspace.z.count
@@ -163,6 +180,7 @@ def write_report(
     progress: Callable[[int, int], object] | None = None,
     l5: AxisSpec | None = None,
     map_scale: MapScale = "grid",
+    html: bool = True,
 ) -> Report:
     """Computes the grid and writes the report into the folder ``out``.
 
@@ -195,7 +213,9 @@ def write_report(
     map_scale : {"grid", "slice"}
         The colour scale of the Fig. 2 maps: the part's range over the whole
         grid (maps compare) or each map's own range (see
-        ``casing.report.maps``).
+        ``casing.report.maps``); also the one ``report.html`` first shows.
+    html : bool
+        Write ``report.html`` (default True).
 
     Returns
     -------
@@ -212,6 +232,10 @@ def write_report(
         The report would not fit in the memory available (checked from the
         workspace's counts before anything is allocated), or an allocation
         failed.
+    casing.report.html.PageTooLarge
+        ``report.html`` could be larger than a browser opens comfortably
+        (checked from the workspace's counts before anything is computed; a
+        ``ValueError``).
     KeyboardInterrupt
         On Ctrl-C; the folder is left as it was. Ctrl-C while ``grid.nc``
         is written is raised once the file is written (see
@@ -236,7 +260,10 @@ def write_report(
         geometry_source = "default" if geo == Geometry.default() else "custom"
     if l5 is not None and geo.l5 is None:
         raise ValueError("the geometry has no l5 actuator")
-    check_size(ws, available_memory(), l5=l5)
+    per_pose = REPORT_BYTES_PER_POSE + (HTML_BYTES_PER_POSE if html else 0)
+    check_size(ws, available_memory(), l5=l5, per_pose=per_pose)
+    if html:
+        check_page_size(ws)
     l5_axis = None if l5 is None else l5_values(geo, l5.values())
     folder = Path(out)
 
@@ -262,7 +289,17 @@ def write_report(
             axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
             study = l5_study(geo, l5_axis, axes_rad, constraint=constraint, threads=threads)
         written, summary = _write_files(
-            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid, study, map_scale
+            stage.path,
+            grid,
+            geo,
+            ws,
+            geometry_source,
+            constraint,
+            t0,
+            t_grid,
+            study,
+            map_scale,
+            html,
         )
         stage.commit(written, marker=files.SUMMARY_JSON)
     return Report(out=folder, files=tuple(written), summary=summary, grid=grid)
@@ -279,6 +316,7 @@ def _write_files(
     t_grid: float,
     study: L5Study | None,
     map_scale: MapScale,
+    html: bool = True,
 ) -> tuple[list[str], dict[str, Any]]:
     """Writes every file of the report into ``folder``; returns their names
     and the summary."""
@@ -300,6 +338,8 @@ def _write_files(
         plot_l5(study, folder / files.L5_PNG)
         written.append(files.L5_PNG)
     written += [files.SUMMARY_JSON, files.SUMMARY_MD]
+    if html:
+        written.append(files.REPORT_HTML)
 
     summary = summarize(
         grid,
@@ -315,4 +355,6 @@ def _write_files(
     text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
     (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
     (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
+    if html:
+        write_report_html(folder / files.REPORT_HTML, grid, summary, folder, scale=map_scale)
     return written, summary
