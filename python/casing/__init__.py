@@ -13,9 +13,21 @@ import warnings
 
 from casing import _casing, design, parallel_drive
 from casing._memory import available_memory
+from casing.capability import (
+    ForceCapability,
+    Limits,
+    LoadFactor,
+    Stiffness,
+    feasible,
+    force_capability,
+    force_ellipsoid,
+    limits,
+    load_factor,
+    stiffness,
+)
 from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
 from casing.forward import FK_FIELDS, ForwardKinematics, forward_kinematics
-from casing.geometry import L5, NEUTRAL_POSE, Geometry
+from casing.geometry import L5, NEUTRAL_POSE, Cylinder, Geometry, cylinder
 from casing.grid import (
     FIELDS,
     REDUCTIONS,
@@ -71,6 +83,18 @@ __all__ = [
     "SINGULAR_RCOND",
     "SixAxisArm",
     "BestL5",
+    "Cylinder",
+    "ForceCapability",
+    "Limits",
+    "LoadFactor",
+    "Stiffness",
+    "cylinder",
+    "feasible",
+    "force_capability",
+    "force_ellipsoid",
+    "limits",
+    "load_factor",
+    "stiffness",
     "Constraint",
     "Ellipsoid",
     "ForwardKinematics",

@@ -32,6 +32,11 @@ _PartArrays = tuple[_F64, _F64, _F64, _F64 | None]
 
 __all__ = [
     "__version__",
+    "CAPABILITY_MAX_DIM",
+    "force_capability",
+    "leg_limits",
+    "load_factor",
+    "task_stiffness",
     "CONSTRAINTS",
     "DEFAULT_AXES",
     "DEFAULT_GEOMETRY",
@@ -273,3 +278,29 @@ def arm_simulate(
     dt: float | None = None,
     threads: int | None = None,
 ) -> tuple[_F64, _F64, _F64, _Bool, _Bool, float]: ...
+
+# What a machine delivers (rust/core/capability): task Jacobians (..., M, C)
+# or leg segments (..., N, 3) in, arrays out.
+CAPABILITY_MAX_DIM: int
+
+def force_capability(
+    jacobian: _F64, max_force: _F64, direction: _F64, threads: int | None = None
+) -> tuple[_F64, NDArray[np.int32]]: ...
+def load_factor(
+    jacobian: _F64, max_force: _F64, wrench: _F64, threads: int | None = None
+) -> tuple[_F64, NDArray[np.int32], _F64]: ...
+def task_stiffness(
+    jacobian: _F64,
+    stiffness: _F64,
+    parts: Sequence[Sequence[int]],
+    direction: _F64 | None = None,
+    threads: int | None = None,
+) -> dict[str, _F64]: ...
+def leg_limits(
+    base: _F64,
+    platform: _F64,
+    base_axes: _F64,
+    platform_axes: _F64,
+    leg_diameter: _F64,
+    threads: int | None = None,
+) -> tuple[_F64, _F64, NDArray[np.int32]]: ...

@@ -20,6 +20,18 @@ fifth actuator l5, one ``[l5]`` table::
     max_rate = 0.05              # w5 (m/s)
 
 The base points of l1 and l4 are then the joint at mid-stroke.
+
+What the machine delivers (docs/model.md, "What the machine delivers")
+needs four optional keys per actuator, each given for every actuator or for
+none::
+
+    max_force = [2.5e6, 1.4e6]     # [push, pull] force magnitudes (N)
+    stiffness = 4.0e8              # axial stiffness (N/m)
+    joint_limits = [0.6, 0.6]      # cone half-angles [base, platform] (rad)
+    leg_diameter = 0.3             # the cylinder's outer diameter (m)
+
+and two optional keys of ``[l5]``: ``max_force = [push, pull]`` (N) and
+``stiffness`` (N/m). Files without them read as before.
 """
 
 from __future__ import annotations
@@ -48,6 +60,18 @@ MAX_FILE_BYTES = 1 << 20
 
 _SHAPES = {"base": (4, 3), "platform": (4, 3), "stroke": (4, 2), "max_rate": (4,)}
 _L5_SHAPES = {"anchor": (3,), "direction": (3,), "stroke": (2,)}
+#: The optional actuator data: per field its shape, unit and the open or
+#: closed interval its values must lie in ``(low, high, low_open, high_open)``.
+_EXTRA: dict[str, tuple[tuple[int, ...], str, tuple[float, float, bool, bool]]] = {
+    "max_force": ((4, 2), "N", (0.0, np.inf, False, True)),
+    "stiffness": ((4,), "N/m", (0.0, np.inf, True, True)),
+    "joint_limits": ((4, 2), "rad", (0.0, np.pi, True, False)),
+    "leg_diameter": ((4,), "m", (0.0, np.inf, False, True)),
+}
+_L5_EXTRA: dict[str, tuple[tuple[int, ...], str, tuple[float, float, bool, bool]]] = {
+    "max_force": ((2,), "N", (0.0, np.inf, False, True)),
+    "stiffness": ((), "N/m", (0.0, np.inf, True, True)),
+}
 
 
 def _frozen(
@@ -70,6 +94,51 @@ def _frozen(
     return arr
 
 
+def _optional(
+    name: str,
+    value: ArrayLike | None,
+    spec: tuple[tuple[int, ...], str, tuple[float, float, bool, bool]],
+) -> NDArray[np.float64] | None:
+    """An optional actuator field (``_EXTRA``): None, or a read-only float64
+    array of its shape (broadcast from a smaller one), every value finite
+    and in its interval; errors name ``name`` and the index."""
+    if value is None:
+        return None
+    shape, unit, (low, high, low_open, high_open) = spec
+    arr = _frozen(name, value, shape, broadcast=True) if shape else _scalar(name, value)
+    for index in np.ndindex(*arr.shape):
+        x = float(arr[index])
+        where = f"{name}[{', '.join(map(str, index))}]" if index else name
+        if not np.isfinite(x):
+            raise ValueError(f"{where} is {x}; it must be finite")
+        below = x <= low if low_open else x < low
+        above = x >= high if high_open else x > high
+        if below or above:
+            lo, hi = ("(" if low_open else "["), (")" if high_open else "]")
+            raise ValueError(f"{where} is {x} {unit}; it must be in {lo}{low:g}, {high:g}{hi}")
+    return arr
+
+
+def _scalar(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    arr = np.array(as_real(name, value), dtype=np.float64, copy=True)
+    if arr.shape != ():
+        raise ValueError(f"{name} must be a number, got shape {arr.shape}")
+    arr.setflags(write=False)
+    return arr
+
+
+def _same(a: NDArray[np.float64] | None, b: NDArray[np.float64] | None) -> bool:
+    return (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
+
+
+def missing(what: str, field: str, owner: str = "Geometry") -> ValueError:
+    """The error of a function that needs an optional field the geometry lacks."""
+    return ValueError(
+        f"{what} needs the geometry's {field}, which it does not have: "
+        f"give {owner}(..., {field.rpartition('.')[2]}=...) or the key in its file"
+    )
+
+
 @dataclass(frozen=True, eq=False, init=False)
 class L5:
     """The redundant actuator l5 (docs/model.md). Immutable.
@@ -88,6 +157,13 @@ class L5:
         ``(l5_min, l5_max)`` (m), ``min < max``.
     max_rate : float
         The maximum rate ``w5`` (m/s), positive.
+    max_force : array_like, shape (2,), optional
+        The guide actuator's ``(push, pull)`` force magnitudes (N), at least
+        0: push drives the joint along ``+u``. Needed for force capability
+        and load factors with ``inputs="with-l5"``.
+    stiffness : float, optional
+        Its axial stiffness (N/m), positive; for the task stiffness with
+        ``inputs="with-l5"``.
 
     Raises
     ------
@@ -101,9 +177,18 @@ class L5:
     direction: NDArray[np.float64]
     stroke: NDArray[np.float64]
     max_rate: float
+    max_force: NDArray[np.float64] | None
+    stiffness: float | None
 
     def __init__(
-        self, anchor: ArrayLike, direction: ArrayLike, stroke: ArrayLike, max_rate: float
+        self,
+        anchor: ArrayLike,
+        direction: ArrayLike,
+        stroke: ArrayLike,
+        max_rate: float,
+        *,
+        max_force: ArrayLike | None = None,
+        stiffness: float | None = None,
     ) -> None:
         given = {"anchor": anchor, "direction": direction, "stroke": stroke}
         for name, value in given.items():
@@ -112,6 +197,10 @@ class L5:
         if rate.shape != ():
             raise ValueError(f"l5.max_rate must be a number, got shape {rate.shape}")
         object.__setattr__(self, "max_rate", float(rate))
+        force = _optional("l5.max_force", max_force, _L5_EXTRA["max_force"])
+        object.__setattr__(self, "max_force", force)
+        k = _optional("l5.stiffness", stiffness, _L5_EXTRA["stiffness"])
+        object.__setattr__(self, "stiffness", None if k is None else float(k))
         _casing.validate_l5(self.arrays())
 
     def arrays(
@@ -134,14 +223,18 @@ class L5:
         if not isinstance(other, L5):
             return NotImplemented
         arrays = zip(self.arrays()[:3], other.arrays()[:3], strict=True)
-        return all(np.array_equal(a, b) for a, b in arrays) and self.max_rate == other.max_rate
+        same = all(np.array_equal(a, b) for a, b in arrays) and self.max_rate == other.max_rate
+        return same and _same(self.max_force, other.max_force) and self.stiffness == other.stiffness
 
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         return (
             f"L5(anchor={self.anchor.tolist()}, direction={self.direction.tolist()}, "
-            f"stroke={self.stroke.tolist()}, max_rate={self.max_rate})"
+            f"stroke={self.stroke.tolist()}, max_rate={self.max_rate}"
+            + ("" if self.max_force is None else f", max_force={self.max_force.tolist()}")
+            + ("" if self.stiffness is None else f", stiffness={self.stiffness}")
+            + ")"
         )
 
 
@@ -171,6 +264,22 @@ class Geometry:
         The actuators' names (default ``("l1", "l2", "l3", "l4")``), kept
         by ``to_toml`` and shown in reprs, tables and ``grid.nc``. Labels
         only: two geometries that differ only in names are equal.
+    max_force : array_like, shape (4, 2) or (2,), optional
+        Per actuator the ``(push, pull)`` force magnitudes (N), at least 0:
+        push extends it, pull retracts it (a hydraulic cylinder pushes with
+        its bore and pulls with its annulus, see :func:`cylinder`); one pair
+        is every actuator's. Needed by ``casing.force_capability`` and
+        ``casing.load_factor``.
+    stiffness : array_like, shape (4,) or scalar, optional
+        Per actuator the axial stiffness (N/m), positive; for
+        ``casing.stiffness``.
+    joint_limits : array_like, shape (4, 2) or (2,), optional
+        Per actuator the cone half-angles ``(base, platform)`` of its two
+        passive joints (rad, in ``(0, π]``): the largest angle between the
+        leg and the joint's axis (docs/model.md); for ``casing.limits``.
+    leg_diameter : array_like, shape (4,) or scalar, optional
+        Per actuator the outer diameter of the leg (m, at least 0), for the
+        legs' clearance in ``casing.limits``.
 
     Raises
     ------
@@ -188,6 +297,10 @@ class Geometry:
     max_rate: NDArray[np.float64]
     l5: L5 | None
     names: tuple[str, str, str, str]
+    max_force: NDArray[np.float64] | None
+    stiffness: NDArray[np.float64] | None
+    joint_limits: NDArray[np.float64] | None
+    leg_diameter: NDArray[np.float64] | None
 
     def __init__(
         self,
@@ -197,6 +310,11 @@ class Geometry:
         max_rate: ArrayLike,
         l5: L5 | None = None,
         names: Sequence[str] | None = None,
+        *,
+        max_force: ArrayLike | None = None,
+        stiffness: ArrayLike | None = None,
+        joint_limits: ArrayLike | None = None,
+        leg_diameter: ArrayLike | None = None,
     ) -> None:
         given = {"base": base, "platform": platform, "stroke": stroke, "max_rate": max_rate}
         for name, value in given.items():
@@ -206,6 +324,14 @@ class Geometry:
             raise TypeError(f"l5 must be a casing.L5 or None, got {type(l5).__name__}")
         object.__setattr__(self, "l5", l5)
         object.__setattr__(self, "names", _names(names))
+        extra = {
+            "max_force": max_force,
+            "stiffness": stiffness,
+            "joint_limits": joint_limits,
+            "leg_diameter": leg_diameter,
+        }
+        for key, data in extra.items():
+            object.__setattr__(self, key, _optional(key, data, _EXTRA[key]))
         _casing.validate_geometry(self.native())
 
     @classmethod
@@ -237,13 +363,20 @@ class Geometry:
 
     def without_l5(self) -> Geometry:
         """The same machine with l1 and l4 on a fixed joint (the ``base`` points)."""
-        return Geometry(*self.arrays(), names=self.names)
+        return Geometry(*self.arrays(), names=self.names, **self.actuator_data())
+
+    def actuator_data(self) -> dict[str, Any]:
+        """The optional actuator data by keyword (``max_force``, ``stiffness``,
+        ``joint_limits``, ``leg_diameter``; None where not given), as the
+        constructor takes it: ``Geometry(*g.arrays(), **g.actuator_data())``."""
+        return {name: getattr(self, name) for name in _EXTRA}
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Geometry):
             return NotImplemented
         same = all(np.array_equal(a, b) for a, b in zip(self.arrays(), other.arrays(), strict=True))
-        return same and self.l5 == other.l5
+        data = all(_same(getattr(self, n), getattr(other, n)) for n in _EXTRA)
+        return same and data and self.l5 == other.l5
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -251,6 +384,11 @@ class Geometry:
         rows = ", ".join(
             f"{self.names[i]}: B={self.base[i].tolist()} b={self.platform[i].tolist()} "
             f"stroke={self.stroke[i].tolist()} max_rate={self.max_rate[i]}"
+            + "".join(
+                f" {n}={np.asarray(getattr(self, n)[i]).tolist()}"
+                for n in _EXTRA
+                if getattr(self, n) is not None
+            )
             for i in range(4)
         )
         if self.l5 is not None:
@@ -315,6 +453,12 @@ class Geometry:
                 f"stroke = {_toml_list(self.stroke[i])}",
                 f"max_rate = {_toml_float(self.max_rate[i])}",
             ]
+            for name in _EXTRA:
+                value = getattr(self, name)
+                if value is not None:
+                    row = value[i]
+                    text = _toml_list(row) if row.ndim else _toml_float(row)
+                    out.append(f"{name} = {text}")
         if self.l5 is not None:
             out += ["", *_l5_to_toml(self.l5)]
         return "\n".join(out) + "\n"
@@ -400,7 +544,7 @@ class Geometry:
                 raise ValueError(
                     f"{source}: actuator[{i}]: expected an [[actuator]] table, got {got}"
                 )
-            extra = sorted(set(act) - {"name", *_SHAPES})
+            extra = sorted(set(act) - {"name", *_SHAPES, *_EXTRA})
             if extra:
                 raise ValueError(f"{source}: actuator[{i}].{extra[0][:60]}: unknown key")
             name = act.get("name", f"l{i + 1}")
@@ -412,21 +556,48 @@ class Geometry:
                 if key not in act:
                     raise ValueError(f"{where}: missing")
                 fields[key].append(_number_list(where, act[key], n))
+        data = _actuator_data(acts, source)
         try:
             arrays = {k: np.array(v, dtype=np.float64) for k, v in fields.items()}
-            return cls(**arrays, l5=l5, names=names)
+            return cls(**arrays, l5=l5, names=names, **data)
         except ValueError as exc:
             raise ValueError(f"{source}: {_toml_key(str(exc))}") from None
+
+
+def _actuator_data(acts: list[dict[str, Any]], source: str) -> dict[str, Any]:
+    """The optional keys of the four ``[[actuator]]`` tables: each in every
+    table or in none; errors name ``actuator[i].<key>``."""
+    out: dict[str, Any] = {}
+    for name, (shape, _, _) in _EXTRA.items():
+        present = [name in act for act in acts]
+        if not any(present):
+            continue
+        if not all(present):
+            first = present.index(True)
+            i = present.index(False)
+            raise ValueError(
+                f"{source}: actuator[{i}].{name}: missing (given for actuator[{first}]; "
+                "give it for every actuator or for none)"
+            )
+        n = shape[1] if len(shape) > 1 else 0
+        rows = [
+            _number_list(f"{source}: actuator[{i}].{name}", a[name], n) for i, a in enumerate(acts)
+        ]
+        out[name] = np.array(rows, dtype=np.float64)
+    return out
 
 
 def _l5_from_table(table: object, source: str) -> L5:
     """The ``[l5]`` table of a geometry file; errors name ``l5.<key>``."""
     if not isinstance(table, dict):
         raise ValueError(f"{source}: l5: expected an [l5] table, got {short_repr(table)}")
-    extra = sorted(set(table) - {*_L5_SHAPES, "max_rate"})
+    extra = sorted(set(table) - {*_L5_SHAPES, "max_rate", *_L5_EXTRA})
     if extra:
         raise ValueError(f"{source}: l5.{extra[0][:60]}: unknown key")
-    values = {}
+    values: dict[str, Any] = {}
+    for key, (shape, _, _) in _L5_EXTRA.items():
+        if key in table:
+            values[key] = _number_list(f"{source}: l5.{key}", table[key], shape[0] if shape else 0)
     for key, n in (("anchor", 3), ("direction", 3), ("stroke", 2), ("max_rate", 0)):
         where = f"{source}: l5.{key}"
         if key not in table:
@@ -445,6 +616,8 @@ def _l5_to_toml(l5: L5) -> list[str]:
         f"direction = {_toml_list(l5.direction)}",
         f"stroke = {_toml_list(l5.stroke)}",
         f"max_rate = {_toml_float(l5.max_rate)}",
+        *([] if l5.max_force is None else [f"max_force = {_toml_list(l5.max_force)}"]),
+        *([] if l5.stiffness is None else [f"stiffness = {_toml_float(l5.stiffness)}"]),
     ]
 
 
@@ -466,7 +639,7 @@ def _number_list(where: str, value: object, n: int) -> Any:
 
 def _toml_key(message: str) -> str:
     """Rewrites the core's ``stroke[2]: ...`` as ``actuator[2].stroke: ...``."""
-    for key in _SHAPES:
+    for key in (*_SHAPES, *_EXTRA):
         if message.startswith(f"{key}["):
             idx, _, rest = message[len(key) + 1 :].partition("]")
             actuator = idx.split(",")[0].strip()
@@ -506,6 +679,110 @@ def _toml_float(x: float) -> str:
 
 def _toml_list(values: NDArray[np.float64]) -> str:
     return "[" + ", ".join(_toml_float(v) for v in values) + "]"
+
+
+#: The bulk modulus of hydraulic oil that :func:`cylinder` takes unless told
+#: (Pa): a mineral oil's is about 1.4–1.8 GPa; hoses and entrained air
+#: lower the effective value, so 1.5 GPa is a middling choice.
+BULK_MODULUS = 1.5e9
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """A double-acting hydraulic cylinder's force limits and stiffness.
+
+    Attributes
+    ----------
+    push : ndarray
+        ``p·π·bore²/4`` (N): the pressure on the piston's full area.
+    pull : ndarray
+        ``p·π·(bore² − rod²)/4`` (N): the pressure on the annulus.
+    stiffness : ndarray or None
+        ``B·(π·bore²/4)/L`` (N/m) for an oil column of length ``L``, or None
+        when no column length was given.
+    max_force : ndarray, shape (..., 2)
+        ``(push, pull)``, as ``Geometry(max_force=...)`` takes it.
+    """
+
+    push: NDArray[np.float64]
+    pull: NDArray[np.float64]
+    stiffness: NDArray[np.float64] | None
+
+    @property
+    def max_force(self) -> NDArray[np.float64]:
+        return np.stack([self.push, self.pull], axis=-1)
+
+
+def cylinder(
+    *,
+    bore: ArrayLike,
+    rod: ArrayLike,
+    pressure: ArrayLike,
+    oil_column: ArrayLike | None = None,
+    bulk_modulus: ArrayLike = BULK_MODULUS,
+) -> Cylinder:
+    """The force limits (and stiffness) of a double-acting hydraulic cylinder.
+
+    The push force is the pressure on the piston, ``F_push = p·π·bore²/4``,
+    the pull force the pressure on the annulus around the rod,
+    ``F_pull = p·π·(bore² − rod²)/4``. Given the length ``L`` of the oil
+    column under the piston, the axial stiffness is that of the column,
+    ``k = B·A/L`` with ``A = π·bore²/4`` and ``B`` the oil's bulk modulus: a
+    column compressed by ``δ`` loses volume ``A·δ`` and its pressure rises by
+    ``B·δ/L``. The oil on the rod side, the rod, the tube and the hoses are
+    left out (the rod side's oil is a second spring in parallel, so this is
+    on the soft side; hoses are softer).
+
+    Parameters
+    ----------
+    bore, rod : array_like
+        The piston's and the rod's diameters (m), ``0 <= rod < bore``.
+    pressure : array_like
+        The working pressure (Pa), positive (25 MPa is 250 bar).
+    oil_column : array_like, optional
+        The length of the oil column under the piston (m), positive; about
+        half the stroke at mid-stroke, plus the dead volume's length.
+    bulk_modulus : array_like
+        The oil's bulk modulus ``B`` (Pa), default :data:`BULK_MODULUS`.
+
+    Every argument broadcasts against the others (four cylinders at once,
+    say), and so do the results.
+
+    Returns
+    -------
+    Cylinder
+        ``.push``, ``.pull`` (N), ``.stiffness`` (N/m or None) and
+        ``.max_force`` ``(..., 2)``.
+
+    Raises
+    ------
+    ValueError
+        For a non-finite or non-positive bore, pressure, oil column or bulk
+        modulus, a negative rod, or a rod not thinner than the bore; the
+        message names the argument.
+    """
+    given = {"bore": bore, "rod": rod, "pressure": pressure, "bulk_modulus": bulk_modulus}
+    if oil_column is not None:
+        given["oil_column"] = oil_column
+    v = {name: as_real(name, value) for name, value in given.items()}
+    for name, a in v.items():
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} must be finite, got {short_repr(a.tolist())}")
+        bad = a < 0 if name == "rod" else a <= 0
+        if np.any(bad):
+            sign = "at least 0" if name == "rod" else "positive"
+            raise ValueError(f"{name} must be {sign}, got {short_repr(a.tolist())}")
+    try:
+        b, r, p, k = np.broadcast_arrays(v["bore"], v["rod"], v["pressure"], v["bulk_modulus"])
+    except ValueError:
+        raise ValueError("bore, rod, pressure and bulk_modulus do not broadcast") from None
+    if np.any(r >= b):
+        raise ValueError("rod must be thinner than bore")
+    area = np.pi * b * b / 4.0
+    push = p * area
+    pull = p * np.pi * (b * b - r * r) / 4.0
+    stiffness = None if oil_column is None else k * area / v["oil_column"]
+    return Cylinder(push=push, pull=pull, stiffness=stiffness)
 
 
 def geometry_name(geometry: Geometry) -> str:

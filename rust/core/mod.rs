@@ -9,12 +9,15 @@
 //!   manipulability measures, batches and grids).
 //! - [`parallel_drive`]: the parallel-drive arm (3-DOF and six-axis
 //!   dynamics, design conditions, batches).
+//! - [`capability`]: what a machine delivers (force, stiffness, leg
+//!   limits) from its task Jacobian or legs. Knows no machine.
 //! - [`error`] and [`choice`]: the error type and named options, shared.
 //!
 //! A machine may use `numerics`, `batch`, `error` and `choice`; neither
 //! machine uses the other, and `numerics` and `batch` use no machine.
 
 pub mod batch;
+pub mod capability;
 pub mod choice;
 pub mod error;
 pub mod numerics;

@@ -11,6 +11,7 @@
 //! `out=` shares ([`grid_out`]). No numerics here: validate, convert,
 //! release the GIL, call the core.
 
+mod capability;
 mod convert;
 mod design;
 mod errors;

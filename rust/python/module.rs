@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::{design, oscillator, parallel_drive};
+use super::{capability, design, oscillator, parallel_drive};
 
 #[pymodule]
 fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -20,6 +20,7 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ISA_SUPPORTED", supported)?;
     oscillator::register(m)?;
     design::register(m)?;
+    capability::register(m)?;
     parallel_drive::register(m)?;
     Ok(())
 }

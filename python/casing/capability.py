@@ -1,0 +1,674 @@
+"""What the casing oscillator delivers (docs/model.md, "What the machine delivers").
+
+Force and torque capability, load factors, task stiffness and the legs'
+joint and collision limits. The arithmetic is the machine-independent
+native kernels' (``rust/core/capability``), which take per pose the task
+Jacobian ``J_v`` (task velocities ``ė = J_v q̇`` for input rates ``q̇``) or
+the legs as segments; this module computes those for the oscillator.
+
+Generalised force
+-----------------
+The task velocity is ``ė = (ż, ωx, ωy, ωz)``; the generalised force
+conjugate to it is ``w = (F_z, τx, τy, τz)`` (N, N·m), the force and the
+torque (about the base frame's axes, at C) that the machine exerts on the
+casing through the upper plate. By virtual work the actuator forces that
+hold it are ``f = J_vᵀ w``, positive pushing (extending). ``F_z > 0`` lifts
+the casing (pulls it out of the ground), ``F_z < 0`` drives it down.
+
+Named directions (unit generalised forces, per pose):
+
+- ``"push"``: ``(−1, 0, 0, 0)``, driving the casing down into the ground
+  (capability in N);
+- ``"pull"``: ``(+1, 0, 0, 0)``, pulling it out (N);
+- ``"torque+"``, ``"torque-"``: ``(0, ±n)``, twisting it about its own axis
+  ``n = R e_z`` in the right-handed and the opposite sense (N·m);
+- ``"torque"``: the twisting torque held in both senses, the smaller of the
+  two (an oscillator twists the casing back and forth).
+
+Inputs: ``inputs="fixed-l5"`` (default) takes the four actuators l1..l4
+with l5 locked; ``"with-l5"`` adds l5 as a fifth input (``J_v5``, 4 × 5),
+so its guide actuator carries a share of the load and needs its own
+``L5(max_force=..., stiffness=...)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real, short_repr
+from casing._display import ShortRepr
+from casing.geometry import Geometry, check_geometry, missing
+from casing.grid import stroke_margins
+from casing.kinematics import Constraint, inverse_kinematics, jacobians, poses_and_l5, rotation
+from casing.manipulability import Ellipsoid, Inputs
+
+#: A named direction (module docs).
+Direction = Literal["push", "pull", "torque", "torque+", "torque-"]
+#: The named directions of ``force_capability`` (module docs).
+DIRECTIONS: tuple[str, ...] = ("push", "pull", "torque", "torque+", "torque-")
+
+#: The oscillator's task coordinates by part: the casing's height z (N/m
+#: for a stiffness) and the rotation ω (N·m/rad).
+PARTS: dict[str, tuple[int, ...]] = {"trans": (0,), "rot": (1, 2, 3)}
+
+INPUTS: tuple[str, ...] = ("fixed-l5", "with-l5")
+
+
+def _inputs(inputs: object, geo: Geometry) -> bool:
+    """True for ``"with-l5"``; errors name ``inputs``."""
+    if not isinstance(inputs, str) or inputs not in INPUTS:
+        raise ValueError(f"inputs must be one of 'fixed-l5', 'with-l5'; got {short_repr(inputs)}")
+    if inputs == "with-l5" and geo.l5 is None:
+        raise ValueError("inputs='with-l5' needs a geometry with an l5")
+    return inputs == "with-l5"
+
+
+def _task_jacobian(
+    geo: Geometry,
+    poses: ArrayLike,
+    l5: ArrayLike | None,
+    constraint: Constraint,
+    with_l5: bool,
+    threads: int | None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+    """``(poses, J_v or J_v5, singular)`` at the (broadcast) poses."""
+    p, at = poses_and_l5(poses, l5)
+    jac = jacobians(geo, p, constraint, l5=at, threads=threads)
+    jv = jac.J_v5 if with_l5 else jac.J_v
+    assert jv is not None  # J_v5 exists for a geometry with an l5
+    return np.broadcast_to(p, jac.J_v.shape[:-2] + (4,)), jv, jac.singular
+
+
+def _names(geo: Geometry, with_l5: bool) -> tuple[str, ...]:
+    return (*geo.names, "l5") if with_l5 else geo.names
+
+
+def _force_limits(geo: Geometry, with_l5: bool, what: str) -> NDArray[np.float64]:
+    if geo.max_force is None:
+        raise missing(what, "max_force")
+    if not with_l5:
+        return geo.max_force
+    assert geo.l5 is not None
+    if geo.l5.max_force is None:
+        raise missing(f"{what} with inputs='with-l5'", "l5.max_force", "L5")
+    return np.vstack([geo.max_force, geo.l5.max_force[None, :]])
+
+
+def casing_axis(poses: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``n = R e_z`` (..., 3) at poses (..., 4): the casing's axis, base frame."""
+    r = rotation(poses[..., 1], poses[..., 2], poses[..., 3])
+    return np.ascontiguousarray(r[..., :, 2])
+
+
+def _unit(poses: NDArray[np.float64], name: str) -> NDArray[np.float64]:
+    lead = poses.shape[:-1]
+    d = np.zeros(lead + (4,))
+    if name in ("push", "pull"):
+        d[..., 0] = -1.0 if name == "push" else 1.0
+    else:
+        d[..., 1:] = casing_axis(poses) * (-1.0 if name == "torque-" else 1.0)
+    return d
+
+
+def _vector(
+    name: str, value: ArrayLike, jv: NDArray[np.float64], singular: NDArray[np.bool_]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+    """A generalised force ``(..., 4)`` and the Jacobians and flags, broadcast
+    to one leading shape (C-contiguous); errors name ``name``."""
+    d = as_real(name, value)
+    if d.ndim == 0 or d.shape[-1] != 4:
+        raise ValueError(f"{name} must have shape (4,) or (..., 4), got {d.shape}")
+    try:
+        lead = np.broadcast_shapes(d.shape[:-1], jv.shape[:-2])
+    except ValueError:
+        raise ValueError(
+            f"{name} of shape {d.shape} does not broadcast against the poses' {jv.shape[:-2]}"
+        ) from None
+    if not np.all(np.isfinite(d)):
+        bad = np.argwhere(~np.isfinite(d))[0]
+        raise ValueError(f"{name}[{', '.join(map(str, bad))}] must be finite")
+    return (
+        np.ascontiguousarray(np.broadcast_to(d, lead + (4,))),
+        np.ascontiguousarray(np.broadcast_to(jv, lead + jv.shape[-2:])),
+        np.broadcast_to(singular, lead).copy(),
+    )
+
+
+@dataclass(frozen=True, repr=False)
+class ForceCapability(ShortRepr):
+    """The largest load held along a direction, at poses of leading shape ``...``.
+
+    Attributes
+    ----------
+    capability : ndarray, shape (...)
+        The largest ``α >= 0`` for which the generalised force ``α·d`` is held
+        with every actuator force within ``−pull <= f <= push``: N for
+        ``"push"``/``"pull"``, N·m for the torques, and for a vector ``d``
+        the multiple of it. ``inf`` where no actuator is loaded, NaN where
+        singular.
+    binding : ndarray of int8, shape (...)
+        Index into ``names`` of the actuator at its limit (−1 where
+        ``capability`` is inf or NaN).
+    direction : ndarray, shape (..., 4)
+        ``d`` per pose (for ``"torque"``, the sense that binds).
+    singular : ndarray of bool, shape (...)
+    names : tuple of str
+        The actuators (l1..l4, and ``"l5"`` with ``inputs="with-l5"``).
+    """
+
+    capability: NDArray[np.float64]
+    binding: NDArray[np.int8]
+    direction: NDArray[np.float64]
+    singular: NDArray[np.bool_]
+    names: tuple[str, ...]
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return tuple(self.capability.shape)
+
+
+def force_capability(
+    geometry: Geometry,
+    poses: ArrayLike,
+    direction: str | ArrayLike = "torque",
+    *,
+    l5: ArrayLike | None = None,
+    inputs: Inputs = "fixed-l5",
+    constraint: Constraint = "exact",
+    threads: int | None = None,
+) -> ForceCapability:
+    """The largest generalised force held along ``direction`` (module docs).
+
+    With ``c = J_vᵀ d`` the actuator forces per unit of ``d``,
+    ``α* = min_i (push_i / c_i where c_i > 0, pull_i / (−c_i) where
+    c_i < 0)``: exact, since the forces are linear in the load (no LP).
+
+    Parameters
+    ----------
+    geometry : Geometry
+        With ``max_force`` (and ``l5.max_force`` for ``inputs="with-l5"``).
+    poses : array_like, shape (..., 4)
+        ``(z, roll, pitch, yaw)`` in metres and radians.
+    direction : str or array_like, shape (4,) or (..., 4)
+        One of :data:`DIRECTIONS`, or a generalised force
+        ``(F_z, τx, τy, τz)`` (N, N·m; not zero), broadcast against the poses.
+    l5 : array_like, optional
+        l5 (m), broadcast against the poses (default mid-stroke).
+    inputs : {"fixed-l5", "with-l5"}
+        Whether l5 is a fifth input carrying load (module docs).
+    constraint : {"exact", "paper"}
+    threads : int, optional
+        Worker threads (default: all cores).
+
+    Returns
+    -------
+    ForceCapability
+
+    Raises
+    ------
+    ValueError
+        A geometry without ``max_force``; an unknown direction name, a zero,
+        non-finite or wrongly shaped direction; bad poses, l5 or ``inputs``.
+    """
+    geo = check_geometry(geometry)
+    with_l5 = _inputs(inputs, geo)
+    limits = _force_limits(geo, with_l5, "force_capability")
+    p, jv, singular = _task_jacobian(geo, poses, l5, constraint, with_l5, threads)
+    jv = np.ascontiguousarray(jv)
+    if isinstance(direction, str):
+        if direction not in DIRECTIONS:
+            raise ValueError(
+                f"direction must be one of {', '.join(map(repr, DIRECTIONS))} or a "
+                f"4-vector; got {short_repr(direction)}"
+            )
+        senses = ["torque+", "torque-"] if direction == "torque" else [direction]
+        results = []
+        for s in senses:
+            d = _unit(p, s)
+            alpha, binding = _casing.force_capability(jv, limits, d, threads)
+            results.append((alpha, binding, d))
+        alpha, binding, d = results[0]
+        if len(results) == 2:
+            alpha2, binding2, d2 = results[1]
+            # the smaller sense; NaN (singular) stays NaN
+            second = alpha2 < alpha
+            alpha = np.where(second, alpha2, alpha)
+            binding = np.where(second, binding2, binding)
+            d = np.where(second[..., None], d2, d)
+    else:
+        d, jv, singular = _vector("direction", direction, jv, singular)
+        zero = np.all(d == 0.0, axis=-1)
+        if np.any(zero):
+            raise ValueError(
+                f"direction must not be zero (at pose {np.argwhere(zero)[0].tolist()})"
+            )
+        alpha, binding = _casing.force_capability(jv, limits, d, threads)
+    return ForceCapability(
+        capability=np.asarray(alpha),
+        binding=np.asarray(binding, dtype=np.int8),
+        direction=d,
+        singular=singular,
+        names=_names(geo, with_l5),
+    )
+
+
+@dataclass(frozen=True, repr=False)
+class LoadFactor(ShortRepr):
+    """The share of the actuators' limits a load takes, at poses of shape ``...``.
+
+    Attributes
+    ----------
+    factor : ndarray, shape (...)
+        ``max_i`` of ``f_i / push_i`` (``f_i > 0``) or ``−f_i / pull_i``
+        (``f_i < 0``): the machine holds the load where ``factor <= 1``, and
+        ``1 / factor`` is its margin as a multiple of the load. NaN where
+        singular.
+    binding : ndarray of int8, shape (...)
+        Index into ``names`` of the actuator with that share (−1 where no
+        actuator is loaded or the pose is singular).
+    forces : ndarray, shape (..., C)
+        The actuator forces ``f = J_vᵀ w`` (N, positive pushing).
+    singular : ndarray of bool, shape (...)
+    names : tuple of str
+    """
+
+    factor: NDArray[np.float64]
+    binding: NDArray[np.int8]
+    forces: NDArray[np.float64]
+    singular: NDArray[np.bool_]
+    names: tuple[str, ...]
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return tuple(self.factor.shape)
+
+    @property
+    def holds(self) -> NDArray[np.bool_]:
+        """``factor <= 1``: every actuator within its limits (False where singular)."""
+        return np.asarray(self.factor <= 1.0)
+
+
+def load_factor(
+    geometry: Geometry,
+    poses: ArrayLike,
+    wrench: ArrayLike,
+    *,
+    l5: ArrayLike | None = None,
+    inputs: Inputs = "fixed-l5",
+    constraint: Constraint = "exact",
+    threads: int | None = None,
+) -> LoadFactor:
+    """How much of the actuators' limits holding ``wrench`` takes (module docs).
+
+    Parameters
+    ----------
+    geometry : Geometry
+        With ``max_force`` (and ``l5.max_force`` for ``inputs="with-l5"``).
+    poses : array_like, shape (..., 4)
+    wrench : array_like, shape (4,) or (..., 4)
+        The required generalised force ``(F_z, τx, τy, τz)`` (N, N·m) the
+        machine exerts on the casing, broadcast against the poses (1,500 kN·m
+        of torque about z while pushing 500 kN: ``(-5e5, 0, 0, 1.5e6)``).
+    l5, inputs, constraint, threads
+        As for :func:`force_capability`.
+
+    Returns
+    -------
+    LoadFactor
+
+    Raises
+    ------
+    ValueError
+        A geometry without ``max_force``; a non-finite or wrongly shaped
+        wrench; bad poses, l5 or ``inputs``.
+    """
+    geo = check_geometry(geometry)
+    with_l5 = _inputs(inputs, geo)
+    limits = _force_limits(geo, with_l5, "load_factor")
+    _, jv, singular = _task_jacobian(geo, poses, l5, constraint, with_l5, threads)
+    w, jv, singular = _vector("wrench", wrench, jv, singular)
+    factor, binding, forces = _casing.load_factor(jv, limits, w, threads)
+    return LoadFactor(
+        factor=np.asarray(factor),
+        binding=np.asarray(binding, dtype=np.int8),
+        forces=np.asarray(forces),
+        singular=singular,
+        names=_names(geo, with_l5),
+    )
+
+
+@dataclass(frozen=True, repr=False)
+class Stiffness(ShortRepr):
+    """Task compliance and stiffness at poses of leading shape ``...``.
+
+    A load ``w = (F_z, τ)`` on the casing moves it by ``δe = C w`` (``δz``
+    in m, the rotation ``δθ`` in rad) with ``C = J_v diag(1/k) J_vᵀ``, the
+    actuators yielding ``f_i / k_i``.
+
+    Attributes
+    ----------
+    compliance : ndarray, shape (..., 4, 4)
+        ``C``: m/N in the z block, rad/(N·m) in the rotation block, m/(N·m)
+        = rad/N across.
+    matrix : ndarray, shape (..., 4, 4)
+        The stiffness ``K = C⁻¹`` (N/m, N·m/rad, N/rad across); NaN where
+        ``C`` is not positive definite (singular).
+    trans : ndarray, shape (...)
+        The smallest stiffness against a vertical force, the torques held at
+        zero: ``1 / C_zz`` (N/m).
+    rot : ndarray, shape (...)
+        The smallest stiffness against a torque of any direction, the
+        vertical force held at zero: ``1 / λ_max(C_ωω)`` (N·m/rad).
+    along : ndarray or None, shape (...)
+        With a direction ``d``: ``dᵀ C d / dᵀ d``, the displacement along
+        ``d`` per unit load along it.
+    singular : ndarray of bool, shape (...)
+    """
+
+    compliance: NDArray[np.float64]
+    matrix: NDArray[np.float64]
+    trans: NDArray[np.float64]
+    rot: NDArray[np.float64]
+    along: NDArray[np.float64] | None
+    singular: NDArray[np.bool_]
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return tuple(self.trans.shape)
+
+
+def stiffness(
+    geometry: Geometry,
+    poses: ArrayLike,
+    direction: str | ArrayLike | None = None,
+    *,
+    l5: ArrayLike | None = None,
+    inputs: Inputs = "fixed-l5",
+    constraint: Constraint = "exact",
+    threads: int | None = None,
+) -> Stiffness:
+    """The task compliance and stiffness of the actuators' axial stiffnesses.
+
+    Parameters
+    ----------
+    geometry : Geometry
+        With ``stiffness`` (and ``l5.stiffness`` for ``inputs="with-l5"``).
+    poses : array_like, shape (..., 4)
+    direction : str or array_like, optional
+        A named direction of :data:`DIRECTIONS` but ``"torque"`` (whose two
+        senses are one line here: use ``"torque+"``), or a generalised force
+        ``(..., 4)``; gives ``along``.
+    l5, inputs, constraint, threads
+        As for :func:`force_capability`.
+
+    Returns
+    -------
+    Stiffness
+
+    Raises
+    ------
+    ValueError
+        A geometry without ``stiffness``; a bad direction; bad poses, l5 or
+        ``inputs``.
+    """
+    geo = check_geometry(geometry)
+    with_l5 = _inputs(inputs, geo)
+    if geo.stiffness is None:
+        raise missing("stiffness", "stiffness")
+    k = geo.stiffness
+    if with_l5:
+        assert geo.l5 is not None
+        if geo.l5.stiffness is None:
+            raise missing("stiffness with inputs='with-l5'", "l5.stiffness", "L5")
+        k = np.append(k, geo.l5.stiffness)
+    p, jv, singular = _task_jacobian(geo, poses, l5, constraint, with_l5, threads)
+    d = None
+    if direction is not None:
+        if isinstance(direction, str):
+            names = [n for n in DIRECTIONS if n != "torque"]
+            if direction not in names:
+                raise ValueError(
+                    f"direction must be one of {', '.join(map(repr, names))} or a 4-vector; "
+                    f"got {short_repr(direction)}"
+                )
+            d = _unit(p, direction)
+        else:
+            d, jv, singular = _vector("direction", direction, jv, singular)
+    parts = [list(PARTS["trans"]), list(PARTS["rot"])]
+    out: dict[str, Any] = _casing.task_stiffness(
+        np.ascontiguousarray(jv), np.ascontiguousarray(k), parts, d, threads
+    )
+    smallest = out["smallest"]
+    return Stiffness(
+        compliance=out["compliance"],
+        matrix=out["stiffness"],
+        trans=np.array(smallest[..., 0]),
+        rot=np.array(smallest[..., 1]),
+        along=out.get("along"),
+        singular=singular,
+    )
+
+
+def force_ellipsoid(
+    geometry: Geometry,
+    pose: ArrayLike,
+    *,
+    l5: ArrayLike | None = None,
+    inputs: Inputs = "fixed-l5",
+    constraint: Constraint = "exact",
+) -> Ellipsoid:
+    """The torque ellipsoid at one pose or a batch, beside the velocity ones.
+
+    The torques ``τ`` (``F_z`` held at zero) whose actuator forces
+    ``f = J_Rᵀ τ`` lie in the ball ``Σ (f_i / F_i)² <= 1``, ``F_i`` the
+    smaller of each actuator's push and pull: with ``J_R diag(1/F) = U S Vᵀ``
+    the ellipsoid has semi-axes ``1 / s_j`` (N·m) along ``U_j``. It lies
+    inside the torques the machine holds (the ball inside the box of
+    forces), and touches their boundary where the box does; its shortest
+    axis is the weakest twist. (The translational part of the task is the
+    one coordinate z, whose range is the push and pull capabilities.)
+
+    Returns
+    -------
+    Ellipsoid
+        ``part="torque"``: centre C (m), semi-axes (N·m, longest first),
+        directions (columns), singular.
+
+    Raises
+    ------
+    ValueError
+        A geometry without ``max_force``; bad poses, l5 or ``inputs``.
+    """
+    geo = check_geometry(geometry)
+    with_l5 = _inputs(inputs, geo)
+    limits = _force_limits(geo, with_l5, "force_ellipsoid")
+    p, jv, singular = _task_jacobian(geo, pose, l5, constraint, with_l5, None)
+    f = limits.min(axis=1)
+    b = jv[..., 1:, :] / f
+    bad = ~np.all(np.isfinite(b), axis=(-2, -1))
+    b = np.where(bad[..., None, None], 0.0, b)
+    u, s, _ = np.linalg.svd(b)
+    with np.errstate(divide="ignore"):
+        semi = 1.0 / s[..., ::-1]
+    directions = u[..., :, ::-1]
+    semi = np.where(bad[..., None], np.nan, semi)
+    directions = np.where(bad[..., None, None], np.nan, directions)
+    n = casing_axis(p)
+    centre = (p[..., 0] / n[..., 2])[..., None] * n
+    flags: bool | NDArray[np.bool_] = bool(singular) if singular.ndim == 0 else singular
+    return Ellipsoid(centre, semi, directions, flags, part="torque")
+
+
+@dataclass(frozen=True, repr=False)
+class Limits(ShortRepr):
+    """Every limit of a pose (docs/model.md), at poses of leading shape ``...``.
+
+    A pose is reachable when every length is within its stroke, and
+    feasible when also every joint is within its cone and no two legs
+    (cylinders of their diameters) touch. Margins are positive inside a
+    limit and negative past it, each in its own unit; ``margin`` compares
+    them as shares (the stroke margin over the stroke, the joint margin
+    over its cone angle, the clearance over the two legs' radii), so that
+    ``binding`` names the limit nearest to binding.
+
+    Attributes
+    ----------
+    reachable, feasible : ndarray of bool, shape (...)
+    stroke_margin : ndarray, shape (...)
+        ``min_i min(L_i − L_min, L_max − L_i)`` (m).
+    joint_angles : ndarray, shape (..., 4, 2)
+        Per leg the angles ``(base, platform)`` between the leg ``P_i − B_i``
+        and its joints' axes ``e_z`` and ``R e_z`` (rad).
+    joint_margin : ndarray, shape (...)
+        The least ``θ_max − θ`` over the eight joints (rad).
+    clearance : ndarray, shape (...)
+        The least distance between two legs' axes less their radii (m); inf
+        when no pair is checked. l1 and l4 share their base joint and are
+        not checked against each other.
+    clearance_pair : ndarray of int8, shape (..., 2)
+        The two legs with that clearance (−1, −1 when none).
+    margin : ndarray, shape (...)
+        The least of the shares above (1 for a pose at no limit's edge).
+    binding : ndarray of int8, shape (...)
+        Index into ``labels`` of the limit with that share.
+    labels : tuple of str
+        ``"<name> stroke"`` per actuator (and ``"l5 stroke"`` where l5 was
+        given per pose), ``"<name> base joint"``, ``"<name> platform
+        joint"`` per actuator, and ``"clearance"``.
+    """
+
+    reachable: NDArray[np.bool_]
+    feasible: NDArray[np.bool_]
+    stroke_margin: NDArray[np.float64]
+    joint_angles: NDArray[np.float64]
+    joint_margin: NDArray[np.float64]
+    clearance: NDArray[np.float64]
+    clearance_pair: NDArray[np.int8]
+    margin: NDArray[np.float64]
+    binding: NDArray[np.int8]
+    labels: tuple[str, ...]
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return tuple(self.feasible.shape)
+
+
+def legs(
+    geometry: Geometry, poses: ArrayLike, l5: ArrayLike | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """The legs as segments: base joints, platform joints (m, base frame)
+    and the casing axis ``n = R e_z``; shapes (..., 4, 3), (..., 4, 3), (..., 3)."""
+    geo = check_geometry(geometry)
+    p, at = poses_and_l5(poses, l5)
+    p = as_real("poses", p)
+    if p.ndim == 0 or p.shape[-1] != 4:
+        raise ValueError(f"poses must have shape (..., 4), got {p.shape}")
+    r = rotation(p[..., 1], p[..., 2], p[..., 3])
+    n = r[..., :, 2]
+    centre = (p[..., 0] / n[..., 2])[..., None] * n
+    platform = centre[..., None, :] + np.einsum("...ij,kj->...ki", r, geo.platform)
+    base = np.broadcast_to(geo.base, platform.shape).copy()
+    if geo.l5 is not None and at is not None:
+        joint = geo.l5.joint(at)
+        base[..., 0, :] = joint
+        base[..., 3, :] = joint
+    return base, platform, n
+
+
+def limits(
+    geometry: Geometry,
+    poses: ArrayLike,
+    *,
+    l5: ArrayLike | None = None,
+    threads: int | None = None,
+) -> Limits:
+    """Stroke, joint and collision limits at every pose (see :class:`Limits`).
+
+    Parameters
+    ----------
+    geometry : Geometry
+        With ``joint_limits`` and ``leg_diameter``.
+    poses : array_like, shape (..., 4)
+    l5 : array_like, optional
+        l5 (m), broadcast against the poses; default mid-stroke (then l5's
+        stroke is not one of the limits: it is always inside).
+    threads : int, optional
+
+    Raises
+    ------
+    ValueError
+        A geometry without ``joint_limits`` or ``leg_diameter``; bad poses or l5.
+    """
+    geo = check_geometry(geometry)
+    for field in ("joint_limits", "leg_diameter"):
+        if getattr(geo, field) is None:
+            raise missing("limits", field)
+    assert geo.joint_limits is not None and geo.leg_diameter is not None
+    # the lengths check the poses (tilt, finiteness) with the native messages
+    p, at = poses_and_l5(poses, l5)
+    lengths = inverse_kinematics(geo, p, at, threads=threads)
+    base, platform, n = legs(geo, p, at)
+    lead = lengths.shape[:-1]
+    base = np.ascontiguousarray(np.broadcast_to(base, lead + (4, 3)))
+    platform = np.ascontiguousarray(np.broadcast_to(platform, lead + (4, 3)))
+    base_axes = np.zeros(lead + (4, 3))
+    base_axes[..., 2] = 1.0
+    platform_axes = np.ascontiguousarray(np.broadcast_to(n[..., None, :], lead + (4, 3)))
+    angles, clearance, pair = _casing.leg_limits(
+        base, platform, base_axes, platform_axes, geo.leg_diameter, threads
+    )
+    stroke = stroke_margins(geo, lengths, at, with_l5=at is not None)
+    joint = geo.joint_limits - angles
+    joint_margin = joint.min(axis=(-2, -1))
+    # shares: stroke margins over the stroke, joints over their cones,
+    # clearance over the two radii
+    strokes = [(lengths[..., i], geo.stroke[i]) for i in range(4)]
+    if at is not None and geo.l5 is not None:
+        strokes.append((np.broadcast_to(at, lead), geo.l5.stroke))
+    shares = [np.minimum(x - lo, hi - x) / (hi - lo) for x, (lo, hi) in strokes]
+    shares += [joint[..., i, e] / geo.joint_limits[i, e] for i in range(4) for e in range(2)]
+    radii = np.where(
+        pair[..., 0] >= 0,
+        0.5 * (geo.leg_diameter[np.maximum(pair[..., 0], 0)] + geo.leg_diameter[pair[..., 1]]),
+        1.0,
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(
+            radii > 0, clearance / np.where(radii > 0, radii, 1.0), np.sign(clearance) * np.inf
+        )
+    shares.append(np.where(np.isposinf(clearance), np.inf, share))
+    stacked = np.stack(np.broadcast_arrays(*shares), axis=-1)
+    binding = np.argmin(np.where(np.isnan(stacked), np.inf, stacked), axis=-1).astype(np.int8)
+    margin = np.min(stacked, axis=-1)
+    labels = [f"{name} stroke" for name in geo.names]
+    if at is not None and geo.l5 is not None:
+        labels.append("l5 stroke")
+    labels += [f"{name} {end} joint" for name in geo.names for end in ("base", "platform")]
+    labels.append("clearance")
+    reachable = stroke.margin >= 0
+    feasible = reachable & (joint_margin >= 0) & (clearance >= 0)
+    return Limits(
+        reachable=np.asarray(reachable),
+        feasible=np.asarray(feasible),
+        stroke_margin=stroke.margin,
+        joint_angles=angles,
+        joint_margin=np.asarray(joint_margin),
+        clearance=np.asarray(clearance),
+        clearance_pair=np.asarray(pair, dtype=np.int8),
+        margin=np.asarray(margin),
+        binding=binding,
+        labels=tuple(labels),
+    )
+
+
+def feasible(
+    geometry: Geometry,
+    poses: ArrayLike,
+    *,
+    l5: ArrayLike | None = None,
+    threads: int | None = None,
+) -> NDArray[np.bool_]:
+    """Whether each pose is feasible: within every stroke, every joint's
+    cone, and no two legs touching (``limits(...).feasible``)."""
+    return limits(geometry, poses, l5=l5, threads=threads).feasible

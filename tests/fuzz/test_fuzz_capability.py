@@ -1,0 +1,102 @@
+"""Fuzz: the capability functions (force, load factor, stiffness, limits,
+cylinder, the actuator data of a geometry) with hostile input."""
+
+from __future__ import annotations
+
+import numpy as np
+from hostile import arrays, examples, exercise, hostile, lead_shape, mixed, python_values, weighted
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import casing
+
+BASE = casing.Geometry.default()
+assert BASE.l5 is not None
+GEO = casing.Geometry(
+    *BASE.arrays(),
+    l5=casing.L5(*BASE.l5.arrays(), max_force=[2e6, 1e6], stiffness=6e8),
+    max_force=[1.5e6, 0.9e6],
+    stiffness=4e8,
+    joint_limits=[0.8, 0.8],
+    leg_diameter=0.25,
+)
+geometries = weighted((6, st.just(GEO)), (1, st.just(BASE)), (1, python_values))
+poses = hostile(4, st.one_of(st.floats(0.3, 1.5), st.floats(-1.5, 1.5)))
+directions = weighted(
+    (3, st.sampled_from(["push", "pull", "torque", "torque+", "torque-"])),
+    (2, hostile(4, mixed(st.floats(-1e6, 1e6)))),
+    (1, python_values),
+)
+inputs = weighted((4, st.sampled_from(["fixed-l5", "with-l5"])), (1, python_values))
+threads = weighted((4, st.none()), (1, st.integers(-1, 3)))
+
+
+@settings(max_examples=examples(40))
+@given(geometries, poses, directions, inputs, threads)
+def test_force_capability(geo, p, d, inp, t):
+    got = exercise(
+        "force_capability",
+        lambda: casing.force_capability(geo, p, d, inputs=inp, threads=t),
+    )
+    if got is not None:
+        assert got.capability.shape == got.binding.shape
+        finite = np.isfinite(got.capability)
+        assert np.all(got.capability[finite] >= 0)
+        assert np.all(got.binding[~finite] == -1)
+
+
+@settings(max_examples=examples(40))
+@given(geometries, poses, hostile(4, mixed(st.floats(-1e7, 1e7))), inputs)
+def test_load_factor(geo, p, w, inp):
+    got = exercise("load_factor", lambda: casing.load_factor(geo, p, w, inputs=inp))
+    if got is not None:
+        assert got.forces.shape[:-1] == got.factor.shape
+        assert np.all(got.factor[np.isfinite(got.factor)] >= 0)
+
+
+@settings(max_examples=examples(30))
+@given(geometries, poses, weighted((2, st.none()), (1, directions)), inputs)
+def test_stiffness(geo, p, d, inp):
+    got = exercise("stiffness", lambda: casing.stiffness(geo, p, d, inputs=inp))
+    if got is not None:
+        assert got.compliance.shape == (*got.trans.shape, 4, 4)
+
+
+@settings(max_examples=examples(30))
+@given(geometries, poses, weighted((3, st.none()), (1, arrays(None, st.floats(0.1, 0.5)))))
+def test_limits(geo, p, l5):
+    got = exercise("limits", lambda: casing.limits(geo, p, l5=l5))
+    if got is not None:
+        assert got.joint_angles.shape == (*got.feasible.shape, 4, 2)
+        if l5 is None:
+            assert got.feasible.shape == lead_shape(p, 4)
+
+
+values = weighted((3, st.floats(0.01, 1.0)), (1, arrays(None)), (1, python_values))
+
+
+@settings(max_examples=examples(30))
+@given(values, values, weighted((3, st.floats(1e5, 5e7)), (1, python_values)), values)
+def test_cylinder(bore, rod, pressure, column):
+    got = exercise(
+        "cylinder",
+        lambda: casing.cylinder(bore=bore, rod=rod, pressure=pressure, oil_column=column),
+    )
+    if got is not None:
+        assert np.all(got.pull < got.push)
+
+
+@settings(max_examples=examples(30))
+@given(
+    weighted((2, arrays(None, st.floats(0, 3e6))), (1, python_values)),
+    weighted((2, arrays(None, st.floats(-1, 1e9))), (1, python_values)),
+    weighted((2, arrays(None, st.floats(-1, 4))), (1, python_values)),
+)
+def test_geometry_actuator_data(force, k, cone):
+    got = exercise(
+        "Geometry(max_force=...)",
+        lambda: casing.Geometry(*BASE.arrays(), max_force=force, stiffness=k, joint_limits=cone),
+    )
+    if got is not None:
+        assert force is None or (got.max_force is not None and got.max_force.shape == (4, 2))
+        assert casing.Geometry.from_toml(got.to_toml()) == got
