@@ -520,7 +520,8 @@ class Limits(ShortRepr):
         ``min_i min(L_i − L_min, L_max − L_i)`` (m).
     joint_angles : ndarray, shape (..., 4, 2)
         Per leg the angles ``(base, platform)`` between the leg ``P_i − B_i``
-        and its joints' axes ``e_z`` and ``R e_z`` (rad).
+        and its joints' axes (rad): ``base_axes`` (default ``e_z``) and
+        ``R platform_axes`` (default ``R e_z``).
     joint_margin : ndarray, shape (...)
         The least ``θ_max − θ`` over the eight joints (rad).
     clearance : ndarray, shape (...)
@@ -608,13 +609,17 @@ def limits(
     # the lengths check the poses (tilt, finiteness) with the native messages
     p, at = poses_and_l5(poses, l5)
     lengths = inverse_kinematics(geo, p, at, threads=threads)
-    base, platform, n = legs(geo, p, at)
+    base, platform, _ = legs(geo, p, at)
     lead = lengths.shape[:-1]
     base = np.ascontiguousarray(np.broadcast_to(base, lead + (4, 3)))
     platform = np.ascontiguousarray(np.broadcast_to(platform, lead + (4, 3)))
-    base_axes = np.zeros(lead + (4, 3))
-    base_axes[..., 2] = 1.0
-    platform_axes = np.ascontiguousarray(np.broadcast_to(n[..., None, :], lead + (4, 3)))
+    r = rotation(p[..., 1], p[..., 2], p[..., 3])
+    up = np.array([0.0, 0.0, 1.0])
+    in_base = up if geo.base_axes is None else geo.base_axes
+    base_axes = np.ascontiguousarray(np.broadcast_to(in_base, lead + (4, 3)))
+    on_plate = np.broadcast_to(up if geo.platform_axes is None else geo.platform_axes, (4, 3))
+    turned = np.einsum("...ij,kj->...ki", r, on_plate)
+    platform_axes = np.ascontiguousarray(np.broadcast_to(turned, lead + (4, 3)))
     angles, clearance, pair = _casing.leg_limits(
         base, platform, base_axes, platform_axes, geo.leg_diameter, threads
     )

@@ -22,13 +22,15 @@ fifth actuator l5, one ``[l5]`` table::
 The base points of l1 and l4 are then the joint at mid-stroke.
 
 What the machine delivers (docs/model.md, "What the machine delivers")
-needs four optional keys per actuator, each given for every actuator or for
+needs six optional keys per actuator, each given for every actuator or for
 none::
 
     max_force = [2.5e6, 1.4e6]     # [push, pull] force magnitudes (N)
     stiffness = 4.0e8              # axial stiffness (N/m)
     joint_limits = [0.6, 0.6]      # cone half-angles [base, platform] (rad)
     leg_diameter = 0.3             # the cylinder's outer diameter (m)
+    base_axes = [0.0, 0.0, 1.0]    # the base joint's cone axis, base frame
+    platform_axes = [0.0, 0.0, 1.0]  # the platform joint's, upper-plate frame
 
 and two optional keys of ``[l5]``: ``max_force = [push, pull]`` (N) and
 ``stiffness`` (N/m). Files without them read as before.
@@ -67,6 +69,8 @@ _EXTRA: dict[str, tuple[tuple[int, ...], str, tuple[float, float, bool, bool]]] 
     "stiffness": ((4,), "N/m", (0.0, np.inf, True, True)),
     "joint_limits": ((4, 2), "rad", (0.0, np.pi, True, False)),
     "leg_diameter": ((4,), "m", (0.0, np.inf, False, True)),
+    "base_axes": ((4, 3), "", (-np.inf, np.inf, True, True)),
+    "platform_axes": ((4, 3), "", (-np.inf, np.inf, True, True)),
 }
 _L5_EXTRA: dict[str, tuple[tuple[int, ...], str, tuple[float, float, bool, bool]]] = {
     "max_force": ((2,), "N", (0.0, np.inf, False, True)),
@@ -280,6 +284,12 @@ class Geometry:
     leg_diameter : array_like, shape (4,) or scalar, optional
         Per actuator the outer diameter of the leg (m, at least 0), for the
         legs' clearance in ``casing.limits``.
+    base_axes : array_like, shape (4, 3) or (3,), optional
+        Per actuator the axis of its base joint's cone, in the base frame
+        (any length but zero); default ``e_z``.
+    platform_axes : array_like, shape (4, 3) or (3,), optional
+        Per actuator the axis of its platform joint's cone, in the
+        upper-plate frame (so it turns with the plate); default ``e_z``.
 
     Raises
     ------
@@ -301,6 +311,8 @@ class Geometry:
     stiffness: NDArray[np.float64] | None
     joint_limits: NDArray[np.float64] | None
     leg_diameter: NDArray[np.float64] | None
+    base_axes: NDArray[np.float64] | None
+    platform_axes: NDArray[np.float64] | None
 
     def __init__(
         self,
@@ -315,6 +327,8 @@ class Geometry:
         stiffness: ArrayLike | None = None,
         joint_limits: ArrayLike | None = None,
         leg_diameter: ArrayLike | None = None,
+        base_axes: ArrayLike | None = None,
+        platform_axes: ArrayLike | None = None,
     ) -> None:
         given = {"base": base, "platform": platform, "stroke": stroke, "max_rate": max_rate}
         for name, value in given.items():
@@ -330,8 +344,15 @@ class Geometry:
             "joint_limits": joint_limits,
             "leg_diameter": leg_diameter,
         }
+        extra["base_axes"] = base_axes
+        extra["platform_axes"] = platform_axes
         for key, data in extra.items():
-            object.__setattr__(self, key, _optional(key, data, _EXTRA[key]))
+            arr = _optional(key, data, _EXTRA[key])
+            if key.endswith("_axes") and arr is not None:
+                zero = np.flatnonzero(np.all(arr == 0.0, axis=1))
+                if zero.size:
+                    raise ValueError(f"{key}[{zero[0]}] is zero; an axis needs a direction")
+            object.__setattr__(self, key, arr)
         _casing.validate_geometry(self.native())
 
     @classmethod
@@ -367,7 +388,8 @@ class Geometry:
 
     def actuator_data(self) -> dict[str, Any]:
         """The optional actuator data by keyword (``max_force``, ``stiffness``,
-        ``joint_limits``, ``leg_diameter``; None where not given), as the
+        ``joint_limits``, ``leg_diameter``, ``base_axes``, ``platform_axes``;
+        None where not given), as the
         constructor takes it: ``Geometry(*g.arrays(), **g.actuator_data())``."""
         return {name: getattr(self, name) for name in _EXTRA}
 

@@ -130,3 +130,24 @@ def test_bad_input():
         machine(leg_diameter=-0.1)
     with pytest.raises(ValueError, match="poses"):
         casing.limits(machine(), [[0.8, 0, 0, np.nan]])
+
+
+def test_joint_axes_given():
+    """Axes along the legs at the neutral pose: every angle 0 there, and at
+    another pose the angles to the given axes (the platform's turned by R)."""
+    g = casing.Geometry.default()
+    legs = g.platform + [0.0, 0.0, 0.8] - g.base  # R = I, C = (0, 0, 0.8)
+    geo = machine(base_axes=legs, platform_axes=legs)
+    assert geo.base_axes is not None
+    np.testing.assert_allclose(casing.limits(geo, casing.NEUTRAL_POSE).joint_angles, 0, atol=1e-7)
+    pose = POSES[2]
+    rot = ref.rotation(*pose[1:])
+    vec, _, _ = ref.legs_from_rotation(g.base, g.platform, pose[0], rot)
+    got = casing.limits(geo, pose).joint_angles
+    for i in range(4):
+        assert got[i, 0] == pytest.approx(cref.cone_angle(vec[i], legs[i]), abs=1e-12)
+        assert got[i, 1] == pytest.approx(cref.cone_angle(vec[i], rot @ legs[i]), abs=1e-12)
+    text = geo.to_toml()
+    assert "base_axes = " in text and casing.Geometry.from_toml(text) == geo
+    with pytest.raises(ValueError, match=r"platform_axes\[1\] is zero"):
+        machine(platform_axes=[[0, 0, 1.0], [0, 0, 0], [0, 0, 1], [0, 0, 1]])
