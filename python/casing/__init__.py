@@ -14,10 +14,12 @@ import warnings
 from casing import _casing, design, parallel_drive
 from casing._memory import available_memory
 from casing.capability import (
+    CAPABILITY_REDUCTIONS,
     ForceCapability,
     Limits,
     LoadFactor,
     Stiffness,
+    capability_summary,
     feasible,
     force_capability,
     force_ellipsoid,
@@ -83,7 +85,9 @@ __all__ = [
     "SINGULAR_RCOND",
     "SixAxisArm",
     "BestL5",
+    "CAPABILITY_REDUCTIONS",
     "Cylinder",
+    "capability_summary",
     "ForceCapability",
     "Limits",
     "LoadFactor",

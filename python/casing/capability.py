@@ -43,7 +43,7 @@ from casing import _casing
 from casing._arrays import as_real, short_repr
 from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry, missing
-from casing.grid import stroke_margins
+from casing.grid import stroke_margins, workspace_axes
 from casing.kinematics import Constraint, inverse_kinematics, jacobians, poses_and_l5, rotation
 from casing.manipulability import Ellipsoid, Inputs
 
@@ -677,3 +677,97 @@ def feasible(
     """Whether each pose is feasible: within every stroke, every joint's
     cone, and no two legs touching (``limits(...).feasible``)."""
     return limits(geometry, poses, l5=l5, threads=threads).feasible
+
+
+#: The reductions of :func:`capability_summary`, in its order.
+CAPABILITY_REDUCTIONS: tuple[str, ...] = (
+    "feasible_fraction",
+    "min_torque",
+    "min_push",
+    "min_pull",
+    "trans.min_stiffness",
+    "rot.min_stiffness",
+)
+
+
+def capability_summary(
+    geometry: Geometry,
+    *,
+    z: ArrayLike | None = None,
+    roll: ArrayLike | None = None,
+    pitch: ArrayLike | None = None,
+    yaw: ArrayLike | None = None,
+    l5: float | None = None,
+    inputs: Inputs = "fixed-l5",
+    constraint: Constraint = "exact",
+    threads: int | None = None,
+) -> dict[str, float]:
+    """What the machine delivers everywhere in a workspace grid.
+
+    Over the grid ``z × roll × pitch × yaw`` (default: the default
+    workspace) and its feasible poses F (``casing.limits``; the reachable
+    poses when the geometry has no ``joint_limits`` or ``leg_diameter``),
+    each pose weighted equally:
+
+    - ``feasible_fraction``: ``|F|`` over the grid's poses;
+    - ``min_torque``, ``min_push``, ``min_pull``: the smallest
+      ``force_capability`` over F along ``"torque"``, ``"push"``, ``"pull"``
+      (N·m, N; with ``max_force``);
+    - ``trans.min_stiffness``, ``rot.min_stiffness``: the smallest
+      ``stiffness(...).trans`` and ``.rot`` over F (N/m, N·m/rad; with
+      ``stiffness``).
+
+    A reduction whose data the geometry lacks, or over an empty F, is NaN; a
+    singular feasible pose counts as 0 (it holds nothing).
+
+    Parameters
+    ----------
+    geometry : Geometry
+    z, roll, pitch, yaw : array_like, optional
+        The grid's axes (m, rad), as for ``manipulability_grid``.
+    l5 : float, optional
+        Where l5 is (m; default mid-stroke).
+    inputs, constraint, threads
+        As for :func:`force_capability`.
+
+    Returns
+    -------
+    dict of str to float
+        Every name of :data:`CAPABILITY_REDUCTIONS`.
+    """
+    geo = check_geometry(geometry)
+    axes = workspace_axes(z, roll, pitch, yaw)
+    mesh = np.meshgrid(axes["z"], axes["roll"], axes["pitch"], axes["yaw"], indexing="ij")
+    poses = np.stack(mesh, axis=-1).reshape(-1, 4)
+    out = dict.fromkeys(CAPABILITY_REDUCTIONS, float("nan"))
+    if geo.joint_limits is not None and geo.leg_diameter is not None:
+        ok = limits(geo, poses, l5=l5, threads=threads).feasible
+    else:
+        lengths = inverse_kinematics(geo, poses, l5, threads=threads)
+        ok = stroke_margins(geo, lengths, l5, with_l5=False).margin >= 0
+    out["feasible_fraction"] = float(np.mean(ok)) if ok.size else float("nan")
+    if not np.any(ok):
+        return out
+    inside = poses[ok]
+    options: dict[str, Any] = {
+        "l5": l5,
+        "inputs": inputs,
+        "constraint": constraint,
+        "threads": threads,
+    }
+
+    def smallest(values: NDArray[np.float64]) -> float:
+        return float(np.min(np.where(np.isnan(values), 0.0, values)))
+
+    if geo.max_force is not None:
+        for name, direction in (
+            ("min_torque", "torque"),
+            ("min_push", "push"),
+            ("min_pull", "pull"),
+        ):
+            out[name] = smallest(force_capability(geo, inside, direction, **options).capability)
+    if geo.stiffness is not None:
+        k = stiffness(geo, inside, **options)
+        out["trans.min_stiffness"] = smallest(k.trans)
+        out["rot.min_stiffness"] = smallest(k.rot)
+    return out

@@ -34,6 +34,7 @@ it in the base geometry.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -119,4 +120,13 @@ class Family:
             _casing.design_geometry(self.base.native(), list(self.params), [float(x) for x in v])
         )
         l5 = d.pop("l5", None)
-        return Geometry(**d, l5=None if l5 is None else L5(**l5))
+        # the actuators' data (forces, stiffnesses, joints) are the base's
+        held = self.base.l5
+        l5_data: dict[str, Any] = (
+            {} if held is None else {"max_force": held.max_force, "stiffness": held.stiffness}
+        )
+        return Geometry(
+            **d,
+            l5=None if l5 is None else L5(**l5, **l5_data),
+            **self.base.actuator_data(),
+        )

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from casing.capability import CAPABILITY_REDUCTIONS, capability_summary
 from casing.design.family import Family
 from casing.design.sweep import design_sweep
 from casing.geometry import Geometry
@@ -64,10 +65,42 @@ class Optimum:
     message: str
 
 
+#: Every name ``objective`` and ``constraints`` take: the design sweep's
+#: reductions, then what the machine delivers (``casing.capability_summary``).
+ALL_REDUCTIONS: tuple[str, ...] = REDUCTIONS + CAPABILITY_REDUCTIONS
+
+
 def _check_reduction(argument: str, name: object) -> str:
-    if not isinstance(name, str) or name not in REDUCTIONS:
-        raise ValueError(f"{argument}: unknown reduction {name!r}; expected one of {REDUCTIONS}")
+    if not isinstance(name, str) or name not in ALL_REDUCTIONS:
+        raise ValueError(
+            f"{argument}: unknown reduction {name!r}; expected one of {ALL_REDUCTIONS}"
+        )
     return name
+
+
+def _capability_rows(
+    family: Family, designs: NDArray[np.float64], valid: NDArray[np.bool_], grid: dict[str, Any]
+) -> NDArray[np.float64]:
+    """``capability_summary`` of each valid design (NaN rows elsewhere)."""
+    out = np.full((len(designs), len(CAPABILITY_REDUCTIONS)), np.nan)
+    l5 = grid["l5"]
+    at = None if l5 is None else float(l5)
+    axes = {k: grid[k] for k in ("z", "roll", "pitch", "yaw")}
+    for k in np.flatnonzero(valid):
+        try:
+            geo = family.geometry(designs[k])
+        except ValueError:
+            continue
+        summary = capability_summary(
+            geo,
+            **axes,
+            l5=at,
+            inputs=grid["inputs"],
+            constraint=grid["constraint"],
+            threads=grid["threads"],
+        )
+        out[k] = [summary[name] for name in CAPABILITY_REDUCTIONS]
+    return out
 
 
 def _bounds(family: Family, bounds: object) -> list[tuple[float, float]]:
@@ -119,9 +152,17 @@ def optimize_geometry(
     bounds : sequence of (low, high), one per parameter
     objective : str
         The reduction to maximise (``REDUCTIONS``), e.g. ``"rot.gci"``;
-        ``"<part>.mean_index"`` needs ``ranges``.
+        ``"<part>.mean_index"`` needs ``ranges``. Also one of
+        ``CAPABILITY_REDUCTIONS`` (``"min_torque"``, ...: what the machine
+        delivers over the feasible poses of the grid, see
+        ``casing.capability_summary``; the family's base geometry then
+        carries the actuators' data, which every design keeps).
     constraints : mapping of str to float, optional
-        ``{reduction: lower bound}``, e.g. ``{"reachable_fraction": 0.95}``.
+        ``{reduction: lower bound}``, e.g. ``{"reachable_fraction": 0.95}``
+        or ``{"min_torque": 1.5e6, "min_push": 8e5}`` (N·m, N). The
+        capability reductions are evaluated in Python, design by design
+        (a few milliseconds per design on a grid of a thousand poses, some
+        seconds on the default workspace's 123,000): give a small grid.
     z, roll, pitch, yaw, l5, constraint, inputs, ranges
         The workspace grid and options, as in ``design_sweep``.
     seed : int, optional
@@ -161,10 +202,10 @@ def optimize_geometry(
     if not isinstance(family, Family):
         raise TypeError(f"family must be a casing.design.Family, got {type(family).__name__}")
     b = _bounds(family, bounds)
-    target = REDUCTIONS.index(_check_reduction("objective", objective))
+    target = ALL_REDUCTIONS.index(_check_reduction("objective", objective))
     lower: list[tuple[int, float]] = []
     for name, bound in (constraints or {}).items():
-        k = REDUCTIONS.index(_check_reduction("constraints", name))
+        k = ALL_REDUCTIONS.index(_check_reduction("constraints", name))
         if not isinstance(bound, (int, float)) or not np.isfinite(bound):
             raise ValueError(f"constraints[{name!r}] must be a finite number, got {bound!r}")
         lower.append((k, float(bound)))
@@ -180,6 +221,10 @@ def optimize_geometry(
         "threads": threads,
         "client": client,
     }
+    uses_capability = max([target] + [k for k, _ in lower]) >= len(REDUCTIONS)
+    if uses_capability and not (l5 is None or np.ndim(l5) == 0):
+        raise ValueError("l5: the capability reductions take l5 as None or one number")
+    names = ALL_REDUCTIONS if uses_capability else REDUCTIONS
     best: dict[str, Any] = {"score": np.inf, "values": None, "reductions": None}
     history: list[float] = []
     evaluations = 0
@@ -190,6 +235,8 @@ def optimize_geometry(
         sweep = design_sweep(family, designs, invalid="nan", **grid)
         evaluations += len(designs)
         r = sweep.reductions
+        if uses_capability:
+            r = np.hstack([r, _capability_rows(family, designs, sweep.valid, grid)])
         obj = r[:, target]
         violation = np.zeros(len(designs))
         for k, bound in lower:
@@ -224,11 +271,11 @@ def optimize_geometry(
     if best["values"] is None:  # pragma: no cover - scipy always evaluates
         raise RuntimeError("the optimiser evaluated no design")
     values = np.asarray(best["values"], dtype=np.float64)
-    reductions = dict(zip(REDUCTIONS, (float(v) for v in best["reductions"]), strict=True))
+    reductions = dict(zip(names, (float(v) for v in best["reductions"]), strict=True))
     return Optimum(
         geometry=family.geometry(values),
         values=values,
-        objective=reductions[REDUCTIONS[target]],
+        objective=reductions[ALL_REDUCTIONS[target]],
         reductions=reductions,
         feasible=bool(best["score"] < PENALTY),
         history=np.array(history),
