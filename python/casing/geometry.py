@@ -465,6 +465,8 @@ class Geometry:
         docs would become some seventy lines without its units line.
         """
         out = ["# casing oscillator geometry; metres and metres per second"]
+        if any(getattr(self, n) is not None for n in _EXTRA):
+            out[0] += "; forces N, stiffnesses N/m, angles rad"
         for i in range(4):
             out += [
                 "",
