@@ -251,6 +251,44 @@ mod tests {
         );
     }
 
+    /// A small deterministic generator (xorshift) for the property test.
+    fn numbers(seed: u64, n: usize) -> Vec<f64> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_capability_takes_the_binding_input_to_its_limit_exactly() {
+        // for random 4x5 Jacobians, limits and directions: the load alpha d
+        // has load factor 1, bound by the same input, and no input is past
+        // its limit
+        for seed in 1..200u64 {
+            let v = numbers(seed, 20 + 10 + 4);
+            let shape = Shape { m: 4, c: 5 };
+            let push: Vec<f64> = v[20..25].iter().map(|x| 1.0 + x.abs()).collect();
+            let pull: Vec<f64> = v[25..30].iter().map(|x| 0.5 + x.abs()).collect();
+            let lim = ForceLimits::new(push.clone(), pull.clone()).unwrap();
+            let d = &v[30..34];
+            let (alpha, b) = capability(&v[..20], shape, &lim, d);
+            assert!(alpha.is_finite() && alpha >= 0.0 && b >= 0);
+            let w: Vec<f64> = d.iter().map(|x| alpha * x).collect();
+            let mut f = [0.0; 5];
+            let (factor, b2) = load_factor(&v[..20], shape, &lim, &w, &mut f);
+            assert!((factor - 1.0).abs() < 1e-12, "{factor}");
+            assert_eq!(b, b2);
+            for j in 0..5 {
+                assert!(f[j] <= push[j] * (1.0 + 1e-12) && -f[j] <= pull[j] * (1.0 + 1e-12));
+            }
+        }
+    }
+
     #[test]
     fn batches_check_their_arguments() {
         let l = limits();
