@@ -25,6 +25,11 @@ Named directions (unit generalised forces, per pose):
 - ``"torque"``: the twisting torque held in both senses, the smaller of the
   two (an oscillator twists the casing back and forth).
 
+A physical load, a force ``F`` at C and a torque ``T`` (base frame), is the
+generalised force ``w = Gᵀ [F; T]`` (``G`` of ``casing.jacobians``): a
+vertical force and a pure torque are their own components, so push and pull
+are vertical; a force along a tilted casing's axis is not (docs/model.md).
+
 Inputs: ``inputs="fixed-l5"`` (default) takes the four actuators l1..l4
 with l5 locked; ``"with-l5"`` adds l5 as a fifth input (``J_v5``, 4 × 5),
 so its guide actuator carries a share of the load and needs its own

@@ -171,3 +171,18 @@ def test_force_ellipsoid_lies_within_the_capability():
     np.testing.assert_allclose(np.linalg.norm(f, axis=1), 1.0, rtol=1e-10)
     batch = casing.force_ellipsoid(geo, POSES[:3])
     np.testing.assert_allclose(batch.semi_axes[0], e.semi_axes, rtol=1e-14)
+
+
+def test_physical_loads_as_generalised_forces():
+    """A vertical force at C and a pure torque are their own generalised
+    components (w = Gᵀ [F; T]); a force along a tilted casing's axis has
+    F_z = −P / n_z (docs/model.md)."""
+    g = casing.Geometry.default()
+    pose = np.array([0.8, 0.1, -0.05, 0.1])
+    gt = casing.jacobians(g, pose).G.T
+    np.testing.assert_allclose(gt @ [0, 0, 1.0, 0, 0, 0], [1.0, 0, 0, 0], atol=1e-15)
+    np.testing.assert_allclose(gt @ [0, 0, 0, 0.3, 0.2, 0.1], [0, 0.3, 0.2, 0.1], atol=1e-15)
+    n = ref.rotation(*pose[1:])[:, 2]
+    along = gt @ np.concatenate([-n, np.zeros(3)])
+    assert along[0] == pytest.approx(-1.0 / n[2], rel=1e-14)
+    assert abs(along[3]) < 1e-15
