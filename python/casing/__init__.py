@@ -15,10 +15,12 @@ from casing import _casing, design, parallel_drive
 from casing._memory import available_memory
 from casing.capability import (
     CAPABILITY_REDUCTIONS,
+    CapabilityGrid,
     ForceCapability,
     Limits,
     LoadFactor,
     Stiffness,
+    capability_grid,
     capability_summary,
     feasible,
     force_capability,
@@ -87,6 +89,8 @@ __all__ = [
     "BestL5",
     "CAPABILITY_REDUCTIONS",
     "Cylinder",
+    "CapabilityGrid",
+    "capability_grid",
     "capability_summary",
     "ForceCapability",
     "Limits",

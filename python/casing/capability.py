@@ -684,6 +684,165 @@ def feasible(
     return limits(geometry, poses, l5=l5, threads=threads).feasible
 
 
+#: ``units`` and ``long_name`` of the variables of ``CapabilityGrid.to_xarray``.
+CAPABILITY_ATTRS: dict[str, dict[str, str]] = {
+    "torque": {
+        "units": "N m",
+        "long_name": "twisting torque held in both senses about the casing axis",
+    },
+    "torque_binding": {"long_name": "the actuator at its limit under that torque, -1 if none"},
+    "push": {"units": "N", "long_name": "largest force driving the casing down"},
+    "pull": {"units": "N", "long_name": "largest force pulling the casing out"},
+    "trans_stiffness": {"units": "N m-1", "long_name": "stiffness against a vertical force"},
+    "rot_stiffness": {"units": "N m rad-1", "long_name": "smallest stiffness against a torque"},
+    "reachable": {"long_name": "every actuator length within its stroke limits"},
+    "feasible": {"long_name": "reachable, every joint within its cone, no two legs touching"},
+}
+
+
+@dataclass(frozen=True, repr=False)
+class CapabilityGrid(ShortRepr):
+    """What the machine delivers over the grid ``z × roll × pitch × yaw``.
+
+    Every array has shape ``(len(z), len(roll), len(pitch), len(yaw))``, the
+    shape of ``manipulability_grid``'s fields on the same axes; a field whose
+    data the geometry lacks is None.
+
+    Attributes
+    ----------
+    z, roll, pitch, yaw : ndarray, 1-D
+        The axes (m, rad).
+    torque, push, pull : ndarray or None
+        ``force_capability`` along ``"torque"``, ``"push"``, ``"pull"``
+        (N·m, N; with ``max_force``).
+    torque_binding : ndarray of int8 or None
+        The actuator (index into ``names``) binding the torque.
+    trans_stiffness, rot_stiffness : ndarray or None
+        ``stiffness(...).trans``, ``.rot`` (N/m, N·m/rad; with ``stiffness``).
+    reachable : ndarray of bool
+    feasible : ndarray of bool or None
+        With ``joint_limits`` and ``leg_diameter`` (``casing.limits``).
+    names : tuple of str
+    """
+
+    z: NDArray[np.float64]
+    roll: NDArray[np.float64]
+    pitch: NDArray[np.float64]
+    yaw: NDArray[np.float64]
+    torque: NDArray[np.float64] | None
+    torque_binding: NDArray[np.int8] | None
+    push: NDArray[np.float64] | None
+    pull: NDArray[np.float64] | None
+    trans_stiffness: NDArray[np.float64] | None
+    rot_stiffness: NDArray[np.float64] | None
+    reachable: NDArray[np.bool_]
+    feasible: NDArray[np.bool_] | None
+    names: tuple[str, ...]
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return tuple(self.reachable.shape)
+
+    def to_xarray(self) -> Any:
+        """The grid as an ``xarray.Dataset``: dims ``("z", "roll", "pitch",
+        "yaw")``, every field that was computed, with ``units`` and
+        ``long_name`` (``CAPABILITY_ATTRS``). Needs xarray."""
+        try:
+            import xarray as xr
+        except ImportError:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "to_xarray() needs xarray: pip install 'casing[xarray]' (or pip install xarray)"
+            ) from None
+        dims = ("z", "roll", "pitch", "yaw")
+        data = {
+            name: (dims, getattr(self, name), dict(attrs))
+            for name, attrs in CAPABILITY_ATTRS.items()
+            if getattr(self, name) is not None
+        }
+        coords = {
+            "z": ("z", self.z, {"units": "m"}),
+            "roll": ("roll", self.roll, {"units": "rad"}),
+            "pitch": ("pitch", self.pitch, {"units": "rad"}),
+            "yaw": ("yaw", self.yaw, {"units": "rad"}),
+        }
+        return xr.Dataset(data, coords=coords, attrs={"actuators": ", ".join(self.names)})
+
+
+def capability_grid(
+    geometry: Geometry,
+    *,
+    z: ArrayLike | None = None,
+    roll: ArrayLike | None = None,
+    pitch: ArrayLike | None = None,
+    yaw: ArrayLike | None = None,
+    l5: float | None = None,
+    inputs: Inputs = "fixed-l5",
+    constraint: Constraint = "exact",
+    threads: int | None = None,
+) -> CapabilityGrid:
+    """Torque, push and pull capability, stiffness and feasibility over a grid.
+
+    The per-pose functions (``force_capability``, ``stiffness``,
+    ``limits``) at every pose of ``z × roll × pitch × yaw`` (default: the
+    default workspace), each with the data the geometry has: the maps of a
+    report, and the fields beside ``manipulability_grid``'s.
+
+    Parameters
+    ----------
+    geometry : Geometry
+    z, roll, pitch, yaw : array_like, optional
+        The grid's axes (m, rad), as for ``manipulability_grid``.
+    l5 : float, optional
+        Where l5 is (m; default mid-stroke).
+    inputs, constraint, threads
+        As for :func:`force_capability`.
+
+    Returns
+    -------
+    CapabilityGrid
+    """
+    geo = check_geometry(geometry)
+    axes = workspace_axes(z, roll, pitch, yaw)
+    shape = tuple(len(a) for a in axes.values())
+    mesh = np.meshgrid(*axes.values(), indexing="ij")
+    poses = np.stack(mesh, axis=-1).reshape(-1, 4)
+    if l5 is not None and np.ndim(l5) != 0:
+        raise ValueError("l5 must be None or one number (m)")
+    lengths = inverse_kinematics(geo, poses, l5, threads=threads)
+    reachable = stroke_margins(geo, lengths, l5, with_l5=False).margin >= 0
+    feasible = None
+    if geo.joint_limits is not None and geo.leg_diameter is not None:
+        feasible = limits(geo, poses, l5=l5, threads=threads).feasible.reshape(shape)
+    options: dict[str, Any] = {
+        "l5": l5,
+        "inputs": inputs,
+        "constraint": constraint,
+        "threads": threads,
+    }
+    fields: dict[str, Any] = dict.fromkeys(
+        ("torque", "torque_binding", "push", "pull", "trans_stiffness", "rot_stiffness")
+    )
+    if geo.max_force is not None:
+        torque = force_capability(geo, poses, "torque", **options)
+        fields["torque"] = torque.capability.reshape(shape)
+        fields["torque_binding"] = torque.binding.reshape(shape)
+        for name in ("push", "pull"):
+            fields[name] = force_capability(geo, poses, name, **options).capability.reshape(shape)
+    if geo.stiffness is not None:
+        k = stiffness(geo, poses, **options)
+        fields["trans_stiffness"] = k.trans.reshape(shape)
+        fields["rot_stiffness"] = k.rot.reshape(shape)
+    return CapabilityGrid(
+        z=axes["z"],
+        roll=axes["roll"],
+        pitch=axes["pitch"],
+        yaw=axes["yaw"],
+        **fields,
+        reachable=np.asarray(reachable).reshape(shape),
+        feasible=feasible,
+        names=_names(geo, inputs == "with-l5"),
+    )
+
+
 #: The reductions of :func:`capability_summary`, in its order.
 CAPABILITY_REDUCTIONS: tuple[str, ...] = (
     "feasible_fraction",
@@ -723,7 +882,8 @@ def capability_summary(
       ``stiffness``).
 
     A reduction whose data the geometry lacks, or over an empty F, is NaN; a
-    singular feasible pose counts as 0 (it holds nothing).
+    singular feasible pose counts as 0 (it holds nothing). The same numbers
+    as the reductions of :func:`capability_grid`'s fields.
 
     Parameters
     ----------
@@ -740,39 +900,31 @@ def capability_summary(
     dict of str to float
         Every name of :data:`CAPABILITY_REDUCTIONS`.
     """
-    geo = check_geometry(geometry)
-    axes = workspace_axes(z, roll, pitch, yaw)
-    mesh = np.meshgrid(axes["z"], axes["roll"], axes["pitch"], axes["yaw"], indexing="ij")
-    poses = np.stack(mesh, axis=-1).reshape(-1, 4)
+    grid = capability_grid(
+        geometry,
+        z=z,
+        roll=roll,
+        pitch=pitch,
+        yaw=yaw,
+        l5=l5,
+        inputs=inputs,
+        constraint=constraint,
+        threads=threads,
+    )
+    ok = grid.reachable if grid.feasible is None else grid.feasible
     out = dict.fromkeys(CAPABILITY_REDUCTIONS, float("nan"))
-    if geo.joint_limits is not None and geo.leg_diameter is not None:
-        ok = limits(geo, poses, l5=l5, threads=threads).feasible
-    else:
-        lengths = inverse_kinematics(geo, poses, l5, threads=threads)
-        ok = stroke_margins(geo, lengths, l5, with_l5=False).margin >= 0
     out["feasible_fraction"] = float(np.mean(ok)) if ok.size else float("nan")
     if not np.any(ok):
         return out
-    inside = poses[ok]
-    options: dict[str, Any] = {
-        "l5": l5,
-        "inputs": inputs,
-        "constraint": constraint,
-        "threads": threads,
+    fields = {
+        "min_torque": grid.torque,
+        "min_push": grid.push,
+        "min_pull": grid.pull,
+        "trans.min_stiffness": grid.trans_stiffness,
+        "rot.min_stiffness": grid.rot_stiffness,
     }
-
-    def smallest(values: NDArray[np.float64]) -> float:
-        return float(np.min(np.where(np.isnan(values), 0.0, values)))
-
-    if geo.max_force is not None:
-        for name, direction in (
-            ("min_torque", "torque"),
-            ("min_push", "push"),
-            ("min_pull", "pull"),
-        ):
-            out[name] = smallest(force_capability(geo, inside, direction, **options).capability)
-    if geo.stiffness is not None:
-        k = stiffness(geo, inside, **options)
-        out["trans.min_stiffness"] = smallest(k.trans)
-        out["rot.min_stiffness"] = smallest(k.rot)
+    for name, values in fields.items():
+        if values is not None:
+            inside = values[ok]
+            out[name] = float(np.min(np.where(np.isnan(inside), 0.0, inside)))
     return out

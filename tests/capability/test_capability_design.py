@@ -105,3 +105,35 @@ def test_optimiser_meets_a_torque_requirement():
 def test_optimiser_refuses_unknown_names():
     with pytest.raises(ValueError, match="min_torque"):
         optimize_geometry(Family(machine(), ["E.x"]), [(1.3, 1.8)], constraints={"torque": 1.0})
+
+
+def test_grid_fields_are_the_per_pose_calls():
+    g = casing.Geometry.default()
+    c = casing.cylinder(bore=0.25, rod=0.16, pressure=30e6, oil_column=0.6)
+    geo = casing.Geometry(
+        *g.arrays(),
+        l5=g.l5,
+        max_force=c.max_force,
+        stiffness=c.stiffness,
+        joint_limits=0.9,
+        leg_diameter=0.3,
+    )
+    grid = casing.capability_grid(geo, **AXES)
+    assert grid.torque is not None and grid.torque.shape == (3, 3, 3, 3)
+    mesh = np.meshgrid(*AXES.values(), indexing="ij")
+    poses = np.stack(mesh, axis=-1)
+    torque = casing.force_capability(geo, poses, "torque")
+    np.testing.assert_array_equal(grid.torque, torque.capability)
+    np.testing.assert_array_equal(grid.torque_binding, torque.binding)
+    np.testing.assert_array_equal(grid.rot_stiffness, casing.stiffness(geo, poses).rot)
+    np.testing.assert_array_equal(grid.feasible, casing.feasible(geo, poses))
+    m = casing.manipulability_grid(geo, **AXES)
+    np.testing.assert_array_equal(grid.reachable, m.reachable)
+    ds = grid.to_xarray()
+    assert ds["torque"].attrs["units"] == "N m" and ds["push"].dims == ("z", "roll", "pitch", "yaw")
+    s = casing.capability_summary(geo, **AXES)
+    assert grid.feasible is not None
+    assert s["min_torque"] == grid.torque[grid.feasible].min()
+    assert s["feasible_fraction"] == grid.feasible.mean()
+    plain = casing.capability_grid(casing.Geometry.default(), **AXES)
+    assert plain.torque is None and plain.feasible is None
