@@ -12,6 +12,7 @@ import os
 import warnings
 
 from casing import _casing, design, parallel_drive
+from casing._arrays import UnitWarning
 from casing._memory import available_memory
 from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
 from casing.forward import FK_FIELDS, ForwardKinematics, forward_kinematics
@@ -80,6 +81,7 @@ __all__ = [
     "Manipulability",
     "ManipulabilityGrid",
     "Objective",
+    "UnitWarning",
     "PartGrid",
     "PartMeasures",
     "available_memory",

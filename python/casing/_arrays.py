@@ -113,3 +113,98 @@ def broadcast_rows(
     for name, a in alike.items():
         out[name] = np.broadcast_to(a, lead + (k,))
     return np.broadcast_to(r, lead + (k,)), out
+
+
+class UnitWarning(UserWarning):
+    """A value casing uses as given but that is plausible only in another
+    unit: an angle beyond 90° read as radians (degrees given?), a length of
+    more than ``MM_SUSPECT`` metres (millimetres given?), or a held value
+    off a grid's axis. The number is never changed; filter the warning with
+    ``warnings.filterwarnings("ignore", category=casing.UnitWarning)``."""
+
+    __module__ = "casing"
+
+
+#: Roll and pitch beyond this (rad) tilt the casing by 90° or more: in
+#: radians such a value is rarely meant, in degrees it is a small tilt.
+TILT_SUSPECT = float(np.pi / 2)
+#: Yaw beyond this (rad) is more than a full turn.
+TURN_SUSPECT = float(2 * np.pi)
+#: Lengths beyond this (m) are far larger than any casing oscillator; in
+#: millimetres they are an ordinary one.
+MM_SUSPECT = 100.0
+
+_POSE_COLUMNS = (
+    ("z", None),
+    ("roll", TILT_SUSPECT),
+    ("pitch", TILT_SUSPECT),
+    ("yaw", TURN_SUSPECT),
+)
+
+
+def _stacklevel() -> int:
+    """The stack level of the first frame outside the casing package (the
+    user's call), for ``warnings.warn``."""
+    import sys
+
+    frame = sys._getframe(1)
+    level = 1
+    while frame is not None and frame.f_globals.get("__name__", "").split(".")[0] == "casing":
+        frame = frame.f_back  # type: ignore[assignment]
+        level += 1
+    return level
+
+
+def _largest(a: NDArray[np.float64]) -> float | None:
+    """The largest finite magnitude of ``a`` (None if none)."""
+    if a.size == 0:
+        return None
+    with np.errstate(invalid="ignore"):
+        m = np.abs(a)
+        finite = m[np.isfinite(m)]
+    return float(finite.max()) if finite.size else None
+
+
+def warn_unit(message: str) -> None:
+    """Warns ``message`` as a ``UnitWarning`` at the user's call."""
+    import warnings
+
+    warnings.warn(message, UnitWarning, stacklevel=_stacklevel())
+
+
+def check_angle(name: str, values: NDArray[np.float64], limit: float = TILT_SUSPECT) -> None:
+    """A ``UnitWarning`` when the magnitude of angle ``name`` exceeds ``limit`` (rad)."""
+    big = _largest(values)
+    if big is not None and big > limit:
+        warn_unit(
+            f"{name} reaches {big:.4g} rad ({np.rad2deg(big):.4g} degrees): angles are in "
+            f"radians; were degrees given? (numpy.deg2rad converts)"
+        )
+
+
+def check_length(name: str, values: NDArray[np.float64]) -> None:
+    """A ``UnitWarning`` when length ``name`` exceeds ``MM_SUSPECT`` metres."""
+    big = _largest(values)
+    if big is not None and big > MM_SUSPECT:
+        warn_unit(
+            f"{name} reaches {big:.4g} m: lengths are in metres; were millimetres given? "
+            f"(divide by 1000)"
+        )
+
+
+def check_pose_units(name: str, poses: NDArray[np.float64]) -> None:
+    """``UnitWarning`` for the columns of poses ``(..., 4)`` that look like
+    millimetres (z) or degrees (the angles). Other shapes are left for the
+    native layer to report."""
+    if poses.ndim == 0 or poses.shape[-1] != 4 or poses.size == 0:
+        return
+    with np.errstate(invalid="ignore"):
+        tilted = np.any(np.cos(poses[..., 1]) * np.cos(poses[..., 2]) <= 0)
+    for k, (column, limit) in enumerate(_POSE_COLUMNS):
+        if tilted and column in ("roll", "pitch"):
+            continue  # the call is refused with its own message
+        label = f"{name}[..., {k}] ({column})"
+        if limit is None:
+            check_length(label, poses[..., k])
+        else:
+            check_angle(label, poses[..., k], limit)

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import broadcast_rows, short_repr
+from casing._arrays import broadcast_rows, check_length, check_pose_units, short_repr
 from casing._display import ShortRepr
 from casing._out import apart_from_inputs, every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
@@ -145,6 +145,9 @@ def forward_kinematics(
     """
     geo = check_geometry(geometry)
     lengths_b, other = broadcast_rows("lengths", lengths, {"l5": l5}, {"initial": initial})
+    check_length("lengths", lengths_b)
+    if other["initial"] is not None:
+        check_pose_units("initial", other["initial"])
     buffers = None
     if out is not None:
         buffers = out_arrays(out, list(FK_FIELDS), ForwardKinematics, FK_FIELDS)

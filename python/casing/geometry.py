@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, short_repr
+from casing._arrays import as_real, check_length, short_repr
 
 #: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)``, the middle
 #: of the default workspace (defined in the Rust core).
@@ -113,6 +113,8 @@ class L5:
             raise ValueError(f"l5.max_rate must be a number, got shape {rate.shape}")
         object.__setattr__(self, "max_rate", float(rate))
         _casing.validate_l5(self.arrays())
+        for name in ("anchor", "stroke"):
+            check_length(f"l5.{name}", getattr(self, name))
 
     def arrays(
         self,
@@ -207,6 +209,8 @@ class Geometry:
         object.__setattr__(self, "l5", l5)
         object.__setattr__(self, "names", _names(names))
         _casing.validate_geometry(self.native())
+        for name in ("base", "platform", "stroke"):
+            check_length(name, getattr(self, name))
 
     @classmethod
     def default(cls) -> Geometry:

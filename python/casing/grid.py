@@ -64,7 +64,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, short_repr
+from casing._arrays import (
+    TILT_SUSPECT,
+    TURN_SUSPECT,
+    as_real,
+    check_angle,
+    check_length,
+    short_repr,
+)
 from casing._display import ShortRepr
 from casing._memory import available_memory
 from casing._out import out_arrays
@@ -597,10 +604,32 @@ def workspace_axes(
     float64 arrays (m, rad); an axis left out is the default workspace's.
     A bad axis is an error naming it."""
     defaults = default_axes()
-    return {
+    axes = {
         name: _axis(name, defaults[name] if value is None else value)
         for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
     }
+    check_length("z", axes["z"])
+    check_angle("yaw", axes["yaw"], TURN_SUSPECT)
+    with np.errstate(invalid="ignore"):
+        cos_r, cos_p = np.cos(axes["roll"]), np.cos(axes["pitch"])
+        tilted = cos_r.size and cos_p.size and np.any(np.multiply.outer(cos_r, cos_p) <= 0)
+    if not tilted:  # a tilted grid is refused, with a word about units (with_unit_hint)
+        check_angle("roll", axes["roll"], TILT_SUSPECT)
+        check_angle("pitch", axes["pitch"], TILT_SUSPECT)
+    return axes
+
+
+def with_unit_hint(exc: ValueError, axes: Mapping[str, NDArray[np.float64]]) -> ValueError:
+    """``exc`` with a word about units when it is a tilt of 90° or more and
+    an axis holds angles beyond 90° (degrees given for radians?)."""
+    tilted = "tilts the casing" in str(exc)
+    big = any(np.any(np.abs(axes[n]) > TILT_SUSPECT) for n in ("roll", "pitch"))
+    if not (tilted and big):
+        return exc
+    return ValueError(
+        f"{exc}; the roll and pitch axes are in radians and hold values beyond 90 degrees: "
+        "were degrees given? (numpy.deg2rad converts)"
+    )
 
 
 #: The largest ``max_bytes`` the native module takes; larger limits are
@@ -735,26 +764,32 @@ def manipulability_grid(
     buffers = None if out is None else out_arrays(out, FIELDS, ManipulabilityGrid)
     if buffers is not None:
         fields = _fields_of_out(fields, buffers)
-    d = _casing.manipulability_grid(
-        geo.native(),
-        axes["z"],
-        axes["roll"],
-        axes["pitch"],
-        axes["yaw"],
-        l5_axis,
-        constraint,
-        normalize_over,
-        inputs,
-        objective if best else None,
-        samples,
-        fields,
-        threads,
-        chunk,
-        limit,
-        progress,
-        check_ranges(ranges),
-        buffers,
-    )
+    try:
+        d = _casing.manipulability_grid(
+            geo.native(),
+            axes["z"],
+            axes["roll"],
+            axes["pitch"],
+            axes["yaw"],
+            l5_axis,
+            constraint,
+            normalize_over,
+            inputs,
+            objective if best else None,
+            samples,
+            fields,
+            threads,
+            chunk,
+            limit,
+            progress,
+            check_ranges(ranges),
+            buffers,
+        )
+    except ValueError as exc:
+        hinted = with_unit_hint(exc, axes)
+        if hinted is exc:
+            raise
+        raise hinted from None
     return ManipulabilityGrid(
         **axes,
         trans=PartGrid(**d["trans"]),

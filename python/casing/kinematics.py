@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, broadcast_rows
+from casing._arrays import as_real, broadcast_rows, check_pose_units
 from casing._display import ShortRepr
 from casing._out import apart_from_inputs, check_array_out, every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
@@ -61,6 +61,7 @@ def poses_and_l5(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
     """``poses`` (..., 4) and ``l5`` broadcast against their leading shape."""
     p, other = broadcast_rows("poses", poses, {"l5": l5})
+    check_pose_units("poses", p)
     return p, other["l5"]
 
 

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import broadcast_rows, short_repr
+from casing._arrays import broadcast_rows, check_pose_units, short_repr
 from casing._display import ShortRepr
 from casing._out import every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
@@ -342,6 +342,7 @@ def ellipsoid(
     """
     geo = check_geometry(geometry)
     p, other = broadcast_rows("pose", pose, {"l5": l5})
+    check_pose_units("pose", p)
     if p.ndim > 1 and p.shape[-1] != 4:
         raise ValueError(f"pose must have shape (4,) or (..., 4), got {p.shape}")
     at = other["l5"]

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real
+from casing._arrays import as_real, check_pose_units
 from casing._display import ShortRepr
 from casing._out import apart_from_inputs, every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
@@ -140,6 +140,7 @@ def best_l5(
     """
     geo = check_geometry(geometry)
     p = as_real("poses", poses)
+    check_pose_units("poses", p)
     buffers = None
     if out is not None:
         buffers = out_arrays(out, list(BEST_L5_FIELDS), BestL5, BEST_L5_FIELDS)

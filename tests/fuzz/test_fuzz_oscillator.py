@@ -7,6 +7,7 @@ every other outcome fails (see ``hostile.exercise``).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -387,7 +388,9 @@ def test_geometry(fields):
     geo = exercise("Geometry", lambda: casing.Geometry(**fields))
     if geo is not None:
         assert geo.base.shape == (4, 3) and not geo.base.flags.writeable
-        assert casing.Geometry.from_toml(geo.to_toml()) == geo
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", casing.UnitWarning)  # warned once already
+            assert casing.Geometry.from_toml(geo.to_toml()) == geo
 
 
 # ------------------------------------------------------------------ TOML
@@ -398,7 +401,9 @@ def test_geometry(fields):
 def test_geometry_from_toml(text):
     geo = exercise("Geometry.from_toml", lambda: casing.Geometry.from_toml(text))
     if geo is not None:
-        assert casing.Geometry.from_toml(geo.to_toml()) == geo
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", casing.UnitWarning)  # warned once already
+            assert casing.Geometry.from_toml(geo.to_toml()) == geo
 
 
 @settings(max_examples=examples(50))

@@ -44,6 +44,7 @@ def test_rates_scaled_by_powers_of_ten_keep_the_isotropy(k):
     np.testing.assert_allclose(grid.trans.isotropy, ref.trans.isotropy, rtol=1e-14)
 
 
+@pytest.mark.filterwarnings("ignore::casing.UnitWarning")  # lengths of 1e30 m
 def test_lengths_beyond_the_range_name_the_argument():
     with pytest.raises(ValueError, match=r"poses\[1, 0\] is 1e200 m"):
         casing.inverse_kinematics(GEO, [[0.8, 0, 0, 0], [1e200, 0, 0, 0]])

@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import warnings
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from casing._arrays import UnitWarning
 from casing.cli.geometry import GEOMETRY_HELP, load_geometry
 from casing.cli.usage import UsageError
-from casing.geometry import NEUTRAL_POSE
+from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.kinematics import inverse_kinematics, jacobians
 
 #: Decimals printed.
@@ -49,20 +51,37 @@ def tidy(a: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
+def within_stroke(geo: Geometry, lengths: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Each actuator's length within its stroke (inclusive)."""
+    ok: NDArray[np.bool_] = (lengths >= geo.stroke[:, 0]) & (lengths <= geo.stroke[:, 1])
+    return ok
+
+
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing info``."""
     geo = load_geometry(args.geometry)
     pose = np.array(NEUTRAL_POSE) if args.pose is None else parse_pose(args.pose)
-    try:
-        lengths = inverse_kinematics(geo, pose)
-    except ValueError as exc:
-        raise UsageError(f"--pose: {exc}") from None
-    jac = jacobians(geo, pose)
+    with warnings.catch_warnings():
+        # --pose takes degrees: a warning that radians were meant would mislead.
+        warnings.filterwarnings("ignore", "^pose.*angles are in radians", UnitWarning)
+        try:
+            lengths = inverse_kinematics(geo, pose)
+        except ValueError as exc:
+            raise UsageError(f"--pose: {exc}") from None
+        jac = jacobians(geo, pose)
     degrees = tuple(float(x) for x in tidy(np.rad2deg(pose[1:])))
     with np.printoptions(precision=PRECISION, suppress=True):
         name = "neutral pose" if args.pose is None else "pose"
         print(f"{name} z = {float(pose[0])} m, (roll, pitch, yaw) = {degrees} deg")
         print(f"actuator lengths {', '.join(geo.names)} (m): {tidy(lengths)}")
+        outside = [
+            n for n, ok in zip(geo.names, within_stroke(geo, lengths), strict=True) if not ok
+        ]
+        if outside:
+            print(
+                f"unreachable: {', '.join(outside)} outside the stroke limits "
+                f"(a pose only the model, not the machine, takes)"
+            )
         if bool(jac.singular):
             print("J_v: singular at this pose (J_omega is not invertible)")
         else:

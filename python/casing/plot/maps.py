@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from casing._arrays import TILT_SUSPECT, TURN_SUSPECT, check_angle, warn_unit
 from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
 
@@ -128,12 +129,34 @@ def held_index(
         if name in (x, y):
             continue
         if name in given:
-            out[name] = nearest(values, float(given[name]))
+            out[name] = _held(name, values, float(given[name]))
         elif name in _NEUTRAL:
             out[name] = nearest(values, _NEUTRAL[name])
         else:
             out[name] = len(values) // 2
     return out
+
+
+def _held(name: str, axis: NDArray[np.float64], value: float) -> int:
+    """The index of ``at[name]`` on its axis; a ``UnitWarning`` when an angle
+    looks like degrees, or when the value is off the grid by more than half
+    a step (the map is then drawn at the nearest grid value, which it says)."""
+    if name in _ANGLES:
+        check_angle(
+            f"at[{name!r}]", np.array([value]), TURN_SUSPECT if name == "yaw" else TILT_SUSPECT
+        )
+    i = nearest(axis, value)
+    a = np.asarray(axis, dtype=np.float64)
+    step = float(np.min(np.abs(np.diff(a)))) if a.size > 1 else 0.0
+    off = abs(float(a[i]) - value)
+    if off > step / 2 + 1e-9 * max(1.0, abs(value)):
+        unit = "rad" if name in _ANGLES else "m"
+        warn_unit(
+            f"at[{name!r}] = {value:.6g} {unit} is off the grid (its {name} axis spans "
+            f"[{a.min():.6g}, {a.max():.6g}] {unit}, step {step:.3g}); the map is drawn at the "
+            f"nearest grid value {float(a[i]):.6g} {unit}"
+        )
+    return i
 
 
 def planes(
