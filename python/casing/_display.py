@@ -132,3 +132,25 @@ class ShortRepr:
 
     def _repr_html_(self) -> str:
         return table(self._repr_title(), self._repr_rows())
+
+
+def number(x: float) -> str:
+    """``x`` to four significant digits (``nan`` as is)."""
+    return _number(x)
+
+
+def link_table(title: str, header: list[str], body: list[list[str]]) -> str:
+    """An HTML table with a header row and one row per entry, for Jupyter."""
+
+    def cells(tag: str, values: list[str]) -> str:
+        return "".join(f"<{tag} style='text-align:right'>{html.escape(v)}</{tag}>" for v in values)
+
+    rows_html = f"<tr>{cells('th', header)}</tr>" + "".join(
+        f"<tr>{cells('td', r)}</tr>" for r in body
+    )
+    return f"<div><strong>{html.escape(title)}</strong><table>{rows_html}</table></div>"
+
+
+def describe_values(value: np.ndarray[Any, Any]) -> str:
+    """A small 1-D array in full, a larger one by its range."""
+    return _describe(value)

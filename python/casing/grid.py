@@ -72,7 +72,7 @@ from casing._arrays import (
     check_length,
     short_repr,
 )
-from casing._display import ShortRepr
+from casing._display import ShortRepr, describe_array, number
 from casing._memory import available_memory
 from casing._out import out_arrays
 from casing.geometry import Geometry, check_geometry, geometry_name
@@ -279,8 +279,29 @@ def stroke_margins(
     return StrokeLimits(margin=margin, binding=binding, names=names)
 
 
-@dataclass(frozen=True)
-class GridSummary:
+def reduction_unit(name: str) -> str:
+    """The UDUNITS unit of reduction ``name`` (``"1"``: dimensionless), as
+    ``grid.nc`` spells the fields': ``m/s`` and ``m3/s3`` for ``trans``,
+    ``rad/s`` and ``rad3/s3`` for ``rot``."""
+    part, _, what = name.partition(".")
+    if what == "min_sigma3":
+        return _PART_UNIT[part][0]
+    if what == "mean_volume":
+        return _PART_UNIT[part][1]
+    return "1"
+
+
+def reduction_rows(values: Mapping[str, float]) -> list[tuple[str, str]]:
+    """``(name, "value unit")`` per reduction, for reprs."""
+    out = []
+    for name, v in values.items():
+        unit = reduction_unit(name)
+        out.append((name, number(float(v)) + ("" if unit == "1" else f" {unit}")))
+    return out
+
+
+@dataclass(frozen=True, repr=False)
+class GridSummary(ShortRepr):
     """A grid reduced to the numbers a designer compares (docs/model.md).
 
     Over the reachable poses W (every length inside its stroke), each grid
@@ -312,6 +333,18 @@ class GridSummary:
     reachable_count: int
     reachable_singular_count: int
     by_z: NDArray[np.float64] | None = None
+
+    def _repr_title(self) -> str:
+        return (
+            f"GridSummary of {self.poses:,} poses ({self.reachable_count:,} reachable, "
+            f"{self.reachable_singular_count:,} of them singular)"
+        )
+
+    def _repr_rows(self) -> list[tuple[str, str]]:
+        out = reduction_rows(self.reductions)
+        if self.by_z is not None:
+            out.append(("by_z", describe_array(self.by_z)))
+        return out
 
     def __getitem__(self, name: str) -> float:
         try:

@@ -18,10 +18,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from casing._display import ShortRepr, describe_array, describe_values, number
 from casing.design.family import Family
 from casing.design.sweep import design_sweep
-from casing.geometry import Geometry
-from casing.grid import REDUCTIONS, Ranges
+from casing.geometry import Geometry, geometry_name
+from casing.grid import REDUCTIONS, Ranges, reduction_rows
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
 
@@ -29,8 +30,8 @@ from casing.manipulability import Inputs
 PENALTY = 1e10
 
 
-@dataclass(frozen=True)
-class Optimum:
+@dataclass(frozen=True, repr=False)
+class Optimum(ShortRepr):
     """The result of ``optimize_geometry``.
 
     Attributes
@@ -62,6 +63,23 @@ class Optimum:
     history: NDArray[np.float64]
     evaluations: int
     message: str
+
+    def _repr_title(self) -> str:
+        state = "feasible" if self.feasible else "not feasible"
+        return f"Optimum ({state}, objective {number(self.objective)}, {self.evaluations} designs)"
+
+    def _repr_rows(self) -> list[tuple[str, str]]:
+        out = [
+            ("geometry", geometry_name(self.geometry)),
+            ("values", describe_values(self.values)),
+            ("objective", number(self.objective)),
+            ("feasible", str(self.feasible)),
+            *reduction_rows(self.reductions),
+            ("history", describe_array(self.history)),
+            ("evaluations", str(self.evaluations)),
+            ("message", self.message),
+        ]
+        return out
 
 
 def _check_reduction(argument: str, name: object) -> str:

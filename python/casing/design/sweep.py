@@ -19,9 +19,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real
+from casing._display import ShortRepr, describe_array
 from casing.design.family import Family
 from casing.geometry import Geometry
-from casing.grid import REDUCTIONS, Ranges, check_ranges, workspace_axes
+from casing.grid import REDUCTIONS, Ranges, check_ranges, reduction_unit, workspace_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
 
@@ -30,25 +31,13 @@ if TYPE_CHECKING:  # pragma: no cover
 
 OnInvalid = Literal["raise", "nan"]
 
-_UNITS = {
-    "reachable_fraction": "1",
-    "gci": "1",
-    "worst_isotropy": "1",
-    "mean_index": "1",
-}
-
 
 def _unit(name: str) -> str:
-    part, _, what = name.partition(".")
-    if what == "min_sigma3":
-        return "m/s" if part == "trans" else "rad/s"
-    if what == "mean_volume":
-        return "(m/s)^3" if part == "trans" else "(rad/s)^3"
-    return _UNITS.get(what or name, "1")
+    return reduction_unit(name)
 
 
-@dataclass(frozen=True)
-class DesignSweep:
+@dataclass(frozen=True, repr=False)
+class DesignSweep(ShortRepr):
     """The reductions of a batch of designs (see ``GridSummary`` for each).
 
     Attributes
@@ -83,6 +72,24 @@ class DesignSweep:
     yaw: NDArray[np.float64]
     by_z: NDArray[np.float64] | None = None
     ranges: Ranges | None = None
+
+    def _repr_title(self) -> str:
+        shape = tuple(len(a) for a in (self.z, self.roll, self.pitch, self.yaw))
+        params = ", ".join(self.family.params)
+        return f"DesignSweep of {len(self.values)} designs of ({params}) over a grid {shape}"
+
+    def _repr_rows(self) -> list[tuple[str, str]]:
+        out = [(p, describe_array(self.values[:, j])) for j, p in enumerate(self.family.params)]
+        out.append(("valid", describe_array(self.valid)))
+        for k, name in enumerate(REDUCTIONS):
+            unit = reduction_unit(name)
+            text = describe_array(self.reductions[:, k])
+            out.append((name, text + ("" if unit == "1" else f" {unit}")))
+        if self.by_z is not None:
+            out.append(("by_z", describe_array(self.by_z)))
+        if self.ranges is not None:
+            out.append(("ranges", "fixed (trans, rot)"))
+        return out
 
     def __getitem__(self, name: str) -> NDArray[np.float64]:
         """Reduction ``name`` of every design, shape ``(D,)``."""

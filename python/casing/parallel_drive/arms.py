@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real, short_repr
+from casing._display import link_table
 from casing.parallel_drive import motion
 from casing.parallel_drive.motion import Controller, ForwardDynamics, Simulation
 
@@ -130,6 +131,15 @@ class _Arm:
 
     def _native(self) -> tuple[_F64, float, float]:
         return self._params
+
+    def _repr_html_(self) -> str:
+        """The link table for Jupyter: one row per link (kg·m², kg, m), and
+        ``I1a`` and ``g`` in the title."""
+        units = {"I_a": "kg m²", "I_t1": "kg m²", "I_t2": "kg m²", "m": "kg", "rho": "m", "a": "m"}
+        header = ["link", *(f"{c} ({units.get(c, '')})" for c in COLUMNS)]
+        body = [[str(k + 2), *(f"{v:.4g}" for v in row)] for k, row in enumerate(self.table())]
+        title = f"{type(self).__name__} (I1a = {self.I1a:.4g} kg m², g = {self.g:.6g} m/s²)"
+        return link_table(title, header, body)
 
     def mass_matrix(self, q: ArrayLike, *, threads: int | None = None) -> _F64:
         """The mass matrix D(q), ``2K = q̇ᵀ D q̇`` (kg·m²).

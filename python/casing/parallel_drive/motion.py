@@ -10,7 +10,7 @@ implemented here; their results are the frozen dataclasses
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar, Literal, Protocol
+from typing import TYPE_CHECKING, Any, ClassVar, Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,6 +18,9 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real, short_repr
 from casing._display import ShortRepr
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
 
 _F64 = NDArray[np.float64]
 _Bool = NDArray[np.bool_]
@@ -121,6 +124,41 @@ class Simulation(ShortRepr):
     failed: _Bool
     controller: str
     dt: float
+
+    def to_xarray(self) -> xarray.Dataset:
+        """The simulation as an ``xarray.Dataset``: ``q``, ``qd``, ``tau``,
+        ``error`` and ``saturated`` over ``(trajectory..., t, joint)`` and
+        ``failed`` over the trajectories (dimension ``trajectory`` for one
+        leading axis, ``trajectory_0``, ``trajectory_1``, ... for more; none
+        for a single trajectory), with units; the controller and ``dt`` as
+        attributes. Needs xarray (``pip install "casing[xarray]"``)."""
+        try:
+            import xarray as xr
+        except ImportError:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "to_xarray() needs xarray: pip install 'casing[xarray]' (or pip install xarray)"
+            ) from None
+        lead = self.failed.ndim
+        batch = ("trajectory",) if lead == 1 else tuple(f"trajectory_{k}" for k in range(lead))
+        dims = (*batch, "t", "joint")
+        fields = {
+            "q": ("rad", "joint angles"),
+            "qd": ("rad s-1", "joint rates"),
+            "tau": ("N m", "applied torque, after the limits"),
+            "error": ("rad", "tracking error q_desired - q"),
+        }
+        data: dict[str, Any] = {
+            name: (dims, getattr(self, name), {"units": unit, "long_name": long})
+            for name, (unit, long) in fields.items()
+        }
+        data["saturated"] = (dims, self.saturated, {"long_name": "torque clipped to its limit"})
+        data["failed"] = (batch, self.failed, {"long_name": "D not positive definite, or unstable"})
+        coords = {
+            "t": ("t", self.t, {"units": "s", "long_name": "time"}),
+            "joint": ("joint", np.arange(1, self.q.shape[-1] + 1)),
+        }
+        attrs = {"source": "casing simulate", "controller": self.controller, "dt": self.dt}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
 
     @property
     def max_error(self) -> _F64:

@@ -28,6 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from casing._arrays import TILT_SUSPECT, TURN_SUSPECT, check_angle, warn_unit
+from casing._display import describe_array
+from casing._display import text as text_repr
 from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
 
@@ -256,6 +258,19 @@ class MapPlot:
     held: dict[str, float]
     unreachable: int
     singular: int
+
+    def __repr__(self) -> str:
+        held = ", ".join(
+            f"{n} = {float(shown(n, np.array(v))):.4g}{'°' if n in _ANGLES else ' m'}"
+            for n, v in self.held.items()
+        )
+        lines = [
+            ("values", describe_array(np.asarray(self.values))),
+            ("held", held or "-"),
+            ("unreachable", f"{self.unreachable} cells"),
+            ("singular", f"{self.singular} cells"),
+        ]
+        return text_repr(f"MapPlot {self.values.shape}: {self.axes.get_title()!r}"[:120], lines)
 
 
 def _scale(scale: object, full: NDArray[Any], values: NDArray[Any]) -> tuple[float, float]:
