@@ -9,11 +9,32 @@ largest residual decreases. A pose has converged when its largest residual
 ``converged`` False, never a wrong pose. A parallel machine may have
 several poses with the same lengths (assembly modes): from the neutral pose
 the solver finds the mode of the working machine, plate above the base
-(docs/model.md lists the others).
+(docs/model.md lists the others), for poses near it. From far away (tilts
+of tens of degrees) Newton's iteration may converge, to the tolerance, to
+another mode: ``mode_changed`` says so. It compares the sign of
+``det J_omega`` at the solution with that at the starting pose (the
+Jacobian ``J_v = J_omega⁻¹ J_a`` has the same sign, as ``J_a = diag(L)``
+is positive): the modes are separated by the singular poses where
+``det J_omega = 0``, so a change of sign means a change of mode. ``rcond``
+is the conditioning of ``J_omega`` at the solution.
+
+What the flag cannot say: a wanted pose that itself lies across a singular
+pose from the start is found only where Newton happens to cross, and a
+pose of the start's mode with the same lengths is found otherwise, with
+``mode_changed`` False. Measured on 4000 random poses with z in
+[0.6, 1.0] m and every angle within ±40° of the default geometry, from the
+neutral pose: every pose converges, 7.6 % to another pose than the one
+whose lengths were given, nearly all of them outside the strokes (only
+6.5 % of such poses are reachable); a low ``rcond`` (median 0.025 against
+0.067 for the poses found right) marks them better than the flag. Poses
+near the working region (the default workspace) all come back (the
+tests). To follow a moving machine, start each solve at the previous
+solution (``initial=``).
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -23,10 +44,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import broadcast_rows, check_length, check_pose_units, short_repr
+from casing._arrays import UnitWarning, broadcast_rows, check_length, check_pose_units, short_repr
 from casing._display import ShortRepr
 from casing._out import apart_from_inputs, every_field, out_arrays
-from casing.geometry import Geometry, check_geometry
+from casing.geometry import NEUTRAL_POSE, Geometry, check_geometry
+from casing.kinematics import jacobians
 
 #: Default largest residual of a converged pose (m).
 FK_TOL: float = _casing.FK_TOL
@@ -53,6 +75,18 @@ class ForwardKinematics(ShortRepr):
     within_stroke : ndarray of bool, shape (...)
         The given lengths (and l5) lie within their strokes. Lengths outside
         are solved all the same.
+    mode_changed : ndarray of bool, shape (...)
+        The converged pose lies across a singular pose from the starting
+        pose: the sign of ``det J_omega`` differs between the two (module
+        docs). A machine that moved from the start without passing through
+        a singular pose cannot be there, so when ``initial`` is the last
+        known pose such a solution is not the machine's. False where not
+        converged.
+    rcond : ndarray, shape (...)
+        The conditioning at the solution: the reciprocal condition number of
+        ``J_omega`` in the 1-norm (as ``casing.jacobians``); near 0 the
+        solution is close to a singularity, and small length errors move it
+        far. NaN where not converged.
     """
 
     poses: NDArray[np.float64]
@@ -60,6 +94,8 @@ class ForwardKinematics(ShortRepr):
     iterations: NDArray[np.int64]
     residual: NDArray[np.float64]
     within_stroke: NDArray[np.bool_]
+    mode_changed: NDArray[np.bool_]
+    rcond: NDArray[np.float64]
 
     def buffers(self) -> dict[str, NDArray[Any]]:
         """The arrays by field name (``FK_FIELDS``), as
@@ -163,7 +199,48 @@ def forward_kinematics(
         threads,
         buffers,
     )
-    return ForwardKinematics(**d)
+    mode_changed, rcond = _modes(geo, d["poses"], d["converged"], other, threads)
+    return ForwardKinematics(**d, mode_changed=mode_changed, rcond=rcond)
+
+
+def _modes(
+    geo: Geometry,
+    poses: NDArray[np.float64],
+    converged: NDArray[np.bool_],
+    given: Mapping[str, NDArray[np.float64] | None],
+    threads: int | None,
+) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """``mode_changed`` and ``rcond`` of the solutions (see ``ForwardKinematics``)."""
+    lead = converged.shape
+    changed = np.zeros(lead, dtype=np.bool_)
+    rcond = np.full(lead, np.nan)
+    ok = converged.copy()
+    with np.errstate(invalid="ignore"):
+        ok &= np.cos(poses[..., 1]) * np.cos(poses[..., 2]) > 0
+    if not ok.any():
+        return changed, rcond
+    l5 = given.get("l5")
+    at = None if l5 is None else np.broadcast_to(l5, lead)[ok]
+    start = given.get("initial")
+    with warnings.catch_warnings():
+        # Solved angles are not wrapped: no unit is in doubt here.
+        warnings.simplefilter("ignore", UnitWarning)
+        here = jacobians(geo, poses[ok], l5=at, threads=threads)
+        if start is None:  # the neutral pose: once per value of l5
+            values, back = (None, None) if at is None else np.unique(at, return_inverse=True)
+            n = 1 if values is None else len(values)
+            neutral = np.broadcast_to(NEUTRAL_POSE, (n, 4))
+            there = jacobians(geo, neutral, l5=values, threads=threads)
+            sign0 = np.sign(np.linalg.det(there.J_omega))
+            sign0 = sign0[0] if back is None else sign0[back.reshape(-1)]
+        else:
+            starts = np.broadcast_to(start, (*lead, 4))[ok]
+            there = jacobians(geo, starts, l5=at, threads=threads)
+            sign0 = np.sign(np.linalg.det(there.J_omega))
+    sign = np.sign(np.linalg.det(here.J_omega))
+    changed[ok] = (sign != sign0) & (sign0 != 0)
+    rcond[ok] = here.rcond
+    return changed, rcond
 
 
 def _tolerance(tol: object) -> float:
