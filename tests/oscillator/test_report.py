@@ -165,15 +165,13 @@ def test_geometry_file_reads_back_and_names_the_source(tmp_path):
     assert s["geometry"]["source"] == str(path)
     assert s["options"] == {"constraint": "paper", "normalize_over": "all"}
     assert casing.Geometry.from_file(out / "geometry.toml") == geo
-    # the nearest-slice rule: the nearest grid value, the first one on a tie (roll ±2°)
-    assert s["maps"]["z_m"] == 0.7
+    # the slice: the grid value nearest to the middle of each axis, the first
+    # one on a tie (z 0.5 and 0.7 m, roll ±2°); no note, as nothing was asked
+    assert s["maps"]["z_m"] == 0.5
     assert s["maps"]["roll_yaw_at_pitch_deg"] == 5.0
     assert s["maps"]["pitch_yaw_at_roll_deg"] == -2.0
-    assert s["neutral"]["grid_index"] == [1, 0, 0, 1]
-    notes = s["maps"]["notes"]
-    assert len(notes) == 3
-    assert "z 0.8 m is not on the grid" in notes[0] and "z = 0.7 m" in notes[0]
-    assert "roll = -2 deg" in notes[1] and "pitch = 5 deg" in notes[2]
+    assert s["neutral"]["grid_index"] == [0, 0, 0, 1]
+    assert s["maps"]["notes"] == []
 
 
 def test_stdout_summary(tmp_path, capsys):

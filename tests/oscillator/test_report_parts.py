@@ -152,8 +152,10 @@ def small():
 
 def test_choose_slices_on_the_grid(small):
     s = choose_slices(small)
-    assert s.neutral == (1, 2, 1, 3)
+    assert s.neutral == (0, 2, 1, 3)  # the middle of each axis; z 0.6 and 0.8 tie: the first
     assert s.notes == ()
+    s = choose_slices(small, at={"z": 0.8})
+    assert s.neutral == (1, 2, 1, 3) and s.notes == ()
 
 
 def _with_singular(grid, mask):

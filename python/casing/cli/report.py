@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib.util
+import math
 import os
 import signal
 import sys
@@ -40,6 +41,7 @@ from casing.report import REQUIRES, GridError, write_report
 from casing.report.atomic import discard_all
 from casing.report.maps import MAP_SCALES
 from casing.report.progress import ProgressBar
+from casing.report.slices import check_at
 from casing.report.workspace import DEFAULT_FLAGS, AxisSpec, Workspace, parse_axis
 
 DEFAULT_OUT = "casing-report"
@@ -89,8 +91,15 @@ def add_parser(sub: Any) -> None:
         "--l5",
         metavar="START:STOP:COUNT",
         help="also study l5 over these values (m, within its stroke; 'stroke': its whole "
-        f"stroke, {L5_STROKE_COUNT} values): pitch range, GCI and mean M_R at the neutral "
-        "height, written to l5_pitch.png and the summary",
+        f"stroke, {L5_STROKE_COUNT} values): pitch range, GCI and mean M_R at the slice's "
+        "height (--at), written to l5_pitch.png and the summary",
+    )
+    p.add_argument(
+        "--at",
+        metavar="AXIS=VALUE,...",
+        help="the slice every map, ellipsoid and the l5 study are drawn at, e.g. "
+        "z=1.2,pitch=5 (z in m, angles in degrees; each within its axis, the nearest grid "
+        "value is taken); default the middle of each axis",
     )
     p.add_argument(
         "--map-scale",
@@ -112,12 +121,42 @@ def add_parser(sub: Any) -> None:
 
 
 def _pose(rec: dict[str, Any] | None) -> str:
+    # the digits of summary.md, so that the two agree
     if rec is None:
         return "n/a"
     return (
-        f"{rec['index']:.3g} at z {rec['z_m']:.3g} m, roll {rec['roll_deg']:.3g}°, "
-        f"pitch {rec['pitch_deg']:.3g}°, yaw {rec['yaw_deg']:.3g}°"
+        f"{rec['index']:.4g} at z {rec['z_m']:.4g} m, roll {rec['roll_deg']:.4g}°, "
+        f"pitch {rec['pitch_deg']:.4g}°, yaw {rec['yaw_deg']:.4g}°"
     )
+
+
+def _deg(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.4g}°"
+
+
+def parse_at(text: str | None) -> dict[str, float] | None:
+    """``--at z=1.2,pitch=5`` (m, degrees) as the slice's values in m and rad."""
+    if text is None:
+        return None
+    out: dict[str, float] = {}
+    for item in text.split(","):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or name not in _AXIS_HELP:
+            raise UsageError(
+                f"--at: expected AXIS=VALUE,... with AXIS one of {', '.join(_AXIS_HELP)}, "
+                f"got {item!r}"
+            )
+        try:
+            v = float(value)
+        except ValueError:
+            raise UsageError(f"--at: {name}={value!r} is not a number") from None
+        if not math.isfinite(v):
+            raise UsageError(f"--at: {name} must be finite, got {value!r}")
+        if name in out:
+            raise UsageError(f"--at: {name} is given twice")
+        out[name] = v if name == "z" else math.radians(v)
+    return out
 
 
 def _print_summary(s: dict[str, Any], out: Path) -> None:
@@ -129,7 +168,7 @@ def _print_summary(s: dict[str, Any], out: Path) -> None:
     )
     for part, label in (("trans", "M_T"), ("rot", "M_R")):
         p = s[part]
-        gci = "n/a" if p["gci"] is None else f"{p['gci']:.3g}"
+        gci = "n/a" if p["gci"] is None else f"{p['gci']:.4g}"
         print(f"  {label} best {_pose(p['best'])}; worst {_pose(p['worst'])}; GCI {gci}")
     for note in s["maps"]["notes"]:
         print(f"  note: {note}")
@@ -138,11 +177,11 @@ def _print_summary(s: dict[str, Any], out: Path) -> None:
         mid = r["at_mid_stroke"]
         best = r["largest_pitch_range"]
         most = (
-            "n/a" if best is None else f"{best['pitch_range_deg']:.3g}° at l5 {best['l5_m']:.3g} m"
+            "n/a" if best is None else f"{best['pitch_range_deg']:.4g}° at l5 {best['l5_m']:.4g} m"
         )
         verdict = "maximises" if r["mid_maximises_pitch_range"] else "does not maximise"
         print(
-            f"  l5: pitch range at mid-stroke {mid['pitch_range_deg']:.3g}°, largest {most}; "
+            f"  l5: pitch range at mid-stroke {_deg(mid['pitch_range_deg'])}, largest {most}; "
             f"mid-stroke {verdict} it"
         )
     print(f"wrote {len(s['files'])} files to {out}/ (read {out / 'summary.md'})")
@@ -222,6 +261,11 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out: {out} exists and is not a folder")
+    at = parse_at(args.at)
+    try:
+        check_at(ws, at)
+    except ValueError as exc:
+        raise UsageError(f"--at: {exc}") from None
     geo = load_geometry(args.geometry)
     l5 = _l5_axis(args.l5, geo)
     bar = None if args.quiet else ProgressBar(label="casing report: grid")
@@ -238,11 +282,15 @@ def run(args: argparse.Namespace) -> int:
                 progress=bar,
                 l5=l5,
                 map_scale=args.map_scale,
+                at=at,
             )
     except GridError as exc:
         raise UsageError(f"workspace {ws.flags()}: {exc}") from None
     except MemoryError as exc:
-        raise UsageError(f"workspace too large: {exc}") from None
+        raise UsageError(
+            f"workspace too large: {exc}; give fewer values to --z, --roll, --pitch "
+            f"or --yaw (the workspace: {ws.flags()})"
+        ) from None
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()

@@ -35,7 +35,7 @@ import json
 import os
 import signal
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -52,7 +52,7 @@ from casing.report.ellipsoids import panels, plot_ellipsoids
 from casing.report.l5 import L5Study, l5_record, l5_study, l5_values, plot_l5
 from casing.report.maps import MapScale, plot_maps
 from casing.report.markdown import to_markdown
-from casing.report.slices import choose_slices
+from casing.report.slices import Slices, check_at, choose_slices
 from casing.report.summary import summarize
 from casing.report.workspace import AXES, AxisSpec, Workspace, parse_axis
 
@@ -138,6 +138,7 @@ def write_report(
     progress: Callable[[int, int], object] | None = None,
     l5: AxisSpec | None = None,
     map_scale: MapScale = "grid",
+    at: Mapping[str, float] | None = None,
 ) -> Report:
     """Computes the grid and writes the report into the folder ``out``.
 
@@ -171,6 +172,11 @@ def write_report(
         The colour scale of the Fig. 2 maps: the part's range over the whole
         grid (maps compare) or each map's own range (see
         ``casing.report.maps``).
+    at : dict of str to float, optional
+        The slice every picture and the l5 study are drawn at: values (m,
+        rad) of some of ``z``, ``roll``, ``pitch``, ``yaw``, each within its
+        axis (the nearest grid value is taken); the others at the middle of
+        their axis (``casing.report.slices``).
 
     Returns
     -------
@@ -182,7 +188,8 @@ def write_report(
         A ``ValueError`` of ``manipulability_grid`` (e.g. a zero-length
         actuator at a grid pose, an unknown option, a bad thread count).
     ValueError
-        ``l5`` for a geometry without an l5, or values outside its stroke.
+        ``l5`` for a geometry without an l5, or values outside its stroke;
+        ``at`` naming an unknown axis or a value outside its axis.
     MemoryError
         The report would not fit in the memory available (checked from the
         workspace's counts before anything is allocated), or an allocation
@@ -211,6 +218,7 @@ def write_report(
         geometry_source = "default" if geo == Geometry.default() else "custom"
     l5_axis = None if l5 is None else l5_values(geo, l5.values())
     check_size(ws, available_memory())
+    check_at(ws, at)  # a bad at= fails before the grid is computed
     folder = Path(out)
 
     with Staging(folder) as stage:
@@ -230,12 +238,24 @@ def write_report(
         except ValueError as exc:
             raise GridError(str(exc)) from exc
         t_grid = time.perf_counter() - t0
+        slices = choose_slices(grid, at)
         study = None
         if l5_axis is not None:
             axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
-            study = l5_study(geo, l5_axis, axes_rad, constraint=constraint, threads=threads)
+            z = float(grid.z[slices.iz])
+            study = l5_study(geo, l5_axis, axes_rad, z=z, constraint=constraint, threads=threads)
         written, summary = _write_files(
-            stage.path, grid, geo, ws, geometry_source, constraint, t0, t_grid, study, map_scale
+            stage.path,
+            grid,
+            geo,
+            ws,
+            geometry_source,
+            constraint,
+            t0,
+            t_grid,
+            study,
+            map_scale,
+            slices,
         )
         stage.commit(written, marker=files.SUMMARY_JSON)
     return Report(out=folder, files=tuple(written), summary=summary, grid=grid)
@@ -252,10 +272,10 @@ def _write_files(
     t_grid: float,
     study: L5Study | None,
     map_scale: MapScale,
+    slices: Slices,
 ) -> tuple[list[str], dict[str, Any]]:
     """Writes every file of the report into ``folder``; returns their names
     and the summary."""
-    slices = choose_slices(grid)
     written = plot_maps(grid, slices, folder, scale=map_scale)
     for part, name in files.ELLIPSOIDS.items():
         shown = panels(grid, part, slices.neutral)

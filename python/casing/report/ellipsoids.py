@@ -52,7 +52,7 @@ class Panel:
 
 
 def panels(grid: ManipulabilityGrid, part: Part, neutral: GridIndex) -> list[Panel]:
-    """The neutral, best and worst panels of ``part`` (best and worst as in the summary)."""
+    """The slice's, best and worst panels of ``part`` (best and worst as in the summary)."""
     index = np.asarray(getattr(grid, part).index)
     symbol = _SYMBOL[part]
 
@@ -64,7 +64,7 @@ def panels(grid: ManipulabilityGrid, part: Part, neutral: GridIndex) -> list[Pan
 
     reachable = bool(np.asarray(grid.reachable)[neutral])
     return [
-        panel("neutral pose" if reachable else "neutral pose (outside a stroke limit)", neutral),
+        panel("slice pose" if reachable else "slice pose (outside a stroke limit)", neutral),
         panel(f"best {symbol}", extreme(grid, part, "max")),
         panel(f"worst {symbol}", extreme(grid, part, "min")),
     ]

@@ -3,13 +3,13 @@
 The paper fixes the fifth actuator l5 at mid-stroke, saying that this gives
 the largest pitching motion. ``l5_study`` computes, for each l5 of a list:
 
-- the **reachable pitch range** at the neutral height with roll = yaw = 0:
+- the **reachable pitch range** at the report's height (its slice's z) with roll = yaw = 0:
   the interval of pitch around 0 over which every length (l5's included)
   stays within its stroke, l5 held fixed. Pitch is sampled every
   ``PITCH_STEP`` outward from 0 to ±``PITCH_LIMIT``; each end is then
   refined by bisection to 1e-12 rad. An end that reaches ±89° is reported
   there. NaN where the neutral pose itself is out of reach;
-- over the workspace at the neutral height (the report's roll, pitch and yaw
+- over the workspace at that height (the report's roll, pitch and yaw
   axes), the grid with l5 as a fifth axis (``casing.manipulability_grid(...,
   l5=...)``): the rotational **GCI** (mean σ3/σ1 of ``J'_R`` over the
   reachable poses, singular ones counting 0), the **mean M_R** over the
@@ -241,11 +241,11 @@ def l5_record(study: L5Study) -> dict[str, Any]:
         "gci_rot": _floats(study.gci_rot),
         "mean_rot_index": _floats(study.mean_rot_index),
         "reachable_fraction": _floats(study.reachable_fraction),
-        "at_mid_stroke": {
-            "pitch_min_deg": study.mid_pitch_min * deg,
-            "pitch_max_deg": study.mid_pitch_max * deg,
-            "pitch_range_deg": study.mid_pitch_range * deg,
-            "gci_rot": study.mid_gci_rot,
+        "at_mid_stroke": {  # None where mid-stroke does not reach (JSON has no NaN)
+            "pitch_min_deg": _floats(np.array([study.mid_pitch_min]), deg)[0],
+            "pitch_max_deg": _floats(np.array([study.mid_pitch_max]), deg)[0],
+            "pitch_range_deg": _floats(np.array([study.mid_pitch_range]), deg)[0],
+            "gci_rot": _floats(np.array([study.mid_gci_rot]))[0],
         },
         "largest_pitch_range": None
         if best is None

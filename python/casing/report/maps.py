@@ -2,12 +2,14 @@
 
 Each Fig. 2 map shows a part's combined index ``M`` (M_R or M_T) of the
 grid, over yaw (horizontal) and roll or pitch (vertical), in degrees, at the
-neutral height with the other tilt angle at 0 (see
-``casing.report.slices``), drawn by ``casing.plot.grid_map``. The values are
-the grid's: normalised over the whole 4-D grid, not over the slice, so the
-maps, the summary and the NetCDF file agree. With ``scale="grid"``
-(default) both maps of a part share one colour scale, the part's range over
-the grid, so their colours compare; with ``scale="slice"`` each map spans
+report's slice (by default the middle of each axis: for the default
+workspace the neutral height with the other tilt angle at 0; see
+``casing.report.slices``), which every title gives, drawn by
+``casing.plot.grid_map``. The values are the grid's: normalised over the
+whole 4-D grid, not over the slice, so the maps, the summary and the
+NetCDF file agree. With ``scale="grid"`` (default) both maps of a part
+share one colour scale, the part's range over the grid, so their colours
+compare; with ``scale="slice"`` each map spans
 its own values, for the detail of a slice that uses a narrow part of the
 grid's range. Labelled contours are drawn on every map.
 
@@ -23,12 +25,12 @@ yaw at the same slices.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from casing.grid import ManipulabilityGrid
 from casing.plot import grid_map, stroke_map
 from casing.report.files import MAPS, STROKE_PNG, MapSpec
-from casing.report.slices import Slices
+from casing.report.slices import Slices, slice_text, slice_values
 
 MapScale = Literal["grid", "slice"]
 #: The colour scales of ``casing report --map-scale``.
@@ -39,14 +41,8 @@ _NAME = {"trans": "translational", "rot": "rotational"}
 
 
 def held_values(grid: ManipulabilityGrid, slices: Slices) -> dict[str, float]:
-    """The neutral slice's values of every axis (m, rad)."""
-    iz, ir, ip, iy = slices.neutral
-    return {
-        "z": float(grid.z[iz]),
-        "roll": float(grid.roll[ir]),
-        "pitch": float(grid.pitch[ip]),
-        "yaw": float(grid.yaw[iy]),
-    }
+    """The slice's values of every axis (m, rad)."""
+    return slice_values(grid, slices)
 
 
 def plot_map(
@@ -73,31 +69,37 @@ def plot_map(
         label=f"{sym} = Π·Ω (normalised over the grid's {norm} poses)",
         title=(
             f"({spec.panel}) {_NAME[spec.part]} index {sym} over {spec.tilt} × yaw\n"
-            f"at {spec.held} = {at[spec.held] * 57.29577951308232:.3g}°, "
-            f"z = {at['z']:.3g} m"
+            f"at {slice_text(at, ('z', spec.held))} (the report's slice)"
         ),
     )
     plot.figure.savefig(path, dpi=dpi)
 
 
-def plot_stroke_limits(
-    grid: ManipulabilityGrid, slices: Slices, path: Path, *, dpi: int = 100
-) -> None:
-    """Draws the binding stroke limit over roll × yaw and pitch × yaw to ``path`` (PNG)."""
+def stroke_limits_figure(grid: ManipulabilityGrid, slices: Slices) -> Any:
+    """The binding stroke limit over roll × yaw and pitch × yaw at the slice."""
     from matplotlib.figure import Figure
 
     at = held_values(grid, slices)
     fig = Figure(figsize=(12.4, 5.0), layout="constrained")
     for ax, tilt in zip(fig.subplots(1, 2), ("roll", "pitch"), strict=True):
+        held = "pitch" if tilt == "roll" else "roll"
         stroke_map(
             grid,
             x="yaw",
             y=tilt,
             at=at,
             ax=ax,
-            title=f"binding stroke limit over {tilt} × yaw\n(least margin, mm, as contours)",
+            title=f"binding stroke limit over {tilt} × yaw at {slice_text(at, ('z', held))}\n"
+            "(least margin, mm, as contours)",
         )
-    fig.savefig(path, dpi=dpi)
+    return fig
+
+
+def plot_stroke_limits(
+    grid: ManipulabilityGrid, slices: Slices, path: Path, *, dpi: int = 100
+) -> None:
+    """Draws the binding stroke limit over roll × yaw and pitch × yaw to ``path`` (PNG)."""
+    stroke_limits_figure(grid, slices).savefig(path, dpi=dpi)
 
 
 def plot_maps(

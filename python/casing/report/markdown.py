@@ -76,13 +76,14 @@ def to_markdown(summary: dict[str, Any]) -> str:
     state = "singular" if n["singular"] else ("reachable" if n["reachable"] else "unreachable")
     out += [
         "",
-        f"Neutral pose (the grid pose nearest to (0.8 m, 0, 0, 0)): z {n['z_m']:.4g} m, "
+        f"Slice pose (the report's slice: the middle of each axis unless `--at` chose "
+        f"it; every map, ellipsoid and the l5 study use it): z {n['z_m']:.4g} m, "
         f"roll {n['roll_deg']:.4g}°, pitch {n['pitch_deg']:.4g}°, yaw {n['yaw_deg']:.4g}°, "
         f"{state}; M_T = {_num(n['trans']['index'])}, M_R = {_num(n['rot']['index'])}.",
         "",
         "## Maps (the paper's Fig. 2)",
         "",
-        f"At z = {s['maps']['z_m']:.4g} m; roll × yaw at pitch "
+        f"At z = {s['maps']['z_m']:.4g} m (the report's slice); roll × yaw at pitch "
         f"{s['maps']['roll_yaw_at_pitch_deg']:.4g}°, pitch × yaw at roll "
         f"{s['maps']['pitch_yaw_at_roll_deg']:.4g}°. The colours are the grid's M "
         "(normalised over the whole 4-D grid), one scale per part from 0 to its maximum; "

@@ -1,22 +1,28 @@
-"""Which grid poses and 2-D slices the report shows.
+"""Which grid pose and 2-D slices the report shows.
 
-The paper's Fig. 2 shows the maps at the neutral height with pitch 0 (roll × yaw)
-and roll 0 (pitch × yaw). The report takes, on each axis, the grid value
-nearest to the neutral pose ``(0.8 m, 0, 0, 0)``; on a tie, the first one
-along the axis. When the value taken differs from the neutral one by more
-than ``TOLERANCE`` (1 nm or 1 nrad), the summary says so.
+The slice belongs to the workspace: by default the middle of each axis (the
+grid value nearest to the midpoint of its range; on a tie, the first one
+along the axis), so that a workspace at other heights than the default
+machine's is shown inside itself. For the default workspace that is the
+neutral pose ``(0.8 m, 0, 0, 0)``, the paper's Fig. 2 (roll × yaw at pitch
+0, pitch × yaw at roll 0). ``at=`` (``casing report --at z=1.2,pitch=5``)
+chooses the value of any axis: the nearest grid value, said in the notes
+when it differs by more than ``TOLERANCE`` (1 nm or 1 nrad); a value
+outside an axis's range is an error, so that nothing is shown outside the
+workspace. The maps, the ellipsoids' first panel, the stroke-limit map and
+the l5 study all use this one slice, and each says which.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
-from casing.report.workspace import AXES, UNITS
+from casing.report.workspace import AXES, UNITS, Workspace
 
 #: Largest difference from the neutral value that is not mentioned (m or rad).
 TOLERANCE = 1e-9
@@ -31,16 +37,17 @@ def nearest(axis: NDArray[np.float64], value: float) -> int:
 
 @dataclass(frozen=True)
 class Slices:
-    """The grid pose nearest to the neutral pose, and notes on how near it is.
+    """The slice's grid pose, and notes on how near it is to what was asked.
 
     Attributes
     ----------
     neutral : (int, int, int, int)
-        Grid index ``(iz, iroll, ipitch, iyaw)`` of the pose nearest to
-        ``NEUTRAL_POSE``. The roll × yaw maps are at ``z[iz]``,
+        Grid index ``(iz, iroll, ipitch, iyaw)`` of the slice's pose (the
+        summary's "slice pose"; the name is kept from when it was always
+        the neutral pose). The roll × yaw maps are at ``z[iz]``,
         ``pitch[ipitch]``; the pitch × yaw maps at ``z[iz]``, ``roll[iroll]``.
     notes : tuple of str
-        One sentence per axis whose value is not the neutral one.
+        One sentence per axis whose value of ``at`` is not on the grid.
     """
 
     neutral: GridIndex
@@ -52,21 +59,84 @@ class Slices:
         return self.neutral[0]
 
 
-def choose_slices(grid: ManipulabilityGrid) -> Slices:
-    """The neutral grid pose and the maps' slices of ``grid`` (see the module docs)."""
+def choose_slices(grid: ManipulabilityGrid, at: Mapping[str, float] | None = None) -> Slices:
+    """The slice of ``grid`` (see the module docs): ``at[name]`` (m, rad) on
+    the axes it names, the middle of the others.
+
+    Raises
+    ------
+    ValueError
+        ``at`` names an unknown axis, or a value outside an axis's range.
+    """
+    return slice_of_axes({name: getattr(grid, name) for name in AXES}, at)
+
+
+def slice_of_axes(
+    axes: Mapping[str, NDArray[np.float64]], at: Mapping[str, float] | None = None
+) -> Slices:
+    """``choose_slices`` on the axes themselves (m, rad), before any grid."""
+    given = dict(at or {})
+    unknown = sorted(set(given) - set(AXES))
+    if unknown:
+        raise ValueError(f"{unknown[0]!r} is not an axis of the workspace ({', '.join(AXES)})")
     index = []
     notes = []
-    for name, want in zip(AXES, NEUTRAL_POSE, strict=True):
-        axis: NDArray[np.float64] = getattr(grid, name)
+    for name in AXES:
+        axis: NDArray[np.float64] = np.asarray(axes[name], dtype=np.float64)
+        unit = UNITS[name]
+        scale = 1.0 if unit == "m" else float(np.rad2deg(1.0))
+        lo, hi = float(axis.min()), float(axis.max())
+        if name in given:
+            want = float(given[name])
+            if not (lo - TOLERANCE <= want <= hi + TOLERANCE):
+                raise ValueError(
+                    f"{name} = {want * scale:.6g} {unit} is outside the workspace's {name} "
+                    f"axis [{lo * scale:.6g}, {hi * scale:.6g}] {unit}"
+                )
+        else:
+            want = (lo + hi) / 2.0
         i = nearest(axis, want)
         index.append(i)
         got = float(axis[i])
-        if abs(got - want) > TOLERANCE:
-            unit = UNITS[name]
-            shown, wanted = (got, want) if unit == "m" else (np.rad2deg(got), np.rad2deg(want))
+        if name in given and abs(got - want) > TOLERANCE:
             notes.append(
-                f"{name} {wanted:g} {unit} is not on the grid; the report uses the nearest "
-                f"grid value, {name} = {shown:.6g} {unit}."
+                f"{name} {want * scale:.6g} {unit} is not on the grid; the report uses the "
+                f"nearest grid value, {name} = {got * scale:.6g} {unit}."
             )
     iz, ir, ip, iy = index
     return Slices(neutral=(iz, ir, ip, iy), notes=tuple(notes))
+
+
+def check_at(workspace: Workspace, at: Mapping[str, float] | None) -> None:
+    """The errors of ``choose_slices`` for ``at`` on ``workspace``'s axes,
+    from their ends alone (before any axis is built)."""
+    given = dict(at or {})
+    unknown = sorted(set(given) - set(AXES))
+    if unknown:
+        raise ValueError(f"{unknown[0]!r} is not an axis of the workspace ({', '.join(AXES)})")
+    for name, want in given.items():
+        spec = getattr(workspace, name)
+        unit = UNITS[name]
+        scale = 1.0 if unit == "m" else float(np.rad2deg(1.0))
+        lo, hi = sorted((spec.start / scale, spec.stop / scale))
+        if not (lo - TOLERANCE <= float(want) <= hi + TOLERANCE):
+            raise ValueError(
+                f"{name} = {want * scale:.6g} {unit} is outside the workspace's {name} "
+                f"axis [{lo * scale:.6g}, {hi * scale:.6g}] {unit}"
+            )
+
+
+def slice_values(grid: ManipulabilityGrid, slices: Slices) -> dict[str, float]:
+    """The slice's value of every axis (m, rad)."""
+    return {
+        name: float(getattr(grid, name)[i]) for name, i in zip(AXES, slices.neutral, strict=True)
+    }
+
+
+def slice_text(values: Mapping[str, float], names: tuple[str, ...] = AXES) -> str:
+    """``"z = 1.2 m, pitch = 0°"`` for the axes ``names`` of a slice."""
+    parts = []
+    for name in names:
+        v = values[name]
+        parts.append(f"z = {v:.4g} m" if name == "z" else f"{name} = {np.rad2deg(v):.4g}°")
+    return ", ".join(parts)
