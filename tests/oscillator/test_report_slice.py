@@ -89,3 +89,18 @@ def test_cli_at_flag(tmp_path, capsys):
     assert main([*args, "--at", "z=2"]) == 2
     assert "--at" in capsys.readouterr().err
     assert main([*args, "--at", "z"]) == 2
+
+
+def test_summary_gives_units_and_the_slowest_speed(tmp_path):
+    ws = workspace("0.7:0.9:3")
+    rep = write_report(tmp_path / "r", workspace=ws)
+    s = rep.summary
+    reduced = rep.grid.summary()
+    assert s["trans"]["min_sigma3"] == reduced["trans.min_sigma3"]
+    assert s["rot"]["min_sigma3"] == reduced["rot.min_sigma3"]
+    md = (tmp_path / "r" / "summary.md").read_text(encoding="utf-8")
+    line = next(x for x in md.splitlines() if x.startswith("| slowest"))
+    assert "m/s" in line and "rad/s" in line
+    assert f"{reduced['trans.min_sigma3']:.4g}" in line
+    mev = next(x for x in md.splitlines() if x.startswith("| Mev range"))
+    assert "m³/s³" in mev and "rad³/s³" in mev

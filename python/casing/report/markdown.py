@@ -13,6 +13,14 @@ def _num(x: float | None, fmt: str = ".4g") -> str:
     return "n/a" if x is None else format(x, fmt)
 
 
+def _unit(text: str, part: dict[str, Any], power: int = 1) -> str:
+    """``text`` with the unit of a part's σ (m/s or rad/s), or of its cube."""
+    base = "m" if "J'_T" in part["measure"] else "rad"
+    if text == "n/a":
+        return text
+    return f"{text} {base}/s" if power == 1 else f"{text} {base}³/s³"
+
+
 def _pose(rec: dict[str, Any] | None) -> str:
     if rec is None:
         return "n/a (no pose in the normalisation set)"
@@ -67,7 +75,11 @@ def to_markdown(summary: dict[str, Any]) -> str:
         ("mean M over reachable poses", lambda p: _num(p["mean_index"])),
         ("global conditioning index", lambda p: _num(p["gci"])),
         ("poses in the normalisation set", lambda p: f"{p['normalized_count']:,}"),
-        ("Mev range (normalisation)", lambda p: _range(p["volume_range"])),
+        (
+            "slowest speed σ3 (least over the reachable poses)",
+            lambda p: _unit(_num(p["min_sigma3"]), p),
+        ),
+        ("Mev range (normalisation)", lambda p: _unit(_range(p["volume_range"]), p, 3)),
         ("σ3/σ1 range (normalisation)", lambda p: _range(p["isotropy_range"])),
     ]
     for label, cell in rows:

@@ -81,6 +81,7 @@ PART_KEYS: tuple[str, ...] = (
     "normalized_count",
     "volume_range",
     "isotropy_range",
+    "min_sigma3",
 )
 #: Keys of a pose record (``best``, ``worst``, ``neutral``).
 POSE_KEYS: tuple[str, ...] = ("grid_index", "z_m", "roll_deg", "pitch_deg", "yaw_deg")
@@ -187,6 +188,9 @@ def part_summary(grid: ManipulabilityGrid, part: str) -> dict[str, Any]:
     out["mean_index"] = mean_index(grid, part)
     out["gci"] = gci(grid, part)
     out["normalized_count"] = int(np.count_nonzero(np.isfinite(m)))
+    # the slowest direction: the least σ3 over the reachable non-singular
+    # poses (m/s for trans, rad/s for rot), as ManipulabilityGrid.summary()
+    out["min_sigma3"] = _float(grid.summary()[f"{part}.min_sigma3"])
     out["volume_range"] = None if pg.volume_range is None else [float(v) for v in pg.volume_range]
     out["isotropy_range"] = (
         None if pg.isotropy_range is None else [float(v) for v in pg.isotropy_range]
