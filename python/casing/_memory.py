@@ -124,3 +124,14 @@ def _address_space_left() -> int | None:
     except (OSError, ValueError, IndexError):
         pass
     return soft
+
+
+def format_gb(n: int) -> str:
+    """A size for messages: ``"24.27 GB"`` from 0.1 GB up, ``"2.5 MB"`` from
+    0.1 MB up, else ``"100 bytes"`` (the binding's MemoryError messages
+    print sizes the same way)."""
+    if n >= 100_000_000:
+        return f"{n / 1e9:.2f} GB"
+    if n >= 100_000:
+        return f"{n / 1e6:.1f} MB"
+    return f"{n} bytes"

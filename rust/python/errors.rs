@@ -101,7 +101,37 @@ fn describe(err: &Error, shapes: &[ArgShape<'_>]) -> String {
             row(shapes, argument, *index),
             actuator + 1
         ),
+        Error::TooLarge {
+            poses,
+            bytes_per_pose,
+            needed,
+            limit,
+        } => format!(
+            "the grid needs {} of output ({poses} poses x {bytes_per_pose} bytes), more than \
+             the limit of {} (max_bytes); ask for fewer fields (fields=), give fewer values \
+             to the axes, or raise max_bytes (None: no limit)",
+            size(*needed),
+            size(*limit)
+        ),
+        Error::OutOfMemory { what, bytes } => format!(
+            "cannot allocate {what}: {} ({bytes} bytes); ask for fewer poses or fields",
+            size(*bytes)
+        ),
         other => other.to_string(),
+    }
+}
+
+/// A size for messages: `24.27 GB` from 0.1 GB up, `2.5 MB` from 0.1 MB
+/// up, else `100 bytes` (as `casing._memory.format_gb`).
+fn size(bytes: u128) -> String {
+    // u128 to f64 rounds to 53 bits, plenty for two printed decimals.
+    let b = bytes as f64;
+    if bytes >= 100_000_000 {
+        format!("{:.2} GB", b / 1e9)
+    } else if bytes >= 100_000 {
+        format!("{:.1} MB", b / 1e6)
+    } else {
+        format!("{bytes} bytes")
     }
 }
 

@@ -121,7 +121,7 @@ def test_the_optimiser_reports_progress_per_generation(tmp_path, monkeypatch):
     calls = []
 
     class Bar:
-        def __init__(self, label):
+        def __init__(self, label, unit="poses"):
             pass
 
         def __call__(self, done, total):

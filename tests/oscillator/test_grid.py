@@ -177,7 +177,7 @@ def test_fields_select_outputs():
 def test_memory_limit_is_checked_before_allocating():
     # 10^12 poses: refused at once, nothing allocated.
     axis = np.linspace(-0.1, 0.1, 1000)
-    with pytest.raises(MemoryError, match=r"the grid needs \d+ bytes"):
+    with pytest.raises(MemoryError, match=r"the grid needs [0-9.]+ GB"):
         casing.manipulability_grid(GEO, z=axis + 0.8, roll=axis, pitch=axis, yaw=[0.0])
     with pytest.raises(MemoryError, match="limit of 100 bytes"):
         casing.manipulability_grid(GEO, **SMALL, max_bytes=100)

@@ -11,10 +11,14 @@ objective (``--objective``, default ``rot.gci``) is maximised subject to
 ``design.nc`` (the sweep with a ``design`` dimension; needs xarray and
 netCDF4), ``geometry.toml`` (the best design) and, for one or two swept
 parameters, ``objective.png`` (a line or a heat map with the constraint
-boundary), and ``compare_maps.png``: the combined indices M_R and M_T over
-roll × yaw (pitch nearest 0, z nearest the neutral height) of the base and
-the best design side by side, with their difference, all on the base
-design's ranges (needs matplotlib).
+boundary, the base and the best design marked), and ``compare_maps.png``:
+the combined indices M_R and M_T over roll × yaw (at the middle of the z and
+pitch axes, as ``casing report``) of the base (the first ``--geometry``)
+and the best design side by side, with their difference, all on the base
+design's ranges, poses outside a stroke limit hatched (needs matplotlib).
+``summary.md``'s table has the base design's row first (a sweep), a column
+per parameter (with its unit), the objective and each constrained
+reduction, to four significant digits.
 
 The files are written into a staging folder inside ``--out`` and moved in
 with ``summary.json`` last (as ``casing report`` does): a folder with
@@ -41,11 +45,12 @@ import numpy as np
 from casing import MAX_THREADS
 from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
-from casing.geometry import NEUTRAL_POSE, Geometry
-from casing.grid import REDUCTIONS, manipulability_grid
-from casing.plot.maps import cell_edges
+from casing.geometry import Geometry
+from casing.grid import REDUCTIONS, manipulability_grid, reduction_unit
+from casing.plot.maps import UNREACHABLE_FACE, UNREACHABLE_HATCH, cell_edges, cells
 from casing.report.atomic import Staging
 from casing.report.progress import ProgressBar
+from casing.report.slices import slice_of_axes
 from casing.report.workspace import DEFAULT_FLAGS, Workspace
 
 DEFAULT_OUT = "casing-design"
@@ -142,63 +147,116 @@ def _feasible(sweep: DesignSweep, constraints: dict[str, float]) -> np.ndarray:
     return ok
 
 
+def param_unit(name: str) -> str:
+    """The unit of design parameter ``name`` (a rate in m/s, else a length in m)."""
+    return "m/s" if name.endswith("max_rate") else "m"
+
+
+def _label(name: str) -> str:
+    return f"{name} ({param_unit(name)})"
+
+
+def _reduction_label(name: str) -> str:
+    unit = reduction_unit(name)
+    return name if unit == "1" else f"{name} ({unit})"
+
+
+def objective_figure(
+    sweep: DesignSweep,
+    grids: list[np.ndarray],
+    objective: str,
+    constraints: dict[str, float],
+    *,
+    best: int | None,
+) -> Any:
+    """The objective over one swept parameter (a line) or two (a map), with
+    the base design, the best feasible design and the constraints' boundary
+    marked and named in the legend."""
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+
+    params = sweep.family.params
+    base = sweep.family.base_values
+    shape = tuple(len(g) for g in grids)
+    obj = sweep[objective].reshape(shape)
+    ok = _feasible(sweep, constraints).reshape(shape)
+    bounds = ", ".join(f"{n} >= {v:.4g}" for n, v in constraints.items())
+    fig = Figure(figsize=(6.4, 4.6), layout="constrained")
+    ax = fig.add_subplot()
+    if len(grids) == 1:
+        ax.plot(grids[0], obj, "-", color="0.6", label=objective)
+        feasible = "feasible" + (f" ({bounds})" if bounds else "")
+        ax.plot(grids[0][ok], obj[ok], "o", label=feasible)
+        ax.axvline(base[0], color="k", linestyle="--", linewidth=1, label="base design")
+        if best is not None:
+            ax.plot(sweep.values[best, 0], sweep[objective][best], "*", color="tab:red",
+                    markersize=14, label="best feasible design")  # fmt: skip
+        ax.set_xlabel(_label(params[0]))
+        ax.set_ylabel(_reduction_label(objective))
+    else:
+        x, y = np.meshgrid(grids[0], grids[1], indexing="ij")
+        mesh = ax.pcolormesh(x, y, obj, shading="nearest")
+        fig.colorbar(mesh, ax=ax, label=_reduction_label(objective))
+        if constraints and ok.any() and not ok.all():
+            ax.contour(x, y, ok.astype(float), levels=[0.5], colors="white")
+        ax.plot(base[0], base[1], "X", color="k", markersize=11, markeredgecolor="white")
+        if best is not None:
+            ax.plot(*sweep.values[best, :2], "*", color="tab:red", markersize=15,
+                    markeredgecolor="white")  # fmt: skip
+        handles = [
+            Line2D([], [], marker="X", color="k", linestyle="", label="base design"),
+            Line2D(
+                [],
+                [],
+                marker="*",
+                color="tab:red",
+                linestyle="",
+                markersize=12,
+                label="best feasible design",
+            ),  # fmt: skip
+        ]
+        if constraints:
+            handles.append(Line2D([], [], color="white", label=f"boundary of {bounds}"))
+        ax.set_facecolor("0.5")
+        ax.set_xlabel(_label(params[0]))
+        ax.set_ylabel(_label(params[1]))
+    legend_handles = handles if len(grids) == 2 else None
+    leg = ax.legend(handles=legend_handles, fontsize=8, framealpha=0.8)
+    if len(grids) == 2:
+        leg.get_frame().set_facecolor("0.8")
+    ax.set_title(f"{objective} over the designs")
+    return fig
+
+
 def _plot(
     path: Path,
     sweep: DesignSweep,
     grids: list[np.ndarray],
     objective: str,
     constraints: dict[str, float],
+    best: int | None,
 ) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    params = sweep.family.params
-    shape = tuple(len(g) for g in grids)
-    obj = sweep[objective].reshape(shape)
-    ok = _feasible(sweep, constraints).reshape(shape)
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
-    if len(grids) == 1:
-        ax.plot(grids[0], obj, "-", color="0.6", label=objective)
-        ax.plot(grids[0][ok], obj[ok], "o", label="feasible")
-        ax.set_xlabel(params[0])
-        ax.set_ylabel(objective)
-        ax.legend()
-    else:
-        x, y = np.meshgrid(grids[0], grids[1], indexing="ij")
-        mesh = ax.pcolormesh(x, y, obj, shading="nearest")
-        fig.colorbar(mesh, ax=ax, label=objective)
-        if constraints and ok.any() and not ok.all():
-            ax.contour(x, y, ok.astype(float), levels=[0.5], colors="white")
-        ax.set_xlabel(params[0])
-        ax.set_ylabel(params[1])
-    ax.set_title(
-        f"{objective}"
-        + (
-            f" (constraint boundary: {', '.join(constraints)})"
-            if constraints and len(grids) == 2
-            else ""
-        )
-    )
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    objective_figure(sweep, grids, objective, constraints, best=best).savefig(path, dpi=110)
 
 
-def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndarray]) -> None:
-    import matplotlib
+def compare_figure(base: Geometry, best: Geometry, axes: dict[str, np.ndarray]) -> Any:
+    """M_R and M_T over roll × yaw of the base and the best design and their
+    difference, on the base design's ranges, at the slice of the workspace
+    (the middle of z and pitch, as ``casing report``); poses outside a
+    stroke limit hatched, named in the legend."""
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    iz = int(np.argmin(np.abs(axes["z"] - NEUTRAL_POSE[0])))
-    ip = int(np.argmin(np.abs(axes["pitch"])))
-    fields = ["trans.index", "rot.index"]
+    iz, _, ip, _ = slice_of_axes(axes).neutral
+    fields = ["trans.index", "rot.index", "reachable"]
     kw: dict[str, Any] = dict(axes)
     ref = manipulability_grid(base, fields=fields, **kw)
     grids = [ref, manipulability_grid(best, fields=fields, ranges=ref.ranges, **kw)]
     roll, yaw = np.rad2deg(cell_edges(axes["roll"])), np.rad2deg(cell_edges(axes["yaw"]))
-    fig, ax = plt.subplots(2, 3, figsize=(12, 7), layout="constrained", squeeze=False)
+    fig = Figure(figsize=(12, 7.4), layout="constrained")
+    ax = fig.subplots(2, 3, squeeze=False)
+    hatch = {"facecolor": "none", "edgecolor": UNREACHABLE_HATCH, "hatch": "///", "linewidth": 0}
+    out = [~np.asarray(g.reachable)[iz, :, ip, :] for g in grids]
     for row, part in enumerate(("rot", "trans")):
         m = [getattr(g, part).index[iz, :, ip, :] for g in grids]
         top = (
@@ -209,7 +267,9 @@ def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndar
         ):
             diff = col == 2
             lim = float(np.nanmax(np.abs(data))) if np.isfinite(data).any() else 1.0
-            mesh = ax[row][col].pcolormesh(
+            a = ax[row][col]
+            a.set_facecolor(UNREACHABLE_FACE)
+            mesh = a.pcolormesh(
                 yaw,
                 roll,
                 data,
@@ -217,16 +277,61 @@ def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndar
                 vmin=-lim if diff else 0.0,
                 vmax=lim if diff else top,
             )
-            fig.colorbar(mesh, ax=ax[row][col])
-            ax[row][col].set_title(f"M_{'R' if part == 'rot' else 'T'}, {title}")
-            ax[row][col].set_xlabel("yaw (deg)")
-            ax[row][col].set_ylabel("roll (deg)")
-    fig.suptitle(
-        f"z = {axes['z'][iz]:.3g} m, pitch = {np.rad2deg(axes['pitch'][ip]):.3g}°; "
-        "indices on the base design's ranges"
+            mask = out[0] | out[1] if diff else out[col]
+            cells(a, mask, yaw, roll, **hatch)
+            fig.colorbar(mesh, ax=a)
+            a.set_title(f"M_{'R' if part == 'rot' else 'T'}, {title}")
+            a.set_xlabel("yaw (deg)")
+            a.set_ylabel("roll (deg)")
+    fig.legend(
+        handles=[
+            Patch(
+                facecolor=UNREACHABLE_FACE,
+                edgecolor=UNREACHABLE_HATCH,
+                hatch="///",
+                label="outside a stroke limit (no index; in either design for the difference)",
+            )
+        ],  # fmt: skip
+        loc="outside lower center",
+        frameon=False,
     )
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    fig.suptitle(
+        f"z = {axes['z'][iz]:.4g} m, pitch = {np.rad2deg(axes['pitch'][ip]):.4g}° "
+        "(the workspace's slice); indices on the base design's ranges"
+    )
+    return fig
+
+
+def _compare(path: Path, base: Geometry, best: Geometry, axes: dict[str, np.ndarray]) -> None:
+    compare_figure(base, best, axes).savefig(path, dpi=90)
+
+
+def _cell(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.4g}"
+
+
+def summary_table(
+    designs: list[dict[str, Any]],
+    names: list[str],
+    params: tuple[str, ...],
+    objective: str,
+    constraints: dict[str, float],
+    base: dict[str, Any] | None,
+) -> list[str]:
+    """The Markdown table of summary.md: one row per design (``names``), the
+    base design's first when given, a column per parameter, feasible, the
+    objective and each constrained reduction; four significant digits."""
+    columns = [objective, *(n for n in constraints if n != objective)]
+    head = ["design", *(_label(p) for p in params), "feasible"]
+    head += [_reduction_label(c) + (f" ≥ {constraints[c]:.4g}" if c in constraints else "")
+             for c in columns]  # fmt: skip
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    rows = ([("base", base)] if base is not None else []) + list(zip(names, designs, strict=True))
+    for name, rec in rows:
+        cells_ = [name, *(f"{rec['values'][p]:.4g}" for p in params), str(rec["feasible"])]
+        cells_ += [_cell(rec["reductions"][c]) for c in columns]
+        lines.append("| " + " | ".join(cells_) + " |")
+    return lines
 
 
 def _json(x: float) -> float | None:
@@ -258,9 +363,11 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise UsageError(f"--param: {exc}") from None
     axes = ws.axes()
-    bar = None if args.quiet else ProgressBar(label="casing design")
+    unit = "generations" if args.optimize and len(geos) == 1 else "poses"
+    bar = None if args.quiet else ProgressBar(label="casing design", unit=unit)
     grids = [np.linspace(lo, hi, n) for _, lo, hi, n in params]
     opts: dict[str, Any] = {"threads": args.threads, **axes}
+    evaluated = None
     try:
         if len(geos) > 1:
             sweeps = [design_sweep(Family(g, []), np.zeros((1, 0)), **opts) for g in geos]
@@ -292,6 +399,7 @@ def run(args: argparse.Namespace) -> int:
                 **opts,
             )
             sweep = design_sweep(family, best.values[None, :], invalid="nan", **opts)
+            evaluated = best.evaluations
         else:
             mesh = np.meshgrid(*grids, indexing="ij") if grids else []
             values = np.stack([m.ravel() for m in mesh], axis=-1) if grids else np.zeros((1, 0))
@@ -301,6 +409,14 @@ def run(args: argparse.Namespace) -> int:
             bar.close()
     ok = _feasible(sweep, constraints)
     obj = np.where(ok, np.nan_to_num(sweep[args.objective], nan=-np.inf), -np.inf)
+    base_record = None
+    if len(geos) == 1 and params:  # the base design, for the table's first row
+        base_sweep = design_sweep(family, family.base_values[None, :], invalid="nan", **opts)
+        base_record = {
+            "values": dict(zip(family.params, map(float, family.base_values), strict=True)),
+            "feasible": bool(_feasible(base_sweep, constraints)[0]),
+            "reductions": {n: _json(base_sweep.reductions[0, k]) for k, n in enumerate(REDUCTIONS)},
+        }
     # Written into a staging folder and moved in with summary.json last, as
     # casing report does: an error or Ctrl-C leaves --out as it was.
     with Staging(out) as stage:
@@ -329,13 +445,14 @@ def run(args: argparse.Namespace) -> int:
         (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
         files.append("summary.json")
         lines = [f"# casing design: {summary['mode']}", "", f"workspace: `{ws.flags()}`", ""]
-        header = " | ".join(family.params)
-        lines += [f"| design | {header} | feasible | {args.objective} |"]
-        lines += ["|---" * (len(family.params) + 3) + "|"]
-        for d, rec in enumerate(designs):
-            v = " | ".join(f"{x:.6g}" for x in rec["values"].values())
-            r = rec["reductions"][args.objective]
-            lines.append(f"| {d} | {v}{' | ' if v else ''}{rec['feasible']} | {r} |")
+        names = (
+            [f"{d}: {Path(p).name}" for d, p in enumerate(args.geometry)]
+            if len(geos) > 1
+            else [str(d) for d in range(len(designs))]
+        )
+        lines += summary_table(
+            designs, names, family.params, args.objective, constraints, base_record
+        )
         (folder / "summary.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
         files.append("summary.md")
         if best_d is not None and len(geos) == 1:
@@ -346,10 +463,11 @@ def run(args: argparse.Namespace) -> int:
             files.append("design.nc")
         if not args.optimize and len(geos) == 1 and 1 <= len(params) <= 2:
             if importlib.util.find_spec("matplotlib"):
-                _plot(folder / "objective.png", sweep, grids, args.objective, constraints)
+                _plot(folder / "objective.png", sweep, grids, args.objective, constraints, best_d)
                 files.append("objective.png")
-        if best_d is not None and len(geos) == 1 and importlib.util.find_spec("matplotlib"):
-            best_geo = family.geometry(sweep.values[best_d])
+        if best_d is not None and importlib.util.find_spec("matplotlib"):
+            # the base (the first --geometry) against the best design
+            best_geo = geos[best_d] if len(geos) > 1 else family.geometry(sweep.values[best_d])
             _compare(folder / "compare_maps.png", geos[0], best_geo, axes)
             files.append("compare_maps.png")
         stage.commit(files, marker="summary.json")
@@ -358,12 +476,15 @@ def run(args: argparse.Namespace) -> int:
             "none feasible"
             if best_d is None
             else (
-                f"best {args.objective} {designs[best_d]['reductions'][args.objective]} at "
+                f"best {args.objective} {_cell(designs[best_d]['reductions'][args.objective])} at "
                 f"{designs[best_d]['values'] or args.geometry[best_d]}"
             )
         )
-        print(
-            f"casing design: {len(designs)} designs; {best_text}; wrote {', '.join(files)} "
-            f"to {out}/"
+        n = len(designs)
+        counted = (
+            f"optimised over {evaluated} designs ({args.generations} generations)"
+            if evaluated is not None
+            else f"{n} design{'' if n == 1 else 's'}"
         )
+        print(f"casing design: {counted}; {best_text}; wrote {', '.join(files)} to {out}/")
     return 0 if best_d is not None else 1

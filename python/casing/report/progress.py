@@ -30,6 +30,8 @@ class ProgressBar:
         Where to draw (default ``sys.stderr``).
     label : str
         Shown before the bar.
+    unit : str
+        What ``done`` and ``total`` count (default ``"poses"``).
     after : float
         Seconds a grid must take (or be projected to take) before the bar shows.
     width : int
@@ -45,6 +47,7 @@ class ProgressBar:
         stream: TextIO | None = None,
         *,
         label: str = "grid",
+        unit: str = "poses",
         after: float = 1.0,
         width: int = 30,
         redraw: bool | None = None,
@@ -52,6 +55,7 @@ class ProgressBar:
     ) -> None:
         self.stream = sys.stderr if stream is None else stream
         self.label = label
+        self.unit = unit
         self.after = after
         self.width = width
         self.redraw = self.stream.isatty() if redraw is None else redraw
@@ -62,11 +66,11 @@ class ProgressBar:
         self._line = ""
 
     def line(self, done: int, total: int, elapsed: float) -> str:
-        """The bar's text for ``done`` of ``total`` poses after ``elapsed`` seconds."""
+        """The bar's text for ``done`` of ``total`` (poses, or ``unit``) after ``elapsed`` s."""
         frac = done / total if total else 1.0
         fill = round(frac * self.width)
         bar = "#" * fill + "." * (self.width - fill)
-        return f"{self.label} [{bar}] {frac:4.0%} {done:,}/{total:,} poses {elapsed:.1f} s"
+        return f"{self.label} [{bar}] {frac:4.0%} {done:,}/{total:,} {self.unit} {elapsed:.1f} s"
 
     def __call__(self, done: int, total: int) -> None:
         elapsed = self.clock() - self.start
