@@ -94,3 +94,14 @@ def test_simulation_to_xarray():
     np.testing.assert_array_equal(ds["t"].values, t)
     assert ds["q"].attrs["units"] == "rad" and ds["tau"].attrs["units"] == "N m"
     assert ds.attrs["controller"] == sim.controller and ds.attrs["dt"] == sim.dt
+
+
+def test_design_and_grid_datasets_spell_units_alike(sweep):
+    pytest.importorskip("xarray")
+    design = sweep.to_xarray()
+    grid = casing.manipulability_grid(GEO, **AXES).to_xarray()
+    for part in ("trans", "rot"):
+        assert design[f"{part}_mean_volume"].attrs["units"] == grid[f"{part}_volume"].attrs["units"]
+        sigma = grid[f"{part}_singular_values"].attrs["units"]
+        assert design[f"{part}_min_sigma3"].attrs["units"] == sigma
+    assert design["trans_mean_volume"].attrs["units"] == "m3/s3"
