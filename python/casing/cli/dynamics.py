@@ -141,14 +141,27 @@ def _arms(i1a: float) -> tuple[ParallelDriveArm, ParallelDriveArm, list[str]]:
     return balanced, unbalanced, [f"Table 1's {n}" for n in notes]
 
 
+#: The sine trajectory's centres and amplitudes (degrees) and cycles per
+#: ``DURATION``, per joint.
+SINE_C_DEG = (0.0, 20.0, 10.0)
+SINE_A_DEG = (90.0, 40.0, 50.0)
+SINE_CYCLES = (1.0, 1.0, 2.0)
+
+
+def sine_omega() -> _F64:
+    """The sine trajectory's angular frequencies ω_i (rad/s)."""
+    out: _F64 = 2 * np.pi * np.array(SINE_CYCLES) / DURATION
+    return out
+
+
 def trajectory(t: _F64) -> tuple[_F64, _F64, _F64]:
     """A smooth joint trajectory over ``[0, DURATION]``: q, q̇, q̈ of shape (len(t), 3).
 
     ``q_i = c_i + A_i sin(2π k_i t / DURATION)`` with amplitudes 90°, 40°, 50°.
     """
-    c = np.radians([0.0, 20.0, 10.0])
-    amp = np.radians([90.0, 40.0, 50.0])
-    w = 2 * np.pi * np.array([1.0, 1.0, 2.0]) / DURATION
+    c = np.radians(SINE_C_DEG)
+    amp = np.radians(SINE_A_DEG)
+    w = sine_omega()
     phase = np.outer(t, w)
     q = c + amp * np.sin(phase)
     qd = amp * w * np.cos(phase)
@@ -244,15 +257,19 @@ def _check(arm: ParallelDriveArm) -> list[str]:
     return lines
 
 
-def _plot(balanced: ParallelDriveArm, unbalanced: ParallelDriveArm, out: Path) -> Path:
-    import matplotlib
+def _triple(values: Any, fmt: str) -> str:
+    return "(" + ", ".join(format(float(v), fmt) for v in values) + ")"
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def torques_figure(balanced: ParallelDriveArm, unbalanced: ParallelDriveArm) -> Any:
+    """The joint torques of both arms along the sine trajectory, its
+    constants c, A and ω in the title."""
+    from matplotlib.figure import Figure
 
     t = np.linspace(0.0, DURATION, 801)
     q, qd, qdd = trajectory(t)
-    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    fig = Figure(figsize=(8, 8.3), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
     for arm, label, style in (
         (balanced, "Table 1 (balanced)", "-"),
         (unbalanced, "no counterweights (centres of mass at mid-link)", "--"),
@@ -264,45 +281,78 @@ def _plot(balanced: ParallelDriveArm, unbalanced: ParallelDriveArm, out: Path) -
         ax.set_ylabel(f"tau{k + 1} (N*m)")
         ax.grid(True, alpha=0.3)
     axes[0].legend(loc="upper right")
-    axes[0].set_title("Joint torques along q = c + A sin(wt)")
+    axes[0].set_title(
+        "Joint torques along q = c + A sin(ωt): "
+        f"c = {_triple(SINE_C_DEG, 'g')}°, A = {_triple(SINE_A_DEG, 'g')}°,\n"
+        f"ω = {_triple(sine_omega(), '.3g')} rad/s (joints 1, 2, 3)"
+    )
     axes[-1].set_xlabel("t (s)")
-    fig.tight_layout()
+    return fig
+
+
+def _plot(balanced: ParallelDriveArm, unbalanced: ParallelDriveArm, out: Path) -> Path:
     path = out / "torques.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    torques_figure(balanced, unbalanced).savefig(path, dpi=120)
     return path
 
 
-def _plot_tracking(
-    runs: dict[tuple[str, str], Simulation], controllers: list[str], title: str, out: Path
-) -> Path:
-    import matplotlib
+#: Curves within this relative difference of each other are said to coincide.
+COINCIDE = 0.01
+_STYLES = ("-", "--", ":")
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(
-        3, len(controllers), figsize=(4 * len(controllers) + 1, 8), sharex=True, squeeze=False
-    )
+def tracking_figure(
+    runs: dict[tuple[str, str], Simulation], controllers: list[str], title: str
+) -> Any:
+    """|error| per joint (rows) and controller (columns), one line style per
+    arm; a panel whose arms' curves coincide (within ``COINCIDE``) says so,
+    as only the top curve would show."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4 * len(controllers) + 1, 8), layout="constrained")
+    axes = fig.subplots(3, len(controllers), sharex=True, squeeze=False)
+    arms = list(dict.fromkeys(arm for arm, _ in runs))
     for (arm, controller), run in runs.items():
         col = controllers.index(controller)
+        i = arms.index(arm)
         for k in range(3):
             # |e| on a log scale: the arms' errors differ by orders of magnitude.
             error = np.maximum(np.abs(np.degrees(run.error[:, k])), FLOOR_DEG)
-            axes[k, col].semilogy(run.t, error, label=arm)
+            axes[k, col].semilogy(
+                run.t, error, _STYLES[i % len(_STYLES)], linewidth=2.2 - 0.6 * i, label=arm
+            )
     for col, controller in enumerate(controllers):
         axes[0, col].set_title(controller)
         axes[-1, col].set_xlabel("t (s)")
         for k in range(3):
             axes[k, col].grid(True, alpha=0.3)
+            curves = [
+                np.maximum(np.abs(np.degrees(runs[a, controller].error[:, k])), FLOOR_DEG)
+                for a in arms
+                if (a, controller) in runs
+            ]
+            if len(curves) > 1 and all(
+                np.allclose(c, curves[0], rtol=COINCIDE, atol=0.0) for c in curves[1:]
+            ):
+                axes[k, col].text(
+                    0.02,
+                    0.04,
+                    f"the {len(curves)} arms' curves coincide (within {COINCIDE:.0%})",
+                    transform=axes[k, col].transAxes,
+                    fontsize="small",
+                )
     for k in range(3):
         axes[k, 0].set_ylabel(f"|q{k + 1},d - q{k + 1}| (deg)")
     axes[0, 0].legend(loc="upper right", fontsize="small")
     fig.suptitle(f"Tracking error along the {title} trajectory")
-    fig.tight_layout()
+    return fig
+
+
+def _plot_tracking(
+    runs: dict[tuple[str, str], Simulation], controllers: list[str], title: str, out: Path
+) -> Path:
     path = out / "tracking.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    tracking_figure(runs, controllers, title).savefig(path, dpi=120)
     return path
 
 
