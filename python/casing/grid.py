@@ -537,8 +537,11 @@ class ManipulabilityGrid(ShortRepr):
         ``long_name`` (``FIELD_ATTRS``); angles in radians. The flags are
         bool, with the CF flag attributes (``flag_values``,
         ``flag_meanings``) that keep them readable as flags where netCDF has
-        no boolean type. Global attributes: ``Conventions`` (CF), the
-        options, each part's normalisation ranges, a scalar ``l5`` and, for
+        no boolean type. Each part's normalisation ranges are variables
+        ``<part>_volume_range`` and ``<part>_isotropy_range`` over the
+        dimension ``bound`` (``min``, ``max``), as ``casing.dask`` stores
+        them, and global attributes as well. Global attributes:
+        ``Conventions`` (CF), the options, the ranges, a scalar ``l5`` and, for
         a grid computed by ``manipulability_grid``, the geometry as TOML
         (``geometry_toml``). Needs the optional dependency xarray
         (``pip install "casing[xarray]"``).
@@ -597,6 +600,17 @@ class ManipulabilityGrid(ShortRepr):
             for r in ("volume_range", "isotropy_range"):
                 rng = getattr(part, r)
                 if rng is not None:
+                    # A variable over ``bound``, as casing.dask's lazy grid
+                    # stores it, and the attribute earlier files had.
+                    what = r.split("_")[0]
+                    data[f"{name}_{r}"] = (
+                        ("bound",),
+                        np.array(rng, dtype=np.float64),
+                        {
+                            "long_name": f"{_PART_NAME[name]} {what} normalisation range",
+                            "units": _PART_UNIT[name][1] if what == "volume" else "1",
+                        },
+                    )
                     attrs[f"{name}_{r}"] = list(rng)
         coords: dict[str, Any] = {
             "z": ("z", self.z, {"units": "m", "long_name": "height of the upper plate's centre"}),
@@ -615,6 +629,8 @@ class ManipulabilityGrid(ShortRepr):
                 np.array([1, 2, 3], dtype=np.int8),
                 {"long_name": "index k of the singular value σk (σ1 ≥ σ2 ≥ σ3)", "units": "1"},
             )
+        if any(n.endswith("_range") for n in data):
+            coords["bound"] = ("bound", np.array(["min", "max"]), {"long_name": "end of a range"})
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

@@ -37,7 +37,7 @@ def test_every_variable_has_units_and_long_name():
     assert ds.attrs["Conventions"].startswith("CF-")
     for name, var in ds.variables.items():
         assert var.attrs.get("long_name"), name
-        if name not in ("reachable", "singular", "actuator", "stroke_binding"):
+        if name not in ("reachable", "singular", "actuator", "bound", "stroke_binding"):
             assert "units" in var.attrs, name
     assert ds["trans_singular_values"].attrs["units"] == "m/s"
     assert ds["rot_singular_values"].attrs["units"] == "rad/s"
