@@ -189,8 +189,14 @@ def objective_figure(
         ax.plot(grids[0][ok], obj[ok], "o", label=feasible)
         ax.axvline(base[0], color="k", linestyle="--", linewidth=1, label="base design")
         if best is not None:
-            ax.plot(sweep.values[best, 0], sweep[objective][best], "*", color="tab:red",
-                    markersize=14, label="best feasible design")  # fmt: skip
+            ax.plot(
+                sweep.values[best, 0],
+                sweep[objective][best],
+                "*",
+                color="tab:red",
+                markersize=14,
+                label="best feasible design",
+            )
         ax.set_xlabel(_label(params[0]))
         ax.set_ylabel(_reduction_label(objective))
     else:
@@ -201,8 +207,13 @@ def objective_figure(
             ax.contour(x, y, ok.astype(float), levels=[0.5], colors="white")
         ax.plot(base[0], base[1], "X", color="k", markersize=11, markeredgecolor="white")
         if best is not None:
-            ax.plot(*sweep.values[best, :2], "*", color="tab:red", markersize=15,
-                    markeredgecolor="white")  # fmt: skip
+            ax.plot(
+                *sweep.values[best, :2],
+                "*",
+                color="tab:red",
+                markersize=15,
+                markeredgecolor="white",
+            )
         handles = [
             Line2D([], [], marker="X", color="k", linestyle="", label="base design"),
             Line2D(
@@ -213,7 +224,7 @@ def objective_figure(
                 linestyle="",
                 markersize=12,
                 label="best feasible design",
-            ),  # fmt: skip
+            ),
         ]
         if constraints:
             handles.append(Line2D([], [], color="white", label=f"boundary of {bounds}"))
@@ -291,7 +302,7 @@ def compare_figure(base: Geometry, best: Geometry, axes: dict[str, np.ndarray]) 
                 hatch="///",
                 label="outside a stroke limit (no index; in either design for the difference)",
             )
-        ],  # fmt: skip
+        ],
         loc="outside lower center",
         frameon=False,
     )
@@ -323,8 +334,10 @@ def summary_table(
     objective and each constrained reduction; four significant digits."""
     columns = [objective, *(n for n in constraints if n != objective)]
     head = ["design", *(_label(p) for p in params), "feasible"]
-    head += [_reduction_label(c) + (f" ≥ {constraints[c]:.4g}" if c in constraints else "")
-             for c in columns]  # fmt: skip
+    head += [
+        _reduction_label(c) + (f" ≥ {constraints[c]:.4g}" if c in constraints else "")
+        for c in columns
+    ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     rows = ([("base", base)] if base is not None else []) + list(zip(names, designs, strict=True))
     for name, rec in rows:

@@ -4,10 +4,11 @@
 workspace and writes into one folder (names in ``casing.report.files``):
 
 - the four maps of the paper's Fig. 2 (M_R and M_T over roll × yaw at pitch 0
-  and over pitch × yaw at roll 0, at the neutral height), PNG, and
+  and over pitch × yaw at roll 0, at the report's slice: the middle of each
+  axis, or ``at=``; ``casing.report.slices``), PNG, and
   ``stroke_limits.png``: which actuator's stroke limit binds, with the
   margin (``casing.report.maps``; the figures are ``casing.plot``'s);
-- the translational and rotational ellipsoids at the neutral pose and at the
+- the translational and rotational ellipsoids at the slice's pose and at the
   best and worst pose, PNG;
 - ``summary.json`` and ``summary.md`` (see ``casing.report.summary``);
 - ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
