@@ -136,26 +136,27 @@ def test_reductions_match_the_report_and_numpy():
     grid = casing.manipulability_grid(GEO, **AXES)
     s = cd.summary(ds)
     reach = grid.reachable
-    assert s["poses"] == reach.size
+    assert s.poses == reach.size
     assert s["reachable_fraction"] == np.count_nonzero(reach) / reach.size
     for part in ("trans", "rot"):
         iso = getattr(grid, part).isotropy
-        # The report's definition; the sum's order differs (blocks), so to rounding.
-        want = report_summary.gci(grid, part)
-        assert s[part]["gci"] == pytest.approx(want, rel=1e-14, abs=0)
+        # The report's definition, bit for bit (summary sums in the native order).
+        assert s[f"{part}.gci"] == report_summary.gci(grid, part)
+        # The lazy gci sums per chunk: to rounding.
+        lazy = float(cd.gci(ds, part).compute())
+        assert lazy == pytest.approx(s[f"{part}.gci"], rel=1e-14, abs=0)
         worst = np.min(np.where(np.isfinite(iso), iso, 0.0)[reach])
-        assert s[part]["worst_isotropy"] == worst
+        assert s[f"{part}.worst_isotropy"] == worst
         # Lazy until computed.
         assert isinstance(cd.gci(ds, part).data, da.Array)
     # The same reductions of the in-memory Dataset.
-    assert cd.summary(grid.to_xarray())["rot"]["worst_isotropy"] == s["rot"]["worst_isotropy"]
+    assert cd.summary(grid.to_xarray()).reductions == s.reductions
 
 
 def test_reductions_without_a_reachable_pose_are_nan():
     ds = cd.manipulability_grid(GEO, **{**AXES, "z": [5.0]}, fields=["reachable", "rot.isotropy"])
-    s = cd.summary(ds.assign(trans_isotropy=ds["rot_isotropy"]))
-    assert s["reachable_fraction"] == 0.0
-    assert np.isnan(s["rot"]["gci"]) and np.isnan(s["rot"]["worst_isotropy"])
+    assert float(cd.reachable_fraction(ds)) == 0.0
+    assert np.isnan(float(cd.gci(ds, "rot"))) and np.isnan(float(cd.worst_isotropy(ds, "rot")))
 
 
 def test_reductions_name_a_missing_field():
