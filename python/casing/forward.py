@@ -155,7 +155,8 @@ def forward_kinematics(
         with another or with an input; or a previous result of that shape.
         A stream of measured lengths solved batch by batch can so fill
         contiguous slices of arrays for the whole record. Every value is
-        overwritten and the result holds these arrays. The workers write
+        overwritten and the result holds these arrays (``mode_changed`` and
+        ``rcond``, computed after the solve, are new arrays). The workers write
         them with the GIL released: do not touch them from another thread
         until the call returns. After an error their contents are
         unspecified.
