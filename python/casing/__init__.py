@@ -12,6 +12,7 @@ import os
 import warnings
 
 from casing import _casing, design, parallel_drive
+from casing._arrays import UnitWarning
 from casing._memory import available_memory
 from casing.capability import (
     CAPABILITY_REDUCTIONS,
@@ -112,6 +113,7 @@ __all__ = [
     "Manipulability",
     "ManipulabilityGrid",
     "Objective",
+    "UnitWarning",
     "PartGrid",
     "PartMeasures",
     "available_memory",

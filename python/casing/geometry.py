@@ -50,7 +50,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, short_repr
+from casing._arrays import as_real, check_length, short_repr
 
 #: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)``, the middle
 #: of the default workspace (defined in the Rust core).
@@ -206,6 +206,8 @@ class L5:
         k = _optional("l5.stiffness", stiffness, _L5_EXTRA["stiffness"])
         object.__setattr__(self, "stiffness", None if k is None else float(k))
         _casing.validate_l5(self.arrays())
+        for name in ("anchor", "stroke"):
+            check_length(f"l5.{name}", getattr(self, name))
 
     def arrays(
         self,
@@ -354,6 +356,8 @@ class Geometry:
                     raise ValueError(f"{key}[{zero[0]}] is zero; an axis needs a direction")
             object.__setattr__(self, key, arr)
         _casing.validate_geometry(self.native())
+        for name in ("base", "platform", "stroke"):
+            check_length(name, getattr(self, name))
 
     @classmethod
     def default(cls) -> Geometry:

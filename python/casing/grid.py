@@ -64,8 +64,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, short_repr
-from casing._display import ShortRepr
+from casing._arrays import (
+    TILT_SUSPECT,
+    TURN_SUSPECT,
+    as_real,
+    check_angle,
+    check_length,
+    short_repr,
+)
+from casing._display import ShortRepr, describe_array, number
 from casing._memory import available_memory
 from casing._out import out_arrays
 from casing.geometry import Geometry, check_geometry, geometry_name
@@ -272,8 +279,29 @@ def stroke_margins(
     return StrokeLimits(margin=margin, binding=binding, names=names)
 
 
-@dataclass(frozen=True)
-class GridSummary:
+def reduction_unit(name: str) -> str:
+    """The UDUNITS unit of reduction ``name`` (``"1"``: dimensionless), as
+    ``grid.nc`` spells the fields': ``m/s`` and ``m3/s3`` for ``trans``,
+    ``rad/s`` and ``rad3/s3`` for ``rot``."""
+    part, _, what = name.partition(".")
+    if what == "min_sigma3":
+        return _PART_UNIT[part][0]
+    if what == "mean_volume":
+        return _PART_UNIT[part][1]
+    return "1"
+
+
+def reduction_rows(values: Mapping[str, float]) -> list[tuple[str, str]]:
+    """``(name, "value unit")`` per reduction, for reprs."""
+    out = []
+    for name, v in values.items():
+        unit = reduction_unit(name)
+        out.append((name, number(float(v)) + ("" if unit == "1" else f" {unit}")))
+    return out
+
+
+@dataclass(frozen=True, repr=False)
+class GridSummary(ShortRepr):
     """A grid reduced to the numbers a designer compares (docs/model.md).
 
     Over the reachable poses W (every length inside its stroke), each grid
@@ -305,6 +333,18 @@ class GridSummary:
     reachable_count: int
     reachable_singular_count: int
     by_z: NDArray[np.float64] | None = None
+
+    def _repr_title(self) -> str:
+        return (
+            f"GridSummary of {self.poses:,} poses ({self.reachable_count:,} reachable, "
+            f"{self.reachable_singular_count:,} of them singular)"
+        )
+
+    def _repr_rows(self) -> list[tuple[str, str]]:
+        out = reduction_rows(self.reductions)
+        if self.by_z is not None:
+            out.append(("by_z", describe_array(self.by_z)))
+        return out
 
     def __getitem__(self, name: str) -> float:
         try:
@@ -497,8 +537,11 @@ class ManipulabilityGrid(ShortRepr):
         ``long_name`` (``FIELD_ATTRS``); angles in radians. The flags are
         bool, with the CF flag attributes (``flag_values``,
         ``flag_meanings``) that keep them readable as flags where netCDF has
-        no boolean type. Global attributes: ``Conventions`` (CF), the
-        options, each part's normalisation ranges, a scalar ``l5`` and, for
+        no boolean type. Each part's normalisation ranges are variables
+        ``<part>_volume_range`` and ``<part>_isotropy_range`` over the
+        dimension ``bound`` (``min``, ``max``), as ``casing.dask`` stores
+        them, and global attributes as well. Global attributes:
+        ``Conventions`` (CF), the options, the ranges, a scalar ``l5`` and, for
         a grid computed by ``manipulability_grid``, the geometry as TOML
         (``geometry_toml``). Needs the optional dependency xarray
         (``pip install "casing[xarray]"``).
@@ -557,6 +600,17 @@ class ManipulabilityGrid(ShortRepr):
             for r in ("volume_range", "isotropy_range"):
                 rng = getattr(part, r)
                 if rng is not None:
+                    # A variable over ``bound``, as casing.dask's lazy grid
+                    # stores it, and the attribute earlier files had.
+                    what = r.split("_")[0]
+                    data[f"{name}_{r}"] = (
+                        ("bound",),
+                        np.array(rng, dtype=np.float64),
+                        {
+                            "long_name": f"{_PART_NAME[name]} {what} normalisation range",
+                            "units": _PART_UNIT[name][1] if what == "volume" else "1",
+                        },
+                    )
                     attrs[f"{name}_{r}"] = list(rng)
         coords: dict[str, Any] = {
             "z": ("z", self.z, {"units": "m", "long_name": "height of the upper plate's centre"}),
@@ -575,6 +629,8 @@ class ManipulabilityGrid(ShortRepr):
                 np.array([1, 2, 3], dtype=np.int8),
                 {"long_name": "index k of the singular value σk (σ1 ≥ σ2 ≥ σ3)", "units": "1"},
             )
+        if any(n.endswith("_range") for n in data):
+            coords["bound"] = ("bound", np.array(["min", "max"]), {"long_name": "end of a range"})
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -597,10 +653,32 @@ def workspace_axes(
     float64 arrays (m, rad); an axis left out is the default workspace's.
     A bad axis is an error naming it."""
     defaults = default_axes()
-    return {
+    axes = {
         name: _axis(name, defaults[name] if value is None else value)
         for name, value in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
     }
+    check_length("z", axes["z"])
+    check_angle("yaw", axes["yaw"], TURN_SUSPECT)
+    with np.errstate(invalid="ignore"):
+        cos_r, cos_p = np.cos(axes["roll"]), np.cos(axes["pitch"])
+        tilted = cos_r.size and cos_p.size and np.any(np.multiply.outer(cos_r, cos_p) <= 0)
+    if not tilted:  # a tilted grid is refused, with a word about units (with_unit_hint)
+        check_angle("roll", axes["roll"], TILT_SUSPECT)
+        check_angle("pitch", axes["pitch"], TILT_SUSPECT)
+    return axes
+
+
+def with_unit_hint(exc: ValueError, axes: Mapping[str, NDArray[np.float64]]) -> ValueError:
+    """``exc`` with a word about units when it is a tilt of 90° or more and
+    an axis holds angles beyond 90° (degrees given for radians?)."""
+    tilted = "tilts the casing" in str(exc)
+    big = any(np.any(np.abs(axes[n]) > TILT_SUSPECT) for n in ("roll", "pitch"))
+    if not (tilted and big):
+        return exc
+    return ValueError(
+        f"{exc}; the roll and pitch axes are in radians and hold values beyond 90 degrees: "
+        "were degrees given? (numpy.deg2rad converts)"
+    )
 
 
 #: The largest ``max_bytes`` the native module takes; larger limits are
@@ -735,26 +813,32 @@ def manipulability_grid(
     buffers = None if out is None else out_arrays(out, FIELDS, ManipulabilityGrid)
     if buffers is not None:
         fields = _fields_of_out(fields, buffers)
-    d = _casing.manipulability_grid(
-        geo.native(),
-        axes["z"],
-        axes["roll"],
-        axes["pitch"],
-        axes["yaw"],
-        l5_axis,
-        constraint,
-        normalize_over,
-        inputs,
-        objective if best else None,
-        samples,
-        fields,
-        threads,
-        chunk,
-        limit,
-        progress,
-        check_ranges(ranges),
-        buffers,
-    )
+    try:
+        d = _casing.manipulability_grid(
+            geo.native(),
+            axes["z"],
+            axes["roll"],
+            axes["pitch"],
+            axes["yaw"],
+            l5_axis,
+            constraint,
+            normalize_over,
+            inputs,
+            objective if best else None,
+            samples,
+            fields,
+            threads,
+            chunk,
+            limit,
+            progress,
+            check_ranges(ranges),
+            buffers,
+        )
+    except ValueError as exc:
+        hinted = with_unit_hint(exc, axes)
+        if hinted is exc:
+            raise
+        raise hinted from None
     return ManipulabilityGrid(
         **axes,
         trans=PartGrid(**d["trans"]),

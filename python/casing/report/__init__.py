@@ -4,10 +4,11 @@
 workspace and writes into one folder (names in ``casing.report.files``):
 
 - the four maps of the paper's Fig. 2 (M_R and M_T over roll × yaw at pitch 0
-  and over pitch × yaw at roll 0, at the neutral height), PNG, and
+  and over pitch × yaw at roll 0, at the report's slice: the middle of each
+  axis, or ``at=``; ``casing.report.slices``), PNG, and
   ``stroke_limits.png``: which actuator's stroke limit binds, with the
   margin (``casing.report.maps``; the figures are ``casing.plot``'s);
-- the translational and rotational ellipsoids at the neutral pose and at the
+- the translational and rotational ellipsoids at the slice's pose and at the
   best and worst pose, PNG;
 - ``summary.json`` and ``summary.md`` (see ``casing.report.summary``);
 - ``grid.nc``, the whole grid as NetCDF (see ``casing.report.dataset``);
@@ -38,7 +39,7 @@ import json
 import os
 import signal
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -66,7 +67,7 @@ from casing.report.l5 import (
 )
 from casing.report.maps import MapScale, plot_maps
 from casing.report.markdown import to_markdown
-from casing.report.slices import choose_slices
+from casing.report.slices import Slices, check_at, choose_slices
 from casing.report.summary import summarize
 from casing.report.workspace import AXES, AxisSpec, Workspace, parse_axis
 
@@ -181,6 +182,7 @@ def write_report(
     l5: AxisSpec | None = None,
     map_scale: MapScale = "grid",
     html: bool = True,
+    at: Mapping[str, float] | None = None,
 ) -> Report:
     """Computes the grid and writes the report into the folder ``out``.
 
@@ -216,6 +218,11 @@ def write_report(
         ``casing.report.maps``); also the one ``report.html`` first shows.
     html : bool
         Write ``report.html`` (default True).
+    at : dict of str to float, optional
+        The slice every picture and the l5 study are drawn at: values (m,
+        rad) of some of ``z``, ``roll``, ``pitch``, ``yaw``, each within its
+        axis (the nearest grid value is taken); the others at the middle of
+        their axis (``casing.report.slices``).
 
     Returns
     -------
@@ -227,7 +234,8 @@ def write_report(
         A ``ValueError`` of ``manipulability_grid`` (e.g. a zero-length
         actuator at a grid pose, an unknown option, a bad thread count).
     ValueError
-        ``l5`` for a geometry without an l5, or values outside its stroke.
+        ``l5`` for a geometry without an l5, or values outside its stroke;
+        ``at`` naming an unknown axis or a value outside its axis.
     MemoryError
         The report would not fit in the memory available (checked from the
         workspace's counts before anything is allocated), or an allocation
@@ -265,6 +273,7 @@ def write_report(
     if html:
         check_page_size(ws)
     l5_axis = None if l5 is None else l5_values(geo, l5.values())
+    check_at(ws, at)  # a bad at= fails before the grid is computed
     folder = Path(out)
 
     with Staging(folder) as stage:
@@ -284,10 +293,12 @@ def write_report(
         except ValueError as exc:
             raise GridError(str(exc)) from exc
         t_grid = time.perf_counter() - t0
+        slices = choose_slices(grid, at)
         study = None
         if l5_axis is not None:
             axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
-            study = l5_study(geo, l5_axis, axes_rad, constraint=constraint, threads=threads)
+            z = float(grid.z[slices.iz])
+            study = l5_study(geo, l5_axis, axes_rad, z=z, constraint=constraint, threads=threads)
         written, summary = _write_files(
             stage.path,
             grid,
@@ -299,6 +310,7 @@ def write_report(
             t_grid,
             study,
             map_scale,
+            slices,
             html,
         )
         stage.commit(written, marker=files.SUMMARY_JSON)
@@ -316,11 +328,11 @@ def _write_files(
     t_grid: float,
     study: L5Study | None,
     map_scale: MapScale,
+    slices: Slices,
     html: bool = True,
 ) -> tuple[list[str], dict[str, Any]]:
     """Writes every file of the report into ``folder``; returns their names
     and the summary."""
-    slices = choose_slices(grid)
     written = plot_maps(grid, slices, folder, scale=map_scale)
     for part, name in files.ELLIPSOIDS.items():
         shown = panels(grid, part, slices.neutral)

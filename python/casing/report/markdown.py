@@ -13,6 +13,14 @@ def _num(x: float | None, fmt: str = ".4g") -> str:
     return "n/a" if x is None else format(x, fmt)
 
 
+def _unit(text: str, part: dict[str, Any], power: int = 1) -> str:
+    """``text`` with the unit of a part's σ (m/s or rad/s), or of its cube."""
+    base = "m" if "J'_T" in part["measure"] else "rad"
+    if text == "n/a":
+        return text
+    return f"{text} {base}/s" if power == 1 else f"{text} {base}³/s³"
+
+
 def _pose(rec: dict[str, Any] | None) -> str:
     if rec is None:
         return "n/a (no pose in the normalisation set)"
@@ -67,7 +75,11 @@ def to_markdown(summary: dict[str, Any]) -> str:
         ("mean M over reachable poses", lambda p: _num(p["mean_index"])),
         ("global conditioning index", lambda p: _num(p["gci"])),
         ("poses in the normalisation set", lambda p: f"{p['normalized_count']:,}"),
-        ("Mev range (normalisation)", lambda p: _range(p["volume_range"])),
+        (
+            "slowest speed σ3 (least over the reachable poses)",
+            lambda p: _unit(_num(p["min_sigma3"]), p),
+        ),
+        ("Mev range (normalisation)", lambda p: _unit(_range(p["volume_range"]), p, 3)),
         ("σ3/σ1 range (normalisation)", lambda p: _range(p["isotropy_range"])),
     ]
     for label, cell in rows:
@@ -76,13 +88,14 @@ def to_markdown(summary: dict[str, Any]) -> str:
     state = "singular" if n["singular"] else ("reachable" if n["reachable"] else "unreachable")
     out += [
         "",
-        f"Neutral pose (the grid pose nearest to (0.8 m, 0, 0, 0)): z {n['z_m']:.4g} m, "
+        f"Slice pose (the report's slice: the middle of each axis unless `--at` chose "
+        f"it; every map, ellipsoid and the l5 study use it): z {n['z_m']:.4g} m, "
         f"roll {n['roll_deg']:.4g}°, pitch {n['pitch_deg']:.4g}°, yaw {n['yaw_deg']:.4g}°, "
         f"{state}; M_T = {_num(n['trans']['index'])}, M_R = {_num(n['rot']['index'])}.",
         "",
         "## Maps (the paper's Fig. 2)",
         "",
-        f"At z = {s['maps']['z_m']:.4g} m; roll × yaw at pitch "
+        f"At z = {s['maps']['z_m']:.4g} m (the report's slice); roll × yaw at pitch "
         f"{s['maps']['roll_yaw_at_pitch_deg']:.4g}°, pitch × yaw at roll "
         f"{s['maps']['pitch_yaw_at_roll_deg']:.4g}°. The colours are the grid's M "
         "(normalised over the whole 4-D grid), one scale per part from 0 to its maximum; "
