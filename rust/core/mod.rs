@@ -17,6 +17,7 @@
 pub mod batch;
 pub mod choice;
 pub mod error;
+pub mod mechanism;
 pub mod numerics;
 pub mod oscillator;
 pub mod parallel_drive;

@@ -11,6 +11,7 @@
 #[cfg(test)]
 pub(crate) mod alloc_count;
 pub mod buffers;
+pub mod normalize;
 pub mod pool;
 pub mod range;
 pub mod reduce;

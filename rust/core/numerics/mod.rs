@@ -48,5 +48,6 @@ pub mod linalg;
 pub mod real;
 #[cfg(target_arch = "x86_64")]
 mod simd;
+pub mod square;
 pub mod trig;
 pub mod vec3;

@@ -3,26 +3,9 @@
 
 use super::geometry::ACTUATORS;
 use crate::core::batch::range::Range;
-use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
 
-/// Over which poses Π and Ω take their min and max (docs/model.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum NormalizeOver {
-    /// Non-singular poses inside every stroke limit.
-    #[default]
-    Reachable,
-    /// Every non-singular pose.
-    All,
-}
-
-impl Choice for NormalizeOver {
-    const ARGUMENT: &'static str = "normalize_over";
-    const CHOICES: &'static [(&'static str, Self)] = &[
-        ("reachable", NormalizeOver::Reachable),
-        ("all", NormalizeOver::All),
-    ];
-}
+pub use crate::core::batch::normalize::NormalizeOver;
 
 /// Which per-part fields to compute and return.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -29,7 +29,8 @@ pub mod grid_out;
 pub mod jacobian;
 pub mod kinematics;
 pub mod measures;
-pub mod normalize;
+/// The normalised measures moved to `batch::normalize` (shared by every machine).
+pub use crate::core::batch::normalize;
 pub mod pose;
 pub mod redundancy;
 pub mod sweep;
@@ -38,5 +39,7 @@ pub use geometry::{Geometry, L5};
 pub use jacobian::{Constraint, Jacobians};
 pub use pose::Pose;
 
+#[cfg(test)]
+mod mechanism_tests;
 #[cfg(test)]
 mod range_tests;

@@ -8,7 +8,26 @@ use std::sync::Mutex;
 
 use crate::core::batch::range::{finite_range, finite_ranges, merge, normalised, Range};
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
+use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
+
+/// Over which poses Π and Ω take their min and max (docs/model.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NormalizeOver {
+    /// Non-singular poses inside every stroke limit.
+    #[default]
+    Reachable,
+    /// Every non-singular pose.
+    All,
+}
+
+impl Choice for NormalizeOver {
+    const ARGUMENT: &'static str = "normalize_over";
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("reachable", NormalizeOver::Reachable),
+        ("all", NormalizeOver::All),
+    ];
+}
 
 /// Fixed `(min, max)` of one part's volume and isotropy, in place of the
 /// grid's own: Π and Ω of different grids are then on one scale.

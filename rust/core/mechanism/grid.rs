@@ -1,0 +1,140 @@
+//! The manipulability grid of any machine: the Cartesian product of one
+//! axis per task coordinate (C order, the last axis fastest), the measures
+//! at every pose, and the normalised fields `Π`, `Ω` and `M = Π·Ω` per
+//! part over the reachable (or every solved, non-singular) pose.
+
+use super::machine::{Inputs, Machine};
+use super::ops::{Batch, Rows, What};
+use super::place::Task;
+use super::table::{fill, Field, Op, Source, Table};
+use super::tasks::casing_line::LineModel;
+use crate::core::batch::normalize::{finish_part, NormOut, NormalizeOver};
+use crate::core::error::{Error, Result};
+
+/// The rows of a grid over `axes`.
+pub struct GridRows<'a> {
+    /// One axis per task coordinate.
+    pub axes: &'a [Vec<f64>],
+}
+
+impl<const N: usize> Source<N> for GridRows<'_> {
+    fn rows(&self) -> usize {
+        self.axes.iter().map(Vec::len).product()
+    }
+    #[inline(always)]
+    fn row(&self, i: usize) -> [f64; N] {
+        let mut out = [0.0; N];
+        let mut rest = i;
+        for (k, axis) in self.axes.iter().enumerate().rev() {
+            let n = axis.len().max(1);
+            out[k] = axis[rest % n];
+            rest /= n;
+        }
+        out
+    }
+    fn argument(&self) -> &'static str {
+        "axes"
+    }
+}
+
+impl Rows for GridRows<'_> {
+    fn count(&self, _n: usize) -> usize {
+        Source::<1>::rows(self)
+    }
+    fn fill<const N: usize, T: Task<N>, O: Op<N>>(
+        &self,
+        task: &T,
+        op: &O,
+        table: &mut Table,
+        chunk: usize,
+    ) -> Result<()> {
+        fill::<N, _, _, _>(self, task, op, table, chunk)
+    }
+}
+
+/// Checks the axes: one per task coordinate, each non-empty and finite
+/// (errors name the coordinate).
+fn check_axes(machine: &Machine, axes: &[Vec<f64>]) -> Result<()> {
+    let names = machine.kind().names();
+    if axes.len() != names.len() {
+        return Err(Error::Invalid {
+            argument: "axes",
+            message: format!("{} axes, one per task coordinate {names:?}", axes.len()),
+        });
+    }
+    for (axis, name) in axes.iter().zip(names) {
+        if axis.is_empty() {
+            return Err(Error::Invalid {
+                argument: "axes",
+                message: format!("the {name} axis is empty"),
+            });
+        }
+        if let Some((i, v)) = axis.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::Invalid {
+                argument: "axes",
+                message: format!("{name}[{i}] is {v}; it must be finite"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The grid's fields: the measures of every pose (`lengths`, per part
+/// `singular_values`, `volume`, `isotropy`) and flags, then per part
+/// `volume_norm`, `isotropy_norm` and `index`.
+pub fn grid(
+    machine: &Machine,
+    axes: &[Vec<f64>],
+    inputs: Inputs,
+    model: LineModel,
+    over: NormalizeOver,
+    chunk: usize,
+) -> Result<Table> {
+    check_axes(machine, axes)?;
+    let source = GridRows { axes };
+    let mut t = machine.visit(
+        inputs,
+        model,
+        Batch {
+            what: What::Measures,
+            source: &source,
+            chunk,
+        },
+    )?;
+    let include = match over {
+        NormalizeOver::Reachable => t.flag("reachable").map(<[bool]>::to_vec),
+        NormalizeOver::All => None,
+    };
+    let rows = Source::<1>::rows(&source);
+    for part in ["trans", "rot"] {
+        let volume = t.value(&format!("{part}.volume")).map(<[f64]>::to_vec);
+        let isotropy = t.value(&format!("{part}.isotropy")).map(<[f64]>::to_vec);
+        let mut pi = vec![0.0; rows];
+        let mut omega = vec![0.0; rows];
+        let mut index = vec![0.0; rows];
+        finish_part(
+            volume.as_deref(),
+            isotropy.as_deref(),
+            NormOut {
+                volume_norm: Some(&mut pi),
+                isotropy_norm: Some(&mut omega),
+                index: Some(&mut index),
+            },
+            include.as_deref(),
+            None,
+            None,
+        )?;
+        let (a, b, c) = match part {
+            "trans" => ("trans.volume_norm", "trans.isotropy_norm", "trans.index"),
+            _ => ("rot.volume_norm", "rot.isotropy_norm", "rot.index"),
+        };
+        for (name, data) in [(a, pi), (b, omega), (c, index)] {
+            t.values.push(Field {
+                name,
+                tail: Vec::new(),
+                data,
+            });
+        }
+    }
+    Ok(t)
+}

@@ -1,0 +1,321 @@
+//! The per-pose kernel of every machine, written once over lanes `P`, the
+//! number of legs `N` (= the task's degrees of freedom) and of inputs `C`
+//! (the legs, then any guide that is an input):
+//!
+//! ```text
+//! l_i = p + R b_i − B_i,   L_i = |l_i|
+//! J_b (N×6), row i = [l_iᵀ, (R b_i × l_i)ᵀ]
+//! J_a (N×C) = [diag(L) | a_g],   a_g,i = l_i·u_g for the legs guide g carries
+//! J_ω = J_b G (N×N),   J_v = J_ω⁻¹ J_a (N×C),   T = G J_v (6×C)
+//! J_T = T[0:3],   J_R = T[3:6]
+//! ```
+//!
+//! A pose is singular where the reciprocal condition number of `J_ω` in
+//! the 1-norm is below [`SINGULAR_RCOND`] (the oscillator's criterion):
+//! its velocity Jacobians and measures are NaN. `T`, `J_T`, `J_R` and the
+//! measures do not depend on the basis the task chose for its velocities
+//! (`G → G K` leaves `T` unchanged).
+
+use super::frame::Frame;
+use super::place::{rotate, Placement, Task};
+use crate::core::numerics::linalg::{svd3_scaled_many, M3C};
+use crate::core::numerics::real::{Mask, Pack, Real};
+use crate::core::numerics::square::inverse_rcond;
+use crate::core::numerics::vec3::{cross, dot, V3};
+
+/// `J_ω` is singular below this reciprocal condition number (1-norm).
+pub const SINGULAR_RCOND: f64 = 1e-12;
+
+/// Legs shorter than this (m) make a pose invalid (an error).
+pub const ZERO_LENGTH: f64 = 1e-9;
+
+/// `C_3 = 4π/3`.
+const C3: f64 = 4.0 * std::f64::consts::PI / 3.0;
+
+/// The legs at one placement.
+#[derive(Debug, Clone, Copy)]
+pub struct Legs<P, const N: usize> {
+    /// `R b_i` (m, base frame).
+    pub rb: [V3<P>; N],
+    /// `l_i` (m).
+    pub l: [V3<P>; N],
+    /// `L_i` (m).
+    pub length: [P; N],
+}
+
+/// The legs of `frame` at placement `pl`.
+#[inline(always)]
+pub fn legs_of<P: Pack, const N: usize, const M: usize>(
+    frame: &Frame<N>,
+    pl: &Placement<P, M>,
+) -> Legs<P, N> {
+    let zero = P::splat(0.0);
+    let mut rb = [[zero; 3]; N];
+    let mut l = rb;
+    let mut length = [zero; N];
+    for i in 0..N {
+        let b = frame.platform[i].map(P::splat);
+        let base = frame.base[i].map(P::splat);
+        rb[i] = rotate(&pl.r, &b);
+        for k in 0..3 {
+            l[i][k] = pl.p[k] + rb[i][k] - base[k];
+        }
+        length[i] = dot(&l[i], &l[i]).sqrt();
+    }
+    Legs { rb, l, length }
+}
+
+/// `J_b` (N×6).
+#[inline(always)]
+pub fn j_b_of<P: Pack, const N: usize>(legs: &Legs<P, N>) -> [[P; 6]; N] {
+    let mut j = [[P::splat(0.0); 6]; N];
+    for (row, (l, rb)) in j.iter_mut().zip(legs.l.iter().zip(&legs.rb)) {
+        let m = cross(rb, l);
+        *row = [l[0], l[1], l[2], m[0], m[1], m[2]];
+    }
+    j
+}
+
+/// `J_ω = J_b G` (N×N), each entry summed over the six twist components
+/// in order.
+#[inline(always)]
+pub fn j_omega_of<P: Pack, const N: usize>(j_b: &[[P; 6]; N], g: &[[P; N]; 6]) -> [[P; N]; N] {
+    let mut out = [[P::splat(0.0); N]; N];
+    for (o, row) in out.iter_mut().zip(j_b) {
+        for (k, x) in o.iter_mut().enumerate() {
+            *x = row[0] * g[0][k]
+                + row[1] * g[1][k]
+                + row[2] * g[2][k]
+                + row[3] * g[3][k]
+                + row[4] * g[4][k]
+                + row[5] * g[5][k];
+        }
+    }
+    out
+}
+
+/// The guide columns of `J_a`: `a_g,i = l_i·u_g` for the legs on guide g.
+#[inline(always)]
+fn guide_column<P: Pack, const N: usize>(frame: &Frame<N>, legs: &Legs<P, N>, g: usize) -> [P; N] {
+    let mut a = [P::splat(0.0); N];
+    if let Some(input) = frame.inputs.get(g) {
+        let u = input.direction.map(P::splat);
+        for (i, x) in a.iter_mut().enumerate() {
+            if input.carries[i] {
+                *x = dot(&legs.l[i], &u);
+            }
+        }
+    }
+    a
+}
+
+/// `inv · a`, summed in column order.
+#[inline(always)]
+fn times<P: Pack, const N: usize>(inv: &[[P; N]; N], a: &[P; N]) -> [P; N] {
+    let mut out = [P::splat(0.0); N];
+    for (o, row) in out.iter_mut().zip(inv) {
+        let mut s = row[0] * a[0];
+        for k in 1..N {
+            s = s + row[k] * a[k];
+        }
+        *o = s;
+    }
+    out
+}
+
+/// `G[rows] · J` for three rows of `G` starting at `first`.
+#[inline(always)]
+fn g_times<P: Pack, const N: usize, const C: usize>(
+    g: &[[P; N]; 6],
+    first: usize,
+    j: &[[P; C]; N],
+) -> M3C<P, C> {
+    let mut out = [[P::splat(0.0); C]; 3];
+    for (r, row) in out.iter_mut().enumerate() {
+        let gr = &g[first + r];
+        for (c, x) in row.iter_mut().enumerate() {
+            let mut s = gr[0] * j[0][c];
+            for k in 1..N {
+                s = s + gr[k] * j[k][c];
+            }
+            *x = s;
+        }
+    }
+    out
+}
+
+/// True where `rcond` is below [`SINGULAR_RCOND`] or NaN.
+#[inline(always)]
+fn is_singular<P: Real>(rcond: P) -> P::Mask {
+    !P::splat(SINGULAR_RCOND).le(rcond)
+}
+
+/// Every Jacobian at one pose.
+#[derive(Debug, Clone, Copy)]
+pub struct PoseJacobians<P: Real, const N: usize, const C: usize> {
+    pub j_b: [[P; 6]; N],
+    pub g: [[P; N]; 6],
+    pub j_omega: [[P; N]; N],
+    /// NaN where singular or unsolved (as the three below).
+    pub j_v: [[P; C]; N],
+    pub j_t: M3C<P, C>,
+    pub j_r: M3C<P, C>,
+    pub lengths: [P; N],
+    pub rcond: P,
+    /// `J_ω` singular (at a solved pose).
+    pub singular: P::Mask,
+    /// The task placed the platform.
+    pub solved: P::Mask,
+}
+
+/// The Jacobians at task coordinates `e`.
+#[inline(always)]
+pub fn jacobians_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
+    frame: &Frame<N>,
+    task: &T,
+    e: &[P; N],
+) -> PoseJacobians<P, N, C> {
+    let pl = task.place(e);
+    let legs = legs_of(frame, &pl);
+    let j_b = j_b_of(&legs);
+    let j_omega = j_omega_of(&j_b, &pl.g);
+    let (inv, rcond) = inverse_rcond(&j_omega);
+    let singular = is_singular(rcond) & pl.solved;
+    let bad = singular | !pl.solved;
+    let nan = P::splat(f64::NAN);
+    let mut j_v = [[P::splat(0.0); C]; N];
+    for (row, inv_row) in j_v.iter_mut().zip(&inv) {
+        for (x, (&y, &l)) in row.iter_mut().zip(inv_row.iter().zip(&legs.length)) {
+            *x = y * l;
+        }
+    }
+    for c in N..C {
+        let column = times(&inv, &guide_column(frame, &legs, c - N));
+        for (row, &x) in j_v.iter_mut().zip(&column) {
+            row[c] = x;
+        }
+    }
+    let mut j_t = g_times(&pl.g, 0, &j_v);
+    let mut j_r = g_times(&pl.g, 3, &j_v);
+    for x in j_v
+        .iter_mut()
+        .flatten()
+        .chain(j_t.iter_mut().flatten())
+        .chain(j_r.iter_mut().flatten())
+    {
+        *x = P::select(bad, nan, *x);
+    }
+    PoseJacobians {
+        j_b,
+        g: pl.g,
+        j_omega,
+        j_v,
+        j_t,
+        j_r,
+        lengths: legs.length,
+        rcond,
+        singular,
+        solved: pl.solved,
+    }
+}
+
+/// Measures of one weighted Jacobian `J' = J W` (3×C).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartMeasures<T> {
+    /// `σ_1 ≥ σ_2 ≥ σ_3`.
+    pub singular_values: [T; 3],
+    /// `C_3 σ_1 σ_2 σ_3`.
+    pub volume: T,
+    /// `σ_3 / σ_1`.
+    pub isotropy: T,
+}
+
+/// Everything a grid stores about one pose.
+#[derive(Debug, Clone, Copy)]
+pub struct PoseMeasures<P: Real, const N: usize> {
+    /// Leg lengths (m).
+    pub lengths: [P; N],
+    /// Solved and every length within its stroke.
+    pub reachable: P::Mask,
+    /// `J_ω` singular at a solved pose.
+    pub singular: P::Mask,
+    /// The task placed the platform.
+    pub solved: P::Mask,
+    /// Some leg is shorter than [`ZERO_LENGTH`].
+    pub zero_length: P::Mask,
+    /// Of `J'_T`.
+    pub trans: PartMeasures<P>,
+    /// Of `J'_R`.
+    pub rot: PartMeasures<P>,
+}
+
+/// The measures at task coordinates `e`, the oscillator kernel's
+/// operations in its order: `J_v W = J_ω⁻¹ diag(L ∘ w)` (and the guides'
+/// columns `J_ω⁻¹ a_g w_g`), zero where singular, then `G` and the SVD.
+#[inline(always)]
+pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
+    frame: &Frame<N>,
+    task: &T,
+    e: &[P; N],
+) -> PoseMeasures<P, N> {
+    let pl = task.place(e);
+    let legs = legs_of(frame, &pl);
+    let j_b = j_b_of(&legs);
+    let j_omega = j_omega_of(&j_b, &pl.g);
+    let (inv, rcond) = inverse_rcond(&j_omega);
+    let singular = is_singular(rcond) & pl.solved;
+    let bad = singular | !pl.solved;
+    let zero = P::splat(0.0);
+    let mut scale = [zero; N];
+    for (i, s) in scale.iter_mut().enumerate() {
+        *s = legs.length[i] * P::splat(frame.weights[i]);
+    }
+    let mut jv_w = [[zero; C]; N];
+    for (row, inv_row) in jv_w.iter_mut().zip(&inv) {
+        for (x, (&y, &s)) in row.iter_mut().zip(inv_row.iter().zip(&scale)) {
+            *x = P::select(bad, zero, y * s);
+        }
+    }
+    for c in N..C {
+        let w = P::splat(frame.weights[c]);
+        let column = times(&inv, &guide_column(frame, &legs, c - N));
+        for (row, &x) in jv_w.iter_mut().zip(&column) {
+            row[c] = P::select(bad, zero, x * w);
+        }
+    }
+    let trans = g_times(&pl.g, 0, &jv_w);
+    let rot = g_times(&pl.g, 3, &jv_w);
+    let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([trans, rot]);
+    let rate = P::splat(frame.rate_factor);
+    let mut reachable = pl.solved;
+    let mut zero_length = <P::Mask as Mask>::splat(false);
+    for (&l, &[lo, hi]) in legs.length.iter().zip(&frame.stroke) {
+        reachable = reachable & P::splat(lo).le(l) & l.le(P::splat(hi));
+        zero_length = zero_length | l.lt(P::splat(ZERO_LENGTH));
+    }
+    PoseMeasures {
+        lengths: legs.length,
+        reachable,
+        singular,
+        solved: pl.solved,
+        zero_length,
+        trans: part_of(st, ft * rate, bad),
+        rot: part_of(sr, fr * rate, bad),
+    }
+}
+
+/// The measures from the singular values `s` of `J'/f` (the oscillator's).
+#[inline(always)]
+fn part_of<P: Real>(s: [P; 3], f: P, bad: P::Mask) -> PartMeasures<P> {
+    let nan = P::splat(f64::NAN);
+    let volume = P::splat(C3) * s[0] * s[1] * s[2] * f * f * f;
+    PartMeasures {
+        singular_values: [
+            P::select(bad, nan, s[0] * f),
+            P::select(bad, nan, s[1] * f),
+            P::select(bad, nan, s[2] * f),
+        ],
+        volume: P::select(bad, nan, volume),
+        isotropy: P::select(bad, nan, s[2] / s[0]),
+    }
+}

@@ -1,0 +1,40 @@
+//! The six-axis task of a Stewart–Gough hexapod: `(x, y, z, roll, pitch,
+//! yaw)`, the platform origin's position and the fixed-axis angles of
+//! `R = Rz(yaw)·Ry(pitch)·Rx(roll)`. The task velocity is the twist itself,
+//! `e = (v, ω)` with `v` the velocity of the platform origin, so `G = I`.
+
+use super::check_finite;
+use crate::core::error::Result;
+use crate::core::mechanism::place::{rotation, Angles, Placement, Task};
+use crate::core::numerics::real::{Mask, Pack};
+
+/// The hexapod's task (no parameters).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SixAxis;
+
+/// Coordinate names and units.
+pub const NAMES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+/// Units of [`NAMES`].
+pub const UNITS: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
+
+impl Task<6> for SixAxis {
+    fn check(&self, argument: &'static str, row: usize, e: &[f64; 6]) -> Result<()> {
+        check_finite(argument, row, e)
+    }
+
+    #[inline(always)]
+    fn place<P: Pack>(&self, e: &[P; 6]) -> Placement<P, 6> {
+        let t = Angles::of(e[3], e[4], e[5]);
+        let mut g = [[P::splat(0.0); 6]; 6];
+        for (k, row) in g.iter_mut().enumerate() {
+            row[k] = P::splat(1.0);
+        }
+        Placement {
+            r: rotation(&t),
+            p: [e[0], e[1], e[2]],
+            g,
+            full: *e,
+            solved: <P::Mask as Mask>::splat(true),
+        }
+    }
+}

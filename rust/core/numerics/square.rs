@@ -1,0 +1,165 @@
+//! Inverses of small square matrices of any size `N`, written over
+//! [`Real`] and branch-free so that they run lane-parallel: Gaussian
+//! elimination with partial pivoting (as LAPACK's `dgesv` on the identity)
+//! and the reciprocal condition number in the 1-norm. For `N = 4` the
+//! kernels' inverse ([`inverse4_rcond`]: the adjugate, pivoted where it is
+//! ill) is used, so that a 4×4 machine gets the bits of the oscillator's.
+
+use super::linalg::{inverse4_rcond, norm1, M4};
+use super::real::Real;
+
+/// A row-major `N×N` matrix: `m[row][col]`.
+pub type Square<T, const N: usize> = [[T; N]; N];
+
+/// Inverse by Gaussian elimination with partial pivoting. Branch-free: each
+/// pivot is chosen by compare-and-swap selects down its column, so every
+/// lane runs the same operations. Entries are inf or NaN where a pivot is 0.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // indices name rows and columns
+pub fn inverse_pivoted<T: Real, const N: usize>(m: &Square<T, N>) -> Square<T, N> {
+    let zero = T::splat(0.0);
+    let one = T::splat(1.0);
+    let mut a = *m;
+    let mut b = [[zero; N]; N];
+    for (k, row) in b.iter_mut().enumerate() {
+        row[k] = one;
+    }
+    let mut recip = [one; N];
+    for k in 0..N {
+        for i in k + 1..N {
+            let swap = a[k][k].abs().lt(a[i][k].abs());
+            for j in 0..N {
+                let (p, q) = (a[k][j], a[i][j]);
+                a[k][j] = T::select(swap, q, p);
+                a[i][j] = T::select(swap, p, q);
+                let (p, q) = (b[k][j], b[i][j]);
+                b[k][j] = T::select(swap, q, p);
+                b[i][j] = T::select(swap, p, q);
+            }
+        }
+        recip[k] = one / a[k][k];
+        for i in k + 1..N {
+            let f = a[i][k] * recip[k];
+            for j in k + 1..N {
+                a[i][j] = a[i][j] - f * a[k][j];
+            }
+            for j in 0..N {
+                b[i][j] = b[i][j] - f * b[k][j];
+            }
+        }
+    }
+    let mut x = b;
+    for k in (0..N).rev() {
+        for j in 0..N {
+            let mut s = b[k][j];
+            for l in k + 1..N {
+                s = s - a[k][l] * x[l][j];
+            }
+            x[k][j] = s * recip[k];
+        }
+    }
+    x
+}
+
+/// `1 / (‖A‖₁ ‖A⁻¹‖₁)` from an already computed inverse; 0 where the
+/// inverse is not finite.
+#[inline(always)]
+pub fn rcond_of<T: Real, const N: usize>(a: &Square<T, N>, inv: &Square<T, N>) -> T {
+    let mut total = T::splat(0.0);
+    for x in inv.iter().flatten() {
+        total = total + x.abs();
+    }
+    let r = T::splat(1.0) / (norm1(a) * norm1(inv));
+    T::select(total.is_finite() & r.is_finite(), r, T::splat(0.0))
+}
+
+/// `A⁻¹` and its reciprocal condition number in the 1-norm. For `N = 4`,
+/// exactly [`inverse4_rcond`]; otherwise [`inverse_pivoted`] and
+/// [`rcond_of`].
+#[inline(always)]
+pub fn inverse_rcond<T: Real, const N: usize>(a: &Square<T, N>) -> (Square<T, N>, T) {
+    if N == 4 {
+        let mut m4: M4<T> = [[T::splat(0.0); 4]; 4];
+        for (r, row) in m4.iter_mut().enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = a[r][c];
+            }
+        }
+        let (inv4, rcond) = inverse4_rcond(&m4);
+        let mut inv = [[T::splat(0.0); N]; N];
+        for (r, row) in inv.iter_mut().enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = inv4[r][c];
+            }
+        }
+        return (inv, rcond);
+    }
+    let inv = inverse_pivoted(a);
+    (inv, rcond_of(a, &inv))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[allow(clippy::needless_range_loop)] // indices name rows and columns
+    fn product<const N: usize>(a: &Square<f64, N>, b: &Square<f64, N>) -> Square<f64, N> {
+        let mut out = [[0.0; N]; N];
+        for r in 0..N {
+            for c in 0..N {
+                out[r][c] = (0..N).map(|k| a[r][k] * b[k][c]).sum();
+            }
+        }
+        out
+    }
+
+    #[allow(clippy::needless_range_loop)] // indices name rows and columns
+    fn check<const N: usize>(seed: f64) {
+        let mut a = [[0.0; N]; N];
+        for (r, row) in a.iter_mut().enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = ((r * 7 + c * 3) as f64 * seed).sin() + if r == c { 0.5 } else { 0.0 };
+            }
+        }
+        let (inv, rcond) = inverse_rcond(&a);
+        let i = product(&a, &inv);
+        for r in 0..N {
+            for c in 0..N {
+                let want = if r == c { 1.0 } else { 0.0 };
+                assert!(
+                    (i[r][c] - want).abs() < 1e-12,
+                    "N={N} ({r},{c}) {}",
+                    i[r][c]
+                );
+            }
+        }
+        assert!(rcond > 0.0 && rcond <= 1.0);
+    }
+
+    #[test]
+    fn inverses_of_every_size() {
+        for seed in [0.3, 1.1, 2.7] {
+            check::<1>(seed);
+            check::<2>(seed);
+            check::<3>(seed);
+            check::<4>(seed);
+            check::<5>(seed);
+            check::<6>(seed);
+        }
+    }
+
+    #[test]
+    fn a_singular_matrix_has_rcond_zero_or_tiny() {
+        let a = [[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 1.0, 1.0]];
+        let (_, rcond) = inverse_rcond(&a);
+        assert!(rcond < 1e-15, "{rcond}");
+    }
+
+    /// Row swaps needed (a zero leading entry) still give the inverse.
+    #[test]
+    fn pivoting_handles_a_zero_pivot() {
+        let a = [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 2.0]];
+        let (inv, _) = inverse_rcond(&a);
+        assert_eq!(inv, [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.5]]);
+    }
+}
