@@ -180,3 +180,30 @@ def test_core_files_use_each_other_without_a_cycle():
     # The graph is not empty: the check reads what it should.
     assert "oscillator::fields" in graph["oscillator::grid_out"]
     assert "numerics::real" in graph["oscillator::measures"]
+
+
+def test_the_mechanism_model_uses_no_machine_and_its_tasks_not_each_other():
+    """``core::mechanism`` (the model every machine shares) uses no machine's
+    folder; a task file uses no other task; the binding's mechanism file uses
+    no machine's core; and in Python ``casing.mechanism`` and
+    ``casing.machines`` import none of the oscillator's modules."""
+    graph = rust_graph()
+    machines = {"oscillator", "parallel_drive"}
+    bad = [
+        f"{m} uses {u}"
+        for m, uses in graph.items()
+        if top(m) == "mechanism"
+        for u in uses
+        if top(u) in machines
+        or (m.startswith("mechanism::tasks::") and u.startswith("mechanism::tasks::") and u != m)
+    ]
+    assert not bad, bad
+    assert "mechanism::kernel" in graph["mechanism::ops"]
+    binding = (ROOT / "rust" / "python" / "mechanism.rs").read_text(encoding="utf-8")
+    assert not re.search(r"core::(oscillator|parallel_drive)", binding)
+    modules = python_modules()
+    shared = {"casing._casing", "casing._arrays", "casing._display"}
+    for name, path in modules.items():
+        if name.startswith("casing.mechanism") or name == "casing.machines":
+            for used, _ in python_imports(path, modules):
+                assert used in shared or used.startswith("casing.mechanism"), (name, used)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 import warnings
 
-from casing import _casing, design, parallel_drive
+from casing import _casing, design, machines, mechanism, parallel_drive
 from casing._memory import available_memory
 from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
 from casing.forward import FK_FIELDS, ForwardKinematics, forward_kinematics
@@ -36,6 +36,7 @@ from casing.kinematics import (
     jacobians,
     rotation,
 )
+from casing.loading import load
 from casing.manipulability import (
     MEASURE_FIELDS,
     Ellipsoid,
@@ -45,6 +46,7 @@ from casing.manipulability import (
     ellipsoid,
     manipulability,
 )
+from casing.mechanism import Mechanism, platform_pose
 from casing.parallel_drive import ParallelDriveArm, SixAxisArm
 from casing.redundancy import BEST_L5_FIELDS, BestL5, Objective, best_l5
 
@@ -55,6 +57,7 @@ __all__ = [
     "JACOBIAN5_FIELDS",
     "JACOBIAN_FIELDS",
     "L5",
+    "Mechanism",
     "MEASURE_FIELDS",
     "REDUCTIONS",
     "DesignSweep",
@@ -90,6 +93,10 @@ __all__ = [
     "grid_bytes_per_pose",
     "inverse_kinematics",
     "jacobians",
+    "load",
+    "machines",
+    "mechanism",
+    "platform_pose",
     "manipulability",
     "manipulability_grid",
     "parallel_drive",

@@ -8,7 +8,7 @@ names are checked here, once, with one message each.
 """
 
 from collections.abc import Callable, Sequence
-from typing import Any, Literal
+from typing import Any, Literal, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -87,6 +87,14 @@ __all__ = [
     "arm_linearized_inertias",
     "arm_physical_violations",
     "arm_simulate",
+    "MECHANISM_KINDS",
+    "MECHANISM_SINGULAR_RCOND",
+    "MECHANISM_ZERO_LENGTH",
+    "Machine",
+    "RPS3_NEWTON_STEPS",
+    "RPS3_TOLERANCE",
+    "mechanism_batch",
+    "mechanism_grid",
 ]
 
 __version__: str
@@ -273,3 +281,56 @@ def arm_simulate(
     dt: float | None = None,
     threads: int | None = None,
 ) -> tuple[_F64, _F64, _F64, _Bool, _Bool, float]: ...
+
+# The general machine model (rust/python/mechanism.rs).
+MECHANISM_KINDS: list[str]
+MECHANISM_SINGULAR_RCOND: float
+MECHANISM_ZERO_LENGTH: float
+RPS3_NEWTON_STEPS: int
+RPS3_TOLERANCE: float
+
+@final
+class Machine:
+    def __new__(
+        cls,
+        kind: str,
+        base: _F64,
+        platform: _F64,
+        stroke: _F64,
+        max_rate: _F64,
+        axes: _F64 | None = None,
+        guides: Sequence[
+            tuple[
+                tuple[float, float, float],
+                tuple[float, float, float],
+                tuple[float, float],
+                float,
+                Sequence[int],
+                float,
+            ]
+        ] = ...,
+    ) -> Machine: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def names(self) -> list[str]: ...
+    @property
+    def units(self) -> list[str]: ...
+    def inputs(self, inputs: str) -> int: ...
+
+def mechanism_batch(
+    machine: Machine,
+    what: str,
+    poses: _F64,
+    inputs: str = ...,
+    constraint: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+def mechanism_grid(
+    machine: Machine,
+    axes: Sequence[_F64],
+    inputs: str = ...,
+    constraint: str = ...,
+    normalize_over: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...

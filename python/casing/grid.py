@@ -58,19 +58,21 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, cast, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
+from casing import mechanism as _mechanism_module
 from casing._arrays import as_real, short_repr
 from casing._display import ShortRepr
 from casing._memory import available_memory
 from casing._out import out_arrays
 from casing.geometry import Geometry, check_geometry, geometry_name
 from casing.kinematics import Constraint
-from casing.manipulability import Inputs, condition, yoshikawa
+from casing.manipulability import Inputs, condition, mechanism_inputs, yoshikawa
+from casing.mechanism import Mechanism, MechanismGrid
 from casing.redundancy import Objective
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -622,6 +624,7 @@ def _byte_limit(max_bytes: object) -> int | None:
     )
 
 
+@overload
 def manipulability_grid(
     geometry: Geometry,
     *,
@@ -642,12 +645,51 @@ def manipulability_grid(
     progress: Callable[[int, int], object] | None = None,
     ranges: Ranges | None = None,
     out: Mapping[str, NDArray[Any]] | ManipulabilityGrid | None = None,
-) -> ManipulabilityGrid:
+) -> ManipulabilityGrid: ...
+@overload
+def manipulability_grid(
+    geometry: Mechanism,
+    *,
+    constraint: Constraint = "exact",
+    normalize_over: NormalizeOver = "reachable",
+    inputs: str = "legs",
+    threads: int | None = None,
+    **task_axes: ArrayLike,
+) -> MechanismGrid: ...
+def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes are keywords
+    geometry: Geometry | Mechanism,
+    *,
+    z: ArrayLike | None = None,
+    roll: ArrayLike | None = None,
+    pitch: ArrayLike | None = None,
+    yaw: ArrayLike | None = None,
+    l5: ArrayLike | Literal["best"] | None = None,
+    constraint: Constraint = "exact",
+    normalize_over: NormalizeOver = "reachable",
+    inputs: str = "fixed-l5",
+    objective: Objective = "margin",
+    samples: int | None = None,
+    fields: Sequence[str] | None = None,
+    threads: int | None = None,
+    chunk: int | None = None,
+    max_bytes: int | None | Literal["available"] = "available",
+    progress: Callable[[int, int], object] | None = None,
+    ranges: Ranges | None = None,
+    out: Mapping[str, NDArray[Any]] | ManipulabilityGrid | None = None,
+    **task_axes: ArrayLike,
+) -> ManipulabilityGrid | MechanismGrid:
     """Manipulability over the Cartesian product of four axes.
 
     Parameters
     ----------
-    geometry : Geometry
+    geometry : Geometry or Mechanism
+        For a ``Mechanism``, the axes are its task coordinates (``x``, ``y``,
+        ``z``, ``roll``, ``pitch``, ``yaw`` for a hexapod; ``z``, ``roll``,
+        ``pitch`` for a 3-RPS), every one required and a scalar an axis of
+        one value, in the task's order; the result is a
+        ``casing.mechanism.MechanismGrid``. Only ``constraint``,
+        ``normalize_over``, ``inputs`` (``"legs"`` or ``"with-guides"``)
+        and ``threads`` apply to it.
     z, roll, pitch, yaw : array_like, scalar or 1-D, optional
         Grid axes in metres and radians (roll and pitch within ±90°). An axis
         left out is the default workspace's (see ``default_axes``).
@@ -723,6 +765,34 @@ def manipulability_grid(
     MemoryError
         The outputs would not fit in ``max_bytes``, or cannot be allocated.
     """
+    if isinstance(geometry, Mechanism):
+        oscillator_only = {
+            "l5": l5,
+            "samples": samples,
+            "fields": fields,
+            "chunk": chunk,
+            "progress": progress,
+            "ranges": ranges,
+            "out": out,
+        }
+        for name, value in oscillator_only.items():
+            if value is not None:
+                raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
+        named = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
+        given = {k: v for k, v in named.items() if v is not None}
+        return _mechanism_module.manipulability_grid(
+            geometry,
+            constraint=constraint,
+            normalize_over=normalize_over,
+            inputs=mechanism_inputs(inputs),
+            threads=threads,
+            **given,
+            **task_axes,
+        )
+    if task_axes:
+        raise TypeError(
+            f"manipulability_grid() got an unexpected keyword argument {next(iter(task_axes))!r}"
+        )
     geo = check_geometry(geometry)
     best = isinstance(l5, str)
     if best and l5 != "best":
@@ -744,7 +814,7 @@ def manipulability_grid(
         l5_axis,
         constraint,
         normalize_over,
-        inputs,
+        cast(Inputs, inputs),
         objective if best else None,
         samples,
         fields,

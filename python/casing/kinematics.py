@@ -12,16 +12,18 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
+from casing import mechanism as _mechanism_module
 from casing._arrays import as_real, broadcast_rows
 from casing._display import ShortRepr
 from casing._out import apart_from_inputs, check_array_out, every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
+from casing.mechanism import Mechanism, MechanismJacobians
 
 #: The casing constraint model: ``"exact"`` (C on the casing line; agrees with
 #: finite differences) or ``"paper"`` (the paper's two velocity equations).
@@ -65,7 +67,7 @@ def poses_and_l5(
 
 
 def inverse_kinematics(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     poses: ArrayLike,
     l5: ArrayLike | None = None,
     *,
@@ -76,7 +78,11 @@ def inverse_kinematics(
 
     Parameters
     ----------
-    geometry : Geometry
+    geometry : Geometry or Mechanism
+        For a ``Mechanism`` (any kind), ``poses`` are rows of its task
+        coordinates ``(..., N)`` and the result is ``(..., N)``; ``l5`` and
+        ``out`` are the oscillator's own (see
+        ``casing.mechanism.inverse_kinematics``).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     l5 : array_like, optional
@@ -119,6 +125,9 @@ def inverse_kinematics(
         When the copy of ``poses`` or the output cannot be allocated (every
         batched function does the same).
     """
+    if isinstance(geometry, Mechanism):
+        _only_for_geometry({"l5": l5, "out": out})
+        return _mechanism_module.inverse_kinematics(geometry, poses, threads=threads)
     geo = check_geometry(geometry)
     p, at = poses_and_l5(poses, l5)
     if out is not None and p.ndim >= 1 and p.shape[-1] == 4:
@@ -203,6 +212,7 @@ JACOBIAN_FIELDS: tuple[str, ...] = (
 JACOBIAN5_FIELDS: tuple[str, ...] = ("J_v5", "J_T5", "J_R5")
 
 
+@overload
 def jacobians(
     geometry: Geometry,
     poses: ArrayLike,
@@ -211,12 +221,36 @@ def jacobians(
     l5: ArrayLike | None = None,
     threads: int | None = None,
     out: Mapping[str, NDArray[Any]] | Jacobians | None = None,
-) -> Jacobians:
+) -> Jacobians: ...
+@overload
+def jacobians(
+    geometry: Mechanism,
+    poses: ArrayLike,
+    constraint: Constraint = "exact",
+    *,
+    threads: int | None = None,
+    inputs: str = "legs",
+) -> MechanismJacobians: ...
+def jacobians(
+    geometry: Geometry | Mechanism,
+    poses: ArrayLike,
+    constraint: Constraint = "exact",
+    *,
+    l5: ArrayLike | None = None,
+    threads: int | None = None,
+    out: Mapping[str, NDArray[Any]] | Jacobians | None = None,
+    inputs: str = "legs",
+) -> Jacobians | MechanismJacobians:
     """The Jacobians (docs/model.md) at every pose.
 
     Parameters
     ----------
-    geometry : Geometry
+    geometry : Geometry or Mechanism
+        For a ``Mechanism``, ``poses`` are rows of its task coordinates and
+        the result a ``casing.mechanism.MechanismJacobians`` (the same
+        fields, sized by its legs ``N`` and inputs ``C``, and ``solved``);
+        ``inputs="with-guides"`` adds its guide's rate as an input (``l5``
+        and ``out`` are the oscillator's own).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     constraint : {"exact", "paper"}
@@ -261,6 +295,13 @@ def jacobians(
         ``geometry`` not a ``Geometry``, or ``out`` not a mapping of arrays
         or a ``Jacobians``.
     """
+    if isinstance(geometry, Mechanism):
+        _only_for_geometry({"l5": l5, "out": out})
+        return _mechanism_module.jacobians(
+            geometry, poses, constraint, inputs=inputs, threads=threads
+        )
+    if inputs != "legs":
+        raise ValueError("inputs: only for a Mechanism (a Geometry's l5 Jacobians are J_v5 ...)")
     geo = check_geometry(geometry)
     p, at = poses_and_l5(poses, l5)
     buffers = None
@@ -274,3 +315,11 @@ def jacobians(
         apart_from_inputs(buffers, {"poses": p, "l5": at})
     d = _casing.jacobians(geo.native(), p, at, constraint, threads, buffers)
     return Jacobians(**d)
+
+
+def _only_for_geometry(options: Mapping[str, object]) -> None:
+    """A ValueError naming the first oscillator-only option given for a
+    Mechanism."""
+    for name, value in options.items():
+        if value is not None:
+            raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")

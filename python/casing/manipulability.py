@@ -23,17 +23,19 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, cast, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
+from casing import mechanism as _mechanism_module
 from casing._arrays import broadcast_rows, short_repr
 from casing._display import ShortRepr
 from casing._out import every_field, out_arrays
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint, poses_and_l5
+from casing.mechanism import Mechanism, MechanismManipulability
 
 #: Which weighted Jacobian: translational ``J'_T`` (m/s) or rotational ``J'_R`` (rad/s).
 Part = Literal["trans", "rot"]
@@ -144,6 +146,7 @@ MEASURE_FIELDS: tuple[str, ...] = (
 )
 
 
+@overload
 def manipulability(
     geometry: Geometry,
     poses: ArrayLike,
@@ -153,12 +156,36 @@ def manipulability(
     inputs: Inputs = "fixed-l5",
     threads: int | None = None,
     out: Mapping[str, NDArray[Any]] | Manipulability | None = None,
-) -> Manipulability:
+) -> Manipulability: ...
+@overload
+def manipulability(
+    geometry: Mechanism,
+    poses: ArrayLike,
+    constraint: Constraint = "exact",
+    *,
+    inputs: str = "legs",
+    threads: int | None = None,
+) -> MechanismManipulability: ...
+def manipulability(
+    geometry: Geometry | Mechanism,
+    poses: ArrayLike,
+    constraint: Constraint = "exact",
+    *,
+    l5: ArrayLike | None = None,
+    inputs: str = "fixed-l5",
+    threads: int | None = None,
+    out: Mapping[str, NDArray[Any]] | Manipulability | None = None,
+) -> Manipulability | MechanismManipulability:
     """Manipulability measures at every pose (docs/model.md).
 
     Parameters
     ----------
-    geometry : Geometry
+    geometry : Geometry or Mechanism
+        For a ``Mechanism``, ``poses`` are rows of its task coordinates and
+        the result a ``casing.mechanism.MechanismManipulability`` (the same
+        fields, and ``solved``); ``inputs`` is ``"legs"`` (default; also
+        ``"fixed-l5"``) or ``"with-guides"`` (also ``"with-l5"``: its one
+        guide's rate as an input). ``l5`` and ``out`` are the oscillator's.
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     constraint : {"exact", "paper"}
@@ -199,12 +226,21 @@ def manipulability(
     TypeError
         ``out`` is not a mapping of arrays.
     """
+    if isinstance(geometry, Mechanism):
+        for name, value in (("l5", l5), ("out", out)):
+            if value is not None:
+                raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
+        return _mechanism_module.manipulability(
+            geometry, poses, constraint, inputs=mechanism_inputs(inputs), threads=threads
+        )
     geo = check_geometry(geometry)
     buffers = None if out is None else out_arrays(out, MEASURE_FIELDS, Manipulability)
     if buffers is not None:
         every_field(buffers, MEASURE_FIELDS, "the measures")
     p, at = poses_and_l5(poses, l5)
-    d = _casing.manipulability(geo.native(), p, at, constraint, inputs, threads, buffers)
+    d = _casing.manipulability(
+        geo.native(), p, at, constraint, cast(Inputs, inputs), threads, buffers
+    )
     return Manipulability(
         trans=PartMeasures(**d["trans"]),
         rot=PartMeasures(**d["rot"]),
@@ -373,3 +409,9 @@ def ellipsoid(
             d["singular"],
         )
     return Ellipsoid(centre, semi_axes, directions, singular, part=part)
+
+
+def mechanism_inputs(inputs: str) -> str:
+    """A Mechanism's inputs for the oscillator's names (``"fixed-l5"`` is
+    ``"legs"``, ``"with-l5"`` is ``"with-guides"``); others as given."""
+    return {"fixed-l5": "legs", "with-l5": "with-guides"}.get(inputs, inputs)

@@ -17,6 +17,7 @@ mod errors;
 mod forward;
 mod grid_out;
 mod jacobians;
+mod mechanism;
 mod module;
 mod options;
 mod oscillator;

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::{design, oscillator, parallel_drive};
+use super::{design, mechanism, oscillator, parallel_drive};
 
 #[pymodule]
 fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -21,5 +21,6 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     oscillator::register(m)?;
     design::register(m)?;
     parallel_drive::register(m)?;
+    mechanism::register(m)?;
     Ok(())
 }

@@ -1,0 +1,81 @@
+"""``casing.load``: one reader for every machine file.
+
+A file with a ``kind`` key and ``[[leg]]`` tables is a mechanism file
+(:mod:`casing.mechanism.model`), read as a :class:`casing.Mechanism`; a
+file of ``[[actuator]]`` tables (today's oscillator files, with or without
+``kind = "casing-oscillator"``) is read as a :class:`casing.Geometry`, the
+oscillator with every feature of its own functions.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from pathlib import Path
+
+from casing.geometry import MAX_FILE_BYTES, Geometry
+from casing.mechanism.model import Mechanism, from_mapping
+
+
+def load(path: str | os.PathLike[str]) -> Geometry | Mechanism:
+    """Reads a machine file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    Geometry or Mechanism
+        A ``Geometry`` for an oscillator file of ``[[actuator]]`` tables, a
+        ``Mechanism`` for a file of ``kind`` and ``[[leg]]`` tables.
+
+    Raises
+    ------
+    ValueError
+        The file is too large, not UTF-8, not TOML, or a key is missing or
+        wrong (the message names the file and the key).
+    TypeError
+        ``path`` not a path.
+    OSError
+        The file cannot be read.
+    """
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
+    p = Path(path)
+    with p.open("rb") as f:
+        data = f.read(MAX_FILE_BYTES + 1)
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(f"{p}: larger than {MAX_FILE_BYTES} bytes; not a machine file")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{p}: not UTF-8 text: {exc}") from None
+    try:
+        doc = tomllib.loads(text)
+    except RecursionError:
+        raise ValueError(f"{p}: not valid TOML: nested too deeply") from None
+    except ValueError as exc:
+        raise ValueError(f"{p}: not valid TOML: {exc}") from None
+    if "leg" in doc or doc.get("kind", "casing-oscillator") != "casing-oscillator":
+        return from_mapping(doc, str(p))
+    doc.pop("kind", None)
+    if "actuator" not in doc and "l5" not in doc:
+        return from_mapping({"kind": "casing-oscillator", **doc}, str(p))
+    return Geometry.from_toml(_without_kind(text), source=str(p))
+
+
+def _without_kind(text: str) -> str:
+    """The text without its top-level ``kind = "casing-oscillator"`` line
+    (the oscillator's own reader knows no ``kind`` key)."""
+    lines = text.splitlines()
+    out = []
+    in_table = False
+    for line in lines:
+        s = line.strip()
+        if s.startswith("["):
+            in_table = True
+        if not in_table and s.replace(" ", "").startswith("kind="):
+            continue
+        out.append(line)
+    return "\n".join(out) + "\n"

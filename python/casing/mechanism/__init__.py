@@ -1,0 +1,43 @@
+"""One model for linear-actuator parallel machines (docs/model.md).
+
+A :class:`Mechanism` is legs (base joint, platform joint, stroke, rate),
+guides (base joints riding on a line) and a task: the machine's
+coordinates, their units, and the map to the platform's pose. The same
+native kernel gives every kind its Jacobians and measures; the functions
+``casing.inverse_kinematics``, ``casing.jacobians``,
+``casing.manipulability`` and ``casing.manipulability_grid`` take a
+mechanism as they take a ``Geometry``. Build one with ``casing.machines``
+or read one with ``casing.load``.
+"""
+
+from __future__ import annotations
+
+from casing.mechanism.compute import (
+    MechanismGrid,
+    MechanismJacobians,
+    MechanismManipulability,
+    MechanismPart,
+    MechanismPartGrid,
+    inverse_kinematics,
+    jacobians,
+    manipulability,
+    manipulability_grid,
+    platform_pose,
+)
+from casing.mechanism.model import KINDS, Guide, Mechanism
+
+__all__ = [
+    "KINDS",
+    "Guide",
+    "Mechanism",
+    "MechanismGrid",
+    "MechanismJacobians",
+    "MechanismManipulability",
+    "MechanismPart",
+    "MechanismPartGrid",
+    "inverse_kinematics",
+    "jacobians",
+    "manipulability",
+    "manipulability_grid",
+    "platform_pose",
+]

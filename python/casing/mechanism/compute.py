@@ -1,0 +1,433 @@
+"""Inverse kinematics, the platform's pose, Jacobians, measures and grids
+of any :class:`~casing.mechanism.Mechanism` (docs/model.md).
+
+Poses are rows of the machine's task coordinates, ``(..., N)`` in the
+order of ``mechanism.coordinates``; results keep the leading shape.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from casing import _casing
+from casing._arrays import as_real
+from casing._display import ShortRepr
+from casing.mechanism.model import Mechanism
+
+if TYPE_CHECKING:
+    import xarray
+
+
+def check_mechanism(machine: object) -> Mechanism:
+    """``machine`` itself, or a TypeError."""
+    if not isinstance(machine, Mechanism):
+        raise TypeError(f"machine must be a casing.Mechanism, got {type(machine).__name__}")
+    return machine
+
+
+def _poses(machine: Mechanism, poses: ArrayLike) -> NDArray[np.float64]:
+    p = as_real("poses", poses)
+    n = machine.legs
+    if p.ndim == 0 or p.shape[-1] != n:
+        names = ", ".join(machine.coordinates)
+        raise ValueError(f"poses must have shape (..., {n}) as ({names}), got {p.shape}")
+    return p
+
+
+def _options(machine: Mechanism, inputs: str, constraint: str | None) -> tuple[str, str]:
+    if constraint is None:
+        constraint = "exact"
+    return inputs, constraint
+
+
+def _batch(
+    machine: Mechanism,
+    what: str,
+    poses: ArrayLike,
+    inputs: str,
+    constraint: str | None,
+    threads: int | None,
+) -> dict[str, NDArray[Any]]:
+    m = check_mechanism(machine)
+    p = _poses(m, poses)
+    inputs, constraint = _options(m, inputs, constraint)
+    d: dict[str, NDArray[Any]] = _casing.mechanism_batch(
+        m.native(), what, p, inputs, constraint, threads
+    )
+    return d
+
+
+def inverse_kinematics(
+    machine: Mechanism, poses: ArrayLike, *, threads: int | None = None
+) -> NDArray[np.float64]:
+    """Leg lengths ``L_i = |p + R b_i − B_i|`` at every pose.
+
+    Parameters
+    ----------
+    machine : Mechanism
+    poses : array_like, shape (..., N)
+        Task coordinates in the order ``machine.coordinates`` (m, rad).
+    threads : int, optional
+        Worker threads (default: all cores).
+
+    Returns
+    -------
+    ndarray, shape (..., N)
+        Lengths (m); NaN where the task cannot place the platform (a 3-RPS
+        pose whose parasitic motion was not found).
+
+    Raises
+    ------
+    ValueError
+        A wrong last axis, a non-finite value (the message names ``poses``
+        and the index), a casing-line tilt of 90° or more, a zero-length leg.
+    TypeError
+        ``machine`` not a Mechanism, or a non-numeric dtype.
+    """
+    return _batch(machine, "inverse_kinematics", poses, "legs", None, threads)["lengths"]
+
+
+def platform_pose(
+    machine: Mechanism, poses: ArrayLike, *, threads: int | None = None
+) -> NDArray[np.float64]:
+    """The platform's full pose ``(x, y, z, roll, pitch, yaw)`` at every pose
+    of the task, parasitic components included (``R = Rz(yaw) Ry(pitch)
+    Rx(roll)``, ``(x, y, z)`` the platform origin).
+
+    Parameters
+    ----------
+    machine : Mechanism
+    poses : array_like, shape (..., N)
+        Task coordinates in the order ``machine.coordinates``.
+    threads : int, optional
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+        m and rad; NaN rows where the task could not place the platform.
+    """
+    return _batch(machine, "platform_pose", poses, "legs", None, threads)["pose"]
+
+
+@dataclass(frozen=True, repr=False)
+class MechanismJacobians(ShortRepr):
+    """The Jacobians of a mechanism for a batch of poses of leading shape ``...``.
+
+    ``e`` is the task velocity (the twist ``(v, ω)`` for a hexapod, ``(ż, ω)``
+    for the casing line, ``(ż, roll̇, pitcḣ)`` for a 3-RPS), ``L̇`` the input
+    rates (the legs, then a guide's rate with ``inputs="with-guides"``).
+    ``J_v``, ``J_T`` and ``J_R`` are NaN where ``singular`` or not ``solved``.
+
+    Attributes
+    ----------
+    J_b : ndarray, shape (..., N, 6)
+        Row i: ``[l_iᵀ, (R b_i × l_i)ᵀ]`` (m, m²).
+    G : ndarray, shape (..., 6, N)
+        The twist basis, ``(v, ω) = G e``.
+    J_omega : ndarray, shape (..., N, N)
+        ``J_b G``.
+    J_v : ndarray, shape (..., N, C)
+        ``J_omega⁻¹ J_a``: ``e = J_v L̇``.
+    J_T : ndarray, shape (..., 3, C)
+        ``(G J_v)[0:3]``: ``v = J_T L̇`` (dimensionless).
+    J_R : ndarray, shape (..., 3, C)
+        ``(G J_v)[3:6]``: ``ω = J_R L̇`` (rad/m).
+    lengths : ndarray, shape (..., N)
+    rcond : ndarray, shape (...)
+        Reciprocal condition number of ``J_omega`` (1-norm).
+    singular : ndarray of bool, shape (...)
+        ``rcond < casing.SINGULAR_RCOND`` at a solved pose.
+    solved : ndarray of bool, shape (...)
+        The task placed the platform.
+    """
+
+    J_b: NDArray[np.float64]
+    G: NDArray[np.float64]
+    J_omega: NDArray[np.float64]
+    J_v: NDArray[np.float64]
+    J_T: NDArray[np.float64]
+    J_R: NDArray[np.float64]
+    lengths: NDArray[np.float64]
+    rcond: NDArray[np.float64]
+    singular: NDArray[np.bool_]
+    solved: NDArray[np.bool_]
+
+
+def jacobians(
+    machine: Mechanism,
+    poses: ArrayLike,
+    constraint: str | None = None,
+    *,
+    inputs: str = "legs",
+    threads: int | None = None,
+) -> MechanismJacobians:
+    """The Jacobians (docs/model.md) at every pose.
+
+    Parameters
+    ----------
+    machine : Mechanism
+    poses : array_like, shape (..., N)
+    constraint : {"exact", "paper"}, optional
+        The casing line's velocity model (a casing-oscillator only; default
+        ``"exact"``).
+    inputs : {"legs", "with-guides"}
+        The inputs ``C``: the legs (guides held), or the legs and the rate
+        of the machine's one guide.
+    threads : int, optional
+
+    Returns
+    -------
+    MechanismJacobians
+    """
+    return MechanismJacobians(**_batch(machine, "jacobians", poses, inputs, constraint, threads))
+
+
+@dataclass(frozen=True, repr=False)
+class MechanismPart(ShortRepr):
+    """The measures of one weighted Jacobian, ``J'_T`` or ``J'_R``.
+
+    Attributes
+    ----------
+    singular_values : ndarray, shape (..., 3)
+        ``σ_1 ≥ σ_2 ≥ σ_3`` (m/s or rad/s at the rated input speeds).
+    volume : ndarray, shape (...)
+        ``(4π/3) σ_1 σ_2 σ_3``.
+    isotropy : ndarray, shape (...)
+        ``σ_3 / σ_1``.
+    """
+
+    _repr_nested = True
+    singular_values: NDArray[np.float64]
+    volume: NDArray[np.float64]
+    isotropy: NDArray[np.float64]
+
+
+@dataclass(frozen=True, repr=False)
+class MechanismManipulability(ShortRepr):
+    """Measures at every pose of a mechanism (NaN where singular or
+    unsolved).
+
+    Attributes
+    ----------
+    trans, rot : MechanismPart
+        Of ``J'_T = J_T W`` and ``J'_R = J_R W``, ``W`` the inputs' rates.
+    lengths : ndarray, shape (..., N)
+    reachable : ndarray of bool, shape (...)
+        Solved with every length within its stroke.
+    singular, solved : ndarray of bool, shape (...)
+    """
+
+    trans: MechanismPart
+    rot: MechanismPart
+    lengths: NDArray[np.float64]
+    reachable: NDArray[np.bool_]
+    singular: NDArray[np.bool_]
+    solved: NDArray[np.bool_]
+
+
+def _part(d: dict[str, NDArray[Any]], part: str, cls: type[Any], extra: tuple[str, ...]) -> Any:
+    names = ("singular_values", "volume", "isotropy", *extra)
+    return cls(**{n: d[f"{part}.{n}"] for n in names})
+
+
+def manipulability(
+    machine: Mechanism,
+    poses: ArrayLike,
+    constraint: str | None = None,
+    *,
+    inputs: str = "legs",
+    threads: int | None = None,
+) -> MechanismManipulability:
+    """The weighted measures (docs/model.md) at every pose.
+
+    Parameters
+    ----------
+    machine : Mechanism
+    poses : array_like, shape (..., N)
+    constraint : {"exact", "paper"}, optional
+        A casing-oscillator's velocity model (default ``"exact"``).
+    inputs : {"legs", "with-guides"}
+    threads : int, optional
+
+    Returns
+    -------
+    MechanismManipulability
+    """
+    d = _batch(machine, "measures", poses, inputs, constraint, threads)
+    return MechanismManipulability(
+        trans=_part(d, "trans", MechanismPart, ()),
+        rot=_part(d, "rot", MechanismPart, ()),
+        lengths=d["lengths"],
+        reachable=d["reachable"],
+        singular=d["singular"],
+        solved=d["solved"],
+    )
+
+
+@dataclass(frozen=True, repr=False)
+class MechanismPartGrid(ShortRepr):
+    """One part's fields over a grid, of shape ``grid.shape``.
+
+    Attributes
+    ----------
+    singular_values : ndarray, shape grid.shape + (3,)
+    volume, isotropy : ndarray
+    volume_norm, isotropy_norm : ndarray
+        ``Π`` and ``Ω``: min-max normalised over the normalisation set.
+    index : ndarray
+        ``M = Π·Ω``.
+    """
+
+    _repr_nested = True
+    singular_values: NDArray[np.float64]
+    volume: NDArray[np.float64]
+    isotropy: NDArray[np.float64]
+    volume_norm: NDArray[np.float64]
+    isotropy_norm: NDArray[np.float64]
+    index: NDArray[np.float64]
+
+
+@dataclass(frozen=True, repr=False)
+class MechanismGrid(ShortRepr):
+    """The measures over a grid of a mechanism's task coordinates.
+
+    The grid's axes are ``axes[name]`` in the order of
+    ``machine.coordinates`` (each also an attribute: ``grid.x``,
+    ``grid.roll``); every field has shape ``shape`` (one axis each, in that
+    order) plus its own tail.
+
+    Attributes
+    ----------
+    axes : dict of str to ndarray
+    units : dict of str to str
+    trans, rot : MechanismPartGrid
+    lengths : ndarray, shape shape + (N,)
+    reachable, singular, solved : ndarray of bool
+    normalize_over : str
+    """
+
+    axes: dict[str, NDArray[np.float64]]
+    units: dict[str, str]
+    trans: MechanismPartGrid
+    rot: MechanismPartGrid
+    lengths: NDArray[np.float64]
+    reachable: NDArray[np.bool_]
+    singular: NDArray[np.bool_]
+    solved: NDArray[np.bool_]
+    normalize_over: str
+
+    def __getattr__(self, name: str) -> NDArray[np.float64]:
+        axes = self.__dict__.get("axes", {})
+        if name in axes:
+            a: NDArray[np.float64] = axes[name]
+            return a
+        raise AttributeError(f"{type(self).__name__} has no attribute {name!r}")
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """One length per task coordinate."""
+        return tuple(len(a) for a in self.axes.values())
+
+    def to_xarray(self) -> xarray.Dataset:
+        """The fields as an ``xarray.Dataset`` with the task coordinates as
+        dims (their units in ``attrs``); needs xarray."""
+        import xarray
+
+        dims = tuple(self.axes)
+        coords = {
+            n: xarray.DataArray(a, dims=(n,), attrs={"units": self.units[n]})
+            for n, a in self.axes.items()
+        }
+        data: dict[str, Any] = {}
+        for part in ("trans", "rot"):
+            g = getattr(self, part)
+            for f in ("volume", "isotropy", "volume_norm", "isotropy_norm", "index"):
+                data[f"{part}_{f}"] = (dims, getattr(g, f))
+            data[f"{part}_singular_values"] = ((*dims, "k"), g.singular_values)
+        data["lengths"] = ((*dims, "leg"), self.lengths)
+        for f in ("reachable", "singular", "solved"):
+            data[f] = (dims, getattr(self, f))
+        return xarray.Dataset(data, coords=coords, attrs={"normalize_over": self.normalize_over})
+
+
+def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    a = as_real(name, value)
+    if a.ndim == 0:
+        a = a.reshape(1)
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be a scalar or 1-D, got shape {a.shape}")
+    if a.size == 0:
+        raise ValueError(f"{name} is empty")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise ValueError(f"{name}[{bad[0]}] is {a[bad[0]]}; it must be finite")
+    out = np.array(a, dtype=np.float64, copy=True)
+    out.setflags(write=False)
+    return out
+
+
+def manipulability_grid(
+    machine: Mechanism,
+    *,
+    constraint: str | None = None,
+    inputs: str = "legs",
+    normalize_over: str = "reachable",
+    threads: int | None = None,
+    **axes: ArrayLike,
+) -> MechanismGrid:
+    """The measures over the grid of the given axes, one per task coordinate.
+
+    Parameters
+    ----------
+    machine : Mechanism
+    **axes : array_like
+        One axis per task coordinate, named as ``machine.coordinates``
+        (m, rad); a scalar is an axis of one value. The grid's axes are in
+        the task's order whatever the keywords' order.
+    constraint : {"exact", "paper"}, optional
+        A casing-oscillator's velocity model.
+    inputs : {"legs", "with-guides"}
+    normalize_over : {"reachable", "all"}
+        ``Π`` and ``Ω`` take their min and max over the reachable poses,
+        or over every solved, non-singular pose.
+    threads : int, optional
+
+    Returns
+    -------
+    MechanismGrid
+
+    Raises
+    ------
+    ValueError
+        A missing or unknown axis (the message lists the coordinates), an
+        axis not 1-D, empty or not finite, or a bad option.
+    """
+    m = check_mechanism(machine)
+    unknown = sorted(set(axes) - set(m.coordinates))
+    missing = [c for c in m.coordinates if c not in axes]
+    if unknown or missing:
+        what = f"unknown axis {unknown[0]!r}" if unknown else f"missing axis {missing[0]!r}"
+        raise ValueError(
+            f"{what}: a {m.kind} grid takes one axis per coordinate ({', '.join(m.coordinates)})"
+        )
+    given = {c: _axis(c, axes[c]) for c in m.coordinates}
+    inputs, constraint = _options(m, inputs, constraint)
+    d: dict[str, NDArray[Any]] = _casing.mechanism_grid(
+        m.native(), list(given.values()), inputs, constraint, normalize_over, threads
+    )
+    extra = ("volume_norm", "isotropy_norm", "index")
+    return MechanismGrid(
+        axes=given,
+        units=dict(zip(m.coordinates, m.units, strict=True)),
+        trans=_part(d, "trans", MechanismPartGrid, extra),
+        rot=_part(d, "rot", MechanismPartGrid, extra),
+        lengths=d["lengths"],
+        reachable=d["reachable"],
+        singular=d["singular"],
+        solved=d["solved"],
+        normalize_over=normalize_over,
+    )
