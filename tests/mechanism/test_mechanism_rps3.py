@@ -103,3 +103,25 @@ def test_rps3_needs_its_axes():
         casing.Mechanism(
             "rps3", base, plat, (0.4, 1.4), 0.1, axes=[[1, 0, 0], [0, 0, 0], [0, 1, 0]]
         )
+
+
+def test_poses_newton_does_not_reach_are_nan_and_flagged():
+    """Extreme tilts: each pose is either solved (a root of the joint
+    constraints, as the reference checks) or NaN everywhere with
+    ``solved`` False. At roll = pitch = 1.5 rad the level pose's start is
+    outside Newton's reach in its twelve steps."""
+    m = tripod()
+    base, plat, axes = ref.rps3_joints(RB, RP)
+    task = np.array([[0.8, 1.5, 1.5], [0.8, 1.0, -1.0], [0.7, 1.2, 0.4]])
+    full = casing.platform_pose(m, task)
+    j = casing.jacobians(m, task)
+    mm = casing.manipulability(m, task)
+    for k, (z, roll, pitch) in enumerate(task):
+        if j.solved[k]:
+            x, y, _, _, _, yaw = full[k]
+            res = ref.rps3_residual(base, plat, axes, z, roll, pitch, [x, y, yaw])
+            assert np.abs(res).max() < 1e-12
+        else:
+            assert np.isnan(full[k]).all() and np.isnan(j.J_v[k]).all()
+            assert np.isnan(mm.trans.volume[k]) and not mm.reachable[k] and not j.singular[k]
+    assert not j.solved[0]
