@@ -199,3 +199,27 @@ def test_from_toml_needs_text():
         casing.Mechanism.from_toml(b"kind = 'rps3'")  # type: ignore[arg-type]
     with pytest.raises(TypeError, match="path must be"):
         casing.load(3)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    "machine",
+    [
+        casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.7), max_rate=0.1),
+        casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=[0.1, 0.2, 0.3]),
+        casing.Mechanism(
+            "casing-oscillator",
+            casing.Geometry.default().base,
+            casing.Geometry.default().platform,
+            casing.Geometry.default().stroke,
+            casing.Geometry.default().max_rate,
+            guides=[Guide((1.5, 0.0, 0.0), (0.0, 0.0, 1.0), (0.15, 0.45), 0.05, (0, 3), 0.2)],
+            names=["a", 'b "q"', "c\\d", "é\n"],
+        ),
+    ],
+)
+def test_to_toml_reads_back_equal(machine, tmp_path):
+    text = machine.to_toml()
+    back = casing.Mechanism.from_toml(text)
+    assert back == machine and back.names == machine.names
+    (tmp_path / "m.toml").write_text(text, encoding="utf-8")
+    assert casing.load(tmp_path / "m.toml") == machine

@@ -21,6 +21,7 @@ in order, and any ``[[guide]]`` tables::
     position = 0.30             # optional: where it is held (default mid-stroke)
 
 A stewart machine has 6 legs, an rps3 3 and a casing-oscillator 4.
+:meth:`Mechanism.to_toml` writes one that reads back equal.
 """
 
 from __future__ import annotations
@@ -204,6 +205,40 @@ class Mechanism:
         guides = f", {len(self.guides)} guide(s)" if self.guides else ""
         return f"<Mechanism {self.kind!r}: {self.legs} legs{guides}; task ({coords})>"
 
+    def to_toml(self) -> str:
+        """The machine as a mechanism file (see the module docs), read back
+        equal by :meth:`from_toml` (floats written by ``repr``, exact)."""
+
+        def vec(a: Any) -> str:
+            return "[" + ", ".join(repr(float(x)) for x in a) + "]"
+
+        lines = [f'kind = "{self.kind}"']
+        for i in range(self.legs):
+            lines += [
+                "",
+                "[[leg]]",
+                f"name = {_toml_string(self.names[i])}",
+                f"base = {vec(self.base[i])}",
+                f"platform = {vec(self.platform[i])}",
+                f"stroke = {vec(self.stroke[i])}",
+                f"max_rate = {float(self.max_rate[i])!r}",
+            ]
+            if self.axes is not None:
+                lines.append(f"axis = {vec(self.axes[i])}")
+        for g in self.guides:
+            lines += [
+                "",
+                "[[guide]]",
+                f"anchor = {vec(g.anchor)}",
+                f"direction = {vec(g.direction)}",
+                f"stroke = {vec(g.stroke)}",
+                f"max_rate = {float(g.max_rate)!r}",
+                "legs = [" + ", ".join(str(k + 1) for k in g.legs) + "]",
+            ]
+            if g.position is not None:
+                lines.append(f"position = {float(g.position)!r}")
+        return "\n".join(lines) + "\n"
+
     @classmethod
     def from_toml(cls, text: str, *, source: str = "<string>") -> Mechanism:
         """Parses a mechanism file (see the module docs).
@@ -225,6 +260,13 @@ class Mechanism:
         except ValueError as exc:
             raise ValueError(f"{source}: not valid TOML: {exc}") from None
         return from_mapping(doc, source)
+
+
+def _toml_string(text: str) -> str:
+    """A TOML basic string."""
+    out = text.replace("\\", "\\\\").replace('"', '\\"')
+    out = "".join(c if c.isprintable() else f"\\U{ord(c):08x}" for c in out)
+    return f'"{out}"'
 
 
 def _numbers(where: str, value: object, n: int) -> Any:
