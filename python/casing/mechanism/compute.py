@@ -38,12 +38,6 @@ def _poses(machine: Mechanism, poses: ArrayLike) -> NDArray[np.float64]:
     return p
 
 
-def _options(machine: Mechanism, inputs: str, constraint: str | None) -> tuple[str, str]:
-    if constraint is None:
-        constraint = "exact"
-    return inputs, constraint
-
-
 def _batch(
     machine: Mechanism,
     what: str,
@@ -54,9 +48,8 @@ def _batch(
 ) -> dict[str, NDArray[Any]]:
     m = check_mechanism(machine)
     p = _poses(m, poses)
-    inputs, constraint = _options(m, inputs, constraint)
     d: dict[str, NDArray[Any]] = _casing.mechanism_batch(
-        m.native(), what, p, inputs, constraint, threads
+        m.native(), what, p, inputs, "exact" if constraint is None else constraint, threads
     )
     return d
 
@@ -415,9 +408,13 @@ def manipulability_grid(
             f"{what}: a {m.kind} grid takes one axis per coordinate ({', '.join(m.coordinates)})"
         )
     given = {c: _axis(c, axes[c]) for c in m.coordinates}
-    inputs, constraint = _options(m, inputs, constraint)
     d: dict[str, NDArray[Any]] = _casing.mechanism_grid(
-        m.native(), list(given.values()), inputs, constraint, normalize_over, threads
+        m.native(),
+        list(given.values()),
+        inputs,
+        "exact" if constraint is None else constraint,
+        normalize_over,
+        threads,
     )
     extra = ("volume_norm", "isotropy_norm", "index")
     return MechanismGrid(
