@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::{capability, design, oscillator, parallel_drive};
+use super::{capability, design, mechanism, oscillator, parallel_drive};
 
 #[pymodule]
 fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -22,5 +22,6 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     design::register(m)?;
     capability::register(m)?;
     parallel_drive::register(m)?;
+    mechanism::register(m)?;
     Ok(())
 }
