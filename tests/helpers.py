@@ -108,6 +108,29 @@ def coincident_actuators() -> casing.Geometry:
     return casing.Geometry(base, platform, g.stroke, g.max_rate)
 
 
+def one_singular_pose() -> tuple[casing.Geometry, dict[str, np.ndarray]]:
+    """A geometry and a small grid (3 x 3 x 3 x 5 poses) with exactly one
+    singular pose, and that pose reachable: (z, roll, pitch, yaw) = (0.3, 0, 0, 0),
+    index (0, 1, 1, 2).
+
+    Platform points b1 = (1.5, 0.6, 0) and b4 = (1.5, -0.6, 0) share the joint
+    B1 = B4 = (1.5, 0, 0.3); at that pose both legs lie on one line through
+    it, so two rows of J_b are proportional. Every other pose of the grid has
+    cond(J_omega) < 1e3, and the strokes (0.2 to 1.6 m) reach 117 of 135 poses.
+    """
+    g = casing.Geometry.default().without_l5()
+    platform = g.platform.copy()
+    platform[[0, 3], 0] = 1.5
+    stroke = np.array([[0.2, 1.6]] * 4)
+    axes = {
+        "z": np.array([0.3, 0.45, 0.6]),
+        "roll": np.deg2rad([-8.0, 0.0, 8.0]),
+        "pitch": np.deg2rad([-10.0, 0.0, 10.0]),
+        "yaw": np.deg2rad([-12.0, -4.0, 0.0, 4.0, 12.0]),
+    }
+    return casing.Geometry(g.base, platform, stroke, g.max_rate), axes
+
+
 # ------------------------------------------------------------ the parallel-drive arms
 
 Arm = TypeVar("Arm", casing.ParallelDriveArm, casing.SixAxisArm)

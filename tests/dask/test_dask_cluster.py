@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from reference import design as design_ref
 
 import casing
 import casing.dask as cd
@@ -87,7 +88,16 @@ def test_the_lazy_grid_on_the_cluster_is_bitwise_the_in_memory_grid(client, tmp_
     cd.to_zarr(ds, tmp_path / "grid.zarr")
     back = cd.open_zarr(tmp_path / "grid.zarr")
     np.testing.assert_array_equal(bits(back["rot_index"]), bits(grid["rot_index"]))
-    assert cd.summary(back) == cd.summary(ds)
+    # Reduced on the workers, against the NumPy reference of the full grid.
+    want = design_ref.grid_reductions(GEO.base, GEO.platform, GEO.stroke, GEO.max_rate, AXES)
+    s = client.compute(cd.gci(back, "rot")).result()
+    assert float(s) == pytest.approx(want["rot.gci"], rel=1e-13, abs=0)
+    summary = cd.summary(back)
+    assert summary["reachable_fraction"] == want["reachable_fraction"]
+    for part in ("trans", "rot"):
+        for key in ("gci", "worst_isotropy"):
+            got, ref = summary[part][key], want[f"{part}.{key}"]
+            assert got == pytest.approx(ref, rel=1e-13, abs=0), (part, key)
 
 
 def test_a_geometry_study_on_the_cluster_is_bitwise_the_local_one(client):

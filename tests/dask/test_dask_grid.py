@@ -11,10 +11,11 @@ import dask.array as da
 import numpy as np
 import pytest
 import xarray as xr
+from helpers import one_singular_pose
+from reference import design as design_ref
 
 import casing
 import casing.dask as cd
-from casing.report import summary as report_summary
 
 GEO = casing.Geometry.default()
 # A small grid around the default workspace (9 × 21 × 21 × 31 there), cut
@@ -131,24 +132,45 @@ def test_zarr_round_trip(tmp_path):
     assert_bitwise(back, casing.manipulability_grid(GEO, **AXES))
 
 
-def test_reductions_match_the_report_and_numpy():
-    ds = cd.manipulability_grid(GEO, **AXES, chunks=CHUNKS)
-    grid = casing.manipulability_grid(GEO, **AXES)
+def reference_summary(geo, axes):
+    """cd.summary's numbers by the NumPy reference over the full grid."""
+    want = design_ref.grid_reductions(geo.base, geo.platform, geo.stroke, geo.max_rate, axes)
+    return want, {
+        p: {k: want[f"{p}.{k}"] for k in ("gci", "worst_isotropy")} for p in ("trans", "rot")
+    }
+
+
+@pytest.mark.parametrize("case", ["default", "singular"])
+def test_reductions_match_numpy_on_the_full_grid(case):
+    # "singular": one reachable pose on a singularity (helpers.one_singular_pose),
+    # in a block with regular poses; it counts as 0 in the GCI and the worst
+    # isotropy, and it is still a pose of the reachable fraction.
+    geo, axes = (GEO, AXES) if case == "default" else one_singular_pose()
+    chunks = CHUNKS if case == "default" else {"z": 2, "roll": 2, "pitch": 2, "yaw": 3}
+    ds = cd.manipulability_grid(geo, **axes, chunks=chunks)
+    want, parts = reference_summary(geo, axes)
+    n = int(np.prod([len(v) for v in axes.values()]))
     s = cd.summary(ds)
-    reach = grid.reachable
-    assert s["poses"] == reach.size
-    assert s["reachable_fraction"] == np.count_nonzero(reach) / reach.size
+    assert s["poses"] == n
+    assert s["reachable_fraction"] == want["reachable_fraction"]
+    assert float(cd.reachable_fraction(ds)) == want["reachable_fraction"]
+    assert 0 < want["reachable_fraction"] < 1
     for part in ("trans", "rot"):
-        iso = getattr(grid, part).isotropy
-        # The report's definition; the sum's order differs (blocks), so to rounding.
-        want = report_summary.gci(grid, part)
-        assert s[part]["gci"] == pytest.approx(want, rel=1e-14, abs=0)
-        worst = np.min(np.where(np.isfinite(iso), iso, 0.0)[reach])
-        assert s[part]["worst_isotropy"] == worst
-        # Lazy until computed.
-        assert isinstance(cd.gci(ds, part).data, da.Array)
-    # The same reductions of the in-memory Dataset.
-    assert cd.summary(grid.to_xarray())["rot"]["worst_isotropy"] == s["rot"]["worst_isotropy"]
+        gci, worst = parts[part]["gci"], parts[part]["worst_isotropy"]
+        # A sum in another order (blocks): to rounding.
+        assert s[part]["gci"] == pytest.approx(gci, rel=1e-13, abs=0), part
+        assert float(cd.gci(ds, part)) == pytest.approx(gci, rel=1e-13, abs=0), part
+        assert s[part]["worst_isotropy"] == pytest.approx(worst, rel=1e-13, abs=0), part
+        assert float(cd.worst_isotropy(ds, part)) == s[part]["worst_isotropy"], part
+        assert isinstance(cd.gci(ds, part).data, da.Array)  # lazy until computed
+        if case == "singular":
+            assert worst == 0.0
+    # The in-memory Dataset of the same grid: one block, the same numbers.
+    memory = cd.summary(casing.manipulability_grid(geo, **axes).to_xarray())
+    assert memory["reachable_fraction"] == want["reachable_fraction"]
+    for part in ("trans", "rot"):
+        assert memory[part]["gci"] == pytest.approx(parts[part]["gci"], rel=1e-13, abs=0)
+        assert memory[part]["worst_isotropy"] == s[part]["worst_isotropy"]
 
 
 def test_reductions_without_a_reachable_pose_are_nan():

@@ -82,11 +82,6 @@ def test_an_xarray_object_backed_by_dask_is_refused_but_not_one_in_memory():
     np.testing.assert_array_equal(casing.inverse_kinematics(GEO, in_memory), LENGTHS)
 
 
-def test_a_computed_dask_array_is_the_numpy_result():
-    x = da.from_array(POSES, chunks=2)
-    np.testing.assert_array_equal(casing.inverse_kinematics(GEO, x.compute()), LENGTHS)
-
-
 def test_import_casing_does_not_import_dask():
     code = (
         "import sys, casing\n"

@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from helpers import one_singular_pose
 from reference import design as ref
 from reference import oscillator as osc_ref
 
@@ -123,21 +124,34 @@ def family(geo):
 VALUES = np.array([[1.5, 0.45, 1.1], [1.6, 0.5, 1.0], [1.4, 0.40, 1.2], [1.55, 0.47, 1.15]])
 
 
-def test_a_design_batch_equals_separate_grids_bitwise(family, reference_ranges):
-    s = design_sweep(family, VALUES, ranges=reference_ranges, by_z=True, **AXES)
-    assert s.reductions.shape == (4, len(casing.REDUCTIONS))
-    assert s.by_z is not None and s.by_z.shape == (4, 3, len(casing.REDUCTIONS))
-    one = design_sweep(family, VALUES, ranges=reference_ranges, by_z=True, threads=1, **AXES)
-    assert bits_equal(one.reductions, s.reductions) and bits_equal(one.by_z, s.by_z)
-    for d, v in enumerate(VALUES):
-        grid = casing.manipulability_grid(
-            family.geometry(v), ranges=reference_ranges, chunk=97, **AXES
-        )
-        summary = grid.summary(by_z=True)
-        want = [summary[name] for name in casing.REDUCTIONS]
-        assert bits_equal(s.reductions[d], want), d
-        assert bits_equal(s.by_z[d], summary.by_z), d
+def test_a_design_batch_is_the_numpy_reference_design_by_design():
+    # b14.x = 1.5 puts one reachable pose of this grid on a singularity
+    # (helpers.one_singular_pose): the GCI counts it as 0, the other
+    # reductions leave it out; 1.4 and 1.6 have none.
+    geo, axes = one_singular_pose()
+    f = Family(geo, ["b14.x"])
+    values = np.array([[1.5], [1.4], [1.6]])
+    ranges = casing.manipulability_grid(f.geometry([1.4]), **axes).ranges
+    s = design_sweep(f, values, ranges=ranges, **axes)
     assert np.isfinite(s.reductions).all()
+    for d, v in enumerate(values):
+        g = f.geometry(v)
+        want = ref.grid_reductions(g.base, g.platform, g.stroke, g.max_rate, axes, ranges=ranges)
+        for k, name in enumerate(ref.NAMES):
+            assert s.reductions[d, k] == pytest.approx(want[name], rel=1e-11, abs=0), (d, name)
+    grid = casing.manipulability_grid(f.geometry(values[0]), **axes)
+    assert (grid.reachable & grid.singular).sum() == 1
+    # Counting the singular pose as 0 (not leaving it out) is what lowers the GCI.
+    iso = grid.rot.isotropy[grid.reachable & ~grid.singular]
+    assert s["rot.gci"][0] == pytest.approx(iso.sum() / grid.reachable.sum(), rel=1e-12)
+    assert s["rot.gci"][0] < iso.mean()
+    # Threads change nothing; each design is, as documented, bit for bit the
+    # summary of its own grid (both pinned to the reference above).
+    one = design_sweep(f, values, ranges=ranges, by_z=True, threads=1, **axes)
+    assert bits_equal(one.reductions, s.reductions)
+    summary = casing.manipulability_grid(f.geometry(values[0]), ranges=ranges, **axes).summary()
+    assert bits_equal(s.reductions[0], [summary[name] for name in casing.REDUCTIONS])
+    assert summary.reachable_singular_count == 1
 
 
 def test_reductions_equal_numpy_on_the_full_grids(family, reference_ranges):
@@ -226,13 +240,33 @@ SMALL = {
 }
 
 
-def test_the_optimiser_finds_the_dense_sweep_optimum(fixed):
+@pytest.fixture(scope="module")
+def dense_e_x(fixed):
+    """E.x every 1 mm over [1.2, 1.8] and every reduction of each design on
+    SMALL, by the NumPy reference (a brute-force sweep, not design_sweep)."""
     f = Family(fixed, ["E.x"])
-    dense = np.linspace(1.2, 1.8, 1201)
-    s = design_sweep(f, dense, **SMALL)
-    feasible = s["reachable_fraction"] >= 0.55
-    obj = np.where(feasible, s["rot.gci"], -np.inf)
+    xs = np.linspace(1.2, 1.8, 601)
+    rows = []
+    for x in xs:
+        g = f.geometry([x])
+        want = ref.grid_reductions(g.base, g.platform, g.stroke, g.max_rate, SMALL)
+        rows.append([want[name] for name in ref.NAMES])
+    return f, xs, np.array(rows)
+
+
+def dense_optimum(dense, objective, bound):
+    """(argmax, max) of ``objective`` over the dense designs with
+    reachable_fraction >= ``bound``."""
+    _, _, r = dense
+    ok = r[:, ref.NAMES.index("reachable_fraction")] >= bound
+    obj = np.where(ok, r[:, ref.NAMES.index(objective)], -np.inf)
     k = int(np.argmax(obj))
+    return k, obj[k]
+
+
+def test_the_optimiser_finds_the_dense_sweep_optimum(dense_e_x):
+    f, xs, _ = dense_e_x
+    k, top = dense_optimum(dense_e_x, "rot.gci", 0.55)
     best = optimize_geometry(
         f,
         [(1.2, 1.8)],
@@ -244,12 +278,17 @@ def test_the_optimiser_finds_the_dense_sweep_optimum(fixed):
         **SMALL,
     )
     assert best.feasible
-    assert best.objective >= obj[k] - 1e-6 * abs(obj[k])
-    assert abs(best.values[0] - dense[k]) <= 0.01, (best.values, dense[k])
-    again = design_sweep(f, best.values[None, :], **SMALL)
-    assert bits_equal(again.reductions[0], [best.reductions[n] for n in casing.REDUCTIONS])
+    assert best.objective >= top - 1e-6 * abs(top)
+    assert abs(best.values[0] - xs[k]) <= 0.01, (best.values, xs[k])
+    g = best.geometry
+    want = ref.grid_reductions(g.base, g.platform, g.stroke, g.max_rate, SMALL)
+    for name in ref.NAMES:
+        assert best.reductions[name] == pytest.approx(want[name], rel=1e-11, abs=0, nan_ok=True), (
+            name
+        )
     assert best.geometry == f.geometry(best.values)
     assert best.history.shape == (41,) and np.all(np.diff(best.history) >= 0)
+    assert best.history[-1] == best.objective
     rerun = optimize_geometry(
         f,
         [(1.2, 1.8)],
@@ -260,6 +299,77 @@ def test_the_optimiser_finds_the_dense_sweep_optimum(fixed):
         **SMALL,
     )
     assert bits_equal(rerun.values, best.values)
+
+
+def test_a_constraint_met_exactly_is_met(dense_e_x):
+    # 83 of the 135 poses of SMALL: the largest reachable fraction of the
+    # family, met with equality only. A strict bound would leave no design.
+    f, xs, r = dense_e_x
+    fraction = r[:, ref.NAMES.index("reachable_fraction")]
+    bound = 83 / 135
+    assert fraction.max() == bound
+    on = xs[fraction == bound]
+    k, top = dense_optimum(dense_e_x, "rot.gci", bound)
+    best = optimize_geometry(
+        f,
+        [(1.2, 1.8)],
+        objective="rot.gci",
+        constraints={"reachable_fraction": bound},
+        seed=5,
+        popsize=10,
+        maxiter=15,
+        **SMALL,
+    )
+    assert best.feasible and best.reductions["reachable_fraction"] == bound
+    # Among the designs on the bound (E.x within 1 mm of the dense ones there),
+    # and no better than the best of them.
+    assert on.min() - 1e-3 <= best.values[0] <= on.max() + 1e-3, (best.values, on)
+    assert best.objective <= top + 1e-9 * abs(top)
+
+
+def test_a_nan_constraint_or_objective_is_never_feasible(fixed):
+    # Without ranges mean_index is NaN for every design: not a met constraint,
+    # not a finite objective. The optimum then reports infeasible, NaN history.
+    f = Family(fixed, ["E.x"])
+    run = {"seed": 1, "popsize": 5, "maxiter": 3, **SMALL}
+    for kwargs in (
+        {"constraints": {"trans.mean_index": -1.0}},
+        {"objective": "trans.mean_index"},
+    ):
+        best = optimize_geometry(f, [(1.3, 1.7)], **kwargs, **run)  # type: ignore[arg-type]
+        assert not best.feasible, kwargs
+        assert np.isnan(best.history).all(), kwargs
+    # A met constraint next to a NaN one does not make it feasible either.
+    best = optimize_geometry(
+        f, [(1.3, 1.7)], constraints={"reachable_fraction": 0.0, "rot.mean_index": 0.0}, **run
+    )
+    assert not best.feasible
+    # The same bound that is met (0.0 on a fraction) alone is feasible.
+    best = optimize_geometry(f, [(1.3, 1.7)], constraints={"reachable_fraction": 0.0}, **run)
+    assert best.feasible and np.isfinite(best.history).all()
+
+
+def test_the_optimiser_ranks_infeasible_designs_by_their_violation(fixed):
+    # No design reaches a fraction of 0.99: the optimum is infeasible, and it
+    # is the least violating design evaluated (the largest fraction).
+    f = Family(fixed, ["E.x"])
+    seen = []
+    best = optimize_geometry(
+        f,
+        [(1.2, 1.8)],
+        constraints={"reachable_fraction": 0.99},
+        seed=2,
+        popsize=8,
+        maxiter=4,
+        callback=lambda gen, value: seen.append((gen, value)),
+        **SMALL,
+    )
+    assert not best.feasible and np.isnan(best.history).all()
+    assert [g for g, _ in seen] == list(range(1, 5))
+    g = best.geometry
+    want = ref.grid_reductions(g.base, g.platform, g.stroke, g.max_rate, SMALL)
+    assert best.reductions["reachable_fraction"] == pytest.approx(want["reachable_fraction"])
+    assert best.reductions["reachable_fraction"] >= 0.55  # near the family's best 0.6
 
 
 def test_optimiser_arguments_are_checked(fixed):
@@ -283,3 +393,68 @@ def test_to_xarray_has_a_design_dimension(family):
     assert np.array_equal(ds["rot_gci"].values, s["rot.gci"])
     assert ds["trans_min_sigma3"].attrs["units"] == "m/s"
     assert ds["rot_min_sigma3_by_z"].dims == ("design", "z")
+
+
+def test_to_xarray_holds_every_parameter_reduction_and_attribute(family, reference_ranges):
+    s = design_sweep(family, VALUES[:3], ranges=reference_ranges, by_z=True, **AXES)
+    ds = s.to_xarray()
+    for j, name in enumerate(("E.x", "l5.stroke.max", "b23.y")):
+        assert ds[name].dims == ("design",)
+        assert np.array_equal(ds[name].values, VALUES[:3, j]), name
+    assert np.array_equal(ds["design"].values, [0, 1, 2])
+    assert np.array_equal(ds["valid"].values, [True, True, True])
+    for k, name in enumerate(ref.NAMES):
+        var = name.replace(".", "_")
+        assert np.array_equal(ds[var].values, s.reductions[:, k]), name
+        assert np.array_equal(ds[f"{var}_by_z"].values, s.by_z[:, :, k]), name
+    units = {
+        "reachable_fraction": "1",
+        "trans_gci": "1",
+        "rot_worst_isotropy": "1",
+        "trans_min_sigma3": "m/s",
+        "rot_min_sigma3": "rad/s",
+        "trans_mean_volume": "(m/s)^3",
+        "rot_mean_volume": "(rad/s)^3",
+        "rot_mean_index": "1",
+    }
+    for var, unit in units.items():
+        assert ds[var].attrs["units"] == unit, var
+        assert ds[f"{var}_by_z"].attrs["units"] == unit, var
+    assert ds["z"].attrs["units"] == "m" and np.array_equal(ds["z"].values, AXES["z"])
+    assert ds.attrs["params"] == ["E.x", "l5.stroke.max", "b23.y"]
+    assert ds.attrs["base_values"] == list(family.base_values)
+    assert ds.attrs["source"] == "casing.design_sweep"
+    for axis in ("z", "roll", "pitch", "yaw"):
+        assert ds.attrs[axis] == list(AXES[axis]), axis
+    assert ds.attrs["trans_ranges"] == list(reference_ranges[0])
+    assert ds.attrs["rot_ranges"] == list(reference_ranges[1])
+    flat = design_sweep(family, VALUES[:2], **AXES).to_xarray()
+    assert "z" not in flat.dims and "rot_gci_by_z" not in flat
+    assert "trans_ranges" not in flat.attrs and "rot_ranges" not in flat.attrs
+
+
+def test_best_skips_invalid_and_nan_designs_and_takes_the_first_of_a_tie(family):
+    s = design_sweep(family, VALUES[:1], **AXES)
+    k = casing.REDUCTIONS.index("rot.gci")
+    column = [np.nan, 0.5, 0.7, np.inf, 0.7, -np.inf, np.nan]
+    r = np.zeros((len(column), len(casing.REDUCTIONS)))
+    r[:, k] = column
+    r[:, 0] = [0.9, np.nan, np.nan, np.nan, np.nan, np.nan, 1.0]
+    t = dataclasses.replace(s, reductions=r)
+    assert t.best("rot.gci") == 2  # not the infinite one, the first of the two 0.7
+    assert t.best("reachable_fraction") == 6
+    assert t.best("trans.gci") == 0  # all equal: the first
+    r[:, k] = [np.nan, -np.inf, np.inf, np.nan, np.nan, np.nan, np.nan]
+    with pytest.raises(ValueError, match="no design has a finite rot.gci"):
+        dataclasses.replace(s, reductions=r).best("rot.gci")
+    r[:, k] = [np.nan, -3.0, np.nan, -2.0, -2.0, np.nan, np.nan]
+    assert dataclasses.replace(s, reductions=r).best("rot.gci") == 3  # negative values too
+    with pytest.raises(KeyError, match="unknown reduction 'gci'"):
+        s.best("gci")
+    # An invalid design of a real sweep (NaN reductions) is never the best.
+    f = Family(family.base, ["l14.max_rate"])
+    bad = design_sweep(f, [[0.2], [-1.0], [0.1], [0.2]], invalid="nan", **AXES)
+    assert bad.valid.tolist() == [True, False, True, True]
+    # faster actuators, a faster machine; two equal designs: the first
+    assert bad.best("rot.min_sigma3") == 0
+    assert bad.to_xarray()["valid"].values.tolist() == [True, False, True, True]

@@ -170,6 +170,32 @@ BAD = {
 }
 
 
+@pytest.mark.parametrize("tol", [True, False, "1e-9", None, [1e-9], np.array([1e-9])])
+def test_a_tolerance_must_be_a_number_not_a_bool(tol):
+    # True would be a 1 m tolerance: a wrong pose reported converged.
+    with pytest.raises(TypeError, match=r"tol must be a number \(m\)"):
+        call(casing.forward_kinematics, GEO, np.full((2, 4), 0.9), tol=tol)
+
+
+@pytest.mark.parametrize("tol", [-1e-9, np.inf, np.nan, 0])
+def test_a_tolerance_must_be_positive_and_finite(tol):
+    with pytest.raises(ValueError, match=r"tol: must be a positive finite number"):
+        call(casing.forward_kinematics, GEO, np.full((2, 4), 0.9), tol=tol)
+
+
+def test_a_loose_tolerance_is_a_looser_fit():
+    # From far off, 1 mm stops early; the default 1e-12 m fits to rounding.
+    poses = workspace_poses(8, seed=41)
+    lengths = casing.inverse_kinematics(GEO, poses)
+    initial = poses + [0.05, 0.03, -0.03, 0.04]
+    loose = casing.forward_kinematics(GEO, lengths, initial=initial, tol=1e-3)
+    tight = casing.forward_kinematics(GEO, lengths, initial=initial, tol=np.float64(1e-12))
+    assert loose.converged.all() and tight.converged.all()
+    assert np.all(loose.residual <= 1e-3) and np.all(tight.residual <= 1e-12)
+    assert np.all(loose.iterations <= tight.iterations)
+    assert loose.residual.max() > 1e-12
+
+
 @pytest.mark.parametrize("case", BAD)
 def test_bad_input_names_the_argument(case):
     args = {"lengths": np.full((2, 4), 0.9), **BAD[case][0]}

@@ -72,6 +72,51 @@ def test_best_l5_on_random_geometries(geo, objective):
     assert np.all(best.objective[ok] >= top[ok] - 1e-9 * np.maximum(1.0, np.abs(top[ok])))
 
 
+def reference_objective(geo, poses, l5, objective, constraint):
+    """The objective of the machine with l5 held at ``l5`` (poses (n, 4),
+    l5 (n, k)), -inf where a length or l5 is out of its stroke or the pose
+    is singular: everything by the NumPy reference."""
+    p = np.broadcast_to(poses[:, None, :], (*l5.shape, 4))
+    bases = ref.bases_at(geo.base, geo.l5.anchor, geo.l5.direction, l5)
+    lengths = ref.lengths_from_rotation(
+        bases, geo.platform, p[..., 0], ref.rotation(p[..., 1], p[..., 2], p[..., 3])
+    )
+    reach = np.all((lengths >= geo.stroke[:, 0]) & (lengths <= geo.stroke[:, 1]), axis=-1)
+    reach &= (geo.l5.stroke[0] <= l5) & (l5 <= geo.l5.stroke[1])
+    if objective == "margin":
+        value = ref.margin(geo.stroke, geo.l5.stroke, lengths, l5)
+    else:
+        part, key = objective.split(".")
+        jac = ref.jacobians(bases, geo.platform, p, constraint)
+        sv, volume, isotropy = ref.part_measures(
+            jac["J_T" if part == "trans" else "J_R"], geo.max_rate
+        )
+        value = isotropy if key == "isotropy" else volume
+        value = np.where(jac["rcond"] >= ref.SINGULAR_RCOND, value, np.nan)
+    return np.where(reach & np.isfinite(value), value, -np.inf)
+
+
+@pytest.mark.parametrize("objective", ["rot.isotropy", "trans.volume"])
+def test_best_l5_with_the_paper_constraint_is_the_reference_optimum(objective):
+    poses = workspace_poses(24, seed=19)
+    sweep = np.broadcast_to(np.linspace(0.15, 0.45, 1201), (24, 1201))
+    top = reference_objective(GEO, poses, sweep, objective, "paper").max(axis=1)
+    best = casing.best_l5(GEO, poses, objective, "paper")
+    np.testing.assert_array_equal(best.reachable, np.isfinite(top))
+    ok = best.reachable
+    assert ok.sum() >= 20
+    # the value reported is the reference's at the l5 reported ...
+    at = reference_objective(GEO, poses[ok], best.l5[ok][:, None], objective, "paper")[:, 0]
+    np.testing.assert_allclose(best.objective[ok], at, rtol=1e-10, atol=0)
+    # ... never worse than the dense sweep (up to what a 1e-9 m bracket changes)
+    assert np.all(best.objective[ok] >= top[ok] - 1e-9 * np.maximum(1.0, np.abs(top[ok])))
+    # and the constraint model matters: the exact one's optimum is elsewhere
+    exact = casing.best_l5(GEO, poses, objective, "exact")
+    assert np.nanmax(np.abs(exact.objective - best.objective) / np.abs(best.objective)) > 1e-3
+    paper_at_exact = reference_objective(GEO, poses[ok], exact.l5[ok][:, None], objective, "paper")
+    assert np.all(best.objective[ok] >= paper_at_exact[:, 0] - 1e-9 * np.abs(at))
+
+
 def test_best_l5_is_deterministic_over_threads_and_samples_matter():
     poses = workspace_poses(3000, seed=4)
     a = casing.best_l5(GEO, poses, "rot.isotropy", threads=1)

@@ -8,6 +8,7 @@ Tolerances are argued where they are set; none is tuned to pass.
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -27,6 +28,16 @@ from casing.parallel_drive import (
 )
 
 ARMS = {3: ParallelDriveArm, 6: SixAxisArm}
+#: PD gains (Kp in N·m/rad, Kd in N·m·s/rad) set by hand for the random arms
+#: of the convergence test, so that the simulation and its reference use
+#: numbers that no code of the package computed.
+HAND_GAINS = {
+    3: (np.array([990.0, 600.0, 450.0]), np.array([92.0, 56.0, 42.0])),
+    6: (
+        np.array([1800.0, 200.0, 1090.0, 640.0, 470.0, 250.0]),
+        np.array([168.0, 19.0, 101.0, 60.0, 44.0, 23.0]),
+    ),
+}
 both_arms = pytest.mark.parametrize("dof", [3, 6])
 
 
@@ -149,7 +160,9 @@ def test_rk4_converges_to_solve_ivp_on_the_same_closed_loop(dof: int, controller
     arm, table, i1a = random_arm(21 + dof, ARMS[dof])
     t = np.linspace(0.0, 0.4, 21)  # samples every 20 ms
     q, qd, qdd = sine_trajectory(t, dof, seed=dof)
-    kp, kd = arm.pd_gains(15.0, 0.7)
+    # Hand-set gains (about J ω² and 2 ζ ω J of these arms at ω = 15 rad/s,
+    # ζ = 0.7), the same numbers on both sides, none from pd_gains.
+    kp, kd = HAND_GAINS[dof]
     q0 = q[0] + 0.05
     model = None
     if dof == 6:
@@ -177,7 +190,7 @@ def test_saturation_is_applied_reported_and_matches_solve_ivp() -> None:
     arm, table, i1a = random_arm(31)
     t = np.linspace(0.0, 0.4, 41)
     q, qd, qdd = sine_trajectory(t, 3, seed=3)
-    kp, kd = arm.pd_gains(20.0)
+    kp, kd = np.array([2500.0, 1300.0, 830.0]), np.array([250.0, 130.0, 83.0])  # by hand
     limit = np.array([5.0, np.inf, 8.0])
     q0 = q[0] + np.array([0.3, -0.2, 0.25])
     sim = arm.simulate(t, q, qd, qdd, kp=kp, kd=kd, q0=q0, tau_max=limit, dt=0.0025)
@@ -270,6 +283,14 @@ def test_gains_give_the_nominal_error_dynamics() -> None:
     kp, kd = arm.pd_gains(omega, 1.0)
     np.testing.assert_allclose(kp, arm.linearized_inertias() * omega**2)
     np.testing.assert_allclose(kd, 2 * omega * arm.linearized_inertias())
+    # Per joint and with ζ ≠ 1: Kp = J ω², Kd = 2 ζ ω J, J by the reference.
+    j = motion_ref.linearized_inertias(arm.table(), arm.I1a)
+    np.testing.assert_allclose(arm.linearized_inertias(), j, rtol=1e-14)
+    w, z = np.array([5.0, 7.0, 9.0]), np.array([0.3, 0.7, 1.4])
+    kp2, kd2 = arm.pd_gains(w, z)
+    np.testing.assert_allclose(kp2, j * w**2, rtol=1e-15)
+    np.testing.assert_allclose(kd2, 2 * z * w * j, rtol=1e-15)
+    np.testing.assert_allclose(arm.pd_gains(5.0)[1], 2 * 5.0 * j, rtol=1e-15)  # ζ = 1
     t = np.linspace(0.0, 1.0, 401)
     target = np.tile([0.3, -0.2, 0.5], (len(t), 1))
     zero = np.zeros_like(target)
@@ -278,6 +299,12 @@ def test_gains_give_the_nominal_error_dynamics() -> None:
     want = e0 * ((1 + omega * t) * np.exp(-omega * t))[:, None]
     # RK4 at ω dt = 0.03: relative error ~ (ω dt)⁴ ~ 1e-6 of e0.
     np.testing.assert_allclose(sim.error, want, rtol=0, atol=1e-8)
+    # The summaries of the error, against the analytic curve's: the RMS over
+    # the 401 samples (fsum of squares / 401) and the largest |e|, e0 at t = 0.
+    rms = [math.sqrt(math.fsum(want[:, j] ** 2) / len(t)) for j in range(3)]
+    np.testing.assert_allclose(sim.rms_error, rms, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(sim.max_error, np.abs(e0), rtol=0, atol=1e-15)
+    assert np.all(sim.rms_error < 0.5 * sim.max_error)  # the error decays: RMS well below
 
 
 # ------------------------------------------------------------ batches, shapes, errors
@@ -307,6 +334,10 @@ def test_batches_equal_single_trajectories_bitwise_whatever_the_threads() -> Non
     # A batch of shape (2, 3): leading axes are kept; q0 broadcasts.
     grid = arm.simulate(t, q[:6].reshape(2, 3, 21, 3), 0.0, 0.0, kp=kp, kd=kd, q0=[0.1, 0.2, 0.3])
     assert grid.q.shape == (2, 3, 21, 3) and grid.max_error.shape == (2, 3, 3)
+    assert grid.rms_error.shape == (2, 3, 3)
+    np.testing.assert_allclose(
+        grid.rms_error[1, 2], np.sqrt((grid.error[1, 2] ** 2).sum(axis=0) / 21), rtol=1e-15
+    )
     np.testing.assert_array_equal(grid.q[:, :, 0], np.broadcast_to([0.1, 0.2, 0.3], (2, 3, 3)))
 
 

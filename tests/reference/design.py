@@ -65,3 +65,22 @@ def index_on_ranges(volume, isotropy, ranges):
         return np.ones_like(x) if hi == lo else (x - lo) / (hi - lo)
 
     return norm(np.asarray(volume), vmin, vmax) * norm(np.asarray(isotropy), imin, imax)
+
+
+def grid_reductions(base, platform, stroke, max_rate, axes, constraint="exact", ranges=None):
+    """The reductions of one design over the full grid ``axes`` (a dict of
+    z, roll, pitch, yaw), every field by the NumPy reference of the model;
+    ``ranges`` the fixed ``((vmin, vmax, imin, imax),) * 2`` of ``mean_index``
+    (trans, rot), or None (``mean_index`` NaN)."""
+    from reference import oscillator
+
+    poses = oscillator.grid_poses(axes["z"], axes["roll"], axes["pitch"], axes["yaw"])
+    m = oscillator.manipulability(base, platform, stroke, max_rate, poses, constraint)
+    parts = {}
+    for k, part in enumerate(("trans", "rot")):
+        p = dict(m[part])
+        p["index"] = (
+            None if ranges is None else index_on_ranges(p["volume"], p["isotropy"], ranges[k])
+        )
+        parts[part] = p
+    return reductions(m["reachable"], m["singular"], parts)
