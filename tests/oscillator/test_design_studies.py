@@ -289,6 +289,10 @@ def test_the_optimiser_finds_the_dense_sweep_optimum(dense_e_x):
     assert best.geometry == f.geometry(best.values)
     assert best.history.shape == (41,) and np.all(np.diff(best.history) >= 0)
     assert best.history[-1] == best.objective
+    # 20 designs per generation (popsize x 1 parameter), the initial
+    # population and 40 generations, no polishing step.
+    assert best.evaluations == 20 * 41
+    assert "iterations" in best.message
     rerun = optimize_geometry(
         f,
         [(1.2, 1.8)],
@@ -347,6 +351,17 @@ def test_a_nan_constraint_or_objective_is_never_feasible(fixed):
     # The same bound that is met (0.0 on a fraction) alone is feasible.
     best = optimize_geometry(f, [(1.3, 1.7)], constraints={"reachable_fraction": 0.0}, **run)
     assert best.feasible and np.isfinite(best.history).all()
+
+
+def test_invalid_designs_rank_below_every_valid_one(fixed):
+    # l14.stroke.min above l14.stroke.max (1.45 m) is not a geometry: such
+    # designs are never the optimum, even though they have no violation to add.
+    f = Family(fixed, ["l14.stroke.min"])
+    best = optimize_geometry(
+        f, [(0.3, 2.5)], objective="rot.gci", seed=4, popsize=10, maxiter=4, **SMALL
+    )
+    assert best.feasible and best.values[0] < 1.45
+    assert np.isfinite(best.objective) and best.history[-1] == best.objective
 
 
 def test_the_optimiser_ranks_infeasible_designs_by_their_violation(fixed):

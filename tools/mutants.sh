@@ -1,0 +1,187 @@
+#!/usr/bin/env bash
+# Mutation testing of one Python module/folder or one Rust file/folder at a
+# time (docs/testing.md). Not part of CI: a folder takes minutes to hours.
+#
+#   tools/mutants.sh python python/casing/design            [TEST_FILE ...]
+#   tools/mutants.sh rust   rust/core/oscillator/forward.rs [CARGO_MUTANTS_ARG ...]
+#
+# Python: mutmut (pip install mutmut) in a scratch copy of the package,
+# python/ copied as src/ (with the prebuilt native module, which is used, not
+# rebuilt), running only the test files that exercise the target (the table
+# below, or the TEST_FILEs given). Rust: cargo-mutants (cargo install
+# cargo-mutants) on the pure core, with its own `cargo test --lib` (no Python).
+#
+# Both run at nice 19 with one job by default (the machine is shared):
+# JOBS=2 for two. The scratch folder is $MUTANTS_DIR/<target> (default
+# /tmp/casing-mutants), kept for `mutmut results` / `mutmut show NAME` there,
+# or mutants.out/ for cargo-mutants. The last line printed is the score.
+set -euo pipefail
+
+usage() {
+    sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
+    exit 2
+}
+[ $# -ge 2 ] || usage
+lang=$1
+target=${2%/}
+shift 2
+root=$(cd "$(dirname "$0")/.." && pwd)
+jobs=${JOBS:-1}
+scratch_root=${MUTANTS_DIR:-/tmp/casing-mutants}
+name=$(echo "$target" | tr '/.' '__')
+[ -e "$root/$target" ] || { echo "mutants.sh: no such file or folder: $target" >&2; exit 2; }
+
+# The test files that exercise each Python target (fast ones: each mutant
+# reruns those of them that reach the mutated function).
+python_tests() {
+    case $1 in
+        python/casing/design*)
+            echo tests/oscillator/test_design_studies.py ;;
+        python/casing/forward.py)
+            echo tests/oscillator/test_forward.py ;;
+        python/casing/redundancy.py)
+            echo tests/oscillator/test_redundancy.py ;;
+        python/casing/_arrays.py)
+            echo tests/oscillator/test_inputs.py tests/hardening/test_error_types.py ;;
+        python/casing/_out.py)
+            echo tests/oscillator/test_out.py tests/oscillator/test_out_batch.py ;;
+        python/casing/grid.py)
+            echo tests/oscillator/test_grid.py tests/oscillator/test_out.py \
+                tests/oscillator/test_design_studies.py ;;
+        python/casing/dask*)
+            echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py ;;
+        python/casing/parallel_drive*)
+            echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
+                tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;
+        python/casing/cli*)
+            echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
+                tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \
+                tests/oscillator/test_report.py ;;
+        python/casing/report*)
+            echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
+                tests/oscillator/test_report_l5.py tests/face/test_netcdf.py ;;
+        *)
+            echo "mutants.sh: no test files known for $1: give them after the target" >&2
+            exit 2 ;;
+    esac
+}
+
+run_python() {
+    command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
+    local tests
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    local dir=$scratch_root/$name
+    rm -rf "$dir"
+    mkdir -p "$dir"
+    # The package as src/casing (mutmut imports mutants from src/), the
+    # tests and pyproject.toml (pytest's configuration) beside it.
+    cp -a "$root/python" "$dir/src"
+    cp -a "$root/tests" "$dir/tests"
+    cp "$root/pyproject.toml" "$dir/"
+    local only=${target#python/}
+    [ -d "$root/$target" ] && only="$only/*"
+    {
+        echo "[mutmut]"
+        echo "source_paths = src/casing"
+        echo "only_mutate = src/$only"
+        echo "pytest_add_cli_args_test_selection ="
+        for t in $tests; do echo "    $t"; done
+        # Not fork: a child forked from mutmut's process, whose native thread
+        # pool (rayon) has started in the clean run, would wait for the pool's
+        # workers forever. Spawn: a fresh interpreter per mutant (~3 s more).
+        echo "process_isolation = spawn"
+        echo "timeout_multiplier = 5.0"
+        echo "timeout_constant = 10.0"
+        echo "pytest_add_cli_args ="
+        echo "    -p"
+        echo "    no:cacheprovider"
+        echo "    -q"
+    } >"$dir/setup.cfg"
+    cd "$dir"
+    echo "mutants.sh: mutmut on $target with: $tests (in $dir)"
+    HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run --max-children "$jobs" | tail -n 5
+    python_score
+}
+
+# The score of a Python run from its scratch folder (also after an
+# interrupted run: `tools/mutants.sh score python/casing/_out.py`).
+python_score() {
+    cd "$scratch_root/$name"
+    nice -n 19 mutmut results --all true >results.txt 2>/dev/null
+    python - "$target" <<'PY'
+# The score: killed / (killed + survived + timeout + suspicious + no tests).
+# A timeout is not counted as killed (on a loaded machine it is no evidence
+# that the mutant hangs). A survivor whose diff changes only the text of a
+# string inside a raise statement (the argument names that the tests match
+# are still there) is listed apart as a message mutant.
+import re, subprocess, sys
+status = {}
+for line in open("results.txt"):
+    name, _, what = line.strip().rpartition(": ")
+    if name:
+        status[name] = what
+counts = {}
+for what in status.values():
+    counts[what] = counts.get(what, 0) + 1
+strings = re.compile(r"""(f?r?)("([^"\\]|\\.)*"|'([^'\\]|\\.)*')""")
+message = []
+for name, what in status.items():
+    if what != "survived":
+        continue
+    diff = subprocess.run(["mutmut", "show", name], capture_output=True, text=True).stdout
+    lines = diff.splitlines()
+    minus = [ln[1:] for ln in lines if ln.startswith("-") and not ln.startswith("---")]
+    plus = [ln[1:] for ln in lines if ln.startswith("+") and not ln.startswith("+++")]
+    bare = lambda ls: [strings.sub("S", ln).strip() for ln in ls]
+    near_raise = "raise " in diff or "Error(" in diff
+    if minus and len(minus) == len(plus) and bare(minus) == bare(plus) and near_raise:
+        message.append(name)
+killed = counts.get("killed", 0)
+total = sum(counts.values()) - counts.get("skipped", 0) - counts.get("not checked", 0)
+survived = counts.get("survived", 0)
+print("counts:", counts)
+print("message mutants (survived, text of an error message only):", len(message))
+for name in message:
+    print("   ", name)
+print("other survivors:")
+for name, what in status.items():
+    if what == "survived" and name not in message:
+        print("   ", name)
+rest = total - len(message)
+print(f"{sys.argv[1]}: {killed}/{total} killed ({100 * killed / max(total, 1):.1f} %); "
+      f"without the {len(message)} message mutants {killed}/{rest} "
+      f"({100 * killed / max(rest, 1):.1f} %); survived {survived}, "
+      f"timeout {counts.get('timeout', 0)}, not checked {counts.get('not checked', 0)}")
+PY
+}
+
+run_rust() {
+    command -v cargo-mutants >/dev/null || { echo "mutants.sh: cargo install cargo-mutants" >&2; exit 2; }
+    cd "$root"
+    local out=$scratch_root/$name
+    mkdir -p "$out"
+    local files=()
+    if [ -d "$target" ]; then files=(--file "$target/**/*.rs" --file "$target/*.rs"); else files=(--file "$target"); fi
+    echo "mutants.sh: cargo-mutants on $target (output in $out/mutants.out)"
+    # --lib: the core's unit tests only (no Python feature, no doctests);
+    # one mutant at a time, one compiler job, nice 19. Default profile
+    # (debug): an incremental rebuild per mutant.
+    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" -j "$jobs" -o "$out" \
+        --cargo-test-arg=--lib --no-shuffle "$@" || true
+    python - "$target" "$out/mutants.out/outcomes.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[2]))
+caught, missed = s.get("caught", 0), s.get("missed", 0)
+timeout, unviable = s.get("timeout", 0), s.get("unviable", 0)
+total = caught + missed + timeout
+print(f"{sys.argv[1]}: {caught + timeout}/{total} caught ({100 * (caught + timeout) / max(total, 1):.1f} %), "
+      f"missed {missed}, timeout {timeout}, unviable {unviable} (not counted)")
+PY
+}
+
+case $lang in
+    python) run_python "$@" ;;
+    score) python_score ;;
+    rust) run_rust "$@" ;;
+    *) usage ;;
+esac
