@@ -167,7 +167,7 @@ run_rust() {
     # one mutant at a time, one compiler job, nice 19. Default profile
     # (debug): an incremental rebuild per mutant.
     CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" -j "$jobs" -o "$out" \
-        --cargo-test-arg=--lib --no-shuffle "$@" || true
+        --cargo-arg=--lib --no-shuffle "$@" || true
     python - "$target" "$out/mutants.out/outcomes.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[2]))

@@ -177,10 +177,24 @@ def test_a_tolerance_must_be_a_number_not_a_bool(tol):
         call(casing.forward_kinematics, GEO, np.full((2, 4), 0.9), tol=tol)
 
 
-@pytest.mark.parametrize("tol", [-1e-9, np.inf, np.nan, 0])
+@pytest.mark.parametrize("tol", [-1e-9, np.inf, np.nan, 0, 10**400])
 def test_a_tolerance_must_be_positive_and_finite(tol):
     with pytest.raises(ValueError, match=r"tol: must be a positive finite number"):
         call(casing.forward_kinematics, GEO, np.full((2, 4), 0.9), tol=tol)
+
+
+def test_a_result_is_its_own_out():
+    # out= a previous result: its arrays, every field, written in place.
+    lengths = casing.inverse_kinematics(GEO, workspace_poses(5, seed=42))
+    first = casing.forward_kinematics(GEO, lengths)
+    assert set(first.buffers()) == set(casing.forward.FK_FIELDS)
+    assert all(first.buffers()[k] is getattr(first, k) for k in casing.forward.FK_FIELDS)
+    keep = first.poses.copy()
+    again = casing.forward_kinematics(GEO, lengths[::-1].copy(), out=first)
+    assert again.poses is first.poses and again.iterations is first.iterations
+    np.testing.assert_array_equal(again.poses, keep[::-1])
+    with pytest.raises(ValueError, match="missing"):
+        casing.forward_kinematics(GEO, lengths, out={"poses": np.empty((5, 4))})
 
 
 def test_a_loose_tolerance_is_a_looser_fit():

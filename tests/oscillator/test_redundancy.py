@@ -128,6 +128,22 @@ def test_best_l5_is_deterministic_over_threads_and_samples_matter():
     assert casing.best_l5(GEO, poses.reshape(30, 100, 4), "margin").l5.shape == (30, 100)
 
 
+def test_a_best_l5_result_is_its_own_out():
+    poses = workspace_poses(6, seed=43)
+    first = casing.best_l5(GEO, poses, "rot.isotropy", "paper")
+    assert set(first.buffers()) == set(casing.redundancy.BEST_L5_FIELDS)
+    assert all(first.buffers()[k] is getattr(first, k) for k in casing.redundancy.BEST_L5_FIELDS)
+    want = casing.best_l5(GEO, poses[::-1], "rot.isotropy", "paper")
+    again = casing.best_l5(GEO, poses[::-1].copy(), "rot.isotropy", "paper", out=first)
+    assert again.l5 is first.l5 and again.reachable is first.reachable
+    np.testing.assert_array_equal(again.l5, want.l5)
+    np.testing.assert_array_equal(again.objective, want.objective)
+    with pytest.raises(ValueError, match="missing"):
+        casing.best_l5(GEO, poses, out={"l5": np.empty(6)})
+    with pytest.raises(ValueError, match=r"out\['l5'\] shares memory with poses"):
+        casing.best_l5(GEO, poses, out={**first.buffers(), "l5": poses[:, 0]})
+
+
 def test_best_l5_errors():
     with pytest.raises(ValueError, match="needs a geometry with an l5"):
         call(casing.best_l5, GEO.without_l5(), casing.NEUTRAL_POSE)
