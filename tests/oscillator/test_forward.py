@@ -166,7 +166,14 @@ BAD = {
     "last axis": ({"lengths": [[0.9, 0.8, 0.8]]}, r"lengths must have shape \(\.\.\., 4\)"),
     "tol": ({"tol": 0.0}, r"tol: must be a positive finite number"),
     "max_iter": ({"max_iter": 0}, r"max_iter must be a positive integer"),
-    "broadcast": ({"l5": [0.2, 0.3, 0.4]}, r"do not broadcast"),
+    "broadcast": (
+        {"l5": [0.2, 0.3, 0.4]},
+        r"^the leading shapes do not broadcast: lengths \(2,\), l5 \(3,\)$",
+    ),
+    "broadcast start": (
+        {"initial": [[0.8, 0, 0, 0]] * 3},
+        r"^the leading shapes do not broadcast: lengths \(2,\), initial \(3,\)$",
+    ),
 }
 
 
@@ -181,6 +188,11 @@ def test_a_tolerance_must_be_a_number_not_a_bool(tol):
 def test_a_tolerance_must_be_positive_and_finite(tol):
     with pytest.raises(ValueError, match=r"tol: must be a positive finite number"):
         call(casing.forward_kinematics, GEO, np.full((2, 4), 0.9), tol=tol)
+
+
+def test_non_numeric_lengths_are_a_type_error_naming_them():
+    with pytest.raises(TypeError, match=r"^lengths must be a real numeric array, got dtype <U1$"):
+        call(casing.forward_kinematics, GEO, [["a", "b", "c", "d"]])
 
 
 def test_a_result_is_its_own_out():
