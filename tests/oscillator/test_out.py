@@ -277,7 +277,13 @@ def test_batch_bad_buffers_are_errors_naming_out():
         ValueError, match=r"out\['lengths'\] has shape \(6, 5, 4\), expected \(5, 4\)"
     ):
         casing.manipulability(GEO, POSES[0], out=batch_garbage((6, 5)))
-    with pytest.raises(ValueError, match="out: unknown field 'trans.index'"):
+    fields = (
+        "lengths, reachable, singular, trans.singular_values, trans.volume, trans.isotropy, "
+        "rot.singular_values, rot.volume, rot.isotropy"
+    )
+    with pytest.raises(
+        ValueError, match=f"^out: unknown field 'trans.index'; expected some of {fields}$"
+    ):
         casing.manipulability(
             GEO, POSES, out={**batch_garbage((6, 5)), "trans.index": np.zeros((6, 5))}
         )

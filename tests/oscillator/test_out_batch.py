@@ -63,12 +63,17 @@ def test_inverse_kinematics_bad_out_is_an_error_naming_out():
     read_only = np.zeros(POSES.shape)
     read_only.flags.writeable = False
     cases = [
-        (np.zeros(POSES.shape, np.float32), ValueError, "out has dtype float32, expected float64"),
-        (np.zeros((6, 4)), ValueError, r"out has shape \(6, 4\), expected \(6, 5, 4\)"),
-        (np.zeros((6, 5, 8))[..., ::2], ValueError, "out must be C-contiguous"),
-        (np.asfortranarray(ok), ValueError, "out must be C-contiguous"),
-        (read_only, ValueError, "out is read-only"),
-        (ok.tolist(), TypeError, "out must be a NumPy array, got list"),
+        # whole messages (^...$): the words are part of the contract
+        (
+            np.zeros(POSES.shape, np.float32),
+            ValueError,
+            "^out has dtype float32, expected float64$",
+        ),
+        (np.zeros((6, 4)), ValueError, r"^out has shape \(6, 4\), expected \(6, 5, 4\)$"),
+        (np.zeros((6, 5, 8))[..., ::2], ValueError, "^out must be C-contiguous$"),
+        (np.asfortranarray(ok), ValueError, "^out must be C-contiguous$"),
+        (read_only, ValueError, "^out is read-only$"),
+        (ok.tolist(), TypeError, "^out must be a NumPy array, got list$"),
     ]
     for out, error, message in cases:
         with pytest.raises(error, match=message):
