@@ -4,6 +4,8 @@
 #
 #   tools/mutants.sh python python/casing/design            [TEST_FILE ...]
 #   tools/mutants.sh rust   rust/core/oscillator/forward.rs [CARGO_MUTANTS_ARG ...]
+#   tools/mutants.sh score  python/casing/design   # the score of a (stopped) run
+#   tools/mutants.sh rerun  python/casing/design   # survivors again, with today's tests
 #
 # Python: mutmut (pip install mutmut) in a scratch copy of the package,
 # python/ copied as src/ (with the prebuilt native module, which is used, not
@@ -18,7 +20,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 }
 [ $# -ge 2 ] || usage
@@ -103,6 +105,20 @@ run_python() {
     python_score
 }
 
+# After new tests: the worktree's tests/ copied into the scratch folder and
+# the mutants that were not killed (survived, timeout, no tests) run again.
+python_rerun() {
+    cd "$scratch_root/$name"
+    rm -rf tests && cp -a "$root/tests" tests
+    local names
+    names=$(mutmut results --all true 2>/dev/null |
+        awk -F': ' '$2 == "survived" || $2 == "timeout" || $2 == "no tests" {print $1}' | tr -d ' ')
+    [ -n "$names" ] || { echo "mutants.sh: nothing to run again"; python_score; return; }
+    # shellcheck disable=SC2086
+    HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run --max-children "$jobs" $names | tail -n 3
+    python_score
+}
+
 # The score of a Python run from its scratch folder (also after an
 # interrupted run: `tools/mutants.sh score python/casing/_out.py`).
 python_score() {
@@ -182,6 +198,7 @@ PY
 case $lang in
     python) run_python "$@" ;;
     score) python_score ;;
+    rerun) python_rerun ;;
     rust) run_rust "$@" ;;
     *) usage ;;
 esac

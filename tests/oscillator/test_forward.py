@@ -205,7 +205,11 @@ def test_a_result_is_its_own_out():
     again = casing.forward_kinematics(GEO, lengths[::-1].copy(), out=first)
     assert again.poses is first.poses and again.iterations is first.iterations
     np.testing.assert_array_equal(again.poses, keep[::-1])
-    with pytest.raises(ValueError, match="missing"):
+    missing = r"\['converged', 'iterations', 'residual', 'within_stroke'\]"
+    with pytest.raises(
+        ValueError,
+        match=rf"^out must hold every field of the forward kinematics; missing {missing}$",
+    ):
         casing.forward_kinematics(GEO, lengths, out={"poses": np.empty((5, 4))})
 
 

@@ -138,7 +138,10 @@ def test_a_best_l5_result_is_its_own_out():
     assert again.l5 is first.l5 and again.reachable is first.reachable
     np.testing.assert_array_equal(again.l5, want.l5)
     np.testing.assert_array_equal(again.objective, want.objective)
-    with pytest.raises(ValueError, match="missing"):
+    with pytest.raises(
+        ValueError,
+        match=r"^out must hold every field of the best l5; missing \['objective', 'reachable'\]$",
+    ):
         casing.best_l5(GEO, poses, out={"l5": np.empty(6)})
     with pytest.raises(ValueError, match=r"out\['l5'\] shares memory with poses"):
         casing.best_l5(GEO, poses, out={**first.buffers(), "l5": poses[:, 0]})
