@@ -130,7 +130,7 @@ def _bad_outs() -> dict[str, tuple[object, type[Exception], str]]:
         "not an array": (
             {"trans.volume": f.tolist()},
             TypeError,
-            r"out\['trans.volume'\] must be a NumPy array",
+            r"^out\['trans.volume'\] must be a NumPy array, got list$",
         ),
         "unknown field": ({"trans.vol": f}, ValueError, "out: unknown field 'trans.vol'"),
         "wrong dtype": (
