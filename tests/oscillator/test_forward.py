@@ -211,6 +211,10 @@ def test_a_result_is_its_own_out():
         match=rf"^out must hold every field of the forward kinematics; missing {missing}$",
     ):
         casing.forward_kinematics(GEO, lengths, out={"poses": np.empty((5, 4))})
+    for name, args in (("lengths", {}), ("initial", {"initial": np.zeros((5, 4))})):
+        given = args.get("initial", lengths)
+        with pytest.raises(ValueError, match=rf"^out\['poses'\] shares memory with {name}$"):
+            casing.forward_kinematics(GEO, lengths, **args, out={**first.buffers(), "poses": given})
 
 
 def test_a_loose_tolerance_is_a_looser_fit():
