@@ -217,6 +217,15 @@ def test_a_result_is_its_own_out():
             casing.forward_kinematics(GEO, lengths, **args, out={**first.buffers(), "poses": given})
 
 
+def test_the_tolerance_messages_whole():
+    lengths = np.full((2, 4), 0.9)
+    with pytest.raises(TypeError, match=r"^tol must be a number \(m\), got True$"):
+        casing.forward_kinematics(GEO, lengths, tol=True)
+    too_big = r"^tol: must be a positive finite number \(m\), got <an int of 1329 bits>$"
+    with pytest.raises(ValueError, match=too_big):
+        casing.forward_kinematics(GEO, lengths, tol=10**400)
+
+
 def test_a_loose_tolerance_is_a_looser_fit():
     # From far off, 1 mm stops early; the default 1e-12 m fits to rounding.
     poses = workspace_poses(8, seed=41)
