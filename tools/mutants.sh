@@ -184,14 +184,28 @@ run_rust() {
     # (debug): an incremental rebuild per mutant.
     CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" -j "$jobs" -o "$out" \
         --cargo-arg=--lib --no-shuffle "$@" || true
-    python - "$target" "$out/mutants.out/outcomes.json" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[2]))
+    rust_score
+}
+
+# The score of a Rust run from its outcome lists (also while it runs:
+# `tools/mutants.sh rust-score rust/core/numerics/vec3.rs`).
+rust_score() {
+    python - "$target" "$scratch_root/$name/mutants.out" <<'PY'
+import sys
+from pathlib import Path
+d = Path(sys.argv[2])
+s = {k: len((d / f"{k}.txt").read_text().split("\n")) - 1 if (d / f"{k}.txt").exists() else 0
+     for k in ("caught", "missed", "timeout", "unviable")}
 caught, missed = s.get("caught", 0), s.get("missed", 0)
 timeout, unviable = s.get("timeout", 0), s.get("unviable", 0)
 total = caught + missed + timeout
-print(f"{sys.argv[1]}: {caught + timeout}/{total} caught ({100 * (caught + timeout) / max(total, 1):.1f} %), "
-      f"missed {missed}, timeout {timeout}, unviable {unviable} (not counted)")
+# caught alone, and caught or timed out (the whole test binary must end
+# in time: a test that hangs under the mutant times out the run even when
+# another test has failed).
+print(f"{sys.argv[1]}: {caught}/{total} caught ({100 * caught / max(total, 1):.1f} %), "
+      f"{caught + timeout}/{total} caught or timed out "
+      f"({100 * (caught + timeout) / max(total, 1):.1f} %); missed {missed}, "
+      f"timeout {timeout}, unviable {unviable} (not counted)")
 PY
 }
 
@@ -199,6 +213,7 @@ case $lang in
     python) run_python "$@" ;;
     score) python_score ;;
     rerun) python_rerun ;;
+    rust-score) rust_score ;;
     rust) run_rust "$@" ;;
     *) usage ;;
 esac

@@ -93,6 +93,22 @@ def test_bad_parameters_are_named(request, g, names, match):
         Family(request.getfixturevalue(g), names)
 
 
+def test_a_family_shows_its_base_values_and_is_immutable(fixed):
+    f = Family(fixed, ["E.x", "l14.max_rate", "b23.y"])
+    assert repr(f) == "Family(E.x=1.5, l14.max_rate=0.1, b23.y=1.1)"
+    assert f.params == ("E.x", "l14.max_rate", "b23.y")
+    np.testing.assert_array_equal(f.base_values, [1.5, 0.1, 1.1])
+    assert not f.base_values.flags.writeable
+    with pytest.raises(AttributeError, match=r"^Family is immutable; cannot set 'params'$"):
+        f.params = ("E.y",)
+    with pytest.raises(
+        ValueError, match=r"^values must have shape \(3,\), one per parameter, got \(2,\)$"
+    ):
+        f.geometry([1.5, 0.1])
+    with pytest.raises(ValueError, match=r"^values\[2\] is inf; it must be finite$"):
+        f.geometry([1.5, 0.1, np.inf])
+
+
 def test_bad_values_are_named(fixed):
     f = Family(fixed, ["l2.stroke.min", "l2.max_rate"])
     with pytest.raises(ValueError, match=r"l2.stroke.min=2.*stroke\[1\]"):
