@@ -107,6 +107,8 @@ def test_a_family_shows_its_base_values_and_is_immutable(fixed):
         f.geometry([1.5, 0.1])
     with pytest.raises(ValueError, match=r"^values\[2\] is inf; it must be finite$"):
         f.geometry([1.5, 0.1, np.inf])
+    with pytest.raises(TypeError, match=r"^values must be a real numeric array, got dtype <U1$"):
+        f.geometry(["a", "b", "c"])
 
 
 def test_bad_values_are_named(fixed):
@@ -121,7 +123,7 @@ def test_bad_values_are_named(fixed):
         design_sweep(f, [[0.45, np.inf]], **AXES)
     with pytest.raises(ValueError, match=r"shape \(designs, 2\)"):
         design_sweep(f, np.zeros((3, 3)), **AXES)
-    with pytest.raises(TypeError, match="params must be a sequence"):
+    with pytest.raises(TypeError, match=r"^params must be a sequence of parameter names \(str\)$"):
         Family(fixed, "E.x")
     s = design_sweep(f, [[0.45, 0.1], [0.45, -1.0]], invalid="nan", **AXES)
     assert s.valid.tolist() == [True, False]
