@@ -11,10 +11,11 @@ import dask.array as da
 import numpy as np
 import pytest
 import xarray as xr
+from helpers import one_singular_pose
+from reference import design as design_ref
 
 import casing
 import casing.dask as cd
-from casing.report import summary as report_summary
 
 GEO = casing.Geometry.default()
 # A small grid around the default workspace (9 × 21 × 21 × 31 there), cut
@@ -131,26 +132,43 @@ def test_zarr_round_trip(tmp_path):
     assert_bitwise(back, casing.manipulability_grid(GEO, **AXES))
 
 
-def test_reductions_match_the_report_and_numpy():
-    ds = cd.manipulability_grid(GEO, **AXES, chunks=CHUNKS)
-    grid = casing.manipulability_grid(GEO, **AXES)
+def reference_summary(geo, axes):
+    """cd.summary's numbers by the NumPy reference over the full grid."""
+    want = design_ref.grid_reductions(geo.base, geo.platform, geo.stroke, geo.max_rate, axes)
+    return want, {
+        p: {k: want[f"{p}.{k}"] for k in ("gci", "worst_isotropy")} for p in ("trans", "rot")
+    }
+
+
+@pytest.mark.parametrize("case", ["default", "singular"])
+def test_reductions_match_numpy_on_the_full_grid(case):
+    # "singular": one reachable pose on a singularity (helpers.one_singular_pose),
+    # in a block with regular poses; it counts as 0 in the GCI and the worst
+    # isotropy, and it is still a pose of the reachable fraction.
+    geo, axes = (GEO, AXES) if case == "default" else one_singular_pose()
+    chunks = CHUNKS if case == "default" else {"z": 2, "roll": 2, "pitch": 2, "yaw": 3}
+    ds = cd.manipulability_grid(geo, **axes, chunks=chunks)
+    want, parts = reference_summary(geo, axes)
+    n = int(np.prod([len(v) for v in axes.values()]))
     s = cd.summary(ds)
-    reach = grid.reachable
-    assert s.poses == reach.size
-    assert s["reachable_fraction"] == np.count_nonzero(reach) / reach.size
+    assert s.poses == n
+    assert s["reachable_fraction"] == want["reachable_fraction"]
+    assert float(cd.reachable_fraction(ds)) == want["reachable_fraction"]
+    assert 0 < want["reachable_fraction"] < 1
     for part in ("trans", "rot"):
-        iso = getattr(grid, part).isotropy
-        # The report's definition, bit for bit (summary sums in the native order).
-        assert s[f"{part}.gci"] == report_summary.gci(grid, part)
-        # The lazy gci sums per chunk: to rounding.
-        lazy = float(cd.gci(ds, part).compute())
-        assert lazy == pytest.approx(s[f"{part}.gci"], rel=1e-14, abs=0)
-        worst = np.min(np.where(np.isfinite(iso), iso, 0.0)[reach])
-        assert s[f"{part}.worst_isotropy"] == worst
-        # Lazy until computed.
-        assert isinstance(cd.gci(ds, part).data, da.Array)
-    # The same reductions of the in-memory Dataset.
-    assert cd.summary(grid.to_xarray()).reductions == s.reductions
+        gci, worst = parts[part]["gci"], parts[part]["worst_isotropy"]
+        # The reference sums in another order: to rounding.
+        assert s[f"{part}.gci"] == pytest.approx(gci, rel=1e-13, abs=0), part
+        assert float(cd.gci(ds, part)) == pytest.approx(gci, rel=1e-13, abs=0), part
+        assert s[f"{part}.worst_isotropy"] == pytest.approx(worst, rel=1e-13, abs=0), part
+        assert float(cd.worst_isotropy(ds, part)) == s[f"{part}.worst_isotropy"], part
+        assert isinstance(cd.gci(ds, part).data, da.Array)  # lazy until computed
+        if case == "singular":
+            assert worst == 0.0
+    # The in-memory Dataset of the same grid (one block): the same reductions,
+    # bit for bit, whatever the chunking (summary sums in the native order).
+    memory = cd.summary(casing.manipulability_grid(geo, **axes).to_xarray())
+    assert memory.reductions == s.reductions
 
 
 def test_reductions_without_a_reachable_pose_are_nan():

@@ -166,8 +166,77 @@ BAD = {
     "last axis": ({"lengths": [[0.9, 0.8, 0.8]]}, r"lengths must have shape \(\.\.\., 4\)"),
     "tol": ({"tol": 0.0}, r"tol: must be a positive finite number"),
     "max_iter": ({"max_iter": 0}, r"max_iter must be a positive integer"),
-    "broadcast": ({"l5": [0.2, 0.3, 0.4]}, r"do not broadcast"),
+    "broadcast": (
+        {"l5": [0.2, 0.3, 0.4]},
+        r"^the leading shapes do not broadcast: lengths \(2,\), l5 \(3,\)$",
+    ),
+    "broadcast start": (
+        {"initial": [[0.8, 0, 0, 0]] * 3},
+        r"^the leading shapes do not broadcast: lengths \(2,\), initial \(3,\)$",
+    ),
 }
+
+
+@pytest.mark.parametrize("tol", [True, False, "1e-9", None, [1e-9], np.array([1e-9])])
+def test_a_tolerance_must_be_a_number_not_a_bool(tol):
+    # True would be a 1 m tolerance: a wrong pose reported converged.
+    with pytest.raises(TypeError, match=r"tol must be a number \(m\)"):
+        call(casing.forward_kinematics, GEO, np.full((2, 4), 0.9), tol=tol)
+
+
+@pytest.mark.parametrize("tol", [-1e-9, np.inf, np.nan, 0, 10**400])
+def test_a_tolerance_must_be_positive_and_finite(tol):
+    with pytest.raises(ValueError, match=r"tol: must be a positive finite number"):
+        call(casing.forward_kinematics, GEO, np.full((2, 4), 0.9), tol=tol)
+
+
+def test_non_numeric_lengths_are_a_type_error_naming_them():
+    with pytest.raises(TypeError, match=r"^lengths must be a real numeric array, got dtype <U1$"):
+        call(casing.forward_kinematics, GEO, [["a", "b", "c", "d"]])
+
+
+def test_a_result_is_its_own_out():
+    # out= a previous result: its arrays, every field, written in place.
+    lengths = casing.inverse_kinematics(GEO, workspace_poses(5, seed=42))
+    first = casing.forward_kinematics(GEO, lengths)
+    assert set(first.buffers()) == set(casing.forward.FK_FIELDS)
+    assert all(first.buffers()[k] is getattr(first, k) for k in casing.forward.FK_FIELDS)
+    keep = first.poses.copy()
+    again = casing.forward_kinematics(GEO, lengths[::-1].copy(), out=first)
+    assert again.poses is first.poses and again.iterations is first.iterations
+    np.testing.assert_array_equal(again.poses, keep[::-1])
+    missing = r"\['converged', 'iterations', 'residual', 'within_stroke'\]"
+    with pytest.raises(
+        ValueError,
+        match=rf"^out must hold every field of the forward kinematics; missing {missing}$",
+    ):
+        casing.forward_kinematics(GEO, lengths, out={"poses": np.empty((5, 4))})
+    for name, args in (("lengths", {}), ("initial", {"initial": np.zeros((5, 4))})):
+        given = args.get("initial", lengths)
+        with pytest.raises(ValueError, match=rf"^out\['poses'\] shares memory with {name}$"):
+            casing.forward_kinematics(GEO, lengths, **args, out={**first.buffers(), "poses": given})
+
+
+def test_the_tolerance_messages_whole():
+    lengths = np.full((2, 4), 0.9)
+    with pytest.raises(TypeError, match=r"^tol must be a number \(m\), got True$"):
+        casing.forward_kinematics(GEO, lengths, tol=True)
+    too_big = r"^tol: must be a positive finite number \(m\), got <an int of 1329 bits>$"
+    with pytest.raises(ValueError, match=too_big):
+        casing.forward_kinematics(GEO, lengths, tol=10**400)
+
+
+def test_a_loose_tolerance_is_a_looser_fit():
+    # From far off, 1 mm stops early; the default 1e-12 m fits to rounding.
+    poses = workspace_poses(8, seed=41)
+    lengths = casing.inverse_kinematics(GEO, poses)
+    initial = poses + [0.05, 0.03, -0.03, 0.04]
+    loose = casing.forward_kinematics(GEO, lengths, initial=initial, tol=1e-3)
+    tight = casing.forward_kinematics(GEO, lengths, initial=initial, tol=np.float64(1e-12))
+    assert loose.converged.all() and tight.converged.all()
+    assert np.all(loose.residual <= 1e-3) and np.all(tight.residual <= 1e-12)
+    assert np.all(loose.iterations <= tight.iterations)
+    assert loose.residual.max() > 1e-12
 
 
 @pytest.mark.parametrize("case", BAD)
