@@ -446,8 +446,8 @@ def test_to_xarray_holds_every_parameter_reduction_and_attribute(family, referen
         "rot_worst_isotropy": "1",
         "trans_min_sigma3": "m/s",
         "rot_min_sigma3": "rad/s",
-        "trans_mean_volume": "(m/s)^3",
-        "rot_mean_volume": "(rad/s)^3",
+        "trans_mean_volume": "m3/s3",  # as grid.nc spells it (UDUNITS)
+        "rot_mean_volume": "rad3/s3",
         "rot_mean_index": "1",
     }
     for var, unit in units.items():
