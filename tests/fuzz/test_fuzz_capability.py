@@ -83,7 +83,13 @@ def test_cylinder(bore, rod, pressure, column):
         lambda: casing.cylinder(bore=bore, rod=rod, pressure=pressure, oil_column=column),
     )
     if got is not None:
-        assert np.all(got.pull < got.push)
+        # Pull acts on the annulus, push on the bore: smaller, or equal once
+        # the rod's area is below the bore's rounding (a 1 m rod, a 1.3e8 m bore).
+        assert np.all(got.pull <= got.push)
+        with np.errstate(over="ignore", invalid="ignore"):
+            b, r = np.asarray(bore, dtype=float), np.asarray(rod, dtype=float)
+            visible = r**2 > 1e-12 * b**2
+        assert np.all((got.pull < got.push) | ~visible)
 
 
 @settings(max_examples=examples(30))

@@ -158,9 +158,12 @@ def test_design_studies_just_inside_the_limit_run():
                             generations=2, geometries=1, figures=True)
     limit(int(0.9 * need))
     out["sweep short"] = cli([*sweep, "--out", TMP + "/short"])
-    limit(need)
+    # Just inside: the estimate, plus 1 MB for what the interpreter itself
+    # maps between setting the limit and the check (a clean CI run once
+    # missed by 20 kB without it); refused above at 10 % less.
+    limit(need + 1_000_000)
     out["sweep fits"] = cli([*sweep, "--out", TMP + "/fits"])
-    limit(opt_need)
+    limit(opt_need + 1_000_000)
     out["optimise fits"] = cli([*opt, "--out", TMP + "/opt"])
     out["need"] = need
     print(json.dumps(out))
@@ -188,7 +191,7 @@ def test_dynamics_refuses_from_its_flags_and_runs_just_inside_the_limit():
                           joints=3, check_poses=dynamics.CHECK_POSES, plot=False, controllers=1)
     limit(int(0.5 * need))
     short = cli(argv)
-    limit(need)
+    limit(need + 1_000_000)  # as above: 1 MB for the interpreter
     fits = cli(argv)
     print(json.dumps({"need": need, "short": short, "fits": fits}))
     """
@@ -267,11 +270,14 @@ def test_library_functions_just_inside_the_limit_run():
     out = {}
     limit(int(0.9 * need))
     out["sweep short"] = call(lambda: design_sweep(FAMILY, designs, **axes))
-    limit(need)
+    # Just inside: the estimate, plus 1 MB for what the interpreter itself
+    # maps between setting the limit and the check (a clean CI run once
+    # missed by 20 kB without it); refused above at 10 % less.
+    limit(need + 1_000_000)
     out["sweep fits"] = call(lambda: design_sweep(FAMILY, designs, **axes))
     limit(int(0.9 * sim_need))
     out["simulate short"] = call(lambda: ARM.simulate(t, q, q, q, kp=1.0, kd=1.0))
-    limit(sim_need)
+    limit(sim_need + 1_000_000)
     out["simulate fits"] = call(lambda: ARM.simulate(t, q, q, q, kp=1.0, kd=1.0))
     print(json.dumps(out))
     """

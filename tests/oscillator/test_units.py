@@ -91,7 +91,7 @@ def test_a_roll_of_half_pi_is_singular_as_the_readme_says():
 
 
 def test_the_readme_states_what_a_roll_of_half_pi_gives():
-    readme = (Path(casing.__file__).parents[2] / "README.md").read_text(encoding="utf-8")
+    readme = (Path(__file__).parents[2] / "README.md").read_text(encoding="utf-8")
     assert "6.1e-17" in readme
 
 
