@@ -162,7 +162,7 @@ pub enum What {
     Measures,
 }
 
-/// A batch over rows of task coordinates from any [`Source`].
+/// A batch over rows of task coordinates from any [`Source`](super::table::Source).
 pub struct Batch<'s, S> {
     /// What to compute.
     pub what: What,
@@ -172,7 +172,7 @@ pub struct Batch<'s, S> {
     pub chunk: usize,
 }
 
-/// The [`Source`] of a batch at compile-time size: flat rows, or a grid.
+/// The [`Source`](super::table::Source) of a batch at compile-time size: flat rows, or a grid.
 pub trait Rows: Sync {
     /// The number of rows.
     fn count(&self, n: usize) -> usize;
