@@ -78,6 +78,33 @@ _L5_EXTRA: dict[str, tuple[tuple[int, ...], str, tuple[float, float, bool, bool]
 }
 
 
+def read_text_file(path: str | os.PathLike[str], what: str) -> tuple[Path, str]:
+    """The path and text of a UTF-8 file of at most ``MAX_FILE_BYTES``
+    (``what``: the kind of file, for the messages), as every machine-file
+    reader takes it.
+
+    Raises
+    ------
+    TypeError
+        ``path`` not a path.
+    ValueError
+        Larger than ``MAX_FILE_BYTES`` or not UTF-8 (the message names the file).
+    OSError
+        The file cannot be read.
+    """
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
+    p = Path(path)
+    with p.open("rb") as f:
+        data = f.read(MAX_FILE_BYTES + 1)
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(f"{p}: larger than {MAX_FILE_BYTES} bytes; not a {what}")
+    try:
+        return p, data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{p}: not UTF-8 text: {exc}") from None
+
+
 def _frozen(
     name: str, value: ArrayLike, shape: tuple[int, ...] | None = None, *, broadcast: bool = False
 ) -> NDArray[np.float64]:
@@ -534,17 +561,7 @@ class Geometry:
         OSError
             If the file cannot be read.
         """
-        if not isinstance(path, (str, os.PathLike)):
-            raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
-        p = Path(path)
-        with p.open("rb") as f:
-            data = f.read(MAX_FILE_BYTES + 1)
-        if len(data) > MAX_FILE_BYTES:
-            raise ValueError(f"{p}: larger than {MAX_FILE_BYTES} bytes; not a geometry file")
-        try:
-            text = data.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise ValueError(f"{p}: not UTF-8 text: {exc}") from None
+        p, text = read_text_file(path, "geometry file")
         return cls.from_toml(text, source=str(p))
 
     @classmethod

@@ -11,9 +11,8 @@ from __future__ import annotations
 
 import os
 import tomllib
-from pathlib import Path
 
-from casing.geometry import MAX_FILE_BYTES, Geometry
+from casing.geometry import Geometry, read_text_file
 from casing.mechanism.model import Mechanism, from_mapping
 
 
@@ -40,17 +39,7 @@ def load(path: str | os.PathLike[str]) -> Geometry | Mechanism:
     OSError
         The file cannot be read.
     """
-    if not isinstance(path, (str, os.PathLike)):
-        raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
-    p = Path(path)
-    with p.open("rb") as f:
-        data = f.read(MAX_FILE_BYTES + 1)
-    if len(data) > MAX_FILE_BYTES:
-        raise ValueError(f"{p}: larger than {MAX_FILE_BYTES} bytes; not a machine file")
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{p}: not UTF-8 text: {exc}") from None
+    p, text = read_text_file(path, "machine file")
     try:
         doc = tomllib.loads(text)
     except RecursionError:
