@@ -7,6 +7,8 @@ native module, with one message each.
 from __future__ import annotations
 
 import reprlib
+import tomllib
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -208,3 +210,15 @@ def check_pose_units(name: str, poses: NDArray[np.float64]) -> None:
             check_length(label, poses[..., k])
         else:
             check_angle(label, poses[..., k], limit)
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """The table of a machine file's TOML ``text``; a ``ValueError`` naming
+    ``source`` where it is not valid TOML (also when nested too deeply, or an
+    integer too long to read)."""
+    try:
+        return tomllib.loads(text)
+    except RecursionError:
+        raise ValueError(f"{source}: not valid TOML: nested too deeply") from None
+    except ValueError as exc:  # TOMLDecodeError, or an integer too long to read
+        raise ValueError(f"{source}: not valid TOML: {exc}") from None

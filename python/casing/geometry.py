@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import html
 import os
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -50,7 +49,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, check_length, short_repr
+from casing._arrays import as_real, check_length, parse_toml, short_repr
 
 #: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)``, the middle
 #: of the default workspace (defined in the Rust core).
@@ -537,13 +536,7 @@ class Geometry:
         """
         if not isinstance(text, str):
             raise TypeError(f"text must be a str of TOML, got {type(text).__name__}")
-        try:
-            doc = tomllib.loads(text)
-        except RecursionError:
-            raise ValueError(f"{source}: not valid TOML: nested too deeply") from None
-        except ValueError as exc:  # TOMLDecodeError, or an integer too long to read
-            raise ValueError(f"{source}: not valid TOML: {exc}") from None
-        return cls._from_mapping(doc, source)
+        return cls._from_mapping(parse_toml(text, source), source)
 
     @classmethod
     def from_file(cls, path: str | os.PathLike[str]) -> Geometry:

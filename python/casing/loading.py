@@ -10,8 +10,8 @@ oscillator with every feature of its own functions.
 from __future__ import annotations
 
 import os
-import tomllib
 
+from casing._arrays import parse_toml
 from casing.geometry import Geometry, read_text_file
 from casing.mechanism.model import Mechanism, from_mapping
 
@@ -40,12 +40,7 @@ def load(path: str | os.PathLike[str]) -> Geometry | Mechanism:
         The file cannot be read.
     """
     p, text = read_text_file(path, "machine file")
-    try:
-        doc = tomllib.loads(text)
-    except RecursionError:
-        raise ValueError(f"{p}: not valid TOML: nested too deeply") from None
-    except ValueError as exc:
-        raise ValueError(f"{p}: not valid TOML: {exc}") from None
+    doc = parse_toml(text, str(p))
     if "leg" in doc or doc.get("kind", "casing-oscillator") != "casing-oscillator":
         return from_mapping(doc, str(p))
     doc.pop("kind", None)

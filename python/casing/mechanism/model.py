@@ -26,7 +26,6 @@ A stewart machine has 6 legs, an rps3 3 and a casing-oscillator 4.
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -35,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, short_repr
+from casing._arrays import as_real, parse_toml, short_repr
 
 #: The kinds of machine, by their TOML names.
 KINDS: tuple[str, ...] = tuple(_casing.MECHANISM_KINDS)
@@ -253,13 +252,7 @@ class Mechanism:
         """
         if not isinstance(text, str):
             raise TypeError(f"text must be a str of TOML, got {type(text).__name__}")
-        try:
-            doc = tomllib.loads(text)
-        except RecursionError:
-            raise ValueError(f"{source}: not valid TOML: nested too deeply") from None
-        except ValueError as exc:
-            raise ValueError(f"{source}: not valid TOML: {exc}") from None
-        return from_mapping(doc, source)
+        return from_mapping(parse_toml(text, source), source)
 
 
 def _toml_string(text: str) -> str:
