@@ -71,6 +71,16 @@ def _scalar(name: str, value: ArrayLike) -> float:
     return x
 
 
+def _radii(base_radius: ArrayLike, platform_radius: ArrayLike) -> tuple[float, float]:
+    """The two joint circles' radii (m), each a positive finite scalar."""
+    rb = _scalar("base_radius", base_radius)
+    rp = _scalar("platform_radius", platform_radius)
+    for name, r in (("base_radius", rb), ("platform_radius", rp)):
+        if r <= 0:
+            raise ValueError(f"{name} must be positive, got {r}")
+    return rb, rp
+
+
 def _circle(radius: float, angles: NDArray[Any]) -> NDArray[np.float64]:
     return np.stack([radius * np.cos(angles), radius * np.sin(angles), np.zeros_like(angles)], -1)
 
@@ -112,13 +122,9 @@ def stewart_radial(
     -------
     Mechanism
     """
-    rb = _scalar("base_radius", base_radius)
-    rp = _scalar("platform_radius", platform_radius)
+    rb, rp = _radii(base_radius, platform_radius)
     gb = _scalar("base_gap", base_gap)
     gp = _scalar("platform_gap", platform_gap)
-    for name, r in (("base_radius", rb), ("platform_radius", rp)):
-        if r <= 0:
-            raise ValueError(f"{name} must be positive, got {r}")
     for name, g in (("base_gap", gb), ("platform_gap", gp)):
         if not 0 <= g < 2 * np.pi / 3:
             raise ValueError(f"{name} must lie in [0, 2π/3) rad, got {g}")
@@ -159,11 +165,7 @@ def rps3(
     -------
     Mechanism
     """
-    rb = _scalar("base_radius", base_radius)
-    rp = _scalar("platform_radius", platform_radius)
-    for name, r in (("base_radius", rb), ("platform_radius", rp)):
-        if r <= 0:
-            raise ValueError(f"{name} must be positive, got {r}")
+    rb, rp = _radii(base_radius, platform_radius)
     t = np.arange(3) * (2 * np.pi / 3)
     axes = np.stack([-np.sin(t), np.cos(t), np.zeros(3)], -1)
     return Mechanism("rps3", _circle(rb, t), _circle(rp, t), stroke, max_rate, axes=axes)

@@ -125,3 +125,10 @@ def test_poses_newton_does_not_reach_are_nan_and_flagged():
             assert np.isnan(full[k]).all() and np.isnan(j.J_v[k]).all()
             assert np.isnan(mm.trans.volume[k]) and not mm.reachable[k] and not j.singular[k]
     assert not j.solved[0]
+
+
+def test_rps3_refuses_bad_radii_naming_them():
+    with pytest.raises(ValueError, match="^platform_radius must be positive, got -0.3$"):
+        casing.machines.rps3(0.6, -0.3, stroke=(0.4, 1.4), max_rate=0.1)
+    with pytest.raises(ValueError, match="^base_radius must be a scalar, got shape \\(2,\\)$"):
+        casing.machines.rps3([0.6, 0.6], 0.3, stroke=(0.4, 1.4), max_rate=0.1)
