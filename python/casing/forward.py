@@ -49,6 +49,8 @@ from casing._display import ShortRepr
 from casing._out import apart_from_inputs, every_field, out_arrays
 from casing.geometry import NEUTRAL_POSE, Geometry, check_geometry
 from casing.kinematics import jacobians
+from casing.mechanism import Mechanism
+from casing.mechanism import forward as _mechanism_forward
 
 #: Default largest residual of a converged pose (m).
 FK_TOL: float = _casing.FK_TOL
@@ -60,10 +62,14 @@ FK_MAX_ITER: int = _casing.FK_MAX_ITER
 class ForwardKinematics(ShortRepr):
     """Poses found from lengths, over a batch of leading shape ``...``.
 
+    For a ``Mechanism`` the poses are rows of its ``N`` task coordinates
+    and ``within_stroke`` covers its guides' positions.
+
     Attributes
     ----------
     poses : ndarray, shape (..., 4)
-        ``(z, roll, pitch, yaw)`` (m, rad), NaN where not converged. The
+        ``(z, roll, pitch, yaw)`` (m, rad), NaN where not converged (a
+        Mechanism's ``(..., N)`` task coordinates). The
         angles are where the iteration ends, not wrapped to (−π, π].
     converged : ndarray of bool, shape (...)
         The largest residual is at most ``tol``.
@@ -117,13 +123,14 @@ FK_FIELDS: Mapping[str, type[np.generic]] = MappingProxyType(
 
 
 def forward_kinematics(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     lengths: ArrayLike,
     l5: ArrayLike | None = None,
     initial: ArrayLike | None = None,
     tol: float = FK_TOL,
     max_iter: int = FK_MAX_ITER,
     *,
+    guides: ArrayLike | None = None,
     threads: int | None = None,
     out: Mapping[str, NDArray[Any]] | ForwardKinematics | None = None,
 ) -> ForwardKinematics:
@@ -131,7 +138,13 @@ def forward_kinematics(
 
     Parameters
     ----------
-    geometry : Geometry
+    geometry : Geometry or Mechanism
+        For a ``Mechanism`` (any kind: the hexapod, the 3-RPS, the casing
+        oscillator as a mechanism), ``lengths`` are its ``N`` legs',
+        ``initial`` and the poses its task coordinates ``(..., N)``, the
+        default start its ``casing.mechanism.neutral_pose``, and ``l5`` the
+        position of its one guide; the solver is the same damped Newton,
+        written over the machine's Jacobians (``casing.mechanism.forward``).
     lengths : array_like, shape (..., 4)
         Measured lengths of l1..l4 (m), finite.
     l5 : array_like, optional
@@ -145,6 +158,9 @@ def forward_kinematics(
         Largest residual of a converged pose (m), positive (default 1e-12).
     max_iter : int
         Most Newton steps per pose (default 50).
+    guides : array_like, shape (..., G), optional
+        A Mechanism's guide positions (m), one per guide and pose, broadcast
+        alike (default where the machine holds them; ``l5`` for one guide).
     threads : int, optional
         Worker threads (default: all cores). Results do not depend on it.
     out : mapping of field name to ndarray, or ForwardKinematics, optional
@@ -180,6 +196,10 @@ def forward_kinematics(
         ``Geometry``, ``out`` not a mapping of arrays or a
         ``ForwardKinematics``.
     """
+    if isinstance(geometry, Mechanism):
+        return _mechanism(geometry, lengths, l5, initial, tol, max_iter, guides, threads, out)
+    if guides is not None:
+        raise ValueError("guides: only for a Mechanism (a Geometry's l5 is l5=)")
     geo = check_geometry(geometry)
     lengths_b, other = broadcast_rows("lengths", lengths, {"l5": l5}, {"initial": initial})
     check_length("lengths", lengths_b)
@@ -202,6 +222,40 @@ def forward_kinematics(
     )
     mode_changed, rcond = _modes(geo, d["poses"], d["converged"], other, threads)
     return ForwardKinematics(**d, mode_changed=mode_changed, rcond=rcond)
+
+
+def _mechanism(
+    machine: Mechanism,
+    lengths: ArrayLike,
+    l5: ArrayLike | None,
+    initial: ArrayLike | None,
+    tol: float,
+    max_iter: int,
+    guides: ArrayLike | None,
+    threads: int | None,
+    out: Mapping[str, NDArray[Any]] | ForwardKinematics | None,
+) -> ForwardKinematics:
+    """A Mechanism's forward kinematics; ``out=``'s arrays checked as the
+    oscillator's and filled with the results."""
+    buffers = None
+    if out is not None:
+        buffers = out_arrays(out, list(FK_FIELDS), ForwardKinematics, FK_FIELDS)
+        every_field(buffers, list(FK_FIELDS), "the forward kinematics")
+        inputs = {"lengths": lengths, "l5": l5, "initial": initial, "guides": guides}
+        apart_from_inputs(buffers, {k: v for k, v in inputs.items() if isinstance(v, np.ndarray)})
+    d = _mechanism_forward.forward_kinematics(
+        machine, lengths, l5, initial, tol, max_iter, guides=guides, threads=threads
+    )
+    if buffers is not None:
+        for name, a in buffers.items():
+            if a.shape != d[name].shape:
+                raise ValueError(f"out[{name!r}] has shape {a.shape}, expected {d[name].shape}")
+            if not a.flags.c_contiguous:
+                raise ValueError(f"out[{name!r}] must be C-contiguous")
+        for name, a in buffers.items():
+            a[...] = d[name]
+            d[name] = a
+    return ForwardKinematics(**d)
 
 
 def _modes(

@@ -5,7 +5,8 @@ guides (base joints riding on a line) and a task: the machine's
 coordinates, their units, and the map to the platform's pose. The same
 native kernel gives every kind its Jacobians and measures; the functions
 ``casing.inverse_kinematics``, ``casing.jacobians``,
-``casing.manipulability`` and ``casing.manipulability_grid`` take a
+``casing.manipulability``, ``casing.manipulability_grid`` and
+``casing.forward_kinematics`` (from :func:`neutral_pose`) take a
 mechanism as they take a ``Geometry``. Build one with ``casing.machines``
 or read one with ``casing.load``.
 """
@@ -24,6 +25,7 @@ from casing.mechanism.compute import (
     manipulability_grid,
     platform_pose,
 )
+from casing.mechanism.forward import neutral_pose
 from casing.mechanism.model import KINDS, Guide, Mechanism
 
 __all__ = [
@@ -39,5 +41,6 @@ __all__ = [
     "jacobians",
     "manipulability",
     "manipulability_grid",
+    "neutral_pose",
     "platform_pose",
 ]
