@@ -34,8 +34,9 @@ from casing import _casing
 from casing._arrays import as_real, check_pose_units
 from casing._display import ShortRepr
 from casing._out import apart_from_inputs, every_field, out_arrays
-from casing.geometry import Geometry, check_geometry
+from casing.geometry import L5, Geometry, check_geometry
 from casing.kinematics import Constraint
+from casing.mechanism import Mechanism
 
 #: What ``best_l5`` maximises (see the module docs).
 Objective = Literal["margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume"]
@@ -83,8 +84,40 @@ BEST_L5_FIELDS: Mapping[str, type[np.generic]] = MappingProxyType(
 )
 
 
+def geometry_of(machine: Mechanism) -> Geometry:
+    """The oscillator ``Geometry`` of a casing-oscillator ``Mechanism`` whose
+    one guide carries legs 1 and 4 (l5), or of one without guides: the same
+    joints, strokes and rates, the guide as l5 (its direction normalised, as
+    the mechanism uses it; the guided legs' base joints at its mid-stroke).
+
+    Raises
+    ------
+    ValueError
+        Another kind, or guides that are not l5 (the message says which).
+    """
+    if machine.kind != "casing-oscillator":
+        raise ValueError(
+            f"geometry: a {machine.kind} Mechanism is not a casing oscillator; "
+            "the best guide position is the casing oscillator's (l5)"
+        )
+    if len(machine.guides) > 1 or (machine.guides and sorted(machine.guides[0].legs) != [0, 3]):
+        raise ValueError(
+            "geometry: the Mechanism's guides are not l5 (one guide carrying legs 1 and 4)"
+        )
+    base = np.array(machine.base, copy=True)
+    l5 = None
+    if machine.guides:
+        g = machine.guides[0]
+        u = np.asarray(g.direction, dtype=np.float64)
+        l5 = L5(g.anchor, u / np.linalg.norm(u), g.stroke, g.max_rate)
+        base[[0, 3]] = l5.joint(l5.mid)
+    return Geometry(
+        base, machine.platform, machine.stroke, machine.max_rate, l5=l5, names=machine.names
+    )
+
+
 def best_l5(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     poses: ArrayLike,
     objective: Objective = "margin",
     constraint: Constraint = "exact",
@@ -97,8 +130,12 @@ def best_l5(
 
     Parameters
     ----------
-    geometry : Geometry
-        A geometry with an l5.
+    geometry : Geometry or Mechanism
+        A geometry with an l5, or the casing oscillator as a ``Mechanism``
+        whose one guide carries legs 1 and 4 (its l5; the guide's position
+        is what is chosen, in m along its direction): the same answers as
+        its ``Geometry`` (``geometry_of``). Other machines with guides are
+        not yet supported (a ValueError).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     objective : {"margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume"}
@@ -138,7 +175,7 @@ def best_l5(
     TypeError
         ``out`` not a mapping of arrays or a ``BestL5``.
     """
-    geo = check_geometry(geometry)
+    geo = geometry_of(geometry) if isinstance(geometry, Mechanism) else check_geometry(geometry)
     p = as_real("poses", poses)
     check_pose_units("poses", p)
     buffers = None
