@@ -7,7 +7,9 @@ distributed, zarr, xarray); ``import casing`` alone never imports them.
   ``xarray.Dataset``, block by block over the native kernel, normalised over
   the whole grid by a reduction, every value bitwise the in-memory grid's;
   ``to_zarr`` and ``open_zarr`` write it and read it back block by block,
-  for grids larger than memory.
+  for grids larger than memory. A ``Mechanism`` (any kind) takes one axis
+  per task coordinate (``casing.dask.mechanism``), bitwise its in-memory
+  grid too.
 - ``reachable_fraction``, ``gci``, ``worst_isotropy``, ``summary``: reductions
   that never hold the grid.
 - ``map_batches``: batches of any function on a ``distributed.Client``'s

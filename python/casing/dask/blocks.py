@@ -135,7 +135,7 @@ def stats_block(
     return out.reshape((1,) * (raw.ndim - 1) + (STATS,))
 
 
-def _normalised(
+def normalised(
     x: NDArray[np.float64], include: NDArray[np.bool_] | None, lo: float, neg_hi: float
 ) -> NDArray[np.float64]:
     """The native min–max normalisation of ``x`` with the grid's range."""
@@ -170,8 +170,8 @@ def norm_block(
         p = PARTS.index(part)
         pg = getattr(g, part)
         if f in ("volume_norm", "index"):
-            pi = _normalised(pg.volume, include, ranges[4 * p], ranges[4 * p + 1])
+            pi = normalised(pg.volume, include, ranges[4 * p], ranges[4 * p + 1])
         if f in ("isotropy_norm", "index"):
-            omega = _normalised(pg.isotropy, include, ranges[4 * p + 2], ranges[4 * p + 3])
+            omega = normalised(pg.isotropy, include, ranges[4 * p + 2], ranges[4 * p + 3])
         out.append(pi if f == "volume_norm" else omega if f == "isotropy_norm" else pi * omega)
     return np.stack(out, axis=-1)

@@ -45,52 +45,17 @@ from casing.dask.blocks import (
     raw_block,
     stats_block,
 )
+from casing.dask.chunks import chunk_sizes, split
+from casing.dask.mechanism import manipulability_grid as mechanism_grid
 from casing.geometry import Geometry, check_geometry
 from casing.grid import FIELDS, NormalizeOver, workspace_axes
 from casing.kinematics import Constraint
-from casing.manipulability import Inputs
+from casing.manipulability import Inputs, mechanism_inputs
+from casing.mechanism import Mechanism
 from casing.redundancy import Objective
 
 #: Poses per block when ``chunks`` is not given (about 160 MB of fields).
 BLOCK_POSES = 1 << 20
-
-
-def _auto_chunks(shape: Sequence[int], poses: int) -> tuple[int, ...]:
-    """Block sizes along each axis: trailing axes whole while a block stays
-    within ``poses``, the first axis that does not fit split, leading axes 1."""
-    out = [1] * len(shape)
-    size = 1
-    for k in range(len(shape) - 1, -1, -1):
-        if size * shape[k] <= poses:
-            out[k] = shape[k]
-            size *= shape[k]
-        else:
-            out[k] = max(1, poses // size)
-            break
-    return tuple(out)
-
-
-def _chunk_sizes(
-    names: Sequence[str], shape: Sequence[int], chunks: Mapping[str, int] | None
-) -> tuple[int, ...]:
-    if chunks is None:
-        return _auto_chunks(shape, BLOCK_POSES)
-    if not isinstance(chunks, Mapping):
-        raise TypeError(f"chunks must be a mapping of axis name to block size, got {chunks!r}")
-    unknown = sorted(set(chunks) - set(names))
-    if unknown:
-        raise ValueError(f"chunks names unknown axes {unknown}; the axes are {list(names)}")
-    out = []
-    for name, n in zip(names, shape, strict=True):
-        c = chunks.get(name, n)
-        if not isinstance(c, (int, np.integer)) or isinstance(c, bool) or c < 1:
-            raise ValueError(f"chunks[{name!r}] must be a positive int, got {c!r}")
-        out.append(min(int(c), n))
-    return tuple(out)
-
-
-def _split(n: int, c: int) -> tuple[int, ...]:
-    return (c,) * (n // c) + ((n % c,) if n % c else ())
 
 
 def manipulability_grid(
@@ -109,8 +74,15 @@ def manipulability_grid(
     fields: Sequence[str] | None = None,
     chunks: Mapping[str, int] | None = None,
     threads: int | None = None,
+    **task_axes: ArrayLike,
 ) -> xr.Dataset:
     """``casing.manipulability_grid`` as a lazy, Dask-backed ``xarray.Dataset``.
+
+    A ``Mechanism`` (any kind) takes one axis per task coordinate, by name
+    (``x``, ``y``, ... beside ``z``, ``roll``, ``pitch``, ``yaw``), and
+    ``constraint``, ``normalize_over``, ``inputs``, ``chunks`` and
+    ``threads``: ``casing.dask.mechanism.manipulability_grid``, whose Dataset
+    is ``MechanismGrid.to_xarray()``'s.
 
     Nothing is computed but a few poses that check the arguments; the
     fields are computed block by block when asked for (``.compute()``,
@@ -155,6 +127,27 @@ def manipulability_grid(
         bad ``chunks``. A zero-length actuator at a grid point is reported
         when its block is computed.
     """
+    if isinstance(geometry, Mechanism):
+        for name, value in {"l5": l5, "samples": samples, "fields": fields}.items():
+            if value is not None:
+                raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
+        if objective != "margin":
+            raise ValueError("objective: only for a casing.Geometry, not a Mechanism")
+        named = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
+        return mechanism_grid(
+            geometry,
+            constraint=constraint,
+            normalize_over=normalize_over,
+            inputs=mechanism_inputs(inputs),
+            chunks=chunks,
+            threads=threads,
+            **{k: v for k, v in named.items() if v is not None},
+            **task_axes,
+        )
+    if task_axes:
+        raise TypeError(
+            f"manipulability_grid() got an unexpected keyword argument {next(iter(task_axes))!r}"
+        )
     geo = check_geometry(geometry)
     given = workspace_axes(z, roll, pitch, yaw)
     axes = tuple(given[name] for name in AXES)
@@ -180,8 +173,8 @@ def manipulability_grid(
     five = study.five
     names = AXES + ("l5",) if five else AXES
     shape = tuple(len(a) for a in axes) + ((len(l5v),) if five else ())  # type: ignore[arg-type]
-    sizes = _chunk_sizes(names, shape, chunks)
-    block_chunks = tuple(_split(n, c) for n, c in zip(shape, sizes, strict=True))
+    sizes = chunk_sizes(names, shape, chunks, BLOCK_POSES)
+    block_chunks = tuple(split(n, c) for n, c in zip(shape, sizes, strict=True))
     return _dataset(study, chosen, names, block_chunks, best)
 
 

@@ -253,13 +253,20 @@ def summary(ds: xr.Dataset) -> GridSummary:
     the native reduction merges them. Needs ``reachable``, ``singular`` and,
     per part, ``singular_values``, ``volume`` and ``isotropy`` (``index``
     for ``mean_index``, NaN without).
+
+    A Mechanism's grid (``casing.dask.manipulability_grid`` of a Mechanism,
+    or ``MechanismGrid.to_xarray()``) is reduced alike, in slices of its
+    first task coordinate: the lazy and the in-memory Dataset give the
+    same bits.
     """
     reach = _need(ds, "reachable")
     dims = reach.dims
     arrays = [reach, _need(ds, "singular").transpose(*dims)]
     for part in _PARTS:
         sv = _need(ds, f"{part}_singular_values")
-        arrays.append(sv.isel(sigma=2).transpose(*dims))
+        # σ3: the singular values' own dim ("sigma"; a Mechanism grid's "k")
+        (sigma,) = [d for d in sv.dims if d not in dims]
+        arrays.append(sv.isel({sigma: 2}).transpose(*dims))
         arrays += [_need(ds, f"{part}_{f}").transpose(*dims) for f in ("volume", "isotropy")]
         index = ds[f"{part}_index"].transpose(*dims) if f"{part}_index" in ds else None
         arrays.append(xr.full_like(arrays[-1], np.nan) if index is None else index)

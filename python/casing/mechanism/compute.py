@@ -7,6 +7,7 @@ order of ``mechanism.coordinates``; results keep the leading shape.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -363,6 +364,27 @@ def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
     return out
 
 
+def grid_axes(machine: Mechanism, axes: Mapping[str, ArrayLike]) -> dict[str, NDArray[np.float64]]:
+    """One checked axis per task coordinate, in the task's order: 1-D,
+    non-empty, finite float64 (read-only); a scalar is an axis of one value.
+
+    Raises
+    ------
+    ValueError
+        A missing or unknown axis (the message lists the coordinates), an
+        axis not 1-D, empty or not finite.
+    """
+    unknown = sorted(set(axes) - set(machine.coordinates))
+    missing = [c for c in machine.coordinates if c not in axes]
+    if unknown or missing:
+        what = f"unknown axis {unknown[0]!r}" if unknown else f"missing axis {missing[0]!r}"
+        raise ValueError(
+            f"{what}: a {machine.kind} grid takes one axis per coordinate "
+            f"({', '.join(machine.coordinates)})"
+        )
+    return {c: _axis(c, axes[c]) for c in machine.coordinates}
+
+
 def manipulability_grid(
     machine: Mechanism,
     *,
@@ -400,14 +422,7 @@ def manipulability_grid(
         axis not 1-D, empty or not finite, or a bad option.
     """
     m = check_mechanism(machine)
-    unknown = sorted(set(axes) - set(m.coordinates))
-    missing = [c for c in m.coordinates if c not in axes]
-    if unknown or missing:
-        what = f"unknown axis {unknown[0]!r}" if unknown else f"missing axis {missing[0]!r}"
-        raise ValueError(
-            f"{what}: a {m.kind} grid takes one axis per coordinate ({', '.join(m.coordinates)})"
-        )
-    given = {c: _axis(c, axes[c]) for c in m.coordinates}
+    given = grid_axes(m, axes)
     d: dict[str, NDArray[Any]] = _casing.mechanism_grid(
         m.native(),
         list(given.values()),

@@ -183,6 +183,12 @@ class Mechanism:
         """The validated native handle (``casing._casing.Machine``)."""
         return self._native
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Pickled as its parts (the native handle is rebuilt): a Mechanism
+        # travels to Dask's worker processes.
+        parts = (self.kind, self.base, self.platform, self.stroke, self.max_rate)
+        return (_rebuild, (*parts, self.axes, self.guides, self.names))
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Mechanism):
             return NotImplemented
@@ -253,6 +259,20 @@ class Mechanism:
         if not isinstance(text, str):
             raise TypeError(f"text must be a str of TOML, got {type(text).__name__}")
         return from_mapping(parse_toml(text, source), source)
+
+
+def _rebuild(
+    kind: str,
+    base: Any,
+    platform: Any,
+    stroke: Any,
+    max_rate: Any,
+    axes: Any,
+    guides: tuple[Guide, ...],
+    names: tuple[str, ...],
+) -> Mechanism:
+    """The Mechanism of these parts (unpickling)."""
+    return Mechanism(kind, base, platform, stroke, max_rate, axes=axes, guides=guides, names=names)
 
 
 def _toml_string(text: str) -> str:
