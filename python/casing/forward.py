@@ -46,6 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import UnitWarning, broadcast_rows, check_length, check_pose_units, short_repr
 from casing._display import ShortRepr
+from casing._memory import check_fits
 from casing._out import apart_from_inputs, every_field, out_arrays
 from casing.geometry import NEUTRAL_POSE, Geometry, check_geometry
 from casing.kinematics import jacobians
@@ -243,8 +244,16 @@ def _mechanism(
         every_field(buffers, list(FK_FIELDS), "the forward kinematics")
         inputs = {"lengths": lengths, "l5": l5, "initial": initial, "guides": guides}
         apart_from_inputs(buffers, {k: v for k, v in inputs.items() if isinstance(v, np.ndarray)})
+
+    def fits(poses: int, per_pose: int) -> None:
+        check_fits(
+            f"the forward kinematics of {poses:,} poses",
+            {"poses": poses * per_pose},
+            "solve fewer poses per call (in batches)",
+        )
+
     d = _mechanism_forward.forward_kinematics(
-        machine, lengths, l5, initial, tol, max_iter, guides=guides, threads=threads
+        machine, lengths, l5, initial, tol, max_iter, guides=guides, threads=threads, fits=fits
     )
     if buffers is not None:
         for name, a in buffers.items():

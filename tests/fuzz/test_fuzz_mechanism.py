@@ -120,3 +120,29 @@ def test_files(text):
     m = exercise("mechanism file", lambda: casing.Mechanism.from_toml(text))
     if m is not None:
         assert m.legs == len(m.coordinates)
+
+
+@settings(max_examples=examples(30))
+@given(
+    machines.flatmap(
+        lambda m: st.tuples(
+            st.just(m),
+            hostile(m.legs, st.floats(0.3, 2.0)),
+            weighted((3, st.none()), (1, hostile(m.legs, plausible))),
+        )
+    ),
+    weighted((4, st.just(1e-12)), (1, python_values)),
+    weighted((4, st.just(8)), (1, python_values)),
+)
+def test_forward_kinematics(machine_inputs, tol, max_iter):
+    machine, lengths, initial = machine_inputs
+
+    def call():
+        return casing.forward_kinematics(machine, lengths, None, initial, tol, max_iter)
+
+    result = exercise("mechanism forward kinematics", call)
+    if result is not None:
+        lead = result.converged.shape
+        assert result.poses.shape == lead + (machine.legs,)
+        assert np.isnan(result.poses[~result.converged]).all()
+        assert (result.residual[result.converged] <= tol).all()

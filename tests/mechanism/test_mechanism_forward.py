@@ -333,3 +333,9 @@ def test_bad_input_of_the_oscillator_as_a_mechanism():
         casing.forward_kinematics(m, [1.0] * 4, tol="1e-9")
     with pytest.raises(ValueError, match="guides: only for a Mechanism"):
         casing.forward_kinematics(casing.Geometry.default(), [1.0] * 4, guides=[0.3])
+
+
+def test_a_batch_too_large_for_memory_is_refused_before_allocating():
+    lengths = np.broadcast_to(np.ones(6), (10**9, 6))
+    with pytest.raises(MemoryError, match="the forward kinematics of 1,000,000,000 poses needs"):
+        casing.forward_kinematics(hexapod(), lengths)

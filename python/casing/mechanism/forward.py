@@ -37,6 +37,7 @@ distinct values.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -65,6 +66,15 @@ _ANGLES: dict[str, slice | None] = {
     "casing-oscillator": slice(1, 4),
     "rps3": None,
 }
+
+
+def bytes_per_pose(legs: int) -> int:
+    """About the bytes a pose of a batch holds at once: the broadcast
+    inputs, the result, the iterate and a trial (each with ``J_v``), and
+    the native batch's fields of the trial (every Jacobian)."""
+    state = 8 * (legs * legs + 2 * legs + 3)
+    native = 8 * (3 * legs * legs + 19 * legs + 2)
+    return 8 * (4 * legs + 8) + 2 * state + native
 
 
 def neutral_pose(machine: Mechanism) -> NDArray[np.float64]:
@@ -291,10 +301,15 @@ def _solve(
 
 
 def _finite(name: str, a: NDArray[np.float64]) -> None:
-    bad = np.flatnonzero(~np.isfinite(a.reshape(-1)))
-    if bad.size:
-        k = int(bad[0])
-        raise ValueError(f"{name}[{k}] is {a.reshape(-1)[k]}; it must be finite")
+    """A ValueError naming ``name`` and the first (C order) non-finite
+    value's flat index. A broadcast view is read once per distinct value:
+    its first non-finite value has index 0 along every broadcast axis."""
+    compact = a[tuple(slice(0, 1) if st == 0 else slice(None) for st in a.strides)]
+    bad = np.argwhere(~np.isfinite(compact))
+    if len(bad):
+        at = tuple(int(i) for i in bad[0])
+        k = int(np.ravel_multi_index(at, a.shape)) if a.ndim else 0
+        raise ValueError(f"{name}[{k}] is {compact[at]}; it must be finite")
 
 
 def _tolerance(tol: object) -> float:
@@ -390,6 +405,7 @@ def forward_kinematics(
     *,
     guides: ArrayLike | None = None,
     threads: int | None = None,
+    fits: Callable[[int, int], object] | None = None,
 ) -> dict[str, NDArray[Any]]:
     """The task coordinates whose leg lengths are ``lengths`` (module docs),
     as the arrays of ``casing.ForwardKinematics`` by field name
@@ -416,6 +432,11 @@ def forward_kinematics(
         the machine holds them).
     threads : int, optional
         Worker threads of each native call (default: all cores).
+    fits : callable, optional
+        Called as ``fits(poses, bytes_per_pose)`` once the batch's size is
+        known, before anything of that size is allocated: a size check
+        (``casing.forward_kinematics`` passes the package's), which raises
+        to refuse.
 
     Returns
     -------
@@ -448,14 +469,6 @@ def forward_kinematics(
         if start.ndim == 0 or start.shape[-1] != n:
             raise ValueError(f"initial must have shape (..., {n}) as ({names}), got {start.shape}")
         _finite("initial", start)
-        if m.kind == "casing-oscillator":
-            flat = start.reshape(-1, n)
-            tilted = np.flatnonzero(np.cos(flat[:, 1]) * np.cos(flat[:, 2]) <= 0)
-            if tilted.size:
-                raise ValueError(
-                    f"initial[{tilted[0]}] tilts the casing by 90° or more "
-                    "(cos(roll)·cos(pitch) <= 0)"
-                )
     tol_ = _tolerance(tol)
     iters = _max_iter(max_iter)
     leads = {"lengths": target.shape[:-1]}
@@ -469,6 +482,15 @@ def forward_kinematics(
         shapes = ", ".join(f"{k} {s}" for k, s in leads.items())
         raise ValueError(f"the leading shapes do not broadcast: {shapes}") from None
     count = int(np.prod(lead, dtype=np.int64))
+    if fits is not None:
+        fits(count, bytes_per_pose(n))
+    if start is not None and m.kind == "casing-oscillator":
+        flat = start.reshape(-1, n)
+        tilted = np.flatnonzero(np.cos(flat[:, 1]) * np.cos(flat[:, 2]) <= 0)
+        if tilted.size:
+            raise ValueError(
+                f"initial[{tilted[0]}] tilts the casing by 90° or more (cos(roll)·cos(pitch) <= 0)"
+            )
     t = np.broadcast_to(target, (*lead, n)).reshape(count, n)
     held = np.array([gd.held() for gd in m.guides], dtype=np.float64)
     positions = (
