@@ -146,3 +146,36 @@ def test_forward_kinematics(machine_inputs, tol, max_iter):
         assert result.poses.shape == lead + (machine.legs,)
         assert np.isnan(result.poses[~result.converged]).all()
         assert (result.residual[result.converged] <= tol).all()
+
+
+def _oscillator() -> casing.Mechanism:
+    geo = casing.Geometry.default()
+    j = geo.l5
+    guide = casing.mechanism.Guide(
+        tuple(j.anchor), tuple(j.direction), tuple(j.stroke), j.max_rate, (0, 3)
+    )
+    return casing.Mechanism(
+        "casing-oscillator", geo.base, geo.platform, geo.stroke, geo.max_rate, guides=[guide]
+    )
+
+
+OSCILLATOR = _oscillator()
+
+
+@settings(max_examples=examples(30))
+@given(
+    hostile(4, st.floats(0.4, 1.5)),
+    weighted((2, st.none()), (2, hostile(None, st.floats(0.1, 0.5)))),
+    weighted((2, st.none()), (1, hostile(1, st.floats(0.1, 0.5)))),
+    weighted((3, st.none()), (1, hostile(4, plausible))),
+)
+def test_forward_kinematics_with_guides(lengths, l5, guides, initial):
+    def call():
+        return casing.forward_kinematics(
+            OSCILLATOR, lengths, l5, initial, max_iter=8, guides=guides
+        )
+
+    result = exercise("mechanism forward kinematics, guides", call)
+    if result is not None:
+        assert result.poses.shape == result.converged.shape + (4,)
+        assert np.isnan(result.poses[~result.converged]).all()

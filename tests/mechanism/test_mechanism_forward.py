@@ -339,3 +339,17 @@ def test_a_batch_too_large_for_memory_is_refused_before_allocating():
     lengths = np.broadcast_to(np.ones(6), (10**9, 6))
     with pytest.raises(MemoryError, match="the forward kinematics of 1,000,000,000 poses needs"):
         casing.forward_kinematics(hexapod(), lengths)
+
+
+@pytest.mark.parametrize("threads", [0, 10**9, -1])
+def test_a_bad_thread_count_is_an_error_not_a_failed_solve(threads):
+    m = tripod()
+    with pytest.raises(ValueError, match="threads"):
+        casing.forward_kinematics(m, [0.9, 0.9, 0.9], threads=threads)
+
+
+def test_an_empty_batch():
+    r = casing.forward_kinematics(hexapod(), np.zeros((0, 6)))
+    assert r.poses.shape == (0, 6) and r.converged.shape == (0,)
+    r = casing.forward_kinematics(oscillator(), np.zeros((2, 0, 4)), np.zeros(0))
+    assert r.poses.shape == (2, 0, 4) and r.iterations.shape == (2, 0)

@@ -471,6 +471,9 @@ def forward_kinematics(
         _finite("initial", start)
     tol_ = _tolerance(tol)
     iters = _max_iter(max_iter)
+    # ``threads`` checked by the native layer on an empty batch: the solver
+    # reads a refused batch as poses it cannot evaluate (``_fill``).
+    _casing.mechanism_batch(m.native(), "jacobians", np.zeros((0, n)), "legs", "exact", threads)
     leads = {"lengths": target.shape[:-1]}
     if g is not None:
         leads["guides" if guides is not None else "l5"] = g.shape[:-1]
@@ -496,7 +499,7 @@ def forward_kinematics(
     positions = (
         np.broadcast_to(held, (count, len(held)))
         if g is None
-        else np.broadcast_to(g, (*lead, g.shape[-1])).reshape(count, -1)
+        else np.broadcast_to(g, (*lead, g.shape[-1])).reshape(count, g.shape[-1])
     )
     out: dict[str, NDArray[Any]] = {
         "poses": np.full((count, n), np.nan),
@@ -507,7 +510,9 @@ def forward_kinematics(
         "mode_changed": np.zeros(count, dtype=np.bool_),
         "rcond": np.full(count, np.nan),
     }
-    if g is None:
+    if count == 0:
+        groups = []
+    elif g is None:
         groups = [(m, np.arange(count))]
     else:
         values, back = np.unique(positions, axis=0, return_inverse=True)
