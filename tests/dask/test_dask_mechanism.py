@@ -73,9 +73,11 @@ def bits(a):
     return a.view(np.uint64) if a.dtype == np.float64 else a
 
 
-def assert_bitwise(lazy: xr.Dataset, ref: xr.Dataset) -> None:
+def assert_bitwise(lazy: xr.Dataset, ref: xr.Dataset, ordered: bool = True) -> None:
     computed = lazy.compute()
-    assert list(computed.data_vars) == list(ref.data_vars)
+    if ordered:
+        assert list(computed.data_vars) == list(ref.data_vars)
+    assert set(computed.data_vars) == set(ref.data_vars)
     for name, var in ref.data_vars.items():
         got = computed[name]
         assert got.dims == var.dims and got.dtype == var.dtype, name
@@ -194,5 +196,18 @@ def test_on_a_local_cluster(client):
     ref = casing.manipulability_grid(m, **axes)
     assert_bitwise(lazy, ref.to_xarray())
     got, want = cd.summary(lazy), cd.summary(ref.to_xarray())
+    for key, value in want.reductions.items():
+        np.testing.assert_array_equal(bits(got.reductions[key]), bits(value), err_msg=key)
+
+
+def test_a_zarr_store_round_trip(tmp_path):
+    make, axes, chunks = CASES["rps3"]
+    m = make()
+    lazy = cd.manipulability_grid(m, **axes, chunks=chunks)
+    cd.to_zarr(lazy, tmp_path / "grid.zarr")
+    back = cd.open_zarr(tmp_path / "grid.zarr")
+    ref = casing.manipulability_grid(m, **axes).to_xarray()
+    assert_bitwise(back, ref, ordered=False)  # a store lists its variables sorted
+    got, want = cd.summary(back), cd.summary(ref)
     for key, value in want.reductions.items():
         np.testing.assert_array_equal(bits(got.reductions[key]), bits(value), err_msg=key)
