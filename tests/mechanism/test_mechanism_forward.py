@@ -256,10 +256,12 @@ def test_a_singular_or_unplaceable_start_is_nan_with_the_flag():
     lengths = casing.inverse_kinematics(same, want)
     g = casing.forward_kinematics(same, [lengths, lengths], initial=[flat, want])
     assert g.converged.tolist() == [False, True] and g.residual[0] == np.inf
-    # A 3-RPS tilted beyond its parasitic solver's reach from the start.
+    # A 3-RPS start beyond its parasitic solver's reach (unsolved there).
     t = tripod()
-    h = casing.forward_kinematics(t, [0.9, 0.9, 0.9], initial=[0.9, 3.0, 3.0])
-    assert not h.converged
+    far = [0.9, 1.4, 1.4]
+    assert np.isnan(casing.platform_pose(t, far)).all()
+    h = casing.forward_kinematics(t, [0.9, 0.9, 0.9], initial=far)
+    assert not h.converged and h.residual == np.inf and not h.mode_changed
 
 
 def test_mode_changed_is_the_sign_of_det_j_omega():

@@ -240,7 +240,9 @@ def _fill(
     s.norm[rows] = np.where(good, norm, np.inf)
     s.j_v[rows] = d["J_v"]
     s.rcond[rows] = d["rcond"]
-    s.sign[rows] = np.sign(np.linalg.det(d["J_omega"]))
+    with np.errstate(invalid="ignore"):
+        # 0 where J_omega is not defined (an unsolved pose): no mode to compare
+        s.sign[rows] = np.nan_to_num(np.sign(np.linalg.det(d["J_omega"])), nan=0.0)
 
 
 def _solve(
