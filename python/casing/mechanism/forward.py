@@ -20,8 +20,9 @@ zero-length leg) counts as no decrease. A pose has converged when its
 largest residual is at most ``tol``; it then takes one more full step,
 kept if the residual does not grow. A pose that does not converge within
 ``max_iter`` steps, whose line search finds no decrease, or whose iterate
-meets a singular pose (``J_v`` undefined: ``rcond`` of ``J_omega`` below
-``casing.SINGULAR_RCOND``) is NaN with ``converged`` False.
+meets a singular pose before converging (``J_v`` undefined: ``rcond`` of
+``J_omega`` below ``casing.SINGULAR_RCOND``) is NaN with ``converged``
+False.
 
 The start is ``initial`` or the machine's :func:`neutral_pose`.
 ``mode_changed`` compares the sign of ``det J_omega`` at the solution with
