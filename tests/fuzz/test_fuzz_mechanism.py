@@ -120,3 +120,62 @@ def test_files(text):
     m = exercise("mechanism file", lambda: casing.Mechanism.from_toml(text))
     if m is not None:
         assert m.legs == len(m.coordinates)
+
+
+@settings(max_examples=examples(30))
+@given(
+    machines.flatmap(
+        lambda m: st.tuples(
+            st.just(m),
+            hostile(m.legs, st.floats(0.3, 2.0)),
+            weighted((3, st.none()), (1, hostile(m.legs, plausible))),
+        )
+    ),
+    weighted((4, st.just(1e-12)), (1, python_values)),
+    weighted((4, st.just(8)), (1, python_values)),
+)
+def test_forward_kinematics(machine_inputs, tol, max_iter):
+    machine, lengths, initial = machine_inputs
+
+    def call():
+        return casing.forward_kinematics(machine, lengths, None, initial, tol, max_iter)
+
+    result = exercise("mechanism forward kinematics", call)
+    if result is not None:
+        lead = result.converged.shape
+        assert result.poses.shape == lead + (machine.legs,)
+        assert np.isnan(result.poses[~result.converged]).all()
+        assert (result.residual[result.converged] <= tol).all()
+
+
+def _oscillator() -> casing.Mechanism:
+    geo = casing.Geometry.default()
+    j = geo.l5
+    guide = casing.mechanism.Guide(
+        tuple(j.anchor), tuple(j.direction), tuple(j.stroke), j.max_rate, (0, 3)
+    )
+    return casing.Mechanism(
+        "casing-oscillator", geo.base, geo.platform, geo.stroke, geo.max_rate, guides=[guide]
+    )
+
+
+OSCILLATOR = _oscillator()
+
+
+@settings(max_examples=examples(30))
+@given(
+    hostile(4, st.floats(0.4, 1.5)),
+    weighted((2, st.none()), (2, hostile(None, st.floats(0.1, 0.5)))),
+    weighted((2, st.none()), (1, hostile(1, st.floats(0.1, 0.5)))),
+    weighted((3, st.none()), (1, hostile(4, plausible))),
+)
+def test_forward_kinematics_with_guides(lengths, l5, guides, initial):
+    def call():
+        return casing.forward_kinematics(
+            OSCILLATOR, lengths, l5, initial, max_iter=8, guides=guides
+        )
+
+    result = exercise("mechanism forward kinematics, guides", call)
+    if result is not None:
+        assert result.poses.shape == result.converged.shape + (4,)
+        assert np.isnan(result.poses[~result.converged]).all()
