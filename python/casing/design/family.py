@@ -29,38 +29,53 @@ anchor A) so that the joint at mid-stroke is at the value, and after
 ``l5.anchor.z`` (one scalar) cannot both be parameters. The guide's
 direction is not a parameter (a unit vector is not a free scalar); change
 it in the base geometry.
+
+A family of a :class:`casing.Mechanism` (a hexapod, a 3-RPS, a machine
+file of any kind) names its parameters per leg and guide in the same way
+(``B3.x``, ``b5.z``, ``l2.stroke.max``), with each machine's linked ones
+(a radial hexapod's radii and gaps); see :mod:`casing.design.machine`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, Generic, TypeVar, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real
+from casing.design import machine as _machine
 from casing.geometry import L5, Geometry, check_geometry
+from casing.mechanism import Mechanism
+
+#: A family's base: a Geometry or a Mechanism.
+Base = TypeVar("Base", Geometry, Mechanism)
 
 
-def parameter_names(geometry: Geometry) -> tuple[str, ...]:
-    """Every parameter name ``geometry`` accepts (module docs), singles first."""
+def parameter_names(geometry: Geometry | Mechanism) -> tuple[str, ...]:
+    """Every parameter name ``geometry`` accepts (module docs, and
+    :mod:`casing.design.machine` for a Mechanism), singles first."""
+    if isinstance(geometry, Mechanism):
+        return _machine.parameter_names(geometry)
     return tuple(_casing.design_parameters(check_geometry(geometry).native()))
 
 
-class Family:
+class Family(Generic[Base]):
     """A base geometry and named scalar parameters (module docs). Immutable.
 
     Parameters
     ----------
-    base : Geometry
+    base : Geometry or Mechanism
+        The base design: the oscillator's ``Geometry``, or a machine of any
+        kind (its parameters: :mod:`casing.design.machine`).
     params : sequence of str
         Parameter names; none may set a scalar another sets.
 
     Attributes
     ----------
-    base : Geometry
+    base : Geometry or Mechanism
     params : tuple of str
     base_values : ndarray, shape (len(params),)
         The parameters' values in ``base``.
@@ -75,17 +90,25 @@ class Family:
         ``params`` is a string or holds a non-string.
     """
 
-    __slots__ = ("base", "base_values", "params")
-    base: Geometry
+    __slots__ = ("_parsed", "base", "base_values", "params")
+    base: Base
     params: tuple[str, ...]
     base_values: NDArray[np.float64]
+    _parsed: tuple[_machine.Param, ...]
 
-    def __init__(self, base: Geometry, params: Sequence[str]) -> None:
-        geo = check_geometry(base)
+    def __init__(self, base: Base, params: Sequence[str]) -> None:
         if isinstance(params, str) or not all(isinstance(p, str) for p in params):
             raise TypeError("params must be a sequence of parameter names (str)")
         names = tuple(params)
-        values = np.array(_casing.design_family(geo.native(), list(names)), dtype=np.float64)
+        if isinstance(base, Mechanism):
+            parsed = _machine.parameters(base, names)
+            values = _machine.base_values(base, parsed)
+            object.__setattr__(self, "_parsed", parsed)
+            geo: Any = base
+        else:
+            geo = check_geometry(base)
+            values = np.array(_casing.design_family(geo.native(), list(names)), dtype=np.float64)
+            object.__setattr__(self, "_parsed", ())
         values.setflags(write=False)
         object.__setattr__(self, "base", geo)
         object.__setattr__(self, "params", names)
@@ -98,9 +121,14 @@ class Family:
         pairs = ", ".join(f"{p}={v:g}" for p, v in zip(self.params, self.base_values, strict=True))
         return f"Family({pairs})"
 
-    def geometry(self, values: ArrayLike) -> Geometry:
+    @overload
+    def geometry(self: Family[Geometry], values: ArrayLike) -> Geometry: ...
+    @overload
+    def geometry(self: Family[Mechanism], values: ArrayLike) -> Mechanism: ...
+    def geometry(self, values: ArrayLike) -> Geometry | Mechanism:
         """The design with these parameter values (one per parameter), the
-        same geometry a design sweep evaluates.
+        same geometry (or mechanism, for a family of one) a design sweep
+        evaluates.
 
         Raises
         ------
@@ -116,6 +144,8 @@ class Family:
         if not np.isfinite(v).all():
             k = int(np.argmin(np.isfinite(v)))
             raise ValueError(f"values[{k}] is {v[k]}; it must be finite")
+        if isinstance(self.base, Mechanism):
+            return _machine.design(self.base, self._parsed, v)
         d = dict(
             _casing.design_geometry(self.base.native(), list(self.params), [float(x) for x in v])
         )

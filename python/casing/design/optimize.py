@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -27,6 +27,7 @@ from casing.geometry import Geometry, geometry_name
 from casing.grid import REDUCTIONS, Ranges, reduction_rows
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs
+from casing.mechanism import Mechanism
 
 #: What an infeasible design scores above any feasible one.
 PENALTY = 1e10
@@ -44,8 +45,8 @@ class Optimum(ShortRepr):
 
     Attributes
     ----------
-    geometry : Geometry
-        The best design found.
+    geometry : Geometry or Mechanism
+        The best design found (of the family's base's type).
     values : ndarray, shape (len(family.params),)
         Its parameter values.
     objective : float
@@ -63,7 +64,7 @@ class Optimum(ShortRepr):
         scipy's message.
     """
 
-    geometry: Geometry
+    geometry: Geometry | Mechanism
     values: NDArray[np.float64]
     objective: float
     reductions: dict[str, float]
@@ -78,7 +79,12 @@ class Optimum(ShortRepr):
 
     def _repr_rows(self) -> list[tuple[str, str]]:
         out = [
-            ("geometry", geometry_name(self.geometry)),
+            (
+                "geometry",
+                geometry_name(self.geometry)
+                if isinstance(self.geometry, Geometry)
+                else f"{self.geometry.kind}, {self.geometry.legs} legs",
+            ),
             ("values", describe_values(self.values)),
             ("objective", number(self.objective)),
             ("feasible", str(self.feasible)),
@@ -104,7 +110,10 @@ def _check_reduction(argument: str, name: object) -> str:
 
 
 def _capability_rows(
-    family: Family, designs: NDArray[np.float64], valid: NDArray[np.bool_], grid: dict[str, Any]
+    family: Family[Any],
+    designs: NDArray[np.float64],
+    valid: NDArray[np.bool_],
+    grid: dict[str, Any],
 ) -> NDArray[np.float64]:
     """``capability_summary`` of each valid design (NaN rows elsewhere)."""
     out = np.full((len(designs), len(CAPABILITY_REDUCTIONS)), np.nan)
@@ -128,7 +137,7 @@ def _capability_rows(
     return out
 
 
-def _bounds(family: Family, bounds: object) -> list[tuple[float, float]]:
+def _bounds(family: Family[Any], bounds: object) -> list[tuple[float, float]]:
     p = len(family.params)
     try:
         b = np.asarray(bounds, dtype=np.float64)
@@ -148,7 +157,7 @@ def _bounds(family: Family, bounds: object) -> list[tuple[float, float]]:
 
 
 def optimize_geometry(
-    family: Family,
+    family: Family[Any],
     bounds: Sequence[tuple[float, float]] | ArrayLike,
     *,
     objective: str = "rot.gci",
@@ -159,7 +168,7 @@ def optimize_geometry(
     yaw: ArrayLike | None = None,
     l5: ArrayLike | None = None,
     constraint: Constraint = "exact",
-    inputs: Inputs = "fixed-l5",
+    inputs: Inputs | Literal["legs", "with-guides"] = "fixed-l5",
     ranges: Ranges | None = None,
     seed: int | None = None,
     popsize: int = 15,
@@ -168,6 +177,7 @@ def optimize_geometry(
     threads: int | None = None,
     callback: Callable[[int, float], object] | None = None,
     client: Any = None,
+    **task_axes: ArrayLike,
 ) -> Optimum:
     """Maximises one reduction over ``bounds``, subject to lower bounds on others.
 
@@ -206,6 +216,10 @@ def optimize_geometry(
     client : distributed.Client, optional
         Evaluates each generation on a Dask cluster (``design_sweep``'s
         ``client``); the run is bitwise the local one.
+    **task_axes : array_like
+        For a family of a ``Mechanism``: the grid's axes named by its task
+        coordinates, as in ``design_sweep`` (every one required); the
+        objective and constraints are then the sweep's ``REDUCTIONS``.
 
     Returns
     -------
@@ -238,7 +252,19 @@ def optimize_geometry(
         if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
             raise ValueError(f"{name} must be a positive integer, got {count!r}")
     members = max(5, int(popsize) * len(b))  # scipy's population
-    counts = axis_counts({"z": z, "roll": roll, "pitch": pitch, "yaw": yaw, "l5": l5})
+    machine = isinstance(family.base, Mechanism)
+    if machine:
+        named = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
+        task_axes = {**{k: v for k, v in named.items() if v is not None}, **task_axes}
+        z = roll = pitch = yaw = None
+        counts = axis_counts(dict(task_axes))
+    elif task_axes:
+        raise TypeError(
+            f"optimize_geometry() got an unexpected keyword argument {next(iter(task_axes))!r} "
+            "(a task axis of a Mechanism family)"
+        )
+    else:
+        counts = axis_counts({"z": z, "roll": roll, "pitch": pitch, "yaw": yaw, "l5": l5})
     parts = sweep_bytes(members, len(b), counts, client=client is not None)
     parts["population"] = members * (
         OPTIMIZER_BYTES["member"] + len(b) * OPTIMIZER_BYTES["parameter"]
@@ -268,8 +294,14 @@ def optimize_geometry(
         "ranges": ranges,
         "threads": threads,
         "client": client,
+        **task_axes,
     }
     uses_capability = max([target] + [k for k, _ in lower]) >= len(REDUCTIONS)
+    if uses_capability and machine:
+        raise ValueError(
+            "objective, constraints: the capability reductions are for a family of a "
+            f"casing.Geometry; a Mechanism family takes {REDUCTIONS}"
+        )
     if uses_capability and not (l5 is None or np.ndim(l5) == 0):
         raise ValueError("l5: the capability reductions take l5 as None or one number")
     names = ALL_REDUCTIONS if uses_capability else REDUCTIONS

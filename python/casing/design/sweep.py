@@ -6,13 +6,19 @@ is proportional to the number of designs, never to designs × poses, and
 each design's numbers are, bit for bit, those of
 ``manipulability_grid(family.geometry(values[d]), ...).summary()`` with the
 same options.
+
+A family of a ``Mechanism`` (any kind) is swept design by design: each
+design's grid over the task's axes (named as its coordinates, ``x=``,
+``yaw=``) is the native ``casing.manipulability_grid`` of that design,
+reduced natively to the same numbers as soon as it is computed, so that
+memory is one design's grid at a time.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,6 +27,7 @@ from casing import _casing
 from casing._arrays import as_real, refuse_lazy
 from casing._display import ShortRepr, describe_array
 from casing._memory import check_fits, fewer_values
+from casing.design import machine_sweep
 from casing.design.family import Family
 from casing.geometry import Geometry
 from casing.grid import (
@@ -32,7 +39,8 @@ from casing.grid import (
     workspace_axes,
 )
 from casing.kinematics import Constraint
-from casing.manipulability import Inputs
+from casing.manipulability import Inputs, mechanism_inputs
+from casing.mechanism import Mechanism
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
@@ -62,14 +70,20 @@ class DesignSweep(ShortRepr):
     errors : tuple of (str or None)
         Why each invalid design is invalid.
     z, roll, pitch, yaw : ndarray
-        The workspace grid's axes (m, rad).
+        The workspace grid's axes (m, rad); for a machine whose task lacks
+        one of them (a 3-RPS's yaw), an empty array.
     by_z : ndarray or None, shape (D, len(z), len(REDUCTIONS))
         With ``by_z=True``: the reductions per z value.
     ranges : Ranges or None
         The fixed ranges of ``mean_index``.
+    axes : dict of str to ndarray
+        Every grid axis by name in the task's order (``z``, ``roll``,
+        ``pitch``, ``yaw`` for a geometry; a mechanism's coordinates).
+    units : dict of str to str
+        Their units (``"m"``, ``"rad"``).
     """
 
-    family: Family
+    family: Family[Any]
     values: NDArray[np.float64]
     reductions: NDArray[np.float64]
     valid: NDArray[np.bool_]
@@ -80,9 +94,19 @@ class DesignSweep(ShortRepr):
     yaw: NDArray[np.float64]
     by_z: NDArray[np.float64] | None = None
     ranges: Ranges | None = None
+    axes: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    units: dict[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not self.axes:
+            four = {"z": self.z, "roll": self.roll, "pitch": self.pitch, "yaw": self.yaw}
+            object.__setattr__(self, "axes", four)
+        if not self.units:
+            units = {n: "m" if n in ("x", "y", "z") else "rad" for n in self.axes}
+            object.__setattr__(self, "units", units)
 
     def _repr_title(self) -> str:
-        shape = tuple(len(a) for a in (self.z, self.roll, self.pitch, self.yaw))
+        shape = tuple(len(a) for a in self.axes.values())
         params = ", ".join(self.family.params)
         return f"DesignSweep of {len(self.values)} designs of ({params}) over a grid {shape}"
 
@@ -141,10 +165,7 @@ class DesignSweep(ShortRepr):
             "source": "casing.design_sweep",
             "params": list(self.family.params),
             "base_values": self.family.base_values.tolist(),
-            "z": self.z.tolist(),
-            "roll": self.roll.tolist(),
-            "pitch": self.pitch.tolist(),
-            "yaw": self.yaw.tolist(),
+            **{name: a.tolist() for name, a in self.axes.items()},
         }
         if self.ranges is not None:
             attrs["trans_ranges"] = list(self.ranges[0])
@@ -152,13 +173,13 @@ class DesignSweep(ShortRepr):
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def design_values(family: Family, values: ArrayLike) -> NDArray[np.float64]:
+def design_values(family: Family[Any], values: ArrayLike) -> NDArray[np.float64]:
     """``values`` as a ``(D, len(family.params))`` float64 array (a 1-D array
     is one design, or, for a one-parameter family, one value per design)."""
     return np.array(_values_view(family, values), dtype=np.float64)
 
 
-def _values_view(family: Family, values: ArrayLike) -> NDArray[np.float64]:
+def _values_view(family: Family[Any], values: ArrayLike) -> NDArray[np.float64]:
     """``values`` as ``design_values`` shapes it, without a copy of a float64 array."""
     v = as_real("values", values)
     p = len(family.params)
@@ -254,7 +275,7 @@ def sweep_advice(designs: int, counts: dict[str, int]) -> dict[str, str]:
 
 
 def design_sweep(
-    family: Family,
+    family: Family[Any],
     values: ArrayLike,
     *,
     z: ArrayLike | None = None,
@@ -263,7 +284,7 @@ def design_sweep(
     yaw: ArrayLike | None = None,
     l5: ArrayLike | None = None,
     constraint: Constraint = "exact",
-    inputs: Inputs = "fixed-l5",
+    inputs: Inputs | Literal["legs", "with-guides"] = "fixed-l5",
     ranges: Ranges | None = None,
     by_z: bool = False,
     invalid: OnInvalid = "raise",
@@ -271,6 +292,7 @@ def design_sweep(
     progress: Callable[[int, int], object] | None = None,
     client: Any = None,
     batch: int | None = None,
+    **task_axes: ArrayLike,
 ) -> DesignSweep:
     """The reductions of every design of ``values`` over a workspace grid.
 
@@ -312,6 +334,17 @@ def design_sweep(
     batch : int, optional
         Designs per task with ``client`` (default: the designs split into
         about four tasks per worker).
+    **task_axes : array_like
+        For a family of a ``Mechanism``: the grid's axes named by its task
+        coordinates (``x=``, ``y=``, ... for a hexapod; with ``z``, ``roll``,
+        ``pitch`` and ``yaw`` above), every one required, a scalar an axis
+        of one value (m, rad). Such a sweep runs design by design, each
+        design's grid on the native mechanism kernel (``threads`` workers),
+        reduced at once (``casing.design.machine_sweep``); ``inputs`` is
+        ``"legs"`` (or ``"fixed-l5"``) or ``"with-guides"`` (``"with-l5"``),
+        ``constraint`` applies to a casing-oscillator only, and ``l5``,
+        ``client`` and ``batch`` are refused. ``by_z`` needs a ``z``
+        coordinate.
 
     Returns
     -------
@@ -336,6 +369,34 @@ def design_sweep(
         raise TypeError("progress must be callable as progress(done, total)")
     view = _values_view(family, values)
     n = len(view)
+    if isinstance(family.base, Mechanism):
+        return _mechanism_sweep(
+            family,
+            view,
+            {
+                **{
+                    k: v
+                    for k, v in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
+                    if v is not None
+                },
+                **task_axes,
+            },
+            l5=l5,
+            constraint=constraint,
+            inputs=inputs,
+            ranges=ranges,
+            by_z=by_z,
+            invalid=invalid,
+            threads=threads,
+            progress=progress,
+            client=client,
+            batch=batch,
+        )
+    if task_axes:
+        raise TypeError(
+            f"design_sweep() got an unexpected keyword argument {next(iter(task_axes))!r} "
+            "(a task axis of a Mechanism family)"
+        )
     counts = axis_counts({"z": z, "roll": roll, "pitch": pitch, "yaw": yaw, "l5": l5})
     check_fits(
         f"the sweep of {n:,} design{'' if n == 1 else 's'}",
@@ -346,7 +407,9 @@ def design_sweep(
     axes = workspace_axes(z, roll, pitch, yaw)
     l5_axis = None if l5 is None else np.array(as_real("l5", l5), dtype=np.float64)
     r = check_ranges(ranges)
-    task = _Task(family.base, tuple(family.params), axes, l5_axis, constraint, inputs, r, by_z)
+    task = _Task(
+        family.base, tuple(family.params), axes, l5_axis, constraint, cast(Inputs, inputs), r, by_z
+    )
     if client is None:
         if batch is not None:
             raise ValueError("batch= is the designs per task of a client=: give a client")
@@ -363,7 +426,76 @@ def design_sweep(
         errors=tuple(d["errors"]),
         by_z=d.get("by_z"),
         ranges=r,
-        **axes,
+        z=axes["z"],
+        roll=axes["roll"],
+        pitch=axes["pitch"],
+        yaw=axes["yaw"],
+    )
+
+
+def _mechanism_sweep(
+    family: Family[Any],
+    view: NDArray[np.float64],
+    given: dict[str, ArrayLike],
+    *,
+    l5: ArrayLike | None,
+    constraint: str,
+    inputs: str,
+    ranges: Ranges | None,
+    by_z: bool,
+    invalid: OnInvalid,
+    threads: int | None,
+    progress: Callable[[int, int], object] | None,
+    client: Any,
+    batch: int | None,
+) -> DesignSweep:
+    """``design_sweep`` of a family of a Mechanism (see its docs)."""
+    refused = {"l5": l5, "client": client, "batch": batch}
+    for name, value in refused.items():
+        if value is not None:
+            raise ValueError(f"{name}: only for a family of a casing.Geometry, not a Mechanism")
+    machine: Mechanism = family.base
+    if constraint not in _casing.CONSTRAINTS:
+        raise ValueError(
+            f"constraint must be one of {tuple(_casing.CONSTRAINTS)}, got {constraint!r}"
+        )
+    machine_inputs = mechanism_inputs(inputs)
+    machine.native().inputs(machine_inputs)  # the option checked once, not per design
+    r = check_ranges(ranges)
+    v = np.array(view, dtype=np.float64)
+    bad = np.argwhere(~np.isfinite(v))
+    if bad.size:
+        row, col = (int(x) for x in bad[0])
+        raise ValueError(f"values[{row}, {col}] is {v[row, col]}; it must be finite")
+    d = machine_sweep.sweep(
+        family,
+        v,
+        given,
+        constraint=constraint,
+        inputs=machine_inputs,
+        ranges=r,
+        by_z=by_z,
+        invalid=invalid,
+        threads=threads,
+        progress=progress,
+        design_bytes=lambda counts: sweep_bytes(len(v), len(family.params), counts, by_z=by_z),
+    )
+    axes = d["axes"]
+    empty = np.zeros(0)
+    return DesignSweep(
+        family=family,
+        values=v,
+        reductions=d["values"],
+        valid=d["valid"],
+        errors=tuple(d["errors"]),
+        by_z=d.get("by_z"),
+        ranges=r,
+        axes=axes,
+        units=dict(zip(machine.coordinates, machine.units, strict=True)),
+        z=axes.get("z", empty),
+        roll=axes.get("roll", empty),
+        pitch=axes.get("pitch", empty),
+        yaw=axes.get("yaw", empty),
     )
 
 
