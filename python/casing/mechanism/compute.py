@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real
-from casing._display import ShortRepr
+from casing._display import ShortRepr, describe_array
 from casing.mechanism.model import Mechanism
 
 if TYPE_CHECKING:
@@ -301,6 +301,9 @@ class MechanismGrid(ShortRepr):
     lengths : ndarray, shape shape + (N,)
     reachable, singular, solved : ndarray of bool
     normalize_over : str
+    machine : Mechanism or None
+        The machine the grid was computed for (None for a grid built by
+        hand).
     """
 
     axes: dict[str, NDArray[np.float64]]
@@ -312,6 +315,20 @@ class MechanismGrid(ShortRepr):
     singular: NDArray[np.bool_]
     solved: NDArray[np.bool_]
     normalize_over: str
+    machine: Mechanism | None = None
+
+    def _repr_title(self) -> str:
+        names = " × ".join(self.axes)
+        n = int(np.prod(self.shape))
+        return f"MechanismGrid {names} {self.shape} ({n:,} poses)"
+
+    def _repr_rows(self) -> list[tuple[str, str]]:
+        hidden = ("axes", "units", "machine")
+        rows = [(n, d) for n, d in super()._repr_rows() if n not in hidden]
+        axes = [(n, f"{describe_array(a)} {self.units[n]}") for n, a in self.axes.items()]
+        if self.machine is not None:
+            axes.insert(0, ("machine", f"{self.machine.kind}, {self.machine.legs} legs"))
+        return axes + rows
 
     def __getattr__(self, name: str) -> NDArray[np.float64]:
         axes = self.__dict__.get("axes", {})
@@ -327,24 +344,66 @@ class MechanismGrid(ShortRepr):
 
     def to_xarray(self) -> xarray.Dataset:
         """The fields as an ``xarray.Dataset`` with the task coordinates as
-        dims (their units in ``attrs``); needs xarray."""
+        dims, in the task's order (each with its ``units`` and a
+        ``long_name``); variables ``<part>_<field>`` and ``lengths`` (over
+        a ``leg`` dimension named by the machine's legs) with ``units`` and
+        ``long_name``, and the flags. Global attributes: ``normalize_over``
+        and, for a grid of ``manipulability_grid``, the machine's ``kind``
+        and its file (``mechanism_toml``). Needs xarray."""
         import xarray
 
         dims = tuple(self.axes)
-        coords = {
-            n: xarray.DataArray(a, dims=(n,), attrs={"units": self.units[n]})
+        coords: dict[str, Any] = {
+            n: xarray.DataArray(
+                a, dims=(n,), attrs={"units": self.units[n], "long_name": f"task coordinate {n}"}
+            )
             for n, a in self.axes.items()
         }
         data: dict[str, Any] = {}
         for part in ("trans", "rot"):
             g = getattr(self, part)
             for f in ("volume", "isotropy", "volume_norm", "isotropy_norm", "index"):
-                data[f"{part}_{f}"] = (dims, getattr(g, f))
-            data[f"{part}_singular_values"] = ((*dims, "k"), g.singular_values)
-        data["lengths"] = ((*dims, "leg"), self.lengths)
-        for f in ("reachable", "singular", "solved"):
-            data[f] = (dims, getattr(self, f))
-        return xarray.Dataset(data, coords=coords, attrs={"normalize_over": self.normalize_over})
+                data[f"{part}_{f}"] = (dims, getattr(g, f), field_attrs(part, f))
+            data[f"{part}_singular_values"] = (
+                (*dims, "k"),
+                g.singular_values,
+                field_attrs(part, "singular_values"),
+            )
+        data["lengths"] = ((*dims, "leg"), self.lengths, {"units": "m", "long_name": "leg lengths"})
+        for f, text in _FLAG_NAMES.items():
+            data[f] = (dims, getattr(self, f), {"long_name": text})
+        attrs: dict[str, Any] = {"normalize_over": self.normalize_over}
+        if self.machine is not None:
+            coords["leg"] = ("leg", list(self.machine.names))
+            attrs.update(kind=self.machine.kind, mechanism_toml=self.machine.to_toml())
+        return xarray.Dataset(data, coords=coords, attrs=attrs)
+
+
+#: Per part: the unit of a singular value and of a volume (UDUNITS).
+PART_UNITS = {"trans": ("m/s", "m3/s3"), "rot": ("rad/s", "rad3/s3")}
+_PART_TEXT = {
+    "singular_values": "singular values σ1 ≥ σ2 ≥ σ3 of the weighted Jacobian",
+    "volume": "ellipsoid volume Mev = (4π/3) σ1 σ2 σ3",
+    "isotropy": "isotropy σ3/σ1",
+    "volume_norm": "normalised volume Π",
+    "isotropy_norm": "normalised isotropy Ω",
+    "index": "combined index M = Π·Ω",
+}
+_FLAG_NAMES = {
+    "reachable": "solved with every leg length within its stroke",
+    "singular": "J_omega singular (the measures are NaN)",
+    "solved": "the task placed the platform",
+}
+
+
+def field_attrs(part: str, field: str) -> dict[str, str]:
+    """``units`` and ``long_name`` of grid field ``<part>.<field>``."""
+    unit = {"singular_values": 0, "volume": 1}.get(field)
+    name = {"trans": "translational (J'_T)", "rot": "rotational (J'_R)"}[part]
+    return {
+        "units": "1" if unit is None else PART_UNITS[part][unit],
+        "long_name": f"{name} {_PART_TEXT[field]}",
+    }
 
 
 def _axis(name: str, value: ArrayLike) -> NDArray[np.float64]:
@@ -427,4 +486,5 @@ def manipulability_grid(
         singular=d["singular"],
         solved=d["solved"],
         normalize_over=normalize_over,
+        machine=m,
     )

@@ -1,6 +1,7 @@
 """Maps of a grid field over two of the grid's axes (the paper's Fig. 2 and more).
 
-``grid_map`` takes a ``ManipulabilityGrid`` or its ``to_xarray()`` Dataset,
+``grid_map`` takes a ``ManipulabilityGrid``, the ``MechanismGrid`` of any
+machine (a hexapod's ``x``, ``y``, ... axes) or their ``to_xarray()`` Dataset,
 a field (``"rot.index"``, ``"trans.volume"``, ``"stroke_margin"``, ... or
 the Dataset's name ``"rot_index"``), the two axes to show, and where to hold
 the others (the grid value nearest to each; default the neutral pose, and
@@ -32,6 +33,7 @@ from casing._display import describe_array
 from casing._display import text as text_repr
 from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
+from casing.mechanism import MechanismGrid
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
@@ -46,6 +48,8 @@ CMAP = "viridis"
 CONTOUR_LEVELS = 6
 
 AXES = ("z", "roll", "pitch", "yaw", "l5")
+#: Every axis a grid of any machine may have (a mechanism's task coordinates).
+TASK_AXES = ("x", "y", "z", "roll", "pitch", "yaw", "l5")
 _ANGLES = ("roll", "pitch", "yaw")
 _NEUTRAL = dict(zip(AXES[:4], NEUTRAL_POSE, strict=True))
 
@@ -64,6 +68,9 @@ class GridData:
         The field asked for, by name, over the grid.
     reachable, singular : ndarray of bool or None
     normalize_over : str
+    neutral : dict of str to float or None
+        Where an axis not shown is held by default (None: the oscillator's
+        neutral pose); an axis it leaves out is held at its middle.
     """
 
     axes: dict[str, NDArray[np.float64]]
@@ -71,10 +78,50 @@ class GridData:
     reachable: NDArray[np.bool_] | None
     singular: NDArray[np.bool_] | None
     normalize_over: str
+    neutral: dict[str, float] | None = None
 
 
-def grid_data(data: ManipulabilityGrid | xarray.Dataset, field: str) -> GridData:
+def mechanism_neutral(axes: Mapping[str, object]) -> dict[str, float]:
+    """A mechanism grid's default holds: 0 on every axis but ``z`` (held at
+    its middle: the machine's height has no neutral value here)."""
+    return {n: 0.0 for n in axes if n != "z"}
+
+
+def _mechanism_data(data: MechanismGrid, field: str) -> GridData:
+    axes = {a: np.asarray(v) for a, v in data.axes.items()}
+    value: Any
+    if field in ("stroke_margin", "stroke_binding"):
+        if data.machine is None:
+            raise ValueError(f"field {field!r} needs the grid's machine (its strokes)")
+        st = data.machine.stroke
+        margins = np.minimum(data.lengths - st[:, 0], st[:, 1] - data.lengths)
+        bad = np.isnan(margins).all(axis=-1)
+        filled = np.where(np.isnan(margins), np.inf, margins)
+        if field == "stroke_margin":
+            value = np.where(bad, np.nan, filled.min(axis=-1))
+        else:
+            value = np.where(bad, -1, filled.argmin(axis=-1)).astype(np.int8)
+    elif "." in field:
+        part, name = field.split(".", 1)
+        value = getattr(getattr(data, part, None), name, None) if part in ("trans", "rot") else None
+    else:
+        value = data.__dict__.get(field) if field in ("reachable", "singular", "solved") else None
+    if not isinstance(value, np.ndarray) or value.shape != tuple(map(len, axes.values())):
+        raise ValueError(f"field {field!r} is not a scalar field of this grid")
+    return GridData(
+        axes,
+        {field: value},
+        data.reachable,
+        data.singular,
+        data.normalize_over,
+        mechanism_neutral(axes),
+    )
+
+
+def grid_data(data: ManipulabilityGrid | MechanismGrid | xarray.Dataset, field: str) -> GridData:
     """The axes, ``field`` and the flags of a grid or its Dataset."""
+    if isinstance(data, MechanismGrid):
+        return _mechanism_data(data, field)
     if isinstance(data, ManipulabilityGrid):
         axes = {a: np.asarray(getattr(data, a)) for a in AXES[:4]}
         if data.l5 is not None and data.l5.ndim == 1:
@@ -96,7 +143,7 @@ def grid_data(data: ManipulabilityGrid | xarray.Dataset, field: str) -> GridData
         raise ValueError(f"field {field!r} is not a variable of this Dataset")
     var = data[name]
     dims = tuple(str(d) for d in var.dims)
-    if not set(dims) <= set(AXES):
+    if not set(dims) <= set(TASK_AXES):
         raise ValueError(f"field {field!r} is not a scalar field (dims {dims})")
     axes = {d: np.asarray(data[d].values, dtype=np.float64) for d in dims}
     flags = {
@@ -109,6 +156,7 @@ def grid_data(data: ManipulabilityGrid | xarray.Dataset, field: str) -> GridData
         flags["reachable"],
         flags["singular"],
         str(data.attrs.get("normalize_over", "reachable")),
+        mechanism_neutral(axes) if "kind" in data.attrs else None,
     )
 
 
@@ -118,10 +166,16 @@ def nearest(axis: NDArray[np.float64], value: float) -> int:
 
 
 def held_index(
-    axes: Mapping[str, NDArray[np.float64]], x: str, y: str, at: Mapping[str, float] | None
+    axes: Mapping[str, NDArray[np.float64]],
+    x: str,
+    y: str,
+    at: Mapping[str, float] | None,
+    neutral: Mapping[str, float] | None = None,
 ) -> dict[str, int]:
     """The index held on every axis but ``x`` and ``y``: nearest to ``at[name]``
-    (m, rad), else to the neutral pose (the middle of an l5 axis)."""
+    (m, rad), else to ``neutral[name]`` (default the oscillator's neutral
+    pose), else the axis's middle (an l5 axis)."""
+    home = _NEUTRAL if neutral is None else neutral
     given = dict(at or {})
     unknown = sorted(set(given) - set(axes))
     if unknown:
@@ -132,8 +186,8 @@ def held_index(
             continue
         if name in given:
             out[name] = _held(name, values, float(given[name]))
-        elif name in _NEUTRAL:
-            out[name] = nearest(values, _NEUTRAL[name])
+        elif name in home:
+            out[name] = nearest(values, home[name])
         else:
             out[name] = len(values) // 2
     return out
@@ -162,16 +216,21 @@ def _held(name: str, axis: NDArray[np.float64], value: float) -> int:
 
 
 def planes(
-    axes: Mapping[str, NDArray[np.float64]], x: str, y: str, at: Mapping[str, float] | None
+    axes: Mapping[str, NDArray[np.float64]],
+    x: str,
+    y: str,
+    at: Mapping[str, float] | None,
+    neutral: Mapping[str, float] | None = None,
 ) -> tuple[Callable[[NDArray[Any]], NDArray[Any]], dict[str, int]]:
     """``(plane, held)``: ``plane(a)`` is the map of a grid array ``a``, rows
-    along ``y``; ``held`` the index held on every other axis."""
+    along ``y``; ``held`` the index held on every other axis (``neutral``
+    as in ``held_index``)."""
     for name in (x, y):
         if name not in axes:
             raise ValueError(f"{name!r} is not an axis of the grid ({', '.join(axes)})")
     if x == y:
         raise ValueError(f"x and y must be two different axes, got {x!r} twice")
-    held = held_index(axes, x, y, at)
+    held = held_index(axes, x, y, at, neutral)
     names = list(axes)
     where = tuple(slice(None) if n in (x, y) else held[n] for n in names)
     transpose = names.index(y) > names.index(x)
@@ -291,7 +350,7 @@ def _scale(scale: object, full: NDArray[Any], values: NDArray[Any]) -> tuple[flo
 
 
 def grid_map(
-    data: ManipulabilityGrid | xarray.Dataset,
+    data: ManipulabilityGrid | MechanismGrid | xarray.Dataset,
     field: str = "rot.index",
     *,
     x: str = "yaw",
@@ -310,16 +369,19 @@ def grid_map(
 
     Parameters
     ----------
-    data : ManipulabilityGrid or xarray.Dataset
-        A grid, or its ``to_xarray()`` (or a ``grid.nc`` opened by xarray).
+    data : ManipulabilityGrid, MechanismGrid or xarray.Dataset
+        A grid of the oscillator or of any machine, or its ``to_xarray()``
+        (or a ``grid.nc`` opened by xarray).
     field : str
         A scalar field: ``"<part>.<field>"`` (``"rot.index"``, ...),
         ``"best_l5"``, ``"stroke_margin"``, or a Dataset variable name.
     x, y : str
-        Two of the grid's axes (``z``, ``roll``, ``pitch``, ``yaw``, ``l5``).
+        Two of the grid's axes (``z``, ``roll``, ``pitch``, ``yaw``, ``l5``;
+        a mechanism's task coordinates, e.g. ``x`` and ``y`` of a hexapod).
     at : dict, optional
         Values (m, rad) to hold the other axes at (the nearest grid value);
-        default the neutral pose, and the middle of an l5 axis.
+        default the neutral pose, and the middle of an l5 axis (for a
+        mechanism: 0 on every axis but ``z``, held at its middle).
     ax : matplotlib.axes.Axes, optional
         Where to draw (default: a new figure, made without pyplot).
     scale : "grid", "slice" or (vmin, vmax)
@@ -348,7 +410,7 @@ def grid_map(
     from matplotlib.patches import Patch
 
     src = grid_data(data, field)
-    plane, held = planes(src.axes, x, y, at)
+    plane, held = planes(src.axes, x, y, at, src.neutral)
     full = src.values[field]
     values = plane(full)
     vmin, vmax = _scale(scale, full, values)
