@@ -28,6 +28,16 @@ with ``summary.json`` last (as ``casing report`` does): a folder with
 Ctrl-C leaves ``--out`` as it was. A progress bar shows the sweep's pose
 evaluations, or the optimiser's generations.
 
+With ``--geometry`` a machine file of another kind (a hexapod, a 3-RPS:
+``casing.load``), the parameters are named per leg and guide
+(``B3.x``, ``b5.z``, ``l2.stroke.max``, a radial hexapod's
+``platform_radius``...; docs/model.md), the axes are the machine's task
+coordinates (``--x`` ... ``--yaw``; ``--z`` required, the others 0 by
+default, as ``casing report``), and the study writes ``summary.json``,
+``summary.md``, ``design.nc``, ``machine.toml`` (the best design) and
+``objective.png``; it says what it does not write for such a machine
+(``compare_maps.png``, ``design.html``).
+
 Exit status 0 on success; 2 on a bad flag (the message names it) and on a
 study that would not fit in the memory available (computed from the flags
 before anything is allocated, see ``casing.cli.size``; the message gives the
@@ -48,11 +58,13 @@ import numpy as np
 
 from casing import MAX_THREADS
 from casing._arrays import short_repr
+from casing.cli.geometry import load_machine
 from casing.cli.size import check_design
 from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
 from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, manipulability_grid, reduction_unit
+from casing.mechanism import Mechanism
 from casing.plot.maps import UNREACHABLE_FACE, UNREACHABLE_HATCH, cell_edges, cells
 from casing.plot.page import MAX_PAGE_BYTES
 from casing.report.atomic import Staging
@@ -97,8 +109,16 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of --optimize (default 0)")
     p.add_argument("--generations", type=int, default=50, help="generations of --optimize")
     p.add_argument("--population", type=int, default=15, help="population per parameter")
-    for name in ("z", "roll", "pitch", "yaw"):
-        p.add_argument(f"--{name}", metavar="START:STOP:COUNT", default=DEFAULT_FLAGS[name])
+    for name in ("x", "y", "z", "roll", "pitch", "yaw"):
+        default = DEFAULT_FLAGS.get(name)
+        p.add_argument(
+            f"--{name}",
+            metavar="START:STOP:COUNT",
+            default=None,
+            help=f"default {default or 0}" + ("" if default is None else "; 0 for another kind")
+            if name != "z"
+            else f"default {default}; required for a machine file of another kind",
+        )
     p.add_argument("--out", metavar="DIR", default=DEFAULT_OUT)
     p.add_argument("--no-html", dest="html", action="store_false", help="do not write design.html")
     p.add_argument("--threads", metavar="N", type=int)
@@ -139,18 +159,6 @@ def parse_constraint(text: str) -> tuple[str, float]:
     return name.strip(), bound
 
 
-def _geometries(paths: list[str]) -> list[Geometry]:
-    if not paths:
-        return [Geometry.default()]
-    out = []
-    for p in paths:
-        try:
-            out.append(Geometry.from_file(p))
-        except (OSError, ValueError, TypeError) as exc:
-            raise UsageError(f"--geometry: {exc}") from None
-    return out
-
-
 def _feasible(sweep: DesignSweep, constraints: dict[str, float]) -> np.ndarray:
     ok = sweep.valid.copy()
     for name, bound in constraints.items():
@@ -159,7 +167,10 @@ def _feasible(sweep: DesignSweep, constraints: dict[str, float]) -> np.ndarray:
 
 
 def param_unit(name: str) -> str:
-    """The unit of design parameter ``name`` (a rate in m/s, else a length in m)."""
+    """The unit of design parameter ``name`` (a rate in m/s, a gap in rad,
+    else a length in m)."""
+    if name.endswith("_gap"):
+        return "rad"
     return "m/s" if name.endswith("max_rate") else "m"
 
 
@@ -400,8 +411,15 @@ def _json(x: float) -> float | None:
 
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing design``; see the module docs for the exit status."""
+    machines = [load_machine(p) for p in args.geometry]
+    if any(isinstance(m, Mechanism) for m in machines):
+        return run_mechanism(args, machines)
+    for name in ("x", "y"):
+        if getattr(args, name) is not None:
+            raise UsageError(f"--{name}: the casing oscillator's task has no {name} axis")
     try:
-        ws = Workspace.parse(z=args.z, roll=args.roll, pitch=args.pitch, yaw=args.yaw)
+        given = {n: getattr(args, n) for n in ("z", "roll", "pitch", "yaw")}
+        ws = Workspace.parse(**{n: v for n, v in given.items() if v is not None})
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
@@ -412,7 +430,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--generations and --population must be positive")
     params = [parse_param(t) for t in args.param]
     constraints = dict(parse_constraint(t) for t in args.constraint)
-    geos = _geometries(args.geometry)
+    geos = [m for m in machines if isinstance(m, Geometry)] or [Geometry.default()]
     if len(geos) > 1 and params:
         raise UsageError("--geometry: give one geometry with --param, several without")
     out = Path(args.out)
@@ -562,4 +580,173 @@ def run(args: argparse.Namespace) -> int:
             else f"{n} design{'' if n == 1 else 's'}"
         )
         print(f"casing design: {counted}; {best_text}; wrote {', '.join(files)} to {out}/")
+    return 0 if best_d is not None else 1
+
+
+#: What ``casing design`` does not write for a machine file of another kind.
+MECHANISM_NOT_WRITTEN = (
+    "compare_maps.png (the oscillator's maps of the base and best designs)",
+    "design.html (the interactive page)",
+)
+
+
+def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]) -> int:
+    """``casing design`` of machine files of another kind (module docs)."""
+    from casing.cli.report import mechanism_axes
+
+    if not all(isinstance(m, Mechanism) for m in machines):
+        raise UsageError(
+            "--geometry: give machine files of one kind, not an oscillator's with them"
+        )
+    mechs = [m for m in machines if isinstance(m, Mechanism)]
+    kinds = {m.kind for m in mechs}
+    if len(kinds) > 1:
+        raise UsageError(f"--geometry: give machine files of one kind, got {sorted(kinds)}")
+    if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
+        raise UsageError(f"--threads: must be 1 to {MAX_THREADS}, got {args.threads}")
+    if args.objective not in REDUCTIONS:
+        raise UsageError(f"--objective: expected one of {', '.join(REDUCTIONS)}")
+    if args.generations < 1 or args.population < 1:
+        raise UsageError("--generations and --population must be positive")
+    specs = mechanism_axes(args, mechs[0])
+    params = [parse_param(t) for t in args.param]
+    constraints = dict(parse_constraint(t) for t in args.constraint)
+    if len(mechs) > 1 and params:
+        raise UsageError("--geometry: give one machine file with --param, several without")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out: {out} exists and is not a folder")
+    try:
+        family = Family(mechs[0], [p[0] for p in params])
+    except ValueError as exc:
+        raise UsageError(f"--param: {exc}") from None
+    axes = {n: s.values() for n, s in specs.items()}
+    flags = " ".join(f"--{n}={s.text()}" for n, s in specs.items())
+    opts: dict[str, Any] = {"threads": args.threads, **axes}
+    grids = [np.linspace(lo, hi, n) for _, lo, hi, n in params]
+    bar = None if args.quiet else ProgressBar(label="casing design")
+    evaluated = None
+    try:
+        if len(mechs) > 1:
+            parts = [design_sweep(Family(m, []), np.zeros((1, 0)), **opts) for m in mechs]
+            sweep = DesignSweep(
+                family=family,
+                values=np.zeros((len(mechs), 0)),
+                reductions=np.concatenate([p.reductions for p in parts]),
+                valid=np.ones(len(mechs), bool),
+                errors=(None,) * len(mechs),
+                z=parts[0].z,
+                roll=parts[0].roll,
+                pitch=parts[0].pitch,
+                yaw=parts[0].yaw,
+                axes=parts[0].axes,
+                units=parts[0].units,
+            )
+        elif args.optimize:
+            if not params:
+                raise UsageError("--optimize: give at least one --param")
+            best = optimize_geometry(
+                family,
+                [(lo, hi) for _, lo, hi, _ in params],
+                objective=args.objective,
+                constraints=constraints,
+                seed=args.seed,
+                popsize=args.population,
+                maxiter=args.generations,
+                callback=None if bar is None else (lambda g, _: bar(g, args.generations)),
+                **opts,
+            )
+            sweep = design_sweep(family, best.values[None, :], invalid="nan", **opts)
+            evaluated = best.evaluations
+        else:
+            mesh = np.meshgrid(*grids, indexing="ij") if grids else []
+            values = np.stack([m.ravel() for m in mesh], axis=-1) if grids else np.zeros((1, 0))
+            sweep = design_sweep(family, values, invalid="nan", progress=bar, **opts)
+    except MemoryError as exc:
+        raise UsageError(f"the study is too large: {exc}") from None
+    except ValueError as exc:
+        raise UsageError(f"workspace {flags}: {exc}") from None
+    finally:
+        if bar is not None:
+            bar.close()
+    ok = _feasible(sweep, constraints)
+    obj = np.where(ok, np.nan_to_num(sweep[args.objective], nan=-np.inf), -np.inf)
+    best_d = int(np.argmax(obj)) if ok.any() else None
+    base_record = None
+    if len(mechs) == 1 and params:
+        base_sweep = design_sweep(family, family.base_values[None, :], invalid="nan", **opts)
+        base_record = {
+            "values": dict(zip(family.params, map(float, family.base_values), strict=True)),
+            "feasible": bool(_feasible(base_sweep, constraints)[0]),
+            "reductions": {n: _json(base_sweep.reductions[0, k]) for k, n in enumerate(REDUCTIONS)},
+        }
+    designs: list[dict[str, Any]] = [
+        {
+            "values": dict(zip(family.params, map(float, sweep.values[d]), strict=True)),
+            "geometry": args.geometry[d] if len(mechs) > 1 else None,
+            "valid": bool(sweep.valid[d]),
+            "feasible": bool(ok[d]),
+            "error": sweep.errors[d],
+            "reductions": {n: _json(sweep.reductions[d, k]) for k, n in enumerate(REDUCTIONS)},
+        }
+        for d in range(len(sweep.values))
+    ]
+    mode = "compare" if len(mechs) > 1 else "optimize" if args.optimize else "sweep"
+    summary = {
+        "machine": {"kind": mechs[0].kind, "coordinates": list(mechs[0].coordinates)},
+        "workspace": flags,
+        "params": [{"name": n, "low": lo, "high": hi, "count": c} for n, lo, hi, c in params],
+        "objective": args.objective,
+        "constraints": constraints,
+        "mode": mode,
+        "best": None if best_d is None else designs[best_d],
+        "designs": designs,
+        "not_written": list(MECHANISM_NOT_WRITTEN),
+    }
+    with Staging(out) as stage:
+        folder = stage.path
+        files = ["summary.json", "summary.md"]
+        (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+        names = (
+            [f"{d}: {Path(p).name}" for d, p in enumerate(args.geometry)]
+            if len(mechs) > 1
+            else [str(d) for d in range(len(designs))]
+        )
+        lines = [f"# casing design: {mode} of a {mechs[0].kind} machine", ""]
+        lines += [f"workspace: `{flags}`", ""]
+        lines += summary_table(
+            designs, names, family.params, args.objective, constraints, base_record
+        )
+        lines += ["", "Not written for this machine (yet): " + "; ".join(MECHANISM_NOT_WRITTEN)]
+        (folder / "summary.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+        if best_d is not None and len(mechs) == 1:
+            text = family.geometry(sweep.values[best_d]).to_toml()
+            (folder / "machine.toml").write_text(text, encoding="utf-8")
+            files.append("machine.toml")
+        if all(importlib.util.find_spec(m) for m in ("xarray", "netCDF4")):
+            sweep.to_xarray().to_netcdf(folder / "design.nc")
+            files.append("design.nc")
+        if not args.optimize and len(mechs) == 1 and 1 <= len(params) <= 2:
+            if importlib.util.find_spec("matplotlib"):
+                _plot(folder / "objective.png", sweep, grids, args.objective, constraints, best_d)
+                files.append("objective.png")
+        stage.commit(files, marker="summary.json")
+    if not args.quiet:
+        best_text = (
+            "none feasible"
+            if best_d is None
+            else f"best {args.objective} {_cell(designs[best_d]['reductions'][args.objective])} "
+            f"at {designs[best_d]['values'] or args.geometry[best_d]}"
+        )
+        n = len(designs)
+        counted = (
+            f"optimised over {evaluated} designs ({args.generations} generations)"
+            if evaluated is not None
+            else f"{n} design{'' if n == 1 else 's'}"
+        )
+        print(
+            f"casing design: a {mechs[0].kind} machine, {counted}; {best_text}; "
+            f"wrote {', '.join(files)} to {out}/"
+        )
+        print("  not written for this machine: " + "; ".join(MECHANISM_NOT_WRITTEN))
     return 0 if best_d is not None else 1

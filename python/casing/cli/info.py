@@ -1,4 +1,12 @@
-"""``casing info``: actuator lengths and J_v of a geometry at one pose."""
+"""``casing info``: actuator lengths and J_v of a geometry at one pose.
+
+With ``--geometry`` a machine file of another kind (a hexapod, a 3-RPS),
+``--pose`` gives the machine's task coordinates in its order (m, and degrees
+for the angles: ``X,Y,Z,ROLL,PITCH,YAW`` for a hexapod, ``Z,ROLL,PITCH`` for
+a 3-RPS), by default the level pose at mid-stroke (0 on every coordinate but
+z, and z where the legs' mean length is their mean mid-stroke); the
+platform's full pose is printed too (a 3-RPS's parasitic x, y and yaw).
+"""
 
 from __future__ import annotations
 
@@ -10,10 +18,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from casing._arrays import UnitWarning
-from casing.cli.geometry import GEOMETRY_HELP, load_geometry
+from casing.cli.geometry import GEOMETRY_HELP, axis_unit, load_machine
 from casing.cli.usage import UsageError
 from casing.geometry import NEUTRAL_POSE, Geometry
 from casing.kinematics import inverse_kinematics, jacobians
+from casing.mechanism import Mechanism, platform_pose
+from casing.mechanism import inverse_kinematics as machine_lengths
+from casing.mechanism import jacobians as machine_jacobians
 
 #: Decimals printed.
 PRECISION = 6
@@ -27,7 +38,8 @@ def add_parser(sub: Any) -> None:
         "--pose",
         metavar="Z,ROLL,PITCH,YAW",
         help="the pose: z in metres, roll, pitch and yaw in degrees "
-        "(default the neutral pose 0.8,0,0,0)",
+        "(default the neutral pose 0.8,0,0,0); for a machine file of another kind its task "
+        "coordinates in order (m, degrees), default the level pose at mid-stroke",
     )
 
 
@@ -57,9 +69,124 @@ def within_stroke(geo: Geometry, lengths: NDArray[np.float64]) -> NDArray[np.boo
     return ok
 
 
+def parse_task_pose(text: str, machine: Mechanism) -> NDArray[np.float64]:
+    """The task coordinates of ``--pose`` (m, degrees) in m and rad."""
+    names = machine.coordinates
+    parts = text.split(",")
+    want = ",".join(n.upper() for n in names)
+    if len(parts) != len(names):
+        raise UsageError(f"--pose: expected {want} ({len(names)} numbers), got {text!r}")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise UsageError(f"--pose: expected {len(names)} numbers, got {text!r}") from None
+    if not all(np.isfinite(values)):
+        raise UsageError(f"--pose: the numbers must be finite, got {text!r}")
+    return np.array(
+        [np.deg2rad(v) if axis_unit(n) == "deg" else v for n, v in zip(names, values, strict=True)]
+    )
+
+
+#: The task velocity of each kind (docs/model.md): the hexapod's twist of
+#: the platform origin, the casing line's (ż, ω), the 3-RPS's coordinates' rates.
+TASK_RATES = {
+    "stewart": "vx, vy, vz, ωx, ωy, ωz",
+    "casing-oscillator": "ż, ωx, ωy, ωz",
+    "rps3": "ż, roll̇, pitcḣ",
+}
+
+#: Bisection steps of the level pose's height.
+LEVEL_STEPS = 80
+
+
+def level_pose(machine: Mechanism) -> NDArray[np.float64] | None:
+    """0 on every task coordinate but z, and z (> 0) where the legs' mean
+    length is their mean mid-stroke (bisection); None if there is none."""
+    target = float(np.mean(machine.stroke.mean(axis=1)))
+    k = machine.coordinates.index("z")
+
+    def mean_length(z: float) -> float:
+        pose = np.zeros(machine.legs)
+        pose[k] = z
+        try:
+            return float(np.mean(machine_lengths(machine, pose)))
+        except ValueError:
+            return float("nan")
+
+    lo, hi = 1e-6, 2.0 * float(machine.stroke.max()) + float(np.abs(machine.base).max())
+    if not (mean_length(lo) < target < mean_length(hi)):
+        return None
+    for _ in range(LEVEL_STEPS):
+        mid = 0.5 * (lo + hi)
+        if mean_length(mid) < target:
+            lo = mid
+        else:
+            hi = mid
+    pose = np.zeros(machine.legs)
+    pose[k] = 0.5 * (lo + hi)
+    return pose
+
+
+def _shown(machine: Mechanism, pose: NDArray[np.float64]) -> str:
+    return ", ".join(
+        f"{n} = {float(np.rad2deg(v)) if axis_unit(n) == 'deg' else float(v):.6g}"
+        f"{' deg' if axis_unit(n) == 'deg' else ' m'}"
+        for n, v in zip(machine.coordinates, pose, strict=True)
+    )
+
+
+def run_mechanism(args: argparse.Namespace, machine: Mechanism) -> int:
+    """``casing info`` of a machine file of another kind (module docs)."""
+    if args.pose is None:
+        found = level_pose(machine)
+        if found is None:
+            raise UsageError(
+                f"--pose: this {machine.kind} machine has no level pose at mid-stroke; give "
+                f"{','.join(n.upper() for n in machine.coordinates)}"
+            )
+        pose = found
+    else:
+        pose = parse_task_pose(args.pose, machine)
+    try:
+        lengths = machine_lengths(machine, pose)
+        jac = machine_jacobians(machine, pose)
+        full = platform_pose(machine, pose)
+    except ValueError as exc:
+        raise UsageError(f"--pose: {exc}") from None
+    name = "level pose at mid-stroke" if args.pose is None else "pose"
+    with np.printoptions(precision=PRECISION, suppress=True):
+        print(f"a {machine.kind} machine ({machine.legs} legs); {name} {_shown(machine, pose)}")
+        if not bool(jac.solved):
+            print("the task cannot place the platform at this pose (no solution found)")
+            return 0
+        angles = tuple(float(x) for x in tidy(np.rad2deg(full[3:])))
+        print(
+            f"platform pose (x, y, z) = {tuple(float(x) for x in tidy(full[:3]))} m, "
+            f"(roll, pitch, yaw) = {angles} deg"
+        )
+        print(f"leg lengths {', '.join(machine.names)} (m): {tidy(lengths)}")
+        inside = (lengths >= machine.stroke[:, 0]) & (lengths <= machine.stroke[:, 1])
+        outside = [n for n, ok in zip(machine.names, inside, strict=True) if not ok]
+        if outside:
+            print(
+                f"unreachable: {', '.join(outside)} outside the stroke limits "
+                f"(a pose only the model, not the machine, takes)"
+            )
+        if bool(jac.singular):
+            print("J_v: singular at this pose (J_omega is not invertible)")
+        else:
+            rates = TASK_RATES.get(machine.kind, "the task rates")
+            print(f"J_v (E = J_v · L̇, E = [{rates}], m/s and rad/s):")
+            print(tidy(jac.J_v))
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing info``."""
-    geo = load_geometry(args.geometry)
+    machine = load_machine(args.geometry)
+    if isinstance(machine, Mechanism):
+        return run_mechanism(args, machine)
+    geo = machine
     pose = np.array(NEUTRAL_POSE) if args.pose is None else parse_pose(args.pose)
     with warnings.catch_warnings():
         # --pose takes degrees: a warning that radians were meant would mislead.

@@ -4,6 +4,14 @@ Angles on the command line are degrees, z is metres; an axis is
 ``START:STOP:COUNT`` or a single value (``--pitch 0``). A negative value may
 follow its flag directly (``--roll -10:10:41``).
 
+With ``--geometry`` a machine file of another kind (a hexapod, a 3-RPS),
+the axes are the machine's task coordinates, named so (``--x``, ``--y``,
+``--z``, ``--roll``, ``--pitch``, ``--yaw``: the flags of coordinates it
+lacks are refused), ``--z`` is required (such a machine has no default
+workspace) and every other axis defaults to 0; the report is that of
+``casing.report.machine`` (the maps, the summary, the NetCDF grid and the
+machine file), and it says what it does not show for such a machine.
+
 Exit status 0 on success; 2 on a bad flag or geometry file (the message names
 the flag or the TOML key), on a workspace whose report would not fit in the
 memory available (checked from the counts before anything is allocated; the
@@ -33,11 +41,12 @@ from types import FrameType
 from typing import Any
 
 from casing import MAX_THREADS
-from casing.cli.geometry import GEOMETRY_HELP, load_geometry
+from casing.cli.geometry import GEOMETRY_HELP, TASK_COORDINATES, axis_unit, load_machine
 from casing.cli.usage import UsageError
 from casing.geometry import Geometry
 from casing.grid import NORMALIZE_OVER
 from casing.kinematics import CONSTRAINTS
+from casing.mechanism import Mechanism
 from casing.report import REQUIRES, GridError, write_report
 from casing.report.atomic import discard_all
 from casing.report.html import PageTooLarge
@@ -52,6 +61,8 @@ DEFAULT_OUT = "casing-report"
 L5_STROKE_COUNT = 31
 
 _AXIS_HELP = {
+    "x": "x of the platform origin, m (a machine file whose task has x)",
+    "y": "y of the platform origin, m (likewise)",
     "z": "height of C, m",
     "roll": "roll, degrees",
     "pitch": "pitch, degrees",
@@ -73,12 +84,19 @@ def add_parser(sub: Any) -> None:
     )
     p.add_argument("--geometry", metavar="FILE.toml", help=GEOMETRY_HELP)
     for name, what in _AXIS_HELP.items():
-        default = DEFAULT_FLAGS[name]
+        default = DEFAULT_FLAGS.get(name)
+        shown = (
+            f"default {default}; 0 for a machine file of another kind"
+            if default is not None
+            else "default 0"
+        )
+        if name == "z":
+            shown = f"default {default}; required for a machine file of another kind"
         p.add_argument(
             f"--{name}",
             metavar="START:STOP:COUNT",
-            default=default,
-            help=f"{what} (default {default})",
+            default=None,
+            help=f"{what} ({shown})",
         )
     p.add_argument(
         "--constraint", choices=CONSTRAINTS, default="exact", help="casing constraint model"
@@ -142,18 +160,20 @@ def _deg(x: float | None) -> str:
     return "n/a" if x is None else f"{x:.4g}°"
 
 
-def parse_at(text: str | None) -> dict[str, float] | None:
-    """``--at z=1.2,pitch=5`` (m, degrees) as the slice's values in m and rad."""
+def parse_at(
+    text: str | None, names: tuple[str, ...] = ("z", "roll", "pitch", "yaw")
+) -> dict[str, float] | None:
+    """``--at z=1.2,pitch=5`` (m, degrees) as the slice's values in m and
+    rad; ``names`` are the axes (a machine's task coordinates)."""
     if text is None:
         return None
     out: dict[str, float] = {}
     for item in text.split(","):
         name, sep, value = item.partition("=")
         name = name.strip()
-        if not sep or name not in _AXIS_HELP:
+        if not sep or name not in names:
             raise UsageError(
-                f"--at: expected AXIS=VALUE,... with AXIS one of {', '.join(_AXIS_HELP)}, "
-                f"got {item!r}"
+                f"--at: expected AXIS=VALUE,... with AXIS one of {', '.join(names)}, got {item!r}"
             )
         try:
             v = float(value)
@@ -163,7 +183,7 @@ def parse_at(text: str | None) -> dict[str, float] | None:
             raise UsageError(f"--at: {name} must be finite, got {value!r}")
         if name in out:
             raise UsageError(f"--at: {name} is given twice")
-        out[name] = v if name == "z" else math.radians(v)
+        out[name] = v if axis_unit(name) == "m" else math.radians(v)
     return out
 
 
@@ -259,8 +279,15 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 1
+    machine = load_machine(args.geometry)
+    if isinstance(machine, Mechanism):
+        return _run_mechanism(args, machine)
+    for name in ("x", "y"):
+        if getattr(args, name) is not None:
+            raise UsageError(f"--{name}: the casing oscillator's task has no {name} axis")
     try:
-        ws = Workspace.parse(z=args.z, roll=args.roll, pitch=args.pitch, yaw=args.yaw)
+        given = {n: getattr(args, n) for n in ("z", "roll", "pitch", "yaw")}
+        ws = Workspace.parse(**{n: v for n, v in given.items() if v is not None})
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
@@ -275,7 +302,7 @@ def run(args: argparse.Namespace) -> int:
         check_at(ws, at)
     except ValueError as exc:
         raise UsageError(f"--at: {exc}") from None
-    geo = load_geometry(args.geometry)
+    geo = machine
     l5 = _l5_axis(args.l5, geo)
     bar = None if args.quiet else ProgressBar(label="casing report: grid")
     try:
@@ -314,4 +341,79 @@ def run(args: argparse.Namespace) -> int:
         bar.close()
     if not args.quiet:
         _print_summary(report.summary, out)
+    return 0
+
+
+def mechanism_axes(args: argparse.Namespace, machine: Mechanism) -> dict[str, AxisSpec]:
+    """The task's axes from the flags (m, degrees): ``--z`` required, the
+    others 0 by default; a flag of a coordinate the task lacks refused."""
+    kind = machine.kind
+    for name in TASK_COORDINATES:
+        if getattr(args, name) is not None and name not in machine.coordinates:
+            raise UsageError(
+                f"--{name}: a {kind} machine's task ({', '.join(machine.coordinates)}) has no "
+                f"{name} axis"
+            )
+    if args.z is None and "z" in machine.coordinates:
+        raise UsageError(
+            f"--z: give the heights to study (START:STOP:COUNT, m): a {kind} machine has no "
+            "default workspace"
+        )
+    out = {}
+    for name in machine.coordinates:
+        text = getattr(args, name) or "0"
+        try:
+            out[name] = parse_axis(text, axis_unit(name))
+        except (ValueError, TypeError) as exc:
+            raise UsageError(f"--{name}: {exc}") from None
+    return out
+
+
+def _run_mechanism(args: argparse.Namespace, machine: Mechanism) -> int:
+    """``casing report`` of a machine file of another kind (module docs)."""
+    from casing.report.machine import MechanismGridError, write_mechanism_report
+
+    if args.l5 is not None:
+        raise UsageError(f"--l5: the l5 study is the casing oscillator's, not a {machine.kind}'s")
+    axes = mechanism_axes(args, machine)
+    if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
+        raise UsageError(
+            f"--threads: must be a positive integer of at most {MAX_THREADS}, got {args.threads}"
+        )
+    at = parse_at(args.at, machine.coordinates)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out: {out} exists and is not a folder")
+    text = " ".join(f"--{n}={s.text()}" for n, s in axes.items())
+    try:
+        report = write_mechanism_report(
+            out,
+            machine,
+            axes,
+            source=str(args.geometry),
+            constraint=args.constraint,
+            normalize_over=args.normalize_over,
+            threads=args.threads,
+            at=at,
+            map_scale=args.map_scale,
+        )
+    except MechanismGridError as exc:
+        raise UsageError(f"workspace {text}: {exc}") from None
+    except MemoryError as exc:
+        raise UsageError(f"workspace too large: {exc}") from None
+    except OSError as exc:
+        raise UsageError(f"--out: cannot write {out}: {exc}") from None
+    if not args.quiet:
+        s = report.summary
+        shape = " × ".join(str(n) for n in s["workspace"]["shape"])
+        frac = s["reachable_fraction"] or 0.0
+        print(
+            f"casing report: a {machine.kind} machine, {s['poses']:,} poses ({shape}), "
+            f"{100 * frac:.1f} % reachable, {s['singular_count']:,} singular"
+        )
+        for part, label in (("trans", "M_T"), ("rot", "M_R")):
+            gci = s["reductions"][f"{part}.gci"]
+            print(f"  {label} GCI {'n/a' if gci is None else f'{gci:.4g}'}")
+        print("  not shown for this machine: " + "; ".join(s["not_shown"]))
+        print(f"wrote {len(s['files'])} files to {out}/ (read {out / 'summary.md'})")
     return 0
