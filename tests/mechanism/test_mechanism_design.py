@@ -233,3 +233,10 @@ def test_the_optimiser_finds_the_best_of_a_dense_sweep():
     assert "stewart, 6 legs" in repr(opt)
     with pytest.raises(ValueError, match="capability reductions"):
         optimize_geometry(f, [(0.0, 1.0)], objective="min_torque", maxiter=1, **axes)
+
+
+def test_a_sweep_too_large_is_refused_before_anything_is_copied():
+    f = Family(hexapod(), [])
+    big = np.broadcast_to(0.0, (10**11,))  # a view: nothing of it is allocated
+    with pytest.raises(MemoryError, match=r"give fewer values to x \(100,000,000,000\)"):
+        design_sweep(f, np.zeros((1, 0)), **{**AXES, "x": big})

@@ -13,6 +13,7 @@ the reachable poses, as the grid normalises).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -35,9 +36,10 @@ MECHANISM_POSE_BYTES = 320
 
 
 def task_axes(machine: Mechanism, given: Mapping[str, ArrayLike]) -> dict[str, NDArray[np.float64]]:
-    """One 1-D, finite, non-empty float64 axis per task coordinate, in the
-    task's order (a scalar is an axis of one value); ValueError naming the
-    axis, or listing the coordinates for a missing or unknown one."""
+    """One 1-D, non-empty axis per task coordinate, in the task's order (a
+    scalar is an axis of one value), as views (nothing copied, so that the
+    memory check comes first); ValueError naming the axis, or listing the
+    coordinates for a missing or unknown one."""
     unknown = sorted(set(given) - set(machine.coordinates))
     missing = [c for c in machine.coordinates if c not in given]
     if unknown or missing:
@@ -52,6 +54,14 @@ def task_axes(machine: Mechanism, given: Mapping[str, ArrayLike]) -> dict[str, N
         a = a.reshape(1) if a.ndim == 0 else a
         if a.ndim != 1 or a.size == 0:
             raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got {a.shape}")
+        out[name] = a
+    return out
+
+
+def _finite_copies(axes: Mapping[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
+    """The axes as float64 copies; ValueError naming a non-finite value."""
+    out = {}
+    for name, a in axes.items():
         bad = np.flatnonzero(~np.isfinite(a))
         if bad.size:
             raise ValueError(f"{name}[{bad[0]}] is {a[bad[0]]}; it must be finite")
@@ -121,7 +131,7 @@ def sweep(
     if invalid not in ("raise", "nan"):
         raise ValueError(f"invalid must be 'raise' or 'nan', got {invalid!r}")
     counts = {name: len(a) for name, a in axes.items()}
-    poses = int(np.prod(list(counts.values())))
+    poses = math.prod(counts.values())
     parts = design_bytes(counts)
     parts["the grid of one design"] = poses * (MECHANISM_POSE_BYTES + 8 * machine.legs)
     advice = {
@@ -131,7 +141,9 @@ def sweep(
         "the grid of one design": fewer_values(counts.items()),
     }
     n = len(values)
+    parts["workspace axes"] += 8 * sum(counts.values())  # the axes' copies
     check_fits(f"the sweep of {n:,} design{'' if n == 1 else 's'}", parts, advice)
+    axes = _finite_copies(axes)
     out = np.full((n, len(REDUCTIONS)), np.nan)
     nz = counts.get("z", 1)
     per_z = np.full((n, nz, len(REDUCTIONS)), np.nan) if by_z else None

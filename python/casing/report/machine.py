@@ -26,6 +26,7 @@ ellipsoid pictures, the l5 study, the binding-actuator figure and
 from __future__ import annotations
 
 import json
+import math
 import signal
 import time
 from collections.abc import Callable, Mapping
@@ -180,7 +181,7 @@ def write_mechanism_report(
             f"at: {unknown[0]!r} is not a task coordinate ({', '.join(machine.coordinates)})"
         )
     counts = [(f"--{n}", s.count) for n, s in axes.items()]
-    poses = int(np.prod([s.count for s in axes.values()]))
+    poses = math.prod(s.count for s in axes.values())
     per_pose = MECHANISM_POSE_BYTES + 8 * machine.legs + EXTRA_BYTES_PER_POSE
     check_fits(
         f"the workspace {flags(axes)} has {poses:,} poses; its report",
