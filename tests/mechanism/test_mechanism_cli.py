@@ -97,6 +97,10 @@ def test_report_flags_are_the_tasks(hex_file, tmp_path, capsys):
     tri.write_text(casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=0.1).to_toml())
     assert main(["report", "--geometry", str(tri), "--z", "0.9", "--yaw", "0", "--out", out]) == 2
     assert "(z, roll, pitch) has no yaw axis" in capsys.readouterr().err
+    assert main(["report", "--geometry", str(hex_file), *FLAGS, "--at", "x=0.5", "--out", out]) == 2
+    assert "--at: x = 0.5 lies outside its axis [-0.2, 0.2]" in capsys.readouterr().err
+    assert main(["report", "--geometry", str(hex_file), *FLAGS, "--at", "w=0", "--out", out]) == 2
+    assert "AXIS one of x, y, z, roll, pitch, yaw" in capsys.readouterr().err
     bad = tmp_path / "bad.toml"
     bad.write_text(hexapod().to_toml().replace("max_rate = 0.1\n", "", 1))
     assert main(["report", "--geometry", str(bad), *FLAGS, "--out", out]) == 2
@@ -107,8 +111,10 @@ def test_report_of_a_3rps_over_one_axis_says_it_draws_no_map(tmp_path, capsys):
     tri = tmp_path / "tri.toml"
     tri.write_text(casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=0.1).to_toml())
     out = tmp_path / "r"
-    assert main(["report", "--geometry", str(tri), "--z", "0.8:1.0:3", "--out", str(out)]) == 0
+    flags = ["--z", "0.8:1.0:3", "--at", "z=0.96"]
+    assert main(["report", "--geometry", str(tri), *flags, "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
+    assert summary["workspace"]["slice"] == {"z": 1.0, "roll": 0.0, "pitch": 0.0}  # the nearest
     assert summary["workspace"]["maps_over"] is None
     assert summary["not_shown"][0].startswith("the maps")
     assert not (out / "map_rot.png").exists()

@@ -386,23 +386,26 @@ def _run_mechanism(args: argparse.Namespace, machine: Mechanism) -> int:
         raise UsageError(f"--out: {out} exists and is not a folder")
     text = " ".join(f"--{n}={s.text()}" for n, s in axes.items())
     try:
-        report = write_mechanism_report(
-            out,
-            machine,
-            axes,
-            source=str(args.geometry),
-            constraint=args.constraint,
-            normalize_over=args.normalize_over,
-            threads=args.threads,
-            at=at,
-            map_scale=args.map_scale,
-        )
+        with _exit_on_signals(None):
+            report = write_mechanism_report(
+                out,
+                machine,
+                axes,
+                source=str(args.geometry),
+                constraint=args.constraint,
+                normalize_over=args.normalize_over,
+                threads=args.threads,
+                at=at,
+                map_scale=args.map_scale,
+            )
     except MechanismGridError as exc:
         raise UsageError(f"workspace {text}: {exc}") from None
     except MemoryError as exc:
         raise UsageError(f"workspace too large: {exc}") from None
     except OSError as exc:
         raise UsageError(f"--out: cannot write {out}: {exc}") from None
+    except ValueError as exc:
+        raise UsageError(f"--{str(exc)}") from None
     if not args.quiet:
         s = report.summary
         shape = " × ".join(str(n) for n in s["workspace"]["shape"])

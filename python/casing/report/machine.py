@@ -167,7 +167,8 @@ def write_mechanism_report(
     MechanismGridError
         The grid refused the machine or workspace.
     ValueError
-        ``at`` naming an axis that is not the task's.
+        ``at`` naming an axis that is not the task's, or a value outside
+        its axis.
     MemoryError
         The report would not fit in the memory available (checked from the
         counts before anything is allocated).
@@ -180,6 +181,12 @@ def write_mechanism_report(
         raise ValueError(
             f"at: {unknown[0]!r} is not a task coordinate ({', '.join(machine.coordinates)})"
         )
+    values = {n: s.values() for n, s in axes.items()}
+    for name, v in (at or {}).items():
+        lo, hi = float(values[name].min()), float(values[name].max())
+        pad = 1e-9 * max(1.0, abs(lo), abs(hi))
+        if not lo - pad <= v <= hi + pad:
+            raise ValueError(f"at: {name} = {v:.6g} lies outside its axis [{lo:.6g}, {hi:.6g}]")
     counts = [(f"--{n}", s.count) for n, s in axes.items()]
     poses = math.prod(s.count for s in axes.values())
     per_pose = MECHANISM_POSE_BYTES + 8 * machine.legs + EXTRA_BYTES_PER_POSE
@@ -189,7 +196,6 @@ def write_mechanism_report(
         {"report": fewer_values(counts)},
         available_memory(),
     )
-    values = {n: s.values() for n, s in axes.items()}
     folder = Path(out)
     with Staging(folder) as stage:
         try:
