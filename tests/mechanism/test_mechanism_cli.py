@@ -65,7 +65,7 @@ def test_report_of_a_hexapod(hex_file, tmp_path, capsys):
     assert "a stewart machine, 45 poses (5 × 1 × 3 × 1 × 1 × 3)" in text
     assert "not shown for this machine" in text and "report.html" in text
     names = {p.name for p in out.iterdir()}
-    assert {"map_rot.png", "map_trans.png", "stroke_margin.png", "grid.nc", "machine.toml"} <= names
+    assert {"map_rot.png", "map_trans.png", "stroke_limits.png", "grid.nc", "machine.toml"} <= names
     assert not any(n.startswith(".partial") for n in names)
     summary = json.loads((out / "summary.json").read_text())
     grid = casing.manipulability_grid(hexapod(), **AXES)

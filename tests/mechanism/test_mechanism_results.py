@@ -87,3 +87,14 @@ def test_the_stroke_margin_map_of_a_mechanism():
         grid_map(g, "rot.index", x="l5", y="x")
     with pytest.raises(ValueError, match="not a scalar field"):
         grid_map(g, "lengths", x="x", y="y")
+
+
+def test_the_stroke_map_of_a_mechanism_names_its_legs():
+    from casing.plot import stroke_map
+
+    g = hexapod_grid()
+    p = stroke_map(g, x="x", y="z")
+    lengths = g.lengths[:, 1, :, 1, 0, 1, :]
+    margins = np.minimum(lengths - 0.7, 1.5 - lengths)
+    np.testing.assert_array_equal(p.values, np.argmin(margins, axis=-1).T)
+    assert [t.get_text() for t in p.colorbar.ax.get_yticklabels()] == list(g.machine.names)

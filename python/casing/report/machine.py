@@ -8,9 +8,10 @@ atomically as the oscillator's report (``casing.report.atomic``):
 - ``map_rot.png``, ``map_trans.png``: M_R and M_T over the two task axes
   with the most values (the first two in the task's order on a tie), the
   others held at the report's slice (by default 0, and ``z`` at the middle
-  of its axis; ``at=``), and ``stroke_margin.png``: the least stroke margin
-  of the legs there (``casing.plot.grid_map``); none when fewer than two
-  axes have several values;
+  of its axis; ``at=``), and ``stroke_limits.png``: which leg's stroke
+  limit binds there, with the margin's contours (``casing.plot.grid_map``,
+  ``casing.plot.stroke_map``); none when fewer than two axes have several
+  values;
 - ``summary.json`` and ``summary.md``: the machine, the workspace, the
   design-study reductions (reachable fraction; per part GCI, worst
   isotropy, smallest σ3, mean volume), the best and worst pose of each
@@ -19,8 +20,7 @@ atomically as the oscillator's report (``casing.report.atomic``):
 - ``machine.toml``: the machine, as a mechanism file.
 
 Not shown for such a machine (yet), and said so in the summary: the
-ellipsoid pictures, the l5 study, the binding-actuator figure and
-``report.html``; ``summary.json``'s ``not_shown`` lists them.
+ellipsoid pictures, the l5 study and ``report.html``; ``summary.json``'s ``not_shown`` lists them.
 """
 
 from __future__ import annotations
@@ -42,13 +42,13 @@ from casing._memory import available_memory, check_fits, fewer_values
 from casing.design.machine_sweep import MECHANISM_POSE_BYTES, summarize
 from casing.grid import REDUCTIONS, reduction_unit
 from casing.mechanism import Mechanism, MechanismGrid, manipulability_grid
-from casing.plot import grid_map
+from casing.plot import grid_map, stroke_map
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import write_netcdf
 from casing.report.workspace import AxisSpec
 
 MAP_FILES = {"rot": "map_rot.png", "trans": "map_trans.png"}
-STROKE_MARGIN_PNG = "stroke_margin.png"
+STROKE_PNG = "stroke_limits.png"
 SUMMARY_JSON = "summary.json"
 SUMMARY_MD = "summary.md"
 GRID_NC = "grid.nc"
@@ -60,7 +60,6 @@ _grid: Any = manipulability_grid  # its axes are keywords, as its options are
 NOT_SHOWN: tuple[str, ...] = (
     "the ellipsoid pictures (ellipsoids_*.png)",
     "the l5 study (--l5)",
-    "the binding-actuator figure (stroke_limits.png)",
     "the interactive page (report.html)",
 )
 
@@ -233,9 +232,9 @@ def write_mechanism_report(
                 )
                 p.figure.savefig(stage.path / name, dpi=100)
                 written.append(name)
-            p = grid_map(grid, "stroke_margin", x=x, y=y, at=held, label="stroke margin (m)")
-            p.figure.savefig(stage.path / STROKE_MARGIN_PNG, dpi=100)
-            written.append(STROKE_MARGIN_PNG)
+            p = stroke_map(grid, x=x, y=y, at=held)
+            p.figure.savefig(stage.path / STROKE_PNG, dpi=100)
+            written.append(STROKE_PNG)
         (stage.path / MACHINE_TOML).write_text(machine.to_toml(), encoding="utf-8")
         written.append(MACHINE_TOML)
         ds = grid.to_xarray()
