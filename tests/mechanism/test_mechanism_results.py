@@ -98,3 +98,16 @@ def test_the_stroke_map_of_a_mechanism_names_its_legs():
     margins = np.minimum(lengths - 0.7, 1.5 - lengths)
     np.testing.assert_array_equal(p.values, np.argmin(margins, axis=-1).T)
     assert [t.get_text() for t in p.colorbar.ax.get_yticklabels()] == list(g.machine.names)
+
+
+def test_the_design_page_says_it_is_the_oscillators():
+    pytest.importorskip("bokeh")
+    from casing.design import Family, design_sweep
+    from casing.plot import explore
+
+    m = hexapod_grid().machine
+    sweep = design_sweep(
+        Family(m, ["b1.z"]), [[0.0]], x=0.0, y=0.0, z=1.2, roll=0.0, pitch=0.0, yaw=0.0
+    )
+    with pytest.raises(ValueError, match="oscillator's.*stewart machine"):
+        explore(sweep)

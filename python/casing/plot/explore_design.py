@@ -363,11 +363,17 @@ def design_page(
     casing.plot.explorer.PageTooLarge
         Before any grid is computed.
     ValueError
-        An unknown objective or constrained reduction.
+        An unknown objective or constrained reduction, or a sweep of a
+        Mechanism family (the page is the oscillator's, for now).
     """
     if objective not in REDUCTIONS:
         raise ValueError(
             f"objective: unknown reduction {objective!r}; expected one of {REDUCTIONS}"
+        )
+    if not isinstance(sweep.family.base, Geometry):
+        raise ValueError(
+            "sweep: the design page is the casing oscillator's (a sweep of a Geometry family); "
+            f"this sweep is of a {sweep.family.base.kind} machine"
         )
     bounds = dict(constraints or {})
     ok = feasible(sweep, bounds)
