@@ -240,3 +240,12 @@ def test_a_sweep_too_large_is_refused_before_anything_is_copied():
     big = np.broadcast_to(0.0, (10**11,))  # a view: nothing of it is allocated
     with pytest.raises(MemoryError, match=r"give fewer values to x \(100,000,000,000\)"):
         design_sweep(f, np.zeros((1, 0)), **{**AXES, "x": big})
+
+
+def test_progress_counts_the_poses_of_each_design():
+    calls = []
+    f = Family(hexapod(), ["b1.z"])
+    design_sweep(f, [[0.0], [0.01], [0.02]], progress=lambda d, t: calls.append((d, t)), **AXES)
+    assert calls == [(48, 144), (96, 144), (144, 144)]
+    with pytest.raises(TypeError, match="progress must be callable"):
+        design_sweep(f, [[0.0]], progress=3, **AXES)
