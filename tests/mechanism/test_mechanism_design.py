@@ -78,6 +78,9 @@ def test_parameter_names_cover_legs_guides_and_the_radial_layout():
         m.base[[1, 0, 2, 3, 4, 5]], m.platform, stroke=STROKE, max_rate=0.1
     )
     assert "base_radius" not in parameter_names(other)
+    # the 3-3 hexapod (gaps of 0) is laid radially too
+    three = casing.machines.stewart_radial(1.0, 0.6, 0.0, 0.0, stroke=STROKE, max_rate=0.1)
+    np.testing.assert_array_equal(Family(three, ["base_gap", "platform_gap"]).base_values, 0.0)
     tri = parameter_names(casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=0.1))
     assert tri[-2:] == ("base_radius", "platform_radius") and "base_gap" not in tri
 

@@ -116,6 +116,8 @@ def layout(machine: Mechanism) -> dict[str, float] | None:
                     2 * np.pi,
                 )
             )
+            # a gap of 0 (the 3-3 hexapod) may come back as -1e-17 or 2π - 1e-16
+            gb, gp = (0.0 if min(abs(g), abs(2 * np.pi - g)) < 1e-12 else g for g in (gb, gp))
             found.update(base_gap=gb, platform_gap=gp)
         laid = _lay(machine, found)
     except ValueError:
