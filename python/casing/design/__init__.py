@@ -12,6 +12,13 @@ dimension.
   (scipy), one native batch per generation.
 
 ``ManipulabilityGrid.summary()`` gives the same reductions for one grid.
+
+A family's base may be a ``casing.Mechanism`` of any kind (a hexapod, a
+3-RPS): its parameters are named per leg and guide (``B3.x``, ``b5.z``,
+``l2.stroke.max``) with each machine's linked ones (a radial hexapod's
+radii and gaps; :mod:`casing.design.machine`), and its sweeps and the
+optimiser take the grid's axes by the task's names
+(:mod:`casing.design.machine_sweep`).
 """
 
 from __future__ import annotations
