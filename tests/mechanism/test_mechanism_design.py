@@ -252,3 +252,35 @@ def test_progress_counts_the_poses_of_each_design():
     assert calls == [(48, 144), (96, 144), (144, 144)]
     with pytest.raises(TypeError, match="progress must be callable"):
         design_sweep(f, [[0.0]], progress=3, **AXES)
+
+
+@pytest.mark.parametrize("constraint", ["exact", "paper"])
+def test_the_oscillators_family_as_a_mechanism_is_the_geometrys(constraint):
+    """The same names on the oscillator's Geometry (its native family) and
+    on the oscillator written as a Mechanism (this package's scheme) give
+    the same designs and the same reductions, E with the guide included."""
+    geo = casing.Geometry.default()
+    j = geo.l5
+    assert j is not None
+    guide = Guide(tuple(j.anchor), tuple(j.direction), tuple(j.stroke), j.max_rate, (0, 3))
+    m = casing.Mechanism(
+        "casing-oscillator", geo.base, geo.platform, geo.stroke, geo.max_rate, guides=[guide]
+    )
+    names = ["E.x", "E.z", "b23.y", "l14.stroke.max", "l5.stroke.min", "B2.z"]
+    values = [[1.55, 0.32, 1.05, 1.5, 0.1, 0.02], [1.45, 0.28, 1.15, 1.4, 0.12, -0.01]]
+    axes = {
+        "z": [0.7, 0.8, 0.9],
+        "roll": np.radians([-5, 0, 5]),
+        "pitch": np.radians([-5, 0, 5]),
+        "yaw": np.radians([-10, 0, 10]),
+    }
+    a = design_sweep(Family(geo, names), values, constraint=constraint, **axes)
+    b = design_sweep(Family(m, names), values, constraint=constraint, **axes)
+    np.testing.assert_array_equal(a.reductions, b.reductions)
+    assert (a["reachable_fraction"] > 0).all()
+    for v in values:
+        g, d = Family(geo, names).geometry(v), Family(m, names).geometry(v)
+        np.testing.assert_allclose(d.platform, g.platform, rtol=0, atol=1e-15)
+        assert g.l5 is not None
+        np.testing.assert_allclose(d.guides[0].anchor, g.l5.anchor, rtol=0, atol=1e-15)
+        np.testing.assert_array_equal(d.guides[0].stroke, g.l5.stroke)
