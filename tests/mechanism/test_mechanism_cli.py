@@ -180,3 +180,17 @@ def test_design_compares_machine_files_and_refuses_a_mix(hex_file, tmp_path, cap
     assert "one kind" in capsys.readouterr().err
     assert main(["design", "--geometry", str(hex_file), "--param", "E.x=1:2", *FLAGS]) == 2
     assert "unknown parameter" in capsys.readouterr().err
+
+
+def test_info_of_a_3rps_prints_its_parasitic_motion(tmp_path, capsys):
+    tri = casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=0.1)
+    path = tmp_path / "tri.toml"
+    path.write_text(tri.to_toml())
+    assert main(["info", "--geometry", str(path), "--pose", "0.9,5,-3"]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.startswith("platform pose"))
+    full = casing.platform_pose(tri, [0.9, np.deg2rad(5.0), np.deg2rad(-3.0)])
+    got = numbers(line)
+    np.testing.assert_allclose(got[:3], full[:3], atol=1e-6)
+    np.testing.assert_allclose(got[3:], np.rad2deg(full[3:]), atol=1e-6)
+    assert abs(full[0]) > 1e-4 and "ż, roll̇, pitcḣ" in out
