@@ -224,6 +224,10 @@ def _dataset(
     # The variables in the in-memory Dataset's order, with its labels.
     labels = template.to_xarray()
     ordered = {str(name): (*data[str(name)], dict(labels[name].attrs)) for name in labels.data_vars}
-    coords = {c: (c, a, dict(labels[c].attrs)) for c, a in zip(dims, study.axes, strict=True)}
+    coords: dict[str, Any] = {
+        c: (c, a, dict(labels[c].attrs)) for c, a in zip(dims, study.axes, strict=True)
+    }
+    # The coordinates that are not task axes (the legs' names) as they are.
+    coords.update({str(c): labels[c] for c in labels.coords if c not in dims})
     attrs = {**labels.attrs, "source": "casing.dask.manipulability_grid"}
     return xr.Dataset(ordered, coords=coords, attrs=attrs)
