@@ -32,7 +32,7 @@ type GuideTuple = ([f64; 3], [f64; 3], [f64; 2], f64, Vec<usize>, f64);
 /// A validated machine (`casing.Mechanism` holds one).
 #[pyclass(module = "casing._casing", name = "Machine", frozen)]
 pub struct PyMachine {
-    inner: Arc<Machine>,
+    pub(super) inner: Arc<Machine>,
 }
 
 /// An `(n, k)` array's rows, `name` in errors.
@@ -134,7 +134,11 @@ impl PyMachine {
 }
 
 /// The table's fields as a dict of arrays of leading shape `lead`.
-fn to_dict<'py>(py: Python<'py>, t: Table, lead: &[usize]) -> PyResult<Bound<'py, PyDict>> {
+pub(super) fn to_dict<'py>(
+    py: Python<'py>,
+    t: Table,
+    lead: &[usize],
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for f in t.values {
         d.set_item(f.name, array(py, f.data, &with_tail(lead, &f.tail))?)?;

@@ -19,6 +19,7 @@ mod forward;
 mod grid_out;
 mod jacobians;
 mod mechanism;
+mod mechanism_capability;
 mod module;
 mod options;
 mod oscillator;

@@ -15,8 +15,9 @@
 //! gives NaN results and binding index −1, never an error.
 
 pub mod force;
+pub mod lanes;
 pub mod limits;
-mod small;
+pub mod small;
 pub mod stiffness;
 
 use crate::core::error::{Error, Result};

@@ -54,7 +54,7 @@ impl Rows for GridRows<'_> {
 
 /// Checks the axes: one per task coordinate, each non-empty and finite
 /// (errors name the coordinate).
-fn check_axes(machine: &Machine, axes: &[Vec<f64>]) -> Result<()> {
+pub(super) fn check_axes(machine: &Machine, axes: &[Vec<f64>]) -> Result<()> {
     let names = machine.kind().names();
     if axes.len() != names.len() {
         return Err(Error::Invalid {
@@ -101,11 +101,17 @@ pub fn grid(
             chunk,
         },
     )?;
+    normalise(&mut t, over, Source::<1>::rows(&source))?;
+    Ok(t)
+}
+
+/// Adds per part `volume_norm`, `isotropy_norm` and `index` to `t` (the
+/// measures of `rows` poses).
+pub(super) fn normalise(t: &mut Table, over: NormalizeOver, rows: usize) -> Result<()> {
     let include = match over {
         NormalizeOver::Reachable => t.flag("reachable").map(<[bool]>::to_vec),
         NormalizeOver::All => None,
     };
-    let rows = Source::<1>::rows(&source);
     for part in ["trans", "rot"] {
         let volume = t.value(&format!("{part}.volume")).map(<[f64]>::to_vec);
         let isotropy = t.value(&format!("{part}.isotropy")).map(<[f64]>::to_vec);
@@ -136,5 +142,5 @@ pub fn grid(
             });
         }
     }
-    Ok(t)
+    Ok(())
 }

@@ -175,6 +175,51 @@ pub fn jacobians_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     task: &T,
     e: &[P; N],
 ) -> PoseJacobians<P, N, C> {
+    let st = state_of(frame, task, e);
+    let j_v = j_v_of::<P, N, C>(frame, &st);
+    let nan = P::splat(f64::NAN);
+    let mut j_t = g_times(&st.pl.g, 0, &j_v);
+    let mut j_r = g_times(&st.pl.g, 3, &j_v);
+    for x in j_t.iter_mut().flatten().chain(j_r.iter_mut().flatten()) {
+        *x = P::select(st.bad, nan, *x);
+    }
+    PoseJacobians {
+        j_b: st.j_b,
+        g: st.pl.g,
+        j_omega: st.j_omega,
+        j_v,
+        j_t,
+        j_r,
+        lengths: st.legs.length,
+        rcond: st.rcond,
+        singular: st.singular,
+        solved: st.pl.solved,
+    }
+}
+
+/// What every per-pose computation starts from: the placement, the legs,
+/// `J_b`, `J_ω`, its inverse and reciprocal condition number, and the flags.
+#[derive(Debug, Clone, Copy)]
+pub struct PoseState<P: Real, const N: usize> {
+    pub pl: Placement<P, N>,
+    pub legs: Legs<P, N>,
+    pub j_b: [[P; 6]; N],
+    pub j_omega: [[P; N]; N],
+    pub inv: [[P; N]; N],
+    pub rcond: P,
+    /// `J_ω` singular at a solved pose.
+    pub singular: P::Mask,
+    /// Singular or unsolved.
+    pub bad: P::Mask,
+}
+
+/// The [`PoseState`] at task coordinates `e`.
+#[inline(always)]
+pub fn state_of<P: Pack, const N: usize, T: Task<N>>(
+    frame: &Frame<N>,
+    task: &T,
+    e: &[P; N],
+) -> PoseState<P, N> {
     let pl = task.place(e);
     let legs = legs_of(frame, &pl);
     let j_b = j_b_of(&legs);
@@ -182,41 +227,41 @@ pub fn jacobians_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     let (inv, rcond) = inverse_rcond(&j_omega);
     let singular = is_singular(rcond) & pl.solved;
     let bad = singular | !pl.solved;
+    PoseState {
+        pl,
+        legs,
+        j_b,
+        j_omega,
+        inv,
+        rcond,
+        singular,
+        bad,
+    }
+}
+
+/// `J_v = J_ω⁻¹ J_a` (N×C), NaN where singular or unsolved.
+#[inline(always)]
+pub fn j_v_of<P: Pack, const N: usize, const C: usize>(
+    frame: &Frame<N>,
+    st: &PoseState<P, N>,
+) -> [[P; C]; N] {
     let nan = P::splat(f64::NAN);
     let mut j_v = [[P::splat(0.0); C]; N];
-    for (row, inv_row) in j_v.iter_mut().zip(&inv) {
-        for (x, (&y, &l)) in row.iter_mut().zip(inv_row.iter().zip(&legs.length)) {
+    for (row, inv_row) in j_v.iter_mut().zip(&st.inv) {
+        for (x, (&y, &l)) in row.iter_mut().zip(inv_row.iter().zip(&st.legs.length)) {
             *x = y * l;
         }
     }
     for c in N..C {
-        let column = times(&inv, &guide_column(frame, &legs, c - N));
+        let column = times(&st.inv, &guide_column(frame, &st.legs, c - N));
         for (row, &x) in j_v.iter_mut().zip(&column) {
             row[c] = x;
         }
     }
-    let mut j_t = g_times(&pl.g, 0, &j_v);
-    let mut j_r = g_times(&pl.g, 3, &j_v);
-    for x in j_v
-        .iter_mut()
-        .flatten()
-        .chain(j_t.iter_mut().flatten())
-        .chain(j_r.iter_mut().flatten())
-    {
-        *x = P::select(bad, nan, *x);
+    for x in j_v.iter_mut().flatten() {
+        *x = P::select(st.bad, nan, *x);
     }
-    PoseJacobians {
-        j_b,
-        g: pl.g,
-        j_omega,
-        j_v,
-        j_t,
-        j_r,
-        lengths: legs.length,
-        rcond,
-        singular,
-        solved: pl.solved,
-    }
+    j_v
 }
 
 /// Measures of one weighted Jacobian `J' = J W` (3×C).
@@ -258,27 +303,31 @@ pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     task: &T,
     e: &[P; N],
 ) -> PoseMeasures<P, N> {
-    let pl = task.place(e);
-    let legs = legs_of(frame, &pl);
-    let j_b = j_b_of(&legs);
-    let j_omega = j_omega_of(&j_b, &pl.g);
-    let (inv, rcond) = inverse_rcond(&j_omega);
-    let singular = is_singular(rcond) & pl.solved;
-    let bad = singular | !pl.solved;
+    measures_from::<P, N, C>(frame, &state_of(frame, task, e))
+}
+
+/// The measures from a pose's [`PoseState`] (as [`measures_of`]).
+#[inline(always)]
+pub fn measures_from<P: Pack, const N: usize, const C: usize>(
+    frame: &Frame<N>,
+    state: &PoseState<P, N>,
+) -> PoseMeasures<P, N> {
+    let (pl, legs, inv) = (&state.pl, &state.legs, &state.inv);
+    let (singular, bad) = (state.singular, state.bad);
     let zero = P::splat(0.0);
     let mut scale = [zero; N];
     for (i, s) in scale.iter_mut().enumerate() {
         *s = legs.length[i] * P::splat(frame.weights[i]);
     }
     let mut jv_w = [[zero; C]; N];
-    for (row, inv_row) in jv_w.iter_mut().zip(&inv) {
+    for (row, inv_row) in jv_w.iter_mut().zip(inv.iter()) {
         for (x, (&y, &s)) in row.iter_mut().zip(inv_row.iter().zip(&scale)) {
             *x = P::select(bad, zero, y * s);
         }
     }
     for c in N..C {
         let w = P::splat(frame.weights[c]);
-        let column = times(&inv, &guide_column(frame, &legs, c - N));
+        let column = times(inv, &guide_column(frame, legs, c - N));
         for (row, &x) in jv_w.iter_mut().zip(&column) {
             row[c] = P::select(bad, zero, x * w);
         }

@@ -15,6 +15,7 @@
 //! `(z, roll, pitch)`, and the casing oscillator's casing line. A machine
 //! knows nothing of the others.
 
+pub mod capability_fields;
 pub mod frame;
 pub mod grid;
 pub mod kernel;

@@ -4,7 +4,7 @@
 //! coordinates and return a [`Table`] of named fields.
 
 use super::frame::Frame;
-use super::kernel::{jacobians_of, legs_of, measures_of, ZERO_LENGTH};
+use super::kernel::{jacobians_of, legs_of, measures_of, PoseMeasures, ZERO_LENGTH};
 use super::machine::{Inputs, Machine, Visit};
 use super::place::Task;
 use super::table::{fill, Flat, Op, Table, Writer};
@@ -14,7 +14,7 @@ use crate::core::numerics::real::Pack;
 
 /// The first lane of rows `first..` with a leg shorter than [`ZERO_LENGTH`].
 #[inline(always)]
-fn check_lengths<P: Pack, const N: usize>(
+pub(super) fn check_lengths<P: Pack, const N: usize>(
     argument: &'static str,
     first: usize,
     rows: usize,
@@ -115,21 +115,31 @@ impl<T: Task<N>, const N: usize, const C: usize> Op<N> for Measures<'_, T, N, C>
     fn run<P: Pack>(&self, first: usize, e: &[P; N], w: &mut Writer<'_, '_>) -> Result<()> {
         let m = measures_of::<P, N, C, T>(self.frame, self.task, e);
         check_lengths(self.argument, first, w.rows(), &m.lengths)?;
-        for (i, &l) in m.lengths.iter().enumerate() {
-            w.value(0, i, l);
-        }
-        for (base, part) in [(1, &m.trans), (4, &m.rot)] {
-            for (k, &s) in part.singular_values.iter().enumerate() {
-                w.value(base, k, s);
-            }
-            w.value(base + 1, 0, part.volume);
-            w.value(base + 2, 0, part.isotropy);
-        }
-        w.flag::<P>(0, m.reachable);
-        w.flag::<P>(1, m.singular);
-        w.flag::<P>(2, m.solved);
+        write_measures(w, &m);
         Ok(())
     }
+}
+
+/// Writes `m` as the fields [`measure_fields`] and flags [`MEASURE_FLAGS`]
+/// (value fields 0..7, flags 0..3).
+#[inline(always)]
+pub(super) fn write_measures<P: Pack, const N: usize>(
+    w: &mut Writer<'_, '_>,
+    m: &PoseMeasures<P, N>,
+) {
+    for (i, &l) in m.lengths.iter().enumerate() {
+        w.value(0, i, l);
+    }
+    for (base, part) in [(1, &m.trans), (4, &m.rot)] {
+        for (k, &s) in part.singular_values.iter().enumerate() {
+            w.value(base, k, s);
+        }
+        w.value(base + 1, 0, part.volume);
+        w.value(base + 2, 0, part.isotropy);
+    }
+    w.flag::<P>(0, m.reachable);
+    w.flag::<P>(1, m.singular);
+    w.flag::<P>(2, m.solved);
 }
 
 /// The measure fields' names and tails for `n` legs (the grid adds the
