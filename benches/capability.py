@@ -3,8 +3,11 @@
 The capability functions (``casing.force_capability``, ``casing.stiffness``)
 take the Jacobians of ``casing.jacobians`` and run the machine-independent
 native kernels on them; the grid computes the four measures in one native
-pass. Both over the same poses (the default workspace, 123,039 poses), the
-contenders interleaved, best and median of the repeats::
+pass; with capability fields (``fields=[..., "torque", "push", "pull",
+"trans_stiffness", "rot_stiffness"]``) the grid is one pass of the general
+kernel that computes them beside the measures, and ``capability_grid``
+runs that pass. All over the same poses (the default workspace, 123,039
+poses), the contenders interleaved, best and median of the repeats::
 
     PYTHONPATH=python nice python benches/capability.py [repeats]
 """
@@ -18,6 +21,7 @@ import time
 import numpy as np
 
 import casing
+from casing.capability_mechanism import oscillator_mechanism
 
 
 def main(repeats: int = 5) -> None:
@@ -33,6 +37,9 @@ def main(repeats: int = 5) -> None:
         "jacobians": [],
         "torque": [],
         "torque + stiffness": [],
+        "grid + capability fields": [],
+        "capability_grid": [],
+        "grid (general kernel)": [],
     }
 
     def grid() -> None:
@@ -48,7 +55,20 @@ def main(repeats: int = 5) -> None:
         casing.force_capability(geo, poses, "torque+")
         casing.stiffness(geo, poses)
 
-    calls = dict(zip(runs, (grid, jac, torque, both), strict=True))
+    asked = [*casing.FIELDS, "torque", "push", "pull", "trans_stiffness", "rot_stiffness"]
+
+    def with_fields() -> None:
+        casing.manipulability_grid(geo, fields=asked, **axes)
+
+    def cap_grid() -> None:
+        casing.capability_grid(geo, **axes)
+
+    mech = oscillator_mechanism(geo)
+
+    def general() -> None:
+        casing.manipulability_grid(mech, **axes)
+
+    calls = dict(zip(runs, (grid, jac, torque, both, with_fields, cap_grid, general), strict=True))
     for _ in range(repeats):
         for name, fn in calls.items():
             t = time.perf_counter()

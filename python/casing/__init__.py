@@ -20,6 +20,7 @@ from casing.capability import (
     ForceCapability,
     Limits,
     LoadFactor,
+    MechanismCapabilityGrid,
     Stiffness,
     capability_grid,
     capability_summary,
@@ -28,12 +29,14 @@ from casing.capability import (
     force_ellipsoid,
     limits,
     load_factor,
+    mechanism_capability_grid,
     stiffness,
 )
 from casing.design import DesignSweep, Family, Optimum, design_sweep, optimize_geometry
 from casing.forward import FK_FIELDS, ForwardKinematics, forward_kinematics
 from casing.geometry import L5, NEUTRAL_POSE, Cylinder, Geometry, cylinder
 from casing.grid import (
+    CAPABILITY_FIELDS,
     FIELDS,
     REDUCTIONS,
     GridSummary,
@@ -69,6 +72,7 @@ from casing.redundancy import BEST_L5_FIELDS, BestL5, Objective, best_l5
 
 __all__ = [
     "BEST_L5_FIELDS",
+    "CAPABILITY_FIELDS",
     "FIELDS",
     "FK_FIELDS",
     "JACOBIAN5_FIELDS",
@@ -76,6 +80,7 @@ __all__ = [
     "L5",
     "Mechanism",
     "MEASURE_FIELDS",
+    "MechanismCapabilityGrid",
     "REDUCTIONS",
     "DesignSweep",
     "Family",
@@ -106,6 +111,7 @@ __all__ = [
     "force_ellipsoid",
     "limits",
     "load_factor",
+    "mechanism_capability_grid",
     "stiffness",
     "Constraint",
     "Ellipsoid",

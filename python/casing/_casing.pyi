@@ -365,3 +365,45 @@ def mechanism_grid(
     normalize_over: str = ...,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+
+# What any machine delivers (rust/python/mechanism_capability.rs): a
+# direction is (constant, (slot, axis) or None, both senses); limits are
+# (joint_limits, leg_diameter, base_axes, platform_axes, detail).
+_Direction = tuple[Sequence[float], tuple[int, Sequence[float]] | None, bool]
+_LegLimits = tuple[
+    Sequence[Sequence[float]],
+    Sequence[float],
+    Sequence[Sequence[float]],
+    Sequence[Sequence[float]],
+    bool,
+]
+
+def mechanism_capability(
+    machine: Machine,
+    poses: _F64,
+    *,
+    max_force: Sequence[Sequence[float]] | None = None,
+    directions: Sequence[_Direction] = ...,
+    wrench: Sequence[float] | None = None,
+    stiffness: Sequence[float] | None = None,
+    parts: Sequence[Sequence[int]] = ...,
+    limits: _LegLimits | None = None,
+    inputs: str = ...,
+    constraint: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+def mechanism_capability_grid(
+    machine: Machine,
+    axes: Sequence[_F64],
+    *,
+    max_force: Sequence[Sequence[float]] | None = None,
+    directions: Sequence[_Direction] = ...,
+    wrench: Sequence[float] | None = None,
+    stiffness: Sequence[float] | None = None,
+    parts: Sequence[Sequence[int]] = ...,
+    limits: _LegLimits | None = None,
+    inputs: str = ...,
+    constraint: str = ...,
+    normalize_over: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...

@@ -45,12 +45,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
+from casing import capability_mechanism as cm
 from casing._arrays import as_real, short_repr
 from casing._display import ShortRepr
 from casing.geometry import Geometry, check_geometry, missing
 from casing.grid import stroke_margins, workspace_axes
 from casing.kinematics import Constraint, inverse_kinematics, jacobians, poses_and_l5, rotation
-from casing.manipulability import Ellipsoid, Inputs
+from casing.manipulability import Ellipsoid, Inputs, mechanism_inputs
+from casing.mechanism import Mechanism, platform_pose
+from casing.mechanism import jacobians as mechanism_jacobians
 
 #: A named direction (module docs).
 Direction = Literal["push", "pull", "torque", "torque+", "torque-"]
@@ -126,8 +129,9 @@ def _vector(
     """A generalised force ``(..., 4)`` and the Jacobians and flags, broadcast
     to one leading shape (C-contiguous); errors name ``name``."""
     d = as_real(name, value)
-    if d.ndim == 0 or d.shape[-1] != 4:
-        raise ValueError(f"{name} must have shape (4,) or (..., 4), got {d.shape}")
+    m = jv.shape[-2]
+    if d.ndim == 0 or d.shape[-1] != m:
+        raise ValueError(f"{name} must have shape ({m},) or (..., {m}), got {d.shape}")
     try:
         lead = np.broadcast_shapes(d.shape[:-1], jv.shape[:-2])
     except ValueError:
@@ -138,10 +142,94 @@ def _vector(
         bad = np.argwhere(~np.isfinite(d))[0]
         raise ValueError(f"{name}[{', '.join(map(str, bad))}] must be finite")
     return (
-        np.ascontiguousarray(np.broadcast_to(d, lead + (4,))),
+        np.ascontiguousarray(np.broadcast_to(d, lead + (m,))),
         np.ascontiguousarray(np.broadcast_to(jv, lead + jv.shape[-2:])),
         np.broadcast_to(singular, lead).copy(),
     )
+
+
+def _machine_poses(machine: Mechanism, poses: ArrayLike, l5: object) -> NDArray[np.float64]:
+    """Poses ``(..., N)`` of a Mechanism; ``l5`` refused (its guide is held
+    at the guide's position)."""
+    if l5 is not None:
+        raise ValueError(
+            "l5: only for a casing.Geometry (a Mechanism's guide is held at its position)"
+        )
+    p = as_real("poses", poses)
+    if p.ndim == 0 or p.shape[-1] != machine.legs:
+        names = ", ".join(machine.coordinates)
+        raise ValueError(f"poses must have shape (..., {machine.legs}) as ({names}), got {p.shape}")
+    return p
+
+
+def _machine_names(machine: Mechanism, inputs: str) -> tuple[str, ...]:
+    return (*machine.names, "guide") if inputs == "with-guides" else machine.names
+
+
+def _machine_jv(
+    machine: Mechanism, p: NDArray[np.float64], inputs: str, constraint: str, threads: int | None
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    jac = mechanism_jacobians(machine, p, constraint, inputs=inputs, threads=threads)
+    return np.ascontiguousarray(jac.J_v), jac.singular
+
+
+def _platform_unit(
+    machine: Mechanism, p: NDArray[np.float64], name: str, threads: int | None
+) -> NDArray[np.float64]:
+    """A named direction per pose (module docs of ``casing.capability_mechanism``)."""
+    constant, turned, _ = cm.native_direction(machine, name)
+    d = np.broadcast_to(np.array(constant), p.shape[:-1] + (machine.legs,)).copy()
+    if turned is not None:
+        slot, axis = turned
+        full = platform_pose(machine, p, threads=threads)
+        r = rotation(full[..., 3], full[..., 4], full[..., 5])
+        d[..., slot : slot + 3] += r @ np.array(axis)
+    return d
+
+
+def _machine_force_capability(
+    machine: Mechanism,
+    poses: ArrayLike,
+    direction: str | ArrayLike,
+    l5: object,
+    inputs: str,
+    constraint: str,
+    threads: int | None,
+) -> dict[str, Any]:
+    p = _machine_poses(machine, poses, l5)
+    inp = mechanism_inputs(inputs)
+    if isinstance(direction, str):
+        cm.native_direction(machine, direction)  # the name checked first
+        senses = ["torque+", "torque-"] if direction == "torque" else [direction]
+        opts = cm.spec(machine, named=senses, inputs=inp, what="force_capability")
+        out = cm.batch(machine, p, opts, inp, constraint, threads)
+        alpha, binding = out["capability"][..., 0], out["capability_binding"][..., 0]
+        d = _platform_unit(machine, p, senses[0], threads)
+        if len(senses) == 2:
+            # as the kernel's "both senses": the second where strictly smaller
+            a2, b2 = out["capability"][..., 1], out["capability_binding"][..., 1]
+            second = a2 < alpha
+            alpha = np.where(second, a2, alpha)
+            binding = np.where(second, b2, binding)
+            d = np.where(second[..., None], -d, d)
+        singular = out["singular"]
+    else:
+        limits = cm.force_limits(machine, inp, "force_capability")
+        jv, singular = _machine_jv(machine, p, inp, constraint, threads)
+        d, jv, singular = _vector("direction", direction, jv, singular)
+        zero = np.all(d == 0.0, axis=-1)
+        if np.any(zero):
+            raise ValueError(
+                f"direction must not be zero (at pose {np.argwhere(zero)[0].tolist()})"
+            )
+        alpha, binding = _casing.force_capability(jv, limits, d, threads)
+    return {
+        "capability": np.asarray(alpha),
+        "binding": np.asarray(binding).astype(np.int8),
+        "direction": d,
+        "singular": np.asarray(singular),
+        "names": _machine_names(machine, inp),
+    }
 
 
 @dataclass(frozen=True, repr=False)
@@ -177,12 +265,12 @@ class ForceCapability(ShortRepr):
 
 
 def force_capability(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     poses: ArrayLike,
     direction: str | ArrayLike = "torque",
     *,
     l5: ArrayLike | None = None,
-    inputs: Inputs = "fixed-l5",
+    inputs: Inputs | Literal["legs", "with-guides"] = "fixed-l5",
     constraint: Constraint = "exact",
     threads: int | None = None,
 ) -> ForceCapability:
@@ -194,8 +282,15 @@ def force_capability(
 
     Parameters
     ----------
-    geometry : Geometry
+    geometry : Geometry or Mechanism
         With ``max_force`` (and ``l5.max_force`` for ``inputs="with-l5"``).
+        For a ``Mechanism`` the poses are its task coordinates ``(..., N)``,
+        the generalised force is conjugate to its task velocities (``(F,
+        τ)`` at the platform origin for a hexapod), the named directions
+        are those of ``casing.capability_mechanism.DIRECTIONS`` (computed
+        in the kernel's pass, as the grid's fields), ``inputs`` is
+        ``"legs"`` or ``"with-guides"`` (the guide's ``max_force``) and
+        ``l5`` does not apply.
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     direction : str or array_like, shape (4,) or (..., 4)
@@ -219,6 +314,10 @@ def force_capability(
         A geometry without ``max_force``; an unknown direction name, a zero,
         non-finite or wrongly shaped direction; bad poses, l5 or ``inputs``.
     """
+    if isinstance(geometry, Mechanism):
+        return ForceCapability(
+            **_machine_force_capability(geometry, poses, direction, l5, inputs, constraint, threads)
+        )
     geo = check_geometry(geometry)
     with_l5 = _inputs(inputs, geo)
     limits = _force_limits(geo, with_l5, "force_capability")
@@ -297,12 +396,12 @@ class LoadFactor(ShortRepr):
 
 
 def load_factor(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     poses: ArrayLike,
     wrench: ArrayLike,
     *,
     l5: ArrayLike | None = None,
-    inputs: Inputs = "fixed-l5",
+    inputs: Inputs | Literal["legs", "with-guides"] = "fixed-l5",
     constraint: Constraint = "exact",
     threads: int | None = None,
 ) -> LoadFactor:
@@ -330,6 +429,20 @@ def load_factor(
         A geometry without ``max_force``; a non-finite or wrongly shaped
         wrench; bad poses, l5 or ``inputs``.
     """
+    if isinstance(geometry, Mechanism):
+        p = _machine_poses(geometry, poses, l5)
+        inp = mechanism_inputs(inputs)
+        limits = cm.force_limits(geometry, inp, "load_factor")
+        jv, singular = _machine_jv(geometry, p, inp, constraint, threads)
+        w, jv, singular = _vector("wrench", wrench, jv, singular)
+        factor, binding, forces = _casing.load_factor(jv, limits, w, threads)
+        return LoadFactor(
+            factor=np.asarray(factor),
+            binding=np.asarray(binding, dtype=np.int8),
+            forces=np.asarray(forces),
+            singular=singular,
+            names=_machine_names(geometry, inp),
+        )
     geo = check_geometry(geometry)
     with_l5 = _inputs(inputs, geo)
     limits = _force_limits(geo, with_l5, "load_factor")
@@ -385,12 +498,12 @@ class Stiffness(ShortRepr):
 
 
 def stiffness(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     poses: ArrayLike,
     direction: str | ArrayLike | None = None,
     *,
     l5: ArrayLike | None = None,
-    inputs: Inputs = "fixed-l5",
+    inputs: Inputs | Literal["legs", "with-guides"] = "fixed-l5",
     constraint: Constraint = "exact",
     threads: int | None = None,
 ) -> Stiffness:
@@ -418,6 +531,8 @@ def stiffness(
         A geometry without ``stiffness``; a bad direction; bad poses, l5 or
         ``inputs``.
     """
+    if isinstance(geometry, Mechanism):
+        return _machine_stiffness(geometry, poses, direction, l5, inputs, constraint, threads)
     geo = check_geometry(geometry)
     with_l5 = _inputs(inputs, geo)
     if geo.stiffness is None:
@@ -444,6 +559,42 @@ def stiffness(
     parts = [list(PARTS["trans"]), list(PARTS["rot"])]
     out: dict[str, Any] = _casing.task_stiffness(
         np.ascontiguousarray(jv), np.ascontiguousarray(k), parts, d, threads
+    )
+    smallest = out["smallest"]
+    return Stiffness(
+        compliance=out["compliance"],
+        matrix=out["stiffness"],
+        trans=np.array(smallest[..., 0]),
+        rot=np.array(smallest[..., 1]),
+        along=out.get("along"),
+        singular=singular,
+    )
+
+
+def _machine_stiffness(
+    machine: Mechanism,
+    poses: ArrayLike,
+    direction: str | ArrayLike | None,
+    l5: object,
+    inputs: str,
+    constraint: str,
+    threads: int | None,
+) -> Stiffness:
+    p = _machine_poses(machine, poses, l5)
+    inp = mechanism_inputs(inputs)
+    k = cm.stiffnesses(machine, inp, "stiffness")
+    jv, singular = _machine_jv(machine, p, inp, constraint, threads)
+    d = None
+    if direction is not None:
+        if isinstance(direction, str):
+            if direction == "torque":
+                raise ValueError("direction 'torque' has two senses; use 'torque+' or 'torque-'")
+            d = _platform_unit(machine, p, direction, threads)
+        else:
+            d, jv, singular = _vector("direction", direction, jv, singular)
+    by_part = cm.parts(machine)
+    out: dict[str, Any] = _casing.task_stiffness(
+        jv, k, [list(v) for v in by_part.values()], d, threads
     )
     smallest = out["smallest"]
     return Stiffness(
@@ -583,7 +734,7 @@ def legs(
 
 
 def limits(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     poses: ArrayLike,
     *,
     l5: ArrayLike | None = None,
@@ -606,6 +757,8 @@ def limits(
     ValueError
         A geometry without ``joint_limits`` or ``leg_diameter``; bad poses or l5.
     """
+    if isinstance(geometry, Mechanism):
+        return _machine_limits(geometry, poses, l5, threads)
     geo = check_geometry(geometry)
     for field in ("joint_limits", "leg_diameter"):
         if getattr(geo, field) is None:
@@ -672,8 +825,30 @@ def limits(
     )
 
 
+def _machine_limits(
+    machine: Mechanism, poses: ArrayLike, l5: object, threads: int | None
+) -> Limits:
+    """A Mechanism's limits from the kernel: every leg's stroke, its two
+    joints and the clearance (a guide held at its position is no limit)."""
+    p = _machine_poses(machine, poses, l5)
+    opts = cm.spec(machine, limits=True, detail=True, what="limits")
+    out = cm.batch(machine, p, opts, "legs", None, threads)
+    return Limits(
+        reachable=out["reachable"],
+        feasible=out["feasible"],
+        stroke_margin=out["stroke_margin"],
+        joint_angles=out["joint_angles"],
+        joint_margin=out["joint_margin"],
+        clearance=out["clearance"],
+        clearance_pair=out["clearance_pair"].astype(np.int8),
+        margin=out["limit_margin"],
+        binding=out["limit_binding"].astype(np.int8),
+        labels=cm.limit_labels(machine),
+    )
+
+
 def feasible(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     poses: ArrayLike,
     *,
     l5: ArrayLike | None = None,
@@ -767,6 +942,130 @@ class CapabilityGrid(ShortRepr):
         return xr.Dataset(data, coords=coords, attrs={"actuators": ", ".join(self.names)})
 
 
+@dataclass(frozen=True, repr=False)
+class MechanismCapabilityGrid(ShortRepr):
+    """What a Mechanism delivers over the grid of its task coordinates.
+
+    Attributes
+    ----------
+    axes : dict of str to ndarray
+        One axis per task coordinate, in the task's order (m, rad).
+    units : dict of str to str
+    fields : dict of str to ndarray
+        Each of shape ``shape``: ``push``, ``pull`` (and ``torque`` where
+        the kind has it) with their ``_binding`` (with ``max_force``),
+        ``load_factor`` and ``load_binding`` (with ``wrench``),
+        ``trans_stiffness`` and ``rot_stiffness`` (with ``stiffness``),
+        ``feasible``, ``limit_margin``, ``limit_binding`` (with
+        ``joint_limits`` and ``leg_diameter``). Units in ``to_xarray()``.
+    reachable : ndarray of bool
+    names : tuple of str
+        The inputs the ``_binding`` fields index.
+    labels : tuple of str
+        The limits ``limit_binding`` indexes.
+    """
+
+    axes: dict[str, NDArray[np.float64]]
+    units: dict[str, str]
+    fields: dict[str, NDArray[Any]]
+    reachable: NDArray[np.bool_]
+    names: tuple[str, ...]
+    labels: tuple[str, ...]
+
+    def _repr_shape(self) -> tuple[int, ...] | None:
+        return tuple(self.reachable.shape)
+
+    def to_xarray(self) -> Any:
+        """The fields as an ``xarray.Dataset`` (dims the task coordinates,
+        ``units`` and ``long_name`` per field). Needs xarray."""
+        import xarray as xr
+
+        dims = tuple(self.axes)
+        data = {n: (dims, a, dict(cm.FIELD_ATTRS[n])) for n, a in self.fields.items()}
+        data["reachable"] = (dims, self.reachable, {"long_name": "every leg within its stroke"})
+        coords = {n: (n, a, {"units": self.units[n]}) for n, a in self.axes.items()}
+        return xr.Dataset(data, coords=coords, attrs={"actuators": ", ".join(self.names)})
+
+
+def mechanism_capability_grid(
+    machine: Mechanism,
+    *,
+    wrench: ArrayLike | None = None,
+    inputs: str = "legs",
+    constraint: str | None = None,
+    threads: int | None = None,
+    **axes: ArrayLike,
+) -> MechanismCapabilityGrid:
+    """What ``machine`` delivers over the grid of ``axes`` (one per task
+    coordinate, as ``manipulability_grid(machine, ...)``), in one native pass
+    with the data the machine has (see :class:`MechanismCapabilityGrid`).
+
+    Parameters
+    ----------
+    machine : Mechanism
+    wrench : array_like, shape (N,), optional
+        A generalised force for the load factor at every pose.
+    inputs : {"legs", "with-guides"}
+    constraint : {"exact", "paper"}, optional
+        A casing-oscillator's velocity model.
+    threads : int, optional
+    **axes : array_like
+        One axis per task coordinate (m, rad).
+
+    Raises
+    ------
+    ValueError
+        A missing or unknown axis, a bad wrench or option; ``wrench``
+        without ``max_force``.
+    """
+    if not isinstance(machine, Mechanism):
+        raise TypeError(f"machine must be a casing.Mechanism, got {type(machine).__name__}")
+    unknown = sorted(set(axes) - set(machine.coordinates))
+    absent = [c for c in machine.coordinates if c not in axes]
+    if unknown or absent:
+        what = f"unknown axis {unknown[0]!r}" if unknown else f"missing axis {absent[0]!r}"
+        raise ValueError(f"{what}: one axis per coordinate ({', '.join(machine.coordinates)})")
+    given = {}
+    for c in machine.coordinates:
+        a = np.atleast_1d(as_real(c, axes[c])).astype(np.float64)
+        if a.ndim != 1:
+            raise ValueError(f"{c} must be a scalar or 1-D, got shape {a.shape}")
+        given[c] = a
+    inp = mechanism_inputs(inputs)
+    named = list(cm.DIRECTIONS[machine.kind][:3]) if machine.max_force is not None else []
+    named = [n for n in ("torque", "push", "pull") if n in named]
+    w = None
+    if wrench is not None:
+        w = as_real("wrench", wrench)
+        if w.shape != (machine.legs,):
+            raise ValueError(f"wrench must have shape ({machine.legs},), got {w.shape}")
+    opts = cm.spec(
+        machine,
+        named=named,
+        wrench=w,
+        stiffness=machine.stiffness is not None,
+        limits=machine.joint_limits is not None and machine.leg_diameter is not None,
+        inputs=inp,
+        what="capability_grid",
+    )
+    d = cm.grid(machine, list(given.values()), opts, inp, constraint, "reachable", threads)
+    wanted = [f for f in cm.OSCILLATOR_FIELDS if f.split("_")[0] in named]
+    wanted += [f for f in ("trans_stiffness", "rot_stiffness") if "min_stiffness" in d]
+    wanted += [f for f in ("feasible", "limit_margin", "limit_binding") if "feasible" in d]
+    fields = cm.named_fields(d, named, wanted)
+    if w is not None:
+        fields["load_factor"] = d["load_factor"]
+        fields["load_binding"] = d["load_binding"].astype(np.int8)
+    return MechanismCapabilityGrid(
+        axes=given,
+        units=dict(zip(machine.coordinates, machine.units, strict=True)),
+        fields=fields,
+        reachable=d["reachable"],
+        names=_machine_names(machine, inp),
+        labels=cm.limit_labels(machine),
+    )
+
+
 def capability_grid(
     geometry: Geometry,
     *,
@@ -781,10 +1080,16 @@ def capability_grid(
 ) -> CapabilityGrid:
     """Torque, push and pull capability, stiffness and feasibility over a grid.
 
-    The per-pose functions (``force_capability``, ``stiffness``,
-    ``limits``) at every pose of ``z × roll × pitch × yaw`` (default: the
+    The per-pose quantities of ``force_capability``, ``stiffness`` and
+    ``limits`` at every pose of ``z × roll × pitch × yaw`` (default: the
     default workspace), each with the data the geometry has: the maps of a
-    report, and the fields beside ``manipulability_grid``'s.
+    report. They are computed in one native pass of the general kernel
+    (the oscillator as a ``Mechanism``, ``J_v`` computed once per pose), as
+    ``manipulability_grid(geometry, fields=[...])`` computes them beside
+    the measures; the numbers are the per-pose functions' (the same
+    operations: tested bit for bit). ``limits`` there counts l5's stroke
+    when ``l5`` is given; the grid does not (l5 is held, its margin one
+    constant over the grid).
 
     Parameters
     ----------
@@ -802,56 +1107,40 @@ def capability_grid(
     """
     geo = check_geometry(geometry)
     axes = workspace_axes(z, roll, pitch, yaw)
-    shape = tuple(len(a) for a in axes.values())
-    mesh = np.meshgrid(*axes.values(), indexing="ij")
-    poses = np.stack(mesh, axis=-1).reshape(-1, 4)
     if l5 is not None and np.ndim(l5) != 0:
         raise ValueError("l5 must be None or one number (m)")
-    lengths = inverse_kinematics(geo, poses, l5, threads=threads)
-    reachable = stroke_margins(geo, lengths, l5, with_l5=False).margin >= 0
-    feasible = None
-    if geo.joint_limits is not None and geo.leg_diameter is not None:
-        feasible = limits(geo, poses, l5=l5, threads=threads).feasible.reshape(shape)
-    options: dict[str, Any] = {
-        "l5": l5,
-        "inputs": inputs,
-        "constraint": constraint,
-        "threads": threads,
-    }
+    with_l5 = _inputs(inputs, geo)
+    machine = cm.oscillator_mechanism(geo, None if l5 is None else float(as_real("l5", l5)))
+    wanted = [f for f, need in cm.OSCILLATOR_FIELDS.items() if _has(geo, need)]
+    plan = cm.check_fields(wanted, machine)
+    inp = "with-guides" if with_l5 else "legs"
+    what = "capability_grid"
+    opts = cm.spec(machine, inputs=inp, what=what, **plan)
+    d = cm.grid(machine, list(axes.values()), opts, inp, constraint, "reachable", threads)
     fields: dict[str, Any] = dict.fromkeys(
         ("torque", "torque_binding", "push", "pull", "trans_stiffness", "rot_stiffness")
     )
-    if geo.max_force is not None:
-        torque = force_capability(geo, poses, "torque", **options)
-        fields["torque"] = torque.capability.reshape(shape)
-        fields["torque_binding"] = torque.binding.reshape(shape)
-        for name in ("push", "pull"):
-            fields[name] = force_capability(geo, poses, name, **options).capability.reshape(shape)
-    if geo.stiffness is not None:
-        k = stiffness(geo, poses, **options)
-        fields["trans_stiffness"] = k.trans.reshape(shape)
-        fields["rot_stiffness"] = k.rot.reshape(shape)
+    fields.update(
+        {k: v for k, v in cm.named_fields(d, plan["named"], wanted).items() if k in fields}
+    )
     return CapabilityGrid(
         z=axes["z"],
         roll=axes["roll"],
         pitch=axes["pitch"],
         yaw=axes["yaw"],
         **fields,
-        reachable=np.asarray(reachable).reshape(shape),
-        feasible=feasible,
-        names=_names(geo, inputs == "with-l5"),
+        reachable=d["reachable"],
+        feasible=d.get("feasible"),
+        names=_names(geo, with_l5),
     )
 
 
+def _has(geo: Geometry, need: str) -> bool:
+    return all(getattr(geo, x) is not None for x in need.split(" and "))
+
+
 #: The reductions of :func:`capability_summary`, in its order.
-CAPABILITY_REDUCTIONS: tuple[str, ...] = (
-    "feasible_fraction",
-    "min_torque",
-    "min_push",
-    "min_pull",
-    "trans.min_stiffness",
-    "rot.min_stiffness",
-)
+CAPABILITY_REDUCTIONS: tuple[str, ...] = tuple(name for name, _, _ in cm.REDUCTIONS)
 
 
 def capability_summary(
@@ -912,19 +1201,11 @@ def capability_summary(
         threads=threads,
     )
     ok = grid.reachable if grid.feasible is None else grid.feasible
-    out = dict.fromkeys(CAPABILITY_REDUCTIONS, float("nan"))
-    out["feasible_fraction"] = float(np.mean(ok)) if ok.size else float("nan")
-    if not np.any(ok):
-        return out
     fields = {
-        "min_torque": grid.torque,
-        "min_push": grid.push,
-        "min_pull": grid.pull,
-        "trans.min_stiffness": grid.trans_stiffness,
-        "rot.min_stiffness": grid.rot_stiffness,
+        "torque": grid.torque,
+        "push": grid.push,
+        "pull": grid.pull,
+        "trans_stiffness": grid.trans_stiffness,
+        "rot_stiffness": grid.rot_stiffness,
     }
-    for name, values in fields.items():
-        if values is not None:
-            inside = values[ok]
-            out[name] = float(np.min(np.where(np.isnan(inside), 0.0, inside)))
-    return out
+    return cm.reduce_fields(fields, ok)

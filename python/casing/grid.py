@@ -64,6 +64,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
+from casing import capability_mechanism as _capability
 from casing import mechanism as _mechanism_module
 from casing._arrays import (
     TILT_SUSPECT,
@@ -88,8 +89,13 @@ if TYPE_CHECKING:  # pragma: no cover
 NormalizeOver = Literal["reachable", "all"]
 NORMALIZE_OVER: tuple[str, ...] = tuple(_casing.NORMALIZE_OVER)
 
-#: Every field name ``manipulability_grid(fields=...)`` accepts.
+#: Every field name ``manipulability_grid(fields=...)`` accepts (the
+#: capability fields, :data:`CAPABILITY_FIELDS`, besides).
 FIELDS: tuple[str, ...] = tuple(_casing.FIELDS)
+#: What the machine delivers, as grid fields (``fields=``; see
+#: ``casing.capability_grid``): computed in the same native pass, only when
+#: asked for, and returned in ``ManipulabilityGrid.capability``.
+CAPABILITY_FIELDS: tuple[str, ...] = tuple(_capability.OSCILLATOR_FIELDS)
 #: The fields of one part (``trans.<field>``, ``rot.<field>``).
 PART_FIELDS: tuple[str, ...] = tuple(f.split(".")[1] for f in FIELDS if f.startswith("trans."))
 
@@ -285,6 +291,9 @@ def reduction_unit(name: str) -> str:
     """The UDUNITS unit of reduction ``name`` (``"1"``: dimensionless), as
     ``grid.nc`` spells the fields': ``m/s`` and ``m3/s3`` for ``trans``,
     ``rad/s`` and ``rad3/s3`` for ``rot``."""
+    for reduction, _, unit in _capability.REDUCTIONS:
+        if name == reduction:
+            return unit
     part, _, what = name.partition(".")
     if what == "min_sigma3":
         return _PART_UNIT[part][0]
@@ -318,6 +327,14 @@ class GridSummary(ShortRepr):
     - ``<part>.mean_volume``: the mean volume over them;
     - ``<part>.mean_index``: the mean of the finite index M over them (NaN
       when M was not computed).
+
+    A grid with capability fields (``fields=``) adds what the machine
+    delivers over its feasible poses F (``feasible``; the reachable ones
+    without it), as ``casing.capability_summary``: ``feasible_fraction``
+    (with ``feasible``), and the smallest torque, push and pull capability
+    and stiffness per part over F (``min_torque``, ``min_push``,
+    ``min_pull``, ``trans.min_stiffness``, ``rot.min_stiffness``), each
+    where its field was computed (a singular pose of F counting 0).
 
     An empty set gives NaN.
 
@@ -380,6 +397,9 @@ class ManipulabilityGrid(ShortRepr):
     geometry : Geometry or None
         The geometry the grid was computed for (None for a grid built by
         hand).
+    capability : dict of str to ndarray, or None
+        The capability fields asked for (``CAPABILITY_FIELDS``), each of
+        shape ``shape``; None when none was.
     """
 
     z: NDArray[np.float64]
@@ -398,6 +418,7 @@ class ManipulabilityGrid(ShortRepr):
     inputs: str = "fixed-l5"
     objective: str | None = None
     geometry: Geometry | None = None
+    capability: dict[str, NDArray[Any]] | None = None
 
     def _repr_title(self) -> str:
         n = int(np.prod(self.shape))
@@ -407,8 +428,11 @@ class ManipulabilityGrid(ShortRepr):
         out = [
             (n, d)
             for n, d in super()._repr_rows()
-            if n not in ("geometry", "constraint", "normalize_over", "inputs", "objective")
+            if n
+            not in ("geometry", "constraint", "normalize_over", "inputs", "objective", "capability")
         ]
+        for name, a in (self.capability or {}).items():
+            out.append((f"capability.{name}", describe_array(a)))
         options = f"constraint={self.constraint!r}, normalize_over={self.normalize_over!r}"
         options += f", inputs={self.inputs!r}"
         if self.objective is not None:
@@ -515,8 +539,16 @@ class ManipulabilityGrid(ShortRepr):
         d = _casing.grid_summary(
             self.reachable, self.singular, parts[0], parts[1], by_z=by_z, threads=threads
         )
+        reductions = dict(zip(REDUCTIONS, (float(v) for v in d["values"]), strict=True))
+        if self.capability:
+            cap = self.capability
+            ok = cap.get("feasible", self.reachable)
+            delivered = _capability.reduce_fields(cap, np.asarray(ok))
+            for name, field, _ in _capability.REDUCTIONS:
+                if (field is None and "feasible" in cap) or (field is not None and field in cap):
+                    reductions[name] = delivered[name]
         return GridSummary(
-            reductions=dict(zip(REDUCTIONS, (float(v) for v in d["values"]), strict=True)),
+            reductions=reductions,
             poses=int(d["poses"]),
             reachable_count=int(d["reachable"]),
             reachable_singular_count=int(d["reachable_singular"]),
@@ -631,6 +663,9 @@ class ManipulabilityGrid(ShortRepr):
                 np.array([1, 2, 3], dtype=np.int8),
                 {"long_name": "index k of the singular value σk (σ1 ≥ σ2 ≥ σ3)", "units": "1"},
             )
+        for name, a in (self.capability or {}).items():
+            extra = FLAG_ATTRS if a.dtype == np.bool_ else {}
+            data[name] = (dims, a, {**_capability.FIELD_ATTRS[name], **extra})
         if any(n.endswith("_range") for n in data):
             coords["bound"] = ("bound", np.array(["min", "max"]), {"long_name": "end of a range"})
         return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -872,6 +907,31 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
             f"manipulability_grid() got an unexpected keyword argument {next(iter(task_axes))!r}"
         )
     geo = check_geometry(geometry)
+    asked = _capability_asked(fields)
+    if asked:
+        for name, value in (
+            ("l5='best' or an l5 axis", None if l5 is None or np.ndim(l5) == 0 else l5),
+            ("progress", progress),
+            ("ranges", ranges),
+            ("out", out),
+        ):
+            if value is not None:
+                raise ValueError(f"{name}: not with the capability fields {asked}")
+        return _with_capability(
+            geo,
+            fields,
+            asked,
+            z,
+            roll,
+            pitch,
+            yaw,
+            l5,
+            constraint,
+            normalize_over,
+            inputs,
+            threads,
+            max_bytes,
+        )
     best = isinstance(l5, str)
     if best and l5 != "best":
         raise ValueError(f"l5 must be a number, a 1-D array, 'best' or None, got {l5!r}")
@@ -923,6 +983,104 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
         inputs=inputs,
         objective=objective if best else None,
         geometry=geo,
+        capability=None,
+    )
+
+
+def _capability_asked(fields: object) -> list[str]:
+    """The capability fields among ``fields`` (a sequence of names)."""
+    if fields is None or isinstance(fields, str) or not isinstance(fields, Sequence):
+        return []
+    return [f for f in fields if isinstance(f, str) and f in CAPABILITY_FIELDS]
+
+
+def _with_capability(
+    geo: Geometry,
+    fields: Sequence[str] | None,
+    asked: list[str],
+    z: ArrayLike | None,
+    roll: ArrayLike | None,
+    pitch: ArrayLike | None,
+    yaw: ArrayLike | None,
+    l5: ArrayLike | str | None,
+    constraint: str,
+    normalize_over: str,
+    inputs: str,
+    threads: int | None,
+    max_bytes: object,
+) -> ManipulabilityGrid:
+    """The grid with capability fields: one native pass of the general
+    kernel over the oscillator as a Mechanism (the same measures, bit for
+    bit), the measure fields asked for kept."""
+    assert fields is not None
+    unknown = [f for f in fields if f not in FIELDS and f not in CAPABILITY_FIELDS]
+    if unknown:
+        raise ValueError(
+            f"unknown field {short_repr(unknown[0])}; expected some of "
+            f"{', '.join(FIELDS + CAPABILITY_FIELDS)}"
+        )
+    if inputs not in ("fixed-l5", "with-l5"):
+        raise ValueError(f"inputs must be one of 'fixed-l5', 'with-l5'; got {short_repr(inputs)}")
+    if inputs == "with-l5" and geo.l5 is None:
+        raise ValueError("inputs='with-l5' needs a geometry with an l5")
+    at = None if l5 is None else float(as_real("l5", l5))
+    if at is not None and geo.l5 is None:
+        raise ValueError("l5: the geometry has no l5")
+    axes = workspace_axes(z, roll, pitch, yaw)
+    machine = _capability.oscillator_mechanism(geo, at)
+    plan = _capability.check_fields(asked, machine)
+    inp = mechanism_inputs(inputs)
+    opts = _capability.spec(machine, inputs=inp, what="the grid's capability fields", **plan)
+    limit = _byte_limit(max_bytes)
+    poses = int(np.prod([len(a) for a in axes.values()]))
+    per_pose = grid_bytes_per_pose(None, "all") + 8 * (2 * len(plan["named"]) + 2 + 6)
+    if limit is not None and poses * per_pose > limit:
+        raise MemoryError(
+            f"the grid of {poses:,} poses with capability fields needs about "
+            f"{poses * per_pose:,} bytes, more than max_bytes={limit:,}"
+        )
+    try:
+        d = _capability.grid(
+            machine, list(axes.values()), opts, inp, constraint, normalize_over, threads
+        )
+    except ValueError as exc:
+        hinted = with_unit_hint(exc, axes)
+        if hinted is exc:
+            raise
+        raise hinted from None
+
+    def kept(name: str) -> Any:
+        return d[name] if name in fields else None
+
+    def part(p: str) -> PartGrid:
+        found = {f: kept(f"{p}.{f}") for f in PART_FIELDS}
+        vol, iso = d[f"{p}.volume"], d[f"{p}.isotropy"]
+        inside = ~np.isnan(d[f"{p}.volume_norm"])
+        ranges: dict[str, Any] = {"volume_range": None, "isotropy_range": None}
+        if np.any(inside):
+            ranges = {
+                "volume_range": (float(np.min(vol[inside])), float(np.max(vol[inside]))),
+                "isotropy_range": (float(np.min(iso[inside])), float(np.max(iso[inside]))),
+            }
+        return PartGrid(**found, **ranges)
+
+    return ManipulabilityGrid(
+        z=axes["z"],
+        roll=axes["roll"],
+        pitch=axes["pitch"],
+        yaw=axes["yaw"],
+        trans=part("trans"),
+        rot=part("rot"),
+        lengths=kept("lengths"),
+        reachable=kept("reachable"),
+        singular=kept("singular"),
+        constraint=constraint,
+        normalize_over=normalize_over,
+        l5=None if l5 is None else np.array(at),
+        inputs=inputs,
+        objective=None,
+        geometry=geo,
+        capability=_capability.named_fields(d, plan["named"], asked),
     )
 
 

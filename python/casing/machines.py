@@ -29,6 +29,12 @@ def stewart(
     stroke: ArrayLike,
     max_rate: ArrayLike,
     names: Sequence[str] | None = None,
+    max_force: ArrayLike | None = None,
+    stiffness: ArrayLike | None = None,
+    joint_limits: ArrayLike | None = None,
+    leg_diameter: ArrayLike | None = None,
+    base_axes: ArrayLike | None = None,
+    platform_axes: ArrayLike | None = None,
 ) -> Mechanism:
     """A Stewart–Gough 6-UPS hexapod: leg i from ``base[i]`` to ``platform[i]``.
 
@@ -48,6 +54,11 @@ def stewart(
         The largest leg rates (m/s), the weights of the measures.
     names : sequence of 6 str, optional
         The legs' names (default ``l1`` … ``l6``).
+    max_force, stiffness, joint_limits, leg_diameter, base_axes, platform_axes : optional
+        The legs' actuator data (``casing.mechanism.actuators``; one leg's
+        value serves every leg): ``(push, pull)`` (N), axial stiffness
+        (N/m), joint cone half-angles ``(base, platform)`` (rad), diameter
+        (m), joint axes.
 
     Returns
     -------
@@ -58,7 +69,20 @@ def stewart(
     ValueError
         A wrong shape or bad value; the message names the argument.
     """
-    return Mechanism("stewart", base, platform, stroke, max_rate, names=names)
+    return Mechanism(
+        "stewart",
+        base,
+        platform,
+        stroke,
+        max_rate,
+        names=names,
+        max_force=max_force,
+        stiffness=stiffness,
+        joint_limits=joint_limits,
+        leg_diameter=leg_diameter,
+        base_axes=base_axes,
+        platform_axes=platform_axes,
+    )
 
 
 def _scalar(name: str, value: ArrayLike) -> float:
@@ -93,6 +117,12 @@ def stewart_radial(
     *,
     stroke: ArrayLike,
     max_rate: ArrayLike,
+    max_force: ArrayLike | None = None,
+    stiffness: ArrayLike | None = None,
+    joint_limits: ArrayLike | None = None,
+    leg_diameter: ArrayLike | None = None,
+    base_axes: ArrayLike | None = None,
+    platform_axes: ArrayLike | None = None,
 ) -> Mechanism:
     """The usual hexapod: joints in pairs on two circles (z = 0 in each frame).
 
@@ -117,6 +147,11 @@ def stewart_radial(
         ``(min_length, max_length)`` (m).
     max_rate : float or array_like, shape (6,)
         Leg rates (m/s).
+    max_force, stiffness, joint_limits, leg_diameter, base_axes, platform_axes : optional
+        The legs' actuator data (``casing.mechanism.actuators``; one leg's
+        value serves every leg): ``(push, pull)`` (N), axial stiffness
+        (N/m), joint cone half-angles ``(base, platform)`` (rad), diameter
+        (m), joint axes.
 
     Returns
     -------
@@ -132,7 +167,18 @@ def stewart_radial(
     sign = np.tile([-1.0, 1.0], 3)
     base = _circle(rb, k + sign * gb / 2)
     platform = _circle(rp, k + sign * (np.pi / 3 - gp / 2))
-    return stewart(base, platform, stroke=stroke, max_rate=max_rate)
+    return stewart(
+        base,
+        platform,
+        stroke=stroke,
+        max_rate=max_rate,
+        max_force=max_force,
+        stiffness=stiffness,
+        joint_limits=joint_limits,
+        leg_diameter=leg_diameter,
+        base_axes=base_axes,
+        platform_axes=platform_axes,
+    )
 
 
 def rps3(
@@ -141,6 +187,12 @@ def rps3(
     *,
     stroke: ArrayLike,
     max_rate: ArrayLike,
+    max_force: ArrayLike | None = None,
+    stiffness: ArrayLike | None = None,
+    joint_limits: ArrayLike | None = None,
+    leg_diameter: ArrayLike | None = None,
+    base_axes: ArrayLike | None = None,
+    platform_axes: ArrayLike | None = None,
 ) -> Mechanism:
     """The symmetric 3-RPS: three legs on base revolute joints.
 
@@ -160,6 +212,8 @@ def rps3(
         ``(min_length, max_length)`` (m).
     max_rate : float or array_like, shape (3,)
         Leg rates (m/s).
+    max_force, stiffness, joint_limits, leg_diameter, base_axes, platform_axes : optional
+        As for :func:`stewart` (per leg, or one for every leg).
 
     Returns
     -------
@@ -168,4 +222,17 @@ def rps3(
     rb, rp = _radii(base_radius, platform_radius)
     t = np.arange(3) * (2 * np.pi / 3)
     axes = np.stack([-np.sin(t), np.cos(t), np.zeros(3)], -1)
-    return Mechanism("rps3", _circle(rb, t), _circle(rp, t), stroke, max_rate, axes=axes)
+    return Mechanism(
+        "rps3",
+        _circle(rb, t),
+        _circle(rp, t),
+        stroke,
+        max_rate,
+        axes=axes,
+        max_force=max_force,
+        stiffness=stiffness,
+        joint_limits=joint_limits,
+        leg_diameter=leg_diameter,
+        base_axes=base_axes,
+        platform_axes=platform_axes,
+    )

@@ -48,6 +48,7 @@ import numpy as np
 
 from casing import MAX_THREADS
 from casing._arrays import short_repr
+from casing.capability import CAPABILITY_REDUCTIONS
 from casing.cli.size import check_design
 from casing.cli.usage import UsageError
 from casing.design import DesignSweep, Family, design_sweep, optimize_geometry
@@ -124,6 +125,16 @@ def parse_param(text: str) -> tuple[str, float, float, int]:
     return name.strip(), lo, hi, count
 
 
+#: Every name --objective and --constraint take: the sweep's reductions and
+#: what the machine delivers (computed when one of those is named).
+_NAMES: tuple[str, ...] = REDUCTIONS + CAPABILITY_REDUCTIONS
+
+
+def _reductions(sweep: DesignSweep, d: int) -> dict[str, Any]:
+    names = REDUCTIONS if sweep.capability is None else _NAMES
+    return {n: _json(sweep[n][d]) for n in names}
+
+
 def parse_constraint(text: str) -> tuple[str, float]:
     """``NAME>=VALUE``; a usage error naming ``--constraint`` otherwise."""
     name, sep, value = text.partition(">=")
@@ -131,10 +142,9 @@ def parse_constraint(text: str) -> tuple[str, float]:
         bound = float(value)
     except ValueError:
         bound = math.nan
-    if not sep or name.strip() not in REDUCTIONS or not math.isfinite(bound):
+    if not sep or name.strip() not in _NAMES or not math.isfinite(bound):
         raise UsageError(
-            f"--constraint: expected NAME>=VALUE with NAME one of {', '.join(REDUCTIONS)}, "
-            f"got {text!r}"
+            f"--constraint: expected NAME>=VALUE with NAME one of {', '.join(_NAMES)}, got {text!r}"
         )
     return name.strip(), bound
 
@@ -406,8 +416,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(str(exc)) from None
     if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
         raise UsageError(f"--threads: must be 1 to {MAX_THREADS}, got {args.threads}")
-    if args.objective not in REDUCTIONS:
-        raise UsageError(f"--objective: expected one of {', '.join(REDUCTIONS)}")
+    if args.objective not in _NAMES:
+        raise UsageError(f"--objective: expected one of {', '.join(_NAMES)}")
     if args.generations < 1 or args.population < 1:
         raise UsageError("--generations and --population must be positive")
     params = [parse_param(t) for t in args.param]
@@ -438,10 +448,14 @@ def run(args: argparse.Namespace) -> int:
     bar = None if args.quiet else ProgressBar(label="casing design", unit=unit)
     grids = [np.linspace(lo, hi, n) for _, lo, hi, n in params]
     opts: dict[str, Any] = {"threads": args.threads, **axes}
+    delivered = args.objective in CAPABILITY_REDUCTIONS or any(
+        n in CAPABILITY_REDUCTIONS for n in constraints
+    )
+    sweep_opts: dict[str, Any] = {**opts, "capability": delivered}
     evaluated = None
     try:
         if len(geos) > 1:
-            sweeps = [design_sweep(Family(g, []), np.zeros((1, 0)), **opts) for g in geos]
+            sweeps = [design_sweep(Family(g, []), np.zeros((1, 0)), **sweep_opts) for g in geos]
             values = np.zeros((len(geos), 0))
             reductions = np.concatenate([s.reductions for s in sweeps])
             sweep = DesignSweep(
@@ -454,6 +468,11 @@ def run(args: argparse.Namespace) -> int:
                 roll=axes["roll"],
                 pitch=axes["pitch"],
                 yaw=axes["yaw"],
+                capability=(
+                    np.concatenate([s.capability for s in sweeps if s.capability is not None])
+                    if delivered
+                    else None
+                ),
             )
         elif args.optimize:
             if not params:
@@ -469,12 +488,12 @@ def run(args: argparse.Namespace) -> int:
                 callback=None if bar is None else (lambda g, _: bar(g, args.generations)),
                 **opts,
             )
-            sweep = design_sweep(family, best.values[None, :], invalid="nan", **opts)
+            sweep = design_sweep(family, best.values[None, :], invalid="nan", **sweep_opts)
             evaluated = best.evaluations
         else:
             mesh = np.meshgrid(*grids, indexing="ij") if grids else []
             values = np.stack([m.ravel() for m in mesh], axis=-1) if grids else np.zeros((1, 0))
-            sweep = design_sweep(family, values, invalid="nan", progress=bar, **opts)
+            sweep = design_sweep(family, values, invalid="nan", progress=bar, **sweep_opts)
     finally:
         if bar is not None:
             bar.close()
@@ -482,11 +501,11 @@ def run(args: argparse.Namespace) -> int:
     obj = np.where(ok, np.nan_to_num(sweep[args.objective], nan=-np.inf), -np.inf)
     base_record = None
     if len(geos) == 1 and params:  # the base design, for the table's first row
-        base_sweep = design_sweep(family, family.base_values[None, :], invalid="nan", **opts)
+        base_sweep = design_sweep(family, family.base_values[None, :], invalid="nan", **sweep_opts)
         base_record = {
             "values": dict(zip(family.params, map(float, family.base_values), strict=True)),
             "feasible": bool(_feasible(base_sweep, constraints)[0]),
-            "reductions": {n: _json(base_sweep.reductions[0, k]) for k, n in enumerate(REDUCTIONS)},
+            "reductions": _reductions(base_sweep, 0),
         }
     # Written into a staging folder and moved in with summary.json last, as
     # casing report does: an error or Ctrl-C leaves --out as it was.
@@ -499,7 +518,7 @@ def run(args: argparse.Namespace) -> int:
                 "geometry": args.geometry[d] if len(geos) > 1 else None,
                 "valid": bool(sweep.valid[d]),
                 "feasible": bool(ok[d]),
-                "reductions": {n: _json(sweep.reductions[d, k]) for k, n in enumerate(REDUCTIONS)},
+                "reductions": _reductions(sweep, d),
             }
             for d in range(len(sweep.values))
         ]

@@ -21,6 +21,7 @@ from casing import _casing
 from casing._arrays import as_real, refuse_lazy
 from casing._display import ShortRepr, describe_array
 from casing._memory import check_fits, fewer_values
+from casing.capability import CAPABILITY_REDUCTIONS, capability_summary
 from casing.design.family import Family
 from casing.geometry import Geometry
 from casing.grid import (
@@ -67,6 +68,9 @@ class DesignSweep(ShortRepr):
         With ``by_z=True``: the reductions per z value.
     ranges : Ranges or None
         The fixed ranges of ``mean_index``.
+    capability : ndarray or None, shape (D, len(CAPABILITY_REDUCTIONS))
+        With ``capability=True``: what each design delivers over the grid's
+        feasible poses (``casing.capability_summary``); also ``sweep[name]``.
     """
 
     family: Family
@@ -80,6 +84,7 @@ class DesignSweep(ShortRepr):
     yaw: NDArray[np.float64]
     by_z: NDArray[np.float64] | None = None
     ranges: Ranges | None = None
+    capability: NDArray[np.float64] | None = None
 
     def _repr_title(self) -> str:
         shape = tuple(len(a) for a in (self.z, self.roll, self.pitch, self.yaw))
@@ -93,6 +98,11 @@ class DesignSweep(ShortRepr):
             unit = reduction_unit(name)
             text = describe_array(self.reductions[:, k])
             out.append((name, text + ("" if unit == "1" else f" {unit}")))
+        if self.capability is not None:
+            for k, name in enumerate(CAPABILITY_REDUCTIONS):
+                unit = reduction_unit(name)
+                text = describe_array(self.capability[:, k])
+                out.append((name, text + ("" if unit == "1" else f" {unit}")))
         if self.by_z is not None:
             out.append(("by_z", describe_array(self.by_z)))
         if self.ranges is not None:
@@ -100,7 +110,11 @@ class DesignSweep(ShortRepr):
         return out
 
     def __getitem__(self, name: str) -> NDArray[np.float64]:
-        """Reduction ``name`` of every design, shape ``(D,)``."""
+        """Reduction ``name`` of every design, shape ``(D,)`` (also the
+        capability reductions of a sweep with ``capability=True``)."""
+        if self.capability is not None and name in CAPABILITY_REDUCTIONS:
+            found: NDArray[np.float64] = self.capability[:, CAPABILITY_REDUCTIONS.index(name)]
+            return found
         if name not in REDUCTIONS:
             raise KeyError(f"unknown reduction {name!r}; expected one of {REDUCTIONS}")
         out: NDArray[np.float64] = self.reductions[:, REDUCTIONS.index(name)]
@@ -131,6 +145,10 @@ class DesignSweep(ShortRepr):
             data[var] = (("design",), self.reductions[:, k], {"units": _unit(name)})
             if self.by_z is not None:
                 data[f"{var}_by_z"] = (("design", "z"), self.by_z[:, :, k], {"units": _unit(name)})
+        if self.capability is not None:
+            for k, name in enumerate(CAPABILITY_REDUCTIONS):
+                var = name.replace(".", "_")
+                data[var] = (("design",), self.capability[:, k], {"units": reduction_unit(name)})
         coords: dict[str, Any] = {
             p: (("design",), self.values[:, j]) for j, p in enumerate(self.family.params)
         }
@@ -271,6 +289,7 @@ def design_sweep(
     progress: Callable[[int, int], object] | None = None,
     client: Any = None,
     batch: int | None = None,
+    capability: bool = False,
 ) -> DesignSweep:
     """The reductions of every design of ``values`` over a workspace grid.
 
@@ -312,6 +331,13 @@ def design_sweep(
     batch : int, optional
         Designs per task with ``client`` (default: the designs split into
         about four tasks per worker).
+    capability : bool
+        Also what each design delivers (``casing.capability_summary``: the
+        feasible fraction, the smallest torque, push and pull capability
+        and stiffness per part over the feasible poses, from the family's
+        actuator data), in ``DesignSweep.capability``; each design one
+        native pass (the grid's capability fields). Not with ``client`` or
+        an l5 axis.
 
     Returns
     -------
@@ -355,6 +381,22 @@ def design_sweep(
         if progress is not None:
             raise ValueError("progress= is not called with client= (use the Dask dashboard)")
         d = _on_client(client, task, v, invalid, threads, batch)
+    cap = None
+    if capability:
+        if client is not None or (l5_axis is not None and l5_axis.ndim != 0):
+            raise ValueError("capability=True: not with client= or an l5 axis")
+        at = None if l5_axis is None else float(l5_axis)
+        cap = np.full((n, len(CAPABILITY_REDUCTIONS)), np.nan)
+        for k in np.flatnonzero(d["valid"]):
+            s = capability_summary(
+                family.geometry(v[k]),
+                **axes,
+                l5=at,
+                inputs=inputs,
+                constraint=constraint,
+                threads=threads,
+            )
+            cap[k] = [s[name] for name in CAPABILITY_REDUCTIONS]
     return DesignSweep(
         family=family,
         values=v,
@@ -363,6 +405,7 @@ def design_sweep(
         errors=tuple(d["errors"]),
         by_z=d.get("by_z"),
         ranges=r,
+        capability=cap,
         **axes,
     )
 

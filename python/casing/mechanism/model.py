@@ -11,6 +11,10 @@ in order, and any ``[[guide]]`` tables::
     stroke = [0.8, 1.6]         # [min_length, max_length] (m)
     max_rate = 0.1              # the weight w_i (m/s)
     axis = [0.0, 1.0, 0.0]      # rps3 only: the base revolute axis
+    max_force = [2.0e5, 1.2e5]  # optional actuator data (casing.mechanism.actuators):
+    stiffness = 1.0e8           #   push and pull (N), axial stiffness (N/m),
+    joint_limits = [0.6, 0.6]   #   cone half-angles (rad), diameter (m),
+    leg_diameter = 0.08         #   base_axis, platform_axis; every leg or none
     ...
     [[guide]]
     anchor = [1.5, 0.0, 0.0]    # A (m)
@@ -35,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing._arrays import as_real, parse_toml, short_repr
+from casing.mechanism import actuators
 
 #: The kinds of machine, by their TOML names.
 KINDS: tuple[str, ...] = tuple(_casing.MECHANISM_KINDS)
@@ -60,6 +65,10 @@ class Guide:
         The legs it carries, 0-based.
     position : float or None
         Where it is held (m); None for mid-stroke.
+    max_force : (float, float) or None
+        ``(push, pull)`` of its actuator (N), for ``inputs="with-guides"``.
+    stiffness : float or None
+        Its actuator's axial stiffness (N/m), likewise.
     """
 
     anchor: tuple[float, float, float]
@@ -68,6 +77,15 @@ class Guide:
     max_rate: float
     legs: tuple[int, ...]
     position: float | None = None
+    max_force: tuple[float, float] | None = None
+    stiffness: float | None = None
+
+    def __post_init__(self) -> None:
+        force = actuators.guide_data("guide.max_force", self.max_force, (2,))
+        object.__setattr__(self, "max_force", force)
+        object.__setattr__(
+            self, "stiffness", actuators.guide_data("guide.stiffness", self.stiffness, ())
+        )
 
     def held(self) -> float:
         """The position it is held at (m)."""
@@ -114,6 +132,11 @@ class Mechanism:
     guides : sequence of Guide, optional
     names : sequence of str, optional
         The legs' names (default ``l1``, ``l2``, ...).
+    max_force, stiffness, joint_limits, leg_diameter, base_axes, platform_axes : optional
+        The legs' actuator data (``casing.mechanism.actuators``): push and
+        pull limits (N), axial stiffness (N/m), joint cone half-angles
+        (rad), diameters (m) and joint axes; one leg's value serves every
+        leg. Each is an attribute (None when not given).
 
     Raises
     ------
@@ -135,6 +158,12 @@ class Mechanism:
         axes: ArrayLike | None = None,
         guides: Sequence[Guide] = (),
         names: Sequence[str] | None = None,
+        max_force: ArrayLike | None = None,
+        stiffness: ArrayLike | None = None,
+        joint_limits: ArrayLike | None = None,
+        leg_diameter: ArrayLike | None = None,
+        base_axes: ArrayLike | None = None,
+        platform_axes: ArrayLike | None = None,
     ) -> None:
         if not isinstance(kind, str) or kind not in _LEGS:
             raise ValueError(f"kind must be one of {', '.join(map(repr, KINDS))}; got {kind!r}")
@@ -157,6 +186,21 @@ class Mechanism:
         if len(names) != n or not all(isinstance(s, str) for s in names):
             raise ValueError(f"names must be {n} strings, got {short_repr(names)}")
         self.names: tuple[str, ...] = tuple(names)
+        given = {
+            "max_force": max_force,
+            "stiffness": stiffness,
+            "joint_limits": joint_limits,
+            "leg_diameter": leg_diameter,
+            "base_axes": base_axes,
+            "platform_axes": platform_axes,
+        }
+        data = {k: actuators.checked(k, v, n) for k, v in given.items()}
+        self.max_force: NDArray[np.float64] | None = data["max_force"]
+        self.stiffness: NDArray[np.float64] | None = data["stiffness"]
+        self.joint_limits: NDArray[np.float64] | None = data["joint_limits"]
+        self.leg_diameter: NDArray[np.float64] | None = data["leg_diameter"]
+        self.base_axes: NDArray[np.float64] | None = data["base_axes"]
+        self.platform_axes: NDArray[np.float64] | None = data["platform_axes"]
         self._native = _casing.Machine(
             kind,
             self.base,
@@ -195,7 +239,13 @@ class Mechanism:
             and other.axes is not None
             and np.array_equal(self.axes, other.axes)
         )
-        return self.kind == other.kind and all(same) and axes and self.guides == other.guides
+        extra = all(
+            (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
+            for a, b in ((getattr(self, k), getattr(other, k)) for k in actuators.FIELDS)
+        )
+        return (
+            self.kind == other.kind and all(same) and axes and extra and self.guides == other.guides
+        )
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -224,6 +274,7 @@ class Mechanism:
             ]
             if self.axes is not None:
                 lines.append(f"axis = {vec(self.axes[i])}")
+            lines += actuators.toml_lines({k: getattr(self, k) for k in actuators.FIELDS}, i)
         for g in self.guides:
             lines += [
                 "",
@@ -236,6 +287,10 @@ class Mechanism:
             ]
             if g.position is not None:
                 lines.append(f"position = {float(g.position)!r}")
+            if g.max_force is not None:
+                lines.append(f"max_force = {vec(g.max_force)}")
+            if g.stiffness is not None:
+                lines.append(f"stiffness = {float(g.stiffness)!r}")
         return "\n".join(lines) + "\n"
 
     @classmethod
@@ -305,7 +360,9 @@ def from_mapping(doc: dict[str, Any], source: str) -> Mechanism:
     fields: dict[str, list[Any]] = {k: [] for k in _LEG_KEYS}
     axes: list[Any] = []
     names: list[str] = []
-    allowed = {"name", *_LEG_KEYS} | ({"axis"} if kind == "rps3" else set())
+    allowed = {"name", *_LEG_KEYS, *actuators.TOML_KEYS.values()} | (
+        {"axis"} if kind == "rps3" else set()
+    )
     for i, leg in enumerate(legs):
         extra = sorted(set(leg) - allowed)
         if extra:
@@ -324,7 +381,7 @@ def from_mapping(doc: dict[str, Any], source: str) -> Mechanism:
             axes.append(_numbers(f"{source}: leg[{i}].axis", leg["axis"], 3))
     guides = []
     for j, g in enumerate(_tables(doc, "guide", source)):
-        extra = sorted(set(g) - {*_GUIDE_KEYS, "position"})
+        extra = sorted(set(g) - {*_GUIDE_KEYS, "position", "max_force", "stiffness"})
         if extra:
             raise ValueError(f"{source}: guide[{j}].{extra[0][:60]}: unknown key")
         for key in _GUIDE_KEYS:
@@ -351,8 +408,19 @@ def from_mapping(doc: dict[str, Any], source: str) -> Mechanism:
                     if "position" not in g
                     else _numbers(f"{source}: guide[{j}].position", g["position"], 0)
                 ),
+                max_force=(
+                    None
+                    if "max_force" not in g
+                    else tuple(_numbers(f"{source}: guide[{j}].max_force", g["max_force"], 2))
+                ),
+                stiffness=(
+                    None
+                    if "stiffness" not in g
+                    else _numbers(f"{source}: guide[{j}].stiffness", g["stiffness"], 0)
+                ),
             )
         )
+    data = actuators.from_legs(legs, source)
     try:
         return Mechanism(
             kind,
@@ -360,6 +428,7 @@ def from_mapping(doc: dict[str, Any], source: str) -> Mechanism:
             axes=np.array(axes, dtype=np.float64) if kind == "rps3" else None,
             guides=guides,
             names=names,
+            **data,
         )
     except ValueError as exc:
         raise ValueError(f"{source}: {exc}") from None

@@ -51,6 +51,7 @@ from casing._memory import available_memory, check_fits, fewer_values
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid, NormalizeOver, grid_bytes_per_pose, manipulability_grid
 from casing.kinematics import Constraint
+from casing.report import capability as report_capability
 from casing.report import files
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
@@ -349,6 +350,10 @@ def _write_files(
     if study is not None:
         plot_l5(study, folder / files.L5_PNG)
         written.append(files.L5_PNG)
+    delivered = report_capability.compute(geo, grid, constraint, None)
+    if delivered is not None:
+        report_capability.plot(delivered, grid, slices, folder / report_capability.CAPABILITY_PNG)
+        written.append(report_capability.CAPABILITY_PNG)
     written += [files.SUMMARY_JSON, files.SUMMARY_MD]
     if html:
         written.append(files.REPORT_HTML)
@@ -364,6 +369,8 @@ def _write_files(
     )
     if study is not None:
         summary["l5"] = l5_record(study)
+    if delivered is not None:
+        summary["capability"] = report_capability.record(delivered)
     text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
     (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
     (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")

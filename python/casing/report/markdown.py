@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from casing.report.capability import CAPABILITY_FILES
 from casing.report.files import ELLIPSOIDS, FILES, L5_FILES, L5_PNG, MAPS
 
 _PARTS = (("trans", "M_T (translational)"), ("rot", "M_R (rotational)"))
@@ -112,10 +113,26 @@ def to_markdown(summary: dict[str, Any]) -> str:
         out += [f"![{FILES[file]}]({file})", ""]
     if "l5" in s:
         out += _l5_section(s["l5"])
+    if "capability" in s:
+        c = s["capability"]
+
+        def kilo(x: float | None) -> str:
+            return "n/a" if x is None else f"{x / 1e3:,.0f}"
+
+        out += [
+            "## What the machine delivers",
+            "",
+            f"Over the feasible poses ({c['feasible_fraction']:.1%} of the grid): smallest "
+            f"torque held in both senses {kilo(c['min_torque'])} kN·m, smallest push "
+            f"{kilo(c['min_push'])} kN, smallest pull {kilo(c['min_pull'])} kN.",
+            "",
+            f"![{CAPABILITY_FILES['capability.png']}](capability.png)",
+            "",
+        ]
     out += ["## Definitions", ""]
     out += [f"- **{k}**: {v}." for k, v in s["definitions"].items()]
     out += ["", "## Files", ""]
-    described = {**FILES, **L5_FILES}
+    described = {**FILES, **L5_FILES, **CAPABILITY_FILES}
     out += [f"- `{f}`: {described.get(f, '')}" for f in s["files"]]
     return "\n".join(out) + "\n"
 
