@@ -100,6 +100,8 @@ __all__ = [
     "RPS3_TOLERANCE",
     "mechanism_batch",
     "mechanism_grid",
+    "mechanism_capability",
+    "mechanism_capability_grid",
 ]
 
 __version__: str

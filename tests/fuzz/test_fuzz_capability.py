@@ -106,3 +106,60 @@ def test_geometry_actuator_data(force, k, cone):
     if got is not None:
         assert force is None or (got.max_force is not None and got.max_force.shape == (4, 2))
         assert casing.Geometry.from_toml(got.to_toml()) == got
+
+
+HEXAPOD = casing.machines.stewart_radial(
+    1.0,
+    0.6,
+    0.3,
+    0.25,
+    stroke=(0.6, 1.6),
+    max_rate=0.1,
+    max_force=(2e5, 1e5),
+    stiffness=1e8,
+    joint_limits=(0.7, 0.7),
+    leg_diameter=0.05,
+)
+hex_poses = hostile(6, st.one_of(st.floats(-0.2, 0.2), st.floats(0.9, 1.5)))
+hex_directions = weighted(
+    (3, st.sampled_from(["push", "pull", "torque", "torque+", "torque-", "lift"])),
+    (2, hostile(6, mixed(st.floats(-1e6, 1e6)))),
+    (1, python_values),
+)
+
+
+@settings(max_examples=examples(30))
+@given(hex_poses, hex_directions, weighted((4, st.sampled_from(["legs"])), (1, python_values)))
+def test_mechanism_capability(p, d, inp):
+    got = exercise(
+        "mechanism force_capability",
+        lambda: casing.force_capability(HEXAPOD, p, d, inputs=inp),
+    )
+    if got is not None:
+        assert got.capability.shape == got.binding.shape
+        assert np.all(got.capability[np.isfinite(got.capability)] >= 0)
+    lim = exercise("mechanism limits", lambda: casing.limits(HEXAPOD, p))
+    if lim is not None:
+        assert lim.joint_angles.shape == (*lim.feasible.shape, 6, 2)
+    k = exercise("mechanism stiffness", lambda: casing.stiffness(HEXAPOD, p))
+    if k is not None:
+        assert k.compliance.shape == (*k.trans.shape, 6, 6)
+
+
+grid_fields = st.lists(
+    st.sampled_from([*casing.CAPABILITY_FIELDS, "trans.index", "reachable", "bogus"]),
+    min_size=1,
+    max_size=4,
+)
+
+
+@settings(max_examples=examples(15))
+@given(grid_fields, weighted((3, st.just(GEO)), (1, st.just(BASE))), hostile(None))
+def test_grid_capability_fields(fields, geo, z):
+    got = exercise(
+        "grid capability fields",
+        lambda: casing.manipulability_grid(geo, fields=fields, z=z, roll=0.0, pitch=0.0, yaw=0.0),
+    )
+    if got is not None and got.capability is not None:
+        for a in got.capability.values():
+            assert a.shape == got.shape

@@ -120,6 +120,7 @@ pub fn compliance<P: Real, const M: usize, const C: usize>(
 /// lanes: of the symmetric `a` restricted to `idx` (cyclic Jacobi, each
 /// lane until its own convergence); NaN where it holds a NaN.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // p, q, r name the matrix's rows and columns
 pub fn largest_eigenvalue<P: Real, const M: usize>(a: &[[P; M]; M], idx: &[usize]) -> P {
     let k = idx.len().min(MAX_DIM).min(M);
     let zero = P::splat(0.0);
@@ -235,6 +236,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)] // lane and j index the scalar copies
     fn every_lane_is_the_scalar_kernel_bit_for_bit() {
         const M: usize = 4;
         const C: usize = 5;
