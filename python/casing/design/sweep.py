@@ -27,6 +27,7 @@ from casing import _casing
 from casing._arrays import as_real, refuse_lazy
 from casing._display import ShortRepr, describe_array
 from casing._memory import check_fits, fewer_values
+from casing.capability import CAPABILITY_REDUCTIONS, capability_summary
 from casing.design import machine_sweep
 from casing.design.family import Family
 from casing.geometry import Geometry
@@ -81,6 +82,9 @@ class DesignSweep(ShortRepr):
         ``pitch``, ``yaw`` for a geometry; a mechanism's coordinates).
     units : dict of str to str
         Their units (``"m"``, ``"rad"``).
+    capability : ndarray or None, shape (D, len(CAPABILITY_REDUCTIONS))
+        With ``capability=True``: what each design delivers over the grid's
+        feasible poses (``casing.capability_summary``); also ``sweep[name]``.
     """
 
     family: Family[Any]
@@ -105,6 +109,8 @@ class DesignSweep(ShortRepr):
             units = {n: "m" if n in ("x", "y", "z") else "rad" for n in self.axes}
             object.__setattr__(self, "units", units)
 
+    capability: NDArray[np.float64] | None = None
+
     def _repr_title(self) -> str:
         shape = tuple(len(a) for a in self.axes.values())
         params = ", ".join(self.family.params)
@@ -117,6 +123,11 @@ class DesignSweep(ShortRepr):
             unit = reduction_unit(name)
             text = describe_array(self.reductions[:, k])
             out.append((name, text + ("" if unit == "1" else f" {unit}")))
+        if self.capability is not None:
+            for k, name in enumerate(CAPABILITY_REDUCTIONS):
+                unit = reduction_unit(name)
+                text = describe_array(self.capability[:, k])
+                out.append((name, text + ("" if unit == "1" else f" {unit}")))
         if self.by_z is not None:
             out.append(("by_z", describe_array(self.by_z)))
         if self.ranges is not None:
@@ -124,7 +135,11 @@ class DesignSweep(ShortRepr):
         return out
 
     def __getitem__(self, name: str) -> NDArray[np.float64]:
-        """Reduction ``name`` of every design, shape ``(D,)``."""
+        """Reduction ``name`` of every design, shape ``(D,)`` (also the
+        capability reductions of a sweep with ``capability=True``)."""
+        if self.capability is not None and name in CAPABILITY_REDUCTIONS:
+            found: NDArray[np.float64] = self.capability[:, CAPABILITY_REDUCTIONS.index(name)]
+            return found
         if name not in REDUCTIONS:
             raise KeyError(f"unknown reduction {name!r}; expected one of {REDUCTIONS}")
         out: NDArray[np.float64] = self.reductions[:, REDUCTIONS.index(name)]
@@ -155,6 +170,10 @@ class DesignSweep(ShortRepr):
             data[var] = (("design",), self.reductions[:, k], {"units": _unit(name)})
             if self.by_z is not None:
                 data[f"{var}_by_z"] = (("design", "z"), self.by_z[:, :, k], {"units": _unit(name)})
+        if self.capability is not None:
+            for k, name in enumerate(CAPABILITY_REDUCTIONS):
+                var = name.replace(".", "_")
+                data[var] = (("design",), self.capability[:, k], {"units": reduction_unit(name)})
         coords: dict[str, Any] = {
             p: (("design",), self.values[:, j]) for j, p in enumerate(self.family.params)
         }
@@ -292,6 +311,7 @@ def design_sweep(
     progress: Callable[[int, int], object] | None = None,
     client: Any = None,
     batch: int | None = None,
+    capability: bool = False,
     **task_axes: ArrayLike,
 ) -> DesignSweep:
     """The reductions of every design of ``values`` over a workspace grid.
@@ -345,6 +365,13 @@ def design_sweep(
         ``constraint`` applies to a casing-oscillator only, and ``l5``,
         ``client`` and ``batch`` are refused. ``by_z`` needs a ``z``
         coordinate.
+    capability : bool
+        Also what each design delivers (``casing.capability_summary``: the
+        feasible fraction, the smallest torque, push and pull capability
+        and stiffness per part over the feasible poses, from the family's
+        actuator data), in ``DesignSweep.capability``; each design one
+        native pass (the grid's capability fields). Not with ``client`` or
+        an l5 axis.
 
     Returns
     -------
@@ -370,6 +397,8 @@ def design_sweep(
     view = _values_view(family, values)
     n = len(view)
     if isinstance(family.base, Mechanism):
+        if capability:
+            raise ValueError("capability=True: only for a family of a casing.Geometry")
         return _mechanism_sweep(
             family,
             view,
@@ -418,6 +447,22 @@ def design_sweep(
         if progress is not None:
             raise ValueError("progress= is not called with client= (use the Dask dashboard)")
         d = _on_client(client, task, v, invalid, threads, batch)
+    cap = None
+    if capability:
+        if client is not None or (l5_axis is not None and l5_axis.ndim != 0):
+            raise ValueError("capability=True: not with client= or an l5 axis")
+        at = None if l5_axis is None else float(l5_axis)
+        cap = np.full((n, len(CAPABILITY_REDUCTIONS)), np.nan)
+        for k in np.flatnonzero(d["valid"]):
+            s = capability_summary(
+                family.geometry(v[k]),
+                **axes,
+                l5=at,
+                inputs=inputs,
+                constraint=constraint,
+                threads=threads,
+            )
+            cap[k] = [s[name] for name in CAPABILITY_REDUCTIONS]
     return DesignSweep(
         family=family,
         values=v,
@@ -430,6 +475,7 @@ def design_sweep(
         roll=axes["roll"],
         pitch=axes["pitch"],
         yaw=axes["yaw"],
+        capability=cap,
     )
 
 
