@@ -458,7 +458,7 @@ def design_sweep(
                 family.geometry(v[k]),
                 **axes,
                 l5=at,
-                inputs=inputs,
+                inputs=cast(Inputs, inputs),
                 constraint=constraint,
                 threads=threads,
             )
