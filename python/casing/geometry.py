@@ -34,13 +34,24 @@ none::
 
 and two optional keys of ``[l5]``: ``max_force = [push, pull]`` (N) and
 ``stiffness`` (N/m). Files without them read as before.
+
+The machine's neutral pose, where ``casing report`` draws its maps,
+ellipsoids and l5 study, is an optional ``[neutral]`` table of some of the
+four pose coordinates (m, rad)::
+
+    [neutral]
+    z = 1.2        # height of C (m)
+    pitch = 0.0    # rad; roll, yaw likewise
+
+An axis it does not name is at the middle of the report's workspace axis;
+``casing report --at`` overrides it axis by axis (``casing.report.slices``).
 """
 
 from __future__ import annotations
 
 import html
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -49,7 +60,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
-from casing._arrays import as_real, check_length, parse_toml, short_repr
+from casing._arrays import (
+    TILT_SUSPECT,
+    TURN_SUSPECT,
+    as_real,
+    check_angle,
+    check_length,
+    parse_toml,
+    short_repr,
+)
 
 #: The neutral pose ``(z, roll, pitch, yaw) = (0.8 m, 0, 0, 0)``, the middle
 #: of the default workspace (defined in the Rust core).
@@ -318,13 +337,20 @@ class Geometry:
     platform_axes : array_like, shape (4, 3) or (3,), optional
         Per actuator the axis of its platform joint's cone, in the
         upper-plate frame (so it turns with the plate); default ``e_z``.
+    neutral : mapping of str to float, optional
+        The machine's neutral pose: values (m, rad) of some of ``z``,
+        ``roll``, ``pitch``, ``yaw``, kept in the file's ``[neutral]``
+        table (module docs). ``casing report`` draws its slice there; the
+        axes not named are at the middle of the report's workspace. Read
+        back as a dict in axis order; part of equality.
 
     Raises
     ------
     ValueError
         For a wrong shape, a non-finite value, ``min >= max``, a
-        non-positive rate, or base points of l1 and l4 away from the l5
-        joint; the message names the field and the actuator.
+        non-positive rate, base points of l1 and l4 away from the l5
+        joint, or a ``neutral`` naming another axis; the message names the
+        field and the actuator.
     TypeError
         For a non-numeric dtype, or an ``l5`` that is not an :class:`L5`.
     """
@@ -341,6 +367,8 @@ class Geometry:
     leg_diameter: NDArray[np.float64] | None
     base_axes: NDArray[np.float64] | None
     platform_axes: NDArray[np.float64] | None
+    #: ``neutral`` as ``(axis, value)`` pairs (a tuple, so that it pickles).
+    _neutral_pose: tuple[tuple[str, float], ...] | None
 
     def __init__(
         self,
@@ -357,6 +385,7 @@ class Geometry:
         leg_diameter: ArrayLike | None = None,
         base_axes: ArrayLike | None = None,
         platform_axes: ArrayLike | None = None,
+        neutral: Mapping[str, float] | None = None,
     ) -> None:
         given = {"base": base, "platform": platform, "stroke": stroke, "max_rate": max_rate}
         for name, value in given.items():
@@ -381,9 +410,16 @@ class Geometry:
                 if zero.size:
                     raise ValueError(f"{key}[{zero[0]}] is zero; an axis needs a direction")
             object.__setattr__(self, key, arr)
+        object.__setattr__(self, "_neutral_pose", _neutral(neutral))
         _casing.validate_geometry(self.native())
         for name in ("base", "platform", "stroke"):
             check_length(name, getattr(self, name))
+
+    @property
+    def neutral(self) -> dict[str, float] | None:
+        """The neutral pose's values (m, rad) by axis, in axis order (a new
+        dict), or None when the geometry gives none (``neutral=``)."""
+        return None if self._neutral_pose is None else dict(self._neutral_pose)
 
     @classmethod
     def default(cls) -> Geometry:
@@ -414,7 +450,9 @@ class Geometry:
 
     def without_l5(self) -> Geometry:
         """The same machine with l1 and l4 on a fixed joint (the ``base`` points)."""
-        return Geometry(*self.arrays(), names=self.names, **self.actuator_data())
+        return Geometry(
+            *self.arrays(), names=self.names, neutral=self.neutral, **self.actuator_data()
+        )
 
     def actuator_data(self) -> dict[str, Any]:
         """The optional actuator data by keyword (``max_force``, ``stiffness``,
@@ -428,7 +466,8 @@ class Geometry:
             return NotImplemented
         same = all(np.array_equal(a, b) for a, b in zip(self.arrays(), other.arrays(), strict=True))
         data = all(_same(getattr(self, n), getattr(other, n)) for n in _EXTRA)
-        return same and data and self.l5 == other.l5
+        same_l5 = self.l5 == other.l5
+        return same and data and same_l5 and self._neutral_pose == other._neutral_pose
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -445,6 +484,8 @@ class Geometry:
         )
         if self.l5 is not None:
             rows += f", l5: {self.l5!r}"
+        if self.neutral is not None:
+            rows += f", neutral: {self.neutral}"
         return f"Geometry({rows})"
 
     def _repr_html_(self) -> str:
@@ -482,7 +523,11 @@ class Geometry:
                     ]
                 )
             )
-        return f"<div><strong>Geometry</strong><table>{head}</tr>{''.join(body)}</table></div>"
+        table = f"<table>{head}</tr>{''.join(body)}</table>"
+        neutral = ""
+        if self.neutral is not None:
+            neutral = f"<p>neutral pose (m, rad): {html.escape(str(self.neutral))}</p>"
+        return f"<div><strong>Geometry</strong>{table}{neutral}</div>"
 
     # ----------------------------------------------------------------- TOML
 
@@ -515,6 +560,9 @@ class Geometry:
                     out.append(f"{name} = {text}")
         if self.l5 is not None:
             out += ["", *_l5_to_toml(self.l5)]
+        if self.neutral is not None:
+            out += ["", "[neutral]  # the neutral pose (m, rad): casing report's slice"]
+            out += [f"{k} = {_toml_float(v)}" for k, v in self.neutral.items()]
         return "\n".join(out) + "\n"
 
     def to_file(self, path: str | os.PathLike[str]) -> None:
@@ -559,12 +607,14 @@ class Geometry:
 
     @classmethod
     def _from_mapping(cls, doc: dict[str, Any], source: str) -> Geometry:
-        unknown = sorted(set(doc) - {"actuator", "l5"})
+        unknown = sorted(set(doc) - {"actuator", "l5", "neutral"})
         if unknown:
             raise ValueError(
-                f"{source}: unknown key {unknown[0][:60]!r} (expected [[actuator]] tables and [l5])"
+                f"{source}: unknown key {unknown[0][:60]!r} "
+                "(expected [[actuator]] tables, [l5] and [neutral])"
             )
         l5 = _l5_from_table(doc["l5"], source) if "l5" in doc else None
+        neutral = _neutral_from_table(doc["neutral"], source) if "neutral" in doc else None
         acts = doc.get("actuator")
         if not isinstance(acts, list) or len(acts) != 4:
             if isinstance(acts, list):
@@ -597,7 +647,7 @@ class Geometry:
         data = _actuator_data(acts, source)
         try:
             arrays = {k: np.array(v, dtype=np.float64) for k, v in fields.items()}
-            return cls(**arrays, l5=l5, names=names, **data)
+            return cls(**arrays, l5=l5, names=names, neutral=neutral, **data)
         except ValueError as exc:
             raise ValueError(f"{source}: {_toml_key(str(exc))}") from None
 
@@ -645,6 +695,52 @@ def _l5_from_table(table: object, source: str) -> L5:
         return L5(**values)
     except ValueError as exc:
         raise ValueError(f"{source}: {exc}") from None
+
+
+#: The pose coordinates of a neutral pose, in order, with their units.
+_POSE_AXES = {"z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
+
+
+def _neutral(value: Mapping[str, float] | None) -> tuple[tuple[str, float], ...] | None:
+    """``Geometry(neutral=...)``: None, or ``(axis, value)`` pairs of finite
+    floats in axis order; a ``ValueError`` for another key or a non-finite value, a
+    ``UnitWarning`` for a value plausible only in millimetres or degrees."""
+    if value is None:
+        return None
+    if not isinstance(value, Mapping):
+        raise TypeError(f"neutral must be a mapping of axis to value, got {type(value).__name__}")
+    unknown = sorted(str(k) for k in value if k not in _POSE_AXES)
+    if unknown:
+        raise ValueError(
+            f"neutral: {unknown[0][:60]!r} is not a pose coordinate ({', '.join(_POSE_AXES)})"
+        )
+    out: list[tuple[str, float]] = []
+    for name in _POSE_AXES:
+        if name not in value:
+            continue
+        x = as_real(f"neutral.{name}", value[name])
+        if x.shape != ():
+            raise ValueError(f"neutral.{name} must be a number, got shape {x.shape}")
+        if not np.isfinite(x):
+            raise ValueError(f"neutral.{name} is {float(x)}; it must be finite")
+        if name == "z":
+            check_length("neutral.z", x)
+        else:
+            check_angle(f"neutral.{name}", x, TURN_SUSPECT if name == "yaw" else TILT_SUSPECT)
+        out.append((name, float(x)))
+    return tuple(out)
+
+
+def _neutral_from_table(table: object, source: str) -> dict[str, float]:
+    """The ``[neutral]`` table of a geometry file; errors name ``neutral.<key>``."""
+    if not isinstance(table, dict):
+        raise ValueError(f"{source}: neutral: expected a [neutral] table, got {short_repr(table)}")
+    extra = sorted(set(table) - set(_POSE_AXES))
+    if extra:
+        raise ValueError(
+            f"{source}: neutral.{extra[0][:60]}: unknown key (z, roll, pitch or yaw, in m and rad)"
+        )
+    return {key: _number_list(f"{source}: neutral.{key}", v, 0) for key, v in table.items()}
 
 
 def _l5_to_toml(l5: L5) -> list[str]:

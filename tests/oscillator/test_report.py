@@ -88,6 +88,7 @@ def test_summary_has_the_documented_keys(report):
         "roll_yaw_at_pitch_deg": 0.0,
         "pitch_yaw_at_roll_deg": 0.0,
         "notes": [],
+        "sources": {"z": "middle", "roll": "middle", "pitch": "middle", "yaw": "middle"},
     }
 
 

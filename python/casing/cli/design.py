@@ -264,12 +264,12 @@ def _plot(
 def compare_figure(base: Geometry, best: Geometry, axes: dict[str, np.ndarray]) -> Any:
     """M_R and M_T over roll × yaw of the base and the best design and their
     difference, on the base design's ranges, at the slice of the workspace
-    (the middle of z and pitch, as ``casing report``); poses outside a
-    stroke limit hatched, named in the legend."""
+    (the base's neutral pose or the middle of z and pitch, as ``casing
+    report``); poses outside a stroke limit hatched, named in the legend."""
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
 
-    iz, _, ip, _ = slice_of_axes(axes).neutral
+    iz, _, ip, _ = slice_of_axes(axes, neutral=base.neutral).neutral
     fields = ["trans.index", "rot.index", "reachable"]
     kw: dict[str, Any] = dict(axes)
     ref = manipulability_grid(base, fields=fields, **kw)

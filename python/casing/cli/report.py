@@ -101,7 +101,8 @@ def add_parser(sub: Any) -> None:
         metavar="AXIS=VALUE,...",
         help="the slice every map, ellipsoid and the l5 study are drawn at, e.g. "
         "z=1.2,pitch=5 (z in m, angles in degrees; each within its axis, the nearest grid "
-        "value is taken); default the middle of each axis",
+        "value is taken); default the geometry file's [neutral] pose where it lies within "
+        "the axes, else the middle of each axis",
     )
     p.add_argument(
         "--map-scale",

@@ -128,5 +128,6 @@ class Family:
         return Geometry(
             **d,
             l5=None if l5 is None else L5(**l5, **l5_data),
+            neutral=self.base.neutral,
             **self.base.actuator_data(),
         )

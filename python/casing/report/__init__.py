@@ -67,7 +67,7 @@ from casing.report.l5 import (
 )
 from casing.report.maps import MapScale, plot_maps
 from casing.report.markdown import to_markdown
-from casing.report.slices import Slices, check_at, choose_slices
+from casing.report.slices import Slices, check_at, choose_slices, slice_values
 from casing.report.summary import summarize
 from casing.report.workspace import AXES, AxisSpec, Workspace, parse_axis
 
@@ -221,8 +221,9 @@ def write_report(
     at : dict of str to float, optional
         The slice every picture and the l5 study are drawn at: values (m,
         rad) of some of ``z``, ``roll``, ``pitch``, ``yaw``, each within its
-        axis (the nearest grid value is taken); the others at the middle of
-        their axis (``casing.report.slices``).
+        axis (the nearest grid value is taken); the others at the
+        geometry's neutral pose (``Geometry.neutral``) where it lies within
+        the axis, else at the middle of their axis (``casing.report.slices``).
 
     Returns
     -------
@@ -293,12 +294,12 @@ def write_report(
         except ValueError as exc:
             raise GridError(str(exc)) from exc
         t_grid = time.perf_counter() - t0
-        slices = choose_slices(grid, at)
+        slices = choose_slices(grid, at, geo.neutral)
         study = None
         if l5_axis is not None:
             axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
-            z = float(grid.z[slices.iz])
-            study = l5_study(geo, l5_axis, axes_rad, z=z, constraint=constraint, threads=threads)
+            pose = slice_values(grid, slices)
+            study = l5_study(geo, l5_axis, axes_rad, **pose, constraint=constraint, threads=threads)
         written, summary = _write_files(
             stage.path,
             grid,

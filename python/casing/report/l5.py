@@ -3,12 +3,16 @@
 The paper fixes the fifth actuator l5 at mid-stroke, saying that this gives
 the largest pitching motion. ``l5_study`` computes, for each l5 of a list:
 
-- the **reachable pitch range** at the report's height (its slice's z) with roll = yaw = 0:
-  the interval of pitch around 0 over which every length (l5's included)
+- the **reachable pitch range** through the report's slice (its z, roll
+  and yaw; by default the neutral pose's, roll = yaw = 0): the interval of
+  pitch around the slice's pitch over which every length (l5's included)
   stays within its stroke, l5 held fixed. Pitch is sampled every
-  ``PITCH_STEP`` outward from 0 to ±``PITCH_LIMIT``; each end is then
-  refined by bisection to 1e-12 rad. An end that reaches ±89° is reported
-  there. NaN where the neutral pose itself is out of reach;
+  ``PITCH_STEP`` outward from the slice's pitch to ±``PITCH_LIMIT``; each
+  end is then refined by bisection to 1e-12 rad. An end that reaches ±89°
+  is reported there. NaN where the slice's pose itself is out of reach.
+  This is how far the machine can pitch, so it is the one quantity of the
+  report that looks past the workspace's pitch axis (the slice's z, roll
+  and yaw are the workspace's);
 - over the workspace at that height (the report's roll, pitch and yaw
   axes), the grid with l5 as a fifth axis (``casing.manipulability_grid(...,
   l5=...)``): the rotational **GCI** (mean σ3/σ1 of ``J'_R`` over the
@@ -42,11 +46,20 @@ PITCH_LIMIT = np.deg2rad(89.0)
 BISECTIONS = 40
 
 
-def _within(geo: Geometry, pitch: NDArray[np.float64], l5: NDArray[np.float64], z: float) -> Any:
-    """Every length within its stroke at ``(z, 0, pitch, 0)`` with l5 at ``l5``."""
-    poses = np.zeros(np.broadcast_shapes(pitch.shape, l5.shape) + (4,))
+def _within(
+    geo: Geometry,
+    pitch: NDArray[np.float64],
+    l5: NDArray[np.float64],
+    z: float,
+    roll: float = 0.0,
+    yaw: float = 0.0,
+) -> Any:
+    """Every length within its stroke at ``(z, roll, pitch, yaw)`` with l5 at ``l5``."""
+    poses = np.zeros(np.broadcast_shapes(np.shape(pitch), l5.shape) + (4,))
     poses[..., 0] = z
+    poses[..., 1] = roll
     poses[..., 2] = pitch
+    poses[..., 3] = yaw
     lengths = inverse_kinematics(geo, poses, np.broadcast_to(l5, poses.shape[:-1]))
     lo, hi = geo.stroke[:, 0], geo.stroke[:, 1]
     ok = np.all((lo <= lengths) & (lengths <= hi), axis=-1)
@@ -55,17 +68,26 @@ def _within(geo: Geometry, pitch: NDArray[np.float64], l5: NDArray[np.float64], 
 
 
 def pitch_range(
-    geo: Geometry, l5: NDArray[np.float64], z: float = NEUTRAL_POSE[0]
+    geo: Geometry,
+    l5: NDArray[np.float64],
+    z: float = NEUTRAL_POSE[0],
+    *,
+    roll: float = 0.0,
+    yaw: float = 0.0,
+    pitch: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The reachable pitch interval ``(min, max)`` (rad) around 0 at ``(z, 0, ·, 0)``
-    for each l5 (module docs); NaN where pitch 0 is out of reach."""
+    """The reachable pitch interval ``(min, max)`` (rad) around ``pitch`` at
+    ``(z, roll, ·, yaw)`` for each l5 (module docs); NaN where ``(z, roll,
+    pitch, yaw)`` is out of reach."""
     l5 = np.asarray(l5, dtype=np.float64)
-    steps = np.arange(1, int(np.ceil(PITCH_LIMIT / PITCH_STEP)) + 1) * PITCH_STEP
-    steps = np.minimum(steps, PITCH_LIMIT)
-    neutral = _within(geo, np.zeros_like(l5), l5, z)
+    at = {"z": z, "roll": roll, "yaw": yaw}
+    neutral = _within(geo, np.full_like(l5, pitch), l5, **at)
     ends = []
     for sign in (-1.0, 1.0):
-        inside = _within(geo, sign * steps[:, None], l5[None, :], z)  # (steps, l5)
+        reach = max(PITCH_LIMIT - sign * pitch, 0.0)  # from pitch to ±PITCH_LIMIT
+        count = max(1, int(np.ceil(reach / PITCH_STEP)))
+        steps = np.minimum(np.arange(1, count + 1) * PITCH_STEP, reach)
+        inside = _within(geo, pitch + sign * steps[:, None], l5[None, :], **at)  # (steps, l5)
         # the first sample out of reach, going outward; len(steps) if none
         first_out = np.where(inside.all(axis=0), len(steps), np.argmin(inside, axis=0))
         good = np.where(first_out > 0, steps[np.maximum(first_out - 1, 0)], 0.0)
@@ -73,10 +95,10 @@ def pitch_range(
         capped = first_out == len(steps)
         for _ in range(BISECTIONS):
             mid = 0.5 * (good + bad)
-            ok = _within(geo, sign * mid, l5, z)
+            ok = _within(geo, pitch + sign * mid, l5, **at)
             good, bad = np.where(ok, mid, good), np.where(ok, bad, mid)
-        end = np.where(capped, PITCH_LIMIT, good)
-        ends.append(np.where(neutral, sign * end, np.nan))
+        end = np.where(capped, reach, good)
+        ends.append(np.where(neutral, pitch + sign * end, np.nan))
     return ends[0], ends[1]
 
 
@@ -91,13 +113,15 @@ class L5Study:
     z : float
         The height of the study.
     pitch_min, pitch_max : ndarray, shape (n,)
-        The reachable pitch interval at ``(z, 0, ·, 0)``.
+        The reachable pitch interval at ``(z, roll, ·, yaw)`` around ``pitch``.
     gci_rot, mean_rot_index, reachable_fraction : ndarray, shape (n,)
         Over the workspace at height ``z`` (NaN where no pose is reachable).
     mid : float
         Mid-stroke.
     mid_pitch_min, mid_pitch_max, mid_gci_rot : float
         The same at mid-stroke.
+    roll, pitch, yaw : float
+        The slice the pitch range goes through (rad).
     """
 
     l5: NDArray[np.float64]
@@ -111,6 +135,9 @@ class L5Study:
     mid_pitch_min: float
     mid_pitch_max: float
     mid_gci_rot: float
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
 
     @property
     def pitch_range(self) -> NDArray[np.float64]:
@@ -182,6 +209,9 @@ def l5_study(
     axes: dict[str, NDArray[np.float64]],
     *,
     z: float = NEUTRAL_POSE[0],
+    roll: float = 0.0,
+    pitch: float = 0.0,
+    yaw: float = 0.0,
     constraint: Constraint = "exact",
     threads: int | None = None,
 ) -> L5Study:
@@ -197,15 +227,19 @@ def l5_study(
         The workspace's ``roll``, ``pitch`` and ``yaw`` axes (rad).
     z : float
         The height (m), default the neutral one.
+    roll, pitch, yaw : float
+        The slice's other values (rad): the pitch range is measured at
+        ``(z, roll, ·, yaw)`` around ``pitch``.
     constraint : {"exact", "paper"}
     threads : int, optional
     """
     values = l5_values(geo, l5)
     assert geo.l5 is not None
-    lo_pitch, hi_pitch = pitch_range(geo, values, z)
+    line = {"roll": roll, "yaw": yaw, "pitch": pitch}
+    lo_pitch, hi_pitch = pitch_range(geo, values, z, **line)
     gci, mean, frac = _per_l5(geo, values, axes, z, constraint, threads)
     mid = geo.l5.mid
-    mid_lo, mid_hi = pitch_range(geo, np.array([mid]), z)
+    mid_lo, mid_hi = pitch_range(geo, np.array([mid]), z, **line)
     mid_gci = _per_l5(geo, np.array([mid]), axes, z, constraint, threads)[0]
     return L5Study(
         l5=values,
@@ -219,6 +253,9 @@ def l5_study(
         mid_pitch_min=float(mid_lo[0]),
         mid_pitch_max=float(mid_hi[0]),
         mid_gci_rot=float(mid_gci[0]),
+        roll=float(roll),
+        pitch=float(pitch),
+        yaw=float(yaw),
     )
 
 
@@ -233,6 +270,9 @@ def l5_record(study: L5Study) -> dict[str, Any]:
     best = int(np.nanargmax(r)) if np.isfinite(r).any() else None
     return {
         "z_m": study.z,
+        "roll_deg": float(study.roll * deg),
+        "pitch_deg": float(study.pitch * deg),
+        "yaw_deg": float(study.yaw * deg),
         "mid_stroke_m": study.mid,
         "l5_m": [float(x) for x in study.l5],
         "pitch_min_deg": _floats(study.pitch_min, deg),
@@ -279,7 +319,8 @@ def plot_l5(study: L5Study, path: Path) -> None:
         label=f"mid-stroke, {study.mid:.3g} m: {study.mid_pitch_range * deg:.3g}°",
     )
     top.set_ylabel("pitch (°)")
-    top.set_title(f"Reachable pitch at z = {study.z:g} m, roll = yaw = 0, l5 held fixed")
+    line = f"z = {study.z:.4g} m, roll = {study.roll * deg:.4g}°, yaw = {study.yaw * deg:.4g}°"
+    top.set_title(f"Reachable pitch at {line} (the report's slice), l5 held fixed")
     top.legend(loc="center left", fontsize=8)
     top.grid(alpha=0.3)
     bottom.plot(x, study.gci_rot, "C1-", label="GCI of $J'_R$")
@@ -287,7 +328,7 @@ def plot_l5(study: L5Study, path: Path) -> None:
     bottom.plot(x, study.reachable_fraction, "C7-", label="reachable fraction")
     bottom.set_xlabel("l5 (m)")
     bottom.set_ylim(0.0, 1.05)
-    bottom.set_title(f"Over the workspace at z = {study.z:g} m")
+    bottom.set_title(f"Over the workspace at z = {study.z:.4g} m")
     bottom.legend(loc="best", fontsize=8)
     bottom.grid(alpha=0.3)
     fig.savefig(path, dpi=110)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from casing.report.files import ELLIPSOIDS, FILES, L5_FILES, L5_PNG, MAPS
+from casing.report.slices import sources_text
 
 _PARTS = (("trans", "M_T (translational)"), ("rot", "M_R (rotational)"))
 
@@ -88,8 +89,8 @@ def to_markdown(summary: dict[str, Any]) -> str:
     state = "singular" if n["singular"] else ("reachable" if n["reachable"] else "unreachable")
     out += [
         "",
-        f"Slice pose (the report's slice: the middle of each axis unless `--at` chose "
-        f"it; every map, ellipsoid and the l5 study use it): z {n['z_m']:.4g} m, "
+        f"Slice pose (the report's slice: {sources_text(s['maps'].get('sources', {}))}; "
+        f"every map, ellipsoid and the l5 study use it): z {n['z_m']:.4g} m, "
         f"roll {n['roll_deg']:.4g}°, pitch {n['pitch_deg']:.4g}°, yaw {n['yaw_deg']:.4g}°, "
         f"{state}; M_T = {_num(n['trans']['index'])}, M_R = {_num(n['rot']['index'])}.",
         "",
@@ -137,9 +138,12 @@ def _l5_section(r: dict[str, Any]) -> list[str]:
     out = [
         "## l5: pitching motion over its stroke",
         "",
-        f"At z = {r['z_m']:.4g} m with l5 held fixed: the reachable pitch interval at "
-        "roll = yaw = 0, and over the workspace at that height the GCI of J'_R, the mean "
-        "M_R (normalised over every l5 together) and the reachable fraction.",
+        f"At z = {r['z_m']:.4g} m (the report's slice) with l5 held fixed: the reachable "
+        f"pitch interval around pitch {r.get('pitch_deg', 0.0):.4g}° at roll "
+        f"{r.get('roll_deg', 0.0):.4g}°, yaw {r.get('yaw_deg', 0.0):.4g}° (searched to "
+        "±89°, past the workspace's pitch axis: how far the machine pitches), and over the "
+        "workspace at that height the GCI of J'_R, the mean M_R (normalised over every l5 "
+        "together) and the reachable fraction.",
         "",
         f"At mid-stroke (l5 = {r['mid_stroke_m']:.4g} m) the pitch range is "
         f"{_num(mid['pitch_range_deg'])}° ({_num(mid['pitch_min_deg'])}° to "

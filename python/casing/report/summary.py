@@ -59,6 +59,9 @@ SUMMARY_KEYS: tuple[str, ...] = (
 #: Keys of ``summary["l5"]``, present with ``write_report(l5=...)``.
 L5_KEYS: tuple[str, ...] = (
     "z_m",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
     "mid_stroke_m",
     "l5_m",
     "pitch_min_deg",
@@ -270,6 +273,7 @@ def summarize(
             "roll_yaw_at_pitch_deg": float(np.rad2deg(grid.pitch[ip])),
             "pitch_yaw_at_roll_deg": float(np.rad2deg(grid.roll[ir])),
             "notes": list(slices.notes),
+            "sources": dict(zip(AXES, slices.sources, strict=True)),
         },
         "trans": part_summary(grid, "trans"),
         "rot": part_summary(grid, "rot"),
