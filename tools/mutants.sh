@@ -5,7 +5,9 @@
 #   tools/mutants.sh python python/casing/design            [TEST_FILE ...]
 #   tools/mutants.sh rust   rust/core/oscillator/forward.rs [CARGO_MUTANTS_ARG ...]
 #   tools/mutants.sh score  python/casing/design   # the score of a (stopped) run
-#   tools/mutants.sh rerun  python/casing/design   # survivors again, with today's tests
+#   tools/mutants.sh rerun  python/casing/design   [TEST_FILE ...]  # survivors again, with today's tests
+#   SAMPLE=40 tools/mutants.sh sample python/casing/design [TEST_FILE ...]
+#                      # 40 mutants drawn at random (seed 0) of all, the score over them
 #
 # Python: mutmut (pip install mutmut) in a scratch copy of the package,
 # python/ copied as src/ (with the prebuilt native module, which is used, not
@@ -37,6 +39,9 @@ name=$(echo "$target" | tr '/.' '__')
 # reruns those of them that reach the mutated function).
 python_tests() {
     case $1 in
+        python/casing/design/optimize.py)
+            echo tests/oscillator/test_design_studies.py tests/oscillator/test_optimizer_checks.py \
+                tests/capability/test_capability_optimizer.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
         python/casing/forward.py)
@@ -68,18 +73,10 @@ python_tests() {
     esac
 }
 
-run_python() {
-    command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
-    local tests
-    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
-    local dir=$scratch_root/$name
-    rm -rf "$dir"
-    mkdir -p "$dir"
-    # The package as src/casing (mutmut imports mutants from src/), the
-    # tests and pyproject.toml (pytest's configuration) beside it.
-    cp -a "$root/python" "$dir/src"
-    cp -a "$root/tests" "$dir/tests"
-    cp "$root/pyproject.toml" "$dir/"
+# mutmut's configuration (setup.cfg) in the scratch folder $1, running the
+# test files $2.
+write_config() {
+    local dir=$1 tests=$2
     local only=${target#python/}
     [ -d "$root/$target" ] && only="$only/*"
     {
@@ -92,30 +89,97 @@ run_python() {
         # pool (rayon) has started in the clean run, would wait for the pool's
         # workers forever. Spawn: a fresh interpreter per mutant (~3 s more).
         echo "process_isolation = spawn"
+        # A wall-clock limit of (the tests' own time + 60 s) x 5: on the
+        # loaded machine a fresh interpreter, its imports and the collection
+        # take up to a minute at nice 19 (with 10 s, quick tests timed out).
         echo "timeout_multiplier = 5.0"
-        echo "timeout_constant = 10.0"
+        echo "timeout_constant = 60.0"
         echo "pytest_add_cli_args ="
         echo "    -p"
         echo "    no:cacheprovider"
         echo "    -q"
     } >"$dir/setup.cfg"
+}
+
+run_python() {
+    command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
+    local tests
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    local dir=$scratch_root/$name
+    rm -rf "$dir"
+    mkdir -p "$dir"
+    # The package as src/casing (mutmut imports mutants from src/), the
+    # tests and pyproject.toml (pytest's configuration) beside it.
+    cp -a "$root/python" "$dir/src"
+    cp -a "$root/tests" "$dir/tests"
+    cp "$root/pyproject.toml" "$dir/"
+    write_config "$dir" "$tests"
     cd "$dir"
     echo "mutants.sh: mutmut on $target with: $tests (in $dir)"
     HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run --max-children "$jobs" | tail -n 5
     python_score
 }
 
-# After new tests: the worktree's tests/ copied into the scratch folder and
-# the mutants that were not killed (survived, timeout, no tests) run again.
+# After new tests: the worktree's tests/ copied into the scratch folder, the
+# test selection written again (the table below may name new test files, or
+# give them after the target) and the mutants that were not killed
+# (survived, timeout, no tests) run again.
 python_rerun() {
+    local tests
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
     cd "$scratch_root/$name"
     rm -rf tests && cp -a "$root/tests" tests
+    write_config "$PWD" "$tests"
+    echo "mutants.sh: mutmut again on the mutants of $target not killed, with: $tests"
     local names
     names=$(mutmut results --all true 2>/dev/null |
         awk -F': ' '$2 == "survived" || $2 == "timeout" || $2 == "no tests" {print $1}' | tr -d ' ')
     [ -n "$names" ] || { echo "mutants.sh: nothing to run again"; python_score; return; }
     # shellcheck disable=SC2086
     HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run --max-children "$jobs" $names | tail -n 3
+    python_score
+}
+
+# A random sample of the mutants (SAMPLE of them, seed 0, drawn from every
+# mutant generated), for a module whose every mutant would take hours on the
+# shared machine: the mutants are generated (in the scratch folder, made if
+# need be), the draw is written to sample.txt and the mutants of it not yet
+# killed are run, with today's tests; the score is then over the sample.
+python_sample() {
+    command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
+    local tests n=${SAMPLE:-40}
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    local dir=$scratch_root/$name
+    if [ ! -d "$dir/mutants" ]; then
+        rm -rf "$dir"
+        mkdir -p "$dir"
+        cp -a "$root/python" "$dir/src"
+        cp "$root/pyproject.toml" "$dir/"
+    fi
+    cd "$dir"
+    rm -rf tests && cp -a "$root/tests" tests
+    write_config "$dir" "$tests"
+    # Generates the mutants and the test-per-function statistics, then stops
+    # (no mutant has that name).
+    HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run "generate-only" >/dev/null 2>&1 || true
+    [ -f sample.txt ] || mutmut results --all true 2>/dev/null | python -c "
+import random, sys
+names = sorted(line.strip().rpartition(': ')[0] for line in sys.stdin if ': ' in line)
+for name in sorted(random.Random(0).sample(names, min($n, len(names)))):
+    print(name)
+" >sample.txt
+    local names
+    names=$(mutmut results --all true 2>/dev/null | python -c "
+import sys
+sample = set(open('sample.txt').read().split())
+for line in sys.stdin:
+    name, _, what = line.strip().rpartition(': ')
+    if name in sample and what not in ('killed',):
+        print(name)
+")
+    echo "mutants.sh: mutmut on a sample of $(wc -l <sample.txt) mutants of $target with: $tests"
+    # shellcheck disable=SC2086
+    [ -z "$names" ] || HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run --max-children "$jobs" $names | tail -n 3
     python_score
 }
 
@@ -131,11 +195,17 @@ python_score() {
 # string inside a raise statement (the argument names that the tests match
 # are still there) is listed apart as a message mutant.
 import re, subprocess, sys
+import os
 status = {}
 for line in open("results.txt"):
     name, _, what = line.strip().rpartition(": ")
     if name:
         status[name] = what
+generated = len(status)
+if os.path.exists("sample.txt"):  # the score over the sample alone
+    sample = set(open("sample.txt").read().split())
+    status = {k: v for k, v in status.items() if k in sample}
+    print(f"a sample of {len(status)} of the {generated} mutants (sample.txt)")
 counts = {}
 for what in status.values():
     counts[what] = counts.get(what, 0) + 1
@@ -212,7 +282,8 @@ PY
 case $lang in
     python) run_python "$@" ;;
     score) python_score ;;
-    rerun) python_rerun ;;
+    rerun) python_rerun "$@" ;;
+    sample) python_sample "$@" ;;
     rust-score) rust_score ;;
     rust) run_rust "$@" ;;
     *) usage ;;
