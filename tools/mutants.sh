@@ -42,14 +42,17 @@ python_tests() {
         python/casing/design/optimize.py)
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_optimizer_checks.py \
                 tests/capability/test_capability_optimizer.py ;;
+        python/casing/design/sweep.py)
+            echo tests/oscillator/test_design_studies.py tests/oscillator/test_design_sweep_checks.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
         python/casing/forward.py)
             echo tests/oscillator/test_forward.py ;;
         python/casing/redundancy.py)
-            echo tests/oscillator/test_redundancy.py ;;
+            echo tests/oscillator/test_redundancy.py tests/oscillator/test_best_l5_checks.py ;;
         python/casing/_arrays.py)
-            echo tests/oscillator/test_inputs.py tests/hardening/test_error_types.py ;;
+            echo tests/oscillator/test_input_helpers.py tests/oscillator/test_inputs.py \
+                tests/hardening/test_error_types.py ;;
         python/casing/_out.py)
             echo tests/oscillator/test_out.py tests/oscillator/test_out_batch.py ;;
         python/casing/grid.py)
@@ -120,6 +123,14 @@ run_python() {
     python_score
 }
 
+# Which tests reach which function is collected again from scratch (a full
+# run of the selection, a minute or two): mutmut 3.10's incremental update
+# for new tests recorded only some of the functions they reach, so that the
+# mutants of the others were run without them, or given "no tests".
+forget_stats() {
+    rm -f mutants/mutmut-stats.json
+}
+
 # After new tests: the worktree's tests/ copied into the scratch folder, the
 # test selection written again (the table below may name new test files, or
 # give them after the target) and the mutants that were not killed
@@ -130,6 +141,7 @@ python_rerun() {
     cd "$scratch_root/$name"
     rm -rf tests && cp -a "$root/tests" tests
     write_config "$PWD" "$tests"
+    forget_stats
     echo "mutants.sh: mutmut again on the mutants of $target not killed, with: $tests"
     local names
     names=$(mutmut results --all true 2>/dev/null |
@@ -159,6 +171,7 @@ python_sample() {
     cd "$dir"
     rm -rf tests && cp -a "$root/tests" tests
     write_config "$dir" "$tests"
+    forget_stats
     # Generates the mutants and the test-per-function statistics, then stops
     # (no mutant has that name).
     HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run "generate-only" >/dev/null 2>&1 || true
@@ -279,6 +292,7 @@ print(f"{sys.argv[1]}: {caught}/{total} caught ({100 * caught / max(total, 1):.1
 PY
 }
 
+# (`esac; exit`: an edit of this file while it runs is never read.)
 case $lang in
     python) run_python "$@" ;;
     score) python_score ;;
@@ -287,4 +301,4 @@ case $lang in
     rust-score) rust_score ;;
     rust) run_rust "$@" ;;
     *) usage ;;
-esac
+esac; exit
