@@ -44,6 +44,8 @@ python_tests() {
                 tests/capability/test_capability_optimizer.py ;;
         python/casing/design/sweep.py)
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_design_sweep_checks.py ;;
+        python/casing/design/family.py)
+            echo tests/oscillator/test_design_studies.py tests/oscillator/test_family_geometry.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
         python/casing/forward.py)

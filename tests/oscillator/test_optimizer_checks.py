@@ -12,7 +12,7 @@ import pytest
 
 import casing
 import casing._memory
-from casing.design import Family, optimize_geometry
+from casing.design import Family, design_sweep, optimize_geometry
 from casing.design.optimize import OPTIMIZER_BYTES
 from casing.design.sweep import SWEEP_BYTES
 
@@ -111,6 +111,29 @@ def test_each_generation_evaluates_scipys_population(fixed, params, popsize, mem
     assert all(lo <= v <= hi for v, (lo, hi) in zip(best.values, bounds, strict=True))
 
 
+def test_of_tied_designs_the_first_evaluated_is_kept(fixed, monkeypatch):
+    # l1's stroke.max above every length of TINY: every design reaches every
+    # pose with the same Jacobians, so every design scores the same. The
+    # optimum is then the first design evaluated (as DesignSweep.best takes
+    # the first of a tie), not a later one.
+    import casing.design.optimize as opt
+
+    seen = []
+
+    def spy(family, designs, **kwargs):
+        seen.append(np.array(designs))
+        return design_sweep(family, designs, **kwargs)
+
+    monkeypatch.setattr(opt, "design_sweep", spy)
+    f = Family(fixed, ["l1.stroke.max"])
+    best = optimize_geometry(f, [(1.5, 1.9)], seed=3, popsize=5, maxiter=2, **TINY)
+    assert len(seen) >= 2  # scipy stops once every energy is equal
+    gci = [design_sweep(f, d, **TINY)["rot.gci"] for d in seen]
+    assert all(np.all(g == gci[0][0]) for g in gci)  # a tie indeed
+    assert best.values.tolist() == seen[0][0].tolist()
+    assert not np.array_equal(seen[-1][0], seen[0][0])
+
+
 def need(members, params, maxiter, axes):
     """The optimiser's own estimate, by the documented constants: the sweep
     of one generation (its designs and the axes' values), the population
@@ -149,6 +172,53 @@ def test_the_memory_check_refuses_at_exactly_the_estimate(fixed, monkeypatch):
         ),
     ):
         optimize_geometry(one, [(1.3, 1.8)], popsize=10**8, **TINY)
+
+
+class InProcessClient:
+    """What the optimiser's sweeps use of a ``distributed.Client``: the
+    workers the scheduler knows, ``submit`` (run at once here) and ``gather``."""
+
+    def scheduler_info(self):
+        return {"workers": {"tcp://w0": {}}}
+
+    def submit(self, fn, items, *, key, retries, pure):
+        return fn(items)
+
+    def gather(self, futures):
+        return list(futures)
+
+
+def test_the_memory_estimate_counts_default_axes_and_a_client(fixed, monkeypatch):
+    # roll left out: the default workspace's roll axis counts. With a client
+    # the caller holds less per design (512 bytes, not 2,560).
+    f = Family(fixed, ["E.x"])
+    axes = {"z": TINY["z"], "pitch": TINY["pitch"], "yaw": TINY["yaw"]}
+    rolls = next(n for name, _, _, n, _ in casing.grid.DEFAULT_AXES if name == "roll")
+    counts = [2, rolls, 1, 2]
+    for client in (None, InProcessClient()):
+        bytes_needed = need(5, 1, 1, counts)
+        if client is not None:
+            bytes_needed -= 5 * (SWEEP_BYTES["design"] - SWEEP_BYTES["client design"])
+        run = {"seed": 1, "popsize": 5, "maxiter": 1, "client": client, **axes}
+        monkeypatch.setattr(casing._memory, "available_memory", lambda n=bytes_needed: n - 1)
+        with pytest.raises(MemoryError, match="^the optimisation of 5 designs per generation"):
+            optimize_geometry(f, [(1.3, 1.8)], **run)
+        monkeypatch.setattr(casing._memory, "available_memory", lambda n=bytes_needed: n)
+        best = optimize_geometry(f, [(1.3, 1.8)], **run)
+        assert best.evaluations == 10
+
+
+def test_without_scipy_the_message_says_what_to_install(family, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "scipy.optimize", None)
+    with pytest.raises(
+        ImportError,
+        match=whole(
+            "optimize_geometry needs scipy: pip install 'casing[design]' (or pip install scipy)"
+        ),
+    ):
+        optimize_geometry(family, [(1.3, 1.8)], **TINY)
 
 
 def test_the_repr_shows_the_result_whole(family):
