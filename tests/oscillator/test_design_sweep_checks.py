@@ -198,6 +198,11 @@ def test_the_memory_check_refuses_at_exactly_the_estimate(family, monkeypatch, c
         assert text.endswith("memory available: give by_z=False or fewer z values"), text
     else:
         assert text.endswith("memory available: give fewer designs (rows of values: 3)"), text
+    # Without by_z, no per-z reductions: exactly the rest.
+    flat = sweep_need(3, 2, [2, 2, 1, 2, 2], client=client)
+    monkeypatch.setattr(casing._memory, "available_memory", lambda: flat)
+    kwargs["by_z"] = False
+    assert design_sweep(family, VALUES[:3], **kwargs).by_z is None
     # The default workspace's axes count when left out; one design is singular.
     counts = [n for _, _, _, n, _ in casing.grid.DEFAULT_AXES]
     need = sweep_need(1, 2, counts)
@@ -236,3 +241,21 @@ def test_the_repr_shows_the_sweep_whole(family):
     assert rows["ranges"] == "fixed (trans, rot)"
     plain = repr(design_sweep(family, VALUES[:2], **TINY))
     assert "by_z" not in plain and "ranges" not in plain
+
+
+def test_to_xarray_puts_every_variable_on_the_design_dimension(family):
+    pytest.importorskip("xarray")
+    ds = design_sweep(family, VALUES, invalid="nan", by_z=True, **TINY).to_xarray()
+    assert dict(ds.sizes) == {"design": 5, "z": 2}
+    assert ds["valid"].dims == ("design",) and ds["valid"].values.tolist() == [
+        True,
+        True,
+        True,
+        False,
+        True,
+    ]
+    for name in ref.NAMES:
+        var = name.replace(".", "_")
+        assert ds[var].dims == ("design",), var
+        assert ds[f"{var}_by_z"].dims == ("design", "z"), var
+    assert ds["E.x"].dims == ("design",) and ds["design"].dims == ("design",)
