@@ -259,3 +259,26 @@ def test_to_xarray_puts_every_variable_on_the_design_dimension(family):
         assert ds[var].dims == ("design",), var
         assert ds[f"{var}_by_z"].dims == ("design", "z"), var
     assert ds["E.x"].dims == ("design",) and ds["design"].dims == ("design",)
+
+
+class Lazy:
+    """The dask protocol's one method, as a dask collection has it."""
+
+    def __dask_graph__(self):
+        return {"a": 1}
+
+
+def test_a_lazy_axis_is_refused_by_its_name(family):
+    with pytest.raises(TypeError, match=r"^yaw is a dask array \(or backed by one\); "):
+        design_sweep(family, VALUES[:1], yaw=Lazy(), **{k: TINY[k] for k in ("z", "roll")})
+
+
+def test_many_axis_values_are_refused_naming_the_axes(family, monkeypatch):
+    # 10 million yaw values (a broadcast view: never copied) and 3 z values.
+    monkeypatch.setattr(casing._memory, "available_memory", lambda: 10**8)
+    yaw = np.broadcast_to(0.0, (10**7,))
+    with pytest.raises(MemoryError) as err:
+        design_sweep(family, VALUES[:1], z=[0.7, 0.8, 0.9], roll=0.0, pitch=0.0, yaw=yaw)
+    assert str(err.value).endswith(
+        "memory available: give fewer values to yaw (10,000,000), z (3)"
+    ), str(err.value)
