@@ -6,6 +6,7 @@ No native call (found by mutation testing, docs/testing.md)."""
 
 from __future__ import annotations
 
+import os
 import re
 import warnings
 
@@ -155,7 +156,11 @@ def test_angle_and_length_warnings_at_their_limits():
         f"roll reaches 30 rad ({30 * 180 / np.pi:.4g} degrees): angles are in radians; "
         "were degrees given? (numpy.deg2rad converts)"
     )
-    assert w.filename == __file__  # at the caller's line, outside casing
+    # At the caller's line, outside casing. (Not under mutation testing:
+    # mutmut's trampolines put frames of its own module between casing's,
+    # where the search for the first frame outside casing stops.)
+    if "MUTANT_UNDER_TEST" not in os.environ:
+        assert w.filename == __file__
     assert caught(ar.check_angle, "yaw", np.array([6.0]), 2 * np.pi) == []
     assert len(caught(ar.check_angle, "yaw", np.array([6.3]), 2 * np.pi)) == 1
     assert caught(ar.check_angle, "roll", np.array([])) == []
