@@ -59,7 +59,7 @@ python_tests() {
             echo tests/oscillator/test_out.py tests/oscillator/test_out_batch.py ;;
         python/casing/grid.py)
             echo tests/oscillator/test_grid.py tests/oscillator/test_out.py \
-                tests/oscillator/test_design_studies.py ;;
+                tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py ;;
         python/casing/dask*)
             echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py ;;
         python/casing/parallel_drive*)
