@@ -186,8 +186,9 @@ def kernel(args: argparse.Namespace) -> None:
     isa = os.environ.get("CASING_ISA", "detected")
     print(f"casing grid, fields={FOUR}: {n:,} poses, CASING_ISA={isa}, threads={args.threads}")
     grid_measures(*arrays, *(a[:2] for a in axes.values()))  # compile first
+    grid_measures(*arrays, *(a[:2] for a in axes.values()), True)
     times: dict[str, list[float]] = {
-        k: [] for k in ("casing", "four_out", "every", "every_out", "numba")
+        k: [] for k in ("casing", "four_out", "every", "every_out", "numba", "numba_casing")
     }
     # Buffers for out=: a previous grid of each kind, whose arrays are reused.
     four_out = casing.manipulability_grid(geo, **axes, threads=args.threads, fields=FOUR)
@@ -209,6 +210,10 @@ def kernel(args: argparse.Namespace) -> None:
         t0 = time.perf_counter()
         got = grid_measures(*arrays, *axes.values())
         times["numba"].append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        got_casing = grid_measures(*arrays, *axes.values(), True)
+        times["numba_casing"].append(time.perf_counter() - t0)
+        assert np.nanmax(np.abs(got_casing - got) / np.abs(got)) < 1e-12
     assert g is not None and got is not None
     assert np.array_equal(four_out.trans.isotropy, g.trans.isotropy, equal_nan=True)
     err = np.nanmax(np.abs(got[:, 1] - g.trans.isotropy.ravel()))
@@ -220,14 +225,17 @@ def kernel(args: argparse.Namespace) -> None:
         ("every", "casing, every field"),
         ("every_out", "casing, every field, out="),
         ("numba", "Numba kernel, four measures"),
+        ("numba_casing", "Numba, casing's Jacobi form"),
     ):
         best, median = n / min(times[key]), n / float(np.median(times[key]))
         ratio = min(times[key]) / min(times["casing"])
         print(f"  {name:32s} {best:14,.0f} {median:14,.0f} {ratio:10.1f}x")
-    ratios = [b / a for a, b in zip(times["casing"], times["numba"], strict=True)]
-    print(
-        f"  (Numba / casing run by run: best {max(ratios):.1f}x, median {np.median(ratios):.1f}x)"
-    )
+    for key in ("numba", "numba_casing"):
+        ratios = [b / a for a, b in zip(times["casing"], times[key], strict=True)]
+        print(
+            f"  ({key} / casing run by run: best {max(ratios):.1f}x, "
+            f"median {np.median(ratios):.1f}x)"
+        )
 
 
 def main() -> None:

@@ -2,7 +2,11 @@
 (``trans``/``rot`` ``volume`` and ``isotropy``, exact constraint, l5 held
 fixed) of a grid in one Numba kernel, parallel over poses (docs/model.md):
 scratch arrays allocated once per row of the grid, a one-sided Jacobi SVD
-written out as casing's is.
+written out in the textbook form (``rotation="classic"``: ζ = (β − α)/2γ,
+t, c = 1/√(1 + t²)) or in casing's own Jacobi form (``rotation="casing"``:
+rows presorted by norm, Rutishauser's rotation with two square roots and one
+division, and the rotations that cannot move a norm by an ulp skipped, as in
+numerics/linalg.rs).
 
 Timed against ``casing.manipulability_grid`` by ``benches/compare.py``; Numba
 is not a dependency of casing (the script skips this contender without it).
@@ -17,7 +21,8 @@ import numpy as np
 
 C3 = 4.0 * math.pi / 3.0
 SINGULAR_RCOND = 1e-12
-TOL2 = (4.0 * np.finfo(np.float64).eps) ** 2
+EPS = float(np.finfo(np.float64).eps)
+TOL2 = (4.0 * EPS) ** 2
 
 
 @numba.njit(cache=True, fastmath=False)
@@ -52,9 +57,56 @@ def _measures(a, out, k):  # pragma: no cover - compiled
     out[k + 1] = min(s0, s1, s2) / max(s0, s1, s2)
 
 
+@numba.njit(cache=True, fastmath=False)
+def _measures_casing(a, out, k):  # pragma: no cover - compiled
+    """`_measures` with casing's Jacobi: rows sorted by decreasing norm,
+    Rutishauser's rotation (r = √(d² + 4γ²), m = |d| + r, k = 1/√(2rm)) and
+    the values-only skip of settled pairs (γ² < ε |β − α| min(α, β))."""
+    n = np.empty(3)
+    for p in range(3):
+        n[p] = a[p, 0] ** 2 + a[p, 1] ** 2 + a[p, 2] ** 2 + a[p, 3] ** 2
+    for p, q in ((0, 1), (1, 2), (0, 1)):
+        if n[p] < n[q]:
+            n[p], n[q] = n[q], n[p]
+            for c in range(4):
+                a[p, c], a[q, c] = a[q, c], a[p, c]
+    for _ in range(16):
+        rotated = False
+        for p, q in ((0, 1), (0, 2), (1, 2)):
+            alpha = beta = gamma = 0.0
+            for c in range(4):
+                alpha += a[p, c] * a[p, c]
+                beta += a[q, c] * a[q, c]
+                gamma += a[p, c] * a[q, c]
+            d = beta - alpha
+            if not TOL2 * alpha * beta < gamma * gamma:
+                continue
+            if gamma * gamma < EPS * abs(d) * min(alpha, beta):
+                continue
+            rotated = True
+            two_gamma = gamma + gamma
+            r = math.sqrt(d * d + two_gamma * two_gamma)
+            m = abs(d) + r
+            kk = 1.0 / math.sqrt((r + r) * m)
+            cs = m * kk
+            sn = (two_gamma if d >= 0.0 else -two_gamma) * kk
+            for c in range(4):
+                x, y = a[p, c], a[q, c]
+                a[p, c] = cs * x - sn * y
+                a[q, c] = sn * x + cs * y
+        if not rotated:
+            break
+    s0 = math.sqrt(a[0, 0] ** 2 + a[0, 1] ** 2 + a[0, 2] ** 2 + a[0, 3] ** 2)
+    s1 = math.sqrt(a[1, 0] ** 2 + a[1, 1] ** 2 + a[1, 2] ** 2 + a[1, 3] ** 2)
+    s2 = math.sqrt(a[2, 0] ** 2 + a[2, 1] ** 2 + a[2, 2] ** 2 + a[2, 3] ** 2)
+    out[k] = C3 * s0 * s1 * s2
+    out[k + 1] = min(s0, s1, s2) / max(s0, s1, s2)
+
+
 @numba.njit(parallel=True, cache=True)
-def grid_measures(base, platform, max_rate, z, roll, pitch, yaw):  # pragma: no cover
-    """(n, 4) array: trans volume, trans isotropy, rot volume, rot isotropy."""
+def grid_measures(base, platform, max_rate, z, roll, pitch, yaw, careful=False):  # pragma: no cover
+    """(n, 4) array: trans volume, trans isotropy, rot volume, rot isotropy;
+    `careful`: casing's Jacobi form (`_measures_casing`)."""
     nz, nr, np_, ny = len(z), len(roll), len(pitch), len(yaw)
     out = np.empty((nz * nr * np_ * ny, 4))
     for row in numba.prange(nz * nr):
@@ -126,6 +178,10 @@ def grid_measures(base, platform, max_rate, z, roll, pitch, yaw):  # pragma: no 
                     for a in range(3):
                         jt[a, q] = d[a] * v0 + m[a, 0] * jr[0, q] + m[a, 1] * jr[1, q]
                         jt[a, q] += m[a, 2] * jr[2, q]
-                _measures(jt, out[i], 0)
-                _measures(jr, out[i], 2)
+                if careful:
+                    _measures_casing(jt, out[i], 0)
+                    _measures_casing(jr, out[i], 2)
+                else:
+                    _measures(jt, out[i], 0)
+                    _measures(jr, out[i], 2)
     return out

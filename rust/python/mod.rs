@@ -8,7 +8,8 @@
 //! Python exceptions, in one place) and long computations ([`progress`]:
 //! progress callbacks and Ctrl-C), and the caller-given output arrays
 //! (`out=`) of the grid and the batch measures, with the checks every
-//! `out=` shares ([`grid_out`]). No numerics here: validate, convert,
+//! `out=` shares ([`grid_out`]); the shared numerics' SVD for tests
+//! ([`numerics`]). No numerics here: validate, convert,
 //! release the GIL, call the core.
 
 mod capability;
@@ -20,6 +21,7 @@ mod grid_out;
 mod jacobians;
 mod mechanism;
 mod module;
+mod numerics;
 mod options;
 mod oscillator;
 mod parallel_drive;

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::{capability, design, mechanism, oscillator, parallel_drive};
+use super::{capability, design, mechanism, numerics, oscillator, parallel_drive};
 
 #[pymodule]
 fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -23,5 +23,6 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     capability::register(m)?;
     parallel_drive::register(m)?;
     mechanism::register(m)?;
+    numerics::register(m)?;
     Ok(())
 }

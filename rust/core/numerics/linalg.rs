@@ -2,8 +2,10 @@
 //! runs lane-parallel: 4×4 inverses (the adjugate, and elimination with
 //! partial pivoting), the 1-norm, and a one-sided Jacobi singular value
 //! decomposition of a 3×C matrix (3×4, and 3×5 for a machine with a fifth
-//! input).
+//! input), whose singular values alone come from `gram_svd` where that is
+//! accurate.
 
+use super::gram_svd::gram_values;
 use super::real::{Mask, Real};
 
 /// A row-major 4×4 matrix of the kernels: `m[row][col]`.
@@ -244,11 +246,13 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
 /// Singular values (descending) of a 3×C matrix `J`, and optionally its left
 /// singular vectors (the columns of the returned `U`, in the same order).
 ///
-/// One-sided (Hestenes) Jacobi on the three columns of `Jᵀ`: backward stable,
-/// so even the smallest singular value is accurate to about `ε·σ_max`
-/// absolute, unlike an eigen-decomposition of `J Jᵀ`. A lane stops changing
-/// once a sweep makes no rotation, so its result does not depend on which
-/// other lanes share the call.
+/// With vectors, one-sided (Hestenes) Jacobi on the three columns of `Jᵀ`:
+/// backward stable, so even the smallest singular value is accurate to
+/// about `ε·σ_max` absolute, unlike the eigenvalues of `J Jᵀ` alone. A lane
+/// stops changing once a sweep makes no rotation, so its result does not
+/// depend on which other lanes share the call. Without vectors, as
+/// [`svd3_scaled_many`]: the Gram matrix and the minors where `σ1 < 4 σ2`,
+/// the Jacobi SVD elsewhere, lane by lane.
 #[inline(always)]
 pub fn svd3<T: Real, const C: usize, const VECTORS: bool>(j: &M3C<T, C>) -> ([T; 3], [[T; 3]; 3]) {
     let [r] = svd3_many::<T, C, 1, VECTORS>([*j]);
@@ -312,10 +316,79 @@ pub fn pow2_scale<T: Real>(m: T) -> (T, T) {
 /// matrix, the singular values of the scaled matrix, `U`, and the factor
 /// `f` (a power of two, 1 for matrices within the safe range) such that the
 /// singular values of `J` are `f·σ`: a caller can form products of them
-/// (volumes) before scaling back. Matrices within the safe range are
-/// decomposed bitwise as without scaling.
+/// (volumes) before scaling back.
+///
+/// With vectors this is the Jacobi SVD ([`svd3_jacobi_scaled_many`]).
+/// Singular values alone come from the Gram matrix and the 3×3 minors
+/// ([`gram_values`]) in the lanes where `σ1 < 4 σ2`, and from the Jacobi
+/// SVD in the others (NaN, zero and rank-one lanes included), decided lane
+/// by lane; a block runs the sweeps only when one of its lanes needs them.
+/// `U` is then the identity. Every singular value is within about
+/// `60 ε σ1` absolute (`80 ε σ1` for six columns; `gram_svd`).
 #[inline(always)]
 pub fn svd3_scaled_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
+    j: [M3C<T, C>; N],
+) -> [([T; 3], [[T; 3]; 3], T); N] {
+    let one = T::splat(1.0);
+    let zero = T::splat(0.0);
+    let identity = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
+    if VECTORS {
+        return svd3_jacobi_scaled_many::<T, C, N, true>(j);
+    }
+    let mut out = [([zero; 3], identity, one); N];
+    let mut jacobi = [<T::Mask as Mask>::splat(false); N];
+    for ((m, o), need) in j.iter().zip(out.iter_mut()).zip(jacobi.iter_mut()) {
+        let (a, f) = into_safe_range(m);
+        let (s, ok) = gram_values(&a);
+        *o = (s, identity, f);
+        *need = !ok;
+    }
+    if jacobi.iter().any(|m| m.any()) {
+        let swept = svd3_jacobi_scaled_many::<T, C, N, false>(j);
+        for ((o, need), (s, _, f)) in out.iter_mut().zip(jacobi).zip(swept) {
+            for (x, y) in o.0.iter_mut().zip(s) {
+                *x = T::select(need, y, *x);
+            }
+            o.2 = T::select(need, f, o.2);
+        }
+    }
+    out
+}
+
+/// `m` scaled by a power of two where its largest row's squared norm is
+/// outside `[SAFE_NORM2_MIN, SAFE_NORM2_MAX)`, and the factor back (the
+/// scaling of [`svd3_jacobi_scaled_many`]); lanes within are left as given.
+#[inline(always)]
+fn into_safe_range<T: Real, const C: usize>(m: &M3C<T, C>) -> (M3C<T, C>, T) {
+    let zero = T::splat(0.0);
+    let one = T::splat(1.0);
+    let mut a = *m;
+    let largest = dot(&a[0], &a[0])
+        .max(dot(&a[1], &a[1]))
+        .max(dot(&a[2], &a[2]));
+    let safe = T::splat(SAFE_NORM2_MIN).le(largest) & largest.lt(T::splat(SAFE_NORM2_MAX));
+    if !(!safe).any() {
+        return (a, one);
+    }
+    let mut big = zero;
+    for x in a.iter().flatten() {
+        big = big.max(x.abs());
+    }
+    let scale = !safe & zero.lt(big);
+    let (up, down) = pow2_scale(big);
+    let up = T::select(scale, up, one);
+    for x in a.iter_mut().flatten() {
+        *x = *x * up;
+    }
+    (a, T::select(scale, down, one))
+}
+
+/// The one-sided Jacobi SVD of [`svd3_many`], each matrix first scaled by a
+/// power of two where its entries are outside the safe range (returns as
+/// [`svd3_scaled_many`]). Matrices within the safe range are decomposed
+/// bitwise as without scaling.
+#[inline(always)]
+pub fn svd3_jacobi_scaled_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
     j: [M3C<T, C>; N],
 ) -> [([T; 3], [[T; 3]; 3], T); N] {
     let zero = T::splat(0.0);
@@ -550,8 +623,8 @@ mod tests {
                     [0.0, 0.0, 1.0, 0.3],
                 ];
             }
-            let [(fast, _, f1)] = svd3_scaled_many::<f64, 4, 1, false>([j]);
-            let [(full, _, f2)] = svd3_scaled_many::<f64, 4, 1, true>([j]);
+            let [(fast, _, f1)] = svd3_jacobi_scaled_many::<f64, 4, 1, false>([j]);
+            let [(full, _, f2)] = svd3_jacobi_scaled_many::<f64, 4, 1, true>([j]);
             assert_eq!(f1, f2);
             for (a, b) in fast.iter().zip(&full) {
                 worst = worst.max((a - b).abs() / b);

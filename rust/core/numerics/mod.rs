@@ -1,6 +1,8 @@
 //! Shared numerics, used by every machine and knowing none of them:
 //! lane-generic scalars ([`real`]), the run-time choice of instruction set
-//! ([`dispatch`]), small dense linear algebra ([`linalg`]), 3-vectors
+//! ([`dispatch`]), small dense linear algebra ([`linalg`], with singular
+//! values from the Gram matrix and minors in [`gram_svd`], and over a batch
+//! in [`svd_batch`]), 3-vectors
 //! ([`vec3`]), a branch-free `sin_cos` ([`trig`]) and forward-mode dual
 //! numbers ([`dual`]).
 //!
@@ -44,10 +46,12 @@
 
 pub mod dispatch;
 pub mod dual;
+pub mod gram_svd;
 pub mod linalg;
 pub mod real;
 #[cfg(target_arch = "x86_64")]
 mod simd;
 pub mod square;
+pub mod svd_batch;
 pub mod trig;
 pub mod vec3;
