@@ -1,5 +1,6 @@
 """Every instruction-set path this CPU has (forced with CASING_ISA) gives
-bitwise the same grid, measures, forward kinematics and best l5."""
+bitwise the same grid, measures, forward kinematics and best l5, and the
+same singular values of arbitrary 3×6 matrices."""
 
 from __future__ import annotations
 
@@ -27,8 +28,11 @@ g = casing.manipulability_grid(
 m = casing.manipulability(geo, poses)
 m5 = casing.manipulability(geo, poses, inputs="with-l5")
 fk = casing.forward_kinematics(geo, casing.inverse_kinematics(geo, poses))
+# The SVD alone on rows graded at random: Gram and Jacobi lanes mixed.
+mats = rng.standard_normal((203, 3, 6)) * 10.0 ** -rng.integers(0, 3, (203, 3, 1))
+svd = casing._casing.svd3_values(mats)
 out = [g.trans.isotropy, g.rot.volume, g.trans.singular_values, m.trans.singular_values,
-       m.rot.isotropy, m5.rot.singular_values, m5.trans.volume, fk.poses]
+       m.rot.isotropy, m5.rot.singular_values, m5.trans.volume, fk.poses, svd]
 np.save(sys.argv[1], np.concatenate([np.ravel(a) for a in out]))
 """
 
