@@ -99,14 +99,15 @@ def test_batches_give_the_same_bits_in_any_order_and_size():
 
 def test_the_measures_are_the_singular_values_of_the_weighted_jacobians():
     """The grid's singular values at random poses are within the bound of
-    the reference SVD of the weighted Jacobian `J W` (`W = diag(L ∘ w)`,
-    formed here from `casing.jacobians`, so to a few ε per entry)."""
+    the reference SVD of the weighted Jacobian `J W` (`W = diag(w)`,
+    formed here from `casing.jacobians`, whose J_T, J_R already hold L), so
+    to a few ε per entry)."""
     geo = casing.Geometry.default()
     rng = np.random.default_rng(3)
     poses = np.column_stack([rng.uniform(0.6, 1.0, 40), rng.uniform(-0.17, 0.17, (40, 3))])
     m = casing.manipulability(geo, poses)
     jac = casing.jacobians(geo, poses)
-    w = jac.lengths * np.asarray(geo.max_rate)
+    w = np.broadcast_to(np.asarray(geo.max_rate), (len(poses), 4))
     for part, name in (("trans", "J_T"), ("rot", "J_R")):
         got = getattr(m, part).singular_values
         for i in range(len(poses)):

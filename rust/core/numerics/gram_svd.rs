@@ -6,8 +6,12 @@
 //! Written once over [`Real`], branch-free, so that every lane and every
 //! instruction-set path runs the same IEEE-754 operations in the same order
 //! (no fused multiply-add). The result is trusted only where `σ1 < 4 σ2`
-//! ([`GRAM_MAX_KAPPA12`]); the caller (`linalg::svd3_scaled_many`) takes
-//! the Jacobi SVD for the other lanes.
+//! ([`GRAM_MAX_KAPPA12`]); the caller (`linalg::svd3_gram_scaled_many`)
+//! takes the Jacobi SVD for the other lanes.
+//!
+//! Not used by the kernels: in the grid's kernel it was measured no faster
+//! than the Jacobi SVD on an AVX2 Zen 1 core (BENCHMARKS.md, issue 24), so
+//! the simpler code stays. It is kept, with its tests, for a faster CPU.
 //!
 //! # Why it is accurate (first order in ε, worst case)
 //!
@@ -235,7 +239,7 @@ pub fn gram_values<T: Real, const C: usize>(a: &[[T; C]; 3]) -> ([T; 3], T::Mask
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::numerics::linalg::{svd3, svd3_jacobi_scaled_many, svd3_scaled_many};
+    use crate::core::numerics::linalg::{svd3, svd3_gram_scaled_many, svd3_jacobi_scaled_many};
     use crate::core::numerics::real::Lanes;
 
     /// A deterministic generator of uniform numbers in [-1, 1).
@@ -320,7 +324,8 @@ mod tests {
             for scale in [1.0, 3.0e-20, 7.0e40] {
                 let a = with_values::<C>(s.map(|x| x * scale), &mut rnd);
                 let want = reference(&a);
-                let (got, _) = svd3::<f64, C, false>(&a);
+                let [(got, _, f)] = svd3_gram_scaled_many::<f64, C, 1, false>([a]);
+                let got = got.map(|x| x * f);
                 let (_, ok) = gram_values(&a);
                 gram += ok as usize;
                 for k in 0..3 {
@@ -395,9 +400,9 @@ mod tests {
             })
         };
         for idx in [[0, 1, 2, 3], [4, 5, 6, 7], [0, 3, 5, 7], [7, 6, 0, 1]] {
-            let [(s, _, f)] = svd3_scaled_many::<Lanes<4>, 4, 1, false>([pack(idx)]);
+            let [(s, _, f)] = svd3_gram_scaled_many::<Lanes<4>, 4, 1, false>([pack(idx)]);
             for l in 0..4 {
-                let [(want, _, wf)] = svd3_scaled_many::<f64, 4, 1, false>([mats[idx[l]]]);
+                let [(want, _, wf)] = svd3_gram_scaled_many::<f64, 4, 1, false>([mats[idx[l]]]);
                 assert_eq!(f.0[l].to_bits(), wf.to_bits());
                 for k in 0..3 {
                     assert_eq!(s[k].0[l].to_bits(), want[k].to_bits(), "lane {l} σ{k}");

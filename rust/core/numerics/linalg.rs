@@ -2,8 +2,9 @@
 //! runs lane-parallel: 4×4 inverses (the adjugate, and elimination with
 //! partial pivoting), the 1-norm, and a one-sided Jacobi singular value
 //! decomposition of a 3×C matrix (3×4, and 3×5 for a machine with a fifth
-//! input), whose singular values alone come from `gram_svd` where that is
-//! accurate.
+//! input); and singular values from the Gram matrix and minors
+//! (`gram_svd`, [`svd3_gram_scaled_many`]), measured and not used by the
+//! kernels.
 
 use super::gram_svd::gram_values;
 use super::real::{Mask, Real};
@@ -250,9 +251,7 @@ pub fn svd34_many<T: Real, const N: usize, const VECTORS: bool>(
 /// backward stable, so even the smallest singular value is accurate to
 /// about `ε·σ_max` absolute, unlike the eigenvalues of `J Jᵀ` alone. A lane
 /// stops changing once a sweep makes no rotation, so its result does not
-/// depend on which other lanes share the call. Without vectors, as
-/// [`svd3_scaled_many`]: the Gram matrix and the minors where `σ1 < 4 σ2`,
-/// the Jacobi SVD elsewhere, lane by lane.
+/// depend on which other lanes share the call.
 #[inline(always)]
 pub fn svd3<T: Real, const C: usize, const VECTORS: bool>(j: &M3C<T, C>) -> ([T; 3], [[T; 3]; 3]) {
     let [r] = svd3_many::<T, C, 1, VECTORS>([*j]);
@@ -318,15 +317,26 @@ pub fn pow2_scale<T: Real>(m: T) -> (T, T) {
 /// singular values of `J` are `f·σ`: a caller can form products of them
 /// (volumes) before scaling back.
 ///
-/// With vectors this is the Jacobi SVD ([`svd3_jacobi_scaled_many`]).
-/// Singular values alone come from the Gram matrix and the 3×3 minors
-/// ([`gram_values`]) in the lanes where `σ1 < 4 σ2`, and from the Jacobi
-/// SVD in the others (NaN, zero and rank-one lanes included), decided lane
-/// by lane; a block runs the sweeps only when one of its lanes needs them.
-/// `U` is then the identity. Every singular value is within about
-/// `60 ε σ1` absolute (`80 ε σ1` for six columns; `gram_svd`).
+/// The one-sided Jacobi SVD ([`svd3_jacobi_scaled_many`]), with or without
+/// vectors. (The Gram values, [`svd3_gram_scaled_many`], were measured no
+/// faster in the grid's kernel on an AVX2 Zen 1 core, so the kernels keep
+/// the Jacobi SVD; see BENCHMARKS.md.)
 #[inline(always)]
 pub fn svd3_scaled_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
+    j: [M3C<T, C>; N],
+) -> [([T; 3], [[T; 3]; 3], T); N] {
+    svd3_jacobi_scaled_many::<T, C, N, VECTORS>(j)
+}
+
+/// As [`svd3_scaled_many`], but singular values alone come from the Gram
+/// matrix and the 3×3 minors ([`gram_values`]) in the lanes where
+/// `σ1 < 4 σ2`, and from the Jacobi SVD in the others (NaN, zero and
+/// rank-one lanes included), decided lane by lane; a block runs the sweeps
+/// only when one of its lanes needs them. `U` is then the identity. Every
+/// singular value is within about `60 ε σ1` absolute (`80 ε σ1` for six
+/// columns; `gram_svd`). With vectors, the Jacobi SVD.
+#[inline(always)]
+pub fn svd3_gram_scaled_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
     j: [M3C<T, C>; N],
 ) -> [([T; 3], [[T; 3]; 3], T); N] {
     let one = T::splat(1.0);
