@@ -65,6 +65,7 @@ __all__ = [
     "manipulability_grid",
     "rotation",
     "validate_geometry",
+    "svd3_values",
     "validate_l5",
     "ON_INVALID",
     "REDUCTIONS",
