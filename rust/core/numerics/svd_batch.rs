@@ -74,7 +74,7 @@ mod tests {
         let matrices: Vec<[[f64; 5]; 3]> = (0..203)
             .map(|i| {
                 // Row 2 shrunk by up to 10⁶ in some: σ1/σ2 on both sides of 4.
-                let g = [1.0, 1.0, 10f64.powi(-((i % 7) as i32))];
+                let g = [1.0, 1.0, 10f64.powi(-(i % 7))];
                 std::array::from_fn(|r| std::array::from_fn(|_| rnd() * g[r]))
             })
             .collect();
