@@ -65,6 +65,7 @@ __all__ = [
     "manipulability_grid",
     "rotation",
     "validate_geometry",
+    "svd3_values",
     "validate_l5",
     "ON_INVALID",
     "REDUCTIONS",
@@ -160,6 +161,9 @@ def grid_summary(
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def validate_geometry(geometry_arrays: _GeometryArrays) -> None: ...
+
+# The kernels' SVD on a batch of (..., 3, C) matrices, C in 3..6 (tests).
+def svd3_values(matrices: _F64) -> _F64: ...
 def validate_l5(l5_arrays: _L5Arrays) -> None: ...
 def rotation(roll: _F64, pitch: _F64, yaw: _F64) -> _F64: ...
 def inverse_kinematics(

@@ -2,7 +2,9 @@
 
 use pyo3::prelude::*;
 
-use super::{capability, design, mechanism, mechanism_capability, oscillator, parallel_drive};
+use super::{
+    capability, design, mechanism, mechanism_capability, numerics, oscillator, parallel_drive,
+};
 
 #[pymodule]
 fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -24,5 +26,6 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     parallel_drive::register(m)?;
     mechanism::register(m)?;
     mechanism_capability::register(m)?;
+    numerics::register(m)?;
     Ok(())
 }
