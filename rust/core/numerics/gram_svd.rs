@@ -95,7 +95,7 @@ fn dot3<T: Real>(a: [T; 3], b: [T; 3]) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-/// `2 cos(acos(r)/3)` for `r ∈ [0, 1]`, to 5.4·10⁻¹⁰ ([`ROOT`], Horner).
+/// `2 cos(acos(r)/3)` for `r ∈ [0, 1]`, to 5.4·10⁻¹⁰ (`ROOT`, Horner).
 #[inline(always)]
 pub fn largest_root<T: Real>(r: T) -> T {
     let mut b = T::splat(ROOT[9]);
