@@ -557,9 +557,21 @@ def stiffness(
         else:
             d, jv, singular = _vector("direction", direction, jv, singular)
     parts = [list(PARTS["trans"]), list(PARTS["rot"])]
-    out: dict[str, Any] = _casing.task_stiffness(
-        np.ascontiguousarray(jv), np.ascontiguousarray(k), parts, d, threads
+    return _stiffness_of(
+        np.ascontiguousarray(jv), np.ascontiguousarray(k), parts, d, singular, threads
     )
+
+
+def _stiffness_of(
+    jv: NDArray[np.float64],
+    k: NDArray[np.float64],
+    parts: list[list[int]],
+    d: NDArray[np.float64] | None,
+    singular: NDArray[np.bool_],
+    threads: int | None,
+) -> Stiffness:
+    """The native task stiffness of ``J_v`` and ``k`` as a ``Stiffness``."""
+    out: dict[str, Any] = _casing.task_stiffness(jv, k, parts, d, threads)
     smallest = out["smallest"]
     return Stiffness(
         compliance=out["compliance"],
@@ -593,18 +605,7 @@ def _machine_stiffness(
         else:
             d, jv, singular = _vector("direction", direction, jv, singular)
     by_part = cm.parts(machine)
-    out: dict[str, Any] = _casing.task_stiffness(
-        jv, k, [list(v) for v in by_part.values()], d, threads
-    )
-    smallest = out["smallest"]
-    return Stiffness(
-        compliance=out["compliance"],
-        matrix=out["stiffness"],
-        trans=np.array(smallest[..., 0]),
-        rot=np.array(smallest[..., 1]),
-        along=out.get("along"),
-        singular=singular,
-    )
+    return _stiffness_of(jv, k, [list(v) for v in by_part.values()], d, singular, threads)
 
 
 def force_ellipsoid(
