@@ -379,6 +379,39 @@ def summary_table(
     return lines
 
 
+def _optimise_or_sweep(
+    args: argparse.Namespace,
+    family: Family[Any],
+    params: list[tuple[str, float, float, int]],
+    grids: list[np.ndarray],
+    constraints: dict[str, float],
+    bar: ProgressBar | None,
+    opts: dict[str, Any],
+    sweep_opts: dict[str, Any],
+) -> tuple[DesignSweep, int | None]:
+    """``--optimize`` (the optimum's sweep and the designs evaluated) or the
+    sweep of the ``--param`` grid (and None), for any kind of machine."""
+    if args.optimize:
+        if not params:
+            raise UsageError("--optimize: give at least one --param")
+        best = optimize_geometry(
+            family,
+            [(lo, hi) for _, lo, hi, _ in params],
+            objective=args.objective,
+            constraints=constraints,
+            seed=args.seed,
+            popsize=args.population,
+            maxiter=args.generations,
+            callback=None if bar is None else (lambda g, _: bar(g, args.generations)),
+            **opts,
+        )
+        sweep = design_sweep(family, best.values[None, :], invalid="nan", **sweep_opts)
+        return sweep, best.evaluations
+    mesh = np.meshgrid(*grids, indexing="ij") if grids else []
+    values = np.stack([m.ravel() for m in mesh], axis=-1) if grids else np.zeros((1, 0))
+    return design_sweep(family, values, invalid="nan", progress=bar, **sweep_opts), None
+
+
 def _check_page(ws: Workspace) -> None:
     """``design.html``'s two maps must fit a browser: a usage error naming the
     flags to give fewer values otherwise (before the sweep)."""
@@ -492,26 +525,10 @@ def run(args: argparse.Namespace) -> int:
                     else None
                 ),
             )
-        elif args.optimize:
-            if not params:
-                raise UsageError("--optimize: give at least one --param")
-            best = optimize_geometry(
-                family,
-                [(lo, hi) for _, lo, hi, _ in params],
-                objective=args.objective,
-                constraints=constraints,
-                seed=args.seed,
-                popsize=args.population,
-                maxiter=args.generations,
-                callback=None if bar is None else (lambda g, _: bar(g, args.generations)),
-                **opts,
-            )
-            sweep = design_sweep(family, best.values[None, :], invalid="nan", **sweep_opts)
-            evaluated = best.evaluations
         else:
-            mesh = np.meshgrid(*grids, indexing="ij") if grids else []
-            values = np.stack([m.ravel() for m in mesh], axis=-1) if grids else np.zeros((1, 0))
-            sweep = design_sweep(family, values, invalid="nan", progress=bar, **sweep_opts)
+            sweep, evaluated = _optimise_or_sweep(
+                args, family, params, grids, constraints, bar, opts, sweep_opts
+            )
     finally:
         if bar is not None:
             bar.close()
@@ -661,26 +678,10 @@ def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]
                 axes=parts[0].axes,
                 units=parts[0].units,
             )
-        elif args.optimize:
-            if not params:
-                raise UsageError("--optimize: give at least one --param")
-            best = optimize_geometry(
-                family,
-                [(lo, hi) for _, lo, hi, _ in params],
-                objective=args.objective,
-                constraints=constraints,
-                seed=args.seed,
-                popsize=args.population,
-                maxiter=args.generations,
-                callback=None if bar is None else (lambda g, _: bar(g, args.generations)),
-                **opts,
-            )
-            sweep = design_sweep(family, best.values[None, :], invalid="nan", **opts)
-            evaluated = best.evaluations
         else:
-            mesh = np.meshgrid(*grids, indexing="ij") if grids else []
-            values = np.stack([m.ravel() for m in mesh], axis=-1) if grids else np.zeros((1, 0))
-            sweep = design_sweep(family, values, invalid="nan", progress=bar, **opts)
+            sweep, evaluated = _optimise_or_sweep(
+                args, family, params, grids, constraints, bar, opts, opts
+            )
     except MemoryError as exc:
         raise UsageError(f"the study is too large: {exc}") from None
     except ValueError as exc:
