@@ -5,7 +5,11 @@
 arrays (names, types, dtypes, writeability and shared memory are checked
 here; shapes and C order in the binding, which knows the shapes and checks
 everything again); ``inverse_kinematics`` takes one array, checked whole
-here and again in the binding."""
+here and again in the binding. For a ``Mechanism`` the native kernel
+returns new arrays: the same checks are made here (``check_shapes``, before
+anything is computed where the shapes are known) and the results copied in
+(``fill_out``), so that ``out=`` works the same for every machine (it saves
+no memory there yet)."""
 
 from __future__ import annotations
 
@@ -102,3 +106,24 @@ def check_array_out(
     for name, a in inputs.items():
         if a is not None and np.may_share_memory(out, a):
             raise ValueError(f"out shares memory with {name}")
+
+
+def check_shapes(arrays: Mapping[str, NDArray[Any]], shapes: Mapping[str, tuple[int, ...]]) -> None:
+    """Checks that each array of ``out=`` has the shape ``shapes`` gives its
+    field and is C-contiguous (the binding's messages)."""
+    for name, a in arrays.items():
+        want = tuple(shapes[name])
+        if a.shape != want:
+            raise ValueError(f"out[{name!r}] has shape {a.shape}, expected {want}")
+        if not a.flags.c_contiguous:
+            raise ValueError(f"out[{name!r}] must be C-contiguous")
+
+
+def fill_out(arrays: Mapping[str, NDArray[Any]], results: dict[str, Any]) -> None:
+    """Copies ``results[name]`` into ``arrays[name]`` for every array of
+    ``out=`` (shapes checked first, nothing written on a mismatch) and puts
+    the array in its place in ``results``."""
+    check_shapes(arrays, {name: np.shape(results[name]) for name in arrays})
+    for name, a in arrays.items():
+        a[...] = results[name]
+        results[name] = a

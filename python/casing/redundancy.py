@@ -18,6 +18,12 @@ best l5 evaluated, so it is always feasible. A pose whose feasible values of
 l5 all lie between two samples can be missed (reported unreachable); so can
 an objective with several maxima put the refinement on the best sampled one,
 not the global one.
+
+Any ``Mechanism`` with a guide has the same question: where to hold the
+guide. ``best_l5`` answers it for every machine with the same search
+(``casing.mechanism.guide``), the guide's position in place of l5; the
+casing oscillator as a ``Mechanism`` with its l5 guide takes the
+``Geometry``'s native search, the same numbers bit for bit.
 """
 
 from __future__ import annotations
@@ -33,10 +39,11 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real, check_pose_units
 from casing._display import ShortRepr
-from casing._out import apart_from_inputs, every_field, out_arrays
+from casing._out import apart_from_inputs, every_field, fill_out, out_arrays
 from casing.geometry import L5, Geometry, check_geometry
 from casing.kinematics import Constraint
 from casing.mechanism import Mechanism
+from casing.mechanism.guide import best_guide, chosen_guide
 
 #: What ``best_l5`` maximises (see the module docs).
 Objective = Literal["margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume"]
@@ -125,19 +132,24 @@ def best_l5(
     samples: int | None = None,
     threads: int | None = None,
     out: Mapping[str, NDArray[Any]] | BestL5 | None = None,
+    guide: int | None = None,
 ) -> BestL5:
     """The l5 that maximises ``objective`` at each pose (module docs).
 
     Parameters
     ----------
     geometry : Geometry or Mechanism
-        A geometry with an l5, or the casing oscillator as a ``Mechanism``
-        whose one guide carries legs 1 and 4 (its l5; the guide's position
-        is what is chosen, in m along its direction): the same answers as
-        its ``Geometry`` (``geometry_of``). Other machines with guides are
-        not yet supported (a ValueError).
+        A geometry with an l5, or any ``Mechanism`` with a guide: the
+        guide's position is what is chosen (m along its unit direction, the
+        result's ``l5``). The casing oscillator as a ``Mechanism`` whose one
+        guide carries legs 1 and 4 (its l5) gives its ``Geometry``'s answers
+        bit for bit (``geometry_of``); any other machine is searched the
+        same way over its own kernel, one call per guide position
+        (``casing.mechanism.guide``: about 1 ms per pose, for thousands of
+        poses rather than millions).
     poses : array_like, shape (..., 4)
-        ``(z, roll, pitch, yaw)`` in metres and radians.
+        ``(z, roll, pitch, yaw)`` in metres and radians; for a
+        ``Mechanism``, rows of its task coordinates ``(..., N)``.
     objective : {"margin", "trans.isotropy", "rot.isotropy", "trans.volume", "rot.volume"}
         What to maximise, of the machine with l5 held fixed.
     constraint : {"exact", "paper"}
@@ -158,6 +170,11 @@ def best_l5(
         until the call returns. After an error their contents are
         unspecified.
 
+    guide : int, optional
+        A ``Mechanism``'s guide to place (0-based), the others held where
+        the machine holds them; default its only guide (required with
+        several).
+
     Returns
     -------
     BestL5
@@ -167,7 +184,9 @@ def best_l5(
     Raises
     ------
     ValueError
-        A geometry without an l5, bad poses (as ``inverse_kinematics``), an
+        A geometry without an l5, a Mechanism without guides (or with
+        several and no ``guide``, or a ``guide`` it does not have; ``guide``
+        for a Geometry), bad poses (as ``inverse_kinematics``), an
         unknown objective, fewer than 2 samples; an ``out`` array missing,
         unknown, of the wrong dtype or shape, not C-contiguous, read-only or
         sharing memory with another or with ``poses`` (the message names
@@ -175,7 +194,11 @@ def best_l5(
     TypeError
         ``out`` not a mapping of arrays or a ``BestL5``.
     """
+    if isinstance(geometry, Mechanism) and not carries_l5(geometry, guide):
+        return _best_guide(geometry, poses, objective, constraint, guide, samples, threads, out)
     geo = geometry_of(geometry) if isinstance(geometry, Mechanism) else check_geometry(geometry)
+    if guide is not None and not isinstance(geometry, Mechanism):
+        raise ValueError("guide: only for a Mechanism (a Geometry's one guide is its l5)")
     p = as_real("poses", poses)
     check_pose_units("poses", p)
     buffers = None
@@ -184,4 +207,50 @@ def best_l5(
         every_field(buffers, list(BEST_L5_FIELDS), "the best l5")
         apart_from_inputs(buffers, {"poses": p})
     d = _casing.best_l5(geo.native(), p, objective, constraint, samples, threads, buffers)
+    return BestL5(**d)
+
+
+def carries_l5(machine: Mechanism, guide: int | None = None) -> bool:
+    """Whether ``machine`` is the casing oscillator with its l5: a
+    casing-oscillator whose one guide carries legs 1 and 4 (``guide`` None
+    or 0), whose best guide position is its ``Geometry``'s (bit for bit)."""
+    return (
+        machine.kind == "casing-oscillator"
+        and len(machine.guides) == 1
+        and sorted(machine.guides[0].legs) == [0, 3]
+        and (guide is None or (not isinstance(guide, bool) and guide == 0))
+    )
+
+
+def _best_guide(
+    machine: Mechanism,
+    poses: ArrayLike,
+    objective: str,
+    constraint: str,
+    guide: int | None,
+    samples: int | None,
+    threads: int | None,
+    out: Mapping[str, NDArray[Any]] | BestL5 | None,
+) -> BestL5:
+    """The best guide position of a machine other than the oscillator's l5
+    (``casing.mechanism.guide``), into ``out``'s arrays when given (checked
+    as the oscillator's)."""
+    k = chosen_guide(machine, guide)
+    p = as_real("poses", poses)
+    buffers = None
+    if out is not None:
+        buffers = out_arrays(out, list(BEST_L5_FIELDS), BestL5, BEST_L5_FIELDS)
+        every_field(buffers, list(BEST_L5_FIELDS), "the best l5")
+        apart_from_inputs(buffers, {"poses": p})
+    d = best_guide(
+        machine,
+        p,
+        objective,
+        "exact" if constraint is None else constraint,
+        guide=k,
+        samples=samples,
+        threads=threads,
+    )
+    if buffers is not None:
+        fill_out(buffers, d)
     return BestL5(**d)

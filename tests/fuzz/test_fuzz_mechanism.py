@@ -179,3 +179,36 @@ def test_forward_kinematics_with_guides(lengths, l5, guides, initial):
     if result is not None:
         assert result.poses.shape == result.converged.shape + (4,)
         assert np.isnan(result.poses[~result.converged]).all()
+
+
+GUIDED = casing.Mechanism(
+    "stewart",
+    HEXAPOD.base,
+    HEXAPOD.platform,
+    HEXAPOD.stroke,
+    HEXAPOD.max_rate,
+    guides=[casing.mechanism.Guide((1.0, 0.0, -0.2), (0.0, 0.0, 1.0), (0.0, 0.4), 0.05, (0,))],
+)
+
+
+@settings(max_examples=examples(30))
+@given(
+    st.sampled_from([GUIDED, HEXAPOD, OSCILLATOR]).flatmap(
+        lambda m: st.tuples(st.just(m), hostile(m.legs, plausible))
+    ),
+    weighted((4, st.sampled_from(casing.redundancy.OBJECTIVES)), (1, python_values)),
+    weighted((4, st.just(3)), (1, python_values)),
+    weighted((4, st.none()), (1, python_values)),
+)
+def test_best_guide(machine_poses, objective, samples, guide):
+    machine, poses = machine_poses
+    if isinstance(poses, np.ndarray) and poses.ndim >= 2 and poses.size > 8 * machine.legs:
+        poses = poses[(0,) * (poses.ndim - 2)][:8]  # the search costs about 1 ms per pose
+
+    def call():
+        return casing.best_l5(machine, poses, objective, samples=samples, guide=guide)
+
+    result = exercise("mechanism best guide", call)
+    if result is not None:
+        assert result.l5.shape == result.reachable.shape == lead_shape(poses, machine.legs)
+        assert np.isnan(result.l5[~result.reachable]).all()

@@ -88,9 +88,11 @@ def test_the_best_position_beats_a_dense_sweep_of_the_guide(objective):
         np.testing.assert_allclose(at(float(s), POSES[k : k + 1])[0], best.objective[k], rtol=1e-12)
 
 
-def test_machines_whose_guides_are_not_l5_are_refused():
+def test_machines_whose_guides_are_not_l5_take_the_general_search():
+    """A machine without a guide is refused; a guide that is not l5 is
+    placed by the general search (tests/mechanism/test_mechanism_best_guide.py)."""
     hexapod = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.7), max_rate=0.1)
-    with pytest.raises(ValueError, match="a stewart Mechanism is not a casing oscillator"):
+    with pytest.raises(ValueError, match="this stewart machine has no guides"):
         casing.best_l5(hexapod, np.zeros((1, 6)))
     j = GEO.l5
     other = casing.Mechanism(
@@ -102,7 +104,8 @@ def test_machines_whose_guides_are_not_l5_are_refused():
         guides=[Guide(tuple(j.anchor), tuple(j.direction), tuple(j.stroke), j.max_rate, (1, 2))],
     )
     with pytest.raises(ValueError, match="guides are not l5"):
-        casing.best_l5(other, POSES)
+        geometry_of(other)
+    assert casing.best_l5(other, POSES, samples=3).l5.shape == (4,)
     bare = casing.Mechanism("casing-oscillator", GEO.base, GEO.platform, GEO.stroke, GEO.max_rate)
-    with pytest.raises(ValueError, match="l5"):
+    with pytest.raises(ValueError, match="no guides"):
         casing.best_l5(bare, POSES)
