@@ -127,3 +127,23 @@ def fill_out(arrays: Mapping[str, NDArray[Any]], results: dict[str, Any]) -> Non
     for name, a in arrays.items():
         a[...] = results[name]
         results[name] = a
+
+
+def checked_out(
+    out: object,
+    fields: Mapping[str, DTypeLike],
+    result: type[Buffered],
+    what: str,
+    inputs: Mapping[str, NDArray[Any] | None],
+    shapes: Mapping[str, tuple[int, ...]] | None,
+) -> dict[str, NDArray[Any]]:
+    """The arrays of ``out=`` for a call whose results are copied in
+    (``fill_out``): every one of ``fields`` (of ``what``, for the message),
+    of its dtype, writeable, apart from each other and from ``inputs``, and
+    of ``shapes`` when they are known before the call."""
+    arrays = out_arrays(out, list(fields), result, fields)
+    every_field(arrays, list(fields), what)
+    apart_from_inputs(arrays, inputs)
+    if shapes is not None:
+        check_shapes(arrays, shapes)
+    return arrays

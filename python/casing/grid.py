@@ -76,11 +76,13 @@ from casing._arrays import (
 )
 from casing._display import ShortRepr, describe_array, number
 from casing._memory import available_memory
-from casing._out import out_arrays
+from casing._out import checked_out, fill_out, out_arrays
 from casing.geometry import Geometry, check_geometry, geometry_name
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs, condition, mechanism_inputs, yoshikawa
-from casing.mechanism import Mechanism, MechanismGrid
+from casing.mechanism import GRID_FIELDS as MECHANISM_GRID_FIELDS
+from casing.mechanism import Mechanism, MechanismGrid, field_shapes, with_buffers
+from casing.mechanism.compute import grid_axes as mechanism_axes
 from casing.redundancy import Objective
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -767,6 +769,7 @@ def manipulability_grid(
     normalize_over: NormalizeOver = "reachable",
     inputs: str = "legs",
     threads: int | None = None,
+    out: Mapping[str, NDArray[Any]] | MechanismGrid | None = None,
     **task_axes: ArrayLike,
 ) -> MechanismGrid: ...
 def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes are keywords
@@ -788,7 +791,7 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
     max_bytes: int | None | Literal["available"] = "available",
     progress: Callable[[int, int], object] | None = None,
     ranges: Ranges | None = None,
-    out: Mapping[str, NDArray[Any]] | ManipulabilityGrid | None = None,
+    out: Mapping[str, NDArray[Any]] | ManipulabilityGrid | MechanismGrid | None = None,
     **task_axes: ArrayLike,
 ) -> ManipulabilityGrid | MechanismGrid:
     """Manipulability over the Cartesian product of four axes.
@@ -801,8 +804,12 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
         ``pitch`` for a 3-RPS), every one required and a scalar an axis of
         one value, in the task's order; the result is a
         ``casing.mechanism.MechanismGrid``. Only ``constraint``,
-        ``normalize_over``, ``inputs`` (``"legs"`` or ``"with-guides"``)
-        and ``threads`` apply to it.
+        ``normalize_over``, ``inputs`` (``"legs"`` or ``"with-guides"``),
+        ``threads`` and ``out`` apply to it; its ``out`` holds every one of
+        ``casing.mechanism.GRID_FIELDS`` (``solved`` too; or a previous
+        ``MechanismGrid``), each of the grid's shape and the field's tail,
+        checked as below before the grid is computed; the results are
+        copied in (the kernel's arrays are new: no memory saved there yet).
     z, roll, pitch, yaw : array_like, scalar or 1-D, optional
         Grid axes in metres and radians (roll and pitch within ±90°). An axis
         left out is the default workspace's (see ``default_axes``).
@@ -879,28 +886,23 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
         The outputs would not fit in ``max_bytes``, or cannot be allocated.
     """
     if isinstance(geometry, Mechanism):
-        oscillator_only = {
+        oscillator_only: dict[str, object] = {
             "l5": l5,
             "samples": samples,
             "fields": fields,
             "chunk": chunk,
             "progress": progress,
             "ranges": ranges,
-            "out": out,
         }
         for name, value in oscillator_only.items():
             if value is not None:
                 raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
         named = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
         given = {k: v for k, v in named.items() if v is not None}
-        return _mechanism_module.manipulability_grid(
-            geometry,
-            constraint=constraint,
-            normalize_over=normalize_over,
-            inputs=mechanism_inputs(inputs),
-            threads=threads,
-            **given,
-            **task_axes,
+        if isinstance(out, ManipulabilityGrid):
+            raise TypeError("out: a Mechanism's grid takes a MechanismGrid or a mapping of arrays")
+        return _mechanism_grid(
+            geometry, constraint, normalize_over, inputs, threads, out, {**given, **task_axes}
         )
     if task_axes:
         raise TypeError(
@@ -985,6 +987,46 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
         geometry=geo,
         capability=None,
     )
+
+
+def _mechanism_grid(
+    machine: Mechanism,
+    constraint: str,
+    normalize_over: str,
+    inputs: str,
+    threads: int | None,
+    out: Mapping[str, NDArray[Any]] | MechanismGrid | None,
+    axes: Mapping[str, ArrayLike],
+) -> MechanismGrid:
+    """A Mechanism's grid; ``out=``'s arrays (every field of
+    ``casing.mechanism.GRID_FIELDS``, of the grid's shape and the field's
+    tail) checked before the grid is computed, then filled with it."""
+    buffers = None
+    if out is not None:
+        given = mechanism_axes(machine, axes)
+        shape = tuple(len(a) for a in given.values())
+        buffers = checked_out(
+            out,
+            MECHANISM_GRID_FIELDS,
+            MechanismGrid,
+            "the grid",
+            {},
+            field_shapes(machine, "grid", shape),
+        )
+        axes = given
+    grid = _mechanism_module.manipulability_grid(
+        machine,
+        constraint=constraint,
+        normalize_over=normalize_over,
+        inputs=mechanism_inputs(inputs),
+        threads=threads,
+        **axes,
+    )
+    if buffers is None:
+        return grid
+    d = grid.buffers()
+    fill_out(buffers, d)
+    return cast(MechanismGrid, with_buffers(grid, d))
 
 
 def _capability_asked(fields: object) -> list[str]:

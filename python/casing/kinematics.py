@@ -21,9 +21,17 @@ from casing import _casing
 from casing import mechanism as _mechanism_module
 from casing._arrays import as_real, broadcast_rows, check_pose_units
 from casing._display import ShortRepr
-from casing._out import apart_from_inputs, check_array_out, every_field, out_arrays
+from casing._out import (
+    apart_from_inputs,
+    check_array_out,
+    checked_out,
+    every_field,
+    fill_out,
+    out_arrays,
+)
 from casing.geometry import Geometry, check_geometry
-from casing.mechanism import Mechanism, MechanismJacobians
+from casing.mechanism import JACOBIAN_FIELDS as MECHANISM_JACOBIAN_FIELDS
+from casing.mechanism import Mechanism, MechanismJacobians, field_shapes
 
 #: The casing constraint model: ``"exact"`` (C on the casing line; agrees with
 #: finite differences) or ``"paper"`` (the paper's two velocity equations).
@@ -81,9 +89,11 @@ def inverse_kinematics(
     ----------
     geometry : Geometry or Mechanism
         For a ``Mechanism`` (any kind), ``poses`` are rows of its task
-        coordinates ``(..., N)`` and the result is ``(..., N)``; ``l5`` and
-        ``out`` are the oscillator's own (see
-        ``casing.mechanism.inverse_kinematics``).
+        coordinates ``(..., N)`` and the result is ``(..., N)`` (see
+        ``casing.mechanism.inverse_kinematics``); ``l5`` is the
+        oscillator's own, and ``out`` is checked the same way, of shape
+        ``(..., N)``, the results copied into it (the kernel's arrays are
+        new, so it saves no memory there yet).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     l5 : array_like, optional
@@ -127,8 +137,14 @@ def inverse_kinematics(
         batched function does the same).
     """
     if isinstance(geometry, Mechanism):
-        _only_for_geometry({"l5": l5, "out": out})
-        return _mechanism_module.inverse_kinematics(geometry, poses, threads=threads)
+        _only_for_geometry({"l5": l5})
+        if out is None:
+            return _mechanism_module.inverse_kinematics(geometry, poses, threads=threads)
+        p = as_real("poses", poses)
+        if p.ndim >= 1 and p.shape[-1] == geometry.legs:
+            check_array_out(out, p.shape, {"poses": p})
+        out[...] = _mechanism_module.inverse_kinematics(geometry, p, threads=threads)
+        return out
     geo = check_geometry(geometry)
     p, at = poses_and_l5(poses, l5)
     if out is not None and p.ndim >= 1 and p.shape[-1] == 4:
@@ -231,6 +247,7 @@ def jacobians(
     *,
     threads: int | None = None,
     inputs: str = "legs",
+    out: Mapping[str, NDArray[Any]] | MechanismJacobians | None = None,
 ) -> MechanismJacobians: ...
 def jacobians(
     geometry: Geometry | Mechanism,
@@ -239,7 +256,7 @@ def jacobians(
     *,
     l5: ArrayLike | None = None,
     threads: int | None = None,
-    out: Mapping[str, NDArray[Any]] | Jacobians | None = None,
+    out: Mapping[str, NDArray[Any]] | Jacobians | MechanismJacobians | None = None,
     inputs: str = "legs",
 ) -> Jacobians | MechanismJacobians:
     """The Jacobians (docs/model.md) at every pose.
@@ -251,7 +268,10 @@ def jacobians(
         the result a ``casing.mechanism.MechanismJacobians`` (the same
         fields, sized by its legs ``N`` and inputs ``C``, and ``solved``);
         ``inputs="with-guides"`` adds its guide's rate as an input (``l5``
-        and ``out`` are the oscillator's own).
+        is the oscillator's own). Its ``out`` holds every one of
+        ``casing.mechanism.JACOBIAN_FIELDS`` (``solved`` too) in the shapes
+        ``casing.mechanism.field_shapes`` gives, checked as below; the
+        results are copied in (no memory saved there yet).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     constraint : {"exact", "paper"}
@@ -297,10 +317,28 @@ def jacobians(
         or a ``Jacobians``.
     """
     if isinstance(geometry, Mechanism):
-        _only_for_geometry({"l5": l5, "out": out})
-        return _mechanism_module.jacobians(
-            geometry, poses, constraint, inputs=inputs, threads=threads
+        _only_for_geometry({"l5": l5})
+        if out is None:
+            return _mechanism_module.jacobians(
+                geometry, poses, constraint, inputs=inputs, threads=threads
+            )
+        p = as_real("poses", poses)
+        shapes = None
+        if p.ndim >= 1 and p.shape[-1] == geometry.legs:
+            shapes = field_shapes(geometry, "jacobians", p.shape[:-1], inputs)
+        arrays = checked_out(
+            out,
+            MECHANISM_JACOBIAN_FIELDS,
+            MechanismJacobians,
+            "the Jacobians",
+            {"poses": p},
+            shapes,
         )
+        found = _mechanism_module.jacobians(
+            geometry, p, constraint, inputs=inputs, threads=threads
+        ).buffers()
+        fill_out(arrays, found)
+        return MechanismJacobians(**found)
     if inputs != "legs":
         raise ValueError("inputs: only for a Mechanism (a Geometry's l5 Jacobians are J_v5 ...)")
     geo = check_geometry(geometry)

@@ -30,12 +30,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing import _casing
 from casing import mechanism as _mechanism_module
-from casing._arrays import broadcast_rows, check_pose_units, short_repr
+from casing._arrays import as_real, broadcast_rows, check_pose_units, short_repr
 from casing._display import ShortRepr
-from casing._out import every_field, out_arrays
+from casing._out import checked_out, every_field, fill_out, out_arrays
 from casing.geometry import Geometry, check_geometry
 from casing.kinematics import Constraint, poses_and_l5
-from casing.mechanism import Mechanism, MechanismManipulability
+from casing.mechanism import MEASURE_FIELDS as MECHANISM_MEASURE_FIELDS
+from casing.mechanism import Mechanism, MechanismManipulability, field_shapes, with_buffers
 
 #: Which weighted Jacobian: translational ``J'_T`` (m/s) or rotational ``J'_R`` (rad/s).
 Part = Literal["trans", "rot"]
@@ -165,6 +166,7 @@ def manipulability(
     *,
     inputs: str = "legs",
     threads: int | None = None,
+    out: Mapping[str, NDArray[Any]] | MechanismManipulability | None = None,
 ) -> MechanismManipulability: ...
 def manipulability(
     geometry: Geometry | Mechanism,
@@ -174,7 +176,7 @@ def manipulability(
     l5: ArrayLike | None = None,
     inputs: str = "fixed-l5",
     threads: int | None = None,
-    out: Mapping[str, NDArray[Any]] | Manipulability | None = None,
+    out: Mapping[str, NDArray[Any]] | Manipulability | MechanismManipulability | None = None,
 ) -> Manipulability | MechanismManipulability:
     """Manipulability measures at every pose (docs/model.md).
 
@@ -185,7 +187,10 @@ def manipulability(
         the result a ``casing.mechanism.MechanismManipulability`` (the same
         fields, and ``solved``); ``inputs`` is ``"legs"`` (default; also
         ``"fixed-l5"``) or ``"with-guides"`` (also ``"with-l5"``: its one
-        guide's rate as an input). ``l5`` and ``out`` are the oscillator's.
+        guide's rate as an input). ``l5`` is the oscillator's; ``out``
+        holds every one of ``casing.mechanism.MEASURE_FIELDS`` (``solved``
+        too), checked as below, the results copied in (no memory saved
+        there yet).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     constraint : {"exact", "paper"}
@@ -227,12 +232,30 @@ def manipulability(
         ``out`` is not a mapping of arrays.
     """
     if isinstance(geometry, Mechanism):
-        for name, value in (("l5", l5), ("out", out)):
-            if value is not None:
-                raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
-        return _mechanism_module.manipulability(
-            geometry, poses, constraint, inputs=mechanism_inputs(inputs), threads=threads
+        if l5 is not None:
+            raise ValueError("l5: only for a casing.Geometry, not a Mechanism")
+        if out is None:
+            return _mechanism_module.manipulability(
+                geometry, poses, constraint, inputs=mechanism_inputs(inputs), threads=threads
+            )
+        p = as_real("poses", poses)
+        shapes = None
+        if p.ndim >= 1 and p.shape[-1] == geometry.legs:
+            shapes = field_shapes(geometry, "measures", p.shape[:-1])
+        arrays = checked_out(
+            out,
+            MECHANISM_MEASURE_FIELDS,
+            MechanismManipulability,
+            "the measures",
+            {"poses": p},
+            shapes,
         )
+        result = _mechanism_module.manipulability(
+            geometry, p, constraint, inputs=mechanism_inputs(inputs), threads=threads
+        )
+        found = result.buffers()
+        fill_out(arrays, found)
+        return cast(MechanismManipulability, with_buffers(result, found))
     geo = check_geometry(geometry)
     buffers = None if out is None else out_arrays(out, MEASURE_FIELDS, Manipulability)
     if buffers is not None:

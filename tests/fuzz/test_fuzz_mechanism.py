@@ -4,6 +4,9 @@ shapes; anything else is a ValueError, TypeError or MemoryError."""
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from hostile import TOML_VALUE, examples, exercise, hostile, lead_shape, python_values, weighted
 from hypothesis import given, settings
@@ -212,3 +215,45 @@ def test_best_guide(machine_poses, objective, samples, guide):
     if result is not None:
         assert result.l5.shape == result.reachable.shape == lead_shape(poses, machine.legs)
         assert np.isnan(result.l5[~result.reachable]).all()
+
+
+@settings(max_examples=examples(30))
+@given(
+    st.sampled_from(["ik", "jac", "meas"]),
+    hostile(6, plausible),
+    st.integers(0, 2),
+)
+def test_out(what, poses, damage):
+    """Hostile poses with out= for them (damaged: a field missing or of
+    another dtype): an accepted call returns out's own arrays."""
+    from casing.mechanism import JACOBIAN_FIELDS, MEASURE_FIELDS, field_shapes
+
+    shape = np.shape(poses) if isinstance(poses, np.ndarray) else ()
+    lead = shape[:-1] if shape[-1:] == (6,) and math.prod(shape) <= 6000 else (2,)
+    fields = {"jac": JACOBIAN_FIELDS, "meas": MEASURE_FIELDS}.get(what)
+    out: Any
+    if fields is None:
+        out = np.empty(lead + ((6,) if damage == 0 else (5,)))
+    else:
+        shapes = field_shapes(HEXAPOD, "jacobians" if what == "jac" else "measures", lead)
+        out = {n: np.empty(shapes[n], dtype=fields[n]) for n in fields}
+        first = next(iter(out))
+        if damage == 1:
+            del out[first]
+        elif damage == 2:
+            out[first] = out[first].astype(np.float32)
+
+    def call():
+        if what == "ik":
+            return casing.inverse_kinematics(HEXAPOD, poses, out=out)
+        if what == "jac":
+            return casing.jacobians(HEXAPOD, poses, out=out)
+        return casing.manipulability(HEXAPOD, poses, out=out)
+
+    got = exercise(f"mechanism {what}(out=)", call)
+    if got is not None:
+        assert damage == 0
+        if what == "ik":
+            assert got is out
+        else:
+            assert all(a is out[n] for n, a in got.buffers().items())

@@ -14,22 +14,30 @@ or read one with ``casing.load``.
 from __future__ import annotations
 
 from casing.mechanism.compute import (
+    GRID_FIELDS,
+    JACOBIAN_FIELDS,
+    MEASURE_FIELDS,
     MechanismGrid,
     MechanismJacobians,
     MechanismManipulability,
     MechanismPart,
     MechanismPartGrid,
+    field_shapes,
     inverse_kinematics,
     jacobians,
     manipulability,
     manipulability_grid,
     platform_pose,
+    with_buffers,
 )
 from casing.mechanism.forward import neutral_pose
 from casing.mechanism.model import KINDS, Guide, Mechanism
 
 __all__ = [
+    "GRID_FIELDS",
+    "JACOBIAN_FIELDS",
     "KINDS",
+    "MEASURE_FIELDS",
     "Guide",
     "Mechanism",
     "MechanismGrid",
@@ -37,10 +45,12 @@ __all__ = [
     "MechanismManipulability",
     "MechanismPart",
     "MechanismPartGrid",
+    "field_shapes",
     "inverse_kinematics",
     "jacobians",
     "manipulability",
     "manipulability_grid",
     "neutral_pose",
     "platform_pose",
+    "with_buffers",
 ]

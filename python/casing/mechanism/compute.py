@@ -7,6 +7,7 @@ order of ``mechanism.coordinates``; results keep the leading shape.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -150,6 +151,28 @@ class MechanismJacobians(ShortRepr):
     singular: NDArray[np.bool_]
     solved: NDArray[np.bool_]
 
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The arrays by field name (``JACOBIAN_FIELDS``), as
+        ``casing.jacobians(machine, ..., out=...)`` takes them: the arrays
+        themselves."""
+        return {name: getattr(self, name) for name in JACOBIAN_FIELDS}
+
+
+#: The fields of a mechanism's Jacobians, by the names ``out=`` uses, with
+#: their dtypes.
+JACOBIAN_FIELDS: dict[str, type[np.generic]] = {
+    "J_b": np.float64,
+    "G": np.float64,
+    "J_omega": np.float64,
+    "J_v": np.float64,
+    "J_T": np.float64,
+    "J_R": np.float64,
+    "lengths": np.float64,
+    "rcond": np.float64,
+    "singular": np.bool_,
+    "solved": np.bool_,
+}
+
 
 def jacobians(
     machine: Mechanism,
@@ -221,6 +244,95 @@ class MechanismManipulability(ShortRepr):
     reachable: NDArray[np.bool_]
     singular: NDArray[np.bool_]
     solved: NDArray[np.bool_]
+
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The arrays by field name (``MEASURE_FIELDS``), as
+        ``casing.manipulability(machine, ..., out=...)`` takes them: the
+        arrays themselves."""
+        return _flat(self, ("singular_values", "volume", "isotropy"))
+
+
+#: The fields of a mechanism's measures, by the names ``out=`` uses, with
+#: their dtypes.
+MEASURE_FIELDS: dict[str, type[np.generic]] = {
+    "lengths": np.float64,
+    "reachable": np.bool_,
+    "singular": np.bool_,
+    "solved": np.bool_,
+    **{
+        f"{p}.{f}": np.float64
+        for p in ("trans", "rot")
+        for f in ("singular_values", "volume", "isotropy")
+    },
+}
+#: The fields of a mechanism's grid, likewise.
+GRID_FIELDS: dict[str, type[np.generic]] = {
+    **{k: v for k, v in MEASURE_FIELDS.items() if "." not in k},
+    **{
+        f"{p}.{f}": np.float64
+        for p in ("trans", "rot")
+        for f in ("singular_values", "volume", "isotropy", "volume_norm", "isotropy_norm", "index")
+    },
+}
+
+
+def _flat(result: Any, part_fields: tuple[str, ...]) -> dict[str, NDArray[Any]]:
+    """A result's arrays by ``out=`` name: the flags and lengths, and
+    ``<part>.<field>`` for each part field."""
+    found: dict[str, NDArray[Any]] = {
+        name: getattr(result, name) for name in ("lengths", "reachable", "singular", "solved")
+    }
+    for part in ("trans", "rot"):
+        found.update({f"{part}.{f}": getattr(getattr(result, part), f) for f in part_fields})
+    return found
+
+
+def with_buffers(result: Any, arrays: Mapping[str, NDArray[Any]]) -> Any:
+    """``result`` (a mechanism's Jacobians, measures or grid) holding
+    ``arrays`` by ``out=`` field name in place of its own."""
+    parts: dict[str, dict[str, NDArray[Any]]] = {}
+    top: dict[str, NDArray[Any]] = {}
+    for name, a in arrays.items():
+        part, dot, field = name.partition(".")
+        if dot:
+            parts.setdefault(part, {})[field] = a
+        else:
+            top[name] = a
+    for part, fields in parts.items():
+        top[part] = dataclasses.replace(getattr(result, part), **fields)
+    return dataclasses.replace(result, **top)
+
+
+def field_shapes(
+    machine: Mechanism, what: str, lead: tuple[int, ...], inputs: str = "legs"
+) -> dict[str, tuple[int, ...]]:
+    """The shape of every field of ``what`` (``"jacobians"``, ``"measures"``
+    or ``"grid"``) for poses of leading shape ``lead`` (a grid's shape), as
+    ``out=`` must give them.
+
+    Raises
+    ------
+    ValueError
+        An unknown ``inputs``.
+    """
+    n = machine.legs
+    if what == "jacobians":
+        c = int(machine.native().inputs(inputs))
+        tails = {
+            "J_b": (n, 6),
+            "G": (6, n),
+            "J_omega": (n, n),
+            "J_v": (n, c),
+            "J_T": (3, c),
+            "J_R": (3, c),
+            "lengths": (n,),
+        }
+        return {name: lead + tails.get(name, ()) for name in JACOBIAN_FIELDS}
+    fields = MEASURE_FIELDS if what == "measures" else GRID_FIELDS
+    return {
+        name: lead + ((n,) if name == "lengths" else (3,) if "singular_values" in name else ())
+        for name in fields
+    }
 
 
 def _part(d: dict[str, NDArray[Any]], part: str, cls: type[Any], extra: tuple[str, ...]) -> Any:
@@ -317,6 +429,15 @@ class MechanismGrid(ShortRepr):
     solved: NDArray[np.bool_]
     normalize_over: str
     machine: Mechanism | None = None
+
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The grid's arrays by field name (``GRID_FIELDS``), as
+        ``casing.manipulability_grid(machine, ..., out=...)`` takes them:
+        the arrays themselves, not copies."""
+        return _flat(
+            self,
+            ("singular_values", "volume", "isotropy", "volume_norm", "isotropy_norm", "index"),
+        )
 
     def _repr_title(self) -> str:
         names = " × ".join(self.axes)
