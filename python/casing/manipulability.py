@@ -368,19 +368,25 @@ class Ellipsoid(ShortRepr):
 
 
 def ellipsoid(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     pose: ArrayLike,
     part: Part = "trans",
     constraint: Constraint = "exact",
     *,
     l5: ArrayLike | None = None,
-    inputs: Inputs = "fixed-l5",
+    inputs: str = "fixed-l5",
 ) -> Ellipsoid:
     """The manipulability ellipsoids of ``part`` at one pose or a batch.
 
     Parameters
     ----------
-    geometry : Geometry
+    geometry : Geometry or Mechanism
+        For a ``Mechanism``, ``pose`` is one row or rows of its task
+        coordinates ``(..., N)``; the ellipsoid is of ``J'_T`` (the velocity
+        of the platform origin, its ``centre``) or ``J'_R``, its semi-axes
+        the measures' singular values (``casing.mechanism.ellipsoid_arrays``);
+        ``inputs`` is ``"legs"`` (also ``"fixed-l5"``) or ``"with-guides"``
+        (also ``"with-l5"``); ``l5`` is the oscillator's only.
     pose : array_like, shape (4,) or (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians.
     part : {"trans", "rot"}
@@ -399,6 +405,20 @@ def ellipsoid(
         the native single-pose ellipsoid (the same numbers as one call per
         pose), so a batch costs a few microseconds per pose.
     """
+    if isinstance(geometry, Mechanism):
+        if l5 is not None:
+            raise ValueError("l5: only for a casing.Geometry, not a Mechanism")
+        arrays = _mechanism_module.ellipsoid_arrays(
+            geometry, pose, part, constraint, inputs=mechanism_inputs(inputs)
+        )
+        flags = arrays["singular"]
+        return Ellipsoid(
+            arrays["centre"],
+            arrays["semi_axes"],
+            arrays["directions"],
+            bool(flags) if flags.ndim == 0 else flags,
+            part=part,
+        )
     geo = check_geometry(geometry)
     p, other = broadcast_rows("pose", pose, {"l5": l5})
     check_pose_units("pose", p)
@@ -407,7 +427,9 @@ def ellipsoid(
     at = other["l5"]
     if p.ndim <= 1:
         one = None if at is None else float(at)
-        d: dict[str, Any] = _casing.ellipsoid(geo.native(), p, one, part, constraint, inputs)
+        d: dict[str, Any] = _casing.ellipsoid(
+            geo.native(), p, one, part, constraint, cast(Inputs, inputs)
+        )
         return Ellipsoid(**d, part=part)
     lead = p.shape[:-1]
     centre = np.empty(lead + (3,))
@@ -422,7 +444,7 @@ def ellipsoid(
                 None if at is None else float(at[i]),
                 part,
                 constraint,
-                inputs,
+                cast(Inputs, inputs),
             )
         except ValueError as exc:
             raise ValueError(f"pose{list(i)}: {exc}") from None

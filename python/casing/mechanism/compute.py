@@ -374,6 +374,62 @@ def manipulability(
     )
 
 
+def ellipsoid_arrays(
+    machine: Mechanism,
+    poses: ArrayLike,
+    part: str = "trans",
+    constraint: str | None = None,
+    *,
+    inputs: str = "legs",
+    threads: int | None = None,
+) -> dict[str, NDArray[Any]]:
+    """The manipulability ellipsoid ``{J' q' : |q'| ≤ 1}`` of ``part`` at
+    every pose, as the arrays of ``casing.Ellipsoid`` by field name
+    (``casing.ellipsoid`` is the public face).
+
+    ``J' = J W`` (``J_T`` or ``J_R``, ``W`` the inputs' rates: the legs'
+    ``max_rate``, then the guide's with ``inputs="with-guides"``). The
+    semi-axes are the kernel's singular values (the measures' own, bit for
+    bit); the directions the left singular vectors of ``J'`` (NumPy's SVD),
+    as columns; the centre the platform origin ``(x, y, z)`` (m). NaN where
+    the pose is singular or the task could not place the platform (both
+    ``singular`` then).
+
+    Parameters
+    ----------
+    machine : Mechanism
+    poses : array_like, shape (..., N)
+    part : {"trans", "rot"}
+    constraint : {"exact", "paper"}, optional
+    inputs : {"legs", "with-guides"}
+    threads : int, optional
+
+    Returns
+    -------
+    dict
+        ``centre (..., 3)``, ``semi_axes (..., 3)``, ``directions (..., 3,
+        3)``, ``singular (...)`` (bool).
+    """
+    if part not in ("trans", "rot"):
+        raise ValueError(f"part must be 'trans' or 'rot', got {part!r}")
+    m = check_mechanism(machine)
+    p = _poses(m, poses)
+    jac = jacobians(m, p, constraint, inputs=inputs, threads=threads)
+    meas = manipulability(m, p, constraint, inputs=inputs, threads=threads)
+    rates = np.concatenate([m.max_rate, [g.max_rate for g in m.guides]])
+    j = (jac.J_T if part == "trans" else jac.J_R) * rates[: jac.J_T.shape[-1]]
+    bad = ~np.all(np.isfinite(j), axis=(-2, -1))
+    u, _, _ = np.linalg.svd(np.where(bad[..., None, None], 0.0, j))
+    singular = np.asarray(jac.singular | ~jac.solved | bad)
+    sv = getattr(meas, part).singular_values
+    return {
+        "centre": platform_pose(m, p, threads=threads)[..., :3],
+        "semi_axes": np.where(singular[..., None], np.nan, sv),
+        "directions": np.where(singular[..., None, None], np.nan, u[..., :3]),
+        "singular": singular,
+    }
+
+
 @dataclass(frozen=True, repr=False)
 class MechanismPartGrid(ShortRepr):
     """One part's fields over a grid, of shape ``grid.shape``.
