@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 from hostile import TOML_VALUE, examples, exercise, hostile, lead_shape, python_values, weighted
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import casing
@@ -223,6 +223,7 @@ def test_best_guide(machine_poses, objective, samples, guide):
     hostile(6, plausible),
     st.integers(0, 2),
 )
+@example(what="jac", poses=np.array([[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]] * 2), damage=2)
 def test_out(what, poses, damage):
     """Hostile poses with out= for them (damaged: a field missing or of
     another dtype): an accepted call returns out's own arrays."""
@@ -236,7 +237,7 @@ def test_out(what, poses, damage):
         out = np.empty(lead + ((6,) if damage == 0 else (5,)))
     else:
         shapes = field_shapes(HEXAPOD, "jacobians" if what == "jac" else "measures", lead)
-        out = {n: np.empty(shapes[n], dtype=fields[n]) for n in fields}
+        out = {n: np.zeros(shapes[n], dtype=fields[n]) for n in fields}
         first = next(iter(out))
         if damage == 1:
             del out[first]

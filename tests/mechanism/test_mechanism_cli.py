@@ -63,9 +63,10 @@ def test_report_of_a_hexapod(hex_file, tmp_path, capsys):
     assert main(["report", "--geometry", str(hex_file), *FLAGS, "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "a stewart machine, 45 poses (5 × 1 × 3 × 1 × 1 × 3)" in text
-    assert "not shown for this machine" in text and "report.html" in text
+    assert "not shown for this machine" in text and "has no guide" in text
     names = {p.name for p in out.iterdir()}
     assert {"map_rot.png", "map_trans.png", "stroke_limits.png", "grid.nc", "machine.toml"} <= names
+    assert {"ellipsoids_trans.png", "ellipsoids_rot.png", "report.html"} <= names
     assert not any(n.startswith(".partial") for n in names)
     summary = json.loads((out / "summary.json").read_text())
     grid = casing.manipulability_grid(hexapod(), **AXES)
@@ -90,7 +91,7 @@ def test_report_flags_are_the_tasks(hex_file, tmp_path, capsys):
     assert main(["report", "--geometry", str(hex_file), "--x", "0", "--out", out]) == 2
     assert "--z: give the heights" in capsys.readouterr().err
     assert main(["report", "--geometry", str(hex_file), *FLAGS, "--l5", "stroke"]) == 2
-    assert "--l5" in capsys.readouterr().err
+    assert "--l5: this stewart machine has no guide" in capsys.readouterr().err
     assert main(["report", "--x", "0", "--out", out]) == 2
     assert "oscillator's task has no x axis" in capsys.readouterr().err
     tri = tmp_path / "tri.toml"

@@ -112,7 +112,8 @@ def add_parser(sub: Any) -> None:
         metavar="START:STOP:COUNT",
         help="also study l5 over these values (m, within its stroke; 'stroke': its whole "
         f"stroke, {L5_STROKE_COUNT} values): pitch range, GCI and mean M_R at the slice's "
-        "height (--at), written to l5_pitch.png and the summary",
+        "height (--at), written to l5_pitch.png and the summary; for a machine file of "
+        "another kind, the positions of its first guide (guide_pitch.png)",
     )
     p.add_argument(
         "--at",
@@ -270,6 +271,29 @@ def _l5_axis(text: str | None, geo: Geometry) -> AxisSpec | None:
     return spec
 
 
+def _guide_axis(text: str | None, machine: Mechanism) -> AxisSpec | None:
+    """``--l5`` for a machine file of another kind: the first guide's
+    positions (``stroke``: its whole stroke, or START:STOP:COUNT in m
+    within it) for the guide study; a machine without a guide refused."""
+    if text is None:
+        return None
+    if not machine.guides:
+        raise UsageError(
+            f"--l5: this {machine.kind} machine has no guide, so no guide study "
+            "(add a [[guide]] table)"
+        )
+    lo, hi = (float(v) for v in machine.guides[0].stroke)
+    if text.strip() == "stroke":
+        return AxisSpec(lo, hi, L5_STROKE_COUNT, "m")
+    try:
+        spec = parse_axis(text, "m")
+    except ValueError as exc:
+        raise UsageError(f"--l5: {exc}") from None
+    if not (lo <= min(spec.start, spec.stop) and max(spec.start, spec.stop) <= hi):
+        raise UsageError(f"--l5: values must lie within guide 1's stroke [{lo:g}, {hi:g}] m")
+    return spec
+
+
 def run(args: argparse.Namespace) -> int:
     """Runs ``casing report``; see the module docs for the exit status."""
     needed = [m for m in REQUIRES if args.html or m != "bokeh"]  # bokeh: report.html
@@ -374,8 +398,7 @@ def _run_mechanism(args: argparse.Namespace, machine: Mechanism) -> int:
     """``casing report`` of a machine file of another kind (module docs)."""
     from casing.report.machine import MechanismGridError, write_mechanism_report
 
-    if args.l5 is not None:
-        raise UsageError(f"--l5: the l5 study is the casing oscillator's, not a {machine.kind}'s")
+    guide = _guide_axis(args.l5, machine)
     axes = mechanism_axes(args, machine)
     if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
         raise UsageError(
@@ -398,7 +421,11 @@ def _run_mechanism(args: argparse.Namespace, machine: Mechanism) -> int:
                 threads=args.threads,
                 at=at,
                 map_scale=args.map_scale,
+                l5=guide,
+                html=args.html,
             )
+    except PageTooLarge as exc:
+        raise UsageError(f"report.html: {exc}") from None
     except MechanismGridError as exc:
         raise UsageError(f"workspace {text}: {exc}") from None
     except MemoryError as exc:
@@ -418,6 +445,14 @@ def _run_mechanism(args: argparse.Namespace, machine: Mechanism) -> int:
         for part, label in (("trans", "M_T"), ("rot", "M_R")):
             gci = s["reductions"][f"{part}.gci"]
             print(f"  {label} GCI {'n/a' if gci is None else f'{gci:.4g}'}")
+        g = s.get("guide")
+        if g is not None:
+            mid = g["at_mid_stroke"]["pitch_range_deg"]
+            print(
+                f"  guide {g['guide']}: pitch range at mid-stroke "
+                f"{'n/a' if mid is None else f'{mid:.4g}°'}; mid-stroke maximises it: "
+                f"{g['mid_maximises_pitch_range']}"
+            )
         print("  not shown for this machine: " + "; ".join(s["not_shown"]))
         print(f"wrote {len(s['files'])} files to {out}/ (read {out / 'summary.md'})")
     return 0

@@ -25,6 +25,8 @@ from numpy.typing import NDArray
 
 from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
+from casing.mechanism import MechanismGrid
+from casing.plot.explore_mechanism import mechanism_field
 
 #: Codes of a quantised value: ``0 .. LEVELS``; ``NAN_CODE`` stands for NaN.
 LEVELS = 65534
@@ -33,6 +35,8 @@ NAN_CODE = 65535
 #: The page's axes, in the grid's order, with their display unit and the
 #: factor from the grid's SI value to it.
 AXIS_UNITS: dict[str, tuple[str, float]] = {
+    "x": ("m", 1.0),  # a mechanism's task coordinates (MechanismGrid)
+    "y": ("m", 1.0),
     "z": ("m", 1.0),
     "roll": ("°", 180.0 / np.pi),
     "pitch": ("°", 180.0 / np.pi),
@@ -81,8 +85,10 @@ GRID_FIELDS: tuple[FieldSpec, ...] = (
 FIELD_KEYS: tuple[str, ...] = tuple(f.key for f in GRID_FIELDS)
 
 
-def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
+def field_values(grid: ManipulabilityGrid | MechanismGrid, key: str) -> NDArray[Any] | None:
     """The grid's array of the page field ``key`` (None if the grid lacks it)."""
+    if isinstance(grid, MechanismGrid):
+        return mechanism_field(grid, key)
     if key in ("stroke_margin", "stroke_binding"):
         if grid.lengths is None or grid.geometry is None:
             return None
@@ -99,13 +105,19 @@ def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
     return value
 
 
-def actuator_names(grid: ManipulabilityGrid) -> tuple[str, ...]:
-    """The actuators ``stroke_binding`` indexes (``StrokeLimits.names``)."""
+def actuator_names(grid: ManipulabilityGrid | MechanismGrid) -> tuple[str, ...]:
+    """The actuators ``stroke_binding`` indexes (``StrokeLimits.names``; a
+    mechanism's legs)."""
+    if isinstance(grid, MechanismGrid):
+        return () if grid.machine is None else grid.machine.names
     return grid.stroke_limits().names
 
 
-def grid_axes(grid: ManipulabilityGrid) -> dict[str, NDArray[np.float64]]:
-    """The grid's axes in order (m, rad): z, roll, pitch, yaw and an l5 axis."""
+def grid_axes(grid: ManipulabilityGrid | MechanismGrid) -> dict[str, NDArray[np.float64]]:
+    """The grid's axes in order (m, rad): z, roll, pitch, yaw and an l5
+    axis; a mechanism's task coordinates."""
+    if isinstance(grid, MechanismGrid):
+        return {n: np.asarray(a, dtype=np.float64) for n, a in grid.axes.items()}
     axes = {name: np.asarray(getattr(grid, name), dtype=np.float64) for name in _NEUTRAL}
     if grid.l5 is not None and grid.l5.ndim == 1:
         axes["l5"] = np.asarray(grid.l5, dtype=np.float64)
@@ -157,7 +169,7 @@ def dequantise(q: Quantised) -> NDArray[np.float64]:
     return out
 
 
-def flags(grid: ManipulabilityGrid) -> NDArray[np.uint8]:
+def flags(grid: ManipulabilityGrid | MechanismGrid) -> NDArray[np.uint8]:
     """``reachable`` (bit 0; set everywhere when the grid lacks it) and
     ``singular`` (bit 1), one byte per pose in C order."""
     n = int(np.prod(grid.shape))

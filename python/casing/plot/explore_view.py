@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from casing.grid import ManipulabilityGrid
+from casing.mechanism import MechanismGrid
 from casing.plot.explore_data import (
     AXIS_UNITS,
     GRID_FIELDS,
@@ -59,7 +60,9 @@ class MapView:
     callback: Any
 
 
-def page_fields(grids: Sequence[ManipulabilityGrid], keys: Sequence[str] | None) -> list[FieldSpec]:
+def page_fields(
+    grids: Sequence[ManipulabilityGrid | MechanismGrid], keys: Sequence[str] | None
+) -> list[FieldSpec]:
     """The fields every panel has, in the menu's order (``keys`` to choose)."""
     known = {f.key: f for f in GRID_FIELDS}
     if keys is not None:
@@ -79,11 +82,13 @@ def page_fields(grids: Sequence[ManipulabilityGrid], keys: Sequence[str] | None)
     return out
 
 
-def _check_panels(panels: Mapping[str, ManipulabilityGrid]) -> dict[str, NDArray[np.float64]]:
+def _check_panels(
+    panels: Mapping[str, ManipulabilityGrid | MechanismGrid],
+) -> dict[str, NDArray[np.float64]]:
     if not panels:
         raise ValueError("explore needs at least one grid")
     for label, g in panels.items():
-        if not isinstance(g, ManipulabilityGrid):
+        if not isinstance(g, (ManipulabilityGrid, MechanismGrid)):
             raise TypeError(
                 f"panel {label!r}: expected a ManipulabilityGrid, got {type(g).__name__}"
             )
@@ -97,7 +102,7 @@ def _check_panels(panels: Mapping[str, ManipulabilityGrid]) -> dict[str, NDArray
 
 
 def packed(
-    panels: Mapping[str, ManipulabilityGrid], keys: Sequence[str] | None = None
+    panels: Mapping[str, ManipulabilityGrid | MechanismGrid], keys: Sequence[str] | None = None
 ) -> tuple[
     dict[str, NDArray[np.float64]], list[FieldSpec], list[dict[str, Any]], list[dict[str, Any]]
 ]:
@@ -169,7 +174,7 @@ def axis_meta(axes: Mapping[str, NDArray[np.float64]]) -> list[dict[str, Any]]:
 
 
 def map_view(
-    panels: Mapping[str, ManipulabilityGrid],
+    panels: Mapping[str, ManipulabilityGrid | MechanismGrid],
     *,
     fields: Sequence[str] | None = None,
     x: str = "yaw",

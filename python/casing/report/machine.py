@@ -19,8 +19,23 @@ atomically as the oscillator's report (``casing.report.atomic``):
 - ``grid.nc``: ``MechanismGrid.to_xarray()`` as NetCDF;
 - ``machine.toml``: the machine, as a mechanism file.
 
-Not shown for such a machine (yet), and said so in the summary: the
-ellipsoid pictures, the l5 study and ``report.html``; ``summary.json``'s ``not_shown`` lists them.
+- ``ellipsoids_trans.png``, ``ellipsoids_rot.png``: the ellipsoids of
+  ``J'_T`` and ``J'_R`` at the slice pose and the best and worst pose of
+  each index, the poses in the task's coordinates
+  (``casing.report.machine_ellipsoids``);
+- with ``l5=`` (``--l5``) for a machine with a guide, ``guide_pitch.png``
+  and the summary's ``guide`` section: the reachable pitch range through
+  the slice, GCI and mean M_R over the first guide's positions
+  (``casing.report.machine_guide``, the oscillator's l5 study over any
+  task); for a machine without a guide the summary says there is none;
+- ``report.html``: the whole report as one self-contained page, the
+  interactive maps over the task's axes, the summary and the pictures
+  (``casing.report.machine_html``; not with ``html=False``).
+
+What the report does not show for this machine, and why, is listed in the
+summary (``not_shown``): the maps when fewer than two axes have several
+values; the guide study of a machine without a guide, or when not asked
+for; the capability section (the oscillator's, from its actuator data).
 """
 
 from __future__ import annotations
@@ -45,6 +60,24 @@ from casing.mechanism import Mechanism, MechanismGrid, manipulability_grid
 from casing.plot import grid_map, stroke_map
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import write_netcdf
+from casing.report.machine_ellipsoids import (
+    ELLIPSOID_FILES,
+    mechanism_panels,
+    plot_mechanism_ellipsoids,
+)
+from casing.report.machine_guide import (
+    GUIDE_PNG,
+    guide_positions,
+    guide_record,
+    guide_study,
+    plot_guide,
+)
+from casing.report.machine_html import (
+    HTML_BYTES_PER_POSE,
+    REPORT_HTML,
+    check_mechanism_page,
+    write_mechanism_html,
+)
 from casing.report.workspace import AxisSpec
 
 MAP_FILES = {"rot": "map_rot.png", "trans": "map_trans.png"}
@@ -56,12 +89,12 @@ MACHINE_TOML = "machine.toml"
 
 _grid: Any = manipulability_grid  # its axes are keywords, as its options are
 
-#: What the report of a mechanism does not show, as its summary says.
-NOT_SHOWN: tuple[str, ...] = (
-    "the ellipsoid pictures (ellipsoids_*.png)",
-    "the l5 study (--l5)",
-    "the interactive page (report.html)",
-)
+#: What the report of a mechanism does not show (yet), as its summary says.
+NOT_SHOWN: tuple[str, ...] = ("the capability section (the casing oscillator's report only)",)
+#: The note for a machine without a guide.
+NO_GUIDE = "the guide study (--l5): this machine has no guide"
+#: The note for a machine with a guide when no study was asked for.
+GUIDE_NOT_ASKED = "the guide study: not asked for (--l5 START:STOP:COUNT or --l5 stroke)"
 
 #: Bytes per pose a mechanism report holds besides the grid (the summary's
 #: masks, the map planes and the NetCDF writer's copies).
@@ -156,10 +189,15 @@ def write_mechanism_report(
     at: Mapping[str, float] | None = None,
     progress: Callable[[int, int], object] | None = None,
     map_scale: str = "grid",
+    l5: AxisSpec | None = None,
+    html: bool = True,
 ) -> MechanismReport:
     """Computes the grid of ``machine`` over ``axes`` (one ``AxisSpec`` per
     task coordinate, m or degrees) and writes the report into ``out``
     (module docs).
+
+    ``l5``: positions of the machine's first guide (m, within its stroke)
+    for the guide study (module docs); ``html``: write ``report.html``.
 
     Raises
     ------
@@ -167,7 +205,11 @@ def write_mechanism_report(
         The grid refused the machine or workspace.
     ValueError
         ``at`` naming an axis that is not the task's, or a value outside
-        its axis.
+        its axis; ``l5`` for a machine without a guide or outside its
+        stroke (the message starts ``l5:``).
+    casing.report.html.PageTooLarge
+        ``report.html`` could be too large for a browser (checked before
+        anything is computed).
     MemoryError
         The report would not fit in the memory available (checked from the
         counts before anything is allocated).
@@ -186,9 +228,13 @@ def write_mechanism_report(
         pad = 1e-9 * max(1.0, abs(lo), abs(hi))
         if not lo - pad <= v <= hi + pad:
             raise ValueError(f"at: {name} = {v:.6g} lies outside its axis [{lo:.6g}, {hi:.6g}]")
+    positions = None if l5 is None else guide_positions(machine, l5.values())
     counts = [(f"--{n}", s.count) for n, s in axes.items()]
     poses = math.prod(s.count for s in axes.values())
     per_pose = MECHANISM_POSE_BYTES + 8 * machine.legs + EXTRA_BYTES_PER_POSE
+    if html:
+        per_pose += HTML_BYTES_PER_POSE
+        check_mechanism_page(axes)
     check_fits(
         f"the workspace {flags(axes)} has {poses:,} poses; its report",
         {"report": poses * per_pose},
@@ -214,6 +260,10 @@ def write_mechanism_report(
         held = _held(grid, at)
         shown = map_axes(grid)
         notes = list(NOT_SHOWN)
+        if not machine.guides:
+            notes.insert(0, NO_GUIDE)
+        elif positions is None:
+            notes.insert(0, GUIDE_NOT_ASKED)
         if shown is None:
             notes.insert(0, "the maps (fewer than two axes have several values)")
         else:
@@ -235,6 +285,27 @@ def write_mechanism_report(
             p = stroke_map(grid, x=x, y=y, at=held)
             p.figure.savefig(stage.path / STROKE_PNG, dpi=100)
             written.append(STROKE_PNG)
+        for part, name in ELLIPSOID_FILES.items():
+            plot_mechanism_ellipsoids(
+                machine,
+                part,
+                mechanism_panels(grid, part, held),
+                stage.path / name,
+                constraint=None if machine.kind != "casing-oscillator" else constraint,
+            )
+            written.append(name)
+        study = None
+        if positions is not None:
+            study = guide_study(
+                machine,
+                positions,
+                grid.axes,
+                held,
+                constraint=None if machine.kind != "casing-oscillator" else constraint,
+                threads=threads,
+            )
+            plot_guide(study, stage.path / GUIDE_PNG)
+            written.append(GUIDE_PNG)
         (stage.path / MACHINE_TOML).write_text(machine.to_toml(), encoding="utf-8")
         written.append(MACHINE_TOML)
         ds = grid.to_xarray()
@@ -243,6 +314,8 @@ def write_mechanism_report(
             write_netcdf(ds, stage.path / GRID_NC)
         written.append(GRID_NC)
         written += [SUMMARY_JSON, SUMMARY_MD]
+        if html:
+            written.append(REPORT_HTML)
         reductions = summarize(grid, None, False, threads)["values"]
         summary: dict[str, Any] = {
             "machine": {
@@ -273,6 +346,7 @@ def write_mechanism_report(
                 "worst": _extreme(grid, "trans", False),
             },
             "rot": {"best": _extreme(grid, "rot", True), "worst": _extreme(grid, "rot", False)},
+            "guide": None if study is None else guide_record(study),
             "not_shown": notes,
             "files": written,
             "seconds": {"grid": t_grid, "total": time.perf_counter() - t0},
@@ -280,6 +354,10 @@ def write_mechanism_report(
         text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
         (stage.path / SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
         (stage.path / SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
+        if html:
+            write_mechanism_html(
+                stage.path / REPORT_HTML, grid, summary, stage.path, held=held, scale=map_scale
+            )
         stage.commit(written, marker=SUMMARY_JSON)
     return MechanismReport(out=folder, files=tuple(written), summary=summary, grid=grid)
 
@@ -325,5 +403,20 @@ def to_markdown(s: dict[str, Any]) -> str:
         )
     if ws["maps_over"] is not None:
         lines.append(f"- maps over {ws['maps_over'][1]} × {ws['maps_over'][0]}")
+    g = s.get("guide")
+    if g is not None:
+        mid = g["at_mid_stroke"]["pitch_range_deg"]
+        best = g["largest_pitch_range"]
+        most = (
+            "n/a"
+            if best is None
+            else f"{best['pitch_range_deg']:.4g}° at {best['position_m']:.4g} m"
+        )
+        lines += [
+            "",
+            f"Guide {g['guide']} study ({len(g['positions_m'])} positions): pitch range at "
+            f"mid-stroke ({g['mid_stroke_m']:.4g} m) {'n/a' if mid is None else f'{mid:.4g}°'}, "
+            f"largest {most}; mid-stroke maximises it: {g['mid_maximises_pitch_range']}.",
+        ]
     lines += ["", "Not shown for this machine (yet): " + "; ".join(s["not_shown"]) + "."]
     return "\n".join(lines) + "\n"
