@@ -77,3 +77,28 @@ def test_fuzz_the_ellipsoid_is_the_references(offsets, z):
     if not e.singular:
         u, s = e.directions, e.semi_axes
         np.testing.assert_allclose(u @ np.diag(s**2) @ u.T, outer, rtol=1e-8, atol=1e-14)
+
+
+@pytest.mark.parametrize("part", ["trans", "rot"])
+@pytest.mark.parametrize("inputs", ["fixed-l5", "with-l5"])
+def test_the_oscillator_as_a_mechanism_has_its_geometrys_ellipsoids(part, inputs):
+    """Semi-axes and centre bit for bit the Geometry's native ellipsoid; the
+    same ellipsoid (J' J'^T) to rounding, whatever the singular vectors' signs."""
+    from casing.mechanism import Guide
+
+    geo = casing.Geometry.default()
+    j = geo.l5
+    guide = Guide(tuple(j.anchor), tuple(j.direction), tuple(j.stroke), j.max_rate, (0, 3))
+    m = casing.Mechanism(
+        "casing-oscillator", geo.base, geo.platform, geo.stroke, geo.max_rate, guides=[guide]
+    )
+    poses = np.array([[0.8, 0.1, -0.1, 0.2], [0.75, 0.0, 0.2, -0.1]])
+    a = casing.ellipsoid(geo, poses, part, inputs=inputs)
+    b = casing.ellipsoid(m, poses, part, inputs=inputs)
+    np.testing.assert_array_equal(b.semi_axes, a.semi_axes)
+    np.testing.assert_array_equal(b.centre, a.centre)
+
+    def outer(e):
+        return np.einsum("...ij,...j,...kj->...ik", e.directions, e.semi_axes**2, e.directions)
+
+    np.testing.assert_allclose(outer(b), outer(a), rtol=1e-12, atol=1e-15)
