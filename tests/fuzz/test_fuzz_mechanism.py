@@ -258,3 +258,23 @@ def test_out(what, poses, damage):
             assert got is out
         else:
             assert all(a is out[n] for n, a in got.buffers().items())
+
+
+@settings(max_examples=examples(30))
+@given(
+    machines.flatmap(lambda m: st.tuples(st.just(m), hostile(m.legs, plausible))),
+    weighted((4, st.sampled_from(["trans", "rot"])), (1, python_values)),
+    weighted((4, st.sampled_from(["legs", "fixed-l5"])), (1, python_values)),
+)
+def test_ellipsoid(machine_poses, part, inputs):
+    machine, poses = machine_poses
+    if isinstance(poses, np.ndarray) and poses.size > 600:
+        poses = poses.flat[: machine.legs]  # the SVD runs per pose in NumPy
+
+    def call():
+        return casing.ellipsoid(machine, poses, part, inputs=inputs)
+
+    e = exercise("mechanism ellipsoid", call)
+    if e is not None:
+        assert e.semi_axes.shape == e.shape + (3,) and e.directions.shape == e.shape + (3, 3)
+        assert np.isnan(e.semi_axes[np.asarray(e.singular)]).all()

@@ -5,9 +5,11 @@ guides (base joints riding on a line) and a task: the machine's
 coordinates, their units, and the map to the platform's pose. The same
 native kernel gives every kind its Jacobians and measures; the functions
 ``casing.inverse_kinematics``, ``casing.jacobians``,
-``casing.manipulability``, ``casing.manipulability_grid`` and
-``casing.forward_kinematics`` (from :func:`neutral_pose`) take a
-mechanism as they take a ``Geometry``. Build one with ``casing.machines``
+``casing.manipulability``, ``casing.manipulability_grid``,
+``casing.ellipsoid``, ``casing.best_l5`` (the best guide position,
+``casing.mechanism.guide``) and ``casing.forward_kinematics`` (from
+:func:`neutral_pose`) take a mechanism as they take a ``Geometry``, with
+``out=`` where the oscillator's take it. Build one with ``casing.machines``
 or read one with ``casing.load``.
 """
 
