@@ -145,8 +145,8 @@ def best_l5(
         guide carries legs 1 and 4 (its l5) gives its ``Geometry``'s answers
         bit for bit (``geometry_of``); any other machine is searched the
         same way over its own kernel, one call per guide position
-        (``casing.mechanism.guide``: about 1 ms per pose, for thousands of
-        poses rather than millions).
+        (``casing.mechanism.guide``: 1.5–3 ms per pose measured, some 80×
+        the native search, for thousands of poses rather than millions).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians; for a
         ``Mechanism``, rows of its task coordinates ``(..., N)``.

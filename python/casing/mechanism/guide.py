@@ -25,7 +25,8 @@ always feasible. Each evaluation is one call of the machine's native
 kernel with the guide held at that position, for every pose sharing it:
 the samples are one call each over all poses, the refinement one call per
 distinct position per step (about 40 steps), so its cost grows with the
-number of poses (about 50 µs per pose and step; thousands of poses take
+number of poses (1.5–3 ms per pose measured, some 80× the oscillator's
+native search, ``benches/mechanism_guide_out.py``: thousands of poses take
 seconds, not millions).
 """
 
