@@ -1,6 +1,7 @@
 """σ1/σ2 of the weighted Jacobians over the default workspace: how often
-the singular values need the Jacobi SVD rather than the Gram values
-(numerics/gram_svd.rs takes the Gram values where σ1 < 4 σ2).
+a route to the singular values without Jacobi sweeps (σ1, σ2 from the Gram
+matrix's eigenvalues, σ3 from the volume; accurate where σ1 < 4 σ2) would
+still need the Jacobi SVD (BENCHMARKS.md, issue 24).
 
     python benches/kappa12.py
 """

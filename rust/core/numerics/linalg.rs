@@ -2,11 +2,8 @@
 //! runs lane-parallel: 4×4 inverses (the adjugate, and elimination with
 //! partial pivoting), the 1-norm, and a one-sided Jacobi singular value
 //! decomposition of a 3×C matrix (3×4, and 3×5 for a machine with a fifth
-//! input); and singular values from the Gram matrix and minors
-//! (`gram_svd`, [`svd3_gram_scaled_many`]), measured and not used by the
-//! kernels.
+//! input).
 
-use super::gram_svd::gram_values;
 use super::real::{Mask, Real};
 
 /// A row-major 4×4 matrix of the kernels: `m[row][col]`.
@@ -318,79 +315,14 @@ pub fn pow2_scale<T: Real>(m: T) -> (T, T) {
 /// (volumes) before scaling back.
 ///
 /// The one-sided Jacobi SVD ([`svd3_jacobi_scaled_many`]), with or without
-/// vectors. (The Gram values, [`svd3_gram_scaled_many`], were measured no
-/// faster in the grid's kernel on an AVX2 Zen 1 core, so the kernels keep
-/// the Jacobi SVD; see BENCHMARKS.md.)
+/// vectors. (Singular values from the Gram matrix's eigenvalues and the
+/// volume, without sweeps, were measured no faster in the grid's kernel on
+/// an AVX2 Zen 1 core and removed; see BENCHMARKS.md.)
 #[inline(always)]
 pub fn svd3_scaled_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
     j: [M3C<T, C>; N],
 ) -> [([T; 3], [[T; 3]; 3], T); N] {
     svd3_jacobi_scaled_many::<T, C, N, VECTORS>(j)
-}
-
-/// As [`svd3_scaled_many`], but singular values alone come from the Gram
-/// matrix and the 3×3 minors ([`gram_values`]) in the lanes where
-/// `σ1 < 4 σ2`, and from the Jacobi SVD in the others (NaN, zero and
-/// rank-one lanes included), decided lane by lane; a block runs the sweeps
-/// only when one of its lanes needs them. `U` is then the identity. Every
-/// singular value is within about `60 ε σ1` absolute (`80 ε σ1` for six
-/// columns; `gram_svd`). With vectors, the Jacobi SVD.
-#[inline(always)]
-pub fn svd3_gram_scaled_many<T: Real, const C: usize, const N: usize, const VECTORS: bool>(
-    j: [M3C<T, C>; N],
-) -> [([T; 3], [[T; 3]; 3], T); N] {
-    let one = T::splat(1.0);
-    let zero = T::splat(0.0);
-    let identity = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
-    if VECTORS {
-        return svd3_jacobi_scaled_many::<T, C, N, true>(j);
-    }
-    let mut out = [([zero; 3], identity, one); N];
-    let mut jacobi = [<T::Mask as Mask>::splat(false); N];
-    for ((m, o), need) in j.iter().zip(out.iter_mut()).zip(jacobi.iter_mut()) {
-        let (a, f) = into_safe_range(m);
-        let (s, ok) = gram_values(&a);
-        *o = (s, identity, f);
-        *need = !ok;
-    }
-    if jacobi.iter().any(|m| m.any()) {
-        let swept = svd3_jacobi_scaled_many::<T, C, N, false>(j);
-        for ((o, need), (s, _, f)) in out.iter_mut().zip(jacobi).zip(swept) {
-            for (x, y) in o.0.iter_mut().zip(s) {
-                *x = T::select(need, y, *x);
-            }
-            o.2 = T::select(need, f, o.2);
-        }
-    }
-    out
-}
-
-/// `m` scaled by a power of two where its largest row's squared norm is
-/// outside `[SAFE_NORM2_MIN, SAFE_NORM2_MAX)`, and the factor back (the
-/// scaling of [`svd3_jacobi_scaled_many`]); lanes within are left as given.
-#[inline(always)]
-fn into_safe_range<T: Real, const C: usize>(m: &M3C<T, C>) -> (M3C<T, C>, T) {
-    let zero = T::splat(0.0);
-    let one = T::splat(1.0);
-    let mut a = *m;
-    let largest = dot(&a[0], &a[0])
-        .max(dot(&a[1], &a[1]))
-        .max(dot(&a[2], &a[2]));
-    let safe = T::splat(SAFE_NORM2_MIN).le(largest) & largest.lt(T::splat(SAFE_NORM2_MAX));
-    if !(!safe).any() {
-        return (a, one);
-    }
-    let mut big = zero;
-    for x in a.iter().flatten() {
-        big = big.max(x.abs());
-    }
-    let scale = !safe & zero.lt(big);
-    let (up, down) = pow2_scale(big);
-    let up = T::select(scale, up, one);
-    for x in a.iter_mut().flatten() {
-        *x = *x * up;
-    }
-    (a, T::select(scale, down, one))
 }
 
 /// The one-sided Jacobi SVD of [`svd3_many`], each matrix first scaled by a

@@ -1,8 +1,7 @@
 //! Shared numerics, used by every machine and knowing none of them:
 //! lane-generic scalars ([`real`]), the run-time choice of instruction set
-//! ([`dispatch`]), small dense linear algebra ([`linalg`]; singular values
-//! from the Gram matrix and minors in [`gram_svd`], measured and unused; the
-//! kernels' SVD over a batch in [`svd_batch`]), 3-vectors
+//! ([`dispatch`]), small dense linear algebra ([`linalg`]; the kernels' SVD
+//! over a batch in [`svd_batch`]), 3-vectors
 //! ([`vec3`]), a branch-free `sin_cos` ([`trig`]) and forward-mode dual
 //! numbers ([`dual`]).
 //!
@@ -46,7 +45,6 @@
 
 pub mod dispatch;
 pub mod dual;
-pub mod gram_svd;
 pub mod linalg;
 pub mod real;
 #[cfg(target_arch = "x86_64")]
