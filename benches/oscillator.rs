@@ -21,6 +21,11 @@ use casing::core::oscillator::redundancy::{
 };
 use casing::core::oscillator::sweep::PoseList;
 use casing::core::oscillator::{Constraint, Geometry, Pose};
+use casing::core::batch::normalize::NormalizeOver;
+use casing::core::mechanism::frame::Frame;
+use casing::core::mechanism::kernel::measures_of;
+use casing::core::mechanism::tasks::casing_line::{CasingLine, LineModel};
+use casing::core::mechanism::{self, Guide, Kind, Leg, Machine};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
@@ -59,7 +64,84 @@ fn grid(c: &mut Criterion) {
             })
         })
     });
+    let machine = oscillator_machine(&geo);
+    let m_axes = [
+        linspace(0.6, 1.0, 10),
+        linspace(-10.0 * d, 10.0 * d, 20),
+        linspace(-10.0 * d, 10.0 * d, 50),
+        linspace(-15.0 * d, 15.0 * d, 100),
+    ];
+    g.bench_function("10^6 poses, every field, general kernel", |b| {
+        b.iter(|| {
+            mechanism::grid::grid(
+                &machine,
+                black_box(&m_axes),
+                mechanism::Inputs::Legs,
+                LineModel::Exact,
+                NormalizeOver::Reachable,
+                DEFAULT_CHUNK,
+            )
+            .unwrap()
+        })
+    });
     g.finish();
+}
+
+/// The oscillator as a machine of the general model, l5 held mid-stroke.
+fn oscillator_machine(geo: &Geometry) -> Machine {
+    let legs = (0..4)
+        .map(|i| Leg {
+            base: geo.base()[i].into(),
+            platform: geo.platform()[i].into(),
+            stroke: geo.stroke()[i],
+            max_rate: geo.max_rate()[i],
+        })
+        .collect();
+    let guides = geo
+        .l5()
+        .map(|j| Guide {
+            anchor: (*j.anchor()).into(),
+            direction: (*j.direction()).into(),
+            stroke: j.stroke(),
+            max_rate: j.max_rate(),
+            legs: vec![0, 3],
+            position: geo.default_l5(),
+        })
+        .into_iter()
+        .collect();
+    Machine::new(Kind::CasingOscillator, legs, guides, vec![]).unwrap()
+}
+
+/// The general kernel alone over `poses` (task coordinates), as
+/// [`KernelOnly`].
+struct GeneralOnly<'a> {
+    frame: &'a Frame<4>,
+    poses: &'a [[f64; 4]],
+}
+
+impl Kernel for GeneralOnly<'_> {
+    type Output = f64;
+    #[inline(always)]
+    fn run<P: Pack>(self) -> f64 {
+        let width = P::splat(0.0).store().as_ref().len();
+        let mut sum = P::splat(0.0);
+        let task = CasingLine {
+            model: LineModel::Exact,
+        };
+        for block in self.poses.chunks_exact(width) {
+            let mut e = [P::splat(0.0); 4];
+            for (c, x) in e.iter_mut().enumerate() {
+                let mut a = P::splat(0.0).store();
+                for (v, r) in a.as_mut().iter_mut().zip(block) {
+                    *v = r[c];
+                }
+                *x = P::load(&a);
+            }
+            let m = measures_of::<P, 4, 4, _>(self.frame, &task, &e);
+            sum = sum + m.trans.isotropy + m.rot.volume;
+        }
+        sum.store().as_ref().iter().sum()
+    }
 }
 
 /// The per-pose kernel alone (no output written) over `trig`, in blocks of
@@ -125,6 +207,26 @@ fn kernel_paths(c: &mut Criterion) {
                         KernelOnly {
                             geo: &geo,
                             trig: black_box(&trig),
+                        },
+                    )
+                    .ok()
+                })
+            },
+        );
+    }
+    let machine = oscillator_machine(&geo);
+    let frame = Frame::<4>::new(machine.legs(), machine.guides(), 0).unwrap();
+    let poses = workspace_poses(16 * 4096);
+    for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
+        g.bench_function(
+            format!("{} poses, one thread, {}, general kernel", poses.len(), isa.name()),
+            |b| {
+                b.iter(|| {
+                    run_on(
+                        isa,
+                        GeneralOnly {
+                            frame: &frame,
+                            poses: black_box(&poses),
                         },
                     )
                     .ok()

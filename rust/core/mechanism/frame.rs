@@ -21,6 +21,19 @@ pub struct GuideInput<const N: usize> {
     pub carries: [bool; N],
 }
 
+/// A guide as the kernels read it when its position varies per pose.
+#[derive(Debug, Clone, Copy)]
+pub struct GuideLine<const N: usize> {
+    /// `A` (m).
+    pub anchor: [f64; 3],
+    /// Unit direction `u`.
+    pub direction: [f64; 3],
+    /// `[s_min, s_max]` (m).
+    pub stroke: [f64; 2],
+    /// Which legs ride on it.
+    pub carries: [bool; N],
+}
+
 /// The kernels' constants of an `N`-legged machine.
 #[derive(Debug, Clone)]
 pub struct Frame<const N: usize> {
@@ -37,6 +50,8 @@ pub struct Frame<const N: usize> {
     pub rate_factor: f64,
     /// The guides that are inputs (columns `N..` of `J_a`).
     pub inputs: Vec<GuideInput<N>>,
+    /// Every guide, for kernels given its position per pose.
+    pub guides: Vec<GuideLine<N>>,
 }
 
 impl<const N: usize> Frame<N> {
@@ -60,6 +75,7 @@ impl<const N: usize> Frame<N> {
             weights.push(leg.max_rate);
         }
         let mut inputs = Vec::new();
+        let mut lines = Vec::with_capacity(guides.len());
         for (j, g) in guides.iter().enumerate() {
             let joint = g.joint(g.position);
             let mut carries = [false; N];
@@ -69,6 +85,12 @@ impl<const N: usize> Frame<N> {
                     carries[i] = true;
                 }
             }
+            lines.push(GuideLine {
+                anchor: g.anchor,
+                direction: g.direction,
+                stroke: g.stroke,
+                carries,
+            });
             if j < input_guides {
                 inputs.push(GuideInput {
                     direction: g.direction,
@@ -99,6 +121,7 @@ impl<const N: usize> Frame<N> {
             weights,
             rate_factor,
             inputs,
+            guides: lines,
         })
     }
 }

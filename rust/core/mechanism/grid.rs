@@ -5,16 +5,37 @@
 
 use super::machine::{Inputs, Machine};
 use super::ops::{Batch, Rows, What};
-use super::place::Task;
+use super::place::{Coords, Task};
 use super::table::{fill, Field, Op, Source, Table};
 use super::tasks::casing_line::LineModel;
 use crate::core::batch::normalize::{finish_part, NormOut, NormalizeOver};
 use crate::core::error::{Error, Result};
 
-/// The rows of a grid over `axes`.
+/// The rows of a grid over `axes`, each axis's sines and cosines computed
+/// once (for the coordinates the task reads as angles).
 pub struct GridRows<'a> {
     /// One axis per task coordinate.
     pub axes: &'a [Vec<f64>],
+    /// `(sin, cos)` of every value of each angle axis (empty for others).
+    trig: Vec<Vec<(f64, f64)>>,
+}
+
+impl<'a> GridRows<'a> {
+    /// The rows over `axes`; `angles[k]` where axis k is an angle.
+    pub fn new(axes: &'a [Vec<f64>], angles: &[bool]) -> Self {
+        let trig = axes
+            .iter()
+            .enumerate()
+            .map(|(k, a)| {
+                if angles.get(k).copied().unwrap_or(false) {
+                    a.iter().map(|x| x.sin_cos()).collect()
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect();
+        Self { axes, trig }
+    }
 }
 
 impl<const N: usize> Source<N> for GridRows<'_> {
@@ -22,15 +43,35 @@ impl<const N: usize> Source<N> for GridRows<'_> {
         self.axes.iter().map(Vec::len).product()
     }
     #[inline(always)]
-    fn row(&self, i: usize) -> [f64; N] {
-        let mut out = [0.0; N];
-        let mut rest = i;
+    fn fill(&self, first: usize, angles: &[bool; N], out: &mut [Coords<f64, N>]) {
+        if self.axes.len() != N || out.is_empty() {
+            return;
+        }
+        // The index of `first` along each axis, then an odometer (the last
+        // axis fastest).
+        let mut at = [0usize; N];
+        let mut rest = first;
         for (k, axis) in self.axes.iter().enumerate().rev() {
             let n = axis.len().max(1);
-            out[k] = axis[rest % n];
+            at[k] = rest % n;
             rest /= n;
         }
-        out
+        for o in out.iter_mut() {
+            for k in 0..N {
+                let i = at[k];
+                o.value[k] = self.axes[k][i];
+                if angles[k] {
+                    (o.sin[k], o.cos[k]) = self.trig[k][i];
+                }
+            }
+            for k in (0..N).rev() {
+                at[k] += 1;
+                if at[k] < self.axes[k].len() {
+                    break;
+                }
+                at[k] = 0;
+            }
+        }
     }
     fn argument(&self) -> &'static str {
         "axes"
@@ -91,7 +132,7 @@ pub fn grid(
     chunk: usize,
 ) -> Result<Table> {
     check_axes(machine, axes)?;
-    let source = GridRows { axes };
+    let source = GridRows::new(axes, &machine.kind().angles());
     let mut t = machine.visit(
         inputs,
         model,

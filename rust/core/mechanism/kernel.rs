@@ -17,7 +17,7 @@
 //! (`G → G K` leaves `T` unchanged).
 
 use super::frame::Frame;
-use super::place::{rotate, Placement, Task};
+use super::place::{rotate, Coords, Placement, Task};
 use crate::core::numerics::linalg::{svd3_scaled_many, M3C};
 use crate::core::numerics::real::{Mask, Pack, Real};
 use crate::core::numerics::square::inverse_rcond;
@@ -43,10 +43,61 @@ pub struct Legs<P, const N: usize> {
     pub length: [P; N],
 }
 
-/// The legs of `frame` at placement `pl`.
+/// The base joints at a block of poses: the frame's, or with a guide's
+/// position given per pose, its legs' joints at `A + s·u`; and whether
+/// every such position is within its guide's stroke.
+#[derive(Debug, Clone, Copy)]
+pub struct Joints<P: Real, const N: usize> {
+    /// `B_i` (m).
+    pub base: [V3<P>; N],
+    /// Every per-pose guide position within its stroke (inclusive).
+    pub within: P::Mask,
+}
+
+impl<P: Pack, const N: usize> Joints<P, N> {
+    /// The frame's joints (every guide at its held position).
+    #[inline(always)]
+    pub fn fixed(frame: &Frame<N>) -> Self {
+        let mut base = [[P::splat(0.0); 3]; N];
+        for (b, f) in base.iter_mut().zip(&frame.base) {
+            *b = [P::splat(f[0]), P::splat(f[1]), P::splat(f[2])];
+        }
+        Self {
+            base,
+            within: <P::Mask as Mask>::splat(true),
+        }
+    }
+
+    /// The frame's joints with guide `g` at `s` (m, per pose); no change
+    /// for a guide the frame does not have.
+    #[inline(always)]
+    pub fn with_guide(frame: &Frame<N>, g: usize, s: P) -> Self {
+        let mut j = Self::fixed(frame);
+        if let Some(line) = frame.guides.get(g) {
+            let a = line.anchor;
+            let u = line.direction;
+            let e = [
+                P::splat(a[0]) + s * P::splat(u[0]),
+                P::splat(a[1]) + s * P::splat(u[1]),
+                P::splat(a[2]) + s * P::splat(u[2]),
+            ];
+            for (b, &on) in j.base.iter_mut().zip(&line.carries) {
+                if on {
+                    *b = e;
+                }
+            }
+            let [lo, hi] = line.stroke;
+            j.within = P::splat(lo).le(s) & s.le(P::splat(hi));
+        }
+        j
+    }
+}
+
+/// The legs of `frame` at placement `pl` with base joints `joints`.
 #[inline(always)]
 pub fn legs_of<P: Pack, const N: usize, const M: usize>(
     frame: &Frame<N>,
+    joints: &Joints<P, N>,
     pl: &Placement<P, M>,
 ) -> Legs<P, N> {
     let zero = P::splat(0.0);
@@ -54,8 +105,12 @@ pub fn legs_of<P: Pack, const N: usize, const M: usize>(
     let mut l = rb;
     let mut length = [zero; N];
     for i in 0..N {
-        let b = frame.platform[i].map(P::splat);
-        let base = frame.base[i].map(P::splat);
+        let b = [
+            P::splat(frame.platform[i][0]),
+            P::splat(frame.platform[i][1]),
+            P::splat(frame.platform[i][2]),
+        ];
+        let base = joints.base[i];
         rb[i] = rotate(&pl.r, &b);
         for k in 0..3 {
             l[i][k] = pl.p[k] + rb[i][k] - base[k];
@@ -74,24 +129,6 @@ pub fn j_b_of<P: Pack, const N: usize>(legs: &Legs<P, N>) -> [[P; 6]; N] {
         *row = [l[0], l[1], l[2], m[0], m[1], m[2]];
     }
     j
-}
-
-/// `J_ω = J_b G` (N×N), each entry summed over the six twist components
-/// in order.
-#[inline(always)]
-pub fn j_omega_of<P: Pack, const N: usize>(j_b: &[[P; 6]; N], g: &[[P; N]; 6]) -> [[P; N]; N] {
-    let mut out = [[P::splat(0.0); N]; N];
-    for (o, row) in out.iter_mut().zip(j_b) {
-        for (k, x) in o.iter_mut().enumerate() {
-            *x = row[0] * g[0][k]
-                + row[1] * g[1][k]
-                + row[2] * g[2][k]
-                + row[3] * g[3][k]
-                + row[4] * g[4][k]
-                + row[5] * g[5][k];
-        }
-    }
-    out
 }
 
 /// The guide columns of `J_a`: `a_g,i = l_i·u_g` for the legs on guide g.
@@ -119,27 +156,6 @@ fn times<P: Pack, const N: usize>(inv: &[[P; N]; N], a: &[P; N]) -> [P; N] {
             s = s + row[k] * a[k];
         }
         *o = s;
-    }
-    out
-}
-
-/// `G[rows] · J` for three rows of `G` starting at `first`.
-#[inline(always)]
-fn g_times<P: Pack, const N: usize, const C: usize>(
-    g: &[[P; N]; 6],
-    first: usize,
-    j: &[[P; C]; N],
-) -> M3C<P, C> {
-    let mut out = [[P::splat(0.0); C]; 3];
-    for (r, row) in out.iter_mut().enumerate() {
-        let gr = &g[first + r];
-        for (c, x) in row.iter_mut().enumerate() {
-            let mut s = gr[0] * j[0][c];
-            for k in 1..N {
-                s = s + gr[k] * j[k][c];
-            }
-            *x = s;
-        }
     }
     out
 }
@@ -173,12 +189,13 @@ pub struct PoseJacobians<P: Real, const N: usize, const C: usize> {
 pub fn jacobians_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     frame: &Frame<N>,
     task: &T,
-    e: &[P; N],
+    e: &Coords<P, N>,
+    joints: &Joints<P, N>,
 ) -> PoseJacobians<P, N, C> {
     let pl = task.place(e);
-    let legs = legs_of(frame, &pl);
+    let legs = legs_of(frame, joints, &pl);
     let j_b = j_b_of(&legs);
-    let j_omega = j_omega_of(&j_b, &pl.g);
+    let j_omega = task.j_omega(&j_b, &pl);
     let (inv, rcond) = inverse_rcond(&j_omega);
     let singular = is_singular(rcond) & pl.solved;
     let bad = singular | !pl.solved;
@@ -195,8 +212,8 @@ pub fn jacobians_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
             row[c] = x;
         }
     }
-    let mut j_t = g_times(&pl.g, 0, &j_v);
-    let mut j_r = g_times(&pl.g, 3, &j_v);
+    let mut j_t = task.g_rows(&pl, 0, &j_v);
+    let mut j_r = task.g_rows(&pl, 3, &j_v);
     for x in j_v
         .iter_mut()
         .flatten()
@@ -256,12 +273,13 @@ pub struct PoseMeasures<P: Real, const N: usize> {
 pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     frame: &Frame<N>,
     task: &T,
-    e: &[P; N],
+    e: &Coords<P, N>,
+    joints: &Joints<P, N>,
 ) -> PoseMeasures<P, N> {
     let pl = task.place(e);
-    let legs = legs_of(frame, &pl);
+    let legs = legs_of(frame, joints, &pl);
     let j_b = j_b_of(&legs);
-    let j_omega = j_omega_of(&j_b, &pl.g);
+    let j_omega = task.j_omega(&j_b, &pl);
     let (inv, rcond) = inverse_rcond(&j_omega);
     let singular = is_singular(rcond) & pl.solved;
     let bad = singular | !pl.solved;
@@ -283,11 +301,11 @@ pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
             row[c] = P::select(bad, zero, x * w);
         }
     }
-    let trans = g_times(&pl.g, 0, &jv_w);
-    let rot = g_times(&pl.g, 3, &jv_w);
+    let trans = task.g_rows(&pl, 0, &jv_w);
+    let rot = task.g_rows(&pl, 3, &jv_w);
     let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([trans, rot]);
     let rate = P::splat(frame.rate_factor);
-    let mut reachable = pl.solved;
+    let mut reachable = pl.solved & joints.within;
     let mut zero_length = <P::Mask as Mask>::splat(false);
     for (&l, &[lo, hi]) in legs.length.iter().zip(&frame.stroke) {
         reachable = reachable & P::splat(lo).le(l) & l.le(P::splat(hi));

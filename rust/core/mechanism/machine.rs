@@ -44,6 +44,16 @@ impl Kind {
         }
     }
 
+    /// Which task coordinates are angles (whose sines and cosines a grid
+    /// computes once per axis value).
+    pub fn angles(self) -> &'static [bool] {
+        match self {
+            Kind::Stewart => &<SixAxis as Task<6>>::ANGLES,
+            Kind::Rps3 => &<Rps3 as Task<3>>::ANGLES,
+            Kind::CasingOscillator => &<CasingLine as Task<4>>::ANGLES,
+        }
+    }
+
     /// The task coordinates' names.
     pub const fn names(self) -> &'static [&'static str] {
         match self {

@@ -4,9 +4,9 @@
 //! coordinates and return a [`Table`] of named fields.
 
 use super::frame::Frame;
-use super::kernel::{jacobians_of, legs_of, measures_of, ZERO_LENGTH};
+use super::kernel::{jacobians_of, legs_of, measures_of, Joints, ZERO_LENGTH};
 use super::machine::{Inputs, Machine, Visit};
-use super::place::Task;
+use super::place::{Coords, Task};
 use super::table::{fill, Flat, Op, Table, Writer};
 use super::tasks::casing_line::LineModel;
 use crate::core::error::{Error, Result};
@@ -45,13 +45,11 @@ struct Ik<'f, T, const N: usize> {
 
 impl<T: Task<N>, const N: usize> Op<N> for Ik<'_, T, N> {
     #[inline(always)]
-    fn run<P: Pack>(&self, first: usize, e: &[P; N], w: &mut Writer<'_, '_>) -> Result<()> {
+    fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>) -> Result<()> {
         let pl = self.task.place(e);
-        let legs = legs_of(self.frame, &pl);
+        let legs = legs_of(self.frame, &Joints::fixed(self.frame), &pl);
         check_lengths(self.argument, first, w.rows(), &legs.length)?;
-        for (i, &l) in legs.length.iter().enumerate() {
-            w.value(0, i, l);
-        }
+        w.values(0, &legs.length);
         w.flag::<P>(0, pl.solved);
         Ok(())
     }
@@ -63,11 +61,9 @@ struct FullPose<'f, T> {
 
 impl<T: Task<N>, const N: usize> Op<N> for FullPose<'_, T> {
     #[inline(always)]
-    fn run<P: Pack>(&self, _first: usize, e: &[P; N], w: &mut Writer<'_, '_>) -> Result<()> {
+    fn run<P: Pack>(&self, _first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>) -> Result<()> {
         let pl = self.task.place(e);
-        for (k, &x) in pl.full.iter().enumerate() {
-            w.value(0, k, x);
-        }
+        w.values(0, &pl.full);
         w.flag::<P>(0, pl.solved);
         Ok(())
     }
@@ -81,8 +77,9 @@ struct Jacobians<'f, T, const N: usize, const C: usize> {
 
 impl<T: Task<N>, const N: usize, const C: usize> Op<N> for Jacobians<'_, T, N, C> {
     #[inline(always)]
-    fn run<P: Pack>(&self, first: usize, e: &[P; N], w: &mut Writer<'_, '_>) -> Result<()> {
-        let j = jacobians_of::<P, N, C, T>(self.frame, self.task, e);
+    fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>) -> Result<()> {
+        let joints = Joints::fixed(self.frame);
+        let j = jacobians_of::<P, N, C, T>(self.frame, self.task, e, &joints);
         check_lengths(self.argument, first, w.rows(), &j.lengths)?;
         for (f, m) in [
             (0, j.j_b.as_flattened()),
@@ -91,13 +88,13 @@ impl<T: Task<N>, const N: usize, const C: usize> Op<N> for Jacobians<'_, T, N, C
             (3, j.j_v.as_flattened()),
             (4, j.j_t.as_flattened()),
             (5, j.j_r.as_flattened()),
-            (6, j.lengths.as_slice()),
-            (7, std::slice::from_ref(&j.rcond)),
         ] {
             for (k, &x) in m.iter().enumerate() {
                 w.value(f, k, x);
             }
         }
+        w.values(6, &j.lengths);
+        w.scalar(7, j.rcond);
         w.flag::<P>(0, j.singular);
         w.flag::<P>(1, j.solved);
         Ok(())
@@ -112,18 +109,15 @@ struct Measures<'f, T, const N: usize, const C: usize> {
 
 impl<T: Task<N>, const N: usize, const C: usize> Op<N> for Measures<'_, T, N, C> {
     #[inline(always)]
-    fn run<P: Pack>(&self, first: usize, e: &[P; N], w: &mut Writer<'_, '_>) -> Result<()> {
-        let m = measures_of::<P, N, C, T>(self.frame, self.task, e);
+    fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>) -> Result<()> {
+        let joints = Joints::fixed(self.frame);
+        let m = measures_of::<P, N, C, T>(self.frame, self.task, e, &joints);
         check_lengths(self.argument, first, w.rows(), &m.lengths)?;
-        for (i, &l) in m.lengths.iter().enumerate() {
-            w.value(0, i, l);
-        }
+        w.values(0, &m.lengths);
         for (base, part) in [(1, &m.trans), (4, &m.rot)] {
-            for (k, &s) in part.singular_values.iter().enumerate() {
-                w.value(base, k, s);
-            }
-            w.value(base + 1, 0, part.volume);
-            w.value(base + 2, 0, part.isotropy);
+            w.values(base, &part.singular_values);
+            w.scalar(base + 1, part.volume);
+            w.scalar(base + 2, part.isotropy);
         }
         w.flag::<P>(0, m.reachable);
         w.flag::<P>(1, m.singular);

@@ -23,13 +23,108 @@ pub struct Placement<P: Real, const M: usize> {
     pub solved: P::Mask,
 }
 
+/// Task coordinates with the sines and cosines of the angles among them
+/// ([`Task::ANGLES`]; the other entries of `sin` and `cos` are not read),
+/// so that a grid computes them once per axis value, not per pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coords<T, const M: usize> {
+    /// The coordinates.
+    pub value: [T; M],
+    /// `sin(value[k])` where `ANGLES[k]`.
+    pub sin: [T; M],
+    /// `cos(value[k])` where `ANGLES[k]`.
+    pub cos: [T; M],
+}
+
+impl<const M: usize> Coords<f64, M> {
+    /// `value` with the sines and cosines of the `angles` (by the standard
+    /// library, as every kernel's).
+    #[inline(always)]
+    pub fn of(value: [f64; M], angles: &[bool; M]) -> Self {
+        let mut sin = [0.0; M];
+        let mut cos = [1.0; M];
+        for k in 0..M {
+            if angles[k] {
+                (sin[k], cos[k]) = value[k].sin_cos();
+            }
+        }
+        Self { value, sin, cos }
+    }
+}
+
 /// A task: `M` coordinates, their chart, and the map to the platform.
+///
+/// Besides the placement, a task may give the products with its twist
+/// basis that the kernel needs ([`Task::j_omega`], [`Task::g_rows`]) in a
+/// form that uses `G`'s structure; the defaults are the plain products.
 pub trait Task<const M: usize>: Sync {
+    /// Which coordinates are angles whose sines and cosines `place` reads.
+    const ANGLES: [bool; M];
     /// Checks one row of task coordinates (scalar); errors name `argument`
     /// and the flat index `M·row + k` of the bad value.
-    fn check(&self, argument: &'static str, row: usize, e: &[f64; M]) -> Result<()>;
+    fn check(&self, argument: &'static str, row: usize, e: &Coords<f64, M>) -> Result<()>;
     /// The platform at task coordinates `e` (already checked).
-    fn place<P: Pack>(&self, e: &[P; M]) -> Placement<P, M>;
+    fn place<P: Pack>(&self, e: &Coords<P, M>) -> Placement<P, M>;
+    /// `J_ω = J_b G` (M×M), each entry summed over the six twist components
+    /// in order (a task may skip the terms its `G` makes exact zeros of,
+    /// which changes at most the sign of a zero).
+    #[inline(always)]
+    fn j_omega<P: Pack>(&self, j_b: &[[P; 6]; M], pl: &Placement<P, M>) -> [[P; M]; M] {
+        j_omega_product(j_b, &pl.g)
+    }
+    /// `G[first..first + 3] · J` (3×C), `first` 0 (`J_T`) or 3 (`J_R`),
+    /// each entry summed over `M` in order (as [`Task::j_omega`], a task
+    /// may skip exact zeros and ones).
+    #[inline(always)]
+    fn g_rows<P: Pack, const C: usize>(
+        &self,
+        pl: &Placement<P, M>,
+        first: usize,
+        j: &[[P; C]; M],
+    ) -> [[P; C]; 3] {
+        g_rows_product(&pl.g, first, j)
+    }
+}
+
+/// `J_b G`, each entry summed over the six twist components in order.
+#[inline(always)]
+pub fn j_omega_product<P: Real, const N: usize>(
+    j_b: &[[P; 6]; N],
+    g: &[[P; N]; 6],
+) -> [[P; N]; N] {
+    let mut out = [[P::splat(0.0); N]; N];
+    for (o, row) in out.iter_mut().zip(j_b) {
+        for (k, x) in o.iter_mut().enumerate() {
+            *x = row[0] * g[0][k]
+                + row[1] * g[1][k]
+                + row[2] * g[2][k]
+                + row[3] * g[3][k]
+                + row[4] * g[4][k]
+                + row[5] * g[5][k];
+        }
+    }
+    out
+}
+
+/// `G[first..first + 3] · J`, each entry summed over `N` in order.
+#[inline(always)]
+pub fn g_rows_product<P: Real, const N: usize, const C: usize>(
+    g: &[[P; N]; 6],
+    first: usize,
+    j: &[[P; C]; N],
+) -> [[P; C]; 3] {
+    let mut out = [[P::splat(0.0); C]; 3];
+    for (r, row) in out.iter_mut().enumerate() {
+        let gr = &g[first + r];
+        for (c, x) in row.iter_mut().enumerate() {
+            let mut s = gr[0] * j[0][c];
+            for k in 1..N {
+                s = s + gr[k] * j[k][c];
+            }
+            *x = s;
+        }
+    }
+    out
 }
 
 /// `(sin x, cos x)` lane by lane, by the standard library (as the
@@ -73,6 +168,20 @@ pub struct Angles<T> {
 }
 
 impl<P: Pack> Angles<P> {
+    /// Of coordinates `roll`, `pitch`, `yaw` of `c` (their sines and
+    /// cosines, already computed).
+    #[inline(always)]
+    pub fn at<const M: usize>(c: &Coords<P, M>, roll: usize, pitch: usize, yaw: usize) -> Self {
+        Self {
+            sr: c.sin[roll],
+            cr: c.cos[roll],
+            sp: c.sin[pitch],
+            cp: c.cos[pitch],
+            sy: c.sin[yaw],
+            cy: c.cos[yaw],
+        }
+    }
+
     /// Of `roll`, `pitch`, `yaw` (rad).
     #[inline(always)]
     pub fn of(roll: P, pitch: P, yaw: P) -> Self {

@@ -3,7 +3,7 @@
 //! the chunk kernel that fills them: rows read from a [`Source`] in blocks
 //! of lanes, an [`Op`] evaluated per block, its lanes written per field.
 
-use super::place::Task;
+use super::place::{Coords, Task};
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::rows::{for_each_chunk, Rows};
 use crate::core::error::Result;
@@ -160,11 +160,38 @@ impl Writer<'_, '_> {
         }
     }
 
+    /// Every element of value field `f` (of width `K`), every row of the
+    /// block: the rows are written whole, one slice per block.
+    #[inline(always)]
+    pub fn values<P: Pack, const K: usize>(&mut self, f: usize, x: &[P; K]) {
+        let mut a = [P::splat(0.0).store(); K];
+        for (s, v) in a.iter_mut().zip(x) {
+            *s = v.store();
+        }
+        debug_assert_eq!(self.chunk.widths[f], K);
+        let out = &mut self.chunk.values[f][self.row * K..(self.row + self.m) * K];
+        for (lane, row) in out.chunks_exact_mut(K).enumerate() {
+            for (o, s) in row.iter_mut().zip(&a) {
+                *o = s.as_ref()[lane];
+            }
+        }
+    }
+
+    /// Scalar value field `f`, every row of the block.
+    #[inline(always)]
+    pub fn scalar<P: Pack>(&mut self, f: usize, x: P) {
+        let a = x.store();
+        debug_assert_eq!(self.chunk.widths[f], 1);
+        let out = &mut self.chunk.values[f][self.row..self.row + self.m];
+        out.copy_from_slice(&a.as_ref()[..self.m]);
+    }
+
     /// Flag field `f`, every row of the block.
     #[inline(always)]
     pub fn flag<P: Pack>(&mut self, f: usize, mask: P::Mask) {
-        for lane in 0..self.m {
-            self.chunk.flags[f][self.row + lane] = P::mask_lane(mask, lane);
+        let out = &mut self.chunk.flags[f][self.row..self.row + self.m];
+        for (lane, x) in out.iter_mut().enumerate() {
+            *x = P::mask_lane(mask, lane);
         }
     }
 
@@ -178,8 +205,9 @@ impl Writer<'_, '_> {
 pub trait Source<const N: usize>: Sync {
     /// The number of rows.
     fn rows(&self) -> usize;
-    /// Row `i`.
-    fn row(&self, i: usize) -> [f64; N];
+    /// Rows `first..first + out.len()`, with the sines and cosines of the
+    /// coordinates that are `angles`.
+    fn fill(&self, first: usize, angles: &[bool; N], out: &mut [Coords<f64, N>]);
     /// The argument named in errors.
     fn argument(&self) -> &'static str;
 }
@@ -197,10 +225,13 @@ impl<const N: usize> Source<N> for Flat<'_> {
         self.values.len() / N
     }
     #[inline(always)]
-    fn row(&self, i: usize) -> [f64; N] {
-        let mut out = [0.0; N];
-        out.copy_from_slice(&self.values[N * i..N * i + N]);
-        out
+    fn fill(&self, first: usize, angles: &[bool; N], out: &mut [Coords<f64, N>]) {
+        let rows = self.values[N * first..].chunks_exact(N);
+        for (o, r) in out.iter_mut().zip(rows) {
+            let mut value = [0.0; N];
+            value.copy_from_slice(r);
+            *o = Coords::of(value, angles);
+        }
     }
     fn argument(&self) -> &'static str {
         self.argument
@@ -211,7 +242,8 @@ impl<const N: usize> Source<N> for Flat<'_> {
 pub trait Op<const N: usize>: Sync {
     /// Evaluates rows `first..first + w.rows()` (global indices, for
     /// errors), given in lanes `e`, and writes them.
-    fn run<P: Pack>(&self, first: usize, e: &[P; N], w: &mut Writer<'_, '_>) -> Result<()>;
+    fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>)
+        -> Result<()>;
 }
 
 struct ChunkKernel<'s, 'c, 'a, const N: usize, S, T, O> {
@@ -227,42 +259,71 @@ impl<const N: usize, S: Source<N>, T: Task<N>, O: Op<N>> Kernel
 {
     type Output = Result<()>;
     #[inline(always)]
-    #[allow(clippy::needless_range_loop)] // k names a row and its lane
     fn run<P: Pack>(self) -> Result<()> {
         let width = P::splat(0.0).store().as_ref().len();
         let chunk = self.chunk;
         let n = chunk.rows;
+        let argument = self.source.argument();
+        let blank = Coords {
+            value: [0.0; N],
+            sin: [0.0; N],
+            cos: [1.0; N],
+        };
+        let mut rows = [blank; MAX_LANES];
         let mut done = 0;
         while done < n {
             let m = width.min(n - done);
-            let mut rows = [[0.0; N]; MAX_LANES];
-            for k in 0..m {
-                let i = self.first + done + k;
-                let r = self.source.row(i);
-                self.task.check(self.source.argument(), i, &r)?;
-                rows[k] = r;
+            let first = self.first + done;
+            self.source.fill(first, &T::ANGLES, &mut rows[..m]);
+            for (k, r) in rows[..m].iter().enumerate() {
+                self.task.check(argument, first + k, r)?;
             }
-            for k in m..width {
-                rows[k] = rows[m - 1];
+            let last = rows[m - 1];
+            for r in rows[m..width].iter_mut() {
+                *r = last;
             }
-            let mut e = [P::splat(0.0); N];
-            for (c, x) in e.iter_mut().enumerate() {
-                let mut a = P::splat(0.0).store();
-                for (v, r) in a.as_mut().iter_mut().zip(&rows) {
-                    *v = r[c];
-                }
-                *x = P::load(&a);
-            }
+            let e = lanes_of::<P, N>(&rows[..width], &T::ANGLES);
             let mut w = Writer {
                 chunk: &mut *chunk,
                 row: done,
                 m,
             };
-            self.op.run(self.first + done, &e, &mut w)?;
+            self.op.run(first, &e, &mut w)?;
             done += m;
         }
         Ok(())
     }
+}
+
+/// Rows (one per lane) as lanes; the sines and cosines only of `angles`.
+#[inline(always)]
+pub fn lanes_of<P: Pack, const N: usize>(
+    rows: &[Coords<f64, N>],
+    angles: &[bool; N],
+) -> Coords<P, N> {
+    let mut e = Coords {
+        value: [P::splat(0.0); N],
+        sin: [P::splat(0.0); N],
+        cos: [P::splat(1.0); N],
+    };
+    for c in 0..N {
+        let mut a = P::splat(0.0).store();
+        for (v, r) in a.as_mut().iter_mut().zip(rows) {
+            *v = r.value[c];
+        }
+        e.value[c] = P::load(&a);
+        if angles[c] {
+            for (v, r) in a.as_mut().iter_mut().zip(rows) {
+                *v = r.sin[c];
+            }
+            e.sin[c] = P::load(&a);
+            for (v, r) in a.as_mut().iter_mut().zip(rows) {
+                *v = r.cos[c];
+            }
+            e.cos[c] = P::load(&a);
+        }
+    }
+    e
 }
 
 /// Fills `table` (rows of `source`) by `op`, in chunks of `chunk` rows on

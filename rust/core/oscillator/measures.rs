@@ -78,17 +78,11 @@ impl Inputs {
     }
 }
 
-/// Measures of one weighted Jacobian `J' = J W` (3×4, or 3×5 with l5's rate).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PartMeasures<T> {
-    /// `σ_1 ≥ σ_2 ≥ σ_3`: the ellipsoid's semi-axes (m/s or rad/s per unit
-    /// normalised input).
-    pub singular_values: [T; 3],
-    /// `Mev = C_3 σ_1 σ_2 σ_3`.
-    pub volume: T,
-    /// `σ_3 / σ_1`, in [0, 1].
-    pub isotropy: T,
-}
+/// Measures of one weighted Jacobian `J' = J W` (3×4, or 3×5 with l5's
+/// rate): the general model's (`σ_1 ≥ σ_2 ≥ σ_3`, the ellipsoid's
+/// semi-axes in m/s or rad/s per unit normalised input; `Mev = C_3 σ_1 σ_2
+/// σ_3`; `σ_3 / σ_1` in [0, 1]).
+pub use crate::core::mechanism::kernel::PartMeasures;
 
 /// Everything a grid stores about one pose.
 #[derive(Debug, Clone, Copy)]

@@ -14,14 +14,17 @@
 //! - [`forward`]: forward kinematics by damped Newton, in SIMD lanes;
 //! - [`fields`], [`grid`], [`grid_out`], [`normalize`]: the manipulability
 //!   grid, its fields, caller-given output buffers and its normalised index;
-//! - [`design`]: design families and batches of designs over a grid.
+//! - [`design`]: design families and batches of designs over a grid;
+//! - [`general`]: the oscillator as a machine of the general model, whose
+//!   kernel computes the measures of every batch, grid and sweep.
 //!
-//! Uses [`crate::core::numerics`] and [`crate::core::batch`]; knows no
-//! other machine.
+//! Uses [`crate::core::numerics`], [`crate::core::batch`] and the general
+//! model [`crate::core::mechanism`]; knows no other machine.
 
 pub mod batched;
 pub mod design;
 pub mod fields;
+pub mod general;
 pub mod forward;
 pub mod geometry;
 pub mod grid;

@@ -12,7 +12,10 @@
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::kinematics::{check_l5, check_pose};
-use super::measures::{pose_measures_of, Inputs, PartMeasures, PoseMeasures};
+use super::general;
+use super::measures::{Inputs, PartMeasures, PoseMeasures};
+use crate::core::mechanism::frame::Frame;
+use crate::core::mechanism::tasks::casing_line::CasingLine;
 use super::normalize::RangeSink;
 use super::pose::{Pose, Trig};
 use crate::core::batch::buffers::check_len;
@@ -304,6 +307,9 @@ pub fn sweep_inputs<S: PoseSource>(
     }
     out.check(n)?;
     let rows = Chunked { rows: n, out };
+    let frame = general::frame(geo, inputs)?;
+    let line = general::line(constraint);
+    let (frame, line) = (&frame, &line);
     // One kernel per instruction set and input count, whatever the source:
     // the source is called once per block of lanes, through a vtable.
     let src: &dyn PoseSource = src;
@@ -312,16 +318,18 @@ pub fn sweep_inputs<S: PoseSource>(
         match inputs {
             Inputs::FixedL5 => dispatch(Chunk::<4> {
                 geo,
+                frame,
+                line,
                 src,
-                constraint,
                 first,
                 n,
                 out,
             }),
             Inputs::WithL5 => dispatch(Chunk::<5> {
                 geo,
+                frame,
+                line,
                 src,
-                constraint,
                 first,
                 n,
                 out,
@@ -334,8 +342,9 @@ pub fn sweep_inputs<S: PoseSource>(
 /// with `C` inputs.
 struct Chunk<'a, 'b, const C: usize> {
     geo: &'a Geometry,
+    frame: &'a Frame<ACTUATORS>,
+    line: &'a CasingLine,
     src: &'a dyn PoseSource,
-    constraint: Constraint,
     first: usize,
     n: usize,
     out: &'a mut MeasureBuffers<'b>,
@@ -347,8 +356,9 @@ impl<const C: usize> Kernel for Chunk<'_, '_, C> {
     fn run<P: Pack>(self) -> Result<()> {
         chunk_packed::<P, C>(
             self.geo,
+            self.frame,
+            self.line,
             self.src,
-            self.constraint,
             self.first,
             self.n,
             self.out,
@@ -413,10 +423,12 @@ pub fn read_block<P: Pack>(
 /// One chunk, `P`'s lane count of poses at a time; the last block is padded
 /// with copies of its last pose, whose results are dropped.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn chunk_packed<P: Pack, const C: usize>(
     geo: &Geometry,
+    frame: &Frame<ACTUATORS>,
+    line: &CasingLine,
     src: &dyn PoseSource,
-    constraint: Constraint,
     first: usize,
     n: usize,
     out: &mut MeasureBuffers<'_>,
@@ -427,7 +439,7 @@ fn chunk_packed<P: Pack, const C: usize>(
         .map(|sink| RangeLanes::<P>::new(sink.reachable_only));
     while done < n {
         let Block { trig: t, l5, m } = read_block::<P>(geo, src, first + done, n - done)?;
-        let r = pose_measures_of::<P, C>(geo, &t, l5, constraint);
+        let r = general::pose_measures::<P, C>(frame, line, &t, l5);
         if let Some(acc) = ranges.as_mut() {
             acc.add(&r);
         }
@@ -592,13 +604,18 @@ mod tests {
         };
         let src = PoseList(&p);
         let c = Constraint::Paper;
-        let mut results = vec![run(&|o| chunk_packed::<f64x1, 4>(&geo, &src, c, 0, n, o))];
+        let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
+        let line = general::line(c);
+        let mut results = vec![run(&|o| {
+            chunk_packed::<f64x1, 4>(&geo, &frame, &line, &src, 0, n, o)
+        })];
         for isa in Isa::ALL {
             let on = |o: &mut MeasureBuffers<'_>| {
                 let chunk = Chunk::<4> {
                     geo: &geo,
+                    frame: &frame,
+                    line: &line,
                     src: &src,
-                    constraint: c,
                     first: 0,
                     n,
                     out: o,
@@ -643,11 +660,14 @@ mod tests {
             ..Default::default()
         };
         let src = PoseList(&p);
+        let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
+        let line = general::line(Constraint::Exact);
         let before = alloc_count::allocations();
         dispatch(Chunk::<4> {
             geo: &geo,
+            frame: &frame,
+            line: &line,
             src: &src,
-            constraint: Constraint::Exact,
             first: 0,
             n,
             out: &mut out,

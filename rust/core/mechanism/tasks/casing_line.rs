@@ -11,7 +11,7 @@ use super::check_finite;
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
 use crate::core::mechanism::model::MAX_COORDINATE;
-use crate::core::mechanism::place::{rotation, Angles, Placement, Task};
+use crate::core::mechanism::place::{rotation, Angles, Coords, Placement, Task};
 use crate::core::numerics::real::{Mask, Pack};
 
 /// Coordinate names and units.
@@ -43,7 +43,10 @@ pub struct CasingLine {
 }
 
 impl Task<4> for CasingLine {
-    fn check(&self, argument: &'static str, row: usize, e: &[f64; 4]) -> Result<()> {
+    const ANGLES: [bool; 4] = [false, true, true, true];
+
+    fn check(&self, argument: &'static str, row: usize, c: &Coords<f64, 4>) -> Result<()> {
+        let e = &c.value;
         check_finite(argument, row, e)?;
         if e[0].abs() > MAX_COORDINATE {
             return Err(Error::OutOfRange {
@@ -53,7 +56,7 @@ impl Task<4> for CasingLine {
                 limit: MAX_COORDINATE,
             });
         }
-        let n_z = e[2].cos() * e[1].cos();
+        let n_z = c.cos[2] * c.cos[1];
         if n_z <= 0.0 {
             return Err(Error::Tilted {
                 argument,
@@ -65,8 +68,9 @@ impl Task<4> for CasingLine {
     }
 
     #[inline(always)]
-    fn place<P: Pack>(&self, e: &[P; 4]) -> Placement<P, 4> {
-        let t = Angles::of(e[1], e[2], e[3]);
+    fn place<P: Pack>(&self, coords: &Coords<P, 4>) -> Placement<P, 4> {
+        let e = &coords.value;
+        let t = Angles::at(coords, 1, 2, 3);
         let r = rotation(&t);
         let n = [r[0][2], r[1][2], r[2][2]];
         let s = e[0] / n[2];
@@ -100,5 +104,43 @@ impl Task<4> for CasingLine {
             full: [cx, cy, cz, e[1], e[2], e[3]],
             solved: <P::Mask as Mask>::splat(true),
         }
+    }
+
+    /// Row i: `[l_i·d, l_iᵀM + (R b_i × l_i)ᵀ]` (`G`'s zeros and ones
+    /// skipped).
+    #[inline(always)]
+    fn j_omega<P: Pack>(&self, j_b: &[[P; 6]; 4], pl: &Placement<P, 4>) -> [[P; 4]; 4] {
+        let g = &pl.g;
+        let mut j = [[P::splat(0.0); 4]; 4];
+        for (row, b) in j.iter_mut().zip(j_b) {
+            row[0] = b[0] * g[0][0] + b[1] * g[1][0] + b[2] * g[2][0];
+            for k in 0..3 {
+                row[k + 1] =
+                    b[0] * g[0][k + 1] + b[1] * g[1][k + 1] + b[2] * g[2][k + 1] + b[3 + k];
+            }
+        }
+        j
+    }
+
+    /// `J_T = d ⊗ J[0] + M·J[1..4]`, `J_R = J[1..4]`.
+    #[inline(always)]
+    fn g_rows<P: Pack, const C: usize>(
+        &self,
+        pl: &Placement<P, 4>,
+        first: usize,
+        j: &[[P; C]; 4],
+    ) -> [[P; C]; 3] {
+        if first == 3 {
+            return [j[1], j[2], j[3]];
+        }
+        let g = &pl.g;
+        let mut out = [[P::splat(0.0); C]; 3];
+        for (r, row) in out.iter_mut().enumerate() {
+            let gr = &g[first + r];
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = gr[0] * j[0][c] + gr[1] * j[1][c] + gr[2] * j[2][c] + gr[3] * j[3][c];
+            }
+        }
+        out
     }
 }

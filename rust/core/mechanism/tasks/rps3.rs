@@ -21,7 +21,7 @@
 use super::check_finite;
 use crate::core::error::Result;
 use crate::core::mechanism::place::{
-    euler_rates, rotate, rotation, sin_cos, Angles, Placement, Task,
+    euler_rates, rotate, rotation, sin_cos, Angles, Coords, Placement, Task,
 };
 use crate::core::numerics::real::Pack;
 use crate::core::numerics::square::inverse_pivoted;
@@ -112,17 +112,20 @@ struct Residual<P> {
 }
 
 impl Task<3> for Rps3 {
-    fn check(&self, argument: &'static str, row: usize, e: &[f64; 3]) -> Result<()> {
-        check_finite(argument, row, e)
+    const ANGLES: [bool; 3] = [false, true, true];
+
+    fn check(&self, argument: &'static str, row: usize, e: &Coords<f64, 3>) -> Result<()> {
+        check_finite(argument, row, &e.value)
     }
 
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // indices name legs and components
-    fn place<P: Pack>(&self, e: &[P; 3]) -> Placement<P, 3> {
+    fn place<P: Pack>(&self, c: &Coords<P, 3>) -> Placement<P, 3> {
         let zero = P::splat(0.0);
+        let e = &c.value;
         let z = e[0];
-        let (sr, cr) = sin_cos(e[1]);
-        let (sp, cp) = sin_cos(e[2]);
+        let (sr, cr) = (c.sin[1], c.cos[1]);
+        let (sp, cp) = (c.sin[2], c.cos[2]);
         let mut u = [zero; 3];
         for _ in 0..NEWTON_STEPS {
             let (sy, cy) = sin_cos(u[2]);
@@ -229,7 +232,12 @@ mod tests {
     }
 
     fn place1(task: &Rps3, e: [f64; 3]) -> Placement<Lanes<1>, 3> {
-        task.place(&e.map(|x| Lanes([x])))
+        let c = Coords::of(e, &Rps3::ANGLES);
+        task.place(&Coords {
+            value: c.value.map(|x| Lanes([x])),
+            sin: c.sin.map(|x| Lanes([x])),
+            cos: c.cos.map(|x| Lanes([x])),
+        })
     }
 
     /// The symmetric machine's closed form: `x = r/2 (R00 − R11)`,

@@ -5,7 +5,7 @@
 
 use super::check_finite;
 use crate::core::error::Result;
-use crate::core::mechanism::place::{rotation, Angles, Placement, Task};
+use crate::core::mechanism::place::{rotation, Angles, Coords, Placement, Task};
 use crate::core::numerics::real::{Mask, Pack};
 
 /// The hexapod's task (no parameters).
@@ -18,13 +18,16 @@ pub const NAMES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
 pub const UNITS: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
 
 impl Task<6> for SixAxis {
-    fn check(&self, argument: &'static str, row: usize, e: &[f64; 6]) -> Result<()> {
-        check_finite(argument, row, e)
+    const ANGLES: [bool; 6] = [false, false, false, true, true, true];
+
+    fn check(&self, argument: &'static str, row: usize, e: &Coords<f64, 6>) -> Result<()> {
+        check_finite(argument, row, &e.value)
     }
 
     #[inline(always)]
-    fn place<P: Pack>(&self, e: &[P; 6]) -> Placement<P, 6> {
-        let t = Angles::of(e[3], e[4], e[5]);
+    fn place<P: Pack>(&self, c: &Coords<P, 6>) -> Placement<P, 6> {
+        let e = &c.value;
+        let t = Angles::at(c, 3, 4, 5);
         let mut g = [[P::splat(0.0); 6]; 6];
         for (k, row) in g.iter_mut().enumerate() {
             row[k] = P::splat(1.0);
