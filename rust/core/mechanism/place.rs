@@ -88,10 +88,7 @@ pub trait Task<const M: usize>: Sync {
 
 /// `J_b G`, each entry summed over the six twist components in order.
 #[inline(always)]
-pub fn j_omega_product<P: Real, const N: usize>(
-    j_b: &[[P; 6]; N],
-    g: &[[P; N]; 6],
-) -> [[P; N]; N] {
+pub fn j_omega_product<P: Real, const N: usize>(j_b: &[[P; 6]; N], g: &[[P; N]; 6]) -> [[P; N]; N] {
     let mut out = [[P::splat(0.0); N]; N];
     for (o, row) in out.iter_mut().zip(j_b) {
         for (k, x) in o.iter_mut().enumerate() {

@@ -242,8 +242,7 @@ impl<const N: usize> Source<N> for Flat<'_> {
 pub trait Op<const N: usize>: Sync {
     /// Evaluates rows `first..first + w.rows()` (global indices, for
     /// errors), given in lanes `e`, and writes them.
-    fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>)
-        -> Result<()>;
+    fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>) -> Result<()>;
 }
 
 struct ChunkKernel<'s, 'c, 'a, const N: usize, S, T, O> {

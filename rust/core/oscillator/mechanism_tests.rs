@@ -4,8 +4,9 @@
 //! l5's rate as an input.
 
 use super::geometry::{Geometry, ON_L5};
-use super::jacobian::{jacobians_at, Constraint};
-use super::measures::{manipulability_at, Inputs};
+use super::jacobian::Constraint;
+use super::measures::Inputs;
+use super::own_kernel::{jacobians_own, manipulability_own};
 use super::pose::{test_poses, Pose};
 use crate::core::mechanism::ops::{batch, What};
 use crate::core::mechanism::tasks::casing_line::LineModel;
@@ -65,7 +66,7 @@ fn check(geo: &Geometry, l5: f64) {
             let c = m.inputs(with);
             for (k, p) in poses.iter().enumerate() {
                 let pose = Pose::from_array(*p);
-                let want = manipulability_at(geo, &pose, l5, constraint, inputs).unwrap();
+                let want = manipulability_own(geo, &pose, l5, constraint, inputs).unwrap();
                 for (part, w) in [("trans", &want.trans), ("rot", &want.rot)] {
                     let sv = t.value(&format!("{part}.singular_values")).unwrap();
                     for s in 0..3 {
@@ -84,7 +85,7 @@ fn check(geo: &Geometry, l5: f64) {
                 }
                 assert_eq!(t.flag("reachable").unwrap()[k], want.reachable);
                 assert_eq!(t.flag("singular").unwrap()[k], want.singular);
-                let jw = jacobians_at(geo, &pose, l5, constraint, "pose", 0).unwrap();
+                let jw = jacobians_own(geo, &pose, l5, constraint, "pose", 0).unwrap();
                 let jv = j.value("J_v").unwrap();
                 let jt = j.value("J_T").unwrap();
                 let jr = j.value("J_R").unwrap();
@@ -137,4 +138,87 @@ fn the_casing_line_is_the_oscillator() {
     )
     .unwrap();
     check(&without, without.default_l5());
+}
+
+/// The oscillator's one-pose calls, now on the general kernel, give what
+/// its own kernel gave: every Jacobian (the five-input ones included), the
+/// measures, and the ellipsoids' semi-axes, bit for bit (up to the sign of
+/// a zero).
+#[test]
+fn the_one_pose_calls_are_the_own_kernel() {
+    use super::jacobian::jacobians_at;
+    use super::measures::{ellipsoid_at, manipulability_at, Part};
+    let geo = Geometry::default_oscillator();
+    let close = |a: &[f64], b: &[f64], what| {
+        assert_eq!(a.len(), b.len(), "{what}");
+        for (x, y) in a.iter().zip(b) {
+            same(*x, *y, what);
+        }
+    };
+    for (k, p) in test_poses(40).iter().enumerate() {
+        let pose = Pose::from_array(*p);
+        let l5 = 0.16 + 0.3 * k as f64 / 40.0;
+        for constraint in [Constraint::Exact, Constraint::Paper] {
+            let a = jacobians_at(&geo, &pose, l5, constraint, "pose", 0).unwrap();
+            let b = jacobians_own(&geo, &pose, l5, constraint, "pose", 0).unwrap();
+            close(a.j_b.as_slice(), b.j_b.as_slice(), "J_b");
+            close(a.g.as_slice(), b.g.as_slice(), "G");
+            close(a.j_omega.as_slice(), b.j_omega.as_slice(), "J_omega");
+            close(a.j_v.as_slice(), b.j_v.as_slice(), "J_v");
+            close(a.j_t.as_slice(), b.j_t.as_slice(), "J_T");
+            close(a.j_r.as_slice(), b.j_r.as_slice(), "J_R");
+            close(
+                a.j_v5.unwrap().as_slice(),
+                b.j_v5.unwrap().as_slice(),
+                "J_v5",
+            );
+            close(
+                a.j_t5.unwrap().as_slice(),
+                b.j_t5.unwrap().as_slice(),
+                "J_T5",
+            );
+            close(
+                a.j_r5.unwrap().as_slice(),
+                b.j_r5.unwrap().as_slice(),
+                "J_R5",
+            );
+            assert_eq!(a.lengths, b.lengths);
+            same(a.rcond, b.rcond, "rcond");
+            assert_eq!(a.singular, b.singular);
+            for inputs in [Inputs::FixedL5, Inputs::WithL5] {
+                let m = manipulability_at(&geo, &pose, l5, constraint, inputs).unwrap();
+                let w = manipulability_own(&geo, &pose, l5, constraint, inputs).unwrap();
+                assert_eq!(m.reachable, w.reachable);
+                assert_eq!(m.singular, w.singular);
+                assert_eq!(m.lengths, w.lengths);
+                for (part, x, y) in [
+                    (Part::Trans, &m.trans, &w.trans),
+                    (Part::Rot, &m.rot, &w.rot),
+                ] {
+                    for s in 0..3 {
+                        same(x.singular_values[s], y.singular_values[s], "sv");
+                    }
+                    same(x.volume, y.volume, "volume");
+                    same(x.isotropy, y.isotropy, "isotropy");
+                    let e = ellipsoid_at(&geo, &pose, l5, part, constraint, inputs).unwrap();
+                    for s in 0..3 {
+                        same(e.semi_axes[s], y.singular_values[s], "semi-axes");
+                    }
+                }
+            }
+        }
+    }
+    // Without an l5: no five-input Jacobians.
+    let without = Geometry::new(
+        geo.base().map(Into::into),
+        geo.platform().map(Into::into),
+        *geo.stroke(),
+        *geo.max_rate(),
+    )
+    .unwrap();
+    let pose = Pose::from_array(test_poses(1)[0]);
+    let a = jacobians_at(&without, &pose, 0.0, Constraint::Exact, "pose", 0).unwrap();
+    let b = jacobians_own(&without, &pose, 0.0, Constraint::Exact, "pose", 0).unwrap();
+    assert!(a.j_v5.is_none() && b.j_v5.is_none());
+    close(a.j_t.as_slice(), b.j_t.as_slice(), "J_T");
 }

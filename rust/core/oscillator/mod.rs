@@ -24,8 +24,8 @@
 pub mod batched;
 pub mod design;
 pub mod fields;
-pub mod general;
 pub mod forward;
+pub mod general;
 pub mod geometry;
 pub mod grid;
 pub mod grid_out;
@@ -44,5 +44,7 @@ pub use pose::Pose;
 
 #[cfg(test)]
 mod mechanism_tests;
+#[cfg(test)]
+pub(crate) mod own_kernel;
 #[cfg(test)]
 mod range_tests;
