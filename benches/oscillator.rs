@@ -5,7 +5,11 @@
 use std::hint::black_box;
 use std::ops::ControlFlow;
 
+use casing::core::batch::normalize::NormalizeOver;
 use casing::core::batch::rows::DEFAULT_CHUNK;
+use casing::core::mechanism;
+use casing::core::mechanism::frame::Frame;
+use casing::core::mechanism::tasks::casing_line::LineModel;
 use casing::core::numerics::dispatch::{run_on, Isa, Kernel};
 use casing::core::numerics::real::Pack;
 use casing::core::oscillator::batched::{inverse_kinematics_batch, PerPose};
@@ -13,19 +17,15 @@ use casing::core::oscillator::fields::Fields;
 use casing::core::oscillator::forward::{
     forward_kinematics_batch, ForwardBuffers, Measured, Settings,
 };
+use casing::core::oscillator::general;
 use casing::core::oscillator::grid::{evaluate_grid, GridAxes, GridOptions};
-use casing::core::oscillator::measures::{manipulability, pose_measures_of};
+use casing::core::oscillator::measures::{manipulability, Inputs};
 use casing::core::oscillator::pose::Trig;
 use casing::core::oscillator::redundancy::{
     best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES,
 };
 use casing::core::oscillator::sweep::PoseList;
 use casing::core::oscillator::{Constraint, Geometry, Pose};
-use casing::core::batch::normalize::NormalizeOver;
-use casing::core::mechanism::frame::Frame;
-use casing::core::mechanism::kernel::measures_of;
-use casing::core::mechanism::tasks::casing_line::{CasingLine, LineModel};
-use casing::core::mechanism::{self, Guide, Kind, Leg, Machine};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
@@ -64,7 +64,7 @@ fn grid(c: &mut Criterion) {
             })
         })
     });
-    let machine = oscillator_machine(&geo);
+    let machine = general::machine(&geo, geo.default_l5()).unwrap();
     let m_axes = [
         linspace(0.6, 1.0, 10),
         linspace(-10.0 * d, 10.0 * d, 20),
@@ -87,67 +87,12 @@ fn grid(c: &mut Criterion) {
     g.finish();
 }
 
-/// The oscillator as a machine of the general model, l5 held mid-stroke.
-fn oscillator_machine(geo: &Geometry) -> Machine {
-    let legs = (0..4)
-        .map(|i| Leg {
-            base: geo.base()[i].into(),
-            platform: geo.platform()[i].into(),
-            stroke: geo.stroke()[i],
-            max_rate: geo.max_rate()[i],
-        })
-        .collect();
-    let guides = geo
-        .l5()
-        .map(|j| Guide {
-            anchor: (*j.anchor()).into(),
-            direction: (*j.direction()).into(),
-            stroke: j.stroke(),
-            max_rate: j.max_rate(),
-            legs: vec![0, 3],
-            position: geo.default_l5(),
-        })
-        .into_iter()
-        .collect();
-    Machine::new(Kind::CasingOscillator, legs, guides, vec![]).unwrap()
-}
-
-/// The general kernel alone over `poses` (task coordinates), as
-/// [`KernelOnly`].
-struct GeneralOnly<'a> {
-    frame: &'a Frame<4>,
-    poses: &'a [[f64; 4]],
-}
-
-impl Kernel for GeneralOnly<'_> {
-    type Output = f64;
-    #[inline(always)]
-    fn run<P: Pack>(self) -> f64 {
-        let width = P::splat(0.0).store().as_ref().len();
-        let mut sum = P::splat(0.0);
-        let task = CasingLine {
-            model: LineModel::Exact,
-        };
-        for block in self.poses.chunks_exact(width) {
-            let mut e = [P::splat(0.0); 4];
-            for (c, x) in e.iter_mut().enumerate() {
-                let mut a = P::splat(0.0).store();
-                for (v, r) in a.as_mut().iter_mut().zip(block) {
-                    *v = r[c];
-                }
-                *x = P::load(&a);
-            }
-            let m = measures_of::<P, 4, 4, _>(self.frame, &task, &e);
-            sum = sum + m.trans.isotropy + m.rot.volume;
-        }
-        sum.store().as_ref().iter().sum()
-    }
-}
-
 /// The per-pose kernel alone (no output written) over `trig`, in blocks of
-/// the path's lanes: what the grid's time per pose is bounded by.
+/// the path's lanes: what the grid's time per pose is bounded by. The
+/// oscillator's kernel is the general model's ([`general`]).
 struct KernelOnly<'a> {
     geo: &'a Geometry,
+    frame: &'a Frame<4>,
     trig: &'a [Trig<f64>],
 }
 
@@ -179,7 +124,8 @@ impl Kernel for KernelOnly<'_> {
                 sy: lanes!(sy),
                 cy: lanes!(cy),
             };
-            let m = pose_measures_of::<P, 4>(self.geo, &t, l5, Constraint::Exact);
+            let line = general::line(Constraint::Exact);
+            let m = general::pose_measures::<P, 4>(self.frame, &line, &t, l5);
             sum = sum + m.trans.isotropy + m.rot.volume;
         }
         sum.store().as_ref().iter().sum()
@@ -194,6 +140,7 @@ fn kernel_paths(c: &mut Criterion) {
         .into_iter()
         .map(|p| Pose::from_array(p).trig())
         .collect();
+    let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
     let mut g = c.benchmark_group("kernel");
     g.throughput(Throughput::Elements(trig.len() as u64));
     g.sample_size(20);
@@ -206,27 +153,8 @@ fn kernel_paths(c: &mut Criterion) {
                         isa,
                         KernelOnly {
                             geo: &geo,
-                            trig: black_box(&trig),
-                        },
-                    )
-                    .ok()
-                })
-            },
-        );
-    }
-    let machine = oscillator_machine(&geo);
-    let frame = Frame::<4>::new(machine.legs(), machine.guides(), 0).unwrap();
-    let poses = workspace_poses(16 * 4096);
-    for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
-        g.bench_function(
-            format!("{} poses, one thread, {}, general kernel", poses.len(), isa.name()),
-            |b| {
-                b.iter(|| {
-                    run_on(
-                        isa,
-                        GeneralOnly {
                             frame: &frame,
-                            poses: black_box(&poses),
+                            trig: black_box(&trig),
                         },
                     )
                     .ok()
