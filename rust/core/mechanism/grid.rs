@@ -133,7 +133,7 @@ pub fn grid(
     chunk: usize,
 ) -> Result<Table> {
     check_axes(machine, axes)?;
-    let source = GridRows::new(axes, &machine.kind().angles());
+    let source = GridRows::new(axes, machine.kind().angles());
     let mut t = machine.visit(
         inputs,
         model,

@@ -296,6 +296,7 @@ impl<const N: usize, S: Source<N>, T: Task<N>, O: Op<N>> Kernel
 
 /// Rows (one per lane) as lanes; the sines and cosines only of `angles`.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // c names a coordinate of four arrays
 pub fn lanes_of<P: Pack, const N: usize>(
     rows: &[Coords<f64, N>],
     angles: &[bool; N],
