@@ -19,7 +19,8 @@ use casing::core::oscillator::forward::{
 };
 use casing::core::oscillator::general;
 use casing::core::oscillator::grid::{evaluate_grid, GridAxes, GridOptions};
-use casing::core::oscillator::measures::{manipulability, Inputs};
+use casing::core::oscillator::measures::Inputs;
+use casing::core::oscillator::measures::{manipulability, pose_measures_of};
 use casing::core::oscillator::pose::Trig;
 use casing::core::oscillator::redundancy::{
     best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES,
@@ -87,12 +88,52 @@ fn grid(c: &mut Criterion) {
     g.finish();
 }
 
-/// The per-pose kernel alone (no output written) over `trig`, in blocks of
-/// the path's lanes: what the grid's time per pose is bounded by. The
-/// oscillator's kernel is the general model's ([`general`]).
-struct KernelOnly<'a> {
+/// The general kernel alone (the oscillator's bridge to it) over `trig`,
+/// exactly as [`KernelOnly`].
+struct GeneralOnly<'a> {
     geo: &'a Geometry,
     frame: &'a Frame<4>,
+    trig: &'a [Trig<f64>],
+}
+
+impl Kernel for GeneralOnly<'_> {
+    type Output = f64;
+    #[inline(always)]
+    fn run<P: Pack>(self) -> f64 {
+        let width = P::splat(0.0).store().as_ref().len();
+        let mut sum = P::splat(0.0);
+        let l5 = P::splat(self.geo.default_l5());
+        let line = general::line(Constraint::Exact);
+        for block in self.trig.chunks_exact(width) {
+            macro_rules! lanes {
+                ($field:ident) => {{
+                    let mut a = P::splat(0.0).store();
+                    for (x, t) in a.as_mut().iter_mut().zip(block) {
+                        *x = t.$field;
+                    }
+                    P::load(&a)
+                }};
+            }
+            let t = Trig {
+                z: lanes!(z),
+                sr: lanes!(sr),
+                cr: lanes!(cr),
+                sp: lanes!(sp),
+                cp: lanes!(cp),
+                sy: lanes!(sy),
+                cy: lanes!(cy),
+            };
+            let m = general::pose_measures::<P, 4>(self.frame, &line, &t, l5);
+            sum = sum + m.trans.isotropy + m.rot.volume;
+        }
+        sum.store().as_ref().iter().sum()
+    }
+}
+
+/// The per-pose kernel alone (no output written) over `trig`, in blocks of
+/// the path's lanes: what the grid's time per pose is bounded by.
+struct KernelOnly<'a> {
+    geo: &'a Geometry,
     trig: &'a [Trig<f64>],
 }
 
@@ -124,8 +165,7 @@ impl Kernel for KernelOnly<'_> {
                 sy: lanes!(sy),
                 cy: lanes!(cy),
             };
-            let line = general::line(Constraint::Exact);
-            let m = general::pose_measures::<P, 4>(self.frame, &line, &t, l5);
+            let m = pose_measures_of::<P, 4>(self.geo, &t, l5, Constraint::Exact);
             sum = sum + m.trans.isotropy + m.rot.volume;
         }
         sum.store().as_ref().iter().sum()
@@ -140,7 +180,6 @@ fn kernel_paths(c: &mut Criterion) {
         .into_iter()
         .map(|p| Pose::from_array(p).trig())
         .collect();
-    let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
     let mut g = c.benchmark_group("kernel");
     g.throughput(Throughput::Elements(trig.len() as u64));
     g.sample_size(20);
@@ -152,6 +191,28 @@ fn kernel_paths(c: &mut Criterion) {
                     run_on(
                         isa,
                         KernelOnly {
+                            geo: &geo,
+                            trig: black_box(&trig),
+                        },
+                    )
+                    .ok()
+                })
+            },
+        );
+    }
+    let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
+    for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
+        g.bench_function(
+            format!(
+                "{} poses, one thread, {}, general kernel from trig",
+                trig.len(),
+                isa.name()
+            ),
+            |b| {
+                b.iter(|| {
+                    run_on(
+                        isa,
+                        GeneralOnly {
                             geo: &geo,
                             frame: &frame,
                             trig: black_box(&trig),

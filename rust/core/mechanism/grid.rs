@@ -8,7 +8,6 @@ use super::ops::{Batch, Rows, What};
 use super::place::{Coords, Task};
 use super::table::{fill, Field, Op, Source, Table};
 use super::tasks::casing_line::LineModel;
-use crate::core::batch::buffers::zeroed;
 use crate::core::batch::normalize::{finish_part, NormOut, NormalizeOver};
 use crate::core::error::{Error, Result};
 
@@ -143,47 +142,40 @@ pub fn grid(
             chunk,
         },
     )?;
+    let include = match over {
+        NormalizeOver::Reachable => t.flag("reachable").map(<[bool]>::to_vec),
+        NormalizeOver::All => None,
+    };
     let rows = Source::<1>::rows(&source);
-    let mut normalised = Vec::with_capacity(6);
-    {
-        // Read in place (no copies); the new fields are added after.
-        let include = match over {
-            NormalizeOver::Reachable => t.flag("reachable"),
-            NormalizeOver::All => None,
+    for part in ["trans", "rot"] {
+        let volume = t.value(&format!("{part}.volume")).map(<[f64]>::to_vec);
+        let isotropy = t.value(&format!("{part}.isotropy")).map(<[f64]>::to_vec);
+        let mut pi = vec![0.0; rows];
+        let mut omega = vec![0.0; rows];
+        let mut index = vec![0.0; rows];
+        finish_part(
+            volume.as_deref(),
+            isotropy.as_deref(),
+            NormOut {
+                volume_norm: Some(&mut pi),
+                isotropy_norm: Some(&mut omega),
+                index: Some(&mut index),
+            },
+            include.as_deref(),
+            None,
+            None,
+        )?;
+        let (a, b, c) = match part {
+            "trans" => ("trans.volume_norm", "trans.isotropy_norm", "trans.index"),
+            _ => ("rot.volume_norm", "rot.isotropy_norm", "rot.index"),
         };
-        for (part, names) in [
-            (
-                "trans",
-                ["trans.volume_norm", "trans.isotropy_norm", "trans.index"],
-            ),
-            ("rot", ["rot.volume_norm", "rot.isotropy_norm", "rot.index"]),
-        ] {
-            let volume = t.value(&format!("{part}.volume"));
-            let isotropy = t.value(&format!("{part}.isotropy"));
-            let mut pi = zeroed("the grid's volume_norm", rows)?;
-            let mut omega = zeroed("the grid's isotropy_norm", rows)?;
-            let mut index = zeroed("the grid's index", rows)?;
-            finish_part(
-                volume,
-                isotropy,
-                NormOut {
-                    volume_norm: Some(&mut pi),
-                    isotropy_norm: Some(&mut omega),
-                    index: Some(&mut index),
-                },
-                include,
-                None,
-                None,
-            )?;
-            for (name, data) in names.into_iter().zip([pi, omega, index]) {
-                normalised.push(Field {
-                    name,
-                    tail: Vec::new(),
-                    data,
-                });
-            }
+        for (name, data) in [(a, pi), (b, omega), (c, index)] {
+            t.values.push(Field {
+                name,
+                tail: Vec::new(),
+                data,
+            });
         }
     }
-    t.values.extend(normalised);
     Ok(t)
 }

@@ -266,48 +266,19 @@ pub struct PoseMeasures<P: Real, const N: usize> {
     pub rot: PartMeasures<P>,
 }
 
-/// The weighted Jacobians `J'_T`, `J'_R` (3×C, divided by the frame's
-/// rate factor) at one pose, zero where the pose is singular or unsolved.
-#[derive(Debug, Clone, Copy)]
-pub struct Weighted<P: Real, const N: usize, const C: usize> {
-    /// `J'_T / f`.
-    pub trans: M3C<P, C>,
-    /// `J'_R / f`.
-    pub rot: M3C<P, C>,
-    /// The placement.
-    pub placement: Placement<P, N>,
-    /// Leg lengths (m).
-    pub lengths: [P; N],
-    /// `J_ω` singular at a solved pose.
-    pub singular: P::Mask,
-    /// Singular or unsolved: the measures are NaN.
-    pub bad: P::Mask,
-}
-
-/// [`Weighted`] at task coordinates `e`, the oscillator kernel's
+/// The measures at task coordinates `e`, the oscillator kernel's
 /// operations in its order: `J_v W = J_ω⁻¹ diag(L ∘ w)` (and the guides'
-/// columns `J_ω⁻¹ a_g w_g`), zero where singular, then `G`.
+/// columns `J_ω⁻¹ a_g w_g`), zero where singular, then `G` and the SVD.
 #[inline(always)]
-pub fn weighted_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
+pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     frame: &Frame<N>,
     task: &T,
     e: &Coords<P, N>,
     joints: &Joints<P, N>,
-) -> Weighted<P, N, C> {
+) -> PoseMeasures<P, N> {
     let pl = task.place(e);
     let legs = legs_of(frame, joints, &pl);
-    weighted_at(frame, task, pl, &legs)
-}
-
-/// [`weighted_of`] at a placement whose legs are known.
-#[inline(always)]
-pub fn weighted_at<P: Pack, const N: usize, const C: usize, T: Task<N>>(
-    frame: &Frame<N>,
-    task: &T,
-    pl: Placement<P, N>,
-    legs: &Legs<P, N>,
-) -> Weighted<P, N, C> {
-    let j_b = j_b_of(legs);
+    let j_b = j_b_of(&legs);
     let j_omega = task.j_omega(&j_b, &pl);
     let (inv, rcond) = inverse_rcond(&j_omega);
     let singular = is_singular(rcond) & pl.solved;
@@ -325,105 +296,30 @@ pub fn weighted_at<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     }
     for c in N..C {
         let w = P::splat(frame.weights[c]);
-        let column = times(&inv, &guide_column(frame, legs, c - N));
+        let column = times(&inv, &guide_column(frame, &legs, c - N));
         for (row, &x) in jv_w.iter_mut().zip(&column) {
             row[c] = P::select(bad, zero, x * w);
         }
     }
-    Weighted {
-        trans: task.g_rows(&pl, 0, &jv_w),
-        rot: task.g_rows(&pl, 3, &jv_w),
-        placement: pl,
-        lengths: legs.length,
-        singular,
-        bad,
-    }
-}
-
-/// Solved, every per-pose guide position within its stroke and every
-/// length within its stroke; and some length below [`ZERO_LENGTH`].
-#[inline(always)]
-pub fn flags_of<P: Pack, const N: usize>(
-    frame: &Frame<N>,
-    joints: &Joints<P, N>,
-    solved: P::Mask,
-    lengths: &[P; N],
-) -> (P::Mask, P::Mask) {
-    let mut reachable = solved & joints.within;
+    let trans = task.g_rows(&pl, 0, &jv_w);
+    let rot = task.g_rows(&pl, 3, &jv_w);
+    let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([trans, rot]);
+    let rate = P::splat(frame.rate_factor);
+    let mut reachable = pl.solved & joints.within;
     let mut zero_length = <P::Mask as Mask>::splat(false);
-    for (&l, &[lo, hi]) in lengths.iter().zip(&frame.stroke) {
+    for (&l, &[lo, hi]) in legs.length.iter().zip(&frame.stroke) {
         reachable = reachable & P::splat(lo).le(l) & l.le(P::splat(hi));
         zero_length = zero_length | l.lt(P::splat(ZERO_LENGTH));
     }
-    (reachable, zero_length)
-}
-
-/// The measures at task coordinates `e`: [`weighted_of`], then both
-/// parts' singular values.
-#[inline(always)]
-pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
-    frame: &Frame<N>,
-    task: &T,
-    e: &Coords<P, N>,
-    joints: &Joints<P, N>,
-) -> PoseMeasures<P, N> {
-    let w = weighted_of::<P, N, C, T>(frame, task, e, joints);
-    let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([w.trans, w.rot]);
-    let rate = P::splat(frame.rate_factor);
-    let solved = w.placement.solved;
-    let (reachable, zero_length) = flags_of(frame, joints, solved, &w.lengths);
     PoseMeasures {
-        lengths: w.lengths,
+        lengths: legs.length,
         reachable,
-        singular: w.singular,
-        solved,
+        singular,
+        solved: pl.solved,
         zero_length,
-        trans: part_of(st, ft * rate, w.bad),
-        rot: part_of(sr, fr * rate, w.bad),
+        trans: part_of(st, ft * rate, bad),
+        rot: part_of(sr, fr * rate, bad),
     }
-}
-
-/// One part's measures (`rot`: of `J'_R`, else of `J'_T`) of a
-/// [`Weighted`]: one singular value decomposition.
-#[inline(always)]
-pub fn part_measures_of<P: Pack, const N: usize, const C: usize>(
-    frame: &Frame<N>,
-    w: &Weighted<P, N, C>,
-    rot: bool,
-) -> PartMeasures<P> {
-    let j = if rot { &w.rot } else { &w.trans };
-    let [(s, _, f)] = svd3_scaled_many::<P, C, 1, false>([*j]);
-    part_of(s, f * P::splat(frame.rate_factor), w.bad)
-}
-
-/// One part's ellipsoid (`rot`: of `J'_R`, else of `J'_T`) of a
-/// [`Weighted`]: its semi-axes (those of [`part_measures_of`], bitwise)
-/// and their unit directions (the columns of `U`), NaN where the pose is
-/// singular or unsolved.
-#[inline(always)]
-pub fn ellipsoid_of<P: Pack, const N: usize, const C: usize>(
-    frame: &Frame<N>,
-    w: &Weighted<P, N, C>,
-    rot: bool,
-) -> ([P; 3], [[P; 3]; 3]) {
-    let j = if rot { &w.rot } else { &w.trans };
-    // The semi-axes from the values-only decomposition; the directions
-    // from the one that rotates to the end.
-    let [(s, _, f)] = svd3_scaled_many::<P, C, 1, false>([*j]);
-    let [(_, u, _)] = svd3_scaled_many::<P, C, 1, true>([*j]);
-    let f = f * P::splat(frame.rate_factor);
-    let nan = P::splat(f64::NAN);
-    let mut axes = [nan; 3];
-    for (a, &x) in axes.iter_mut().zip(&s) {
-        *a = P::select(w.bad, nan, x * f);
-    }
-    let mut dirs = [[nan; 3]; 3];
-    for (d, row) in dirs.iter_mut().zip(&u) {
-        for (x, &y) in d.iter_mut().zip(row) {
-            *x = P::select(w.bad, nan, y);
-        }
-    }
-    (axes, dirs)
 }
 
 /// The measures from the singular values `s` of `J'/f` (the oscillator's).
