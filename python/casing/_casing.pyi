@@ -65,6 +65,7 @@ __all__ = [
     "manipulability_grid",
     "rotation",
     "validate_geometry",
+    "svd3_values",
     "validate_l5",
     "ON_INVALID",
     "REDUCTIONS",
@@ -100,6 +101,8 @@ __all__ = [
     "RPS3_TOLERANCE",
     "mechanism_batch",
     "mechanism_grid",
+    "mechanism_capability",
+    "mechanism_capability_grid",
 ]
 
 __version__: str
@@ -158,6 +161,9 @@ def grid_summary(
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def validate_geometry(geometry_arrays: _GeometryArrays) -> None: ...
+
+# The kernels' SVD on a batch of (..., 3, C) matrices, C in 3..6 (tests).
+def svd3_values(matrices: _F64) -> _F64: ...
 def validate_l5(l5_arrays: _L5Arrays) -> None: ...
 def rotation(roll: _F64, pitch: _F64, yaw: _F64) -> _F64: ...
 def inverse_kinematics(
@@ -360,6 +366,48 @@ def mechanism_batch(
 def mechanism_grid(
     machine: Machine,
     axes: Sequence[_F64],
+    inputs: str = ...,
+    constraint: str = ...,
+    normalize_over: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+
+# What any machine delivers (rust/python/mechanism_capability.rs): a
+# direction is (constant, (slot, axis) or None, both senses); limits are
+# (joint_limits, leg_diameter, base_axes, platform_axes, detail).
+_Direction = tuple[Sequence[float], tuple[int, Sequence[float]] | None, bool]
+_LegLimits = tuple[
+    Sequence[Sequence[float]],
+    Sequence[float],
+    Sequence[Sequence[float]],
+    Sequence[Sequence[float]],
+    bool,
+]
+
+def mechanism_capability(
+    machine: Machine,
+    poses: _F64,
+    *,
+    max_force: Sequence[Sequence[float]] | None = None,
+    directions: Sequence[_Direction] = ...,
+    wrench: Sequence[float] | None = None,
+    stiffness: Sequence[float] | None = None,
+    parts: Sequence[Sequence[int]] = ...,
+    limits: _LegLimits | None = None,
+    inputs: str = ...,
+    constraint: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+def mechanism_capability_grid(
+    machine: Machine,
+    axes: Sequence[_F64],
+    *,
+    max_force: Sequence[Sequence[float]] | None = None,
+    directions: Sequence[_Direction] = ...,
+    wrench: Sequence[float] | None = None,
+    stiffness: Sequence[float] | None = None,
+    parts: Sequence[Sequence[int]] = ...,
+    limits: _LegLimits | None = None,
     inputs: str = ...,
     constraint: str = ...,
     normalize_over: str = ...,

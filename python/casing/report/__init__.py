@@ -51,6 +51,7 @@ from casing._memory import available_memory, check_fits, fewer_values
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid, NormalizeOver, grid_bytes_per_pose, manipulability_grid
 from casing.kinematics import Constraint
+from casing.report import capability as report_capability
 from casing.report import files
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import report_dataset, write_netcdf
@@ -67,7 +68,7 @@ from casing.report.l5 import (
 )
 from casing.report.maps import MapScale, plot_maps
 from casing.report.markdown import to_markdown
-from casing.report.slices import Slices, check_at, choose_slices
+from casing.report.slices import Slices, check_at, choose_slices, slice_values
 from casing.report.summary import summarize
 from casing.report.workspace import AXES, AxisSpec, Workspace, parse_axis
 
@@ -221,8 +222,9 @@ def write_report(
     at : dict of str to float, optional
         The slice every picture and the l5 study are drawn at: values (m,
         rad) of some of ``z``, ``roll``, ``pitch``, ``yaw``, each within its
-        axis (the nearest grid value is taken); the others at the middle of
-        their axis (``casing.report.slices``).
+        axis (the nearest grid value is taken); the others at the
+        geometry's neutral pose (``Geometry.neutral``) where it lies within
+        the axis, else at the middle of their axis (``casing.report.slices``).
 
     Returns
     -------
@@ -293,12 +295,12 @@ def write_report(
         except ValueError as exc:
             raise GridError(str(exc)) from exc
         t_grid = time.perf_counter() - t0
-        slices = choose_slices(grid, at)
+        slices = choose_slices(grid, at, geo.neutral)
         study = None
         if l5_axis is not None:
             axes_rad = {name: axes[name] for name in ("roll", "pitch", "yaw")}
-            z = float(grid.z[slices.iz])
-            study = l5_study(geo, l5_axis, axes_rad, z=z, constraint=constraint, threads=threads)
+            pose = slice_values(grid, slices)
+            study = l5_study(geo, l5_axis, axes_rad, **pose, constraint=constraint, threads=threads)
         written, summary = _write_files(
             stage.path,
             grid,
@@ -349,6 +351,10 @@ def _write_files(
     if study is not None:
         plot_l5(study, folder / files.L5_PNG)
         written.append(files.L5_PNG)
+    delivered = report_capability.compute(geo, grid, constraint, None)
+    if delivered is not None:
+        report_capability.plot(delivered, grid, slices, folder / report_capability.CAPABILITY_PNG)
+        written.append(report_capability.CAPABILITY_PNG)
     written += [files.SUMMARY_JSON, files.SUMMARY_MD]
     if html:
         written.append(files.REPORT_HTML)
@@ -364,6 +370,8 @@ def _write_files(
     )
     if study is not None:
         summary["l5"] = l5_record(study)
+    if delivered is not None:
+        summary["capability"] = report_capability.record(delivered)
     text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
     (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
     (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")

@@ -4,7 +4,7 @@
 //! coordinates and return a [`Table`] of named fields.
 
 use super::frame::Frame;
-use super::kernel::{jacobians_of, legs_of, measures_of, Joints, ZERO_LENGTH};
+use super::kernel::{jacobians_of, legs_of, measures_of, Joints, PoseMeasures, ZERO_LENGTH};
 use super::machine::{Inputs, Machine, Visit};
 use super::place::{Coords, Task};
 use super::table::{fill, Flat, Op, Table, Writer};
@@ -14,7 +14,7 @@ use crate::core::numerics::real::Pack;
 
 /// The first lane of rows `first..` with a leg shorter than [`ZERO_LENGTH`].
 #[inline(always)]
-fn check_lengths<P: Pack, const N: usize>(
+pub(super) fn check_lengths<P: Pack, const N: usize>(
     argument: &'static str,
     first: usize,
     rows: usize,
@@ -113,17 +113,27 @@ impl<T: Task<N>, const N: usize, const C: usize> Op<N> for Measures<'_, T, N, C>
         let joints = Joints::fixed(self.frame);
         let m = measures_of::<P, N, C, T>(self.frame, self.task, e, &joints);
         check_lengths(self.argument, first, w.rows(), &m.lengths)?;
-        w.values(0, &m.lengths);
-        for (base, part) in [(1, &m.trans), (4, &m.rot)] {
-            w.values(base, &part.singular_values);
-            w.scalar(base + 1, part.volume);
-            w.scalar(base + 2, part.isotropy);
-        }
-        w.flag::<P>(0, m.reachable);
-        w.flag::<P>(1, m.singular);
-        w.flag::<P>(2, m.solved);
+        write_measures(w, &m);
         Ok(())
     }
+}
+
+/// Writes `m` as the fields [`measure_fields`] and flags [`MEASURE_FLAGS`]
+/// (value fields 0..7, flags 0..3).
+#[inline(always)]
+pub(super) fn write_measures<P: Pack, const N: usize>(
+    w: &mut Writer<'_, '_>,
+    m: &PoseMeasures<P, N>,
+) {
+    w.values(0, &m.lengths);
+    for (base, part) in [(1, &m.trans), (4, &m.rot)] {
+        w.values(base, &part.singular_values);
+        w.scalar(base + 1, part.volume);
+        w.scalar(base + 2, part.isotropy);
+    }
+    w.flag::<P>(0, m.reachable);
+    w.flag::<P>(1, m.singular);
+    w.flag::<P>(2, m.solved);
 }
 
 /// The measure fields' names and tails for `n` legs (the grid adds the
