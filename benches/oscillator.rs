@@ -27,7 +27,7 @@ use casing::core::oscillator::redundancy::{
 };
 use casing::core::oscillator::sweep::PoseList;
 use casing::core::oscillator::{Constraint, Geometry, Pose};
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, Criterion, Throughput};
 
 fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)
@@ -324,5 +324,112 @@ fn best_l5(c: &mut Criterion) {
     g.finish();
 }
 
+/// The own kernel and the general one interleaved, `reps` pairs per path
+/// (their order alternating), each pass over the same 65 536 poses on one
+/// thread: nanoseconds of this thread's CPU time per pose (so that other
+/// processes on a shared machine count less than in wall time), best and
+/// median of each and of the pair-by-pair ratio general / own. Run by
+/// `CASING_KERNEL_AB=reps cargo bench --bench oscillator` (criterion's
+/// benches are then skipped).
+fn kernel_ab(reps: usize) {
+    let geo = Geometry::default_oscillator();
+    let trig: Vec<Trig<f64>> = workspace_poses(16 * 4096)
+        .into_iter()
+        .map(|p| Pose::from_array(p).trig())
+        .collect();
+    let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
+    let per_pose = |t: f64| t * 1e9 / trig.len() as f64;
+    let best_median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (v[0], v[v.len() / 2])
+    };
+    for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
+        let own = || {
+            let t = cpu_seconds();
+            let kernel = KernelOnly {
+                geo: &geo,
+                trig: black_box(&trig),
+            };
+            black_box(run_on(isa, kernel).ok());
+            per_pose(cpu_seconds() - t)
+        };
+        let gen = || {
+            let t = cpu_seconds();
+            let kernel = GeneralOnly {
+                geo: &geo,
+                frame: &frame,
+                trig: black_box(&trig),
+            };
+            black_box(run_on(isa, kernel).ok());
+            per_pose(cpu_seconds() - t)
+        };
+        // Warm up both.
+        own();
+        gen();
+        let (mut a, mut b, mut r) = (Vec::new(), Vec::new(), Vec::new());
+        for k in 0..reps {
+            let (x, y) = if k % 2 == 0 {
+                let x = own();
+                (x, gen())
+            } else {
+                let y = gen();
+                (own(), y)
+            };
+            a.push(x);
+            b.push(y);
+            r.push(y / x);
+        }
+        let (ab, am) = best_median(&mut a);
+        let (bb, bm) = best_median(&mut b);
+        let (rb, rm) = best_median(&mut r);
+        println!(
+            "{:>8}: own {ab:.1} / {am:.1} ns, general {bb:.1} / {bm:.1} ns (best / median); \
+             general / own: best/best {:.3}, median/median {:.3}, pair ratios best {rb:.3} median {rm:.3} ({reps} pairs)",
+            isa.name(),
+            bb / ab,
+            bm / am,
+        );
+    }
+}
+
+/// This thread's CPU time (s) on Linux; elsewhere the wall clock's time
+/// since the first call.
+#[cfg(target_os = "linux")]
+fn cpu_seconds() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: `ts` is a valid, writable timespec for the call.
+    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.sec as f64 + ts.nsec as f64 * 1e-9
+}
+
+#[cfg(not(target_os = "linux"))]
+fn cpu_seconds() -> f64 {
+    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    START
+        .get_or_init(std::time::Instant::now)
+        .elapsed()
+        .as_secs_f64()
+}
+
 criterion_group!(benches, one_pose, kernel_paths, grid, forward, best_l5);
-criterion_main!(benches);
+
+fn main() {
+    if let Some(reps) = std::env::var("CASING_KERNEL_AB")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
+        kernel_ab(reps.max(1));
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
