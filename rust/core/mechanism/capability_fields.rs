@@ -18,10 +18,10 @@
 
 use super::frame::Frame;
 use super::grid::{check_axes, normalise, GridRows};
-use super::kernel::{j_v_of, measures_from, state_of, PoseState};
+use super::kernel::{j_v_of, measures_from, state_of, Joints, PoseState};
 use super::machine::{Inputs, Machine, Visit};
 use super::ops::{check_lengths, measure_fields, write_measures, Rows, MEASURE_FLAGS};
-use super::place::{rotate, Task};
+use super::place::{rotate, Coords, Task};
 use super::table::{Flat, Op, Source, Table, Writer};
 use super::tasks::casing_line::LineModel;
 use crate::core::batch::normalize::NormalizeOver;
@@ -522,11 +522,12 @@ impl<T: Task<N>, const N: usize, const C: usize> CapabilityOp<'_, T, N, C> {
 
 impl<T: Task<N>, const N: usize, const C: usize> Op<N> for CapabilityOp<'_, T, N, C> {
     #[inline(always)]
-    fn run<P: Pack>(&self, first: usize, e: &[P; N], w: &mut Writer<'_, '_>) -> Result<()> {
-        let st = state_of(self.frame, self.task, e);
+    fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>) -> Result<()> {
+        let joints = Joints::fixed(self.frame);
+        let st = state_of(self.frame, self.task, e, &joints);
         check_lengths("poses", first, w.rows(), &st.legs.length)?;
         let reachable = if self.measures {
-            let m = measures_from::<P, N, C>(self.frame, &st);
+            let m = measures_from::<P, N, C, T>(self.frame, self.task, &st);
             write_measures(w, &m);
             m.reachable
         } else {
@@ -634,7 +635,7 @@ pub fn grid(
     chunk: usize,
 ) -> Result<Table> {
     check_axes(machine, axes)?;
-    let source = GridRows { axes };
+    let source = GridRows::new(axes, machine.kind().angles());
     let mut t = machine.visit(
         inputs,
         model,
@@ -824,13 +825,19 @@ mod tests {
                     f.name
                 );
             }
-            let src = GridRows { axes: &axes };
+            let src = GridRows::new(&axes, &[]);
             let count = Source::<1>::rows(&src);
             let mut rows = Vec::new();
-            for i in 0..count {
-                match n {
-                    6 => rows.extend(Source::<6>::row(&src, i)),
-                    _ => rows.extend(Source::<3>::row(&src, i)),
+            match n {
+                6 => {
+                    let mut c = vec![Coords::of([0.0; 6], &[false; 6]); count];
+                    Source::<6>::fill(&src, 0, &[false; 6], &mut c);
+                    rows.extend(c.iter().flat_map(|r| r.value));
+                }
+                _ => {
+                    let mut c = vec![Coords::of([0.0; 3], &[false; 3]); count];
+                    Source::<3>::fill(&src, 0, &[false; 3], &mut c);
+                    rows.extend(c.iter().flat_map(|r| r.value));
                 }
             }
             let b = batch(&m, &s, &rows, Inputs::Legs, LineModel::Exact, 4).unwrap();
