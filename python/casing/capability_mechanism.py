@@ -31,7 +31,9 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import short_repr
 from casing.geometry import Geometry
-from casing.mechanism import Guide, Mechanism
+from casing.mechanism import Guide, Mechanism, MechanismGrid
+from casing.mechanism.actuators import CAPABILITY_ATTRS
+from casing.mechanism.compute import grid_axes, grid_result
 
 #: A direction for the native kernel: ``(constant, (slot, axis) or None, both)``.
 NativeDirection = tuple[list[float], tuple[int, tuple[float, float, float]] | None, bool]
@@ -281,33 +283,17 @@ OSCILLATOR_FIELDS: dict[str, str] = {
 }
 
 #: ``units`` and ``long_name`` of each capability field (CF/UDUNITS).
-FIELD_ATTRS: dict[str, dict[str, str]] = {
-    "torque": {
-        "units": "N m",
-        "long_name": "twisting torque held in both senses about the platform's z axis",
-    },
-    "torque_binding": {"long_name": "the actuator at its limit under that torque, -1 if none"},
-    "push": {"units": "N", "long_name": "largest force driving the platform down"},
-    "push_binding": {"long_name": "the actuator at its limit under that push, -1 if none"},
-    "pull": {"units": "N", "long_name": "largest force lifting the platform"},
-    "pull_binding": {"long_name": "the actuator at its limit under that pull, -1 if none"},
-    "trans_stiffness": {"units": "N m-1", "long_name": "smallest stiffness against a force"},
-    "rot_stiffness": {"units": "N m rad-1", "long_name": "smallest stiffness against a torque"},
-    "feasible": {"long_name": "reachable, every joint within its cone, no two legs touching"},
-    "limit_margin": {"units": "1", "long_name": "least margin to a limit, as a share of it"},
-    "limit_binding": {"long_name": "the limit with that margin (stroke, joint or clearance)"},
-    "load_factor": {
-        "units": "1",
-        "long_name": "largest share of an actuator's limit the load takes",
-    },
-    "load_binding": {"long_name": "the actuator with that share, -1 if none"},
-}
+FIELD_ATTRS: dict[str, dict[str, str]] = CAPABILITY_ATTRS
 
 
-def check_fields(fields: Sequence[str], machine: Mechanism) -> dict[str, Any]:
+def check_fields(
+    fields: Sequence[str], machine: Mechanism, owner: str = "geometry"
+) -> dict[str, Any]:
     """What the native pass needs for the capability ``fields`` (names of
     :data:`OSCILLATOR_FIELDS`): the named directions in order, stiffness,
-    limits; ValueError naming a field whose data the machine lacks."""
+    limits; ValueError naming a field whose data the machine (the
+    ``owner``: "geometry" or "machine") lacks, or a torque field of a kind
+    without a torque direction (a 3-RPS)."""
     named = [n for n in ("torque", "push", "pull") if n in fields or f"{n}_binding" in fields]
     want_k = any(f in fields for f in ("trans_stiffness", "rot_stiffness"))
     want_l = any(f in fields for f in ("feasible", "limit_margin", "limit_binding"))
@@ -316,9 +302,37 @@ def check_fields(fields: Sequence[str], machine: Mechanism) -> dict[str, Any]:
         have = all(getattr(machine, x) is not None for x in need.split(" and "))
         if not have:
             raise ValueError(
-                f"the grid field {f!r} needs the geometry's {need}, which it does not have"
+                f"the grid field {f!r} needs the {owner}'s {need}, which it does not have"
+            )
+        if f.startswith("torque") and "torque" not in DIRECTIONS[machine.kind]:
+            raise ValueError(
+                f"the grid field {f!r}: a {machine.kind} machine has no rotation about the "
+                f"platform's z axis to twist (its named directions: "
+                f"{', '.join(DIRECTIONS[machine.kind])})"
             )
     return {"named": named, "stiffness": want_k, "limits": want_l}
+
+
+def mechanism_grid(
+    machine: Mechanism,
+    fields: Sequence[str],
+    axes: Mapping[str, ArrayLike],
+    *,
+    inputs: str,
+    constraint: str | None,
+    normalize_over: str,
+    threads: int | None,
+) -> MechanismGrid:
+    """``manipulability_grid(machine, fields=[...])`` of a Mechanism with
+    capability ``fields`` (names of :data:`OSCILLATOR_FIELDS`): its measures
+    and those fields in one native pass (the measures bitwise those of the
+    grid without them), as a :class:`~casing.mechanism.MechanismGrid` whose
+    ``capability`` holds the fields."""
+    given = grid_axes(machine, axes)
+    plan = check_fields(fields, machine, "machine")
+    opts = spec(machine, inputs=inputs, what="the grid's capability fields", **plan)
+    d = grid(machine, list(given.values()), opts, inputs, constraint, normalize_over, threads)
+    return grid_result(machine, given, d, normalize_over, named_fields(d, plan["named"], fields))
 
 
 def named_fields(

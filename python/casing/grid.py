@@ -766,6 +766,7 @@ def manipulability_grid(
     constraint: Constraint = "exact",
     normalize_over: NormalizeOver = "reachable",
     inputs: str = "legs",
+    fields: Sequence[str] | None = None,
     threads: int | None = None,
     **task_axes: ArrayLike,
 ) -> MechanismGrid: ...
@@ -801,8 +802,10 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
         ``pitch`` for a 3-RPS), every one required and a scalar an axis of
         one value, in the task's order; the result is a
         ``casing.mechanism.MechanismGrid``. Only ``constraint``,
-        ``normalize_over``, ``inputs`` (``"legs"`` or ``"with-guides"``)
-        and ``threads`` apply to it.
+        ``normalize_over``, ``inputs`` (``"legs"`` or ``"with-guides"``),
+        ``fields`` and ``threads`` apply to it; its grid holds every
+        measure, and ``fields`` adds the capability fields named in it
+        (``MechanismGrid.capability``; a 3-RPS has no ``torque``).
     z, roll, pitch, yaw : array_like, scalar or 1-D, optional
         Grid axes in metres and radians (roll and pitch within ±90°). An axis
         left out is the default workspace's (see ``default_axes``).
@@ -822,6 +825,13 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
     fields : sequence of str, optional
         Fields to compute and return (see ``FIELDS`` and the module docs for
         their sizes); default every field. Others are None in the result.
+        The capability fields (``CAPABILITY_FIELDS``: ``torque``, ``push``,
+        ``pull`` and their ``_binding``, ``trans_stiffness``,
+        ``rot_stiffness``, ``feasible``, ``limit_margin``,
+        ``limit_binding``) are computed only when named here, in the same
+        native pass, each needing the machine's actuator data
+        (``max_force``, ``stiffness``, ``joint_limits`` and
+        ``leg_diameter``), and returned in ``grid.capability``.
     threads : int, optional
         Worker threads, 1 to ``casing.MAX_THREADS`` (default: all cores, or
         ``RAYON_NUM_THREADS``). Results do not depend on it.
@@ -882,7 +892,6 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
         oscillator_only = {
             "l5": l5,
             "samples": samples,
-            "fields": fields,
             "chunk": chunk,
             "progress": progress,
             "ranges": ranges,
@@ -893,6 +902,17 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
                 raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
         named = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
         given = {k: v for k, v in named.items() if v is not None}
+        asked = _mechanism_fields(fields)
+        if asked:
+            return _capability.mechanism_grid(
+                geometry,
+                asked,
+                {**given, **task_axes},
+                inputs=mechanism_inputs(inputs),
+                constraint=constraint,
+                normalize_over=normalize_over,
+                threads=threads,
+            )
         return _mechanism_module.manipulability_grid(
             geometry,
             constraint=constraint,
@@ -985,6 +1005,23 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
         geometry=geo,
         capability=None,
     )
+
+
+def _mechanism_fields(fields: object) -> list[str]:
+    """The capability fields among a Mechanism grid's ``fields`` (its
+    measures are computed whatever ``fields`` says); TypeError or
+    ValueError naming ``fields`` for anything but a sequence of known names."""
+    if fields is None:
+        return []
+    if isinstance(fields, str) or not isinstance(fields, Sequence):
+        raise TypeError(f"fields must be a sequence of field names, got {short_repr(fields)}")
+    for f in fields:
+        if not isinstance(f, str) or (f not in FIELDS and f not in CAPABILITY_FIELDS):
+            raise ValueError(
+                f"fields: unknown field {short_repr(f)}; expected some of "
+                f"{', '.join(FIELDS + CAPABILITY_FIELDS)}"
+            )
+    return [f for f in fields if f in CAPABILITY_FIELDS]
 
 
 def _capability_asked(fields: object) -> list[str]:

@@ -44,6 +44,30 @@ FIELDS: dict[str, tuple[tuple[int, ...], str, tuple[float, float, bool, bool]]] 
     "platform_axes": ((3,), "", (-np.inf, np.inf, True, True)),
 }
 
+#: ``units`` and ``long_name`` of each capability field of a grid (CF/UDUNITS):
+#: ``MechanismGrid.to_xarray`` and ``ManipulabilityGrid.to_xarray`` label them so.
+CAPABILITY_ATTRS: dict[str, dict[str, str]] = {
+    "torque": {
+        "units": "N m",
+        "long_name": "twisting torque held in both senses about the platform's z axis",
+    },
+    "torque_binding": {"long_name": "the actuator at its limit under that torque, -1 if none"},
+    "push": {"units": "N", "long_name": "largest force driving the platform down"},
+    "push_binding": {"long_name": "the actuator at its limit under that push, -1 if none"},
+    "pull": {"units": "N", "long_name": "largest force lifting the platform"},
+    "pull_binding": {"long_name": "the actuator at its limit under that pull, -1 if none"},
+    "trans_stiffness": {"units": "N m-1", "long_name": "smallest stiffness against a force"},
+    "rot_stiffness": {"units": "N m rad-1", "long_name": "smallest stiffness against a torque"},
+    "feasible": {"long_name": "reachable, every joint within its cone, no two legs touching"},
+    "limit_margin": {"units": "1", "long_name": "least margin to a limit, as a share of it"},
+    "limit_binding": {"long_name": "the limit with that margin (stroke, joint or clearance)"},
+    "load_factor": {
+        "units": "1",
+        "long_name": "largest share of an actuator's limit the load takes",
+    },
+    "load_binding": {"long_name": "the actuator with that share, -1 if none"},
+}
+
 #: The TOML key of each field in a ``[[leg]]`` table.
 TOML_KEYS: dict[str, str] = {
     "max_force": "max_force",

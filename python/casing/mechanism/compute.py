@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 from casing import _casing
 from casing._arrays import as_real
 from casing._display import ShortRepr, describe_array
+from casing.mechanism.actuators import CAPABILITY_ATTRS
 from casing.mechanism.model import Mechanism
 
 if TYPE_CHECKING:
@@ -223,7 +224,7 @@ class MechanismManipulability(ShortRepr):
     solved: NDArray[np.bool_]
 
 
-def _part(d: dict[str, NDArray[Any]], part: str, cls: type[Any], extra: tuple[str, ...]) -> Any:
+def _part(d: Mapping[str, NDArray[Any]], part: str, cls: type[Any], extra: tuple[str, ...]) -> Any:
     names = ("singular_values", "volume", "isotropy", *extra)
     return cls(**{n: d[f"{part}.{n}"] for n in names})
 
@@ -305,6 +306,14 @@ class MechanismGrid(ShortRepr):
     machine : Mechanism or None
         The machine the grid was computed for (None for a grid built by
         hand).
+    capability : dict of str to ndarray, or None
+        The capability fields asked for (``manipulability_grid(machine,
+        fields=[...])``; ``casing.CAPABILITY_FIELDS``), each of shape
+        ``shape``: ``torque``, ``push``, ``pull`` (N·m, N), their
+        ``_binding`` (int8, the input at its limit, −1 if none),
+        ``trans_stiffness`` (N/m), ``rot_stiffness`` (N·m/rad),
+        ``feasible`` (bool), ``limit_margin`` (1) and ``limit_binding``
+        (int8); None when none was.
     """
 
     axes: dict[str, NDArray[np.float64]]
@@ -317,6 +326,7 @@ class MechanismGrid(ShortRepr):
     solved: NDArray[np.bool_]
     normalize_over: str
     machine: Mechanism | None = None
+    capability: dict[str, NDArray[Any]] | None = None
 
     def _repr_title(self) -> str:
         names = " × ".join(self.axes)
@@ -324,8 +334,9 @@ class MechanismGrid(ShortRepr):
         return f"MechanismGrid {names} {self.shape} ({n:,} poses)"
 
     def _repr_rows(self) -> list[tuple[str, str]]:
-        hidden = ("axes", "units", "machine")
+        hidden = ("axes", "units", "machine", "capability")
         rows = [(n, d) for n, d in super()._repr_rows() if n not in hidden]
+        rows += [(f"capability.{n}", describe_array(a)) for n, a in (self.capability or {}).items()]
         axes = [(n, f"{describe_array(a)} {self.units[n]}") for n, a in self.axes.items()]
         if self.machine is not None:
             axes.insert(0, ("machine", f"{self.machine.kind}, {self.machine.legs} legs"))
@@ -348,7 +359,9 @@ class MechanismGrid(ShortRepr):
         dims, in the task's order (each with its ``units`` and a
         ``long_name``); variables ``<part>_<field>`` and ``lengths`` (over
         a ``leg`` dimension named by the machine's legs) with ``units`` and
-        ``long_name``, and the flags. Global attributes: ``normalize_over``
+        ``long_name``, the flags, and the capability fields computed (by
+        name: ``torque``, ``push``, ...; ``units`` and ``long_name`` of
+        ``casing.mechanism.actuators.CAPABILITY_ATTRS``). Global attributes: ``normalize_over``
         and, for a grid of ``manipulability_grid``, the machine's ``kind``
         and its file (``mechanism_toml``). Needs xarray."""
         import xarray
@@ -373,6 +386,8 @@ class MechanismGrid(ShortRepr):
         data["lengths"] = ((*dims, "leg"), self.lengths, {"units": "m", "long_name": "leg lengths"})
         for f, text in _FLAG_NAMES.items():
             data[f] = (dims, getattr(self, f), {"long_name": text})
+        for f, a in (self.capability or {}).items():
+            data[f] = (dims, a, dict(CAPABILITY_ATTRS[f]))
         attrs: dict[str, Any] = {"normalize_over": self.normalize_over}
         if self.machine is not None:
             coords["leg"] = ("leg", list(self.machine.names))
@@ -490,10 +505,23 @@ def manipulability_grid(
         normalize_over,
         threads,
     )
+    return grid_result(m, given, d, normalize_over)
+
+
+def grid_result(
+    machine: Mechanism,
+    axes: Mapping[str, NDArray[np.float64]],
+    d: Mapping[str, NDArray[Any]],
+    normalize_over: str,
+    capability: dict[str, NDArray[Any]] | None = None,
+) -> MechanismGrid:
+    """The :class:`MechanismGrid` of a native grid's arrays ``d`` (those of
+    ``mechanism_grid``, or of ``mechanism_capability_grid``, which holds
+    the same measures) over ``axes`` (checked, in the task's order)."""
     extra = ("volume_norm", "isotropy_norm", "index")
     return MechanismGrid(
-        axes=given,
-        units=dict(zip(m.coordinates, m.units, strict=True)),
+        axes=dict(axes),
+        units=dict(zip(machine.coordinates, machine.units, strict=True)),
         trans=_part(d, "trans", MechanismPartGrid, extra),
         rot=_part(d, "rot", MechanismPartGrid, extra),
         lengths=d["lengths"],
@@ -501,5 +529,6 @@ def manipulability_grid(
         singular=d["singular"],
         solved=d["solved"],
         normalize_over=normalize_over,
-        machine=m,
+        machine=machine,
+        capability=capability,
     )
