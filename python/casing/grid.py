@@ -902,7 +902,7 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
                 raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
         named = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
         given = {k: v for k, v in named.items() if v is not None}
-        asked = _mechanism_fields(fields)
+        asked = mechanism_fields(fields)
         if asked:
             return _capability.mechanism_grid(
                 geometry,
@@ -1007,7 +1007,7 @@ def manipulability_grid(  # type: ignore[misc]  # the Mechanism overload's axes 
     )
 
 
-def _mechanism_fields(fields: object) -> list[str]:
+def mechanism_fields(fields: object) -> list[str]:
     """The capability fields among a Mechanism grid's ``fields`` (its
     measures are computed whatever ``fields`` says); TypeError or
     ValueError naming ``fields`` for anything but a sequence of known names."""

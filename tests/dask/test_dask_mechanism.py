@@ -170,8 +170,10 @@ def test_bad_arguments_are_refused_now():
         cd.manipulability_grid(m, **axes, chunks={"l5": 2})
     with pytest.raises(ValueError, match="normalize_over"):
         cd.manipulability_grid(m, **axes, normalize_over="some")
-    with pytest.raises(ValueError, match="fields: only for a casing.Geometry"):
-        cd.manipulability_grid(m, **axes, fields=["rot.volume"])
+    with pytest.raises(ValueError, match="fields: unknown field 'rot.volum'"):
+        cd.manipulability_grid(m, **axes, fields=["rot.volum"])
+    with pytest.raises(ValueError, match="'push' needs the machine's max_force"):
+        cd.manipulability_grid(m, **axes, fields=["push"])
     with pytest.raises(TypeError, match="unexpected keyword argument 'x'"):
         cd.manipulability_grid(casing.Geometry.default(), x=[0.0])
 

@@ -145,3 +145,15 @@ def test_bad_fields_and_missing_data_are_refused():
     # measure names are accepted (the grid holds every measure anyway)
     g = casing.manipulability_grid(hexapod(), fields=["rot.index"], **HEX_AXES)
     assert g.capability is None and g.rot.index is not None
+
+
+def test_a_pickled_machine_keeps_its_actuator_data():
+    """Dask's worker processes get the machine pickled: its data with it."""
+    import pickle
+
+    m = hexapod(base_axes=(0.0, 0.1, 1.0))
+    back = pickle.loads(pickle.dumps(m))
+    assert back == m
+    for name in ("max_force", "stiffness", "joint_limits", "leg_diameter", "base_axes"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(m, name), err_msg=name)
+    assert back.platform_axes is None

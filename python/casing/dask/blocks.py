@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from casing import grid as in_memory
 from casing.geometry import Geometry
-from casing.grid import ManipulabilityGrid
+from casing.grid import CAPABILITY_FIELDS, ManipulabilityGrid
 
 AXES = ("z", "roll", "pitch", "yaw")
 PARTS = ("trans", "rot")
@@ -74,7 +74,9 @@ def _field(g: ManipulabilityGrid, name: str) -> NDArray[Any]:
     if name in STROKE_FIELDS:
         limits = g.stroke_limits()
         return limits.margin if name == "stroke_margin" else limits.binding
-    if "." in name:
+    if name in CAPABILITY_FIELDS:
+        v = None if g.capability is None else g.capability.get(name)
+    elif "." in name:
         part, f = name.split(".")
         v = getattr(getattr(g, part), f)
     else:

@@ -47,8 +47,9 @@ from casing.dask.blocks import (
 )
 from casing.dask.chunks import chunk_sizes, split
 from casing.dask.mechanism import manipulability_grid as mechanism_grid
+from casing.dask.values import capability_values
 from casing.geometry import Geometry, check_geometry
-from casing.grid import FIELDS, NormalizeOver, workspace_axes
+from casing.grid import CAPABILITY_FIELDS, FIELDS, NormalizeOver, workspace_axes
 from casing.kinematics import Constraint
 from casing.manipulability import Inputs, mechanism_inputs
 from casing.mechanism import Mechanism
@@ -80,9 +81,16 @@ def manipulability_grid(
 
     A ``Mechanism`` (any kind) takes one axis per task coordinate, by name
     (``x``, ``y``, ... beside ``z``, ``roll``, ``pitch``, ``yaw``), and
-    ``constraint``, ``normalize_over``, ``inputs``, ``chunks`` and
-    ``threads``: ``casing.dask.mechanism.manipulability_grid``, whose Dataset
-    is ``MechanismGrid.to_xarray()``'s.
+    ``constraint``, ``normalize_over``, ``inputs``, ``fields`` (its
+    capability fields), ``chunks`` and ``threads``:
+    ``casing.dask.mechanism.manipulability_grid``, whose Dataset is
+    ``MechanismGrid.to_xarray()``'s.
+
+    The capability fields (``casing.CAPABILITY_FIELDS``: ``torque``,
+    ``push``, ..., ``feasible``) are variables of their own name when named
+    in ``fields``, every value bitwise the in-memory grid's (they are
+    per-pose quantities, computed in the blocks' native pass);
+    ``casing.dask.summary`` then adds their reductions.
 
     Nothing is computed but a few poses that check the arguments; the
     fields are computed block by block when asked for (``.compute()``,
@@ -128,7 +136,7 @@ def manipulability_grid(
         when its block is computed.
     """
     if isinstance(geometry, Mechanism):
-        for name, value in {"l5": l5, "samples": samples, "fields": fields}.items():
+        for name, value in {"l5": l5, "samples": samples}.items():
             if value is not None:
                 raise ValueError(f"{name}: only for a casing.Geometry, not a Mechanism")
         if objective != "margin":
@@ -139,6 +147,7 @@ def manipulability_grid(
             constraint=constraint,
             normalize_over=normalize_over,
             inputs=mechanism_inputs(inputs),
+            fields=fields,
             chunks=chunks,
             threads=threads,
             **{k: v for k, v in named.items() if v is not None},
@@ -254,6 +263,8 @@ def _dataset(
             data[name] = (dims, raw[..., lo].astype(np.int8))  # type: ignore[index]
         elif name == "best_l5":
             data[name] = (dims, raw[..., lo], {"units": "m"})  # type: ignore[index]
+        elif name in CAPABILITY_FIELDS:
+            data[name] = (dims, capability_values(name, raw[..., lo]))  # type: ignore[index]
         else:
             part, f = name.split(".")
             vdims = (*dims, "sigma") if f == "singular_values" else dims

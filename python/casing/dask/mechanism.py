@@ -26,6 +26,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from casing.dask.blocks import PARTS, STATS, normalised, stats_block
 from casing.dask.chunks import chunk_sizes, split
+from casing.dask.values import capability_values
+from casing.grid import manipulability_grid as with_fields
+from casing.grid import mechanism_fields
 from casing.mechanism import Mechanism, MechanismGrid
 from casing.mechanism import manipulability_grid as in_memory
 from casing.mechanism.compute import check_mechanism, grid_axes
@@ -46,6 +49,8 @@ class MechanismStudy:
     machine: Mechanism
     axes: tuple[NDArray[np.float64], ...]
     options: Mapping[str, Any]
+    #: The capability fields asked for (``CAPABILITY_FIELDS``), in order.
+    capability: tuple[str, ...] = ()
 
     def block(self, location: Sequence[tuple[int, int]]) -> MechanismGrid:
         """The grid of one block: the axes sliced at ``location``."""
@@ -53,11 +58,14 @@ class MechanismStudy:
             name: a[lo:hi]
             for name, a, (lo, hi) in zip(self.machine.coordinates, self.axes, location, strict=True)
         }
+        if self.capability:
+            return with_fields(self.machine, fields=list(self.capability), **self.options, **sub)
         return in_memory(self.machine, **self.options, **sub)
 
 
-def _slots(n: int) -> dict[str, tuple[int, int]]:
-    """Each raw field's slots in a block's stack (``n`` legs)."""
+def _slots(n: int, capability: Sequence[str] = ()) -> dict[str, tuple[int, int]]:
+    """Each raw field's slots in a block's stack (``n`` legs; the
+    capability fields last, one slot each)."""
     out: dict[str, tuple[int, int]] = {"lengths": (0, n)}
     k = n
     for part in PARTS:
@@ -65,7 +73,7 @@ def _slots(n: int) -> dict[str, tuple[int, int]]:
             w = 3 if f == "singular_values" else 1
             out[f"{part}.{f}"] = (k, k + w)
             k += w
-    for f in _FLAGS:
+    for f in (*_FLAGS, *capability):
         out[f] = (k, k + 1)
         k += 1
     return out
@@ -82,6 +90,7 @@ def raw_block(study: MechanismStudy, block_info: Any = None) -> NDArray[np.float
         pg = getattr(g, part)
         pieces += [getattr(pg, f) for f in _RAW]
     pieces += [getattr(g, f) for f in _FLAGS]
+    pieces += [(g.capability or {})[f] for f in study.capability]
     flat = [np.asarray(p).reshape(*shape, -1) for p in pieces]
     return np.concatenate([p.astype(np.float64) for p in flat], axis=-1)
 
@@ -111,6 +120,7 @@ def manipulability_grid(
     constraint: str = "exact",
     normalize_over: str = "reachable",
     inputs: str = "legs",
+    fields: Sequence[str] | None = None,
     chunks: Mapping[str, int] | None = None,
     threads: int | None = None,
     **axes: ArrayLike,
@@ -127,6 +137,10 @@ def manipulability_grid(
         (a scalar is an axis of one value).
     constraint, normalize_over, inputs
         As in ``casing.mechanism.manipulability_grid``.
+    fields : sequence of str, optional
+        As in ``casing.manipulability_grid(machine, fields=...)``: the
+        capability fields named (``casing.CAPABILITY_FIELDS``) are added,
+        bitwise the in-memory grid's (the measures are always there).
     chunks : mapping of str to int, optional
         Block size (grid points) along each task axis; an axis left out is
         whole. Default: the trailing axes whole and the leading ones split
@@ -156,7 +170,8 @@ def manipulability_grid(
         "inputs": inputs,
         "threads": threads,
     }
-    study = MechanismStudy(m, tuple(grid_axes(m, axes).values()), options)
+    capability = tuple(dict.fromkeys(mechanism_fields(fields)))
+    study = MechanismStudy(m, tuple(grid_axes(m, axes).values()), options, capability)
     # The options checked (and the poses, as far as a few show) by the
     # in-memory grid: each axis whole against the first point of the others.
     for k in range(len(study.axes)):
@@ -177,7 +192,7 @@ def _dataset(
     m = study.machine
     n = m.legs
     dims = m.coordinates
-    slots = _slots(n)
+    slots = _slots(n, study.capability)
     width = max(hi for _, hi in slots.values())
     meta = np.empty((0,) * (len(dims) + 1))
     raw = da.map_blocks(
@@ -221,6 +236,8 @@ def _dataset(
     data["lengths"] = ((*dims, "leg"), raw[..., 0:n])
     for f in _FLAGS:
         data[f] = (dims, raw[..., slots[f][0]] != 0)
+    for f in study.capability:
+        data[f] = (dims, capability_values(f, raw[..., slots[f][0]]))
     # The variables in the in-memory Dataset's order, with its labels.
     labels = template.to_xarray()
     ordered = {str(name): (*data[str(name)], dict(labels[name].attrs)) for name in labels.data_vars}

@@ -34,6 +34,7 @@ optimization of robotic manipulators", J. Mech. Des. 113(3), 220-226, 1991.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import dask.array as da
@@ -41,6 +42,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
+from casing.capability_mechanism import REDUCTIONS as REDUCTIONS_DELIVERED
 from casing.grid import REDUCTIONS, GridSummary
 
 _PARTS = ("trans", "rot")
@@ -254,6 +256,13 @@ def summary(ds: xr.Dataset) -> GridSummary:
     per part, ``singular_values``, ``volume`` and ``isotropy`` (``index``
     for ``mean_index``, NaN without).
 
+    A grid with capability fields (``fields=[..., "torque", ...]``) adds
+    their reductions, as ``ManipulabilityGrid.summary`` does
+    (``feasible_fraction``, ``min_torque``, ``min_push``, ``min_pull``,
+    ``trans.min_stiffness``, ``rot.min_stiffness``, each where its field is
+    in the Dataset), over the feasible poses (the reachable ones without
+    ``feasible``): counts and minima, bitwise the in-memory values.
+
     A Mechanism's grid (``casing.dask.manipulability_grid`` of a Mechanism,
     or ``MechanismGrid.to_xarray()``) is reduced alike, in slices of its
     first task coordinate: the lazy and the in-memory Dataset give the
@@ -273,7 +282,8 @@ def summary(ds: xr.Dataset) -> GridSummary:
     if not any(isinstance(a.data, da.Array) for a in arrays):
         per = int(np.prod(reach.shape[1:], dtype=np.int64))
         nb = -(-per // SUMMARY_BLOCK) if per else 0
-        return _merge(_summary_blocks(*(np.asarray(a.values) for a in arrays)), nb)
+        found = _merge(_summary_blocks(*(np.asarray(a.values) for a in arrays)), nb)
+        return _with_capability(found, ds, reach)
     z_chunks = None
     for a in arrays:
         if isinstance(a.data, da.Array):
@@ -294,4 +304,39 @@ def summary(ds: xr.Dataset) -> GridSummary:
         meta=np.empty((0, 0)),
         name="casing-grid-summary-blocks",
     )
-    return _merge(np.asarray(out.compute()), nb)
+    return _with_capability(_merge(np.asarray(out.compute()), nb), ds, reach)
+
+
+def _with_capability(found: GridSummary, ds: xr.Dataset, reach: xr.DataArray) -> GridSummary:
+    """``found`` with the reductions of the Dataset's capability fields (as
+    ``ManipulabilityGrid.summary``: over the feasible poses, or the
+    reachable ones without ``feasible``; the smallest value of each field
+    there, a NaN counting 0; ``feasible_fraction`` with ``feasible``).
+    Each is a count or a minimum, exact whatever the blocks."""
+    present = [
+        (name, field)
+        for name, field, _ in REDUCTIONS_DELIVERED
+        if (field is None and "feasible" in ds) or (field is not None and field in ds)
+    ]
+    if not present:
+        return found
+    dims = reach.dims
+    ok = (ds["feasible"] if "feasible" in ds else reach).transpose(*dims).data
+    lazy: dict[str, Any] = {"count": da.count_nonzero(ok) if isinstance(ok, da.Array) else None}
+    if lazy["count"] is None:
+        lazy["count"] = np.count_nonzero(ok)
+    for name, field in present:
+        if field is None:
+            continue
+        v = ds[field].transpose(*dims).data
+        lib: Any = da if isinstance(v, da.Array) or isinstance(ok, da.Array) else np
+        lazy[name] = lib.where(ok, lib.where(lib.isnan(v), 0.0, v), np.inf).min()
+    values = dict(zip(lazy, da.compute(*lazy.values()), strict=True))
+    count, poses = int(values["count"]), int(reach.size)
+    extra: dict[str, float] = {}
+    for name, field in present:
+        if field is None:
+            extra[name] = count / poses if poses else float("nan")
+        else:
+            extra[name] = float(values[name]) if count else float("nan")
+    return replace(found, reductions={**found.reductions, **extra})

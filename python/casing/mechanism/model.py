@@ -230,8 +230,10 @@ class Mechanism:
     def __reduce__(self) -> tuple[Any, ...]:
         # Pickled as its parts (the native handle is rebuilt): a Mechanism
         # travels to Dask's worker processes.
+        # The actuator data with it (a field not given stays None).
         parts = (self.kind, self.base, self.platform, self.stroke, self.max_rate)
-        return (_rebuild, (*parts, self.axes, self.guides, self.names))
+        data = {k: getattr(self, k) for k in actuators.FIELDS}
+        return (_rebuild, (*parts, self.axes, self.guides, self.names, data))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Mechanism):
@@ -325,9 +327,20 @@ def _rebuild(
     axes: Any,
     guides: tuple[Guide, ...],
     names: tuple[str, ...],
+    data: dict[str, Any] | None = None,
 ) -> Mechanism:
-    """The Mechanism of these parts (unpickling)."""
-    return Mechanism(kind, base, platform, stroke, max_rate, axes=axes, guides=guides, names=names)
+    """The Mechanism of these parts and actuator data (unpickling)."""
+    return Mechanism(
+        kind,
+        base,
+        platform,
+        stroke,
+        max_rate,
+        axes=axes,
+        guides=guides,
+        names=names,
+        **(data or {}),
+    )
 
 
 def _toml_string(text: str) -> str:
