@@ -152,7 +152,11 @@ def leg_limits(machine: Mechanism, what: str, detail: bool) -> tuple[Any, ...]:
 def limit_labels(machine: Mechanism) -> tuple[str, ...]:
     """The limits ``limit_binding`` indexes: each leg's stroke, each leg's
     base and platform joint, and the clearance."""
-    names = machine.names
+    return labels_of(machine.names)
+
+
+def labels_of(names: Sequence[str]) -> tuple[str, ...]:
+    """:func:`limit_labels` of legs named ``names``."""
     return (
         *(f"{n} stroke" for n in names),
         *(f"{n} {end} joint" for n in names for end in ("base", "platform")),

@@ -9,6 +9,9 @@ combine, restyle and save them; ``casing report`` is built from them.
   values of the others (the paper's Fig. 2 maps), with a whole-grid or
   per-slice colour scale and optional contours;
 - :func:`stroke_map`: which actuator's stroke limit binds, with the margin;
+- :func:`capability_map`: what the machine delivers (torque and push
+  capability in kN·m and kN, stiffness, the binding actuator or limit)
+  over two axes of a grid computed with capability ``fields=``;
 - :func:`plot_ellipsoid` (also ``Ellipsoid.plot``): an ellipsoid on 3-D
   axes fitted to it;
 - :func:`explore`: the interactive page of a grid (or of a design sweep)
@@ -23,6 +26,7 @@ so the caller's backend is left alone.
 
 from __future__ import annotations
 
+from casing.plot.capability import capability_map
 from casing.plot.ellipsoid import EllipsoidPlot, fitted_limits, plot_ellipsoid
 from casing.plot.explorer import Explorer, PageTooLarge, explore
 from casing.plot.maps import MapPlot, grid_map
@@ -33,6 +37,7 @@ __all__ = [
     "Explorer",
     "MapPlot",
     "PageTooLarge",
+    "capability_map",
     "explore",
     "fitted_limits",
     "grid_map",

@@ -79,6 +79,8 @@ class GridData:
     singular: NDArray[np.bool_] | None
     normalize_over: str
     neutral: dict[str, float] | None = None
+    #: What the hatched cells are, in the legend (``~reachable``).
+    outside: str = "outside a stroke limit"
 
 
 def mechanism_neutral(axes: Mapping[str, object]) -> dict[str, float]:
@@ -101,6 +103,8 @@ def _mechanism_data(data: MechanismGrid, field: str) -> GridData:
             value = np.where(bad, np.nan, filled.min(axis=-1))
         else:
             value = np.where(bad, -1, filled.argmin(axis=-1)).astype(np.int8)
+    elif field in (data.capability or {}):
+        value = (data.capability or {})[field]
     elif "." in field:
         part, name = field.split(".", 1)
         value = getattr(getattr(data, part, None), name, None) if part in ("trans", "rot") else None
@@ -118,8 +122,15 @@ def _mechanism_data(data: MechanismGrid, field: str) -> GridData:
     )
 
 
-def grid_data(data: ManipulabilityGrid | MechanismGrid | xarray.Dataset, field: str) -> GridData:
-    """The axes, ``field`` and the flags of a grid or its Dataset."""
+def grid_data(
+    data: ManipulabilityGrid | MechanismGrid | xarray.Dataset | GridData, field: str
+) -> GridData:
+    """The axes, ``field`` and the flags of a grid or its Dataset (a
+    ``GridData`` as it is: what ``casing.plot.capability_map`` draws)."""
+    if isinstance(data, GridData):
+        if field not in data.values:
+            raise ValueError(f"field {field!r} is not a field of this map's data")
+        return data
     if isinstance(data, MechanismGrid):
         return _mechanism_data(data, field)
     if isinstance(data, ManipulabilityGrid):
@@ -130,6 +141,8 @@ def grid_data(data: ManipulabilityGrid | MechanismGrid | xarray.Dataset, field: 
         if field in ("stroke_margin", "stroke_binding"):
             limits = data.stroke_limits()
             value = limits.margin if field == "stroke_margin" else limits.binding
+        elif field in (data.capability or {}):
+            value = (data.capability or {})[field]
         elif "." in field:
             part, name = field.split(".", 1)
             value = getattr(getattr(data, part, None), name, None)
@@ -350,7 +363,7 @@ def _scale(scale: object, full: NDArray[Any], values: NDArray[Any]) -> tuple[flo
 
 
 def grid_map(
-    data: ManipulabilityGrid | MechanismGrid | xarray.Dataset,
+    data: ManipulabilityGrid | MechanismGrid | xarray.Dataset | GridData,
     field: str = "rot.index",
     *,
     x: str = "yaw",
@@ -374,7 +387,9 @@ def grid_map(
         (or a ``grid.nc`` opened by xarray).
     field : str
         A scalar field: ``"<part>.<field>"`` (``"rot.index"``, ...),
-        ``"best_l5"``, ``"stroke_margin"``, or a Dataset variable name.
+        ``"best_l5"``, ``"stroke_margin"``, a capability field the grid
+        holds (``"torque"``, ...; in SI units: ``casing.plot.capability_map``
+        shows them in kN·m, kN, ...), or a Dataset variable name.
     x, y : str
         Two of the grid's axes (``z``, ``roll``, ``pitch``, ``yaw``, ``l5``;
         a mechanism's task coordinates, e.g. ``x`` and ``y`` of a hexapod).
@@ -446,7 +461,7 @@ def grid_map(
     if contours is not False and len(xs) > 1 and len(ys) > 1 and np.isfinite(values).any():
         levels: Any = CONTOUR_LEVELS if contours is True else contours
         lines = axes.contour(xs, ys, masked, levels=levels, colors="k", linewidths=0.7)
-        axes.clabel(lines, fontsize=7, fmt="%.3g")
+        axes.clabel(lines, fontsize=7, fmt="%.4g")
     axes.set_xlim(xe.min(), xe.max())
     axes.set_ylim(ye.min(), ye.max())
     axes.set_xlabel(axis_label(x))
@@ -468,7 +483,7 @@ def grid_map(
                 edgecolor=UNREACHABLE_HATCH,
                 hatch="///",
                 linewidth=0,
-                label=f"outside a stroke limit ({n_out})",
+                label=f"{src.outside} ({n_out})",
             ),
             Patch(facecolor=SINGULAR_COLOUR, label=f"singular ({n_sing})"),
         ]

@@ -5,12 +5,15 @@ slice (``casing.report.slices``), and which actuator binds the torque; the
 summary gets the smallest torque and push over the grid's feasible poses
 (``casing.capability_summary``'s numbers, from the same grid).
 
-The fields come from one native pass (``casing.capability_grid``).
-Unreachable poses are hatched grey, as in the other maps.
+The fields come from one native pass (``casing.capability_grid``), drawn
+by ``casing.plot.capability_map``; poses that are not feasible (or, without
+the legs' joint limits and diameters, outside a stroke limit) are hatched
+grey, as in the other maps.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +23,7 @@ from casing.capability import CapabilityGrid, capability_grid
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid
 from casing.kinematics import Constraint
+from casing.plot import capability_map
 from casing.report.slices import Slices, slice_text, slice_values
 
 #: The report file and its one-line description.
@@ -48,56 +52,30 @@ def compute(
 
 
 def figure(cap: CapabilityGrid, grid: ManipulabilityGrid, slices: Slices) -> Any:
-    """The three panels over roll × yaw at the slice's z and pitch."""
-    from matplotlib.colors import BoundaryNorm, ListedColormap
+    """The three panels over roll × yaw at the slice's z and pitch, drawn by
+    ``casing.plot.capability_map`` (poses that are not feasible hatched,
+    or those outside a stroke limit without the legs' limits)."""
     from matplotlib.figure import Figure
 
     at = slice_values(grid, slices)
-    iz, ip = slices.iz, slices.neutral[2]
-    yaw, roll = np.degrees(cap.yaw), np.degrees(cap.roll)
-    reach = cap.reachable[iz, :, ip, :]
+    fields: dict[str, Any] = {
+        "torque": cap.torque,
+        "torque_binding": cap.torque_binding,
+        "push": cap.push,
+    }
+    if cap.feasible is not None:
+        fields["feasible"] = cap.feasible
+    shown = replace(grid, capability={k: v for k, v in fields.items() if v is not None})
     fig = Figure(figsize=(15.0, 4.6), layout="constrained")
-    axes = fig.subplots(1, 3)
     where = slice_text(at, ("z", "pitch"))
-    panels = [
-        (cap.torque, 1e-3, "torque held in both senses (kN·m)"),
-        (cap.push, 1e-3, "push capability (kN)"),
-    ]
-    for ax, (values, scale, label) in zip(axes[:2], panels, strict=False):
-        assert values is not None
-        v = values[iz, :, ip, :] * scale
-        mesh = ax.pcolormesh(yaw, roll, np.where(np.isfinite(v), v, np.nan), shading="nearest")
-        fig.colorbar(mesh, ax=ax, label=label)
-        if np.any(np.isfinite(v)) and np.nanmax(v) > np.nanmin(v):
-            ax.contour(yaw, roll, v, colors="k", linewidths=0.6, levels=6)
-        _hatch(ax, yaw, roll, reach)
-        ax.set_title(f"{label}\nat {where}")
-    b = cap.torque_binding
-    assert b is not None
-    k = len(cap.names)
-    cmap = ListedColormap(["0.85", *[f"C{i}" for i in range(k)]])
-    norm = BoundaryNorm(np.arange(-1.5, k), cmap.N)
-    mesh = axes[2].pcolormesh(yaw, roll, b[iz, :, ip, :], cmap=cmap, norm=norm, shading="nearest")
-    bar = fig.colorbar(mesh, ax=axes[2], ticks=np.arange(-1, k))
-    bar.ax.set_yticklabels(["none", *cap.names])
-    _hatch(axes[2], yaw, roll, reach)
-    axes[2].set_title(f"actuator binding the torque\nat {where}")
-    for ax in axes:
-        ax.set_xlabel("yaw (deg)")
-        ax.set_ylabel("roll (deg)")
+    panels = (
+        ("torque", "torque held in both senses (kN·m)"),
+        ("push", "push capability (kN)"),
+        ("torque_binding", "actuator binding the torque"),
+    )
+    for ax, (name, label) in zip(fig.subplots(1, 3), panels, strict=True):
+        capability_map(shown, name, x="yaw", y="roll", at=at, ax=ax, title=f"{label}\nat {where}")
     return fig
-
-
-def _hatch(ax: Any, yaw: Any, roll: Any, reach: Any) -> None:
-    if not np.all(reach):
-        ax.contourf(
-            yaw,
-            roll,
-            (~reach).astype(float),
-            levels=[0.5, 1.5],
-            colors="none",
-            hatches=["///"],
-        )
 
 
 def plot(cap: CapabilityGrid, grid: ManipulabilityGrid, slices: Slices, path: Path) -> None:
