@@ -609,53 +609,132 @@ def _machine_stiffness(
 
 
 def force_ellipsoid(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     pose: ArrayLike,
     *,
+    part: str = "torque",
     l5: ArrayLike | None = None,
-    inputs: Inputs = "fixed-l5",
+    inputs: str = "fixed-l5",
     constraint: Constraint = "exact",
 ) -> Ellipsoid:
-    """The torque ellipsoid at one pose or a batch, beside the velocity ones.
+    """The force or torque ellipsoid at one pose or a batch, beside the velocity ones.
 
-    The torques ``τ`` (``F_z`` held at zero) whose actuator forces
-    ``f = J_Rᵀ τ`` lie in the ball ``Σ (f_i / F_i)² <= 1``, ``F_i`` the
-    smaller of each actuator's push and pull: with ``J_R diag(1/F) = U S Vᵀ``
-    the ellipsoid has semi-axes ``1 / s_j`` (N·m) along ``U_j``. It lies
-    inside the torques the machine holds (the ball inside the box of
-    forces), and touches their boundary where the box does; its shortest
-    axis is the weakest twist. (The translational part of the task is the
-    one coordinate z, whose range is the push and pull capabilities.)
+    The generalised forces of one part of the task (the other part held at
+    zero) whose actuator forces ``f = J_vᵀ w`` lie in the ball
+    ``Σ (f_i / F_i)² <= 1``, ``F_i`` the smaller of each input's push and
+    pull: with ``J_v[part] diag(1/F) = U S Vᵀ`` (the part's rows of
+    ``J_v``) the ellipsoid has semi-axes ``1 / s_j`` along ``U_j``. It lies
+    inside the loads the machine holds (the ball inside the box of forces)
+    and touches their boundary where the box does; its shortest axis is the
+    weakest direction.
+
+    Parameters
+    ----------
+    geometry : Geometry or Mechanism
+    pose : array_like, shape (..., N)
+        The machine's task coordinates (``(z, roll, pitch, yaw)`` for the
+        oscillator), m and rad.
+    part : {"torque", "force"}
+        ``"torque"``: the torques ``τ`` conjugate to the task's rotation
+        coordinates (N·m: a hexapod's ``(τx, τy, τz)`` at the platform
+        origin, the oscillator's about C; a 3-RPS's two, per rad of roll
+        and pitch, in the first two axes with a third semi-axis 0);
+        ``"force"``: the forces ``F`` conjugate to its translations (N; a
+        hexapod's ``(Fx, Fy, Fz)``). A part of one coordinate (the
+        oscillator's and a 3-RPS's ``F_z``) is refused: its range is the
+        push and pull capability (``force_capability``).
+    l5 : array_like, optional
+        A Geometry's l5 (m; default mid-stroke).
+    inputs : str
+        ``"fixed-l5"`` or ``"with-l5"`` for a Geometry, ``"legs"`` or
+        ``"with-guides"`` for a Mechanism.
+    constraint : {"exact", "paper"}
 
     Returns
     -------
     Ellipsoid
-        ``part="torque"``: centre C (m), semi-axes (N·m, longest first),
-        directions (columns), singular.
+        ``part="torque"`` or ``"force"``: centre (m; C for the oscillator,
+        the platform origin for a Mechanism), semi-axes (N·m or N, longest
+        first), directions (columns, in the part's coordinates), singular;
+        NaN where singular or unsolved.
 
     Raises
     ------
     ValueError
-        A geometry without ``max_force``; bad poses, l5 or ``inputs``.
+        A machine without ``max_force``; an unknown part or one of a single
+        coordinate; bad poses, l5 or ``inputs``.
     """
+    if part not in ("torque", "force"):
+        raise ValueError(f"part must be 'torque' or 'force', got {short_repr(part)}")
+    if isinstance(geometry, Mechanism):
+        return _machine_force_ellipsoid(geometry, pose, part, l5, inputs, constraint)
     geo = check_geometry(geometry)
+    if part == "force":
+        raise ValueError(
+            "part 'force': the oscillator's translational part is the one coordinate z, whose "
+            "range is the push and pull capability (force_capability)"
+        )
     with_l5 = _inputs(inputs, geo)
     limits = _force_limits(geo, with_l5, "force_ellipsoid")
     p, jv, singular = _task_jacobian(geo, pose, l5, constraint, with_l5, None)
-    f = limits.min(axis=1)
-    b = jv[..., 1:, :] / f
+    n = casing_axis(p)
+    centre = (p[..., 0] / n[..., 2])[..., None] * n
+    return _ellipsoid(jv[..., 1:, :], limits.min(axis=1), centre, singular, part)
+
+
+def _ellipsoid(
+    rows: NDArray[np.float64],
+    f: NDArray[np.float64],
+    centre: NDArray[np.float64],
+    singular: NDArray[np.bool_],
+    part: str,
+) -> Ellipsoid:
+    """The ellipsoid of ``rows`` (..., k, C) of ``J_v`` (k = 2 or 3) and the
+    inputs' force limits ``f`` (C,); a part of two coordinates is padded
+    with a third semi-axis 0 along the third axis."""
+    b = rows / f
     bad = ~np.all(np.isfinite(b), axis=(-2, -1))
     b = np.where(bad[..., None, None], 0.0, b)
     u, s, _ = np.linalg.svd(b)
     with np.errstate(divide="ignore"):
         semi = 1.0 / s[..., ::-1]
     directions = u[..., :, ::-1]
+    k = rows.shape[-2]
+    if k < 3:
+        lead = rows.shape[:-2]
+        semi = np.concatenate([semi, np.zeros(lead + (3 - k,))], axis=-1)
+        full = np.zeros(lead + (3, 3))
+        full[..., :k, :k] = directions
+        full[..., k:, k:] = np.eye(3 - k)
+        directions = full
     semi = np.where(bad[..., None], np.nan, semi)
     directions = np.where(bad[..., None, None], np.nan, directions)
-    n = casing_axis(p)
-    centre = (p[..., 0] / n[..., 2])[..., None] * n
     flags: bool | NDArray[np.bool_] = bool(singular) if singular.ndim == 0 else singular
-    return Ellipsoid(centre, semi, directions, flags, part="torque")
+    return Ellipsoid(np.ascontiguousarray(centre), semi, directions, flags, part=part)
+
+
+def _machine_force_ellipsoid(
+    machine: Mechanism,
+    pose: ArrayLike,
+    part: str,
+    l5: object,
+    inputs: str,
+    constraint: str,
+) -> Ellipsoid:
+    """:func:`force_ellipsoid` of a Mechanism."""
+    p = _machine_poses(machine, pose, l5)
+    inp = mechanism_inputs(inputs)
+    limits = cm.force_limits(machine, inp, "force_ellipsoid")
+    rows = cm.parts(machine).get("rot" if part == "torque" else "trans", ())
+    if len(rows) < 2:
+        names = ", ".join(machine.coordinates[i] for i in rows) or "none"
+        raise ValueError(
+            f"part {part!r}: a {machine.kind} machine has one {part} coordinate ({names}) at "
+            "most, whose range is the push and pull capability (force_capability)"
+        )
+    jv, singular = _machine_jv(machine, p, inp, constraint, None)
+    centre = platform_pose(machine, p)[..., :3]
+    return _ellipsoid(jv[..., list(rows), :], limits.min(axis=1), centre, singular, part)
 
 
 @dataclass(frozen=True, repr=False)

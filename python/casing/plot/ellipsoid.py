@@ -21,12 +21,20 @@ from numpy.typing import ArrayLike, NDArray
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-#: Labels and unit of each part's velocity space.
+#: Labels and unit of each part's space: the velocity ellipsoids' and the
+#: force ellipsoids' (``casing.force_ellipsoid``).
 AXIS_LABELS: dict[str, tuple[str, str, str, str]] = {
     "trans": ("$v_x$", "$v_y$", "$v_z$", "m/s"),
     "rot": ("$ω_x$", "$ω_y$", "$ω_z$", "rad/s"),
+    "force": ("$F_x$", "$F_y$", "$F_z$", "N"),
+    "torque": ("$τ_x$", "$τ_y$", "$τ_z$", "N·m"),
 }
-COLOURS: dict[str, str] = {"trans": "tab:blue", "rot": "tab:orange"}
+COLOURS: dict[str, str] = {
+    "trans": "tab:blue",
+    "rot": "tab:orange",
+    "force": "tab:green",
+    "torque": "tab:purple",
+}
 
 #: Room around the ellipsoid, as a fraction of its extent.
 MARGIN = 0.08
