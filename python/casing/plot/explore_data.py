@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from casing.capability_mechanism import labels_of
 from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
 
@@ -64,8 +65,8 @@ class FieldSpec:
     factor: float = 1.0
 
 
-#: Every field a grid page shows (those the grid has), in the menu's order.
-GRID_FIELDS: tuple[FieldSpec, ...] = (
+#: The measures a grid page shows (those the grid has), in the menu's order.
+MEASURE_FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("rot.index", "M_R = Π·Ω (rotational index)", "1"),
     FieldSpec("trans.index", "M_T = Π·Ω (translational index)", "1"),
     FieldSpec("rot.volume", "rotational ellipsoid volume Mev", "rad³/s³"),
@@ -78,7 +79,24 @@ GRID_FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("stroke_binding", "binding stroke limit (actuator)", ""),
     FieldSpec("best_l5", "best l5", "m"),
 )
+#: What the machine delivers, shown when the grid has it (its capability
+#: fields: ``manipulability_grid(..., fields=[..., "torque", ...])``).
+CAPABILITY_FIELDS: tuple[FieldSpec, ...] = (
+    FieldSpec("torque", "torque held in both senses", "kN·m", 1e-3),
+    FieldSpec("push", "push capability", "kN", 1e-3),
+    FieldSpec("pull", "pull capability", "kN", 1e-3),
+    FieldSpec("torque_binding", "actuator binding the torque", ""),
+    FieldSpec("push_binding", "actuator binding the push", ""),
+    FieldSpec("pull_binding", "actuator binding the pull", ""),
+    FieldSpec("trans_stiffness", "smallest stiffness against a force", "MN/m", 1e-6),
+    FieldSpec("rot_stiffness", "smallest stiffness against a torque", "MN·m/rad", 1e-6),
+    FieldSpec("limit_margin", "least margin to a limit (stroke, joint, clearance)", "%", 100.0),
+    FieldSpec("limit_binding", "limit of least margin", ""),
+)
+#: Every field a grid page shows (those the grid has), in the menu's order.
+GRID_FIELDS: tuple[FieldSpec, ...] = MEASURE_FIELDS + CAPABILITY_FIELDS
 FIELD_KEYS: tuple[str, ...] = tuple(f.key for f in GRID_FIELDS)
+_CAPABILITY_KEYS = frozenset(f.key for f in CAPABILITY_FIELDS)
 
 
 def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
@@ -90,6 +108,8 @@ def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
         return limits.margin if key == "stroke_margin" else limits.binding
     if key == "best_l5":
         return grid.best_l5
+    if key in _CAPABILITY_KEYS:
+        return (grid.capability or {}).get(key)
     part, _, name = key.partition(".")
     pg = getattr(grid, part)
     if name == "sigma3":
@@ -102,6 +122,28 @@ def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
 def actuator_names(grid: ManipulabilityGrid) -> tuple[str, ...]:
     """The actuators ``stroke_binding`` indexes (``StrokeLimits.names``)."""
     return grid.stroke_limits().names
+
+
+def categories(grid: ManipulabilityGrid, key: str) -> list[str] | None:
+    """The names an integer page field's values index (None for a real
+    field): the actuators of ``stroke_binding``; the inputs of a capability
+    ``_binding`` field (the geometry's actuators, and l5 with
+    ``inputs="with-l5"``); the limits of ``limit_binding`` (each actuator's
+    stroke, its base and platform joints, the clearance)."""
+    if key == "stroke_binding":
+        return list(actuator_names(grid))
+    if key not in _CAPABILITY_KEYS or not key.endswith("_binding"):
+        return None
+    names = ("l1", "l2", "l3", "l4") if grid.geometry is None else grid.geometry.names
+    if key == "limit_binding":
+        return list(labels_of(names))
+    return [*names, "l5"] if grid.inputs == "with-l5" else list(names)
+
+
+def page_field_count(with_capability: bool) -> int:
+    """The most fields a page of the oscillator's grid holds: the measures,
+    and the capability fields when its grid has them."""
+    return len(GRID_FIELDS) if with_capability else len(MEASURE_FIELDS)
 
 
 def grid_axes(grid: ManipulabilityGrid) -> dict[str, NDArray[np.float64]]:

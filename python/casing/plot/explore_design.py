@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, ManipulabilityGrid, manipulability_grid
-from casing.plot.explore_data import GRID_FIELDS
+from casing.plot.explore_data import MEASURE_FIELDS
 from casing.plot.page import (
     MAX_PAGE_BYTES,
     Explorer,
@@ -382,7 +382,7 @@ def design_page(
     poses = len(sweep.z) * len(sweep.roll) * len(sweep.pitch) * len(sweep.yaw)
     check_page(
         poses,
-        len(GRID_FIELDS),
+        len(MEASURE_FIELDS),
         panels,
         max_bytes,
         "give the workspace fewer values (--z, --roll, --pitch, --yaw), or pass --no-html",

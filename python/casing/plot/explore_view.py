@@ -29,7 +29,7 @@ from casing.plot.explore_data import (
     GRID_FIELDS,
     NAN_CODE,
     FieldSpec,
-    actuator_names,
+    categories,
     field_values,
     flags,
     grid_axes,
@@ -129,7 +129,7 @@ def packed(
             if finite.size:
                 glo = min(glo, float(finite.min()) * f.factor)
                 ghi = max(ghi, float(finite.max()) * f.factor)
-        categories = list(actuator_names(grids[0])) if f.key == "stroke_binding" else None
+        names = categories(grids[0], f.key)
         metas.append(
             {
                 "key": f.key,
@@ -141,7 +141,7 @@ def packed(
                 "step": steps,
                 "glo": glo if np.isfinite(glo) else None,
                 "ghi": ghi if np.isfinite(ghi) else None,
-                "categories": categories,
+                "categories": names,
             }
         )
     return axes, fields, columns, metas

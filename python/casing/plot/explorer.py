@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from casing.grid import REDUCTIONS, ManipulabilityGrid
-from casing.plot.explore_data import GRID_FIELDS
+from casing.plot.explore_data import page_field_count
 from casing.plot.page import (
     MAX_PAGE_BYTES,
     Explorer,
@@ -143,7 +143,8 @@ def explore(
     grids = list(panels.values())
     if grids and all(isinstance(g, ManipulabilityGrid) for g in grids):
         thin = "explore a grid of fewer poses (fewer values on its largest axes)"
-        n_fields = len(GRID_FIELDS) if fields is None else len(fields)
+        with_capability = any(g.capability for g in grids)
+        n_fields = page_field_count(with_capability) if fields is None else len(fields)
         check_page(int(np.prod(grids[0].shape)), n_fields, len(grids), max_bytes, thin)
     from casing.plot.explore_view import map_view
 

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from casing.plot.explore_data import GRID_FIELDS
+from casing.plot.explore_data import MEASURE_FIELDS
 
 #: The largest page written by default (bytes): beyond it a browser is slow
 #: to open a page, if it can.
@@ -54,7 +54,7 @@ class PageTooLarge(ValueError):
     message says how large, and what to thin)."""
 
 
-def page_bytes(poses: int, fields: int = len(GRID_FIELDS), panels: int = 1) -> int:
+def page_bytes(poses: int, fields: int = len(MEASURE_FIELDS), panels: int = 1) -> int:
     """An upper bound of a page's size (bytes): ``panels`` grids of ``poses``
     poses with ``fields`` fields, whatever their values (gzip gains nothing
     on noise)."""

@@ -112,6 +112,14 @@ L5_BYTES_PER_VALUE: int = 160 * int(np.ceil(PITCH_LIMIT / PITCH_STEP))
 #: (measured: 138 bytes per pose at peak for a million poses).
 HTML_BYTES_PER_POSE: int = 160
 
+#: Memory the capability fields need per pose on top, for a geometry with
+#: ``max_force`` (bytes): their native pass (every measure beside them, as
+#: ``manipulability_grid`` counts it, and the fields' own arrays), and with
+#: ``report.html`` their packed maps (the measures' share per field, for
+#: seven more fields).
+CAPABILITY_BYTES_PER_POSE: int = grid_bytes_per_pose(None, "all") + 8 * 14
+HTML_CAPABILITY_BYTES_PER_POSE: int = 100
+
 
 def check_size(
     workspace: Workspace,
@@ -271,9 +279,11 @@ def write_report(
     if l5 is not None and geo.l5 is None:
         raise ValueError("the geometry has no l5 actuator")
     per_pose = REPORT_BYTES_PER_POSE + (HTML_BYTES_PER_POSE if html else 0)
+    if geo.max_force is not None:
+        per_pose += CAPABILITY_BYTES_PER_POSE + (HTML_CAPABILITY_BYTES_PER_POSE if html else 0)
     check_size(ws, available_memory(), l5=l5, per_pose=per_pose)
     if html:
-        check_page_size(ws)
+        check_page_size(ws, capability=geo.max_force is not None)
     l5_axis = None if l5 is None else l5_values(geo, l5.values())
     check_at(ws, at)  # a bad at= fails before the grid is computed
     folder = Path(out)
@@ -376,5 +386,6 @@ def _write_files(
     (folder / files.SUMMARY_JSON).write_text(text + "\n", encoding="utf-8")
     (folder / files.SUMMARY_MD).write_text(to_markdown(summary), encoding="utf-8")
     if html:
-        write_report_html(folder / files.REPORT_HTML, grid, summary, folder, scale=map_scale)
+        on_page = grid if delivered is None else report_capability.attached(grid, delivered)
+        write_report_html(folder / files.REPORT_HTML, on_page, summary, folder, scale=map_scale)
     return written, summary

@@ -8,7 +8,9 @@ summary gets the smallest torque and push over the grid's feasible poses
 The fields come from one native pass (``casing.capability_grid``), drawn
 by ``casing.plot.capability_map``; poses that are not feasible (or, without
 the legs' joint limits and diameters, outside a stroke limit) are hatched
-grey, as in the other maps.
+grey, as in the other maps. ``report.html`` offers the same fields (and
+pull capability and stiffness, where the geometry has the data) among its
+maps (``attached``), and its summary the smallest torque and push.
 """
 
 from __future__ import annotations
@@ -51,6 +53,16 @@ def compute(
     )
 
 
+def attached(grid: ManipulabilityGrid, cap: CapabilityGrid) -> ManipulabilityGrid:
+    """``grid`` with the capability fields of ``cap`` (those computed), as
+    ``manipulability_grid(..., fields=[...])`` would hold them: the maps
+    of ``capability.png`` and of ``report.html``."""
+    names = ("torque", "torque_binding", "push", "pull", "trans_stiffness", "rot_stiffness")
+    fields: dict[str, Any] = {n: getattr(cap, n) for n in names}
+    fields["feasible"] = cap.feasible
+    return replace(grid, capability={k: v for k, v in fields.items() if v is not None})
+
+
 def figure(cap: CapabilityGrid, grid: ManipulabilityGrid, slices: Slices) -> Any:
     """The three panels over roll × yaw at the slice's z and pitch, drawn by
     ``casing.plot.capability_map`` (poses that are not feasible hatched,
@@ -58,14 +70,7 @@ def figure(cap: CapabilityGrid, grid: ManipulabilityGrid, slices: Slices) -> Any
     from matplotlib.figure import Figure
 
     at = slice_values(grid, slices)
-    fields: dict[str, Any] = {
-        "torque": cap.torque,
-        "torque_binding": cap.torque_binding,
-        "push": cap.push,
-    }
-    if cap.feasible is not None:
-        fields["feasible"] = cap.feasible
-    shown = replace(grid, capability={k: v for k, v in fields.items() if v is not None})
+    shown = attached(grid, cap)
     fig = Figure(figsize=(15.0, 4.6), layout="constrained")
     where = slice_text(at, ("z", "pitch"))
     panels = (

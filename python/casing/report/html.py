@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from casing.grid import ManipulabilityGrid
-from casing.plot.explore_data import GRID_FIELDS
+from casing.plot.explore_data import page_field_count
 from casing.plot.page import (
     MAX_PAGE_BYTES,
     PageTooLarge,
@@ -41,6 +41,7 @@ SECTIONS: tuple[tuple[str, str], ...] = (
     ("neutral", "The neutral pose"),
     ("maps", "The PNG maps' slices"),
     ("l5", "l5 study"),
+    ("capability", "What the machine delivers (N·m, N; over the feasible poses)"),
 )
 #: The top-level numbers of ``summary.json`` shown first.
 OVERVIEW: tuple[str, ...] = (
@@ -52,8 +53,12 @@ OVERVIEW: tuple[str, ...] = (
 )
 
 
-def check_page_size(workspace: Workspace, max_bytes: int | None = MAX_PAGE_BYTES) -> None:
-    """Refuses a workspace whose ``report.html`` could exceed ``max_bytes``.
+def check_page_size(
+    workspace: Workspace, max_bytes: int | None = MAX_PAGE_BYTES, *, capability: bool = False
+) -> None:
+    """Refuses a workspace whose ``report.html`` could exceed ``max_bytes``
+    (with the capability fields' maps when ``capability``: a geometry with
+    ``max_force``).
 
     Raises
     ------
@@ -65,7 +70,7 @@ def check_page_size(workspace: Workspace, max_bytes: int | None = MAX_PAGE_BYTES
     largest = ", ".join(f"--{name} ({count:,})" for count, name in counts if count > 1)
     check_page(
         workspace.poses,
-        len(GRID_FIELDS),
+        page_field_count(capability),
         1,
         max_bytes,
         f"give fewer values to {largest}, or pass --no-html",
