@@ -163,3 +163,38 @@ def test_grid_capability_fields(fields, geo, z):
     if got is not None and got.capability is not None:
         for a in got.capability.values():
             assert a.shape == got.shape
+
+
+TRIPOD = casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=0.1, max_force=(1e4, 6e3))
+mechanisms = weighted((3, st.just(HEXAPOD)), (2, st.just(TRIPOD)), (1, python_values))
+mechanism_fields = weighted((5, grid_fields), (1, python_values), (1, st.text(max_size=8)))
+
+
+@settings(max_examples=examples(15))
+@given(mechanism_fields, mechanisms, hostile(None))
+def test_mechanism_grid_capability_fields(fields, machine, z):
+    def grid():
+        names = getattr(machine, "coordinates", ("x", "y", "z"))
+        axes = {n: (z if n == "z" else 0.0) for n in names}
+        return casing.manipulability_grid(machine, fields=fields, **axes)
+
+    got = exercise("mechanism grid capability fields", grid)
+    if got is not None and got.capability is not None:
+        for a in got.capability.values():
+            assert a.shape == got.shape
+
+
+@settings(max_examples=examples(20))
+@given(
+    mechanisms,
+    st.one_of(hex_poses, hostile(3, st.floats(-0.3, 1.2)), hostile(None)),
+    weighted((4, st.sampled_from(["torque", "force"])), (1, python_values)),
+)
+def test_mechanism_force_ellipsoid(machine, p, part):
+    got = exercise(
+        "mechanism force_ellipsoid", lambda: casing.force_ellipsoid(machine, p, part=part)
+    )
+    if got is not None:
+        assert got.semi_axes.shape == (*got.shape, 3)
+        ok = np.isfinite(got.semi_axes)
+        assert np.all(got.semi_axes[ok] >= 0)
