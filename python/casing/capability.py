@@ -1215,7 +1215,7 @@ def capability_grid(
     )
 
 
-def _has(geo: Geometry, need: str) -> bool:
+def _has(geo: Geometry | Mechanism, need: str) -> bool:
     return all(getattr(geo, x) is not None for x in need.split(" and "))
 
 
@@ -1224,18 +1224,23 @@ CAPABILITY_REDUCTIONS: tuple[str, ...] = tuple(name for name, _, _ in cm.REDUCTI
 
 
 def capability_summary(
-    geometry: Geometry,
+    geometry: Geometry | Mechanism,
     *,
     z: ArrayLike | None = None,
     roll: ArrayLike | None = None,
     pitch: ArrayLike | None = None,
     yaw: ArrayLike | None = None,
     l5: float | None = None,
-    inputs: Inputs = "fixed-l5",
+    inputs: str = "fixed-l5",
     constraint: Constraint = "exact",
     threads: int | None = None,
+    **task_axes: ArrayLike,
 ) -> dict[str, float]:
     """What the machine delivers everywhere in a workspace grid.
+
+    A ``Mechanism`` takes one axis per task coordinate (every one, by name,
+    as ``manipulability_grid(machine, ...)``), ``inputs`` ``"legs"`` or
+    ``"with-guides"``; its torque is NaN for a kind without one (a 3-RPS).
 
     Over the grid ``z × roll × pitch × yaw`` (default: the default
     workspace) and its feasible poses F (``casing.limits``; the reachable
@@ -1269,6 +1274,16 @@ def capability_summary(
     dict of str to float
         Every name of :data:`CAPABILITY_REDUCTIONS`.
     """
+    if isinstance(geometry, Mechanism):
+        if l5 is not None:
+            raise ValueError("l5: only for a casing.Geometry, not a Mechanism")
+        named = {"z": z, "roll": roll, "pitch": pitch, "yaw": yaw}
+        given = {k: v for k, v in named.items() if v is not None}
+        return _machine_summary(geometry, {**given, **task_axes}, inputs, constraint, threads)
+    if task_axes:
+        raise TypeError(
+            f"capability_summary() got an unexpected keyword argument {next(iter(task_axes))!r}"
+        )
     grid = capability_grid(
         geometry,
         z=z,
@@ -1276,7 +1291,7 @@ def capability_summary(
         pitch=pitch,
         yaw=yaw,
         l5=l5,
-        inputs=inputs,
+        inputs=inputs,  # type: ignore[arg-type]  # checked there
         constraint=constraint,
         threads=threads,
     )
@@ -1289,3 +1304,29 @@ def capability_summary(
         "rot_stiffness": grid.rot_stiffness,
     }
     return cm.reduce_fields(fields, ok)
+
+
+def _machine_summary(
+    machine: Mechanism,
+    axes: dict[str, ArrayLike],
+    inputs: str,
+    constraint: str,
+    threads: int | None,
+) -> dict[str, float]:
+    """:func:`capability_summary` of a Mechanism: its grid's capability
+    fields (those its data gives) reduced as a geometry's."""
+    inp = mechanism_inputs(inputs)
+    wanted = [f for f, need in cm.OSCILLATOR_FIELDS.items() if _has(machine, need)]
+    if "torque" not in cm.DIRECTIONS[machine.kind]:
+        wanted = [f for f in wanted if not f.startswith("torque")]
+    grid = cm.mechanism_grid(
+        machine,
+        wanted,
+        axes,
+        inputs=inp,
+        constraint=constraint,
+        normalize_over="reachable",
+        threads=threads,
+    )
+    cap = grid.capability or {}
+    return cm.reduce_fields(cap, np.asarray(cap.get("feasible", grid.reachable)))

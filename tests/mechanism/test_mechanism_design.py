@@ -234,7 +234,7 @@ def test_the_optimiser_finds_the_best_of_a_dense_sweep():
     want = reference_reductions(opt.geometry, axes)
     np.testing.assert_allclose(opt.objective, want["rot.gci"], rtol=1e-11)
     assert "stewart, 6 legs" in repr(opt)
-    with pytest.raises(ValueError, match="capability reductions"):
+    with pytest.raises(ValueError, match="'min_torque' needs the family's base machine's max_"):
         optimize_geometry(f, [(0.0, 1.0)], objective="min_torque", maxiter=1, **axes)
 
 

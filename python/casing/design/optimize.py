@@ -109,6 +109,29 @@ def _check_reduction(argument: str, name: object) -> str:
     return name
 
 
+#: The actuator data each capability reduction needs.
+_NEEDS = {"min_torque": "max_force", "min_push": "max_force", "min_pull": "max_force"}
+_NEEDS.update({"trans.min_stiffness": "stiffness", "rot.min_stiffness": "stiffness"})
+
+
+def _check_capability_data(base: Geometry | Mechanism, names: list[str]) -> None:
+    """ValueError naming a capability reduction whose data the family's
+    base lacks (every design keeps the base's actuator data), or a torque of
+    a machine that has none (a 3-RPS): it would be NaN for every design."""
+    for name in names:
+        need = _NEEDS.get(name)
+        if need is not None and getattr(base, need) is None:
+            raise ValueError(
+                f"objective, constraints: {name!r} needs the family's base machine's {need}, "
+                "which it does not have (give it to the Geometry or Mechanism)"
+            )
+        if name == "min_torque" and isinstance(base, Mechanism) and base.kind == "rps3":
+            raise ValueError(
+                "objective, constraints: 'min_torque': a rps3 machine has no rotation about the "
+                "platform's z axis to twist"
+            )
+
+
 def _capability_rows(
     family: Family[Any],
     designs: NDArray[np.float64],
@@ -119,7 +142,10 @@ def _capability_rows(
     out = np.full((len(designs), len(CAPABILITY_REDUCTIONS)), np.nan)
     l5 = grid["l5"]
     at = None if l5 is None else float(l5)
+    options = ("l5", "constraint", "inputs", "ranges", "threads", "client")
     axes = {k: grid[k] for k in ("z", "roll", "pitch", "yaw")}
+    if isinstance(family.base, Mechanism):  # its task axes, as given (l5 is refused)
+        axes = {k: v for k, v in grid.items() if k not in options and v is not None}
     for k in np.flatnonzero(valid):
         try:
             geo = family.geometry(designs[k])
@@ -297,11 +323,8 @@ def optimize_geometry(
         **task_axes,
     }
     uses_capability = max([target] + [k for k, _ in lower]) >= len(REDUCTIONS)
-    if uses_capability and machine:
-        raise ValueError(
-            "objective, constraints: the capability reductions are for a family of a "
-            f"casing.Geometry; a Mechanism family takes {REDUCTIONS}"
-        )
+    if uses_capability:
+        _check_capability_data(family.base, [ALL_REDUCTIONS[k] for k in [target, *dict(lower)]])
     if uses_capability and not (l5 is None or np.ndim(l5) == 0):
         raise ValueError("l5: the capability reductions take l5 as None or one number")
     names = ALL_REDUCTIONS if uses_capability else REDUCTIONS

@@ -17,7 +17,7 @@ memory is one design's grid at a time.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
@@ -370,7 +370,9 @@ def design_sweep(
         feasible fraction, the smallest torque, push and pull capability
         and stiffness per part over the feasible poses, from the family's
         actuator data), in ``DesignSweep.capability``; each design one
-        native pass (the grid's capability fields). Not with ``client`` or
+        native pass (the grid's capability fields; for a family of a
+        ``Mechanism``, ``capability_summary`` of each design over its task
+        axes, the torque NaN for a kind without one). Not with ``client`` or
         an l5 axis.
 
     Returns
@@ -397,9 +399,15 @@ def design_sweep(
     view = _values_view(family, values)
     n = len(view)
     if isinstance(family.base, Mechanism):
-        if capability:
-            raise ValueError("capability=True: only for a family of a casing.Geometry")
-        return _mechanism_sweep(
+        machine_axes: dict[str, Any] = {
+            **{
+                k: v
+                for k, v in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
+                if v is not None
+            },
+            **task_axes,
+        }
+        found = _mechanism_sweep(
             family,
             view,
             {
@@ -421,6 +429,19 @@ def design_sweep(
             client=client,
             batch=batch,
         )
+        if not capability:
+            return found
+        rows = np.full((n, len(CAPABILITY_REDUCTIONS)), np.nan)
+        for k in np.flatnonzero(found.valid):
+            s = capability_summary(
+                family.geometry(found.values[k]),
+                inputs=inputs,
+                constraint=constraint,
+                threads=threads,
+                **machine_axes,
+            )
+            rows[k] = [s[name] for name in CAPABILITY_REDUCTIONS]
+        return replace(found, capability=rows)
     if task_axes:
         raise TypeError(
             f"design_sweep() got an unexpected keyword argument {next(iter(task_axes))!r} "
