@@ -104,3 +104,29 @@ def test_the_optimiser_meets_a_push_constraint_as_a_dense_sweep():
             roll=0.0,
             pitch=0.0,
         )
+
+
+def test_casing_design_of_a_machine_file_with_a_push_constraint(tmp_path):
+    from casing.cli import main
+
+    pytest.importorskip("matplotlib")
+    m = hexapod()
+    path = tmp_path / "hex.toml"
+    path.write_text(m.to_toml())
+    flags = ["--z", "1.0:1.2:2", "--roll", "-5:5:2", "--yaw", "0:10:2"]
+    axes = {"x": 0.0, "y": 0.0, "z": [1.0, 1.2], "roll": np.radians([-5, 5]), "pitch": 0.0}
+    axes["yaw"] = np.radians([0.0, 10.0])
+    family = Family(m, ["base_gap"])
+    push = [casing.capability_summary(family.geometry([g]), **axes)["min_push"] for g in (0.2, 0.6)]
+    bound = float(np.mean(push))
+    out = tmp_path / "d"
+    args = ["design", "--geometry", str(path), "--param", "base_gap=0.2:0.6:2"]
+    args += ["--constraint", f"min_push>={bound!r}", "--out", str(out), "-q", *flags]
+    assert main(args) == 0
+    import json
+
+    summary = json.loads((out / "summary.json").read_text())
+    got = [d["reductions"]["min_push"] for d in summary["designs"]]
+    assert got == push
+    assert [d["feasible"] for d in summary["designs"]] == [p >= bound for p in push]
+    assert summary["best"]["reductions"]["min_push"] >= bound

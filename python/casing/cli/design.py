@@ -36,7 +36,9 @@ coordinates (``--x`` ... ``--yaw``; ``--z`` required, the others 0 by
 default, as ``casing report``), and the study writes ``summary.json``,
 ``summary.md``, ``design.nc``, ``machine.toml`` (the best design) and
 ``objective.png``; it says what it does not write for such a machine
-(``compare_maps.png``, ``design.html``).
+(``compare_maps.png``, ``design.html``). The capability reductions
+(``min_torque``, ``min_push``, ...) are objectives and constraints of such a
+machine too, from the actuator data of its file (``max_force``, ...).
 
 Exit status 0 on success; 2 on a bad flag (the message names it) and on a
 study that would not fit in the memory available (computed from the flags
@@ -415,12 +417,12 @@ def _optimise_or_sweep(
 def _check_page(ws: Workspace) -> None:
     """``design.html``'s two maps must fit a browser: a usage error naming the
     flags to give fewer values otherwise (before the sweep)."""
-    from casing.plot.explore_data import GRID_FIELDS
+    from casing.plot.explore_data import MEASURE_FIELDS
     from casing.plot.page import PageTooLarge, check_page
 
     thin = "give fewer values to --z, --roll, --pitch or --yaw, or pass --no-html"
     try:
-        check_page(ws.poses, len(GRID_FIELDS), 2, MAX_PAGE_BYTES, thin)
+        check_page(ws.poses, len(MEASURE_FIELDS), 2, MAX_PAGE_BYTES, thin)
     except PageTooLarge as exc:
         raise UsageError(f"workspace {ws.flags()}: {exc}") from None
 
@@ -640,8 +642,8 @@ def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]
         raise UsageError(f"--geometry: give machine files of one kind, got {sorted(kinds)}")
     if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
         raise UsageError(f"--threads: must be 1 to {MAX_THREADS}, got {args.threads}")
-    if args.objective not in REDUCTIONS:
-        raise UsageError(f"--objective: expected one of {', '.join(REDUCTIONS)}")
+    if args.objective not in _NAMES:
+        raise UsageError(f"--objective: expected one of {', '.join(_NAMES)}")
     if args.generations < 1 or args.population < 1:
         raise UsageError("--generations and --population must be positive")
     specs = mechanism_axes(args, mechs[0])
@@ -659,12 +661,16 @@ def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]
     axes = {n: s.values() for n, s in specs.items()}
     flags = " ".join(f"--{n}={s.text()}" for n, s in specs.items())
     opts: dict[str, Any] = {"threads": args.threads, **axes}
+    delivered = args.objective in CAPABILITY_REDUCTIONS or any(
+        n in CAPABILITY_REDUCTIONS for n in constraints
+    )
+    sweep_opts: dict[str, Any] = {**opts, "capability": delivered}
     grids = [np.linspace(lo, hi, n) for _, lo, hi, n in params]
     bar = None if args.quiet else ProgressBar(label="casing design")
     evaluated = None
     try:
         if len(mechs) > 1:
-            parts = [design_sweep(Family(m, []), np.zeros((1, 0)), **opts) for m in mechs]
+            parts = [design_sweep(Family(m, []), np.zeros((1, 0)), **sweep_opts) for m in mechs]
             sweep = DesignSweep(
                 family=family,
                 values=np.zeros((len(mechs), 0)),
@@ -677,10 +683,15 @@ def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]
                 yaw=parts[0].yaw,
                 axes=parts[0].axes,
                 units=parts[0].units,
+                capability=(
+                    np.concatenate([p.capability for p in parts if p.capability is not None])
+                    if delivered
+                    else None
+                ),
             )
         else:
             sweep, evaluated = _optimise_or_sweep(
-                args, family, params, grids, constraints, bar, opts, opts
+                args, family, params, grids, constraints, bar, opts, sweep_opts
             )
     except MemoryError as exc:
         raise UsageError(f"the study is too large: {exc}") from None
@@ -694,11 +705,11 @@ def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]
     best_d = int(np.argmax(obj)) if ok.any() else None
     base_record = None
     if len(mechs) == 1 and params:
-        base_sweep = design_sweep(family, family.base_values[None, :], invalid="nan", **opts)
+        base_sweep = design_sweep(family, family.base_values[None, :], invalid="nan", **sweep_opts)
         base_record = {
             "values": dict(zip(family.params, map(float, family.base_values), strict=True)),
             "feasible": bool(_feasible(base_sweep, constraints)[0]),
-            "reductions": {n: _json(base_sweep.reductions[0, k]) for k, n in enumerate(REDUCTIONS)},
+            "reductions": _reductions(base_sweep, 0),
         }
     designs: list[dict[str, Any]] = [
         {
@@ -707,7 +718,7 @@ def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]
             "valid": bool(sweep.valid[d]),
             "feasible": bool(ok[d]),
             "error": sweep.errors[d],
-            "reductions": {n: _json(sweep.reductions[d, k]) for k, n in enumerate(REDUCTIONS)},
+            "reductions": _reductions(sweep, d),
         }
         for d in range(len(sweep.values))
     ]
