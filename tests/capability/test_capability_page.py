@@ -73,3 +73,29 @@ def test_without_actuator_data_the_page_is_the_measures():
     assert "torque held in both senses" not in casing.plot.explore(grid).html
     with_torque = casing.manipulability_grid(machine(), fields=[*casing.FIELDS, "torque"], **AXES)
     assert "torque held in both senses" in casing.plot.explore(with_torque).html
+
+
+def test_the_design_page_takes_the_capability_reductions(tmp_path):
+    from casing.cli import main
+    from casing.design import Family, design_sweep
+    from casing.plot.explore_design import design_page
+
+    geo = machine()
+    axes = {"z": 0.8, "roll": np.radians([-5.0, 5.0]), "pitch": 0.0, "yaw": np.radians([-5, 5])}
+    sweep = design_sweep(Family(geo, ["E.x"]), [[1.4], [1.6]], capability=True, **axes)
+    bound = float(np.min(sweep["min_torque"]))
+    page = design_page(sweep, objective="min_push", constraints={"min_torque": bound})
+    best = int(np.argmax(sweep["min_push"]))
+    want = repr(float(sweep["min_push"][best]))
+    assert f'data-key="best.reductions.min_push" data-value="{want}"' in page.html
+    with pytest.raises(ValueError, match="unknown reduction 'min_torque'"):
+        design_page(design_sweep(Family(geo, ["E.x"]), [[1.4]], **axes), objective="min_torque")
+    # casing design with a capability constraint writes its page
+    path = tmp_path / "g.toml"
+    geo.to_file(path)
+    out = tmp_path / "d"
+    flags = ["--z", "0.8", "--roll", "-5:5:2", "--pitch", "0", "--yaw", "-5:5:2"]
+    args = ["design", "--geometry", str(path), "--param", "E.x=1.4:1.6:2"]
+    args += ["--constraint", f"min_torque>={bound!r}", "--out", str(out), "-q", *flags]
+    assert main(args) == 0
+    assert "best.reductions.min_torque" in (out / "design.html").read_text(encoding="utf-8")

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from casing.geometry import Geometry
+from casing.capability import CAPABILITY_REDUCTIONS
 from casing.grid import REDUCTIONS, ManipulabilityGrid, manipulability_grid
 from casing.plot.explore_data import MEASURE_FIELDS
 from casing.plot.page import (
@@ -50,14 +51,19 @@ BOUNDARY_COLOUR = "white"
 INFEASIBLE_COLOUR = "#9e9e9e"
 
 
+def reductions_of(sweep: DesignSweep) -> tuple[str, ...]:
+    """The sweep's reductions: ``REDUCTIONS``, and what the machine delivers
+    (``CAPABILITY_REDUCTIONS``) for a sweep with ``capability=True``."""
+    return REDUCTIONS if sweep.capability is None else REDUCTIONS + CAPABILITY_REDUCTIONS
+
+
 def feasible(sweep: DesignSweep, constraints: Mapping[str, float]) -> NDArray[np.bool_]:
     """Valid designs whose every constrained reduction is at least its bound."""
     ok: NDArray[np.bool_] = np.asarray(sweep.valid, dtype=bool).copy()
+    names = reductions_of(sweep)
     for name, bound in constraints.items():
-        if name not in REDUCTIONS:
-            raise ValueError(
-                f"constraints: unknown reduction {name!r}; expected one of {REDUCTIONS}"
-            )
+        if name not in names:
+            raise ValueError(f"constraints: unknown reduction {name!r}; expected one of {names}")
         ok &= np.nan_to_num(sweep[name], nan=-np.inf) >= float(bound)
     return ok
 
@@ -250,7 +256,7 @@ def design_table(
     for j in range(len(params)):
         data[f"p{j}"] = np.asarray(sweep.values[:, j])
     data["feasible"] = ["yes" if f else "no" for f in ok]
-    names = [objective, *[r for r in REDUCTIONS if r != objective]]
+    names = [objective, *[r for r in reductions_of(sweep) if r != objective]]
     for k, name in enumerate(names):
         data[f"r{k}"] = np.asarray(sweep[name], dtype=np.float64)
     fmt = NumberFormatter(format="0.00000")
@@ -308,7 +314,7 @@ def _summary(
     for j, p in enumerate(sweep.family.params):
         cell = number_cell(f"best.values.{p}", float(sweep.values[best, j]))
         rows.append(f"<tr><th>{html.escape(p)}</th>{cell}</tr>")
-    for name in REDUCTIONS:
+    for name in reductions_of(sweep):
         v = float(sweep[name][best])
         rows.append(
             f"<tr><th>{html.escape(name)}</th>{number_cell(f'best.reductions.{name}', v)}</tr>"
@@ -366,9 +372,9 @@ def design_page(
         An unknown objective or constrained reduction, or a sweep of a
         Mechanism family (the page is the oscillator's, for now).
     """
-    if objective not in REDUCTIONS:
+    if objective not in reductions_of(sweep):
         raise ValueError(
-            f"objective: unknown reduction {objective!r}; expected one of {REDUCTIONS}"
+            f"objective: unknown reduction {objective!r}; expected one of {reductions_of(sweep)}"
         )
     if not isinstance(sweep.family.base, Geometry):
         raise ValueError(
