@@ -30,8 +30,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from casing.geometry import Geometry
 from casing.capability import CAPABILITY_REDUCTIONS
+from casing.geometry import Geometry
 from casing.grid import REDUCTIONS, ManipulabilityGrid, manipulability_grid
 from casing.plot.explore_data import MEASURE_FIELDS
 from casing.plot.page import (
