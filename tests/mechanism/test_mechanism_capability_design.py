@@ -130,3 +130,30 @@ def test_casing_design_of_a_machine_file_with_a_push_constraint(tmp_path):
     assert got == push
     assert [d["feasible"] for d in summary["designs"]] == [p >= bound for p in push]
     assert summary["best"]["reductions"]["min_push"] >= bound
+
+
+def test_the_report_of_a_machine_file_with_actuator_data(tmp_path):
+    import json
+
+    from casing.cli import main
+
+    pytest.importorskip("matplotlib")
+    m = hexapod(joint_limits=(0.7, 0.75), leg_diameter=0.08)
+    path = tmp_path / "hex.toml"
+    path.write_text(m.to_toml())
+    out = tmp_path / "r"
+    flags = ["--z", "1.0:1.2:2", "--x", "-0.1:0.1:3", "--yaw", "-10:10:3"]
+    assert main(["report", "--geometry", str(path), *flags, "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    axes = {"x": np.linspace(-0.1, 0.1, 3), "y": 0.0, "z": [1.0, 1.2], "roll": 0.0, "pitch": 0.0}
+    want = casing.capability_summary(m, **axes, yaw=np.radians([-10.0, 0.0, 10.0]))
+    assert summary["capability"] == pytest.approx(want, rel=1e-12)
+    assert "capability.png" in summary["files"]
+    assert (out / "capability.png").read_bytes().startswith(b"\x89PNG")
+    assert "min_torque" in (out / "summary.md").read_text(encoding="utf-8")
+    bare = tmp_path / "bare.toml"
+    bare.write_text(hexapod(max_force=None, stiffness=None).to_toml())
+    plain = tmp_path / "p"
+    assert main(["report", "--geometry", str(bare), *flags, "--out", str(plain), "--quiet"]) == 0
+    assert "capability" not in json.loads((plain / "summary.json").read_text(encoding="utf-8"))
+    assert not (plain / "capability.png").exists()

@@ -11,6 +11,12 @@ the legs' joint limits and diameters, outside a stroke limit) are hatched
 grey, as in the other maps. ``report.html`` offers the same fields (and
 pull capability and stiffness, where the geometry has the data) among its
 maps (``attached``), and its summary the smallest torque and push.
+
+A machine file of another kind with ``max_force`` (``casing.report.machine``)
+gets its capability fields in its grid's native pass (``machine_fields``),
+``capability.png`` over its map axes (torque where the kind has one, push,
+the binding actuator) and the capability reductions in its summary
+(``machine_files``).
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from casing import capability_mechanism as cm
 from casing.capability import CapabilityGrid, capability_grid
 from casing.geometry import Geometry
 from casing.grid import ManipulabilityGrid
@@ -100,3 +107,50 @@ def record(cap: CapabilityGrid) -> dict[str, float | None]:
             float(np.min(np.where(np.isnan(inside), 0.0, inside))) if inside.size else None
         )
     return out
+
+
+def machine_fields(machine: Any) -> list[str]:
+    """The capability fields the report grid of a machine file of another
+    kind (a ``Mechanism``) computes in its native pass: those its actuator
+    data gives (none without ``max_force``; no torque for a 3-RPS)."""
+    if machine.max_force is None:
+        return []
+    out = [
+        f
+        for f, need in cm.OSCILLATOR_FIELDS.items()
+        if all(getattr(machine, x) is not None for x in need.split(" and "))
+    ]
+    if "torque" not in cm.DIRECTIONS[machine.kind]:
+        out = [f for f in out if not f.startswith("torque")]
+    return out
+
+
+def machine_files(
+    grid: Any, shown: tuple[str, str] | None, held: dict[str, float], folder: Path
+) -> tuple[list[str], dict[str, float | None] | None]:
+    """``capability.png`` of a machine's report grid (a ``MechanismGrid``
+    with capability fields) over its map axes ``shown`` at ``held``: the
+    torque (where the kind has one) and push capability and the actuator
+    binding the first; and the summary's record (the capability
+    reductions over the feasible poses, or the reachable ones without
+    limits; None where no pose qualifies). Nothing without the fields."""
+    cap = grid.capability
+    if not cap:
+        return [], None
+    ok = np.asarray(cap.get("feasible", grid.reachable))
+    record = {
+        k: (None if not np.isfinite(v) else float(v)) for k, v in cm.reduce_fields(cap, ok).items()
+    }
+    if shown is None:
+        return [], record
+    from matplotlib.figure import Figure
+
+    x, y = shown
+    first = "torque" if "torque" in cap else "push"
+    panels = [first, "push", f"{first}_binding"] if first == "torque" else ["push", "pull"]
+    panels += [] if first == "torque" else ["push_binding"]
+    fig = Figure(figsize=(5.0 * len(panels), 4.6), layout="constrained")
+    for ax, name in zip(fig.subplots(1, len(panels)), panels, strict=True):
+        capability_map(grid, name, x=x, y=y, at=held, ax=ax)
+    fig.savefig(folder / CAPABILITY_PNG, dpi=100)
+    return [CAPABILITY_PNG], record

@@ -16,6 +16,11 @@ atomically as the oscillator's report (``casing.report.atomic``):
   design-study reductions (reachable fraction; per part GCI, worst
   isotropy, smallest σ3, mean volume), the best and worst pose of each
   index, and what the report does not show for this machine;
+- ``capability.png`` for a machine with ``max_force``: its torque (where
+  the kind has one) and push capability and the binding actuator over the
+  same axes (``casing.plot.capability_map``; the fields computed in the
+  grid's pass), and the capability reductions in the summary
+  (``casing.report.capability``);
 - ``grid.nc``: ``MechanismGrid.to_xarray()`` as NetCDF;
 - ``machine.toml``: the machine, as a mechanism file.
 
@@ -41,8 +46,10 @@ from casing._display import ShortRepr
 from casing._memory import available_memory, check_fits, fewer_values
 from casing.design.machine_sweep import MECHANISM_POSE_BYTES, summarize
 from casing.grid import REDUCTIONS, reduction_unit
+from casing.grid import manipulability_grid as any_grid
 from casing.mechanism import Mechanism, MechanismGrid, manipulability_grid
 from casing.plot import grid_map, stroke_map
+from casing.report import capability as delivered
 from casing.report.atomic import Staging, signals_held
 from casing.report.dataset import write_netcdf
 from casing.report.workspace import AxisSpec
@@ -55,6 +62,7 @@ GRID_NC = "grid.nc"
 MACHINE_TOML = "machine.toml"
 
 _grid: Any = manipulability_grid  # its axes are keywords, as its options are
+grid_with_fields: Any = any_grid  # the same, with the capability fields
 
 #: What the report of a mechanism does not show, as its summary says.
 NOT_SHOWN: tuple[str, ...] = (
@@ -189,6 +197,8 @@ def write_mechanism_report(
     counts = [(f"--{n}", s.count) for n, s in axes.items()]
     poses = math.prod(s.count for s in axes.values())
     per_pose = MECHANISM_POSE_BYTES + 8 * machine.legs + EXTRA_BYTES_PER_POSE
+    fields = delivered.machine_fields(machine)  # what it delivers, in the same pass
+    per_pose += 8 * len(fields)
     check_fits(
         f"the workspace {flags(axes)} has {poses:,} poses; its report",
         {"report": poses * per_pose},
@@ -198,11 +208,12 @@ def write_mechanism_report(
     folder = Path(out)
     with Staging(folder) as stage:
         try:
-            grid = _grid(
+            grid = (_grid if not fields else grid_with_fields)(
                 machine,
                 constraint=None if machine.kind != "casing-oscillator" else constraint,
                 normalize_over=normalize_over,
                 threads=threads,
+                **({"fields": fields} if fields else {}),
                 **values,
             )
         except ValueError as exc:
@@ -235,6 +246,8 @@ def write_mechanism_report(
             p = stroke_map(grid, x=x, y=y, at=held)
             p.figure.savefig(stage.path / STROKE_PNG, dpi=100)
             written.append(STROKE_PNG)
+        drawn, capability = delivered.machine_files(grid, shown, held, stage.path)
+        written += drawn
         (stage.path / MACHINE_TOML).write_text(machine.to_toml(), encoding="utf-8")
         written.append(MACHINE_TOML)
         ds = grid.to_xarray()
@@ -274,6 +287,7 @@ def write_mechanism_report(
             },
             "rot": {"best": _extreme(grid, "rot", True), "worst": _extreme(grid, "rot", False)},
             "not_shown": notes,
+            **({} if capability is None else {"capability": capability}),
             "files": written,
             "seconds": {"grid": t_grid, "total": time.perf_counter() - t0},
         }
@@ -325,5 +339,9 @@ def to_markdown(s: dict[str, Any]) -> str:
         )
     if ws["maps_over"] is not None:
         lines.append(f"- maps over {ws['maps_over'][1]} × {ws['maps_over'][0]}")
+    for name, v in s.get("capability", {}).items():  # what it delivers (max_force)
+        unit = reduction_unit(name)
+        text = "n/a" if v is None else f"{v:.4g}" + ("" if unit == "1" else f" {unit}")
+        lines.append(f"- {name}: {text}")
     lines += ["", "Not shown for this machine (yet): " + "; ".join(s["not_shown"]) + "."]
     return "\n".join(lines) + "\n"
