@@ -33,6 +33,7 @@ def test_report_draws_the_capability_maps(tmp_path):
     assert main(argv) == 0
     png = out / "capability.png"
     assert png.read_bytes().startswith(b"\x89PNG")
+    assert (out / "ellipsoids_torque.png").read_bytes().startswith(b"\x89PNG")
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     want = casing.capability_summary(geo, **AXES)
     assert summary["capability"]["min_torque"] == want["min_torque"]
@@ -42,3 +43,20 @@ def test_report_draws_the_capability_maps(tmp_path):
     plain = tmp_path / "p"
     assert main(["report", *FLAGS, "--out", str(plain), "--quiet", "--no-html"]) == 0
     assert not (plain / "capability.png").exists()
+
+
+def test_the_torque_ellipsoids_are_at_the_least_and_largest_torque():
+    from casing.report import capability as rc
+    from casing.report.slices import choose_slices
+
+    g = casing.Geometry.default()
+    c = casing.cylinder(bore=0.25, rod=0.16, pressure=30e6)
+    geo = casing.Geometry(*g.arrays(), l5=g.l5, max_force=c.max_force)
+    grid = casing.manipulability_grid(geo, **AXES)
+    cap = casing.capability_grid(geo, **AXES)
+    shown = rc.torque_panels(cap, grid, choose_slices(grid, None, geo.neutral))
+    assert [t for t, _ in shown] == ["slice pose", "least torque", "largest torque"]
+    t = casing.force_capability(geo, shown[1][1], "torque").capability
+    assert t == np.nanmin(np.where(cap.reachable, cap.torque, np.nan))
+    t = casing.force_capability(geo, shown[2][1], "torque").capability
+    assert t == np.nanmax(np.where(cap.reachable, cap.torque, np.nan))

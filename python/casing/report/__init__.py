@@ -365,6 +365,11 @@ def _write_files(
     if delivered is not None:
         report_capability.plot(delivered, grid, slices, folder / report_capability.CAPABILITY_PNG)
         written.append(report_capability.CAPABILITY_PNG)
+        torque_png = report_capability.TORQUE_ELLIPSOIDS_PNG
+        report_capability.plot_torque_ellipsoids(
+            geo, delivered, grid, slices, folder / torque_png, constraint
+        )
+        written.append(torque_png)
     written += [files.SUMMARY_JSON, files.SUMMARY_MD]
     if html:
         written.append(files.REPORT_HTML)

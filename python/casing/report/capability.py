@@ -12,6 +12,10 @@ grey, as in the other maps. ``report.html`` offers the same fields (and
 pull capability and stiffness, where the geometry has the data) among its
 maps (``attached``), and its summary the smallest torque and push.
 
+``ellipsoids_torque.png`` shows the torque ellipsoid (``casing.force_ellipsoid``)
+beside the velocity ellipsoids' pictures: at the slice pose and at the
+feasible poses of least and largest torque capability.
+
 A machine file of another kind with ``max_force`` (``casing.report.machine``)
 gets its capability fields in its grid's native pass (``machine_fields``),
 ``capability.png`` over its map axes (torque where the kind has one, push,
@@ -37,9 +41,12 @@ from casing.report.slices import Slices, slice_text, slice_values
 
 #: The report file and its one-line description.
 CAPABILITY_PNG = "capability.png"
+TORQUE_ELLIPSOIDS_PNG = "ellipsoids_torque.png"
 CAPABILITY_FILES: dict[str, str] = {
     CAPABILITY_PNG: "torque (kN·m, both senses) and push (kN) capability over roll × yaw at the "
     "slice, and the actuator binding the torque",
+    TORQUE_ELLIPSOIDS_PNG: "the torque ellipsoid (kN·m) at the slice pose and at the feasible "
+    "poses of least and largest torque capability",
 }
 
 
@@ -154,3 +161,58 @@ def machine_files(
         capability_map(grid, name, x=x, y=y, at=held, ax=ax)
     fig.savefig(folder / CAPABILITY_PNG, dpi=100)
     return [CAPABILITY_PNG], record
+
+
+def torque_panels(cap: CapabilityGrid, grid: ManipulabilityGrid, slices: Slices) -> list[Any]:
+    """``(title, pose)`` of the torque ellipsoids' panels: the slice pose,
+    and the feasible (or reachable) poses of least and largest torque
+    capability (None where there is none)."""
+    ok = cap.reachable if cap.feasible is None else cap.feasible
+    assert cap.torque is not None
+    t = np.where(ok & np.isfinite(cap.torque), cap.torque, np.nan)
+    out: list[Any] = [("slice pose", grid.pose(slices.neutral))]
+    for title, pick in (("least torque", np.nanargmin), ("largest torque", np.nanargmax)):
+        if np.all(np.isnan(t)):
+            out.append((title, None))
+        else:
+            index = np.unravel_index(int(pick(t)), t.shape)
+            out.append((title, grid.pose(tuple(int(i) for i in index))))
+    return out
+
+
+def plot_torque_ellipsoids(
+    geo: Geometry,
+    cap: CapabilityGrid,
+    grid: ManipulabilityGrid,
+    slices: Slices,
+    path: Path,
+    constraint: Constraint,
+) -> None:
+    """Draws ``ellipsoids_torque.png``: the torque ellipsoid
+    (``casing.force_ellipsoid``; N·m) at the slice pose and at the feasible
+    poses of least and largest torque capability, on one set of limits,
+    beside the velocity ellipsoids' pictures."""
+    from matplotlib.figure import Figure
+
+    from casing.capability import force_ellipsoid
+    from casing.plot.ellipsoid import fitted_limits, plot_ellipsoid
+
+    shown = torque_panels(cap, grid, slices)
+    ells = [None if p is None else force_ellipsoid(geo, p, constraint=constraint) for _, p in shown]
+    limits = fitted_limits([e for e in ells if e is not None])
+    fig = Figure(figsize=(4.4 * len(shown), 5.0))
+    fig.subplots_adjust(left=0.03, right=0.95, bottom=0.04, top=0.84, wspace=0.18)
+    for k, ((title, pose), ell) in enumerate(zip(shown, ells, strict=True)):
+        ax: Any = fig.add_subplot(1, len(shown), k + 1, projection="3d")
+        if pose is None or ell is None:
+            ax.set_title(f"{title}\nno feasible pose", fontsize=9)
+            ax.set_axis_off()
+            continue
+        r, p, y = (float(a) for a in np.rad2deg(pose[1:]))
+        head = f"{title}\nz {pose[0]:.3g} m, roll {r:.3g}°, pitch {p:.3g}°, yaw {y:.3g}°"
+        if ell.singular:
+            plot_ellipsoid(ell, ax, limits=limits, title=f"{head}\nsingular pose: no ellipsoid")
+            continue
+        semi = ", ".join(f"{s / 1e3:.4g}" for s in ell.semi_axes)
+        plot_ellipsoid(ell, ax, limits=limits, title=f"{head}\nsemi-axes ({semi}) kN·m")
+    fig.savefig(path, dpi=100)
