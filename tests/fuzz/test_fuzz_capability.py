@@ -198,3 +198,39 @@ def test_mechanism_force_ellipsoid(machine, p, part):
         assert got.semi_axes.shape == (*got.shape, 3)
         ok = np.isfinite(got.semi_axes)
         assert np.all(got.semi_axes[ok] >= 0)
+
+
+@settings(max_examples=examples(15))
+@given(mechanisms, hostile(None), weighted((4, st.sampled_from(["legs"])), (1, python_values)))
+def test_mechanism_capability_summary(machine, z, inp):
+    def summary():
+        names = getattr(machine, "coordinates", ("x", "y", "z"))
+        axes = {n: (z if n == "z" else 0.0) for n in names}
+        return casing.capability_summary(machine, inputs=inp, **axes)
+
+    got = exercise("mechanism capability_summary", summary)
+    if got is not None:
+        assert set(got) == set(casing.CAPABILITY_REDUCTIONS)
+
+
+MAP_GRID = casing.manipulability_grid(
+    GEO, fields=["reachable", "torque", "torque_binding", "feasible"], z=[0.8, 0.9], roll=[0, 0.1]
+)
+map_fields = weighted(
+    (4, st.sampled_from(["torque", "torque_binding", "push", "limit_binding", "rot.index"])),
+    (1, python_values),
+)
+map_axes = weighted((4, st.sampled_from(["yaw", "roll", "z", "pitch"])), (1, python_values))
+
+
+@settings(max_examples=examples(15), deadline=None)
+@given(map_fields, map_axes, map_axes)
+def test_capability_map(field, x, y):
+    import pytest
+
+    pytest.importorskip("matplotlib")
+    from casing.plot import capability_map
+
+    got = exercise("capability_map", lambda: capability_map(MAP_GRID, field, x=x, y=y))
+    if got is not None:
+        assert got.values.ndim == 2
