@@ -11,6 +11,13 @@ binding actuator) are stored exactly. The flags ``reachable`` and
 array before base64-encoding it into the page, so smooth fields take less
 than the bound of ``casing.plot.page.page_bytes``.
 
+The capability fields (``CAPABILITY_FIELDS``: torque, push and pull in kN·m
+and kN, stiffness in MN/m and MN·m/rad, the limit margin in %, the binding
+actuator or limit by name) are offered when the grid has them
+(``manipulability_grid(..., fields=[..., "torque", ...])``); their maps hatch
+the poses outside a stroke limit, as every map of the page does (the page
+packs that one flag), not those past a joint or clearance limit.
+
 Nothing here imports bokeh.
 """
 
