@@ -101,7 +101,7 @@ def assert_bitwise(lazy, ref) -> None:
 def test_the_oscillators_capability_fields_on_the_cluster(client):
     geo = oscillator()
     fields = [*casing.FIELDS, *CAP]
-    lazy = cd.manipulability_grid(geo, fields=fields, chunks={"z": 1, "yaw": 2}, **AXES)
+    lazy = cd.manipulability_grid(geo, fields=fields, chunks={"z": 2}, **AXES)
     grid = casing.manipulability_grid(geo, fields=fields, **AXES)
     assert all(isinstance(lazy[f].data, __import__("dask").array.Array) for f in CAP)
     assert_bitwise(lazy, grid.to_xarray())
