@@ -4,9 +4,12 @@ shapes; anything else is a ValueError, TypeError or MemoryError."""
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from hostile import TOML_VALUE, examples, exercise, hostile, lead_shape, python_values, weighted
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import casing
@@ -179,3 +182,99 @@ def test_forward_kinematics_with_guides(lengths, l5, guides, initial):
     if result is not None:
         assert result.poses.shape == result.converged.shape + (4,)
         assert np.isnan(result.poses[~result.converged]).all()
+
+
+GUIDED = casing.Mechanism(
+    "stewart",
+    HEXAPOD.base,
+    HEXAPOD.platform,
+    HEXAPOD.stroke,
+    HEXAPOD.max_rate,
+    guides=[casing.mechanism.Guide((1.0, 0.0, -0.2), (0.0, 0.0, 1.0), (0.0, 0.4), 0.05, (0,))],
+)
+
+
+@settings(max_examples=examples(30))
+@given(
+    st.sampled_from([GUIDED, HEXAPOD, OSCILLATOR]).flatmap(
+        lambda m: st.tuples(st.just(m), hostile(m.legs, plausible))
+    ),
+    weighted((4, st.sampled_from(casing.redundancy.OBJECTIVES)), (1, python_values)),
+    weighted((4, st.just(3)), (1, python_values)),
+    weighted((4, st.none()), (1, python_values)),
+)
+def test_best_guide(machine_poses, objective, samples, guide):
+    machine, poses = machine_poses
+    if isinstance(poses, np.ndarray) and poses.ndim >= 2 and poses.size > 8 * machine.legs:
+        poses = poses[(0,) * (poses.ndim - 2)][:8]  # the search costs about 1 ms per pose
+
+    def call():
+        return casing.best_l5(machine, poses, objective, samples=samples, guide=guide)
+
+    result = exercise("mechanism best guide", call)
+    if result is not None:
+        assert result.l5.shape == result.reachable.shape == lead_shape(poses, machine.legs)
+        assert np.isnan(result.l5[~result.reachable]).all()
+
+
+@settings(max_examples=examples(30))
+@given(
+    st.sampled_from(["ik", "jac", "meas"]),
+    hostile(6, plausible),
+    st.integers(0, 2),
+)
+@example(what="jac", poses=np.array([[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]] * 2), damage=2)
+def test_out(what, poses, damage):
+    """Hostile poses with out= for them (damaged: a field missing or of
+    another dtype): an accepted call returns out's own arrays."""
+    from casing.mechanism import JACOBIAN_FIELDS, MEASURE_FIELDS, field_shapes
+
+    shape = np.shape(poses) if isinstance(poses, np.ndarray) else ()
+    lead = shape[:-1] if shape[-1:] == (6,) and math.prod(shape) <= 6000 else (2,)
+    fields = {"jac": JACOBIAN_FIELDS, "meas": MEASURE_FIELDS}.get(what)
+    out: Any
+    if fields is None:
+        out = np.empty(lead + ((6,) if damage == 0 else (5,)))
+    else:
+        shapes = field_shapes(HEXAPOD, "jacobians" if what == "jac" else "measures", lead)
+        out = {n: np.zeros(shapes[n], dtype=fields[n]) for n in fields}
+        first = next(iter(out))
+        if damage == 1:
+            del out[first]
+        elif damage == 2:
+            out[first] = out[first].astype(np.float32)
+
+    def call():
+        if what == "ik":
+            return casing.inverse_kinematics(HEXAPOD, poses, out=out)
+        if what == "jac":
+            return casing.jacobians(HEXAPOD, poses, out=out)
+        return casing.manipulability(HEXAPOD, poses, out=out)
+
+    got = exercise(f"mechanism {what}(out=)", call)
+    if got is not None:
+        assert damage == 0
+        if what == "ik":
+            assert got is out
+        else:
+            assert all(a is out[n] for n, a in got.buffers().items())
+
+
+@settings(max_examples=examples(30))
+@given(
+    machines.flatmap(lambda m: st.tuples(st.just(m), hostile(m.legs, plausible))),
+    weighted((4, st.sampled_from(["trans", "rot"])), (1, python_values)),
+    weighted((4, st.sampled_from(["legs", "fixed-l5"])), (1, python_values)),
+)
+def test_ellipsoid(machine_poses, part, inputs):
+    machine, poses = machine_poses
+    if isinstance(poses, np.ndarray) and poses.size > 600:
+        poses = poses.flat[: machine.legs]  # the SVD runs per pose in NumPy
+
+    def call():
+        return casing.ellipsoid(machine, poses, part, inputs=inputs)
+
+    e = exercise("mechanism ellipsoid", call)
+    if e is not None:
+        assert e.semi_axes.shape == e.shape + (3,) and e.directions.shape == e.shape + (3, 3)
+        assert np.isnan(e.semi_axes[np.asarray(e.singular)]).all()

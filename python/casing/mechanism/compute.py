@@ -7,6 +7,7 @@ order of ``mechanism.coordinates``; results keep the leading shape.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -151,6 +152,28 @@ class MechanismJacobians(ShortRepr):
     singular: NDArray[np.bool_]
     solved: NDArray[np.bool_]
 
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The arrays by field name (``JACOBIAN_FIELDS``), as
+        ``casing.jacobians(machine, ..., out=...)`` takes them: the arrays
+        themselves."""
+        return {name: getattr(self, name) for name in JACOBIAN_FIELDS}
+
+
+#: The fields of a mechanism's Jacobians, by the names ``out=`` uses, with
+#: their dtypes.
+JACOBIAN_FIELDS: dict[str, type[np.generic]] = {
+    "J_b": np.float64,
+    "G": np.float64,
+    "J_omega": np.float64,
+    "J_v": np.float64,
+    "J_T": np.float64,
+    "J_R": np.float64,
+    "lengths": np.float64,
+    "rcond": np.float64,
+    "singular": np.bool_,
+    "solved": np.bool_,
+}
+
 
 def jacobians(
     machine: Mechanism,
@@ -223,6 +246,95 @@ class MechanismManipulability(ShortRepr):
     singular: NDArray[np.bool_]
     solved: NDArray[np.bool_]
 
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The arrays by field name (``MEASURE_FIELDS``), as
+        ``casing.manipulability(machine, ..., out=...)`` takes them: the
+        arrays themselves."""
+        return _flat(self, ("singular_values", "volume", "isotropy"))
+
+
+#: The fields of a mechanism's measures, by the names ``out=`` uses, with
+#: their dtypes.
+MEASURE_FIELDS: dict[str, type[np.generic]] = {
+    "lengths": np.float64,
+    "reachable": np.bool_,
+    "singular": np.bool_,
+    "solved": np.bool_,
+    **{
+        f"{p}.{f}": np.float64
+        for p in ("trans", "rot")
+        for f in ("singular_values", "volume", "isotropy")
+    },
+}
+#: The fields of a mechanism's grid, likewise.
+GRID_FIELDS: dict[str, type[np.generic]] = {
+    **{k: v for k, v in MEASURE_FIELDS.items() if "." not in k},
+    **{
+        f"{p}.{f}": np.float64
+        for p in ("trans", "rot")
+        for f in ("singular_values", "volume", "isotropy", "volume_norm", "isotropy_norm", "index")
+    },
+}
+
+
+def _flat(result: Any, part_fields: tuple[str, ...]) -> dict[str, NDArray[Any]]:
+    """A result's arrays by ``out=`` name: the flags and lengths, and
+    ``<part>.<field>`` for each part field."""
+    found: dict[str, NDArray[Any]] = {
+        name: getattr(result, name) for name in ("lengths", "reachable", "singular", "solved")
+    }
+    for part in ("trans", "rot"):
+        found.update({f"{part}.{f}": getattr(getattr(result, part), f) for f in part_fields})
+    return found
+
+
+def with_buffers(result: Any, arrays: Mapping[str, NDArray[Any]]) -> Any:
+    """``result`` (a mechanism's Jacobians, measures or grid) holding
+    ``arrays`` by ``out=`` field name in place of its own."""
+    parts: dict[str, dict[str, NDArray[Any]]] = {}
+    top: dict[str, NDArray[Any]] = {}
+    for name, a in arrays.items():
+        part, dot, field = name.partition(".")
+        if dot:
+            parts.setdefault(part, {})[field] = a
+        else:
+            top[name] = a
+    for part, fields in parts.items():
+        top[part] = dataclasses.replace(getattr(result, part), **fields)
+    return dataclasses.replace(result, **top)
+
+
+def field_shapes(
+    machine: Mechanism, what: str, lead: tuple[int, ...], inputs: str = "legs"
+) -> dict[str, tuple[int, ...]]:
+    """The shape of every field of ``what`` (``"jacobians"``, ``"measures"``
+    or ``"grid"``) for poses of leading shape ``lead`` (a grid's shape), as
+    ``out=`` must give them.
+
+    Raises
+    ------
+    ValueError
+        An unknown ``inputs``.
+    """
+    n = machine.legs
+    if what == "jacobians":
+        c = int(machine.native().inputs(inputs))
+        tails = {
+            "J_b": (n, 6),
+            "G": (6, n),
+            "J_omega": (n, n),
+            "J_v": (n, c),
+            "J_T": (3, c),
+            "J_R": (3, c),
+            "lengths": (n,),
+        }
+        return {name: lead + tails.get(name, ()) for name in JACOBIAN_FIELDS}
+    fields = MEASURE_FIELDS if what == "measures" else GRID_FIELDS
+    return {
+        name: lead + ((n,) if name == "lengths" else (3,) if "singular_values" in name else ())
+        for name in fields
+    }
+
 
 def _part(d: Mapping[str, NDArray[Any]], part: str, cls: type[Any], extra: tuple[str, ...]) -> Any:
     names = ("singular_values", "volume", "isotropy", *extra)
@@ -261,6 +373,62 @@ def manipulability(
         singular=d["singular"],
         solved=d["solved"],
     )
+
+
+def ellipsoid_arrays(
+    machine: Mechanism,
+    poses: ArrayLike,
+    part: str = "trans",
+    constraint: str | None = None,
+    *,
+    inputs: str = "legs",
+    threads: int | None = None,
+) -> dict[str, NDArray[Any]]:
+    """The manipulability ellipsoid ``{J' q' : |q'| ≤ 1}`` of ``part`` at
+    every pose, as the arrays of ``casing.Ellipsoid`` by field name
+    (``casing.ellipsoid`` is the public face).
+
+    ``J' = J W`` (``J_T`` or ``J_R``, ``W`` the inputs' rates: the legs'
+    ``max_rate``, then the guide's with ``inputs="with-guides"``). The
+    semi-axes are the kernel's singular values (the measures' own, bit for
+    bit); the directions the left singular vectors of ``J'`` (NumPy's SVD),
+    as columns; the centre the platform origin ``(x, y, z)`` (m). NaN where
+    the pose is singular or the task could not place the platform (both
+    ``singular`` then).
+
+    Parameters
+    ----------
+    machine : Mechanism
+    poses : array_like, shape (..., N)
+    part : {"trans", "rot"}
+    constraint : {"exact", "paper"}, optional
+    inputs : {"legs", "with-guides"}
+    threads : int, optional
+
+    Returns
+    -------
+    dict
+        ``centre (..., 3)``, ``semi_axes (..., 3)``, ``directions (..., 3,
+        3)``, ``singular (...)`` (bool).
+    """
+    if part not in ("trans", "rot"):
+        raise ValueError(f"part must be 'trans' or 'rot', got {part!r}")
+    m = check_mechanism(machine)
+    p = _poses(m, poses)
+    jac = jacobians(m, p, constraint, inputs=inputs, threads=threads)
+    meas = manipulability(m, p, constraint, inputs=inputs, threads=threads)
+    rates = np.concatenate([m.max_rate, [g.max_rate for g in m.guides]])
+    j = (jac.J_T if part == "trans" else jac.J_R) * rates[: jac.J_T.shape[-1]]
+    bad = ~np.all(np.isfinite(j), axis=(-2, -1))
+    u, _, _ = np.linalg.svd(np.where(bad[..., None, None], 0.0, j))
+    singular = np.asarray(jac.singular | ~jac.solved | bad)
+    sv = getattr(meas, part).singular_values
+    return {
+        "centre": platform_pose(m, p, threads=threads)[..., :3],
+        "semi_axes": np.where(singular[..., None], np.nan, sv),
+        "directions": np.where(singular[..., None, None], np.nan, u[..., :3]),
+        "singular": singular,
+    }
 
 
 @dataclass(frozen=True, repr=False)
@@ -327,6 +495,15 @@ class MechanismGrid(ShortRepr):
     normalize_over: str
     machine: Mechanism | None = None
     capability: dict[str, NDArray[Any]] | None = None
+
+    def buffers(self) -> dict[str, NDArray[Any]]:
+        """The grid's arrays by field name (``GRID_FIELDS``), as
+        ``casing.manipulability_grid(machine, ..., out=...)`` takes them:
+        the arrays themselves, not copies."""
+        return _flat(
+            self,
+            ("singular_values", "volume", "isotropy", "volume_norm", "isotropy_norm", "index"),
+        )
 
     def _repr_title(self) -> str:
         names = " × ".join(self.axes)

@@ -33,6 +33,8 @@ from numpy.typing import NDArray
 from casing.capability_mechanism import labels_of
 from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
+from casing.mechanism import MechanismGrid
+from casing.plot.explore_mechanism import mechanism_field
 
 #: Codes of a quantised value: ``0 .. LEVELS``; ``NAN_CODE`` stands for NaN.
 LEVELS = 65534
@@ -41,6 +43,8 @@ NAN_CODE = 65535
 #: The page's axes, in the grid's order, with their display unit and the
 #: factor from the grid's SI value to it.
 AXIS_UNITS: dict[str, tuple[str, float]] = {
+    "x": ("m", 1.0),  # a mechanism's task coordinates (MechanismGrid)
+    "y": ("m", 1.0),
     "z": ("m", 1.0),
     "roll": ("°", 180.0 / np.pi),
     "pitch": ("°", 180.0 / np.pi),
@@ -106,8 +110,12 @@ FIELD_KEYS: tuple[str, ...] = tuple(f.key for f in GRID_FIELDS)
 _CAPABILITY_KEYS = frozenset(f.key for f in CAPABILITY_FIELDS)
 
 
-def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
+def field_values(grid: ManipulabilityGrid | MechanismGrid, key: str) -> NDArray[Any] | None:
     """The grid's array of the page field ``key`` (None if the grid lacks it)."""
+    if key in _CAPABILITY_KEYS:
+        return (grid.capability or {}).get(key)
+    if isinstance(grid, MechanismGrid):
+        return mechanism_field(grid, key)
     if key in ("stroke_margin", "stroke_binding"):
         if grid.lengths is None or grid.geometry is None:
             return None
@@ -115,8 +123,6 @@ def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
         return limits.margin if key == "stroke_margin" else limits.binding
     if key == "best_l5":
         return grid.best_l5
-    if key in _CAPABILITY_KEYS:
-        return (grid.capability or {}).get(key)
     part, _, name = key.partition(".")
     pg = getattr(grid, part)
     if name == "sigma3":
@@ -126,21 +132,32 @@ def field_values(grid: ManipulabilityGrid, key: str) -> NDArray[Any] | None:
     return value
 
 
-def actuator_names(grid: ManipulabilityGrid) -> tuple[str, ...]:
-    """The actuators ``stroke_binding`` indexes (``StrokeLimits.names``)."""
+def actuator_names(grid: ManipulabilityGrid | MechanismGrid) -> tuple[str, ...]:
+    """The actuators ``stroke_binding`` indexes (``StrokeLimits.names``; a
+    mechanism's legs)."""
+    if isinstance(grid, MechanismGrid):
+        return () if grid.machine is None else grid.machine.names
     return grid.stroke_limits().names
 
 
-def categories(grid: ManipulabilityGrid, key: str) -> list[str] | None:
+def categories(grid: ManipulabilityGrid | MechanismGrid, key: str) -> list[str] | None:
     """The names an integer page field's values index (None for a real
     field): the actuators of ``stroke_binding``; the inputs of a capability
     ``_binding`` field (the geometry's actuators, and l5 with
-    ``inputs="with-l5"``); the limits of ``limit_binding`` (each actuator's
-    stroke, its base and platform joints, the clearance)."""
+    ``inputs="with-l5"``; a mechanism's legs, and its guide when one was an
+    input); the limits of ``limit_binding`` (each actuator's stroke, its
+    base and platform joints, the clearance)."""
     if key == "stroke_binding":
         return list(actuator_names(grid))
     if key not in _CAPABILITY_KEYS or not key.endswith("_binding"):
         return None
+    if isinstance(grid, MechanismGrid):
+        names: tuple[str, ...] = () if grid.machine is None else grid.machine.names
+        if key == "limit_binding":
+            return list(labels_of(names))
+        values = (grid.capability or {}).get(key)
+        beyond = values is not None and values.size and int(values.max()) >= len(names)
+        return [*names, "guide"] if beyond else list(names)
     names = ("l1", "l2", "l3", "l4") if grid.geometry is None else grid.geometry.names
     if key == "limit_binding":
         return list(labels_of(names))
@@ -148,13 +165,16 @@ def categories(grid: ManipulabilityGrid, key: str) -> list[str] | None:
 
 
 def page_field_count(with_capability: bool) -> int:
-    """The most fields a page of the oscillator's grid holds: the measures,
-    and the capability fields when its grid has them."""
+    """The most fields a page of a grid holds: the measures, and the
+    capability fields when its grid has them."""
     return len(GRID_FIELDS) if with_capability else len(MEASURE_FIELDS)
 
 
-def grid_axes(grid: ManipulabilityGrid) -> dict[str, NDArray[np.float64]]:
-    """The grid's axes in order (m, rad): z, roll, pitch, yaw and an l5 axis."""
+def grid_axes(grid: ManipulabilityGrid | MechanismGrid) -> dict[str, NDArray[np.float64]]:
+    """The grid's axes in order (m, rad): z, roll, pitch, yaw and an l5
+    axis; a mechanism's task coordinates."""
+    if isinstance(grid, MechanismGrid):
+        return {n: np.asarray(a, dtype=np.float64) for n, a in grid.axes.items()}
     axes = {name: np.asarray(getattr(grid, name), dtype=np.float64) for name in _NEUTRAL}
     if grid.l5 is not None and grid.l5.ndim == 1:
         axes["l5"] = np.asarray(grid.l5, dtype=np.float64)
@@ -206,7 +226,7 @@ def dequantise(q: Quantised) -> NDArray[np.float64]:
     return out
 
 
-def flags(grid: ManipulabilityGrid) -> NDArray[np.uint8]:
+def flags(grid: ManipulabilityGrid | MechanismGrid) -> NDArray[np.uint8]:
     """``reachable`` (bit 0; set everywhere when the grid lacks it) and
     ``singular`` (bit 1), one byte per pose in C order."""
     n = int(np.prod(grid.shape))
