@@ -151,6 +151,8 @@ def test_the_report_of_a_machine_file_with_actuator_data(tmp_path):
     assert "capability.png" in summary["files"]
     assert (out / "capability.png").read_bytes().startswith(b"\x89PNG")
     assert "min_torque" in (out / "summary.md").read_text(encoding="utf-8")
+    if (out / "report.html").exists():  # with bokeh: the capability fields among its maps
+        assert "torque held in both senses" in (out / "report.html").read_text(encoding="utf-8")
     bare = tmp_path / "bare.toml"
     bare.write_text(hexapod(max_force=None, stiffness=None).to_toml())
     plain = tmp_path / "p"

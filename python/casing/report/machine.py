@@ -40,7 +40,9 @@ atomically as the oscillator's report (``casing.report.atomic``):
 What the report does not show for this machine, and why, is listed in the
 summary (``not_shown``): the maps when fewer than two axes have several
 values; the guide study of a machine without a guide, or when not asked
-for; the capability section (the oscillator's, from its actuator data).
+for; what the machine delivers when it has no ``max_force`` (with it:
+``capability.png``, the summary's ``capability`` and the page's capability
+maps).
 """
 
 from __future__ import annotations
