@@ -163,3 +163,74 @@ def test_grid_capability_fields(fields, geo, z):
     if got is not None and got.capability is not None:
         for a in got.capability.values():
             assert a.shape == got.shape
+
+
+TRIPOD = casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=0.1, max_force=(1e4, 6e3))
+mechanisms = weighted((3, st.just(HEXAPOD)), (2, st.just(TRIPOD)), (1, python_values))
+mechanism_fields = weighted((5, grid_fields), (1, python_values), (1, st.text(max_size=8)))
+
+
+@settings(max_examples=examples(15))
+@given(mechanism_fields, mechanisms, hostile(None))
+def test_mechanism_grid_capability_fields(fields, machine, z):
+    def grid():
+        names = getattr(machine, "coordinates", ("x", "y", "z"))
+        axes = {n: (z if n == "z" else 0.0) for n in names}
+        return casing.manipulability_grid(machine, fields=fields, **axes)
+
+    got = exercise("mechanism grid capability fields", grid)
+    if got is not None and got.capability is not None:
+        for a in got.capability.values():
+            assert a.shape == got.shape
+
+
+@settings(max_examples=examples(20))
+@given(
+    mechanisms,
+    st.one_of(hex_poses, hostile(3, st.floats(-0.3, 1.2)), hostile(None)),
+    weighted((4, st.sampled_from(["torque", "force"])), (1, python_values)),
+)
+def test_mechanism_force_ellipsoid(machine, p, part):
+    got = exercise(
+        "mechanism force_ellipsoid", lambda: casing.force_ellipsoid(machine, p, part=part)
+    )
+    if got is not None:
+        assert got.semi_axes.shape == (*got.shape, 3)
+        ok = np.isfinite(got.semi_axes)
+        assert np.all(got.semi_axes[ok] >= 0)
+
+
+@settings(max_examples=examples(15))
+@given(mechanisms, hostile(None), weighted((4, st.sampled_from(["legs"])), (1, python_values)))
+def test_mechanism_capability_summary(machine, z, inp):
+    def summary():
+        names = getattr(machine, "coordinates", ("x", "y", "z"))
+        axes = {n: (z if n == "z" else 0.0) for n in names}
+        return casing.capability_summary(machine, inputs=inp, **axes)
+
+    got = exercise("mechanism capability_summary", summary)
+    if got is not None:
+        assert set(got) == set(casing.CAPABILITY_REDUCTIONS)
+
+
+MAP_GRID = casing.manipulability_grid(
+    GEO, fields=["reachable", "torque", "torque_binding", "feasible"], z=[0.8, 0.9], roll=[0, 0.1]
+)
+map_fields = weighted(
+    (4, st.sampled_from(["torque", "torque_binding", "push", "limit_binding", "rot.index"])),
+    (1, python_values),
+)
+map_axes = weighted((4, st.sampled_from(["yaw", "roll", "z", "pitch"])), (1, python_values))
+
+
+@settings(max_examples=examples(15), deadline=None)
+@given(map_fields, map_axes, map_axes)
+def test_capability_map(field, x, y):
+    import pytest
+
+    pytest.importorskip("matplotlib")
+    from casing.plot import capability_map
+
+    got = exercise("capability_map", lambda: capability_map(MAP_GRID, field, x=x, y=y))
+    if got is not None:
+        assert got.values.ndim == 2

@@ -11,6 +11,13 @@ binding actuator) are stored exactly. The flags ``reachable`` and
 array before base64-encoding it into the page, so smooth fields take less
 than the bound of ``casing.plot.page.page_bytes``.
 
+The capability fields (``CAPABILITY_FIELDS``: torque, push and pull in kN·m
+and kN, stiffness in MN/m and MN·m/rad, the limit margin in %, the binding
+actuator or limit by name) are offered when the grid has them
+(``manipulability_grid(..., fields=[..., "torque", ...])``); their maps hatch
+the poses outside a stroke limit, as every map of the page does (the page
+packs that one flag), not those past a joint or clearance limit.
+
 Nothing here imports bokeh.
 """
 
@@ -23,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from casing.capability_mechanism import labels_of
 from casing.geometry import NEUTRAL_POSE
 from casing.grid import ManipulabilityGrid
 from casing.mechanism import MechanismGrid
@@ -68,8 +76,8 @@ class FieldSpec:
     factor: float = 1.0
 
 
-#: Every field a grid page shows (those the grid has), in the menu's order.
-GRID_FIELDS: tuple[FieldSpec, ...] = (
+#: The measures a grid page shows (those the grid has), in the menu's order.
+MEASURE_FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("rot.index", "M_R = Π·Ω (rotational index)", "1"),
     FieldSpec("trans.index", "M_T = Π·Ω (translational index)", "1"),
     FieldSpec("rot.volume", "rotational ellipsoid volume Mev", "rad³/s³"),
@@ -82,11 +90,30 @@ GRID_FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("stroke_binding", "binding stroke limit (actuator)", ""),
     FieldSpec("best_l5", "best l5", "m"),
 )
+#: What the machine delivers, shown when the grid has it (its capability
+#: fields: ``manipulability_grid(..., fields=[..., "torque", ...])``).
+CAPABILITY_FIELDS: tuple[FieldSpec, ...] = (
+    FieldSpec("torque", "torque held in both senses", "kN·m", 1e-3),
+    FieldSpec("push", "push capability", "kN", 1e-3),
+    FieldSpec("pull", "pull capability", "kN", 1e-3),
+    FieldSpec("torque_binding", "actuator binding the torque", ""),
+    FieldSpec("push_binding", "actuator binding the push", ""),
+    FieldSpec("pull_binding", "actuator binding the pull", ""),
+    FieldSpec("trans_stiffness", "smallest stiffness against a force", "MN/m", 1e-6),
+    FieldSpec("rot_stiffness", "smallest stiffness against a torque", "MN·m/rad", 1e-6),
+    FieldSpec("limit_margin", "least margin to a limit (stroke, joint, clearance)", "%", 100.0),
+    FieldSpec("limit_binding", "limit of least margin", ""),
+)
+#: Every field a grid page shows (those the grid has), in the menu's order.
+GRID_FIELDS: tuple[FieldSpec, ...] = MEASURE_FIELDS + CAPABILITY_FIELDS
 FIELD_KEYS: tuple[str, ...] = tuple(f.key for f in GRID_FIELDS)
+_CAPABILITY_KEYS = frozenset(f.key for f in CAPABILITY_FIELDS)
 
 
 def field_values(grid: ManipulabilityGrid | MechanismGrid, key: str) -> NDArray[Any] | None:
     """The grid's array of the page field ``key`` (None if the grid lacks it)."""
+    if key in _CAPABILITY_KEYS:
+        return (grid.capability or {}).get(key)
     if isinstance(grid, MechanismGrid):
         return mechanism_field(grid, key)
     if key in ("stroke_margin", "stroke_binding"):
@@ -111,6 +138,36 @@ def actuator_names(grid: ManipulabilityGrid | MechanismGrid) -> tuple[str, ...]:
     if isinstance(grid, MechanismGrid):
         return () if grid.machine is None else grid.machine.names
     return grid.stroke_limits().names
+
+
+def categories(grid: ManipulabilityGrid | MechanismGrid, key: str) -> list[str] | None:
+    """The names an integer page field's values index (None for a real
+    field): the actuators of ``stroke_binding``; the inputs of a capability
+    ``_binding`` field (the geometry's actuators, and l5 with
+    ``inputs="with-l5"``; a mechanism's legs, and its guide when one was an
+    input); the limits of ``limit_binding`` (each actuator's stroke, its
+    base and platform joints, the clearance)."""
+    if key == "stroke_binding":
+        return list(actuator_names(grid))
+    if key not in _CAPABILITY_KEYS or not key.endswith("_binding"):
+        return None
+    if isinstance(grid, MechanismGrid):
+        names: tuple[str, ...] = () if grid.machine is None else grid.machine.names
+        if key == "limit_binding":
+            return list(labels_of(names))
+        values = (grid.capability or {}).get(key)
+        beyond = values is not None and values.size and int(values.max()) >= len(names)
+        return [*names, "guide"] if beyond else list(names)
+    names = ("l1", "l2", "l3", "l4") if grid.geometry is None else grid.geometry.names
+    if key == "limit_binding":
+        return list(labels_of(names))
+    return [*names, "l5"] if grid.inputs == "with-l5" else list(names)
+
+
+def page_field_count(with_capability: bool) -> int:
+    """The most fields a page of a grid holds: the measures, and the
+    capability fields when its grid has them."""
+    return len(GRID_FIELDS) if with_capability else len(MEASURE_FIELDS)
 
 
 def grid_axes(grid: ManipulabilityGrid | MechanismGrid) -> dict[str, NDArray[np.float64]]:

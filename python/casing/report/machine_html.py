@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from casing.mechanism import MechanismGrid
-from casing.plot.explore_data import GRID_FIELDS
+from casing.plot.explore_data import CAPABILITY_FIELDS, MEASURE_FIELDS
 from casing.plot.page import MAX_PAGE_BYTES, check_page, number_cell, readout_block, render_page
 from casing.report.workspace import AxisSpec
 
@@ -44,13 +44,17 @@ PICTURES: dict[str, str] = {
 }
 #: The fields a mechanism's page can show (``casing.plot.explore_data``'s,
 #: but the best l5, which such a grid has not).
-FIELD_COUNT = sum(1 for f in GRID_FIELDS if f.key != "best_l5")
+FIELD_COUNT = sum(1 for f in MEASURE_FIELDS if f.key != "best_l5")
 
 
 def check_mechanism_page(
-    axes: Mapping[str, AxisSpec], max_bytes: int | None = MAX_PAGE_BYTES
+    axes: Mapping[str, AxisSpec],
+    max_bytes: int | None = MAX_PAGE_BYTES,
+    *,
+    capability: bool = False,
 ) -> None:
-    """Refuses a workspace whose ``report.html`` could exceed ``max_bytes``.
+    """Refuses a workspace whose ``report.html`` could exceed ``max_bytes``
+    (with the capability fields' maps when ``capability``).
 
     Raises
     ------
@@ -64,7 +68,11 @@ def check_mechanism_page(
     counts = sorted(((s.count, n) for n, s in axes.items()), reverse=True)
     largest = ", ".join(f"--{n} ({c:,})" for c, n in counts if c > 1)
     check_page(
-        poses, FIELD_COUNT, 1, max_bytes, f"give fewer values to {largest}, or pass --no-html"
+        poses,
+        FIELD_COUNT + (len(CAPABILITY_FIELDS) if capability else 0),
+        1,
+        max_bytes,
+        f"give fewer values to {largest}, or pass --no-html",
     )
 
 
