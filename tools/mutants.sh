@@ -46,8 +46,19 @@ python_tests() {
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_design_sweep_checks.py ;;
         python/casing/design/family.py)
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_family_geometry.py ;;
+        python/casing/design/machine.py | python/casing/design/machine_sweep.py)
+            echo tests/mechanism/test_mechanism_design.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
+        python/casing/mechanism/forward.py)
+            echo tests/mechanism/test_mechanism_forward.py ;;
+        python/casing/capability_mechanism.py)
+            echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py ;;
+        python/casing/capability.py)
+            echo tests/capability/test_force_capability.py tests/capability/test_stiffness.py \
+                tests/capability/test_limits.py tests/capability/test_actuator_data.py ;;
+        python/casing/dask/mechanism.py)
+            echo tests/dask/test_dask_mechanism.py ;;
         python/casing/forward.py)
             echo tests/oscillator/test_forward.py ;;
         python/casing/redundancy.py)
@@ -61,7 +72,8 @@ python_tests() {
             echo tests/oscillator/test_grid.py tests/oscillator/test_out.py \
                 tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py ;;
         python/casing/dask*)
-            echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py ;;
+            echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
+                tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py ;;
         python/casing/parallel_drive*)
             echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
                 tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import casing
+from reference import oscillator as ref
 
 UNITS = {
     "lengths": "m",
@@ -41,3 +42,17 @@ def test_every_unit_and_the_bounds_are_written_out():
     assert ds["bound"].values.tolist() == ["min", "max"]
     assert ds["stroke_binding"].attrs["flag_meanings"] == "l1 l2 l3 l4"
     assert np.array_equal(ds["roll"].values, [0.0, 0.1])
+
+
+def test_a_one_value_l5_axis_counts_in_the_stroke_limits():
+    # an l5 axis of one value is still an axis: l5 moves with the pose and
+    # binds where it is nearer its stroke limit than any of l1..l4 (0.16 m
+    # is 0.01 m above its lower limit of 0.15 m)
+    geo = casing.Geometry.default()
+    grid = casing.manipulability_grid(geo, z=[0.7, 0.9], roll=0.1, pitch=0.0, yaw=0.0, l5=[0.16])
+    limits = grid.stroke_limits()
+    assert limits.names == ("l1", "l2", "l3", "l4", "l5")
+    want = ref.margin(geo.stroke, geo.l5.stroke, grid.lengths, 0.16)
+    np.testing.assert_allclose(limits.margin, want, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(limits.margin, 0.01, rtol=1e-12)
+    assert (limits.binding == 4).all()
