@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from reference import oscillator as ref
 
 import casing
-from reference import oscillator as ref
 
 UNITS = {
     "lengths": "m",
