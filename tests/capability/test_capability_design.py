@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from reference import capability as cref
+from reference import design as dref
 from reference import oscillator as ref
 
 import casing
@@ -68,6 +69,28 @@ def test_family_keeps_the_actuator_data():
     assert d.stiffness is not None
 
 
+def reference_min_torque(geo: casing.Geometry) -> float:
+    """The smallest torque held in both senses over the reachable poses of
+    AXES, from the reference's force map and inverse kinematics: at each
+    pose the largest scale of the unit pure torque about the platform's
+    normal that every actuator's push (or pull) limit allows."""
+    mesh = np.meshgrid(*AXES.values(), indexing="ij")
+    poses = np.stack(mesh, axis=-1).reshape(-1, 4)
+    lengths = ref.inverse_kinematics(geo.base, geo.platform, poses)
+    ok = np.all((lengths >= geo.stroke[:, 0]) & (lengths <= geo.stroke[:, 1]), axis=1)
+    push, pull = geo.max_force[:, 0], geo.max_force[:, 1]
+    best = np.inf
+    for pose in poses[ok]:
+        a, _ = cref.force_map(geo.base, geo.platform, pose)
+        n = ref.rotation(*pose[1:])[:, 2]
+        for sense in (1.0, -1.0):
+            c = np.linalg.solve(a, np.concatenate([[0.0], sense * n]))
+            with np.errstate(divide="ignore"):
+                ratio = np.where(c > 0, push / c, np.where(c < 0, pull / -c, np.inf))
+            best = min(best, ratio.min())
+    return float(best)
+
+
 def test_optimiser_meets_a_torque_requirement():
     """Maximise the GCI of J'_R over E.x with min_torque >= the bound: the
     optimum meets it, and no design of a dense sweep that meets it does
@@ -75,12 +98,17 @@ def test_optimiser_meets_a_torque_requirement():
     geo = machine()
     fam = Family(geo, ["E.x"])
     xs = np.linspace(1.3, 1.8, 26)
-    torque = np.array(
-        [casing.capability_summary(fam.geometry([x]), **AXES)["min_torque"] for x in xs]
-    )
+    # the dense sweep by the NumPy references (not design_sweep or
+    # capability_summary, which the optimiser calls)
+    designs = [fam.geometry([x]) for x in xs]
+    torque = np.array([reference_min_torque(d) for d in designs])
     bound = float(np.median(torque))
-    sweep = casing.design_sweep(fam, xs[:, None], **AXES)
-    gci = sweep["rot.gci"]
+    gci = np.array(
+        [
+            dref.grid_reductions(d.base, d.platform, d.stroke, d.max_rate, AXES)["rot.gci"]
+            for d in designs
+        ]
+    )
     ok = torque >= bound
     best = optimize_geometry(
         fam,

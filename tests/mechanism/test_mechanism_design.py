@@ -218,19 +218,21 @@ def test_a_3rps_sweep_has_no_yaw_axis():
 
 def test_the_optimiser_finds_the_best_of_a_dense_sweep():
     """One parameter over a small grid: the optimum is at least the best of
-    a dense sweep (less a little), and its reductions are the reference's."""
+    a dense sweep (less a little), and its reductions are the reference's.
+    The dense sweep is the NumPy reference's, design by design (not
+    design_sweep, which the optimiser calls)."""
     m = hexapod()
     f = Family(m, ["base_gap"])
     axes = {**AXES, "z": [1.0, 1.2], "x": 0.0}
-    dense = np.linspace(0.0, 1.0, 61)[:, None]
-    sweep = design_sweep(f, dense, **axes)
-    best = sweep.best("rot.gci")
+    dense = np.linspace(0.0, 1.0, 61)
+    gci = np.array([reference_reductions(f.geometry([v]), axes)["rot.gci"] for v in dense])
+    best = int(np.argmax(gci))
     assert 0 < best < len(dense) - 1  # an interior optimum
     opt = optimize_geometry(
         f, [(0.0, 1.0)], objective="rot.gci", seed=3, popsize=6, maxiter=12, **axes
     )
     assert isinstance(opt.geometry, casing.Mechanism) and opt.feasible
-    assert opt.objective >= sweep["rot.gci"][best] - 2e-3
+    assert opt.objective >= gci[best] - 2e-3
     want = reference_reductions(opt.geometry, axes)
     np.testing.assert_allclose(opt.objective, want["rot.gci"], rtol=1e-11)
     assert "stewart, 6 legs" in repr(opt)
