@@ -8,6 +8,9 @@
 #   tools/mutants.sh rerun  python/casing/design   [TEST_FILE ...]  # survivors again, with today's tests
 #   SAMPLE=40 tools/mutants.sh sample python/casing/design [TEST_FILE ...]
 #                      # 40 mutants drawn at random (seed 0) of all, the score over them
+#   SAMPLE=8 tools/mutants.sh sample python/casing/cli,python/casing/report
+#                      # several Python targets in one run (commas): one copy, one
+#                      # generation and one test-statistics run for all, 8 drawn of each
 #
 # Python: mutmut (pip install mutmut) in a scratch copy of the package,
 # python/ copied as src/ (with the prebuilt native module, which is used, not
@@ -22,7 +25,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 }
 [ $# -ge 2 ] || usage
@@ -32,8 +35,12 @@ shift 2
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=${JOBS:-1}
 scratch_root=${MUTANTS_DIR:-/tmp/casing-mutants}
-name=$(echo "$target" | tr '/.' '__')
-[ -e "$root/$target" ] || { echo "mutants.sh: no such file or folder: $target" >&2; exit 2; }
+name=$(echo "$target" | tr '/.,' '___')
+# Python targets may be several, separated by commas (one run for all).
+IFS=, read -r -a targets <<<"$target"
+for t in "${targets[@]}"; do
+    [ -e "$root/${t%/}" ] || { echo "mutants.sh: no such file or folder: $t" >&2; exit 2; }
+done
 
 # The test files that exercise each Python target (fast ones: each mutant
 # reruns those of them that reach the mutated function).
@@ -90,16 +97,26 @@ python_tests() {
     esac
 }
 
+# The test files of every target (of a comma-separated list), each once.
+all_tests() {
+    local t
+    for t in "${targets[@]}"; do python_tests "${t%/}" | tr ' ' '\n'; done | awk 'NF && !seen[$0]++' | tr '\n' ' '
+}
+
 # mutmut's configuration (setup.cfg) in the scratch folder $1, running the
 # test files $2.
 write_config() {
-    local dir=$1 tests=$2
-    local only=${target#python/}
-    [ -d "$root/$target" ] && only="$only/*"
+    local dir=$1 tests=$2 t only
     {
         echo "[mutmut]"
         echo "source_paths = src/casing"
-        echo "only_mutate = src/$only"
+        echo "only_mutate ="
+        for t in "${targets[@]}"; do
+            t=${t%/}
+            only=${t#python/}
+            [ -d "$root/$t" ] && only="$only/*"
+            echo "    src/$only"
+        done
         echo "pytest_add_cli_args_test_selection ="
         for t in $tests; do echo "    $t"; done
         # Not fork: a child forked from mutmut's process, whose native thread
@@ -121,7 +138,7 @@ write_config() {
 run_python() {
     command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
     local tests
-    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(all_tests); fi
     local dir=$scratch_root/$name
     rm -rf "$dir"
     mkdir -p "$dir"
@@ -151,7 +168,7 @@ forget_stats() {
 # (survived, timeout, no tests) run again.
 python_rerun() {
     local tests
-    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(all_tests); fi
     cd "$scratch_root/$name"
     rm -rf tests && cp -a "$root/tests" tests
     write_config "$PWD" "$tests"
@@ -174,7 +191,7 @@ python_rerun() {
 python_sample() {
     command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
     local tests n=${SAMPLE:-40}
-    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(all_tests); fi
     local dir=$scratch_root/$name
     if [ ! -d "$dir/mutants" ]; then
         rm -rf "$dir"
@@ -189,12 +206,16 @@ python_sample() {
     # Generates the mutants and the test-per-function statistics, then stops
     # (no mutant has that name).
     HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run "generate-only" >/dev/null 2>&1 || true
+    # n of each target's mutants (a target's mutants: those of its modules)
     [ -f sample.txt ] || mutmut results --all true 2>/dev/null | python -c "
 import random, sys
 names = sorted(line.strip().rpartition(': ')[0] for line in sys.stdin if ': ' in line)
-for name in sorted(random.Random(0).sample(names, min($n, len(names)))):
-    print(name)
-" >sample.txt
+for t in sys.argv[1].split(','):
+    mod = t.strip('/').removeprefix('python/').removesuffix('.py').replace('/', '.') + '.'
+    mine = [m for m in names if m.startswith(mod)]
+    for name in sorted(random.Random(0).sample(mine, min($n, len(mine)))):
+        print(name)
+" "$target" >sample.txt
     local names
     names=$(mutmut results --all true 2>/dev/null | python -c "
 import sys
@@ -261,6 +282,18 @@ for name, what in status.items():
     if what == "survived" and name not in message:
         print("   ", name)
 rest = total - len(message)
+targets = sys.argv[1].split(",")
+if len(targets) > 1:  # each target's own score
+    for t in targets:
+        mod = t.strip("/").removeprefix("python/").removesuffix(".py").replace("/", ".") + "."
+        mine = {k: v for k, v in status.items() if k.startswith(mod)}
+        k_ = sum(v == "killed" for v in mine.values())
+        n_ = sum(v not in ("skipped", "not checked") for v in mine.values())
+        m_ = sum(k in message for k in mine)
+        print(f"  {t}: {k_}/{n_} killed ({100 * k_ / max(n_, 1):.1f} %); without its "
+              f"{m_} message mutants {k_}/{n_ - m_}; survived "
+              f"{sum(v == 'survived' for v in mine.values())}, "
+              f"timeout {sum(v == 'timeout' for v in mine.values())}")
 print(f"{sys.argv[1]}: {killed}/{total} killed ({100 * killed / max(total, 1):.1f} %); "
       f"without the {len(message)} message mutants {killed}/{rest} "
       f"({100 * killed / max(rest, 1):.1f} %); survived {survived}, "
