@@ -11,6 +11,7 @@
 #   SAMPLE=8 tools/mutants.sh sample python/casing/cli,python/casing/report
 #                      # several Python targets in one run (commas): one copy, one
 #                      # generation and one test-statistics run for all, 8 drawn of each
+#                      # (scratch folder group_<hash of the list>)
 #
 # Python: mutmut (pip install mutmut) in a scratch copy of the package,
 # python/ copied as src/ (with the prebuilt native module, which is used, not
@@ -25,7 +26,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 }
 [ $# -ge 2 ] || usage
@@ -35,7 +36,9 @@ shift 2
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=${JOBS:-1}
 scratch_root=${MUTANTS_DIR:-/tmp/casing-mutants}
-name=$(echo "$target" | tr '/.,' '___')
+name=$(echo "$target" | tr '/.' '__')
+# several targets: a name of their list's hash (the list itself is too long)
+case $target in *,*) name=group_$(printf %s "$target" | md5sum | cut -c1-10) ;; esac
 # Python targets may be several, separated by commas (one run for all).
 IFS=, read -r -a targets <<<"$target"
 for t in "${targets[@]}"; do
@@ -80,7 +83,7 @@ python_tests() {
                 tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py ;;
         python/casing/dask*)
             echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
-                tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py ;;
+                tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py ;;
         python/casing/parallel_drive*)
             echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
                 tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;
