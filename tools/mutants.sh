@@ -63,10 +63,12 @@ python_tests() {
         python/casing/mechanism/forward.py)
             echo tests/mechanism/test_mechanism_forward.py ;;
         python/casing/capability_mechanism.py)
-            echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py ;;
+            echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py \
+                tests/capability/test_capability_reductions.py ;;
         python/casing/capability.py)
             echo tests/capability/test_force_capability.py tests/capability/test_stiffness.py \
-                tests/capability/test_limits.py tests/capability/test_actuator_data.py ;;
+                tests/capability/test_limits.py tests/capability/test_actuator_data.py \
+                tests/capability/test_capability_reductions.py tests/capability/test_capability_sweep.py ;;
         python/casing/dask/mechanism.py)
             echo tests/dask/test_dask_mechanism.py ;;
         python/casing/forward.py)
@@ -90,10 +92,11 @@ python_tests() {
         python/casing/cli*)
             echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
                 tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \
-                tests/oscillator/test_report.py ;;
+                tests/oscillator/test_report.py tests/mechanism/test_mechanism_cli.py ;;
         python/casing/report*)
             echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
-                tests/oscillator/test_report_l5.py tests/face/test_netcdf.py ;;
+                tests/oscillator/test_report_l5.py tests/face/test_netcdf.py \
+                tests/mechanism/test_mechanism_cli.py ;;
         *)
             echo "mutants.sh: no test files known for $1: give them after the target" >&2
             exit 2 ;;

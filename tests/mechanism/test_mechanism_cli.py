@@ -82,7 +82,12 @@ def test_report_of_a_hexapod(hex_file, tmp_path, capsys):
         assert ds.yaw.attrs["units"] == "rad" and ds.attrs["kind"] == "stewart"
         np.testing.assert_array_equal(ds.reachable.values, grid.reachable)
     assert casing.load(out / "machine.toml") == hexapod()
-    assert "Not shown for this machine" in (out / "summary.md").read_text()
+    worst = summary["rot"]["worst"]
+    assert worst["index"] == pytest.approx(float(np.nanmin(grid.rot.index)), rel=1e-15)
+    md = (out / "summary.md").read_text()
+    assert "Not shown for this machine" in md
+    # the reachable fraction in per cent, the reference's
+    assert f"- reachable: {100 * want['reachable_fraction']:.1f} %; singular poses: " in md
 
 
 def test_report_flags_are_the_tasks(hex_file, tmp_path, capsys):
