@@ -92,7 +92,8 @@ python_tests() {
         python/casing/cli*)
             echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
                 tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \
-                tests/oscillator/test_report.py tests/mechanism/test_mechanism_cli.py ;;
+                tests/oscillator/test_report.py tests/mechanism/test_mechanism_cli.py \
+                tests/hardening/test_dynamics_estimate.py ;;
         python/casing/report*)
             echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
                 tests/oscillator/test_report_l5.py tests/face/test_netcdf.py \
