@@ -158,8 +158,8 @@ def test_a_hexapod_design_sweep_equals_separate_grids_design_by_design():
     f = Family(m, ["platform_radius", "legs.stroke.max"])
     values = np.array([[0.6, 1.5], [0.45, 1.4], [0.75, 1.3], [-0.1, 1.4]])
     s = design_sweep(f, values, invalid="nan", **AXES)
-    assert s.valid.tolist() == [True, True, True, False]
-    assert "platform_radius" in s.errors[3]
+    assert s.valid.dtype == bool and s.valid.tolist() == [True, True, True, False]
+    assert s.errors[:3] == (None, None, None) and "platform_radius" in s.errors[3]
     assert np.isnan(s.reductions[3]).all()
     assert tuple(s.axes) == m.coordinates and s.units["yaw"] == "rad"
     for k in range(3):
@@ -286,3 +286,29 @@ def test_the_oscillators_family_as_a_mechanism_is_the_geometrys(constraint):
         assert g.l5 is not None
         np.testing.assert_allclose(d.guides[0].anchor, g.l5.anchor, rtol=0, atol=1e-15)
         np.testing.assert_array_equal(d.guides[0].stroke, g.l5.stroke)
+
+
+def test_a_mechanism_sweep_advises_by_its_largest_part():
+    """The advice of the part that does not fit, here the designs' (given
+    a size as the sweep's front end would: 10^18 bytes), without an array
+    of that size."""
+    from casing.design import machine_sweep
+
+    def huge(counts):
+        return {"designs": 10**18, "per-z reductions": 0, "workspace axes": 0}
+
+    f = Family(hexapod(), ["base_gap"])
+    with pytest.raises(MemoryError, match=r"give fewer designs \(rows of values: 2\)"):
+        machine_sweep.sweep(
+            f,
+            np.array([[0.3], [0.4]]),
+            AXES,
+            constraint="exact",
+            inputs="legs",
+            ranges=None,
+            by_z=False,
+            invalid="raise",
+            threads=None,
+            progress=None,
+            design_bytes=huge,
+        )
