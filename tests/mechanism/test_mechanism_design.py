@@ -5,6 +5,7 @@ NumPy reference, the optimiser against a dense sweep."""
 from __future__ import annotations
 
 import itertools
+import re
 
 import numpy as np
 import pytest
@@ -312,3 +313,22 @@ def test_a_mechanism_sweep_advises_by_its_largest_part():
             progress=None,
             design_bytes=huge,
         )
+
+
+def test_e_of_an_oscillator_without_a_guide_moves_both_base_joints():
+    """E.<x|y|z> of a casing-oscillator Mechanism with no guide: l1's and
+    l4's base joints (which coincide) move together, nothing else does."""
+    geo = casing.Geometry.default()
+    m = casing.Mechanism("casing-oscillator", geo.base, geo.platform, geo.stroke, geo.max_rate)
+    for a, axis in enumerate(("x", "y", "z")):
+        d = Family(m, [f"E.{axis}"]).geometry([2.0 + a])
+        want = np.array(geo.base, dtype=float)
+        want[[0, 3], a] = 2.0 + a
+        np.testing.assert_array_equal(d.base, want)
+        np.testing.assert_array_equal(d.platform, geo.platform)
+
+
+def test_an_unknown_parameter_is_a_value_error_naming_it():
+    for name in ("q.x", "B9.x", "l9.stroke.max", "l1.colour"):
+        with pytest.raises(ValueError, match=rf"^params: '{re.escape(name)}': unknown parameter "):
+            Family(hexapod(), [name])
