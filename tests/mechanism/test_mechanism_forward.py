@@ -293,6 +293,12 @@ def test_out_is_filled():
     bad = {k: np.zeros((3,) + a.shape[1:], a.dtype) for k, a in first.buffers().items()}
     with pytest.raises(ValueError, match=r"out\['poses'\] has shape"):
         casing.forward_kinematics(m, lengths, out=bad)
+    # an out array that is an input is refused by the input's name
+    start = p.copy()
+    for name, args in (("lengths", {}), ("initial", {"initial": start})):
+        given = args.get("initial", lengths)
+        with pytest.raises(ValueError, match=rf"^out\['poses'\] shares memory with {name}$"):
+            casing.forward_kinematics(m, lengths, **args, out={**first.buffers(), "poses": given})
 
 
 @pytest.mark.parametrize(
