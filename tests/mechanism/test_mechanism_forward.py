@@ -361,3 +361,10 @@ def test_an_empty_batch():
     assert r.poses.shape == (0, 6) and r.converged.shape == (0,)
     r = casing.forward_kinematics(oscillator(), np.zeros((2, 0, 4)), np.zeros(0))
     assert r.poses.shape == (2, 0, 4) and r.iterations.shape == (2, 0)
+
+
+def test_non_numeric_initial_poses_are_a_type_error_naming_them():
+    m = tripod()
+    lengths = casing.inverse_kinematics(m, np.array([[0.8, 0.1, 0.0]]))
+    with pytest.raises(TypeError, match=r"^initial must be a real numeric array, got dtype <U1$"):
+        casing.forward_kinematics(m, lengths, initial=["a", "b", "c"])
