@@ -319,7 +319,11 @@ run_rust() {
     # --lib: the core's unit tests only (no Python feature, no doctests);
     # one mutant at a time, one compiler job, nice 19. Default profile
     # (debug): an incremental rebuild per mutant.
-    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" -j "$jobs" -o "$out" \
+    # --in-place (the worktree's own warm target/, no copy; the source is
+    # mutated where it is, so commit nothing of rust/ meanwhile) takes no -j.
+    local parallel=(-j "$jobs") a
+    for a in "$@"; do [ "$a" != --in-place ] || parallel=(); done
+    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" "${parallel[@]}" -o "$out" \
         --cargo-arg=--lib --no-shuffle "$@" || true
     rust_score
 }
