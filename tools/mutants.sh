@@ -97,7 +97,7 @@ python_tests() {
         python/casing/report*)
             echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
                 tests/oscillator/test_report_l5.py tests/face/test_netcdf.py \
-                tests/mechanism/test_mechanism_cli.py ;;
+                tests/mechanism/test_mechanism_cli.py tests/oscillator/test_report_sources.py ;;
         *)
             echo "mutants.sh: no test files known for $1: give them after the target" >&2
             exit 2 ;;
