@@ -70,7 +70,7 @@ python_tests() {
                 tests/capability/test_limits.py tests/capability/test_actuator_data.py \
                 tests/capability/test_capability_reductions.py tests/capability/test_capability_sweep.py ;;
         python/casing/dask/mechanism.py)
-            echo tests/dask/test_dask_mechanism.py ;;
+            echo tests/dask/test_dask_mechanism.py tests/dask/test_dask_mechanism_defaults.py ;;
         python/casing/forward.py)
             echo tests/oscillator/test_forward.py ;;
         python/casing/redundancy.py)
@@ -85,7 +85,8 @@ python_tests() {
                 tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py ;;
         python/casing/dask*)
             echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
-                tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py ;;
+                tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py \
+                tests/dask/test_dask_mechanism_defaults.py ;;
         python/casing/parallel_drive*)
             echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
                 tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;
