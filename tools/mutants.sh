@@ -8,6 +8,10 @@
 #   tools/mutants.sh rerun  python/casing/design   [TEST_FILE ...]  # survivors again, with today's tests
 #   SAMPLE=40 tools/mutants.sh sample python/casing/design [TEST_FILE ...]
 #                      # 40 mutants drawn at random (seed 0) of all, the score over them
+#   SAMPLE=8 tools/mutants.sh sample python/casing/cli,python/casing/report
+#                      # several Python targets in one run (commas): one copy, one
+#                      # generation and one test-statistics run for all, 8 drawn of each
+#                      # (scratch folder group_<hash of the list>)
 #
 # Python: mutmut (pip install mutmut) in a scratch copy of the package,
 # python/ copied as src/ (with the prebuilt native module, which is used, not
@@ -22,7 +26,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 }
 [ $# -ge 2 ] || usage
@@ -33,7 +37,13 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=${JOBS:-1}
 scratch_root=${MUTANTS_DIR:-/tmp/casing-mutants}
 name=$(echo "$target" | tr '/.' '__')
-[ -e "$root/$target" ] || { echo "mutants.sh: no such file or folder: $target" >&2; exit 2; }
+# several targets: a name of their list's hash (the list itself is too long)
+case $target in *,*) name=group_$(printf %s "$target" | md5sum | cut -c1-10) ;; esac
+# Python targets may be several, separated by commas (one run for all).
+IFS=, read -r -a targets <<<"$target"
+for t in "${targets[@]}"; do
+    [ -e "$root/${t%/}" ] || { echo "mutants.sh: no such file or folder: $t" >&2; exit 2; }
+done
 
 # The test files that exercise each Python target (fast ones: each mutant
 # reruns those of them that reach the mutated function).
@@ -46,8 +56,21 @@ python_tests() {
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_design_sweep_checks.py ;;
         python/casing/design/family.py)
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_family_geometry.py ;;
+        python/casing/design/machine.py | python/casing/design/machine_sweep.py)
+            echo tests/mechanism/test_mechanism_design.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
+        python/casing/mechanism/forward.py)
+            echo tests/mechanism/test_mechanism_forward.py ;;
+        python/casing/capability_mechanism.py)
+            echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py \
+                tests/capability/test_capability_reductions.py ;;
+        python/casing/capability.py)
+            echo tests/capability/test_force_capability.py tests/capability/test_stiffness.py \
+                tests/capability/test_limits.py tests/capability/test_actuator_data.py \
+                tests/capability/test_capability_reductions.py tests/capability/test_capability_sweep.py ;;
+        python/casing/dask/mechanism.py)
+            echo tests/dask/test_dask_mechanism.py tests/dask/test_dask_mechanism_defaults.py ;;
         python/casing/forward.py)
             echo tests/oscillator/test_forward.py ;;
         python/casing/redundancy.py)
@@ -61,33 +84,47 @@ python_tests() {
             echo tests/oscillator/test_grid.py tests/oscillator/test_out.py \
                 tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py ;;
         python/casing/dask*)
-            echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py ;;
+            echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
+                tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py \
+                tests/dask/test_dask_mechanism_defaults.py ;;
         python/casing/parallel_drive*)
             echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
                 tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;
         python/casing/cli*)
             echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
                 tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \
-                tests/oscillator/test_report.py ;;
+                tests/oscillator/test_report.py tests/mechanism/test_mechanism_cli.py \
+                tests/hardening/test_dynamics_estimate.py ;;
         python/casing/report*)
             echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
-                tests/oscillator/test_report_l5.py tests/face/test_netcdf.py ;;
+                tests/oscillator/test_report_l5.py tests/face/test_netcdf.py \
+                tests/mechanism/test_mechanism_cli.py tests/oscillator/test_report_sources.py ;;
         *)
             echo "mutants.sh: no test files known for $1: give them after the target" >&2
             exit 2 ;;
     esac
 }
 
+# The test files of every target (of a comma-separated list), each once.
+all_tests() {
+    local t
+    for t in "${targets[@]}"; do python_tests "${t%/}" | tr ' ' '\n'; done | awk 'NF && !seen[$0]++' | tr '\n' ' '
+}
+
 # mutmut's configuration (setup.cfg) in the scratch folder $1, running the
 # test files $2.
 write_config() {
-    local dir=$1 tests=$2
-    local only=${target#python/}
-    [ -d "$root/$target" ] && only="$only/*"
+    local dir=$1 tests=$2 t only
     {
         echo "[mutmut]"
         echo "source_paths = src/casing"
-        echo "only_mutate = src/$only"
+        echo "only_mutate ="
+        for t in "${targets[@]}"; do
+            t=${t%/}
+            only=${t#python/}
+            [ -d "$root/$t" ] && only="$only/*"
+            echo "    src/$only"
+        done
         echo "pytest_add_cli_args_test_selection ="
         for t in $tests; do echo "    $t"; done
         # Not fork: a child forked from mutmut's process, whose native thread
@@ -109,7 +146,7 @@ write_config() {
 run_python() {
     command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
     local tests
-    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(all_tests); fi
     local dir=$scratch_root/$name
     rm -rf "$dir"
     mkdir -p "$dir"
@@ -139,7 +176,7 @@ forget_stats() {
 # (survived, timeout, no tests) run again.
 python_rerun() {
     local tests
-    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(all_tests); fi
     cd "$scratch_root/$name"
     rm -rf tests && cp -a "$root/tests" tests
     write_config "$PWD" "$tests"
@@ -162,7 +199,7 @@ python_rerun() {
 python_sample() {
     command -v mutmut >/dev/null || { echo "mutants.sh: pip install mutmut" >&2; exit 2; }
     local tests n=${SAMPLE:-40}
-    if [ $# -gt 0 ]; then tests="$*"; else tests=$(python_tests "$target"); fi
+    if [ $# -gt 0 ]; then tests="$*"; else tests=$(all_tests); fi
     local dir=$scratch_root/$name
     if [ ! -d "$dir/mutants" ]; then
         rm -rf "$dir"
@@ -177,12 +214,16 @@ python_sample() {
     # Generates the mutants and the test-per-function statistics, then stops
     # (no mutant has that name).
     HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run "generate-only" >/dev/null 2>&1 || true
+    # n of each target's mutants (a target's mutants: those of its modules)
     [ -f sample.txt ] || mutmut results --all true 2>/dev/null | python -c "
 import random, sys
 names = sorted(line.strip().rpartition(': ')[0] for line in sys.stdin if ': ' in line)
-for name in sorted(random.Random(0).sample(names, min($n, len(names)))):
-    print(name)
-" >sample.txt
+for t in sys.argv[1].split(','):
+    mod = t.strip('/').removeprefix('python/').removesuffix('.py').replace('/', '.') + '.'
+    mine = [m for m in names if m.startswith(mod)]
+    for name in sorted(random.Random(0).sample(mine, min($n, len(mine)))):
+        print(name)
+" "$target" >sample.txt
     local names
     names=$(mutmut results --all true 2>/dev/null | python -c "
 import sys
@@ -249,6 +290,18 @@ for name, what in status.items():
     if what == "survived" and name not in message:
         print("   ", name)
 rest = total - len(message)
+targets = sys.argv[1].split(",")
+if len(targets) > 1:  # each target's own score
+    for t in targets:
+        mod = t.strip("/").removeprefix("python/").removesuffix(".py").replace("/", ".") + "."
+        mine = {k: v for k, v in status.items() if k.startswith(mod)}
+        k_ = sum(v == "killed" for v in mine.values())
+        n_ = sum(v not in ("skipped", "not checked") for v in mine.values())
+        m_ = sum(k in message for k in mine)
+        print(f"  {t}: {k_}/{n_} killed ({100 * k_ / max(n_, 1):.1f} %); without its "
+              f"{m_} message mutants {k_}/{n_ - m_}; survived "
+              f"{sum(v == 'survived' for v in mine.values())}, "
+              f"timeout {sum(v == 'timeout' for v in mine.values())}")
 print(f"{sys.argv[1]}: {killed}/{total} killed ({100 * killed / max(total, 1):.1f} %); "
       f"without the {len(message)} message mutants {killed}/{rest} "
       f"({100 * killed / max(rest, 1):.1f} %); survived {survived}, "
@@ -267,7 +320,11 @@ run_rust() {
     # --lib: the core's unit tests only (no Python feature, no doctests);
     # one mutant at a time, one compiler job, nice 19. Default profile
     # (debug): an incremental rebuild per mutant.
-    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" -j "$jobs" -o "$out" \
+    # --in-place (the worktree's own warm target/, no copy; the source is
+    # mutated where it is, so commit nothing of rust/ meanwhile) takes no -j.
+    local parallel=(-j "$jobs") a
+    for a in "$@"; do [ "$a" != --in-place ] || parallel=(); done
+    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" "${parallel[@]}" -o "$out" \
         --cargo-arg=--lib --no-shuffle "$@" || true
     rust_score
 }

@@ -5,6 +5,7 @@ NumPy reference, the optimiser against a dense sweep."""
 from __future__ import annotations
 
 import itertools
+import re
 
 import numpy as np
 import pytest
@@ -158,8 +159,8 @@ def test_a_hexapod_design_sweep_equals_separate_grids_design_by_design():
     f = Family(m, ["platform_radius", "legs.stroke.max"])
     values = np.array([[0.6, 1.5], [0.45, 1.4], [0.75, 1.3], [-0.1, 1.4]])
     s = design_sweep(f, values, invalid="nan", **AXES)
-    assert s.valid.tolist() == [True, True, True, False]
-    assert "platform_radius" in s.errors[3]
+    assert s.valid.dtype == bool and s.valid.tolist() == [True, True, True, False]
+    assert s.errors[:3] == (None, None, None) and "platform_radius" in s.errors[3]
     assert np.isnan(s.reductions[3]).all()
     assert tuple(s.axes) == m.coordinates and s.units["yaw"] == "rad"
     for k in range(3):
@@ -218,19 +219,21 @@ def test_a_3rps_sweep_has_no_yaw_axis():
 
 def test_the_optimiser_finds_the_best_of_a_dense_sweep():
     """One parameter over a small grid: the optimum is at least the best of
-    a dense sweep (less a little), and its reductions are the reference's."""
+    a dense sweep (less a little), and its reductions are the reference's.
+    The dense sweep is the NumPy reference's, design by design (not
+    design_sweep, which the optimiser calls)."""
     m = hexapod()
     f = Family(m, ["base_gap"])
     axes = {**AXES, "z": [1.0, 1.2], "x": 0.0}
-    dense = np.linspace(0.0, 1.0, 61)[:, None]
-    sweep = design_sweep(f, dense, **axes)
-    best = sweep.best("rot.gci")
+    dense = np.linspace(0.0, 1.0, 61)
+    gci = np.array([reference_reductions(f.geometry([v]), axes)["rot.gci"] for v in dense])
+    best = int(np.argmax(gci))
     assert 0 < best < len(dense) - 1  # an interior optimum
     opt = optimize_geometry(
         f, [(0.0, 1.0)], objective="rot.gci", seed=3, popsize=6, maxiter=12, **axes
     )
     assert isinstance(opt.geometry, casing.Mechanism) and opt.feasible
-    assert opt.objective >= sweep["rot.gci"][best] - 2e-3
+    assert opt.objective >= gci[best] - 2e-3
     want = reference_reductions(opt.geometry, axes)
     np.testing.assert_allclose(opt.objective, want["rot.gci"], rtol=1e-11)
     assert "stewart, 6 legs" in repr(opt)
@@ -284,3 +287,48 @@ def test_the_oscillators_family_as_a_mechanism_is_the_geometrys(constraint):
         assert g.l5 is not None
         np.testing.assert_allclose(d.guides[0].anchor, g.l5.anchor, rtol=0, atol=1e-15)
         np.testing.assert_array_equal(d.guides[0].stroke, g.l5.stroke)
+
+
+def test_a_mechanism_sweep_advises_by_its_largest_part():
+    """The advice of the part that does not fit, here the designs' (given
+    a size as the sweep's front end would: 10^18 bytes), without an array
+    of that size."""
+    from casing.design import machine_sweep
+
+    def huge(counts):
+        return {"designs": 10**18, "per-z reductions": 0, "workspace axes": 0}
+
+    f = Family(hexapod(), ["base_gap"])
+    with pytest.raises(MemoryError, match=r"give fewer designs \(rows of values: 2\)"):
+        machine_sweep.sweep(
+            f,
+            np.array([[0.3], [0.4]]),
+            AXES,
+            constraint="exact",
+            inputs="legs",
+            ranges=None,
+            by_z=False,
+            invalid="raise",
+            threads=None,
+            progress=None,
+            design_bytes=huge,
+        )
+
+
+def test_e_of_an_oscillator_without_a_guide_moves_both_base_joints():
+    """E.<x|y|z> of a casing-oscillator Mechanism with no guide: l1's and
+    l4's base joints (which coincide) move together, nothing else does."""
+    geo = casing.Geometry.default()
+    m = casing.Mechanism("casing-oscillator", geo.base, geo.platform, geo.stroke, geo.max_rate)
+    for a, axis in enumerate(("x", "y", "z")):
+        d = Family(m, [f"E.{axis}"]).geometry([2.0 + a])
+        want = np.array(geo.base, dtype=float)
+        want[[0, 3], a] = 2.0 + a
+        np.testing.assert_array_equal(d.base, want)
+        np.testing.assert_array_equal(d.platform, geo.platform)
+
+
+def test_an_unknown_parameter_is_a_value_error_naming_it():
+    for name in ("q.x", "B9.x", "l9.stroke.max", "l1.colour"):
+        with pytest.raises(ValueError, match=rf"^params: '{re.escape(name)}': unknown parameter "):
+            Family(hexapod(), [name])
