@@ -248,6 +248,15 @@ def test_a_sweep_too_large_is_refused_before_anything_is_copied():
         design_sweep(f, np.zeros((1, 0)), **{**AXES, "x": big})
 
 
+def test_too_many_designs_are_refused_before_values_is_copied():
+    """A broadcast view of 10^11 designs (800 GB as a copy) gets the
+    package's memory message naming the designs, not NumPy's allocator's."""
+    f = Family(hexapod(), ["b1.z"])
+    many = np.broadcast_to(0.0, (10**11, 1))  # a view: nothing of it is allocated
+    with pytest.raises(MemoryError, match=r"the sweep of 100,000,000,000 designs.*fewer designs"):
+        design_sweep(f, many, **AXES)
+
+
 def test_progress_counts_the_poses_of_each_design():
     calls = []
     f = Family(hexapod(), ["b1.z"])

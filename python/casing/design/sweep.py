@@ -529,6 +529,14 @@ def _mechanism_sweep(
     machine_inputs = mechanism_inputs(inputs)
     machine.native().inputs(machine_inputs)  # the option checked once, not per design
     r = check_ranges(ranges)
+    # The designs' own memory checked before values is copied (a broadcast
+    # view of many designs would otherwise fail in NumPy's allocator); the
+    # whole sweep, grids included, is checked once the task axes are known.
+    check_fits(
+        f"the sweep of {len(view):,} design{'' if len(view) == 1 else 's'}",
+        sweep_bytes(len(view), len(family.params), {}, by_z=False),
+        sweep_advice(len(view), {}),
+    )
     v = np.array(view, dtype=np.float64)
     bad = np.argwhere(~np.isfinite(v))
     if bad.size:
