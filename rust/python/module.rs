@@ -2,9 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::{
-    capability, design, mechanism, mechanism_capability, numerics, oscillator, parallel_drive,
-};
+use super::{capability, mechanism, numerics, oscillator, parallel_drive};
 
 #[pymodule]
 fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -21,11 +19,9 @@ fn _casing(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .collect();
     m.add("ISA_SUPPORTED", supported)?;
     oscillator::register(m)?;
-    design::register(m)?;
     capability::register(m)?;
     parallel_drive::register(m)?;
     mechanism::register(m)?;
-    mechanism_capability::register(m)?;
     numerics::register(m)?;
     Ok(())
 }

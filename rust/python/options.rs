@@ -1,13 +1,13 @@
 //! Arguments parsed once, with one message each: named options (through
-//! their core [`Choice`]), counts (`threads`, `chunk`) and grid field names.
+//! their core [`Choice`]) and counts (`threads`, `chunk`, `samples`,
+//! `max_iter`), and the short reprs their messages quote.
 
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyString};
 
 use crate::core::batch::pool::MAX_THREADS;
 use crate::core::choice::Choice;
-use crate::core::oscillator::fields::Fields;
 
 /// A named option: a Python `str` that is one of `T`'s names.
 #[derive(Debug, Clone, Copy)]
@@ -131,42 +131,4 @@ const MAX_ITER: usize = 1_000_000;
 /// The thread count of an optional `threads=`.
 pub fn threads(t: Option<Threads>) -> Option<usize> {
     t.map(|Threads(n)| n)
-}
-
-/// The most names `fields=` may hold (repeats included).
-const MAX_FIELD_NAMES: usize = 1024;
-
-/// `fields=`: a sequence of grid field names (not one string), at most
-/// [`MAX_FIELD_NAMES`].
-#[derive(Debug, Clone, Copy)]
-pub struct FieldNames(pub Fields);
-
-impl<'a, 'py> FromPyObject<'a, 'py> for FieldNames {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        if obj.is_instance_of::<PyString>() {
-            return Err(PyTypeError::new_err(
-                "fields must be a sequence of field names, not a string",
-            ));
-        }
-        let not_names = || {
-            PyTypeError::new_err(format!(
-                "fields must be a sequence of field names, got {}",
-                short_repr(&obj)
-            ))
-        };
-        let mut names = Vec::new();
-        for item in obj.try_iter().map_err(|_| not_names())? {
-            // An endless iterator is not a list of names.
-            if names.len() == MAX_FIELD_NAMES {
-                return Err(PyValueError::new_err(format!(
-                    "fields must hold at most {MAX_FIELD_NAMES} names"
-                )));
-            }
-            let item = item?;
-            let name = item.cast::<PyString>().map_err(|_| not_names())?;
-            names.push(name.to_cow()?.into_owned());
-        }
-        Ok(FieldNames(Fields::parse(&names)?))
-    }
 }

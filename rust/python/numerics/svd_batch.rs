@@ -5,8 +5,8 @@ use numpy::{PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use super::convert::{array, shape_str, too_large, values, with_tail};
 use crate::core::numerics::svd_batch::singular_values;
+use crate::python::convert::{array, shape_str, too_large, values, with_tail};
 
 /// `(..., 3)`: σ1 ≥ σ2 ≥ σ3 of each matrix of `matrices` `(..., 3, C)`,
 /// `C` from 3 to 6, as the batched measures compute them.
@@ -51,10 +51,4 @@ pub(super) fn svd3_values<'py>(
     }
     let flat_out: Vec<f64> = out.into_iter().flatten().collect();
     array(py, flat_out, &with_tail(lead, &[3]))
-}
-
-/// Adds this file's functions to the module.
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(svd3_values, m)?)?;
-    Ok(())
 }

@@ -8,11 +8,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{array, give, rows, shape_str, with_tail};
-use super::errors::{ArgShape, Locate};
-use super::grid_out::{checked, given_arrays, known_names, required};
-use super::options::{threads, MaxIter, Threads};
-use super::oscillator::{geometry, per_pose, GeometryArrays};
+use super::geometry::{geometry, GeometryArrays};
+use super::poses::per_pose;
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::pool::with_threads;
 use crate::core::batch::rows::DEFAULT_CHUNK;
@@ -21,6 +18,10 @@ use crate::core::oscillator::forward::{
     forward_kinematics_batch, ForwardBuffers, Measured, Settings, DEFAULT_MAX_ITER, DEFAULT_TOL,
 };
 use crate::core::Result;
+use crate::python::convert::{array, give, rows, shape_str, with_tail};
+use crate::python::errors::{ArgShape, Locate};
+use crate::python::options::{threads, MaxIter, Threads};
+use crate::python::out::{checked, given_arrays, known_names, required};
 
 /// The fields of [`forward_kinematics`], in the order of [`ForwardBuffers`].
 const FIELDS: [&str; 5] = [

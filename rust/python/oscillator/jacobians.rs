@@ -8,15 +8,16 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{array, with_tail};
-use super::grid_out::{checked, given_arrays, known_names, required};
-use super::options::{Opt, Threads};
-use super::oscillator::{geometry, over_poses, GeometryArrays};
+use super::geometry::{geometry, GeometryArrays};
+use super::poses::over_poses;
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::rows::DEFAULT_CHUNK;
 use crate::core::oscillator::batched::{jacobians_batch, JacobianBuffers};
 use crate::core::oscillator::Constraint;
 use crate::core::Result;
+use crate::python::convert::{array, with_tail};
+use crate::python::options::{Opt, Threads};
+use crate::python::out::{checked, given_arrays, known_names, required};
 
 /// Each float output of [`jacobians`], by name, with its trailing shape.
 const JACOBIAN_FIELDS: [(&str, &[usize]); 8] = [

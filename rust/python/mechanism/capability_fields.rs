@@ -5,20 +5,18 @@
 //! beside the measures; each a dict of arrays named as the core names its
 //! fields. Validated by the core; the GIL released around it.
 
-use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::PyReadonlyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{shape_error, values};
-use super::errors::{ArgShape, Locate};
-use super::mechanism::{to_dict, PyMachine};
-use super::options::{threads, Opt, Threads};
+use super::call::{over_axes, over_poses};
+use super::machine::PyMachine;
 use crate::core::batch::normalize::NormalizeOver;
-use crate::core::batch::pool::with_threads;
 use crate::core::batch::rows::DEFAULT_CHUNK;
 use crate::core::mechanism::capability_fields::{batch, grid, Capability, Direction, LegLimits};
 use crate::core::mechanism::tasks::casing_line::LineModel;
 use crate::core::mechanism::Inputs;
+use crate::python::options::{Opt, Threads};
 
 /// A direction as Python gives it: `(constant, (slot, axis) or None, both)`.
 type DirectionTuple = (Vec<f64>, Option<(usize, [f64; 3])>, bool);
@@ -63,7 +61,7 @@ fn spec(
 #[pyfunction]
 #[pyo3(signature = (machine, poses, *, max_force=None, directions=Vec::new(), wrench=None, stiffness=None, parts=Vec::new(), limits=None, inputs=Opt(Inputs::Legs), constraint=Opt(LineModel::Exact), threads=None))]
 #[allow(clippy::too_many_arguments)]
-fn mechanism_capability<'py>(
+pub(super) fn mechanism_capability<'py>(
     py: Python<'py>,
     machine: &PyMachine,
     poses: PyReadonlyArrayDyn<'py, f64>,
@@ -78,27 +76,9 @@ fn mechanism_capability<'py>(
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = spec(max_force, directions, wrench, stiffness, parts, limits);
-    let n = machine.inner.kind().legs();
-    let shape = poses.shape().to_vec();
-    if shape.last() != Some(&n) {
-        return Err(shape_error("poses", &format!("(..., {n})"), &shape));
-    }
-    let (_, flat) = values(&poses)?;
-    let lead = shape[..shape.len() - 1].to_vec();
-    let m = machine.inner.clone();
-    let t = py
-        .detach(|| {
-            with_threads(self::threads(threads), || {
-                batch(&m, &s, &flat, inputs.0, constraint.0, DEFAULT_CHUNK)
-            })
-            .and_then(|r| r)
-        })
-        .at(&[ArgShape {
-            name: "poses",
-            shape: &shape,
-            row: n,
-        }])?;
-    to_dict(py, t, &lead)
+    over_poses(py, machine, &poses, threads, |m, rows| {
+        batch(m, &s, rows, inputs.0, constraint.0, DEFAULT_CHUNK)
+    })
 }
 
 /// The grid's fields (as `mechanism_grid`) and the capability fields, in
@@ -106,7 +86,7 @@ fn mechanism_capability<'py>(
 #[pyfunction]
 #[pyo3(signature = (machine, axes, *, max_force=None, directions=Vec::new(), wrench=None, stiffness=None, parts=Vec::new(), limits=None, inputs=Opt(Inputs::Legs), constraint=Opt(LineModel::Exact), normalize_over=Opt(NormalizeOver::Reachable), threads=None))]
 #[allow(clippy::too_many_arguments)]
-fn mechanism_capability_grid<'py>(
+pub(super) fn mechanism_capability_grid<'py>(
     py: Python<'py>,
     machine: &PyMachine,
     axes: Vec<PyReadonlyArrayDyn<'py, f64>>,
@@ -122,40 +102,15 @@ fn mechanism_capability_grid<'py>(
     threads: Option<Threads>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = spec(max_force, directions, wrench, stiffness, parts, limits);
-    let mut lead = Vec::new();
-    let mut owned = Vec::new();
-    for (a, name) in axes.iter().zip(machine.inner.kind().names()) {
-        if a.ndim() != 1 {
-            return Err(shape_error(name, "(n,)", a.shape()));
-        }
-        let (_, v) = values(a)?;
-        lead.push(v.len());
-        owned.push(v);
-    }
-    if axes.len() != machine.inner.kind().legs() {
-        lead.clear();
-    }
-    let m = machine.inner.clone();
-    let t = py.detach(|| {
-        with_threads(self::threads(threads), || {
-            grid(
-                &m,
-                &owned,
-                &s,
-                inputs.0,
-                constraint.0,
-                normalize_over.0,
-                DEFAULT_CHUNK,
-            )
-        })
-        .and_then(|r| r)
-    })?;
-    to_dict(py, t, &lead)
-}
-
-/// Registers the functions.
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(mechanism_capability, m)?)?;
-    m.add_function(wrap_pyfunction!(mechanism_capability_grid, m)?)?;
-    Ok(())
+    over_axes(py, machine, &axes, threads, |m, axes| {
+        grid(
+            m,
+            axes,
+            &s,
+            inputs.0,
+            constraint.0,
+            normalize_over.0,
+            DEFAULT_CHUNK,
+        )
+    })
 }

@@ -9,13 +9,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{array, values};
-use super::errors::{ArgShape, Locate};
-use super::options::{threads, Opt, Threads};
-use super::oscillator::{
-    geometry, geometry_dict, grid_axes, ranges_of, GeometryArrays, GivenRanges,
-};
-use super::progress::with_progress;
+use super::geometry::{geometry, geometry_dict, GeometryArrays};
+use super::grid::{grid_axes, ranges_of, GivenRanges};
 use crate::core::batch::pool::with_threads;
 use crate::core::choice::Choice;
 use crate::core::oscillator::design::family::{Family, OnInvalid};
@@ -26,6 +21,10 @@ use crate::core::oscillator::design::sweep::{sweep_designs, DesignOptions};
 use crate::core::oscillator::measures::Inputs;
 use crate::core::oscillator::Constraint;
 use crate::core::Error;
+use crate::python::convert::{array, values};
+use crate::python::errors::{ArgShape, Locate};
+use crate::python::options::{threads, Opt, Threads};
+use crate::python::progress::with_progress;
 
 fn family(g: &GeometryArrays<'_>, params: &[String]) -> PyResult<Family> {
     Ok(Family::new(geometry(g)?, params)?)

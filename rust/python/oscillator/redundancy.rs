@@ -8,16 +8,17 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::array;
-use super::grid_out::{checked, given_arrays, known_names, required};
-use super::options::{Opt, Samples, Threads};
-use super::oscillator::{geometry, over_poses, GeometryArrays};
+use super::geometry::{geometry, GeometryArrays};
+use super::poses::over_poses;
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::rows::DEFAULT_CHUNK;
 use crate::core::oscillator::redundancy::{best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES};
 use crate::core::oscillator::sweep::PoseList;
 use crate::core::oscillator::Constraint;
 use crate::core::Result;
+use crate::python::convert::array;
+use crate::python::options::{Opt, Samples, Threads};
+use crate::python::out::{checked, given_arrays, known_names, required};
 
 /// The fields of [`best_l5`], in the order of [`BestBuffers`].
 const FIELDS: [&str; 3] = ["l5", "objective", "reachable"];
