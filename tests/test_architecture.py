@@ -5,6 +5,9 @@
 - Rust: ``numerics`` and ``batch`` use no machine; neither machine uses the
   other; the SIMD lane types are named only by the ISA dispatch; and the
   files of the core use each other without a cycle.
+- The binding (``rust/python``): its folders mirror the core's; its files
+  use each other without a cycle; no machine's folder uses another
+  machine's (binding or core); the shared files use no machine.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "python" / "casing"
 CORE = ROOT / "rust" / "core"
+BINDING = ROOT / "rust" / "python"
 
 
 def python_modules() -> dict[str, Path]:
@@ -184,7 +188,7 @@ def test_core_files_use_each_other_without_a_cycle():
 
 def test_the_mechanism_model_uses_no_machine_and_its_tasks_not_each_other():
     """``core::mechanism`` (the model every machine shares) uses no machine's
-    folder; a task file uses no other task; the binding's mechanism file uses
+    folder; a task file uses no other task; the binding's mechanism folder uses
     no machine's core; and in Python ``casing.mechanism`` and
     ``casing.machines`` import none of the oscillator's modules."""
     graph = rust_graph()
@@ -199,11 +203,150 @@ def test_the_mechanism_model_uses_no_machine_and_its_tasks_not_each_other():
     ]
     assert not bad, bad
     assert "mechanism::kernel" in graph["mechanism::ops"]
-    binding = (ROOT / "rust" / "python" / "mechanism.rs").read_text(encoding="utf-8")
-    assert not re.search(r"core::(oscillator|parallel_drive)", binding)
+    binding = binding_graph()
+    used = [
+        (m, u) for m, uses in binding.items() if m.startswith("python::mechanism") for u in uses
+    ]
+    assert ("python::mechanism::ops", "core::mechanism::ops") in used
+    bad = [f"{m} uses {u}" for m, u in used if re.match(r"core::(oscillator|parallel_drive)\b", u)]
+    assert not bad, bad
     modules = python_modules()
     shared = {"casing._casing", "casing._arrays", "casing._display"}
     for name, path in modules.items():
         if name.startswith("casing.mechanism") or name == "casing.machines":
             for used, _ in python_imports(path, modules):
                 assert used in shared or used.startswith("casing.mechanism"), (name, used)
+
+
+# The binding: ``python::<module>`` nodes, with edges to the binding's
+# modules and to the core's (``core::<module>``).
+
+MACHINES = ("oscillator", "parallel_drive", "mechanism")
+PATH = re.compile(r"\b(?:crate|super|self)(?:::[A-Za-z_0-9]+)+")
+USE_ITEM = re.compile(r"\buse\s+([^;]+);")
+MOD_ITEM = re.compile(r"^\s*(?:pub(?:\([a-z]+\))?\s+)?mod\s+([a-z_0-9]+)\s*;", re.M)
+
+
+def module_files(root: Path) -> dict[str, Path]:
+    """Module paths (``oscillator::grid``, ``""`` for the root) to files."""
+    out = {}
+    for path in root.rglob("*.rs"):
+        parts = list(path.relative_to(root).with_suffix("").parts)
+        if parts[-1] == "mod":
+            parts.pop()
+        out["::".join(parts)] = path
+    return out
+
+
+def expand_use(tree: str) -> list[str]:
+    """The paths of one ``use`` tree: ``a::{b, c::{d, e}}`` gives
+    ``a::b``, ``a::c::d``, ``a::c::e`` (renames dropped)."""
+    tree = re.sub(r"\s+", "", re.sub(r"\s+as\s+\w+", "", tree))
+    if "{" not in tree:
+        return [tree]
+    head, rest = tree.split("{", 1)
+    inner = rest[: rest.rindex("}")]
+    items, depth, start = [], 0, 0
+    for i, ch in enumerate(inner):
+        depth += {"{": 1, "}": -1}.get(ch, 0)
+        if ch == "," and depth == 0:
+            items.append(inner[start:i])
+            start = i + 1
+    items.append(inner[start:])
+    return [head + p for item in items if item for p in expand_use(item)]
+
+
+def binding_uses(module: str, path: Path, binding: set[str], core: set[str]) -> set[str]:
+    """The binding and core modules one binding file names (``use`` items,
+    paths in its code and its ``mod`` children), outside comments and its
+    tests."""
+    lines = path.read_text(encoding="utf-8").split("#[cfg(test)]\nmod tests")[0].splitlines()
+    code = "\n".join(line.split("//")[0] for line in lines)
+    here = module.split("::") if module else []
+    paths = [p for tree in USE_ITEM.findall(code) for p in expand_use(tree)]
+    paths += PATH.findall(USE_ITEM.sub("", code))
+    out = {f"python::{'::'.join(here + [m])}" for m in MOD_ITEM.findall(code)}
+    for p in paths:
+        segs = [s for s in p.split("::") if s]
+        if segs[:2] == ["crate", "core"]:
+            space, names, segs = "core", core, segs[2:]
+        elif segs[:2] == ["crate", "python"]:
+            space, names, segs = "python", binding, segs[2:]
+        elif segs and segs[0] in ("super", "self"):
+            base = list(here)
+            while segs and segs[0] in ("super", "self"):
+                if segs[0] == "super":
+                    base = base[:-1]
+                segs = segs[1:]
+            space, names, segs = "python", binding, base + segs
+        else:
+            continue  # another crate (std, pyo3, numpy)
+        for k in range(len(segs), -1, -1):
+            name = "::".join(segs[:k])
+            if name in names:
+                if (space, name) != ("python", module):
+                    out.add(f"{space}::{name}".rstrip(":"))
+                break
+    return out
+
+
+def binding_graph() -> dict[str, set[str]]:
+    files = module_files(BINDING)
+    binding, core = set(files), set(module_files(CORE))
+    return {f"python::{m}".rstrip(":"): binding_uses(m, p, binding, core) for m, p in files.items()}
+
+
+def folder(node: str) -> str:
+    """The first folder of a module below its layer: ``oscillator`` for
+    ``python::oscillator::grid`` and ``core::oscillator::grid``."""
+    parts = node.split("::")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def test_binding_folders_mirror_the_core():
+    """Every folder of the binding is named as a folder of the core, and
+    every machine of the core has one."""
+    core = {p.name for p in CORE.iterdir() if p.is_dir()}
+    binding = {p.name for p in BINDING.iterdir() if p.is_dir()}
+    assert binding <= core, binding - core
+    assert set(MACHINES) <= binding, set(MACHINES) - binding
+    # The machines' folders are registered by the extension module.
+    module = (BINDING / "module.rs").read_text(encoding="utf-8")
+    for machine in MACHINES:
+        assert f"{machine}::register(m)" in module, machine
+
+
+def test_binding_files_use_each_other_without_a_cycle():
+    graph = binding_graph()
+    within = {m: {u for u in uses if u.startswith("python")} for m, uses in graph.items()}
+    assert find_cycle(within) is None, find_cycle(within)
+    # The graph is not empty: the check reads what it should (use lists in
+    # braces, sibling and shared files, the core, `mod` children).
+    assert "python::oscillator" in graph["python::module"]
+    assert "python::oscillator::geometry" in graph["python::oscillator::jacobians"]
+    assert "python::convert" in graph["python::oscillator::jacobians"]
+    assert "core::oscillator::batched" in graph["python::oscillator::jacobians"]
+    assert "python::oscillator::jacobians" in graph["python::oscillator"]
+    assert "python::mechanism::call" in graph["python::mechanism::capability_fields"]
+
+
+def test_binding_machines_use_no_other_machine():
+    """A machine's folder of the binding uses no other machine's binding
+    folder, nor the core of another machine (the core's shared model,
+    ``core::mechanism``, as the core's machines may); the shared files and
+    folders (conversions, options, errors, ``out=``, capability, numerics)
+    use no machine at all. Only the extension module (``module.rs``) and
+    the root ``mod.rs`` name every folder."""
+    bad = []
+    for module, uses in binding_graph().items():
+        if module in ("python", "python::module"):
+            continue
+        own = folder(module)
+        for used in uses:
+            other = folder(used)
+            if other not in MACHINES or other == own:
+                continue
+            shared_model = used.startswith("core::") and other == "mechanism"
+            if own not in MACHINES or not shared_model:
+                bad.append(f"{module} uses {used}")
+    assert not bad, bad
