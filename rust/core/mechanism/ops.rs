@@ -275,18 +275,7 @@ pub fn batch(
     model: LineModel,
     chunk: usize,
 ) -> Result<Table> {
-    let n = machine.kind().legs();
-    if !values.len().is_multiple_of(n) {
-        return Err(Error::Shape {
-            argument: "poses",
-            expected: format!("rows of {n} task coordinates"),
-            got: format!("{} values", values.len()),
-        });
-    }
-    let source = Flat {
-        values,
-        argument: "poses",
-    };
+    let source = Flat::poses(values, machine.kind().legs())?;
     machine.visit(
         inputs,
         model,

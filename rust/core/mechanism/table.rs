@@ -6,7 +6,7 @@
 use super::place::{Coords, Task};
 use crate::core::batch::buffers::zeroed;
 use crate::core::batch::rows::{for_each_chunk, Rows};
-use crate::core::error::Result;
+use crate::core::error::{Error, Result};
 use crate::core::numerics::dispatch::{dispatch, Kernel, MAX_LANES};
 use crate::core::numerics::real::Pack;
 
@@ -218,6 +218,24 @@ pub struct Flat<'a> {
     pub values: &'a [f64],
     /// Named in errors.
     pub argument: &'static str,
+}
+
+impl<'a> Flat<'a> {
+    /// The `poses` of a batch call, checked to be whole rows of the
+    /// machine's `n` task coordinates.
+    pub fn poses(values: &'a [f64], n: usize) -> Result<Self> {
+        if !values.len().is_multiple_of(n) {
+            return Err(Error::Shape {
+                argument: "poses",
+                expected: format!("rows of {n} task coordinates"),
+                got: format!("{} values", values.len()),
+            });
+        }
+        Ok(Flat {
+            values,
+            argument: "poses",
+        })
+    }
 }
 
 impl<const N: usize> Source<N> for Flat<'_> {
