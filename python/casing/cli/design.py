@@ -53,6 +53,7 @@ import argparse
 import importlib.util
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -381,6 +382,36 @@ def summary_table(
     return lines
 
 
+def _check_run_options(args: argparse.Namespace) -> None:
+    """The flags every design run shares: threads, objective, generations."""
+    if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
+        raise UsageError(f"--threads: must be 1 to {MAX_THREADS}, got {args.threads}")
+    if args.objective not in _NAMES:
+        raise UsageError(f"--objective: expected one of {', '.join(_NAMES)}")
+    if args.generations < 1 or args.population < 1:
+        raise UsageError("--generations and --population must be positive")
+
+
+def _family_of(
+    args: argparse.Namespace, machines: Sequence[Any], one: str
+) -> tuple[list[Any], dict[str, Any], Path, Family[Any]]:
+    """``--param``, ``--constraint`` and ``--out`` read and checked, and the
+    family of the first machine over the parameters (``one``: what a run
+    with ``--param`` takes one of, for the message)."""
+    params = [parse_param(t) for t in args.param]
+    constraints = dict(parse_constraint(t) for t in args.constraint)
+    if len(machines) > 1 and params:
+        raise UsageError(f"--geometry: give {one} with --param, several without")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out: {out} exists and is not a folder")
+    try:
+        family = Family(machines[0], [p[0] for p in params])
+    except ValueError as exc:
+        raise UsageError(f"--param: {exc}") from None
+    return params, constraints, out, family
+
+
 def _optimise_or_sweep(
     args: argparse.Namespace,
     family: Family[Any],
@@ -467,24 +498,9 @@ def run(args: argparse.Namespace) -> int:
         ws = Workspace.parse(**{n: v for n, v in given.items() if v is not None})
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
-        raise UsageError(f"--threads: must be 1 to {MAX_THREADS}, got {args.threads}")
-    if args.objective not in _NAMES:
-        raise UsageError(f"--objective: expected one of {', '.join(_NAMES)}")
-    if args.generations < 1 or args.population < 1:
-        raise UsageError("--generations and --population must be positive")
-    params = [parse_param(t) for t in args.param]
-    constraints = dict(parse_constraint(t) for t in args.constraint)
+    _check_run_options(args)
     geos = [m for m in machines if isinstance(m, Geometry)] or [Geometry.default()]
-    if len(geos) > 1 and params:
-        raise UsageError("--geometry: give one geometry with --param, several without")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out: {out} exists and is not a folder")
-    try:
-        family = Family(geos[0], [p[0] for p in params])
-    except ValueError as exc:
-        raise UsageError(f"--param: {exc}") from None
+    params, constraints, out, family = _family_of(args, geos, "one geometry")
     check_design(
         ws,
         params,
@@ -640,24 +656,9 @@ def run_mechanism(args: argparse.Namespace, machines: list[Geometry | Mechanism]
     kinds = {m.kind for m in mechs}
     if len(kinds) > 1:
         raise UsageError(f"--geometry: give machine files of one kind, got {sorted(kinds)}")
-    if args.threads is not None and not 1 <= args.threads <= MAX_THREADS:
-        raise UsageError(f"--threads: must be 1 to {MAX_THREADS}, got {args.threads}")
-    if args.objective not in _NAMES:
-        raise UsageError(f"--objective: expected one of {', '.join(_NAMES)}")
-    if args.generations < 1 or args.population < 1:
-        raise UsageError("--generations and --population must be positive")
+    _check_run_options(args)
     specs = mechanism_axes(args, mechs[0])
-    params = [parse_param(t) for t in args.param]
-    constraints = dict(parse_constraint(t) for t in args.constraint)
-    if len(mechs) > 1 and params:
-        raise UsageError("--geometry: give one machine file with --param, several without")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out: {out} exists and is not a folder")
-    try:
-        family = Family(mechs[0], [p[0] for p in params])
-    except ValueError as exc:
-        raise UsageError(f"--param: {exc}") from None
+    params, constraints, out, family = _family_of(args, mechs, "one machine file")
     axes = {n: s.values() for n, s in specs.items()}
     flags = " ".join(f"--{n}={s.text()}" for n, s in specs.items())
     opts: dict[str, Any] = {"threads": args.threads, **axes}
