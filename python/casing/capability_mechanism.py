@@ -34,6 +34,8 @@ from casing.geometry import Geometry
 from casing.mechanism import Guide, Mechanism, MechanismGrid
 from casing.mechanism.actuators import CAPABILITY_ATTRS
 from casing.mechanism.compute import grid_axes, grid_result
+from casing.mechanism.summary import DELIVERED
+from casing.mechanism.summary import reduce_fields as reduce_fields
 
 #: A direction for the native kernel: ``(constant, (slot, axis) or None, both)``.
 NativeDirection = tuple[list[float], tuple[int, tuple[float, float, float]] | None, bool]
@@ -357,32 +359,6 @@ def named_fields(
     return {f: np.ascontiguousarray(out[f]) for f in fields if f in out}
 
 
-#: The capability reductions: name, the field it reduces, its unit.
-REDUCTIONS: tuple[tuple[str, str | None, str], ...] = (
-    ("feasible_fraction", None, "1"),
-    ("min_torque", "torque", "N m"),
-    ("min_push", "push", "N"),
-    ("min_pull", "pull", "N"),
-    ("trans.min_stiffness", "trans_stiffness", "N/m"),
-    ("rot.min_stiffness", "rot_stiffness", "N m/rad"),
-)
-
-
-def reduce_fields(
-    fields: Mapping[str, NDArray[Any] | None], ok: NDArray[np.bool_]
-) -> dict[str, float]:
-    """The capability reductions over the poses ``ok`` (the feasible ones,
-    or the reachable ones without limits), each pose weighted equally: the
-    fraction of ``ok``, and the smallest of each field over it (a singular
-    pose counting 0: it holds nothing); NaN for a field not given or an
-    empty ``ok``."""
-    out = {name: float("nan") for name, _, _ in REDUCTIONS}
-    out["feasible_fraction"] = float(np.mean(ok)) if ok.size else float("nan")
-    if not np.any(ok):
-        return out
-    for name, field, _ in REDUCTIONS:
-        values = None if field is None else fields.get(field)
-        if values is not None:
-            inside = values[ok]
-            out[name] = float(np.min(np.where(np.isnan(inside), 0.0, inside)))
-    return out
+#: The capability reductions: name, the field it reduces, its unit (defined
+#: with the grid's reductions, ``casing.mechanism.summary``).
+REDUCTIONS = DELIVERED

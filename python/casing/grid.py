@@ -74,7 +74,7 @@ from casing._arrays import (
     check_length,
     short_repr,
 )
-from casing._display import ShortRepr, describe_array, number
+from casing._display import ShortRepr, describe_array
 from casing._memory import available_memory
 from casing._out import checked_out, fill_out, out_arrays
 from casing.geometry import Geometry, check_geometry, geometry_name
@@ -83,6 +83,11 @@ from casing.manipulability import Inputs, condition, mechanism_inputs, yoshikawa
 from casing.mechanism import GRID_FIELDS as MECHANISM_GRID_FIELDS
 from casing.mechanism import Mechanism, MechanismGrid, field_shapes, with_buffers
 from casing.mechanism.compute import grid_axes as mechanism_axes
+from casing.mechanism.summary import PART_UNITS, check_by_z, summarize
+from casing.mechanism.summary import REDUCTIONS as REDUCTIONS
+from casing.mechanism.summary import GridSummary as GridSummary
+from casing.mechanism.summary import reduction_rows as reduction_rows
+from casing.mechanism.summary import reduction_unit as reduction_unit
 from casing.redundancy import Objective
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -106,7 +111,6 @@ CF_CONVENTIONS = "CF-1.10"
 
 _PART_NAME = {"trans": "translational (J'_T)", "rot": "rotational (J'_R)"}
 #: per part: the unit of σ, and of a volume (σ cubed)
-_PART_UNIT = {"trans": ("m/s", "m3/s3"), "rot": ("rad/s", "rad3/s3")}
 _PART_FIELD = {
     "singular_values": ("singular values σ1 ≥ σ2 ≥ σ3 of the weighted Jacobian", "{s}"),
     "volume": ("ellipsoid volume Mev = (4π/3) σ1 σ2 σ3", "{v}"),
@@ -133,7 +137,7 @@ FIELD_ATTRS: dict[str, dict[str, str]] = {
     },
     **{
         f"{p}.{f}": {
-            "units": unit.format(s=_PART_UNIT[p][0], v=_PART_UNIT[p][1]),
+            "units": unit.format(s=PART_UNITS[p][0], v=PART_UNITS[p][1]),
             "long_name": f"{_PART_NAME[p]} {text}",
         }
         for p in _PART_NAME
@@ -150,10 +154,6 @@ FLAG_ATTRS: dict[str, Any] = {
 #: The default workspace as ``(name, start, stop, count, unit)`` per axis,
 #: unit ``"m"`` or ``"deg"`` (defined once, in the Rust core).
 DEFAULT_AXES: tuple[tuple[str, float, float, int, str], ...] = tuple(_casing.DEFAULT_AXES)
-
-#: The names of the per-design reductions (``ManipulabilityGrid.summary``,
-#: ``casing.design_sweep``), defined once, in the Rust core.
-REDUCTIONS: tuple[str, ...] = tuple(_casing.REDUCTIONS)
 
 #: Fixed normalisation ranges: ``(Mev_min, Mev_max, iso_min, iso_max)`` of
 #: trans, then of rot.
@@ -287,91 +287,6 @@ def stroke_margins(
     margin[unset] = np.nan
     binding[unset] = -1
     return StrokeLimits(margin=margin, binding=binding, names=names)
-
-
-def reduction_unit(name: str) -> str:
-    """The UDUNITS unit of reduction ``name`` (``"1"``: dimensionless), as
-    ``grid.nc`` spells the fields': ``m/s`` and ``m3/s3`` for ``trans``,
-    ``rad/s`` and ``rad3/s3`` for ``rot``."""
-    for reduction, _, unit in _capability.REDUCTIONS:
-        if name == reduction:
-            return unit
-    part, _, what = name.partition(".")
-    if what == "min_sigma3":
-        return _PART_UNIT[part][0]
-    if what == "mean_volume":
-        return _PART_UNIT[part][1]
-    return "1"
-
-
-def reduction_rows(values: Mapping[str, float]) -> list[tuple[str, str]]:
-    """``(name, "value unit")`` per reduction, for reprs."""
-    out = []
-    for name, v in values.items():
-        unit = reduction_unit(name)
-        out.append((name, number(float(v)) + ("" if unit == "1" else f" {unit}")))
-    return out
-
-
-@dataclass(frozen=True, repr=False)
-class GridSummary(ShortRepr):
-    """A grid reduced to the numbers a designer compares (docs/model.md).
-
-    Over the reachable poses W (every length inside its stroke), each grid
-    pose weighted equally:
-
-    - ``reachable_fraction``: ``|W|`` over the grid's poses;
-    - ``<part>.gci``: the global conditioning index (Gosselin and Angeles),
-      the mean of the isotropy σ3/σ1 over W, a reachable singular pose
-      counting 0; ``<part>.worst_isotropy``: its minimum over W, likewise;
-    - ``<part>.min_sigma3``: the smallest σ3 over the non-singular poses of
-      W, the slowest direction (m/s for ``trans``, rad/s for ``rot``);
-    - ``<part>.mean_volume``: the mean volume over them;
-    - ``<part>.mean_index``: the mean of the finite index M over them (NaN
-      when M was not computed).
-
-    A grid with capability fields (``fields=``) adds what the machine
-    delivers over its feasible poses F (``feasible``; the reachable ones
-    without it), as ``casing.capability_summary``: ``feasible_fraction``
-    (with ``feasible``), and the smallest torque, push and pull capability
-    and stiffness per part over F (``min_torque``, ``min_push``,
-    ``min_pull``, ``trans.min_stiffness``, ``rot.min_stiffness``), each
-    where its field was computed (a singular pose of F counting 0).
-
-    An empty set gives NaN.
-
-    Attributes
-    ----------
-    reductions : dict of str to float
-        Every name of ``REDUCTIONS``; also ``summary[name]``.
-    by_z : ndarray or None, shape (len(z), len(REDUCTIONS))
-        The same per z value, with ``summary(by_z=True)``.
-    poses, reachable_count, reachable_singular_count : int
-    """
-
-    reductions: dict[str, float]
-    poses: int
-    reachable_count: int
-    reachable_singular_count: int
-    by_z: NDArray[np.float64] | None = None
-
-    def _repr_title(self) -> str:
-        return (
-            f"GridSummary of {self.poses:,} poses ({self.reachable_count:,} reachable, "
-            f"{self.reachable_singular_count:,} of them singular)"
-        )
-
-    def _repr_rows(self) -> list[tuple[str, str]]:
-        out = reduction_rows(self.reductions)
-        if self.by_z is not None:
-            out.append(("by_z", describe_array(self.by_z)))
-        return out
-
-    def __getitem__(self, name: str) -> float:
-        try:
-            return self.reductions[name]
-        except KeyError:
-            raise KeyError(f"unknown reduction {name!r}; expected one of {REDUCTIONS}") from None
 
 
 @dataclass(frozen=True, repr=False)
@@ -517,6 +432,8 @@ class ManipulabilityGrid(ShortRepr):
         ------
         ValueError
             A field it needs was not computed (the message names it).
+        TypeError
+            ``by_z`` is not a boolean.
         """
         missing = [n for n in ("reachable", "singular") if getattr(self, n) is None]
         arrays = []
@@ -538,23 +455,13 @@ class ManipulabilityGrid(ShortRepr):
             (_given(sv), _given(v), _given(i), p.index)
             for (sv, v, i), p in zip(arrays, (self.trans, self.rot), strict=True)
         ]
-        d = _casing.grid_summary(
-            self.reachable, self.singular, parts[0], parts[1], by_z=by_z, threads=threads
-        )
-        reductions = dict(zip(REDUCTIONS, (float(v) for v in d["values"]), strict=True))
-        if self.capability:
-            cap = self.capability
-            ok = cap.get("feasible", self.reachable)
-            delivered = _capability.reduce_fields(cap, np.asarray(ok))
-            for name, field, _ in _capability.REDUCTIONS:
-                if (field is None and "feasible" in cap) or (field is not None and field in cap):
-                    reductions[name] = delivered[name]
-        return GridSummary(
-            reductions=reductions,
-            poses=int(d["poses"]),
-            reachable_count=int(d["reachable"]),
-            reachable_singular_count=int(d["reachable_singular"]),
-            by_z=d.get("by_z"),
+        return summarize(
+            self.reachable,
+            self.singular,
+            parts,
+            self.capability,
+            z_axis=0 if check_by_z(by_z) else None,
+            threads=threads,
         )
 
     def pose(self, index: tuple[int, ...]) -> NDArray[np.float64]:
@@ -644,7 +551,7 @@ class ManipulabilityGrid(ShortRepr):
                         np.array(rng, dtype=np.float64),
                         {
                             "long_name": f"{_PART_NAME[name]} {what} normalisation range",
-                            "units": _PART_UNIT[name][1] if what == "volume" else "1",
+                            "units": PART_UNITS[name][1] if what == "volume" else "1",
                         },
                     )
                     attrs[f"{name}_{r}"] = list(rng)

@@ -20,12 +20,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from casing import _casing
 from casing._arrays import as_real
 from casing._memory import check_fits, fewer_values
 from casing.grid import REDUCTIONS, Ranges
 from casing.mechanism import Mechanism, MechanismGrid, MechanismPartGrid
 from casing.mechanism import manipulability_grid as mechanism_grid
+from casing.mechanism.summary import PartArrays, native_reductions
 
 _grid: Any = mechanism_grid  # its axes are keywords, as its options are
 
@@ -79,7 +79,7 @@ def _normalised(x: NDArray[np.float64], include: NDArray[np.bool_], lo: float, h
 
 def _part(
     part: MechanismPartGrid, reachable: NDArray[np.bool_], r: tuple[float, ...] | None
-) -> tuple[Any, ...]:
+) -> PartArrays:
     index = None
     if r is not None:
         pi = _normalised(part.volume, reachable, r[0], r[1])
@@ -91,21 +91,14 @@ def _part(
 def summarize(
     grid: MechanismGrid, ranges: Ranges | None, by_z: bool, threads: int | None
 ) -> dict[str, Any]:
-    """The native reductions of one design's grid (``by_z``: per z value,
-    the ``z`` axis moved first)."""
-    reach, sing = grid.reachable, grid.singular
+    """The native reductions of one design's grid, its index on the fixed
+    ``ranges`` (none: ``mean_index`` NaN); ``by_z``: also per z value."""
     parts = [
-        _part(p, reach, None if ranges is None else ranges[k])
+        _part(p, grid.reachable, None if ranges is None else ranges[k])
         for k, p in enumerate((grid.trans, grid.rot))
     ]
-    if by_z:
-        k = list(grid.axes).index("z")
-        reach, sing = np.moveaxis(reach, k, 0), np.moveaxis(sing, k, 0)
-        parts = [tuple(None if a is None else np.moveaxis(a, k, 0) for a in p) for p in parts]
-    d: dict[str, Any] = _casing.grid_summary(
-        reach, sing, parts[0], parts[1], by_z=by_z, threads=threads
-    )
-    return d
+    z_axis = list(grid.axes).index("z") if by_z else None
+    return native_reductions(grid.reachable, grid.singular, parts, z_axis=z_axis, threads=threads)
 
 
 def sweep(

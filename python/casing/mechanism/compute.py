@@ -20,6 +20,7 @@ from casing._arrays import as_real
 from casing._display import ShortRepr, describe_array
 from casing.mechanism.actuators import CAPABILITY_ATTRS
 from casing.mechanism.model import Mechanism
+from casing.mechanism.summary import PART_UNITS, GridSummary, check_by_z, summarize
 
 if TYPE_CHECKING:
     import xarray
@@ -531,6 +532,63 @@ class MechanismGrid(ShortRepr):
         """One length per task coordinate."""
         return tuple(len(a) for a in self.axes.values())
 
+    def summary(self, *, by_z: bool = False, threads: int | None = None) -> GridSummary:
+        """The grid's reductions, computed natively in memory: the same
+        result, names and definitions as ``ManipulabilityGrid.summary()``
+        (see :class:`~casing.mechanism.summary.GridSummary`).
+
+        Over the reachable poses W, each pose weighted equally:
+        ``reachable_fraction`` (1), and per part (``trans``, ``rot``)
+        ``gci`` and ``worst_isotropy`` (the mean and the minimum of σ3/σ1
+        over W, a singular pose counting 0; 1), ``min_sigma3`` (m/s for
+        ``trans``, rad/s for ``rot``) and ``mean_volume`` (m³/s³, rad³/s³)
+        over the non-singular poses of W, and ``mean_index``: the mean of
+        the grid's own index ``M = Π·Ω`` (normalised over
+        ``normalize_over``) over them. With capability fields
+        (``manipulability_grid(machine, fields=[...])``) also what the
+        machine delivers over its feasible poses (the reachable ones
+        without ``feasible``), each where its field was computed:
+        ``feasible_fraction``, ``min_torque`` (N·m), ``min_push``,
+        ``min_pull`` (N), ``trans.min_stiffness`` (N/m) and
+        ``rot.min_stiffness`` (N·m/rad), a singular pose counting 0.
+        The numbers are the same bits for any ``threads``, and those of
+        ``casing.dask.summary(grid.to_xarray())``.
+
+        Parameters
+        ----------
+        by_z : bool
+            Also the reductions per value of the task coordinate ``z``
+            (``GridSummary.by_z``, shape ``(len(z), len(REDUCTIONS))``).
+        threads : int, optional
+            Worker threads; the result does not depend on it.
+
+        Returns
+        -------
+        GridSummary
+
+        Raises
+        ------
+        ValueError
+            ``by_z=True`` for a task without a ``z`` coordinate, or a bad
+            ``threads``.
+        TypeError
+            ``by_z`` is not a boolean.
+        """
+        names = list(self.axes)
+        if check_by_z(by_z) and "z" not in names:
+            raise ValueError(
+                f"by_z: the grid's task coordinates ({', '.join(names)}) have no z coordinate"
+            )
+        parts = [(p.singular_values, p.volume, p.isotropy, p.index) for p in (self.trans, self.rot)]
+        return summarize(
+            self.reachable,
+            self.singular,
+            parts,
+            self.capability,
+            z_axis=names.index("z") if by_z else None,
+            threads=threads,
+        )
+
     def to_xarray(self) -> xarray.Dataset:
         """The fields as an ``xarray.Dataset`` with the task coordinates as
         dims, in the task's order (each with its ``units`` and a
@@ -572,8 +630,6 @@ class MechanismGrid(ShortRepr):
         return xarray.Dataset(data, coords=coords, attrs=attrs)
 
 
-#: Per part: the unit of a singular value and of a volume (UDUNITS).
-PART_UNITS = {"trans": ("m/s", "m3/s3"), "rot": ("rad/s", "rad3/s3")}
 _PART_TEXT = {
     "singular_values": "singular values σ1 ≥ σ2 ≥ σ3 of the weighted Jacobian",
     "volume": "ellipsoid volume Mev = (4π/3) σ1 σ2 σ3",

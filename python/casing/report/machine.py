@@ -61,7 +61,7 @@ from numpy.typing import NDArray
 
 from casing._display import ShortRepr
 from casing._memory import available_memory, check_fits, fewer_values
-from casing.design.machine_sweep import MECHANISM_POSE_BYTES, summarize
+from casing.design.machine_sweep import MECHANISM_POSE_BYTES
 from casing.grid import REDUCTIONS, reduction_unit
 from casing.grid import manipulability_grid as any_grid
 from casing.mechanism import Mechanism, MechanismGrid, manipulability_grid
@@ -333,7 +333,7 @@ def write_mechanism_report(
         written += [SUMMARY_JSON, SUMMARY_MD]
         if html:
             written.append(REPORT_HTML)
-        reductions = summarize(grid, None, False, threads)["values"]
+        reduced = grid.summary(threads=threads)
         summary: dict[str, Any] = {
             "machine": {
                 "kind": machine.kind,
@@ -354,9 +354,7 @@ def write_mechanism_report(
             "singular_count": int(grid.singular.sum()),
             "unsolved_count": int((~grid.solved).sum()),
             "reductions": {
-                n: _float(v)
-                for n, v in zip(REDUCTIONS, reductions, strict=True)
-                if not n.endswith("mean_index")
+                n: _float(reduced[n]) for n in REDUCTIONS if not n.endswith("mean_index")
             },
             "trans": {
                 "best": _extreme(grid, "trans", True),
