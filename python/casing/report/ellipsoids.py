@@ -15,6 +15,7 @@ matplotlib's Agg canvas without pyplot, so the caller's backend is left alone.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -86,16 +87,36 @@ def plot_ellipsoids(
     dpi: int = 100,
 ) -> None:
     """Draws ``part``'s ellipsoids at the poses of ``panels`` side by side to ``path`` (PNG)."""
-    from matplotlib.figure import Figure
-
     ells: list[Ellipsoid | None] = [
         None if p.pose is None else ellipsoid(geometry, p.pose, part, constraint) for p in panels
     ]
+    draw_panels(part, panels, ells, _pose_text, path, dpi=dpi)
+
+
+def draw_panels(
+    part: str,
+    panels: list[Panel],
+    ells: list[Ellipsoid | None],
+    pose_text: Callable[[NDArray[np.float64]], str],
+    path: Path,
+    *,
+    size: tuple[float, float] = (4.4, 5.0),
+    top: float = 0.84,
+    dpi: int = 100,
+) -> None:
+    """The figure of ``plot_ellipsoids`` (the oscillator's) and of a
+    mechanism report's: one 3-D panel per ellipsoid (None: no pose), titled
+    with its panel's title, ``pose_text(pose)``, the part's index M,
+    σ3/σ1 and the semi-axes; ``size`` is a panel's (width, height) in
+    inches and ``top`` the figure fraction above the panels (for the
+    titles), saved as a PNG."""
+    from matplotlib.figure import Figure
+
     # one set of limits fitted to every ellipsoid shown, so sizes compare
     limits = fitted_limits([e for e in ells if e is not None])
 
-    fig = Figure(figsize=(4.4 * len(panels), 5.0))
-    fig.subplots_adjust(left=0.03, right=0.95, bottom=0.04, top=0.84, wspace=0.18)
+    fig = Figure(figsize=(size[0] * len(panels), size[1]))
+    fig.subplots_adjust(left=0.03, right=0.95, bottom=0.04, top=top, wspace=0.18)
     for k, (panel, ell) in enumerate(zip(panels, ells, strict=True)):
         # mpl_toolkits.mplot3d has no type information: Axes3D is Any here
         ax: Any = fig.add_subplot(1, len(panels), k + 1, projection="3d")
@@ -103,7 +124,7 @@ def plot_ellipsoids(
             ax.set_title(f"{panel.title}\nno pose in the normalisation set", fontsize=9)
             ax.set_axis_off()
             continue
-        head = f"{panel.title}\n{_pose_text(panel.pose)}"
+        head = f"{panel.title}\n{pose_text(panel.pose)}"
         if ell.singular:
             plot_ellipsoid(ell, ax, limits=limits, title=f"{head}\nsingular pose: no ellipsoid")
             continue

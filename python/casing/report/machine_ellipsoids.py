@@ -11,25 +11,25 @@ index (as ``summary.json`` names them), each drawn by
 its principal axes; the three panels share their axis limits. Each title
 gives the pose in the task's own coordinates and units (m, degrees).
 
-matplotlib is imported only inside the drawing function.
+matplotlib is imported only inside the drawing function (the oscillator's
+``casing.report.ellipsoids.draw_panels``, shared).
 """
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from casing.manipulability import Ellipsoid, ellipsoid
 from casing.mechanism import Mechanism, MechanismGrid
-from casing.plot.ellipsoid import AXIS_LABELS, fitted_limits, plot_ellipsoid
-from casing.report.ellipsoids import Panel
+from casing.report.ellipsoids import Panel, draw_panels
 
 #: The files, by part.
 ELLIPSOID_FILES: dict[str, str] = {"trans": "ellipsoids_trans.png", "rot": "ellipsoids_rot.png"}
-_SYMBOL = {"trans": "$M_T$", "rot": "$M_R$"}
+_SYMBOL = {"trans": "$M_T$", "rot": "$M_R$"}  # as the oscillator's panels
 
 
 def _index_of(grid: MechanismGrid, part: str, best: bool) -> tuple[int, ...] | None:
@@ -91,31 +91,12 @@ def plot_mechanism_ellipsoids(
     dpi: int = 100,
 ) -> None:
     """Draws ``part``'s ellipsoids at the poses of ``panels`` side by side
-    to ``path`` (PNG)."""
-    from matplotlib.figure import Figure
-
+    to ``path`` (PNG), as the oscillator's report draws its own (a taller
+    panel: a hexapod's pose takes two lines)."""
     ells: list[Ellipsoid | None] = [
         None if p.pose is None else ellipsoid(machine, p.pose, part, constraint or "exact")  # type: ignore[arg-type]
         for p in panels
     ]
-    limits = fitted_limits([e for e in ells if e is not None and not e.singular])
-    fig = Figure(figsize=(4.6 * len(panels), 5.4))
-    fig.subplots_adjust(left=0.03, right=0.95, bottom=0.04, top=0.80, wspace=0.18)
-    for k, (panel, ell) in enumerate(zip(panels, ells, strict=True)):
-        ax: Any = fig.add_subplot(1, len(panels), k + 1, projection="3d")
-        if panel.pose is None or ell is None:
-            ax.set_title(f"{panel.title}\nno pose in the normalisation set", fontsize=9)
-            ax.set_axis_off()
-            continue
-        head = f"{panel.title}\n{pose_text(machine, panel.pose)}"
-        if ell.singular:
-            ax.set_title(f"{head}\nsingular pose: no ellipsoid", fontsize=9)
-            ax.set_axis_off()
-            continue
-        sv = ", ".join(f"{s:.3g}" for s in ell.semi_axes)
-        m = "n/a" if panel.index is None else f"{panel.index:.3g}"
-        iso = ell.semi_axes[2] / ell.semi_axes[0]
-        unit = AXIS_LABELS[part][3]
-        title = f"{head}\n{_SYMBOL[part]} = {m}, σ3/σ1 = {iso:.3g}\nσ = ({sv}) {unit}"
-        plot_ellipsoid(ell, ax, limits=limits, title=title)
-    fig.savefig(path, dpi=dpi)
+    draw_panels(
+        part, panels, ells, partial(pose_text, machine), path, size=(4.6, 5.4), top=0.80, dpi=dpi
+    )
