@@ -27,6 +27,7 @@ has a larger pitch range than mid-stroke (within 1e-9 rad).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -67,6 +68,39 @@ def _within(
     return ok & (geo.l5.stroke[0] <= l5) & (l5 <= geo.l5.stroke[1])
 
 
+def pitch_ends(
+    inside: Callable[[NDArray[np.float64]], NDArray[np.bool_]], pitch: float, n: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The reachable pitch interval ``(min, max)`` (rad) around ``pitch`` of
+    ``n`` settings at once (the l5 values here, a guide's position in a
+    mechanism report): ``inside(p)``, for pitches ``p`` of a shape that
+    broadcasts to ``(..., n)``, says which are within reach, as an array
+    of that shape. Sampled every ``PITCH_STEP`` outward to
+    ±``PITCH_LIMIT``, each end refined by ``BISECTIONS`` bisection steps
+    (module docs); NaN where ``pitch`` itself is out of reach."""
+    neutral = inside(np.full(n, pitch))
+    if not neutral.any():
+        return np.full(n, np.nan), np.full(n, np.nan)
+    ends = []
+    for sign in (-1.0, 1.0):
+        reach = max(PITCH_LIMIT - sign * pitch, 0.0)  # from pitch to ±PITCH_LIMIT
+        count = max(1, int(np.ceil(reach / PITCH_STEP)))
+        steps = np.minimum(np.arange(1, count + 1) * PITCH_STEP, reach)
+        within = np.broadcast_to(inside(pitch + sign * steps[:, None]), (len(steps), n))
+        # the first sample out of reach, going outward; len(steps) if none
+        first_out = np.where(within.all(axis=0), len(steps), np.argmin(within, axis=0))
+        good = np.where(first_out > 0, steps[np.maximum(first_out - 1, 0)], 0.0)
+        bad = steps[np.minimum(first_out, len(steps) - 1)]
+        capped = first_out == len(steps)
+        for _ in range(BISECTIONS):
+            mid = 0.5 * (good + bad)
+            ok = inside(pitch + sign * mid)
+            good, bad = np.where(ok, mid, good), np.where(ok, bad, mid)
+        end = np.where(capped, reach, good)
+        ends.append(np.where(neutral, pitch + sign * end, np.nan))
+    return ends[0], ends[1]
+
+
 def pitch_range(
     geo: Geometry,
     l5: NDArray[np.float64],
@@ -80,30 +114,37 @@ def pitch_range(
     ``(z, roll, ·, yaw)`` for each l5 (module docs); NaN where ``(z, roll,
     pitch, yaw)`` is out of reach."""
     l5 = np.asarray(l5, dtype=np.float64)
-    at = {"z": z, "roll": roll, "yaw": yaw}
-    neutral = _within(geo, np.full_like(l5, pitch), l5, **at)
-    ends = []
-    for sign in (-1.0, 1.0):
-        reach = max(PITCH_LIMIT - sign * pitch, 0.0)  # from pitch to ±PITCH_LIMIT
-        count = max(1, int(np.ceil(reach / PITCH_STEP)))
-        steps = np.minimum(np.arange(1, count + 1) * PITCH_STEP, reach)
-        inside = _within(geo, pitch + sign * steps[:, None], l5[None, :], **at)  # (steps, l5)
-        # the first sample out of reach, going outward; len(steps) if none
-        first_out = np.where(inside.all(axis=0), len(steps), np.argmin(inside, axis=0))
-        good = np.where(first_out > 0, steps[np.maximum(first_out - 1, 0)], 0.0)
-        bad = steps[np.minimum(first_out, len(steps) - 1)]
-        capped = first_out == len(steps)
-        for _ in range(BISECTIONS):
-            mid = 0.5 * (good + bad)
-            ok = _within(geo, pitch + sign * mid, l5, **at)
-            good, bad = np.where(ok, mid, good), np.where(ok, bad, mid)
-        end = np.where(capped, reach, good)
-        ends.append(np.where(neutral, pitch + sign * end, np.nan))
-    return ends[0], ends[1]
+    return pitch_ends(lambda p: _within(geo, p, l5, z=z, roll=roll, yaw=yaw), float(pitch), len(l5))
+
+
+class PitchRange:
+    """The pitch range and its mid-stroke comparison, from a study's
+    ``pitch_min``, ``pitch_max``, ``mid_pitch_min`` and ``mid_pitch_max``
+    (:class:`L5Study`, a mechanism report's ``GuideStudy``)."""
+
+    pitch_min: NDArray[np.float64]
+    pitch_max: NDArray[np.float64]
+    mid_pitch_min: float
+    mid_pitch_max: float
+
+    @property
+    def pitch_range(self) -> NDArray[np.float64]:
+        """``pitch_max - pitch_min`` (rad)."""
+        return self.pitch_max - self.pitch_min
+
+    @property
+    def mid_pitch_range(self) -> float:
+        """The pitch range at mid-stroke (rad)."""
+        return self.mid_pitch_max - self.mid_pitch_min
+
+    @property
+    def mid_maximises_pitch_range(self) -> bool:
+        """No value studied has a larger pitch range than mid-stroke (to 1e-9 rad)."""
+        return bool(np.all(~(self.pitch_range > self.mid_pitch_range + 1e-9)))
 
 
 @dataclass(frozen=True)
-class L5Study:
+class L5Study(PitchRange):
     """``l5_study``'s results (module docs); angles in radians, lengths in metres.
 
     Attributes
@@ -138,22 +179,6 @@ class L5Study:
     roll: float = 0.0
     pitch: float = 0.0
     yaw: float = 0.0
-
-    @property
-    def pitch_range(self) -> NDArray[np.float64]:
-        """``pitch_max - pitch_min`` (rad)."""
-        return self.pitch_max - self.pitch_min
-
-    @property
-    def mid_pitch_range(self) -> float:
-        """The pitch range at mid-stroke (rad)."""
-        return self.mid_pitch_max - self.mid_pitch_min
-
-    @property
-    def mid_maximises_pitch_range(self) -> bool:
-        """No value of ``l5`` has a larger pitch range than mid-stroke (to 1e-9 rad)."""
-        r = self.pitch_range
-        return bool(np.all(~(r > self.mid_pitch_range + 1e-9)))
 
 
 def _per_l5(

@@ -10,7 +10,8 @@ guides where the machine holds them):
   interval around the slice's pitch over which the task places the platform
   and every leg length stays within its stroke, sampled every
   ``PITCH_STEP`` outward to ±``PITCH_LIMIT`` and each end refined by
-  ``BISECTIONS`` bisection steps (as the oscillator's); NaN where the
+  ``BISECTIONS`` bisection steps (the oscillator's search,
+  ``casing.report.l5.pitch_ends``); NaN where the
   slice's pose itself is out of reach;
 - over the report's workspace at the slice's height (``z`` held at its
   slice value when the task has ``z``; every other axis whole): the
@@ -43,7 +44,7 @@ from casing.grid import REDUCTIONS
 from casing.mechanism import Mechanism, MechanismGrid
 from casing.mechanism import inverse_kinematics as mechanism_lengths
 from casing.mechanism import manipulability_grid as mechanism_grid
-from casing.report.l5 import BISECTIONS, PITCH_LIMIT, PITCH_STEP
+from casing.report.l5 import PitchRange, pitch_ends
 
 GUIDE_PNG = "guide_pitch.png"
 
@@ -83,7 +84,7 @@ def held_at(machine: Mechanism, s: float, guide: int = 0) -> Mechanism:
 
 
 @dataclass(frozen=True)
-class GuideStudy:
+class GuideStudy(PitchRange):
     """``guide_study``'s results (module docs); angles in radians, lengths in metres.
 
     Attributes
@@ -118,20 +119,6 @@ class GuideStudy:
     slice: dict[str, float]
     units: dict[str, str]
 
-    @property
-    def pitch_range(self) -> NDArray[np.float64]:
-        """``pitch_max - pitch_min`` (rad)."""
-        return self.pitch_max - self.pitch_min
-
-    @property
-    def mid_pitch_range(self) -> float:
-        return self.mid_pitch_max - self.mid_pitch_min
-
-    @property
-    def mid_maximises_pitch_range(self) -> bool:
-        """No position has a larger pitch range than mid-stroke (to 1e-9 rad)."""
-        return bool(np.all(~(self.pitch_range > self.mid_pitch_range + 1e-9)))
-
 
 def _within(m: Mechanism, poses: NDArray[np.float64], threads: int | None) -> Any:
     """The task places the platform with every length within its stroke."""
@@ -155,28 +142,11 @@ def pitch_range(
         rows[:, k] = p
         return rows
 
-    if not _within(m, poses(np.array([pitch])), threads)[0]:
-        return float("nan"), float("nan")
-    ends = []
-    for sign in (-1.0, 1.0):
-        reach = max(PITCH_LIMIT - sign * pitch, 0.0)
-        count = max(1, int(np.ceil(reach / PITCH_STEP)))
-        steps = np.minimum(np.arange(1, count + 1) * PITCH_STEP, reach)
-        inside = _within(m, poses(pitch + sign * steps), threads)
-        first_out = len(steps) if inside.all() else int(np.argmin(inside))
-        if first_out == len(steps):
-            ends.append(pitch + sign * reach)
-            continue
-        good = steps[first_out - 1] if first_out > 0 else 0.0
-        bad = steps[first_out]
-        for _ in range(BISECTIONS):
-            mid = 0.5 * (good + bad)
-            if _within(m, poses(np.array([pitch + sign * mid])), threads)[0]:
-                good = mid
-            else:
-                bad = mid
-        ends.append(pitch + sign * good)
-    return ends[0], ends[1]
+    def inside(p: NDArray[np.float64]) -> Any:
+        return _within(m, poses(np.ravel(p)), threads).reshape(np.shape(p))
+
+    lo, hi = pitch_ends(inside, pitch, 1)
+    return float(lo[0]), float(hi[0])
 
 
 def _ranges(grids: list[MechanismGrid]) -> Any:
