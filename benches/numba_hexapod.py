@@ -19,7 +19,8 @@ zero and builds ``G`` by the implicit function theorem, as casing does.
 The script first checks that Numba's numbers agree with casing's
 (``casing.manipulability_grid``: lengths, singular values, volumes,
 isotropies, reachable) to ~1e-12, then times both on the same grid, the
-same number of threads, interleaved run by run; best and median.
+same number of threads, interleaved run by run; best and median. The
+machines and grids are ``workloads.py``'s, those of ``mechanism_grid.py``.
 
     nice python benches/numba_hexapod.py --poses 250000 --repeats 7 --threads 2
 
@@ -35,6 +36,7 @@ import time
 
 import numba
 import numpy as np
+import workloads
 
 import casing
 
@@ -394,27 +396,10 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     numba.set_num_threads(args.threads)
-    deg = np.pi / 180
     n6 = max(2, round(args.poses ** (1 / 6)))
     n3 = max(2, round(args.poses ** (1 / 3)))
-
-    hexapod = casing.machines.stewart_radial(
-        1.0, 0.6, 20 * deg, 15 * deg, stroke=(0.8, 1.6), max_rate=0.15
-    )
-    hex_axes = {
-        "x": np.linspace(-0.1, 0.1, n6),
-        "y": np.linspace(-0.1, 0.1, n6),
-        "z": np.linspace(1.0, 1.4, n6),
-        "roll": np.linspace(-5, 5, n6) * deg,
-        "pitch": np.linspace(-5, 5, n6) * deg,
-        "yaw": np.linspace(-10, 10, n6) * deg,
-    }
-    tripod = casing.machines.rps3(0.6, 0.35, stroke=(0.4, 1.4), max_rate=0.1)
-    tri_axes = {
-        "z": np.linspace(0.6, 1.0, n3),
-        "roll": np.linspace(-15, 15, n3) * deg,
-        "pitch": np.linspace(-15, 15, n3) * deg,
-    }
+    hexapod, hex_axes = workloads.hexapod(), workloads.hexapod_axes(n6)
+    tripod, tri_axes = workloads.tripod(), workloads.tripod_axes(n3)
     size = float(max(1.0, np.abs(tripod.base).max(), np.abs(tripod.platform).max()))
     tol = casing._casing.RPS3_TOLERANCE * size
     assert tripod.axes is not None
