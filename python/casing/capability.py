@@ -434,19 +434,13 @@ def load_factor(
         inp = mechanism_inputs(inputs)
         limits = cm.force_limits(geometry, inp, "load_factor")
         jv, singular = _machine_jv(geometry, p, inp, constraint, threads)
-        w, jv, singular = _vector("wrench", wrench, jv, singular)
-        factor, binding, forces = _casing.load_factor(jv, limits, w, threads)
-        return LoadFactor(
-            factor=np.asarray(factor),
-            binding=np.asarray(binding, dtype=np.int8),
-            forces=np.asarray(forces),
-            singular=singular,
-            names=_machine_names(geometry, inp),
-        )
-    geo = check_geometry(geometry)
-    with_l5 = _inputs(inputs, geo)
-    limits = _force_limits(geo, with_l5, "load_factor")
-    _, jv, singular = _task_jacobian(geo, poses, l5, constraint, with_l5, threads)
+        names = _machine_names(geometry, inp)
+    else:
+        geo = check_geometry(geometry)
+        with_l5 = _inputs(inputs, geo)
+        limits = _force_limits(geo, with_l5, "load_factor")
+        _, jv, singular = _task_jacobian(geo, poses, l5, constraint, with_l5, threads)
+        names = _names(geo, with_l5)
     w, jv, singular = _vector("wrench", wrench, jv, singular)
     factor, binding, forces = _casing.load_factor(jv, limits, w, threads)
     return LoadFactor(
@@ -454,7 +448,7 @@ def load_factor(
         binding=np.asarray(binding, dtype=np.int8),
         forces=np.asarray(forces),
         singular=singular,
-        names=_names(geo, with_l5),
+        names=names,
     )
 
 

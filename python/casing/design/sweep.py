@@ -410,14 +410,7 @@ def design_sweep(
         found = _mechanism_sweep(
             family,
             view,
-            {
-                **{
-                    k: v
-                    for k, v in (("z", z), ("roll", roll), ("pitch", pitch), ("yaw", yaw))
-                    if v is not None
-                },
-                **task_axes,
-            },
+            machine_axes,
             l5=l5,
             constraint=constraint,
             inputs=inputs,
