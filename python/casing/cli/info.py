@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import warnings
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -45,16 +46,7 @@ def add_parser(sub: Any) -> None:
 
 def parse_pose(text: str) -> NDArray[np.float64]:
     """``z,roll,pitch,yaw`` (m, degrees) as a pose in metres and radians."""
-    parts = text.split(",")
-    if len(parts) != 4:
-        raise UsageError(f"--pose: expected Z,ROLL,PITCH,YAW (4 numbers), got {text!r}")
-    try:
-        values = [float(p) for p in parts]
-    except ValueError:
-        raise UsageError(f"--pose: expected 4 numbers, got {text!r}") from None
-    if not all(np.isfinite(values)):
-        raise UsageError(f"--pose: the numbers must be finite, got {text!r}")
-    return np.array([values[0], *np.deg2rad(values[1:])])
+    return parse_coordinates(text, ("z", "roll", "pitch", "yaw"))
 
 
 def tidy(a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -71,7 +63,12 @@ def within_stroke(geo: Geometry, lengths: NDArray[np.float64]) -> NDArray[np.boo
 
 def parse_task_pose(text: str, machine: Mechanism) -> NDArray[np.float64]:
     """The task coordinates of ``--pose`` (m, degrees) in m and rad."""
-    names = machine.coordinates
+    return parse_coordinates(text, machine.coordinates)
+
+
+def parse_coordinates(text: str, names: Sequence[str]) -> NDArray[np.float64]:
+    """``--pose``: one number per coordinate of ``names``, in their order
+    (m, degrees for an angle), in m and rad; a UsageError naming them."""
     parts = text.split(",")
     want = ",".join(n.upper() for n in names)
     if len(parts) != len(names):
@@ -85,6 +82,24 @@ def parse_task_pose(text: str, machine: Mechanism) -> NDArray[np.float64]:
     return np.array(
         [np.deg2rad(v) if axis_unit(n) == "deg" else v for n, v in zip(names, values, strict=True)]
     )
+
+
+def print_reach_and_jv(
+    names: Sequence[str], inside: NDArray[np.bool_], singular: bool, jv: NDArray[Any], head: str
+) -> None:
+    """The legs outside their strokes (if any), then ``J_v`` under ``head``
+    or that it is singular."""
+    outside = [n for n, ok in zip(names, inside, strict=True) if not ok]
+    if outside:
+        print(
+            f"unreachable: {', '.join(outside)} outside the stroke limits "
+            f"(a pose only the model, not the machine, takes)"
+        )
+    if singular:
+        print("J_v: singular at this pose (J_omega is not invertible)")
+    else:
+        print(head)
+        print(tidy(jv))
 
 
 #: The task velocity of each kind (docs/model.md): the hexapod's twist of
@@ -166,18 +181,9 @@ def run_mechanism(args: argparse.Namespace, machine: Mechanism) -> int:
         )
         print(f"leg lengths {', '.join(machine.names)} (m): {tidy(lengths)}")
         inside = (lengths >= machine.stroke[:, 0]) & (lengths <= machine.stroke[:, 1])
-        outside = [n for n, ok in zip(machine.names, inside, strict=True) if not ok]
-        if outside:
-            print(
-                f"unreachable: {', '.join(outside)} outside the stroke limits "
-                f"(a pose only the model, not the machine, takes)"
-            )
-        if bool(jac.singular):
-            print("J_v: singular at this pose (J_omega is not invertible)")
-        else:
-            rates = TASK_RATES.get(machine.kind, "the task rates")
-            print(f"J_v (E = J_v · L̇, E = [{rates}], m/s and rad/s):")
-            print(tidy(jac.J_v))
+        rates = TASK_RATES.get(machine.kind, "the task rates")
+        head = f"J_v (E = J_v · L̇, E = [{rates}], m/s and rad/s):"
+        print_reach_and_jv(machine.names, inside, bool(jac.singular), jac.J_v, head)
     return 0
 
 
@@ -201,17 +207,7 @@ def run(args: argparse.Namespace) -> int:
         name = "neutral pose" if args.pose is None else "pose"
         print(f"{name} z = {float(pose[0])} m, (roll, pitch, yaw) = {degrees} deg")
         print(f"actuator lengths {', '.join(geo.names)} (m): {tidy(lengths)}")
-        outside = [
-            n for n, ok in zip(geo.names, within_stroke(geo, lengths), strict=True) if not ok
-        ]
-        if outside:
-            print(
-                f"unreachable: {', '.join(outside)} outside the stroke limits "
-                f"(a pose only the model, not the machine, takes)"
-            )
-        if bool(jac.singular):
-            print("J_v: singular at this pose (J_omega is not invertible)")
-        else:
-            print("J_v (E = J_v · L̇, E = [ż, ωx, ωy, ωz]):")
-            print(tidy(jac.J_v))
+        head = "J_v (E = J_v · L̇, E = [ż, ωx, ωy, ωz]):"
+        inside = within_stroke(geo, lengths)
+        print_reach_and_jv(geo.names, inside, bool(jac.singular), jac.J_v, head)
     return 0

@@ -35,7 +35,7 @@ import os
 import signal
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from types import FrameType
 from typing import Any
@@ -259,16 +259,7 @@ def _l5_axis(text: str | None, geo: Geometry) -> AxisSpec | None:
         return None
     if geo.l5 is None:
         raise UsageError("--l5: the geometry has no l5 actuator (add an [l5] table)")
-    lo, hi = (float(v) for v in geo.l5.stroke)
-    if text.strip() == "stroke":
-        return AxisSpec(lo, hi, L5_STROKE_COUNT, "m")
-    try:
-        spec = parse_axis(text, "m")
-    except ValueError as exc:
-        raise UsageError(f"--l5: {exc}") from None
-    if not (lo <= min(spec.start, spec.stop) and max(spec.start, spec.stop) <= hi):
-        raise UsageError(f"--l5: values must lie within l5's stroke [{lo:g}, {hi:g}] m")
-    return spec
+    return _within_stroke(text, geo.l5.stroke, "l5's stroke")
 
 
 def _guide_axis(text: str | None, machine: Mechanism) -> AxisSpec | None:
@@ -282,7 +273,13 @@ def _guide_axis(text: str | None, machine: Mechanism) -> AxisSpec | None:
             f"--l5: this {machine.kind} machine has no guide, so no guide study "
             "(add a [[guide]] table)"
         )
-    lo, hi = (float(v) for v in machine.guides[0].stroke)
+    return _within_stroke(text, machine.guides[0].stroke, "guide 1's stroke")
+
+
+def _within_stroke(text: str, stroke: Iterable[float], what: str) -> AxisSpec:
+    """``--l5``'s ``stroke`` (``L5_STROKE_COUNT`` values over all of it) or
+    START:STOP:COUNT (m) within ``stroke`` (``what`` names it)."""
+    lo, hi = (float(v) for v in stroke)
     if text.strip() == "stroke":
         return AxisSpec(lo, hi, L5_STROKE_COUNT, "m")
     try:
@@ -290,7 +287,7 @@ def _guide_axis(text: str | None, machine: Mechanism) -> AxisSpec | None:
     except ValueError as exc:
         raise UsageError(f"--l5: {exc}") from None
     if not (lo <= min(spec.start, spec.stop) and max(spec.start, spec.stop) <= hi):
-        raise UsageError(f"--l5: values must lie within guide 1's stroke [{lo:g}, {hi:g}] m")
+        raise UsageError(f"--l5: values must lie within {what} [{lo:g}, {hi:g}] m")
     return spec
 
 
