@@ -163,13 +163,19 @@ def check_by_z(by_z: object) -> bool:
     return bool(by_z)
 
 
-def _z_first(part: PartArrays, z_axis: int) -> PartArrays:
+def _z_first(a: NDArray[Any], z_axis: int) -> NDArray[Any]:
+    # a contiguous copy: the native reduction reads a strided view far slower
+    # (element by element) than it copies
+    return np.ascontiguousarray(np.moveaxis(a, z_axis, 0))
+
+
+def _part_z_first(part: PartArrays, z_axis: int) -> PartArrays:
     sv, v, i, m = part
     return (
-        np.moveaxis(sv, z_axis, 0),
-        np.moveaxis(v, z_axis, 0),
-        np.moveaxis(i, z_axis, 0),
-        None if m is None else np.moveaxis(m, z_axis, 0),
+        _z_first(sv, z_axis),
+        _z_first(v, z_axis),
+        _z_first(i, z_axis),
+        None if m is None else _z_first(m, z_axis),
     )
 
 
@@ -184,7 +190,8 @@ def native_reductions(
     """The native ``grid_summary`` of a grid's flags and its two parts'
     arrays (trans, then rot), in a fixed order whatever ``threads``;
     ``z_axis`` (the grid axis of z) adds the reductions per z value
-    (``by_z``, from the arrays with that axis moved first). The totals are
+    (``by_z``, from contiguous copies of the arrays with that axis moved
+    first, when it is not already). The totals are
     always those of the grid's own order, the same bits with or without
     ``by_z``."""
     if z_axis is None or z_axis == 0:
@@ -193,10 +200,10 @@ def native_reductions(
         )
         return d
     d = _casing.grid_summary(reachable, singular, parts[0], parts[1], by_z=False, threads=threads)
-    moved = [_z_first(part, z_axis) for part in parts]
+    moved = [_part_z_first(part, z_axis) for part in parts]
     per_z = _casing.grid_summary(
-        np.moveaxis(reachable, z_axis, 0),
-        np.moveaxis(singular, z_axis, 0),
+        _z_first(reachable, z_axis),
+        _z_first(singular, z_axis),
         moved[0],
         moved[1],
         by_z=True,
