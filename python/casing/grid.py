@@ -110,7 +110,6 @@ PART_FIELDS: tuple[str, ...] = tuple(f.split(".")[1] for f in FIELDS if f.starts
 CF_CONVENTIONS = "CF-1.10"
 
 _PART_NAME = {"trans": "translational (J'_T)", "rot": "rotational (J'_R)"}
-#: per part: the unit of σ, and of a volume (σ cubed)
 _PART_FIELD = {
     "singular_values": ("singular values σ1 ≥ σ2 ≥ σ3 of the weighted Jacobian", "{s}"),
     "volume": ("ellipsoid volume Mev = (4π/3) σ1 σ2 σ3", "{v}"),
