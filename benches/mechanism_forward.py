@@ -1,9 +1,10 @@
 """Forward kinematics of every machine, poses per second: the oscillator's
 native solver (a ``Geometry``) beside ``casing.forward_kinematics`` of a
-``Mechanism`` (the damped Newton in Python over the native batch,
-casing/mechanism/forward.py) for the oscillator as a mechanism, a
-Stewart–Gough hexapod and a 3-RPS; random poses near each machine's
-neutral pose, started from it, interleaved; best and median.
+``Mechanism`` (the general native solver, casing/mechanism/forward.py)
+for the oscillator as a mechanism, a Stewart–Gough hexapod and a 3-RPS,
+each beside the former damped Newton in Python over the native batch
+(``former.py``); random poses near each machine's neutral pose, started
+from it, interleaved; best and median.
 
     nice python benches/mechanism_forward.py --poses 20000 --repeats 5 --threads 2
 """
@@ -16,6 +17,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from former import former
 
 import casing
 from casing.mechanism import Guide
@@ -47,6 +49,11 @@ def main() -> None:
     }
     lengths = {m.kind: casing.inverse_kinematics(m, poses[m.kind]) for m in (hexapod, tripod, osc)}
     t = args.threads
+    python_solver = former("python/casing/mechanism/forward.py").forward_kinematics
+
+    def old(m: casing.Mechanism) -> Callable[[], casing.ForwardKinematics]:
+        return lambda: casing.ForwardKinematics(**python_solver(m, lengths[m.kind], threads=t))
+
     contenders: dict[str, Callable[[], casing.ForwardKinematics]] = {
         "oscillator, Geometry (native solver)": lambda: casing.forward_kinematics(
             geo, lengths["casing-oscillator"], threads=t
@@ -58,6 +65,9 @@ def main() -> None:
             hexapod, lengths["stewart"], threads=t
         ),
         "3-RPS": lambda: casing.forward_kinematics(tripod, lengths["rps3"], threads=t),
+        "oscillator as a Mechanism, former Python": old(osc),
+        "Stewart-Gough hexapod, former Python": old(hexapod),
+        "3-RPS, former Python": old(tripod),
     }
     times: dict[str, list[float]] = {k: [] for k in contenders}
     for _ in range(args.repeats):

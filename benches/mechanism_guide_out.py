@@ -4,9 +4,11 @@ Two measures, contenders interleaved over ``--repeats`` rounds, best and
 median seconds printed:
 
 - ``casing.best_l5`` of the casing oscillator as a Mechanism through the
-  general search over the mechanism kernel (``casing.mechanism.guide``)
-  against the Geometry's native search, the same answers bit for bit, and
-  of a hexapod with a guide (the general search only);
+  general native search (``casing.mechanism.guide``, over the mechanism
+  kernel) against the Geometry's native search, the same answers bit for
+  bit, and of a hexapod with a guide; each beside the former search in
+  Python over native batch calls (``former.py``: the same answers bit for
+  bit);
 - ``casing.manipulability`` of a hexapod into new arrays against ``out=``
   (the results copied into the caller's arrays).
 
@@ -21,6 +23,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from former import former
 
 import casing
 from casing.mechanism import Guide, field_shapes
@@ -69,9 +72,13 @@ def main() -> None:
         k: np.empty(s, dtype=casing.mechanism.MEASURE_FIELDS[k])
         for k, s in field_shapes(hexapod, "measures", big.shape[:-1]).items()
     }
+    python_search = former("python/casing/mechanism/guide.py").best_guide
     want = casing.best_l5(geo, p4, "rot.isotropy", threads=a.threads)
     got = best_guide(osc, p4, "rot.isotropy", threads=a.threads)
     assert np.array_equal(got["l5"], want.l5, equal_nan=True)
+    slow = python_search(hexapod, p6, "rot.isotropy", threads=a.threads)
+    fast = best_guide(hexapod, p6, "rot.isotropy", threads=a.threads)
+    assert all(np.array_equal(slow[k], fast[k], equal_nan=True) for k in fast)
     contenders: dict[str, Callable[[], object]] = {
         "oscillator, native search": lambda: casing.best_l5(
             geo, p4, "rot.isotropy", threads=a.threads
@@ -79,7 +86,13 @@ def main() -> None:
         "oscillator, general search": lambda: best_guide(
             osc, p4, "rot.isotropy", threads=a.threads
         ),
+        "oscillator, former Python search": lambda: python_search(
+            osc, p4, "rot.isotropy", threads=a.threads
+        ),
         "hexapod, general search": lambda: casing.best_l5(
+            hexapod, p6, "rot.isotropy", threads=a.threads
+        ),
+        "hexapod, former Python search": lambda: python_search(
             hexapod, p6, "rot.isotropy", threads=a.threads
         ),
         f"hexapod measures of {len(big):,} poses, new arrays": lambda: casing.manipulability(
@@ -93,6 +106,7 @@ def main() -> None:
     for _ in range(a.repeats):
         for k, fn in contenders.items():
             times[k].append(timed(fn))
+    print(f"ISA {casing.ISA}, {n} poses, {a.repeats} interleaved rounds")
     for k, ts in times.items():
         print(f"{k}: best {min(ts):.4g} s, median {statistics.median(ts):.4g} s")
 

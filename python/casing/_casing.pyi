@@ -100,6 +100,8 @@ __all__ = [
     "RPS3_NEWTON_STEPS",
     "RPS3_TOLERANCE",
     "mechanism_batch",
+    "mechanism_best_guide",
+    "mechanism_forward",
     "mechanism_grid",
     "mechanism_capability",
     "mechanism_capability_grid",
@@ -361,6 +363,24 @@ def mechanism_batch(
     poses: _F64,
     inputs: str = ...,
     constraint: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+def mechanism_best_guide(
+    machine: Machine,
+    poses: _F64,
+    objective: str = ...,
+    guide: int = 0,
+    samples: int = ...,
+    constraint: str = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+def mechanism_forward(
+    machine: Machine,
+    lengths: _F64,
+    initial: _F64,
+    guides: _F64 | None,
+    tol: float,
+    max_iter: int,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def mechanism_grid(

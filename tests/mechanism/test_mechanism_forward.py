@@ -50,6 +50,10 @@ BOXES = {
 }
 
 
+#: Where each kind's task holds (roll, pitch, yaw), whose rates ``E`` maps to ω.
+ANGLES = {"stewart": slice(3, 6), "casing-oscillator": slice(1, 4), "rps3": None}
+
+
 def euler_rates(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """ω = E (roll̇, pitcḣ, yaẇ) for R = Rz Ry Rx, by central differences of
     the reference rotation (independent of the module's closed form)."""
@@ -68,8 +72,9 @@ def euler_rates(roll: float, pitch: float, yaw: float) -> np.ndarray:
 
 @pytest.mark.parametrize("kind", list(MACHINES))
 def test_the_newton_direction_inverts_the_inverse_kinematics_derivative(kind):
-    """``C⁻¹ J_v`` (the solver's ∂q/∂L) times central differences of the
-    inverse kinematics in the task coordinates is the identity."""
+    """``C⁻¹ J_v`` (the Newton step's ∂q/∂L, docs/model.md) times central
+    differences of the inverse kinematics in the task coordinates is the
+    identity (the native solver's steps are checked by its round trips)."""
     m = MACHINES[kind]()
     lo, hi = map(np.array, BOXES[kind])
     q = lo + 0.3 * (hi - lo)
@@ -83,16 +88,14 @@ def test_the_newton_direction_inverts_the_inverse_kinematics_derivative(kind):
         ],
         axis=1,
     )
-    j_v = casing.jacobians(m, q).J_v
-    dq_dl = np.stack(
-        [-fwd._newton_steps(kind, q[None], j_v[None], e[None])[0] for e in np.eye(n)], axis=1
-    )
-    np.testing.assert_allclose(dq_dl @ fd, np.eye(n), atol=2e-9)
-    # And the chart itself: J_omega C = diag(L) ∂L/∂q with E from differences.
+    # The chart: e = C q̇, C = I but E (from differences) on the angles.
     c = np.eye(n)
-    angles = fwd._ANGLES[kind]
+    angles = ANGLES[kind]
     if angles is not None:
         c[angles, angles] = euler_rates(*q[angles])
+    dq_dl = np.linalg.solve(c, casing.jacobians(m, q).J_v)
+    np.testing.assert_allclose(dq_dl @ fd, np.eye(n), atol=2e-9)
+    # And the chart itself: J_omega C = diag(L) ∂L/∂q.
     jj = casing.jacobians(m, q)
     np.testing.assert_allclose(jj.J_omega @ c, jj.lengths[:, None] * fd, atol=2e-9)
 

@@ -2,15 +2,15 @@
 coordinates whose leg lengths are the measured ones (docs/model.md).
 
 The pose is the root of ``F(q) = L(q) − L_measured``, solved by damped
-Newton vectorised over the batch, every evaluation one call of the native
-batch (lengths and Jacobians at once). The derivative comes from the
-machine's own Jacobians: the task velocity is ``e = J_v L̇`` (legs as
-inputs, guides held), and ``e = C(q) q̇`` relates it to the rates of the
-task coordinates: ``C = I`` for a 3-RPS (its ``e`` is ``(ż, roll̇,
-pitcḣ)``), and for the hexapod ``(v, ω)`` and the casing line ``(ż, ω)``
-the identity on the positions and, on the angles, ``ω = E (roll̇, pitcḣ,
-yaẇ)`` with ``E``'s columns ``Rz Ry e_x``, ``Rz e_y``, ``e_z``. So
-``∂q/∂L = C⁻¹ J_v`` and the Newton step is ``δ = −C⁻¹ J_v F``.
+Newton, natively (``rust/core/mechanism/forward.rs``): one pose at a time,
+the poses in parallel. The derivative comes from the machine's own
+Jacobians: the task velocity is ``e = J_v L̇`` (legs as inputs, guides
+held), and ``e = C(q) q̇`` relates it to the rates of the task coordinates:
+``C = I`` for a 3-RPS (its ``e`` is ``(ż, roll̇, pitcḣ)``), and for the
+hexapod ``(v, ω)`` and the casing line ``(ż, ω)`` the identity on the
+positions and, on the angles, ``ω = E (roll̇, pitcḣ, yaẇ)`` with ``E``'s
+columns ``Rz Ry e_x``, ``Rz e_y``, ``e_z``. So ``∂q/∂L = C⁻¹ J_v`` and the
+Newton step is ``δ = −C⁻¹ J_v F``.
 
 The iteration is the oscillator's (``casing.forward``): each step is
 halved until the largest residual ``max_i |F_i|`` decreases (at most
@@ -30,14 +30,13 @@ that at the start; ``rcond`` is ``J_omega``'s at the solution.
 
 Guides: the base joints of a guide's legs ride on ``A + s·u``. Without
 ``guides`` each is held where the machine holds it; with ``guides`` (one
-position per guide and pose) every distinct row of positions is solved as
-a machine of its own, so a batch is fastest when the positions take few
-distinct values.
+position per guide and pose) each pose is solved with its own positions
+(a position outside its guide's stroke is solved all the same, as the
+oscillator's l5; only ``within_stroke`` reads the strokes).
 """
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -54,28 +53,17 @@ FK_TOL: float = _casing.FK_TOL
 #: Default most Newton steps per pose.
 FK_MAX_ITER: int = _casing.FK_MAX_ITER
 #: Most halvings of a Newton step before the line search gives up (the
-#: oscillator's).
+#: oscillator's; the native solver's ``HALVINGS``).
 HALVINGS = 40
-#: Task coordinates beyond this magnitude are refused by the native batch;
-#: a trial pose beyond it counts as no decrease.
-_MAX_COORDINATE = 1e30
-
-#: Where each kind's task holds (roll, pitch, yaw): the columns whose rates
-#: ``E`` maps to ``ω`` (module docs); None where ``e`` is ``q̇`` itself.
-_ANGLES: dict[str, slice | None] = {
-    "stewart": slice(3, 6),
-    "casing-oscillator": slice(1, 4),
-    "rps3": None,
-}
 
 
-def bytes_per_pose(legs: int) -> int:
+def bytes_per_pose(legs: int, guides: int = 1) -> int:
     """About the bytes a pose of a batch holds at once: the broadcast
-    inputs, the result, the iterate and a trial (each with ``J_v``), and
-    the native batch's fields of the trial (every Jacobian)."""
-    state = 8 * (legs * legs + 2 * legs + 3)
-    native = 8 * (3 * legs * legs + 19 * legs + 2)
-    return 8 * (4 * legs + 8) + 2 * state + native
+    lengths, starts and guide positions, the native layer's copies of
+    them, its solutions and table, and the result."""
+    inputs = 8 * (2 * legs + guides)
+    result = 8 * (legs + 3) + 3
+    return 2 * inputs + 3 * result
 
 
 def neutral_pose(machine: Mechanism) -> NDArray[np.float64]:
@@ -121,186 +109,25 @@ def _held_base(m: Mechanism) -> NDArray[np.float64]:
     return base
 
 
-def _euler_rates(angles: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``E`` at rows of (roll, pitch, yaw): ``ω = E (roll̇, pitcḣ, yaẇ)``."""
-    sp, cp = np.sin(angles[:, 1]), np.cos(angles[:, 1])
-    sy, cy = np.sin(angles[:, 2]), np.cos(angles[:, 2])
-    e = np.zeros((len(angles), 3, 3))
-    e[:, 0, 0], e[:, 1, 0], e[:, 2, 0] = cy * cp, sy * cp, -sp
-    e[:, 0, 1], e[:, 1, 1] = -sy, cy
-    e[:, 2, 2] = 1.0
-    return e
-
-
-def _newton_steps(
-    kind: str, poses: NDArray[np.float64], j_v: NDArray[np.float64], f: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    """``−C⁻¹ J_v F`` row by row (module docs)."""
-    de: NDArray[np.float64] = -np.einsum("nij,nj->ni", j_v, f)
-    angles = _ANGLES[kind]
-    if angles is None or len(poses) == 0:
-        return de
-    e = _euler_rates(poses[:, angles])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        # det E = cos(pitch): the chart's own singularity gives no step.
-        ok = np.abs(np.cos(poses[:, angles][:, 1])) > 1e-12
-        ok &= np.isfinite(de).all(axis=1)
-    step: NDArray[np.float64] = np.full_like(de, np.nan)
-    step[ok] = de[ok]
-    if ok.any():
-        step[ok, angles] = np.linalg.solve(e[ok], de[ok, angles][..., None])[..., 0]
-    return step
-
-
-class _State:
-    """The iterates of a batch of rows: poses, residuals, their largest
-    magnitudes (inf where the pose could not be evaluated), ``J_v`` (NaN
-    where singular), ``rcond`` and the sign of ``det J_omega``."""
-
-    def __init__(self, n: int, legs: int) -> None:
-        self.pose = np.full((n, legs), np.nan)
-        self.f = np.full((n, legs), np.nan)
-        self.norm = np.full(n, np.inf)
-        self.j_v = np.full((n, legs, legs), np.nan)
-        self.rcond = np.full(n, np.nan)
-        self.sign = np.zeros(n)
-
-    def take(self, mask: NDArray[np.bool_], other: _State, rows: NDArray[np.intp]) -> None:
-        """Rows ``rows[mask]`` from ``other``'s rows ``mask``."""
-        at = rows[mask]
-        for name in ("pose", "f", "norm", "j_v", "rcond", "sign"):
-            getattr(self, name)[at] = getattr(other, name)[mask]
-
-
-def _placeable(kind: str, poses: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """Rows the native batch accepts: finite, within range, and for the
-    casing line tilted by less than 90°."""
-    ok: NDArray[np.bool_]
-    with np.errstate(invalid="ignore", over="ignore"):
-        ok = np.asarray(
-            np.isfinite(poses).all(axis=1) & (np.abs(poses) <= _MAX_COORDINATE).all(axis=1)
-        )
-        if kind == "casing-oscillator":
-            ok &= np.cos(poses[:, 1]) * np.cos(poses[:, 2]) > 0
-    return ok
-
-
-def _jacobians(
-    m: Mechanism, poses: NDArray[np.float64], threads: int | None
-) -> dict[str, NDArray[Any]] | None:
-    """The native Jacobians at ``poses``, or None where a row is refused (a
-    zero-length leg)."""
-    try:
-        d: dict[str, NDArray[Any]] = _casing.mechanism_batch(
-            m.native(), "jacobians", poses, "legs", "exact", threads
-        )
-    except ValueError:
-        return None
-    return d
-
-
-def _evaluate(
-    m: Mechanism,
-    poses: NDArray[np.float64],
-    target: NDArray[np.float64],
-    threads: int | None,
-) -> _State:
-    """The state at ``poses`` against ``target`` (module docs)."""
-    n = len(poses)
-    s = _State(n, m.legs)
-    s.pose[:] = poses
-    ok = _placeable(m.kind, poses)
-    _fill(m, s, np.flatnonzero(ok), target, threads)
-    return s
-
-
-def _fill(
-    m: Mechanism,
-    s: _State,
-    rows: NDArray[np.intp],
-    target: NDArray[np.float64],
-    threads: int | None,
-) -> None:
-    """Evaluates ``rows`` of ``s``; a batch the native layer refuses (one
-    row with a zero-length leg) is split in halves until the refused rows
-    are alone (they stay at an infinite residual)."""
-    if rows.size == 0:
-        return
-    d = _jacobians(m, s.pose[rows], threads)
-    if d is None:
-        if rows.size > 1:
-            half = rows.size // 2
-            _fill(m, s, rows[:half], target, threads)
-            _fill(m, s, rows[half:], target, threads)
-        return
-    f = d["lengths"] - target[rows]
-    with np.errstate(invalid="ignore"):
-        norm = np.max(np.abs(f), axis=1)
-    good = d["solved"] & np.isfinite(f).all(axis=1)
-    s.f[rows] = f
-    s.norm[rows] = np.where(good, norm, np.inf)
-    s.j_v[rows] = d["J_v"]
-    s.rcond[rows] = d["rcond"]
-    with np.errstate(invalid="ignore"):
-        # 0 where J_omega is not defined (an unsolved pose): no mode to compare
-        s.sign[rows] = np.nan_to_num(np.sign(np.linalg.det(d["J_omega"])), nan=0.0)
-
-
-def _solve(
-    m: Mechanism,
-    target: NDArray[np.float64],
-    start: NDArray[np.float64],
-    tol: float,
-    max_iter: int,
-    threads: int | None,
-) -> dict[str, NDArray[Any]]:
-    """Damped Newton from ``start`` over rows of ``target`` (module docs)."""
-    n = len(target)
-    state = _evaluate(m, start, target, threads)
-    sign0 = state.sign.copy()
-    converged = state.norm <= tol
-    done = np.zeros(n, dtype=np.bool_)
-    iterations = np.zeros(n, dtype=np.int64)
-    for _ in range(max_iter):
-        if done.all():
-            break
-        polishing = converged & ~done
-        live = np.flatnonzero(~done)
-        step = np.zeros_like(state.pose)
-        step[live] = _newton_steps(m.kind, state.pose[live], state.j_v[live], state.f[live])
-        accepted = np.zeros(n, dtype=np.bool_)
-        alpha = 1.0
-        for halving in range(HALVINGS):
-            trying = ~done & ~accepted & (~polishing | (halving == 0))
-            rows = np.flatnonzero(trying)
-            with np.errstate(invalid="ignore"):
-                t = _evaluate(m, state.pose[rows] + alpha * step[rows], target[rows], threads)
-            base = state.norm[rows]
-            if halving == 0:
-                ok = np.where(polishing[rows], t.norm <= base, t.norm < base)
-            else:
-                ok = t.norm < base
-            state.take(ok, t, rows)
-            accepted[rows[ok]] = True
-            if not (~done & ~accepted & ~polishing).any():
-                break
-            alpha *= 0.5
-        failed = ~done & ~accepted & ~polishing
-        iterations += accepted
-        done |= failed | polishing
-        converged |= state.norm <= tol
-    converged = state.norm <= tol
-    poses = np.where(converged[:, None], state.pose, np.nan)
-    mode_changed = converged & (state.sign != sign0) & (sign0 != 0)
-    rcond = np.where(converged, state.rcond, np.nan)
-    return {
-        "poses": poses,
-        "converged": converged,
-        "iterations": iterations,
-        "residual": state.norm,
-        "mode_changed": mode_changed,
-        "rcond": rcond,
-    }
+def _neutral_rows(m: Mechanism, positions: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`neutral_pose` of ``m`` with its guides held at each row of
+    ``positions (count, G)``: ``(count, N)``."""
+    count = len(positions)
+    if m.kind == "casing-oscillator":
+        return np.broadcast_to(np.array(_casing.NEUTRAL_POSE, dtype=np.float64), (count, m.legs))
+    base = np.repeat(np.asarray(m.base, dtype=np.float64)[None], count, axis=0)
+    for k, g in enumerate(m.guides):
+        u = np.asarray(g.direction, dtype=np.float64)
+        u = u / np.linalg.norm(u)
+        base[:, list(g.legs)] = (np.asarray(g.anchor) + positions[:, k, None] * u)[:, None]
+    d = m.platform[None] - base
+    mid = 0.5 * (m.stroke[:, 0] + m.stroke[:, 1])
+    h2 = d[..., 0] ** 2 + d[..., 1] ** 2
+    out = np.zeros((count, m.legs))
+    out[:, m.coordinates.index("z")] = np.mean(
+        np.sqrt(np.maximum(mid**2 - h2, 0.0)) - d[..., 2], axis=-1
+    )
+    return out
 
 
 def _finite(name: str, a: NDArray[np.float64]) -> None:
@@ -374,28 +201,6 @@ def _within_stroke(
     for k, g in enumerate(m.guides):
         ok &= (guides[..., k] >= g.stroke[0]) & (guides[..., k] <= g.stroke[1])
     return ok
-
-
-def _with_positions(m: Mechanism, positions: NDArray[np.float64]) -> Mechanism:
-    """``m`` with its guides held at ``positions``. A position outside its
-    guide's stroke is solved all the same (as the oscillator's l5): the
-    stroke is widened to hold it, which changes no length (only
-    ``within_stroke`` reads the strokes, from ``m``)."""
-    guides = []
-    for g, s in zip(m.guides, positions, strict=True):
-        x = float(s)
-        stroke = (min(g.stroke[0], x), max(g.stroke[1], x))
-        guides.append(dataclasses.replace(g, position=x, stroke=stroke))
-    return Mechanism(
-        m.kind,
-        m.base,
-        m.platform,
-        m.stroke,
-        m.max_rate,
-        axes=m.axes,
-        guides=guides,
-        names=m.names,
-    )
 
 
 def forward_kinematics(
@@ -474,8 +279,8 @@ def forward_kinematics(
         _finite("initial", start)
     tol_ = _tolerance(tol)
     iters = _max_iter(max_iter)
-    # ``threads`` checked by the native layer on an empty batch: the solver
-    # reads a refused batch as poses it cannot evaluate (``_fill``).
+    # ``threads`` checked by the native layer on an empty batch, before the
+    # broadcast and the size check (the order of the errors).
     _casing.mechanism_batch(m.native(), "jacobians", np.zeros((0, n)), "legs", "exact", threads)
     leads = {"lengths": target.shape[:-1]}
     if g is not None:
@@ -489,7 +294,7 @@ def forward_kinematics(
         raise ValueError(f"the leading shapes do not broadcast: {shapes}") from None
     count = int(np.prod(lead, dtype=np.int64))
     if fits is not None:
-        fits(count, bytes_per_pose(n))
+        fits(count, bytes_per_pose(n, len(m.guides)))
     if start is not None and m.kind == "casing-oscillator":
         flat = start.reshape(-1, n)
         tilted = np.flatnonzero(np.cos(flat[:, 1]) * np.cos(flat[:, 2]) <= 0)
@@ -504,34 +309,30 @@ def forward_kinematics(
         if g is None
         else np.broadcast_to(g, (*lead, g.shape[-1])).reshape(count, g.shape[-1])
     )
-    out: dict[str, NDArray[Any]] = {
-        "poses": np.full((count, n), np.nan),
-        "converged": np.zeros(count, dtype=np.bool_),
-        "iterations": np.zeros(count, dtype=np.int64),
-        "residual": np.full(count, np.inf),
-        "within_stroke": _within_stroke(m, t, positions),
-        "mode_changed": np.zeros(count, dtype=np.bool_),
-        "rcond": np.full(count, np.nan),
-    }
-    if count == 0:
-        groups = []
-    elif g is None:
-        groups = [(m, np.arange(count))]
+    if start is None:
+        s0 = (
+            np.broadcast_to(neutral_pose(m), (count, n))
+            if g is None
+            else _neutral_rows(m, positions)
+        )
     else:
-        values, back = np.unique(positions, axis=0, return_inverse=True)
-        back = back.reshape(-1)
-        order = np.argsort(back, kind="stable")
-        cuts = np.searchsorted(back[order], np.arange(1, len(values)))
-        groups = [
-            (_with_positions(m, v), rows)
-            for v, rows in zip(values, np.split(order, cuts), strict=True)
-        ]
-    for machine_g, rows in groups:
-        if start is None:
-            s0 = np.broadcast_to(neutral_pose(machine_g), (len(rows), n))
-        else:
-            s0 = np.broadcast_to(start, (*lead, n)).reshape(count, n)[rows]
-        d = _solve(machine_g, t[rows], np.array(s0), tol_, iters, threads)
-        for k, v in d.items():
-            out[k][rows] = v
+        s0 = np.broadcast_to(start, (*lead, n)).reshape(count, n)
+    d = _casing.mechanism_forward(
+        m.native(),
+        np.ascontiguousarray(t),
+        np.ascontiguousarray(s0),
+        None if g is None else np.ascontiguousarray(positions),
+        tol_,
+        iters,
+        threads,
+    )
+    out: dict[str, NDArray[Any]] = {
+        "poses": d["poses"],
+        "converged": d["converged"],
+        "iterations": d["iterations"].astype(np.int64),
+        "residual": d["residual"],
+        "within_stroke": _within_stroke(m, t, positions),
+        "mode_changed": d["mode_changed"],
+        "rcond": d["rcond"],
+    }
     return {k: v.reshape((*lead, n) if k == "poses" else lead) for k, v in out.items()}

@@ -16,8 +16,10 @@
 //! knows nothing of the others.
 
 pub mod capability_fields;
+pub mod forward;
 pub mod frame;
 pub mod grid;
+pub mod guide_search;
 pub mod kernel;
 pub mod machine;
 pub mod model;
