@@ -144,9 +144,9 @@ def best_l5(
         result's ``l5``). The casing oscillator as a ``Mechanism`` whose one
         guide carries legs 1 and 4 (its l5) gives its ``Geometry``'s answers
         bit for bit (``geometry_of``); any other machine is searched the
-        same way over its own kernel, one call per guide position
-        (``casing.mechanism.guide``: 1.5–3 ms per pose measured, some 80×
-        the native search, for thousands of poses rather than millions).
+        same way over its own kernel, natively (``casing.mechanism.guide``:
+        some 50–100 µs per pose measured, within 1.5× of the oscillator's
+        own search).
     poses : array_like, shape (..., 4)
         ``(z, roll, pitch, yaw)`` in metres and radians; for a
         ``Mechanism``, rows of its task coordinates ``(..., N)``.

@@ -26,7 +26,11 @@ position evaluated, so it is always feasible.
 The search runs natively (``rust/core/mechanism/guide_search.rs``): the
 poses in blocks of SIMD lanes, each lane with its own guide positions,
 the blocks in parallel; the answers are those of the former search in
-Python over the native batch, bit for bit (a test).
+Python over the native batch, bit for bit (a test). It costs some 50 µs
+per pose for the casing oscillator and 100 µs for a hexapod on two cores
+(``benches/mechanism_guide_out.py``: 17–60× the former search, within
+1.5× of the oscillator's own native search), so a million poses take a
+minute or two.
 """
 
 from __future__ import annotations
