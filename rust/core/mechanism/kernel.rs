@@ -45,11 +45,14 @@ pub struct Legs<P, const N: usize> {
 
 /// The base joints at a block of poses: the frame's, or with a guide's
 /// position given per pose, its legs' joints at `A + s·u`; and whether
-/// every such position is within its guide's stroke.
+/// every such position is within its guide's stroke. The joints themselves
+/// are computed where the legs are placed ([`Joints::base`]), so that a
+/// kernel does not hold them across the placement.
 #[derive(Debug, Clone, Copy)]
 pub struct Joints<P: Real, const N: usize> {
-    /// `B_i` (m).
-    pub base: [V3<P>; N],
+    /// The guide given per pose (an index into [`Frame::guides`]) and its
+    /// position `s` (m), if any.
+    guide: Option<(usize, P)>,
     /// Every per-pose guide position within its stroke (inclusive).
     pub within: P::Mask,
 }
@@ -57,13 +60,9 @@ pub struct Joints<P: Real, const N: usize> {
 impl<P: Pack, const N: usize> Joints<P, N> {
     /// The frame's joints (every guide at its held position).
     #[inline(always)]
-    pub fn fixed(frame: &Frame<N>) -> Self {
-        let mut base = [[P::splat(0.0); 3]; N];
-        for (b, f) in base.iter_mut().zip(&frame.base) {
-            *b = [P::splat(f[0]), P::splat(f[1]), P::splat(f[2])];
-        }
+    pub fn fixed(_frame: &Frame<N>) -> Self {
         Self {
-            base,
+            guide: None,
             within: <P::Mask as Mask>::splat(true),
         }
     }
@@ -72,24 +71,34 @@ impl<P: Pack, const N: usize> Joints<P, N> {
     /// for a guide the frame does not have.
     #[inline(always)]
     pub fn with_guide(frame: &Frame<N>, g: usize, s: P) -> Self {
-        let mut j = Self::fixed(frame);
-        if let Some(line) = frame.guides.get(g) {
-            let a = line.anchor;
-            let u = line.direction;
-            let e = [
-                P::splat(a[0]) + s * P::splat(u[0]),
-                P::splat(a[1]) + s * P::splat(u[1]),
-                P::splat(a[2]) + s * P::splat(u[2]),
-            ];
-            for (b, &on) in j.base.iter_mut().zip(&line.carries) {
-                if on {
-                    *b = e;
+        match frame.guides.get(g) {
+            Some(line) => {
+                let [lo, hi] = line.stroke;
+                Self {
+                    guide: Some((g, s)),
+                    within: P::splat(lo).le(s) & s.le(P::splat(hi)),
                 }
             }
-            let [lo, hi] = line.stroke;
-            j.within = P::splat(lo).le(s) & s.le(P::splat(hi));
+            None => Self::fixed(frame),
         }
-        j
+    }
+
+    /// `B_i` (m): leg `i`'s base joint.
+    #[inline(always)]
+    pub fn base(&self, frame: &Frame<N>, i: usize) -> V3<P> {
+        if let Some((g, s)) = self.guide {
+            if let Some(line) = frame.guides.get(g) {
+                if line.carries[i] {
+                    let (a, u) = (line.anchor, line.direction);
+                    return [
+                        P::splat(a[0]) + s * P::splat(u[0]),
+                        P::splat(a[1]) + s * P::splat(u[1]),
+                        P::splat(a[2]) + s * P::splat(u[2]),
+                    ];
+                }
+            }
+        }
+        frame.base[i].map(P::splat)
     }
 }
 
@@ -110,7 +119,7 @@ pub fn legs_of<P: Pack, const N: usize, const M: usize>(
             P::splat(frame.platform[i][1]),
             P::splat(frame.platform[i][2]),
         ];
-        let base = joints.base[i];
+        let base = joints.base(frame, i);
         rb[i] = rotate(&pl.r, &b);
         for k in 0..3 {
             l[i][k] = pl.p[k] + rb[i][k] - base[k];
