@@ -251,6 +251,18 @@ pub fn state_of<P: Pack, const N: usize, T: Task<N>>(
 ) -> PoseState<P, N> {
     let pl = task.place(e);
     let legs = legs_of(frame, joints, &pl);
+    state_at(task, pl, legs, joints.within)
+}
+
+/// [`state_of`] at a placement whose legs are known, `within` as
+/// [`Joints::within`].
+#[inline(always)]
+pub fn state_at<P: Pack, const N: usize, T: Task<N>>(
+    task: &T,
+    pl: Placement<P, N>,
+    legs: Legs<P, N>,
+    within: P::Mask,
+) -> PoseState<P, N> {
     let j_b = j_b_of(&legs);
     let j_omega = task.j_omega(&j_b, &pl);
     let (inv, rcond) = inverse_rcond(&j_omega);
@@ -265,7 +277,7 @@ pub fn state_of<P: Pack, const N: usize, T: Task<N>>(
         rcond,
         singular,
         bad,
-        within: joints.within,
+        within,
     }
 }
 
@@ -337,15 +349,28 @@ pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     measures_from::<P, N, C, T>(frame, task, &state_of(frame, task, e, joints))
 }
 
-/// The measures from a pose's [`PoseState`] (as [`measures_of`]).
+/// The weighted Jacobians `J'_T`, `J'_R` (3×C, divided by the frame's
+/// rate factor) at one pose, zero where the pose is singular or unsolved.
+#[derive(Debug, Clone, Copy)]
+pub struct Weighted<P: Real, const C: usize> {
+    /// `J'_T / f`.
+    pub trans: M3C<P, C>,
+    /// `J'_R / f`.
+    pub rot: M3C<P, C>,
+    /// Singular or unsolved: the measures are NaN.
+    pub bad: P::Mask,
+}
+
+/// The [`Weighted`] Jacobians from a pose's [`PoseState`], the oscillator
+/// kernel's operations in its order: `J_v W = J_ω⁻¹ diag(L ∘ w)` (and the
+/// guides' columns `J_ω⁻¹ a_g w_g`), zero where singular, then `G`.
 #[inline(always)]
-pub fn measures_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
+pub fn weighted_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     frame: &Frame<N>,
     task: &T,
     state: &PoseState<P, N>,
-) -> PoseMeasures<P, N> {
-    let (pl, legs, inv) = (&state.pl, &state.legs, &state.inv);
-    let (singular, bad) = (state.singular, state.bad);
+) -> Weighted<P, C> {
+    let (pl, legs, inv, bad) = (&state.pl, &state.legs, &state.inv, state.bad);
     let zero = P::splat(0.0);
     let mut scale = [zero; N];
     for (i, s) in scale.iter_mut().enumerate() {
@@ -364,25 +389,97 @@ pub fn measures_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
             row[c] = P::select(bad, zero, x * w);
         }
     }
-    let trans = task.g_rows(pl, 0, &jv_w);
-    let rot = task.g_rows(pl, 3, &jv_w);
-    let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([trans, rot]);
-    let rate = P::splat(frame.rate_factor);
-    let mut reachable = pl.solved & state.within;
+    Weighted {
+        trans: task.g_rows(pl, 0, &jv_w),
+        rot: task.g_rows(pl, 3, &jv_w),
+        bad,
+    }
+}
+
+/// Solved, every per-pose guide position within its stroke (`within`)
+/// and every length within its stroke; and some length below
+/// [`ZERO_LENGTH`].
+#[inline(always)]
+pub fn flags_of<P: Pack, const N: usize>(
+    frame: &Frame<N>,
+    within: P::Mask,
+    solved: P::Mask,
+    lengths: &[P; N],
+) -> (P::Mask, P::Mask) {
+    let mut reachable = solved & within;
     let mut zero_length = <P::Mask as Mask>::splat(false);
-    for (&l, &[lo, hi]) in legs.length.iter().zip(&frame.stroke) {
+    for (&l, &[lo, hi]) in lengths.iter().zip(&frame.stroke) {
         reachable = reachable & P::splat(lo).le(l) & l.le(P::splat(hi));
         zero_length = zero_length | l.lt(P::splat(ZERO_LENGTH));
     }
+    (reachable, zero_length)
+}
+
+/// The measures from a pose's [`PoseState`] (as [`measures_of`]):
+/// [`weighted_from`], then both parts' singular values.
+#[inline(always)]
+pub fn measures_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
+    frame: &Frame<N>,
+    task: &T,
+    state: &PoseState<P, N>,
+) -> PoseMeasures<P, N> {
+    let w = weighted_from::<P, N, C, T>(frame, task, state);
+    let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([w.trans, w.rot]);
+    let rate = P::splat(frame.rate_factor);
+    let (pl, legs) = (&state.pl, &state.legs);
+    let (reachable, zero_length) = flags_of(frame, state.within, pl.solved, &legs.length);
     PoseMeasures {
         lengths: legs.length,
         reachable,
-        singular,
+        singular: state.singular,
         solved: pl.solved,
         zero_length,
-        trans: part_of(st, ft * rate, bad),
-        rot: part_of(sr, fr * rate, bad),
+        trans: part_of(st, ft * rate, w.bad),
+        rot: part_of(sr, fr * rate, w.bad),
     }
+}
+
+/// One part's measures (`rot`: of `J'_R`, else of `J'_T`) of a
+/// [`Weighted`]: one singular value decomposition.
+#[inline(always)]
+pub fn part_measures_of<P: Pack, const N: usize, const C: usize>(
+    frame: &Frame<N>,
+    w: &Weighted<P, C>,
+    rot: bool,
+) -> PartMeasures<P> {
+    let j = if rot { &w.rot } else { &w.trans };
+    let [(s, _, f)] = svd3_scaled_many::<P, C, 1, false>([*j]);
+    part_of(s, f * P::splat(frame.rate_factor), w.bad)
+}
+
+/// One part's ellipsoid (`rot`: of `J'_R`, else of `J'_T`) of a
+/// [`Weighted`]: its semi-axes (those of [`part_measures_of`], bitwise)
+/// and their unit directions (the columns of `U`), NaN where the pose is
+/// singular or unsolved.
+#[inline(always)]
+pub fn ellipsoid_of<P: Pack, const N: usize, const C: usize>(
+    frame: &Frame<N>,
+    w: &Weighted<P, C>,
+    rot: bool,
+) -> ([P; 3], [[P; 3]; 3]) {
+    let j = if rot { &w.rot } else { &w.trans };
+    // The semi-axes from the values-only decomposition; the directions
+    // from the one that rotates to the end.
+    let [(s, _, f)] = svd3_scaled_many::<P, C, 1, false>([*j]);
+    let [(_, u, _)] = svd3_scaled_many::<P, C, 1, true>([*j]);
+    let f = f * P::splat(frame.rate_factor);
+    let nan = P::splat(f64::NAN);
+    let mut axes = [nan; 3];
+    for (a, &x) in axes.iter_mut().zip(&s) {
+        *a = P::select(w.bad, nan, x * f);
+    }
+    let mut dirs = [[nan; 3]; 3];
+    for (d, row) in dirs.iter_mut().zip(&u) {
+        for (x, &y) in d.iter_mut().zip(row) {
+            *x = P::select(w.bad, nan, y);
+        }
+    }
+    (axes, dirs)
 }
 
 /// The measures from the singular values `s` of `J'/f` (the oscillator's).
