@@ -19,15 +19,14 @@ use casing::core::oscillator::forward::{
 };
 use casing::core::oscillator::general;
 use casing::core::oscillator::grid::{evaluate_grid, GridAxes, GridOptions};
-use casing::core::oscillator::measures::Inputs;
-use casing::core::oscillator::measures::{manipulability, pose_measures_of};
+use casing::core::oscillator::measures::{manipulability, Inputs};
 use casing::core::oscillator::pose::Trig;
 use casing::core::oscillator::redundancy::{
     best_l5_batch, BestBuffers, Objective, DEFAULT_SAMPLES,
 };
 use casing::core::oscillator::sweep::PoseList;
 use casing::core::oscillator::{Constraint, Geometry, Pose};
-use criterion::{criterion_group, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)
@@ -88,52 +87,12 @@ fn grid(c: &mut Criterion) {
     g.finish();
 }
 
-/// The general kernel alone (the oscillator's bridge to it) over `trig`,
-/// exactly as [`KernelOnly`].
-struct GeneralOnly<'a> {
-    geo: &'a Geometry,
-    frame: &'a Frame<4>,
-    trig: &'a [Trig<f64>],
-}
-
-impl Kernel for GeneralOnly<'_> {
-    type Output = f64;
-    #[inline(always)]
-    fn run<P: Pack>(self) -> f64 {
-        let width = P::splat(0.0).store().as_ref().len();
-        let mut sum = P::splat(0.0);
-        let l5 = P::splat(self.geo.default_l5());
-        let line = general::line(Constraint::Exact);
-        for block in self.trig.chunks_exact(width) {
-            macro_rules! lanes {
-                ($field:ident) => {{
-                    let mut a = P::splat(0.0).store();
-                    for (x, t) in a.as_mut().iter_mut().zip(block) {
-                        *x = t.$field;
-                    }
-                    P::load(&a)
-                }};
-            }
-            let t = Trig {
-                z: lanes!(z),
-                sr: lanes!(sr),
-                cr: lanes!(cr),
-                sp: lanes!(sp),
-                cp: lanes!(cp),
-                sy: lanes!(sy),
-                cy: lanes!(cy),
-            };
-            let m = general::pose_measures::<P, 4>(self.frame, &line, &t, l5);
-            sum = sum + m.trans.isotropy + m.rot.volume;
-        }
-        sum.store().as_ref().iter().sum()
-    }
-}
-
 /// The per-pose kernel alone (no output written) over `trig`, in blocks of
-/// the path's lanes: what the grid's time per pose is bounded by.
+/// the path's lanes: what the grid's time per pose is bounded by. The
+/// oscillator's kernel is the general model's ([`general`]).
 struct KernelOnly<'a> {
     geo: &'a Geometry,
+    frame: &'a Frame<4>,
     trig: &'a [Trig<f64>],
 }
 
@@ -165,7 +124,8 @@ impl Kernel for KernelOnly<'_> {
                 sy: lanes!(sy),
                 cy: lanes!(cy),
             };
-            let m = pose_measures_of::<P, 4>(self.geo, &t, l5, Constraint::Exact);
+            let line = general::line(Constraint::Exact);
+            let m = general::pose_measures::<P, 4>(self.frame, &line, &t, l5);
             sum = sum + m.trans.isotropy + m.rot.volume;
         }
         sum.store().as_ref().iter().sum()
@@ -180,6 +140,7 @@ fn kernel_paths(c: &mut Criterion) {
         .into_iter()
         .map(|p| Pose::from_array(p).trig())
         .collect();
+    let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
     let mut g = c.benchmark_group("kernel");
     g.throughput(Throughput::Elements(trig.len() as u64));
     g.sample_size(20);
@@ -191,28 +152,6 @@ fn kernel_paths(c: &mut Criterion) {
                     run_on(
                         isa,
                         KernelOnly {
-                            geo: &geo,
-                            trig: black_box(&trig),
-                        },
-                    )
-                    .ok()
-                })
-            },
-        );
-    }
-    let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
-    for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
-        g.bench_function(
-            format!(
-                "{} poses, one thread, {}, general kernel from trig",
-                trig.len(),
-                isa.name()
-            ),
-            |b| {
-                b.iter(|| {
-                    run_on(
-                        isa,
-                        GeneralOnly {
                             geo: &geo,
                             frame: &frame,
                             trig: black_box(&trig),
@@ -324,112 +263,6 @@ fn best_l5(c: &mut Criterion) {
     g.finish();
 }
 
-/// The own kernel and the general one interleaved, `reps` pairs per path
-/// (their order alternating), each pass over the same 65 536 poses on one
-/// thread: nanoseconds of this thread's CPU time per pose (so that other
-/// processes on a shared machine count less than in wall time), best and
-/// median of each and of the pair-by-pair ratio general / own. Run by
-/// `CASING_KERNEL_AB=reps cargo bench --bench oscillator` (criterion's
-/// benches are then skipped).
-fn kernel_ab(reps: usize) {
-    let geo = Geometry::default_oscillator();
-    let trig: Vec<Trig<f64>> = workspace_poses(16 * 4096)
-        .into_iter()
-        .map(|p| Pose::from_array(p).trig())
-        .collect();
-    let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
-    let per_pose = |t: f64| t * 1e9 / trig.len() as f64;
-    let best_median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        (v[0], v[v.len() / 2])
-    };
-    for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
-        let own = || {
-            let t = cpu_seconds();
-            let kernel = KernelOnly {
-                geo: &geo,
-                trig: black_box(&trig),
-            };
-            black_box(run_on(isa, kernel).ok());
-            per_pose(cpu_seconds() - t)
-        };
-        let gen = || {
-            let t = cpu_seconds();
-            let kernel = GeneralOnly {
-                geo: &geo,
-                frame: &frame,
-                trig: black_box(&trig),
-            };
-            black_box(run_on(isa, kernel).ok());
-            per_pose(cpu_seconds() - t)
-        };
-        // Warm up both.
-        own();
-        gen();
-        let (mut a, mut b, mut r) = (Vec::new(), Vec::new(), Vec::new());
-        for k in 0..reps {
-            let (x, y) = if k % 2 == 0 {
-                let x = own();
-                (x, gen())
-            } else {
-                let y = gen();
-                (own(), y)
-            };
-            a.push(x);
-            b.push(y);
-            r.push(y / x);
-        }
-        let (ab, am) = best_median(&mut a);
-        let (bb, bm) = best_median(&mut b);
-        let (rb, rm) = best_median(&mut r);
-        println!(
-            "{:>8}: own {ab:.1} / {am:.1} ns, general {bb:.1} / {bm:.1} ns (best / median); \
-             general / own: best/best {:.3}, median/median {:.3}, pair ratios best {rb:.3} median {rm:.3} ({reps} pairs)",
-            isa.name(),
-            bb / ab,
-            bm / am,
-        );
-    }
-}
-
-/// This thread's CPU time (s) on Linux; elsewhere the wall clock's time
-/// since the first call.
-#[cfg(target_os = "linux")]
-fn cpu_seconds() -> f64 {
-    #[repr(C)]
-    struct Timespec {
-        sec: i64,
-        nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut ts = Timespec { sec: 0, nsec: 0 };
-    // SAFETY: `ts` is a valid, writable timespec for the call.
-    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.sec as f64 + ts.nsec as f64 * 1e-9
-}
-
-#[cfg(not(target_os = "linux"))]
-fn cpu_seconds() -> f64 {
-    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
-    START
-        .get_or_init(std::time::Instant::now)
-        .elapsed()
-        .as_secs_f64()
-}
-
 criterion_group!(benches, one_pose, kernel_paths, grid, forward, best_l5);
 
-fn main() {
-    if let Some(reps) = std::env::var("CASING_KERNEL_AB")
-        .ok()
-        .and_then(|v| v.parse::<usize>().ok())
-    {
-        kernel_ab(reps.max(1));
-        return;
-    }
-    benches();
-    Criterion::default().configure_from_args().final_summary();
-}
+criterion_main!(benches);

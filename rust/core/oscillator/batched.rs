@@ -2,8 +2,9 @@
 //! (each with its l5, where the geometry has one), written into
 //! caller-owned row-major buffers (NumPy's layout).
 
+use super::general;
 use super::geometry::{Geometry, ACTUATORS};
-use super::jacobian::{jacobians_at, Constraint};
+use super::jacobian::{jacobians_with, Constraint};
 use super::kinematics::{check_l5, check_lengths, check_pose, legs_of};
 use super::pose::Pose;
 use crate::core::batch::buffers::check_len;
@@ -260,11 +261,14 @@ pub fn jacobians_batch(
     out.check(geo, poses.len())?;
     let l5 = l5.check(geo, poses.len())?;
     let rows = JacRows { poses, l5, out };
+    let frame = general::jacobian_frame(geo)?;
+    let frame = &frame;
     for_each_chunk(rows, chunk, &|first, r: JacRows<'_>| {
         let mut o = r.out;
         for (k, p) in r.poses.iter().enumerate() {
             let at = r.l5.at(geo, first, k)?;
-            let j = jacobians_at(geo, &Pose::from_array(*p), at, constraint, POSES, first + k)?;
+            let pose = Pose::from_array(*p);
+            let j = jacobians_with(geo, frame, constraint, &pose, at, POSES, first + k)?;
             write_row_major(&mut o.j_b[k * 24..(k + 1) * 24], &j.j_b);
             write_row_major(&mut o.g[k * 24..(k + 1) * 24], &j.g);
             write_row_major(&mut o.j_omega[k * 16..(k + 1) * 16], &j.j_omega);

@@ -18,14 +18,13 @@
 
 use nalgebra::{Matrix3x4, Matrix3x5, Matrix4, Matrix4x5, Matrix4x6, Matrix6x4};
 
-use super::geometry::{Geometry, ACTUATORS, ON_L5};
-use super::kinematics::{check_l5, check_lengths, check_pose, legs_of, Legs};
+use super::general;
+use super::geometry::{Geometry, ACTUATORS};
+use super::kinematics::{check_l5, check_lengths, check_pose};
 use super::pose::Pose;
 use crate::core::choice::Choice;
 use crate::core::error::Result;
-use crate::core::numerics::linalg::{inverse4_rcond, M34, M3C, M4};
-use crate::core::numerics::real::Real;
-use crate::core::numerics::vec3::{cross, dot, M3, V3};
+use crate::core::mechanism::frame::Frame;
 
 /// A pose is singular when the reciprocal condition number of `J_ω` in the
 /// 1-norm, `1 / (‖J_ω‖₁ ‖J_ω⁻¹‖₁)`, is below this (or not a number). Its
@@ -46,140 +45,6 @@ impl Choice for Constraint {
     const ARGUMENT: &'static str = "constraint";
     const CHOICES: &'static [(&'static str, Self)] =
         &[("exact", Constraint::Exact), ("paper", Constraint::Paper)];
-}
-
-/// The task map `V = d·ż + M·ω` of the module docs.
-#[derive(Debug, Clone, Copy)]
-pub struct TaskMap<T> {
-    /// Velocity of C per unit `ż` (ω = 0).
-    pub d: V3<T>,
-    /// Velocity of C per unit ω (ż = 0).
-    pub m: M3<T>,
-}
-
-/// `G`'s velocity rows for the given constraint model.
-#[inline(always)]
-pub fn task_map_of<T: Real>(legs: &Legs<T>, constraint: Constraint) -> TaskMap<T> {
-    let zero = T::splat(0.0);
-    let d = match constraint {
-        Constraint::Exact => {
-            let k = T::splat(1.0) / legs.n[2];
-            [legs.n[0] * k, legs.n[1] * k, T::splat(1.0)]
-        }
-        Constraint::Paper => [zero, zero, T::splat(1.0)],
-    };
-    let [cx, cy, cz] = legs.c;
-    // −[C]× = [[0, Cz, −Cy], [−Cz, 0, Cx], [Cy, −Cx, 0]].
-    let neg_cross = [[zero, cz, -cy], [-cz, zero, cx], [cy, -cx, zero]];
-    let c_prime = [cy, -cx, zero];
-    let mut m = neg_cross;
-    for (row, &dr) in m.iter_mut().zip(&d) {
-        for (x, &cp) in row.iter_mut().zip(&c_prime) {
-            *x = *x - dr * cp;
-        }
-    }
-    TaskMap { d, m }
-}
-
-/// `J_ω = J_b·G` (4×4), row by row as in the module docs.
-#[inline(always)]
-pub fn j_omega_of<T: Real>(legs: &Legs<T>, map: &TaskMap<T>) -> M4<T> {
-    let mut j = [[T::splat(0.0); 4]; 4];
-    for (i, row) in j.iter_mut().enumerate() {
-        let l = &legs.l[i];
-        let moment = cross(&legs.rb[i], l);
-        row[0] = dot(l, &map.d);
-        for k in 0..3 {
-            row[k + 1] = l[0] * map.m[0][k] + l[1] * map.m[1][k] + l[2] * map.m[2][k] + moment[k];
-        }
-    }
-    j
-}
-
-/// `J_v = J_ω⁻¹·J_a` with `J_a = diag(L)`, and the reciprocal condition
-/// number of `J_ω`. Not yet masked: see [`is_singular`].
-#[inline(always)]
-pub fn j_v_of<T: Real>(j_omega: &M4<T>, length: &[T; ACTUATORS]) -> (M4<T>, T) {
-    let (inv, rcond) = inverse4_rcond(j_omega);
-    let mut j_v = inv;
-    for row in j_v.iter_mut() {
-        for (x, &l) in row.iter_mut().zip(length) {
-            *x = *x * l;
-        }
-    }
-    (j_v, rcond)
-}
-
-/// True where `rcond` is below [`SINGULAR_RCOND`] or NaN.
-#[inline(always)]
-pub fn is_singular<T: Real>(rcond: T) -> T::Mask {
-    !T::splat(SINGULAR_RCOND).le(rcond)
-}
-
-/// The l5 column `a5` of `J_a L̇ + a5 l̇5 = J_ω E`: `l_i·u` for l1 and l4,
-/// 0 for l2 and l3 (m). Zero without an l5.
-#[inline(always)]
-pub fn l5_column_of<T: Real>(geo: &Geometry, legs: &Legs<T>) -> [T; ACTUATORS] {
-    let mut a5 = [T::splat(0.0); ACTUATORS];
-    if let Some(j) = geo.l5() {
-        let u = [
-            T::splat(j.direction().x),
-            T::splat(j.direction().y),
-            T::splat(j.direction().z),
-        ];
-        for i in ON_L5 {
-            a5[i] = dot(&legs.l[i], &u);
-        }
-    }
-    a5
-}
-
-/// `J_ω⁻¹ a5`, the fifth column of `J_v5`.
-#[inline(always)]
-pub fn j_v5_column_of<T: Real>(inv: &M4<T>, a5: &[T; ACTUATORS]) -> [T; 4] {
-    let mut out = [T::splat(0.0); 4];
-    for (o, row) in out.iter_mut().zip(inv) {
-        *o = row[0] * a5[0] + row[1] * a5[1] + row[2] * a5[2] + row[3] * a5[3];
-    }
-    out
-}
-
-/// `J_T = G[0:3, :]·J_v = d ⊗ J_v[0, :] + M·J_v[1:4, :]` (3×4).
-#[inline(always)]
-pub fn j_t_of<T: Real>(map: &TaskMap<T>, j_v: &M4<T>) -> M34<T> {
-    j_t_cols_of(map, j_v)
-}
-
-/// [`j_t_of`] for a `J_v` of `C` columns (4, or 5 with l5's).
-#[inline(always)]
-pub fn j_t_cols_of<T: Real, const C: usize>(map: &TaskMap<T>, j_v: &[[T; C]; 4]) -> M3C<T, C> {
-    let mut out = [[T::splat(0.0); C]; 3];
-    for (r, row) in out.iter_mut().enumerate() {
-        for (c, x) in row.iter_mut().enumerate() {
-            *x = map.d[r] * j_v[0][c]
-                + map.m[r][0] * j_v[1][c]
-                + map.m[r][1] * j_v[2][c]
-                + map.m[r][2] * j_v[3][c];
-        }
-    }
-    out
-}
-
-/// `J_R = J_v[1:4, :]` (3×4, or 3×5 with l5's column).
-#[inline(always)]
-pub fn j_r_of<T: Real, const C: usize>(j_v: &[[T; C]; 4]) -> M3C<T, C> {
-    [j_v[1], j_v[2], j_v[3]]
-}
-
-/// `J_v` with a fifth column appended.
-#[inline(always)]
-pub fn with_column<T: Real>(j_v: &M4<T>, column: &[T; 4]) -> [[T; 5]; 4] {
-    let mut out = [[T::splat(0.0); 5]; 4];
-    for ((o, row), &x) in out.iter_mut().zip(j_v).zip(column) {
-        o[..4].copy_from_slice(row);
-        o[4] = x;
-    }
-    out
 }
 
 /// All the Jacobians at one pose (docs/model.md).
@@ -213,7 +78,7 @@ pub struct Jacobians {
 }
 
 /// The Jacobians at one validated pose, with l5 at `l5` (not used without
-/// an l5).
+/// an l5), by the general kernel ([`general::one_jacobians`]).
 ///
 /// `argument` and `index` name the pose in errors; `l5` is named `"l5"` at
 /// the same index.
@@ -225,61 +90,26 @@ pub fn jacobians_at(
     argument: &'static str,
     index: usize,
 ) -> Result<Jacobians> {
+    let frame = general::jacobian_frame(geo)?;
+    jacobians_with(geo, &frame, constraint, pose, l5, argument, index)
+}
+
+/// [`jacobians_at`] with the frame of [`general::jacobian_frame`] built
+/// once (by a batch).
+pub fn jacobians_with(
+    geo: &Geometry,
+    frame: &Frame<ACTUATORS>,
+    constraint: Constraint,
+    pose: &Pose,
+    l5: f64,
+    argument: &'static str,
+    index: usize,
+) -> Result<Jacobians> {
     let t = check_pose(argument, index, pose)?;
     let l5 = check_l5("l5", index, l5)?;
-    let legs = legs_of(geo, &t, l5);
-    check_lengths(argument, index, &legs.length)?;
-    let map = task_map_of(&legs, constraint);
-    let j_omega = j_omega_of(&legs, &map);
-    let (j_v, rcond) = j_v_of(&j_omega, &legs.length);
-    let singular = is_singular(rcond);
-    let nan_if = |x: f64| if singular { f64::NAN } else { x };
-    let j_t = j_t_of(&map, &j_v);
-    let j_r = j_r_of(&j_v);
-    let (j_v5, j_t5, j_r5) = match geo.l5() {
-        None => (None, None, None),
-        Some(_) => {
-            let (inv, _) = inverse4_rcond(&j_omega);
-            let column = j_v5_column_of(&inv, &l5_column_of(geo, &legs));
-            let j_v5 = with_column(&j_v, &column);
-            let j_t5 = j_t_cols_of(&map, &j_v5);
-            let j_r5 = j_r_of(&j_v5);
-            (
-                Some(Matrix4x5::from_fn(|r, c| nan_if(j_v5[r][c]))),
-                Some(Matrix3x5::from_fn(|r, c| nan_if(j_t5[r][c]))),
-                Some(Matrix3x5::from_fn(|r, c| nan_if(j_r5[r][c]))),
-            )
-        }
-    };
-    let mut g = Matrix6x4::zeros();
-    for r in 0..3 {
-        g[(r, 0)] = map.d[r];
-        for c in 0..3 {
-            g[(r, c + 1)] = map.m[r][c];
-        }
-        // ω passes through: G[3 + r, 1 + r] = 1.
-        g[(r + 3, r + 1)] = 1.0;
-    }
-    Ok(Jacobians {
-        j_b: Matrix4x6::from_fn(|i, k| {
-            if k < 3 {
-                legs.l[i][k]
-            } else {
-                cross(&legs.rb[i], &legs.l[i])[k - 3]
-            }
-        }),
-        g,
-        j_omega: Matrix4::from_fn(|r, c| j_omega[r][c]),
-        j_v: Matrix4::from_fn(|r, c| nan_if(j_v[r][c])),
-        j_t: Matrix3x4::from_fn(|r, c| nan_if(j_t[r][c])),
-        j_r: Matrix3x4::from_fn(|r, c| nan_if(j_r[r][c])),
-        lengths: legs.length,
-        rcond,
-        singular,
-        j_v5,
-        j_t5,
-        j_r5,
-    })
+    let j = general::one_jacobians(geo, frame, &general::line(constraint), &t, l5);
+    check_lengths(argument, index, &j.lengths)?;
+    Ok(j)
 }
 
 /// The Jacobians at one pose, l5 at mid-stroke (errors name `"pose"`).

@@ -1,23 +1,20 @@
 //! Weighted Jacobians and manipulability measures (docs/model.md) at one pose.
 //!
-//! [`pose_measures_of`] is the per-pose kernel of every batch and grid,
-//! generic over [`Real`] so that it runs one pose (`f64`) or several in SIMD
-//! lanes with bitwise-identical results, and over the number of inputs `C`:
-//! 4 (l5 held fixed, the paper's machine) or 5 (l5's rate as a fifth input).
+//! The per-pose kernel of every batch and grid is the general model's
+//! ([`super::general`]): one pose or several in SIMD lanes with
+//! bitwise-identical results, with 4 inputs (l5 held fixed, the paper's
+//! machine) or 5 (l5's rate as a fifth input).
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::general;
 use super::geometry::{Geometry, ACTUATORS};
-use super::jacobian::{
-    is_singular, j_omega_of, j_r_of, j_t_cols_of, j_v5_column_of, l5_column_of, task_map_of,
-    Constraint,
-};
-use super::kinematics::{check_l5, check_lengths, check_pose, legs_of, Legs, ZERO_LENGTH};
-use super::pose::{Pose, Trig};
+use super::jacobian::Constraint;
+use super::kinematics::{check_l5, check_lengths, check_pose};
+use super::pose::Pose;
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
-use crate::core::numerics::linalg::{inverse4_rcond, pow2_scale, svd3_scaled_many, M3C};
-use crate::core::numerics::real::{Mask, Real};
+use crate::core::numerics::real::Real;
 
 /// Volume of the unit ball in `k` dimensions, `C_k` (docs/model.md):
 /// `(2π)^(k/2) / (2·4⋯k)` for even `k`, `2 (2π)^((k−1)/2) / (1·3⋯k)` for odd
@@ -33,6 +30,7 @@ pub fn unit_ball_volume(k: usize) -> f64 {
 }
 
 /// `C_3 = 4π/3`, the constant of both ellipsoids here (k = 3).
+#[cfg(test)]
 const C3: f64 = 4.0 * std::f64::consts::PI / 3.0;
 
 /// Which weighted Jacobian: translational `J'_T` or rotational `J'_R`.
@@ -102,170 +100,6 @@ pub struct PoseMeasures<T: Real> {
     pub rot: PartMeasures<T>,
 }
 
-/// `J'_T` and `J'_R` at a pose (`C` inputs), zero where singular, and the flags.
-struct Weighted<T: Real, const C: usize> {
-    trans: M3C<T, C>,
-    rot: M3C<T, C>,
-    singular: T::Mask,
-    legs_length: [T; ACTUATORS],
-    centre: [T; 3],
-    /// The power of two the weights were divided by: `J'` is `rate_factor`
-    /// times `trans`, `rot`.
-    rate_factor: f64,
-}
-
-#[inline(always)]
-fn weighted_of<T: Real, const C: usize>(
-    geo: &Geometry,
-    legs: &Legs<T>,
-    constraint: Constraint,
-) -> Weighted<T, C> {
-    let map = task_map_of(legs, constraint);
-    let j_omega = j_omega_of(legs, &map);
-    let (inv, rcond) = inverse4_rcond(&j_omega);
-    let singular = is_singular(rcond);
-    // J_v W = J_ω⁻¹ diag(L ∘ w) (and, with a fifth input, the column
-    // J_ω⁻¹ a5 w5). Singular lanes get zeros, so that the SVD sees finite
-    // numbers; their results are replaced by NaN afterwards.
-    let zero = T::splat(0.0);
-    let (w, w5, rate_factor) = weights(geo);
-    let mut scale = [zero; ACTUATORS];
-    for (s, (&l, &w)) in scale.iter_mut().zip(legs.length.iter().zip(&w)) {
-        *s = l * T::splat(w);
-    }
-    let mut jv_w = [[zero; C]; 4];
-    for (row, inv_row) in jv_w.iter_mut().zip(&inv) {
-        for (x, (&y, &s)) in row.iter_mut().zip(inv_row.iter().zip(&scale)) {
-            *x = T::select(singular, zero, y * s);
-        }
-    }
-    if C > ACTUATORS {
-        let w5 = T::splat(w5);
-        let column = j_v5_column_of(&inv, &l5_column_of(geo, legs));
-        for (row, &x) in jv_w.iter_mut().zip(&column) {
-            row[ACTUATORS] = T::select(singular, zero, x * w5);
-        }
-    }
-    Weighted {
-        trans: j_t_cols_of(&map, &jv_w),
-        rot: j_r_of(&jv_w),
-        singular,
-        legs_length: legs.length,
-        centre: legs.c,
-        rate_factor,
-    }
-}
-
-/// The weights `w_1 … w_4` and `w5` (0 without an l5) divided by a power of
-/// two `f`, and `f`: 1 when the largest weight is within `[2⁻⁵⁰, 2⁵⁰)`, else
-/// the factor that brings it into `[1/2, 2)`. `J W = f·(J W/f)` exactly, so
-/// weights of any magnitude give the same `J W / f` (docs/model.md, "Range of
-/// magnitudes").
-#[inline(always)]
-fn weights(geo: &Geometry) -> ([f64; ACTUATORS], f64, f64) {
-    let mut w = *geo.max_rate();
-    let mut w5 = geo.l5().map_or(0.0, |j| j.max_rate());
-    let largest = w.iter().fold(w5, |m, &x| m.max(x));
-    if (RATE_MIN..RATE_MAX).contains(&largest) {
-        return (w, w5, 1.0);
-    }
-    let (up, down) = pow2_scale(largest);
-    for x in w.iter_mut() {
-        *x *= up;
-    }
-    w5 *= up;
-    (w, w5, down)
-}
-
-/// Weights within `[RATE_MIN, RATE_MAX)` are used as given.
-const RATE_MIN: f64 = 1.0 / (1u64 << 50) as f64;
-const RATE_MAX: f64 = (1u64 << 50) as f64;
-
-/// The measures from the singular values `s` of `J'/f` (`f` a power of
-/// two): the volume's product is formed before scaling back, so that it
-/// overflows or underflows only where the true volume does.
-#[inline(always)]
-fn part_of<T: Real>(s: [T; 3], f: T, singular: T::Mask) -> PartMeasures<T> {
-    let nan = T::splat(f64::NAN);
-    let volume = T::splat(C3) * s[0] * s[1] * s[2] * f * f * f;
-    PartMeasures {
-        // Explicit elements, not `array::map`: a closure left out of line
-        // would lose the caller's SIMD target features.
-        singular_values: [
-            T::select(singular, nan, s[0] * f),
-            T::select(singular, nan, s[1] * f),
-            T::select(singular, nan, s[2] * f),
-        ],
-        volume: T::select(singular, nan, volume),
-        isotropy: T::select(singular, nan, s[2] / s[0]),
-    }
-}
-
-/// Every length within its stroke (inclusive), and `l5` within its own
-/// where the geometry has an l5; false where a value is NaN.
-#[inline(always)]
-pub fn reachable_of<T: Real>(geo: &Geometry, lengths: &[T; ACTUATORS], l5: T) -> T::Mask {
-    let mut reachable = <T::Mask as Mask>::splat(true);
-    for (&l, &[lo, hi]) in lengths.iter().zip(geo.stroke()) {
-        reachable = reachable & T::splat(lo).le(l) & l.le(T::splat(hi));
-    }
-    if let Some(j) = geo.l5() {
-        let [lo, hi] = j.stroke();
-        reachable = reachable & T::splat(lo).le(l5) & l5.le(T::splat(hi));
-    }
-    reachable
-}
-
-/// The per-pose kernel: lengths, flags and both parts' measures, with `C`
-/// inputs (4: l5 fixed; 5: with l5's rate) and l5 at `l5`. Requires a pose
-/// with `n_z > 0`; zero-length actuators are reported in the result.
-#[inline(always)]
-pub fn pose_measures_of<T: Real, const C: usize>(
-    geo: &Geometry,
-    t: &Trig<T>,
-    l5: T,
-    constraint: Constraint,
-) -> PoseMeasures<T> {
-    let legs = legs_of(geo, t, l5);
-    let w = weighted_of::<T, C>(geo, &legs, constraint);
-    let [(trans, _, ft), (rot, _, fr)] = svd3_scaled_many::<T, C, 2, false>([w.trans, w.rot]);
-    let rate = T::splat(w.rate_factor);
-    let reachable = reachable_of(geo, &w.legs_length, l5);
-    let mut zero_length = <T::Mask as Mask>::splat(false);
-    for &l in &w.legs_length {
-        zero_length = zero_length | l.lt(T::splat(ZERO_LENGTH));
-    }
-    PoseMeasures {
-        lengths: w.legs_length,
-        reachable,
-        singular: w.singular,
-        zero_length,
-        trans: part_of(trans, ft * rate, w.singular),
-        rot: part_of(rot, fr * rate, w.singular),
-    }
-}
-
-/// One part's measures at a pose with l5 held fixed, and whether the pose
-/// is singular: [`pose_measures_of`]'s work for one part only (one SVD).
-#[inline(always)]
-pub fn part_measures_of<T: Real>(
-    geo: &Geometry,
-    legs: &Legs<T>,
-    constraint: Constraint,
-    part: Part,
-) -> (PartMeasures<T>, T::Mask) {
-    let w = weighted_of::<T, 4>(geo, legs, constraint);
-    let j = match part {
-        Part::Trans => &w.trans,
-        Part::Rot => &w.rot,
-    };
-    let [(s, _, f)] = svd3_scaled_many::<T, 4, 1, false>([*j]);
-    (
-        part_of(s, f * T::splat(w.rate_factor), w.singular),
-        w.singular,
-    )
-}
-
 /// The measures at one pose, l5 fixed at mid-stroke (errors name `"pose"`).
 pub fn manipulability(
     geo: &Geometry,
@@ -286,10 +120,7 @@ pub fn manipulability_at(
 ) -> Result<PoseMeasures<f64>> {
     let t = check_pose("pose", 0, pose)?;
     let l5 = check_l5("l5", 0, l5)?;
-    let m = match inputs.check(geo)? {
-        Inputs::FixedL5 => pose_measures_of::<f64, 4>(geo, &t, l5, constraint),
-        Inputs::WithL5 => pose_measures_of::<f64, 5>(geo, &t, l5, constraint),
-    };
+    let m = general::one_pose_measures(geo, &t, l5, constraint, inputs.check(geo)?)?;
     check_lengths("pose", 0, &m.lengths)?;
     Ok(m)
 }
@@ -350,26 +181,20 @@ fn ellipsoid_of<const C: usize>(
 ) -> Result<Ellipsoid> {
     let t = check_pose("pose", 0, pose)?;
     let l5 = check_l5("l5", 0, l5)?;
-    let legs = legs_of(geo, &t, l5);
-    let w = weighted_of::<f64, C>(geo, &legs, constraint);
-    check_lengths("pose", 0, &w.legs_length)?;
-    let j = match part {
-        Part::Trans => &w.trans,
-        Part::Rot => &w.rot,
+    let inputs = if C > ACTUATORS {
+        Inputs::WithL5
+    } else {
+        Inputs::FixedL5
     };
-    // The semi-axes from the values-only decomposition, bitwise those of the
-    // batched measures (which skip rotations that cannot change a norm, see
-    // `linalg`); the directions from the one that rotates to the end.
-    let [(s, _, f)] = svd3_scaled_many::<f64, C, 1, false>([*j]);
-    let [(_, u, _)] = svd3_scaled_many::<f64, C, 1, true>([*j]);
-    let f = f * w.rate_factor;
-    let s = [s[0] * f, s[1] * f, s[2] * f];
-    let nan_if = |x: f64| if w.singular { f64::NAN } else { x };
+    let frame = general::frame(geo, inputs)?;
+    let line = general::line(constraint);
+    let e = general::one_ellipsoid::<C>(&frame, &line, &t, l5, part == Part::Rot);
+    check_lengths("pose", 0, &e.lengths)?;
     Ok(Ellipsoid {
-        centre: Vector3::from(w.centre),
-        semi_axes: Vector3::from(s.map(nan_if)),
-        directions: Matrix3::from_fn(|r, c| nan_if(u[r][c])),
-        singular: w.singular,
+        centre: Vector3::from(e.centre),
+        semi_axes: Vector3::from(e.semi_axes),
+        directions: Matrix3::from_fn(|r, c| e.directions[r][c]),
+        singular: e.singular,
     })
 }
 

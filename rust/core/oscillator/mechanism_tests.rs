@@ -3,16 +3,14 @@
 //! to the sign of a zero), in both constraint models, with and without
 //! l5's rate as an input.
 
-use super::general;
 use super::geometry::{Geometry, ON_L5};
-use super::jacobian::{jacobians_at, Constraint};
-use super::measures::{manipulability_at, Inputs};
-use super::pose::{test_poses, Pose, Trig};
+use super::jacobian::Constraint;
+use super::measures::Inputs;
+use super::own_kernel::{jacobians_own, manipulability_own};
+use super::pose::{test_poses, Pose};
 use crate::core::mechanism::ops::{batch, What};
 use crate::core::mechanism::tasks::casing_line::LineModel;
 use crate::core::mechanism::{self, Guide, Kind, Leg, Machine};
-use crate::core::numerics::dispatch::{run_on, Isa, Kernel};
-use crate::core::numerics::real::Pack;
 
 /// The machine of a geometry; its l5 a guide held at `l5`.
 fn machine(geo: &Geometry, l5: f64) -> Machine {
@@ -68,7 +66,7 @@ fn check(geo: &Geometry, l5: f64) {
             let c = m.inputs(with);
             for (k, p) in poses.iter().enumerate() {
                 let pose = Pose::from_array(*p);
-                let want = manipulability_at(geo, &pose, l5, constraint, inputs).unwrap();
+                let want = manipulability_own(geo, &pose, l5, constraint, inputs).unwrap();
                 for (part, w) in [("trans", &want.trans), ("rot", &want.rot)] {
                     let sv = t.value(&format!("{part}.singular_values")).unwrap();
                     for s in 0..3 {
@@ -87,7 +85,7 @@ fn check(geo: &Geometry, l5: f64) {
                 }
                 assert_eq!(t.flag("reachable").unwrap()[k], want.reachable);
                 assert_eq!(t.flag("singular").unwrap()[k], want.singular);
-                let jw = jacobians_at(geo, &pose, l5, constraint, "pose", 0).unwrap();
+                let jw = jacobians_own(geo, &pose, l5, constraint, "pose", 0).unwrap();
                 let jv = j.value("J_v").unwrap();
                 let jt = j.value("J_T").unwrap();
                 let jr = j.value("J_R").unwrap();
@@ -142,120 +140,85 @@ fn the_casing_line_is_the_oscillator() {
     check(&without, without.default_l5());
 }
 
-/// The general kernel through the oscillator's bridge ([`general`]) in
-/// blocks of lanes, every field into `out` (rows of 4 + 3 + 1 + 1 + 3 + 1 +
-/// 1 values and 2 flags).
-struct Bridge<'a, const C: usize> {
-    frame: &'a crate::core::mechanism::frame::Frame<4>,
-    line: &'a crate::core::mechanism::tasks::casing_line::CasingLine,
-    trig: &'a [Trig<f64>],
-    l5: &'a [f64],
-}
-
-impl<const C: usize> Kernel for Bridge<'_, C> {
-    type Output = Vec<(Vec<f64>, [bool; 2])>;
-    fn run<P: Pack>(self) -> Self::Output {
-        let width = P::splat(0.0).store().as_ref().len();
-        let mut out = Vec::new();
-        for (block, l5) in self.trig.chunks(width).zip(self.l5.chunks(width)) {
-            let m = block.len();
-            let lane = |f: &dyn Fn(usize) -> f64| {
-                let mut a = P::splat(0.0).store();
-                for (k, x) in a.as_mut().iter_mut().enumerate() {
-                    *x = f(k.min(m - 1));
-                }
-                P::load(&a)
-            };
-            let t = Trig {
-                z: lane(&|k| block[k].z),
-                sr: lane(&|k| block[k].sr),
-                cr: lane(&|k| block[k].cr),
-                sp: lane(&|k| block[k].sp),
-                cp: lane(&|k| block[k].cp),
-                sy: lane(&|k| block[k].sy),
-                cy: lane(&|k| block[k].cy),
-            };
-            let r = general::pose_measures::<P, C>(self.frame, self.line, &t, lane(&|k| l5[k]));
-            let mut values: Vec<P> = r.lengths.to_vec();
-            for p in [&r.trans, &r.rot] {
-                values.extend(p.singular_values);
-                values.push(p.volume);
-                values.push(p.isotropy);
-            }
-            let stored: Vec<_> = values.iter().map(|v| v.store()).collect();
-            for k in 0..m {
-                out.push((
-                    stored.iter().map(|a| a.as_ref()[k]).collect(),
-                    [P::mask_lane(r.reachable, k), P::mask_lane(r.singular, k)],
-                ));
-            }
-        }
-        out
-    }
-}
-
-/// The general kernel, as the oscillator's bridge runs it, gives this
-/// module's own kernel's every field (up to the sign of a zero) on every
-/// instruction-set path, in both constraint models, with and without l5's
-/// rate as an input, at an l5 per pose (some outside its stroke), a tail
-/// block included.
+/// The oscillator's one-pose calls, now on the general kernel, give what
+/// its own kernel gave: every Jacobian (the five-input ones included), the
+/// measures, and the ellipsoids' semi-axes, bit for bit (up to the sign of
+/// a zero).
 #[test]
-fn the_bridge_is_the_own_kernel_on_every_path() {
+fn the_one_pose_calls_are_the_own_kernel() {
+    use super::jacobian::jacobians_at;
+    use super::measures::{ellipsoid_at, manipulability_at, Part};
     let geo = Geometry::default_oscillator();
-    let poses = test_poses(37);
-    let n = poses.len();
-    let trig: Vec<Trig<f64>> = poses.iter().map(|p| Pose::from_array(*p).trig()).collect();
-    let l5: Vec<f64> = (0..n).map(|i| 0.12 + 0.36 * i as f64 / n as f64).collect();
-    for (constraint, inputs) in [
-        (Constraint::Exact, Inputs::FixedL5),
-        (Constraint::Exact, Inputs::WithL5),
-        (Constraint::Paper, Inputs::FixedL5),
-        (Constraint::Paper, Inputs::WithL5),
-    ] {
-        let frame = general::frame(&geo, inputs).unwrap();
-        let line = general::line(constraint);
-        for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
-            let got = match inputs {
-                Inputs::FixedL5 => run_on(
-                    isa,
-                    Bridge::<4> {
-                        frame: &frame,
-                        line: &line,
-                        trig: &trig,
-                        l5: &l5,
-                    },
-                )
-                .ok(),
-                Inputs::WithL5 => run_on(
-                    isa,
-                    Bridge::<5> {
-                        frame: &frame,
-                        line: &line,
-                        trig: &trig,
-                        l5: &l5,
-                    },
-                )
-                .ok(),
-            }
-            .unwrap();
-            let mut reached = 0;
-            for (i, (values, flags)) in got.iter().enumerate() {
-                let pose = Pose::from_array(poses[i]);
-                let w = manipulability_at(&geo, &pose, l5[i], constraint, inputs).unwrap();
-                let mut want: Vec<f64> = w.lengths.to_vec();
-                for p in [&w.trans, &w.rot] {
-                    want.extend(p.singular_values);
-                    want.push(p.volume);
-                    want.push(p.isotropy);
+    let close = |a: &[f64], b: &[f64], what| {
+        assert_eq!(a.len(), b.len(), "{what}");
+        for (x, y) in a.iter().zip(b) {
+            same(*x, *y, what);
+        }
+    };
+    for (k, p) in test_poses(40).iter().enumerate() {
+        let pose = Pose::from_array(*p);
+        let l5 = 0.16 + 0.3 * k as f64 / 40.0;
+        for constraint in [Constraint::Exact, Constraint::Paper] {
+            let a = jacobians_at(&geo, &pose, l5, constraint, "pose", 0).unwrap();
+            let b = jacobians_own(&geo, &pose, l5, constraint, "pose", 0).unwrap();
+            close(a.j_b.as_slice(), b.j_b.as_slice(), "J_b");
+            close(a.g.as_slice(), b.g.as_slice(), "G");
+            close(a.j_omega.as_slice(), b.j_omega.as_slice(), "J_omega");
+            close(a.j_v.as_slice(), b.j_v.as_slice(), "J_v");
+            close(a.j_t.as_slice(), b.j_t.as_slice(), "J_T");
+            close(a.j_r.as_slice(), b.j_r.as_slice(), "J_R");
+            close(
+                a.j_v5.unwrap().as_slice(),
+                b.j_v5.unwrap().as_slice(),
+                "J_v5",
+            );
+            close(
+                a.j_t5.unwrap().as_slice(),
+                b.j_t5.unwrap().as_slice(),
+                "J_T5",
+            );
+            close(
+                a.j_r5.unwrap().as_slice(),
+                b.j_r5.unwrap().as_slice(),
+                "J_R5",
+            );
+            assert_eq!(a.lengths, b.lengths);
+            same(a.rcond, b.rcond, "rcond");
+            assert_eq!(a.singular, b.singular);
+            for inputs in [Inputs::FixedL5, Inputs::WithL5] {
+                let m = manipulability_at(&geo, &pose, l5, constraint, inputs).unwrap();
+                let w = manipulability_own(&geo, &pose, l5, constraint, inputs).unwrap();
+                assert_eq!(m.reachable, w.reachable);
+                assert_eq!(m.singular, w.singular);
+                assert_eq!(m.lengths, w.lengths);
+                for (part, x, y) in [
+                    (Part::Trans, &m.trans, &w.trans),
+                    (Part::Rot, &m.rot, &w.rot),
+                ] {
+                    for s in 0..3 {
+                        same(x.singular_values[s], y.singular_values[s], "sv");
+                    }
+                    same(x.volume, y.volume, "volume");
+                    same(x.isotropy, y.isotropy, "isotropy");
+                    let e = ellipsoid_at(&geo, &pose, l5, part, constraint, inputs).unwrap();
+                    for s in 0..3 {
+                        same(e.semi_axes[s], y.singular_values[s], "semi-axes");
+                    }
                 }
-                let what = format!("{isa:?} {constraint:?} {inputs:?} pose {i}");
-                for (&a, &b) in values.iter().zip(&want) {
-                    same(a, b, &what);
-                }
-                assert_eq!(*flags, [w.reachable, w.singular], "{what}");
-                reached += usize::from(w.reachable);
             }
-            assert!(reached > 0 && reached < n, "{reached} of {n} reachable");
         }
     }
+    // Without an l5: no five-input Jacobians.
+    let without = Geometry::new(
+        geo.base().map(Into::into),
+        geo.platform().map(Into::into),
+        *geo.stroke(),
+        *geo.max_rate(),
+    )
+    .unwrap();
+    let pose = Pose::from_array(test_poses(1)[0]);
+    let a = jacobians_at(&without, &pose, 0.0, Constraint::Exact, "pose", 0).unwrap();
+    let b = jacobians_own(&without, &pose, 0.0, Constraint::Exact, "pose", 0).unwrap();
+    assert!(a.j_v5.is_none() && b.j_v5.is_none());
+    close(a.j_t.as_slice(), b.j_t.as_slice(), "J_T");
 }

@@ -15,8 +15,8 @@
 //! - [`fields`], [`grid`], [`grid_out`], [`normalize`]: the manipulability
 //!   grid, its fields, caller-given output buffers and its normalised index;
 //! - [`design`]: design families and batches of designs over a grid;
-//! - [`general`]: the oscillator as a machine of the general model: its
-//!   frame, task and per-pose kernel by the general model's kernel.
+//! - [`general`]: the oscillator as a machine of the general model, whose
+//!   kernel computes the measures of every batch, grid and sweep.
 //!
 //! Uses [`crate::core::numerics`], [`crate::core::batch`] and the general
 //! model [`crate::core::mechanism`]; knows no other machine.
@@ -44,5 +44,7 @@ pub use pose::Pose;
 
 #[cfg(test)]
 mod mechanism_tests;
+#[cfg(test)]
+pub(crate) mod own_kernel;
 #[cfg(test)]
 mod range_tests;

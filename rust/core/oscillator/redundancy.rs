@@ -11,16 +11,22 @@
 //! feasible. Every lane runs the same fixed number of evaluations, so a
 //! pose's result does not depend on its lane, chunk or thread.
 
+use super::general;
 use super::geometry::{Geometry, ACTUATORS, L5};
 use super::jacobian::Constraint;
-use super::kinematics::{legs_of, Legs, ZERO_LENGTH};
-use super::measures::{part_measures_of, reachable_of, Part};
+use super::measures::{Inputs, Part};
 use super::pose::Trig;
 use super::sweep::{read_block, PoseSource};
 use crate::core::batch::buffers::check_len;
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
+use crate::core::mechanism::frame::Frame;
+use crate::core::mechanism::kernel::{
+    flags_of, legs_of, part_measures_of, state_at, weighted_from,
+};
+use crate::core::mechanism::place::Task;
+use crate::core::mechanism::tasks::casing_line::CasingLine;
 use crate::core::numerics::dispatch::{dispatch, Kernel};
 use crate::core::numerics::real::{Mask, Pack, Real};
 
@@ -79,37 +85,40 @@ impl Objective {
 /// The smallest stroke margin (m) of l1 … l4 and l5 at lengths `lengths`
 /// and `l5`: negative when some length is outside its stroke.
 #[inline(always)]
-pub fn margin_of<T: Real>(geo: &Geometry, j: &L5, lengths: &[T; ACTUATORS], l5: T) -> T {
+pub fn margin_of<T: Real>(frame: &Frame<ACTUATORS>, j: &L5, lengths: &[T; ACTUATORS], l5: T) -> T {
     let [lo5, hi5] = j.stroke();
     let mut m = (l5 - T::splat(lo5)).min(T::splat(hi5) - l5);
-    for (&l, &[lo, hi]) in lengths.iter().zip(geo.stroke()) {
+    for (&l, &[lo, hi]) in lengths.iter().zip(&frame.stroke) {
         m = m.min(l - T::splat(lo)).min(T::splat(hi) - l);
     }
     m
 }
 
 /// The objective at pose `t` with l5 at `l5`; `−∞` where that l5 is not
-/// feasible.
+/// feasible. The measures are the general kernel's ([`general`]), of the
+/// l5-fixed `frame`.
 #[inline(always)]
-pub fn objective_of<T: Real>(
-    geo: &Geometry,
+pub fn objective_of<P: Pack>(
+    frame: &Frame<ACTUATORS>,
+    line: &CasingLine,
     j: &L5,
-    t: &Trig<T>,
-    l5: T,
+    t: &Trig<P>,
+    l5: P,
     objective: Objective,
-    constraint: Constraint,
-) -> T {
-    let legs: Legs<T> = legs_of(geo, t, l5);
-    let mut feasible = reachable_of(geo, &legs.length, l5);
-    for &l in &legs.length {
-        feasible = feasible & T::splat(ZERO_LENGTH).le(l);
-    }
+) -> P {
+    let joints = general::joints(frame, l5);
+    let pl = line.place(&general::coords(t));
+    let legs = legs_of(frame, &joints, &pl);
+    let (reachable, zero_length) = flags_of(frame, joints.within, pl.solved, &legs.length);
+    let feasible = reachable & !zero_length;
     // One call of the part's measures (one SVD inlined), no closures: a
     // closure left out of line would lose the caller's SIMD target features.
     let value = match objective.part() {
-        None => margin_of(geo, j, &legs.length, l5),
+        None => margin_of(frame, j, &legs.length, l5),
         Some((part, volume)) => {
-            let (m, _) = part_measures_of(geo, &legs, constraint, part);
+            let st = state_at(line, pl, legs, joints.within);
+            let w = weighted_from::<P, ACTUATORS, ACTUATORS, _>(frame, line, &st);
+            let m = part_measures_of(frame, &w, part == Part::Rot);
             if volume {
                 m.volume
             } else {
@@ -119,7 +128,7 @@ pub fn objective_of<T: Real>(
     };
     // The measures are NaN where singular: not feasible either.
     let feasible = feasible & value.is_finite();
-    T::select(feasible, value, T::splat(f64::NEG_INFINITY))
+    P::select(feasible, value, P::splat(f64::NEG_INFINITY))
 }
 
 /// The best l5 of a group of poses.
@@ -180,12 +189,12 @@ fn sample(lo: f64, hi: f64, k: usize, samples: usize) -> f64 {
 /// is inlined once: first the samples, then the two interior points of the
 /// bracket around the best sample, then the golden-section steps.
 #[inline(always)]
-pub fn best_l5_of<T: Real>(
-    geo: &Geometry,
+pub fn best_l5_of<T: Pack>(
+    frame: &Frame<ACTUATORS>,
+    line: &CasingLine,
     j: &L5,
     t: &Trig<T>,
     objective: Objective,
-    constraint: Constraint,
     search: Search,
 ) -> Best<T> {
     let [lo, hi] = j.stroke();
@@ -221,7 +230,7 @@ pub fn best_l5_of<T: Real>(
             b = nb;
             T::select(left, nb - g * (nb - na), na + g * (nb - na))
         };
-        let v = objective_of(geo, j, t, x, objective, constraint);
+        let v = objective_of(frame, line, j, t, x, objective);
         if step < n {
             // Strictly better: the first sample wins a tie.
             let better = best_v.lt(v);
@@ -335,13 +344,17 @@ pub fn best_l5_batch<S: PoseSource>(
     }
     let rows = BestRows { rows: n, out };
     let src: &dyn PoseSource = src;
+    let frame = general::frame(geo, Inputs::FixedL5)?;
+    let line = general::line(constraint);
+    let (frame, line) = (&frame, &line);
     for_each_chunk(rows, chunk, &|start, mut r: BestRows<'_>| {
         dispatch(BestChunk {
             geo,
+            frame,
+            line,
             j: &j,
             src,
             objective,
-            constraint,
             search,
             first: first + start,
             n: r.rows,
@@ -352,10 +365,11 @@ pub fn best_l5_batch<S: PoseSource>(
 
 struct BestChunk<'a, 'b> {
     geo: &'a Geometry,
+    frame: &'a Frame<ACTUATORS>,
+    line: &'a CasingLine,
     j: &'a L5,
     src: &'a dyn PoseSource,
     objective: Objective,
-    constraint: Constraint,
     search: Search,
     first: usize,
     n: usize,
@@ -370,11 +384,11 @@ impl Kernel for BestChunk<'_, '_> {
         while done < self.n {
             let block = read_block::<P>(self.geo, self.src, self.first + done, self.n - done)?;
             let r = best_l5_of(
-                self.geo,
+                self.frame,
+                self.line,
                 self.j,
                 &block.trig,
                 self.objective,
-                self.constraint,
                 self.search,
             );
             let m = block.m;
@@ -400,9 +414,68 @@ impl Kernel for BestChunk<'_, '_> {
 mod tests {
     use super::*;
     use crate::core::numerics::dispatch::{run_on, Isa};
+    use crate::core::numerics::real::Lanes;
+    use crate::core::oscillator::kinematics::ZERO_LENGTH;
     use crate::core::oscillator::measures::manipulability_at;
+    use crate::core::oscillator::own_kernel;
     use crate::core::oscillator::pose::{test_poses, Pose};
     use crate::core::oscillator::sweep::PoseList;
+
+    /// [`objective_of`] at one pose (the general kernel), l5 at `l5`.
+    fn objective1(
+        frame: &Frame<ACTUATORS>,
+        j: &L5,
+        t: &Trig<f64>,
+        l5: f64,
+        objective: Objective,
+    ) -> f64 {
+        let line = general::line(Constraint::Exact);
+        let one = |x: f64| Lanes([x]);
+        let t1 = Trig {
+            z: one(t.z),
+            sr: one(t.sr),
+            cr: one(t.cr),
+            sp: one(t.sp),
+            cp: one(t.cp),
+            sy: one(t.sy),
+            cy: one(t.cy),
+        };
+        objective_of(frame, &line, j, &t1, one(l5), objective).0[0]
+    }
+
+    /// The objective by the oscillator's own kernel, which the general one
+    /// replaced.
+    fn objective_own(geo: &Geometry, t: &Trig<f64>, l5: f64, objective: Objective) -> f64 {
+        let legs = crate::core::oscillator::kinematics::legs_of(geo, t, l5);
+        let mut feasible = own_kernel::reachable_of(geo, &legs.length, l5);
+        for &l in &legs.length {
+            feasible = feasible && ZERO_LENGTH <= l;
+        }
+        let value = match objective.part() {
+            None => {
+                let j = geo.l5().unwrap();
+                let [lo5, hi5] = j.stroke();
+                let mut m = (l5 - lo5).min(hi5 - l5);
+                for (&l, &[lo, hi]) in legs.length.iter().zip(geo.stroke()) {
+                    m = m.min(l - lo).min(hi - l);
+                }
+                m
+            }
+            Some((part, volume)) => {
+                let (m, _) = own_kernel::part_measures_of(geo, &legs, Constraint::Exact, part);
+                if volume {
+                    m.volume
+                } else {
+                    m.isotropy
+                }
+            }
+        };
+        if feasible && value.is_finite() {
+            value
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
 
     fn run(objective: Objective, p: &[[f64; 4]], chunk: usize) -> (Vec<f64>, Vec<f64>, Vec<bool>) {
         let geo = Geometry::default_oscillator();
@@ -437,20 +510,23 @@ mod tests {
         let geo = Geometry::default_oscillator();
         let j = *geo.l5().unwrap();
         let p = test_poses(23);
+        let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
         for &(_, objective) in Objective::CHOICES {
             let (l5, value, reach) = run(objective, &p, 5);
             for (i, q) in p.iter().enumerate() {
                 let t = Pose::from_array(*q).trig();
                 let dense = (0..=3000)
                     .map(|k| {
-                        objective_of(
-                            &geo,
-                            &j,
-                            &t,
-                            0.15 + 0.3 * k as f64 / 3000.0,
-                            objective,
-                            Constraint::Exact,
-                        )
+                        // The dense sweep by the oscillator's own kernel (a
+                        // plain scalar one), which the general kernel must
+                        // match bitwise (checked at every 100th sample).
+                        let x = 0.15 + 0.3 * k as f64 / 3000.0;
+                        let own = objective_own(&geo, &t, x, objective);
+                        if k % 100 == 0 {
+                            let v = objective1(&frame, &j, &t, x, objective);
+                            assert!(v == own, "{objective:?} pose {i} l5 {x}: {v} vs {own}");
+                        }
+                        own
                     })
                     .fold(f64::NEG_INFINITY, f64::max);
                 assert_eq!(
@@ -462,7 +538,7 @@ mod tests {
                     assert!(l5[i].is_nan() && value[i].is_nan());
                     continue;
                 }
-                let at = objective_of(&geo, &j, &t, l5[i], objective, Constraint::Exact);
+                let at = objective1(&frame, &j, &t, l5[i], objective);
                 assert_eq!(at.to_bits(), value[i].to_bits());
                 assert!(
                     value[i] >= dense - 1e-9 * dense.abs().max(1.0),
@@ -504,12 +580,15 @@ mod tests {
                 ..Default::default()
             };
             let src = PoseList(&p);
+            let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
+            let line = general::line(Constraint::Exact);
             let k = BestChunk {
                 geo: &geo,
+                frame: &frame,
+                line: &line,
                 j: &j,
                 src: &src,
                 objective: Objective::RotIsotropy,
-                constraint: Constraint::Exact,
                 search,
                 first: 0,
                 n,

@@ -9,16 +9,19 @@
 //! size and thread count gives the same bits as
 //! [`super::measures::manipulability`] on the pose alone.
 
+use super::general;
 use super::geometry::{Geometry, ACTUATORS};
 use super::jacobian::Constraint;
 use super::kinematics::{check_l5, check_pose};
-use super::measures::{pose_measures_of, Inputs, PartMeasures, PoseMeasures};
+use super::measures::{Inputs, PartMeasures, PoseMeasures};
 use super::normalize::RangeSink;
 use super::pose::{Pose, Trig};
 use crate::core::batch::buffers::check_len;
 use crate::core::batch::range::Range;
 use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
 use crate::core::error::{Error, Result};
+use crate::core::mechanism::frame::Frame;
+use crate::core::mechanism::tasks::casing_line::CasingLine;
 use crate::core::numerics::dispatch::{dispatch, Kernel, MAX_LANES};
 use crate::core::numerics::real::{Mask, Pack};
 
@@ -304,6 +307,9 @@ pub fn sweep_inputs<S: PoseSource>(
     }
     out.check(n)?;
     let rows = Chunked { rows: n, out };
+    let frame = general::frame(geo, inputs)?;
+    let line = general::line(constraint);
+    let (frame, line) = (&frame, &line);
     // One kernel per instruction set and input count, whatever the source:
     // the source is called once per block of lanes, through a vtable.
     let src: &dyn PoseSource = src;
@@ -312,16 +318,18 @@ pub fn sweep_inputs<S: PoseSource>(
         match inputs {
             Inputs::FixedL5 => dispatch(Chunk::<4> {
                 geo,
+                frame,
+                line,
                 src,
-                constraint,
                 first,
                 n,
                 out,
             }),
             Inputs::WithL5 => dispatch(Chunk::<5> {
                 geo,
+                frame,
+                line,
                 src,
-                constraint,
                 first,
                 n,
                 out,
@@ -334,8 +342,9 @@ pub fn sweep_inputs<S: PoseSource>(
 /// with `C` inputs.
 struct Chunk<'a, 'b, const C: usize> {
     geo: &'a Geometry,
+    frame: &'a Frame<ACTUATORS>,
+    line: &'a CasingLine,
     src: &'a dyn PoseSource,
-    constraint: Constraint,
     first: usize,
     n: usize,
     out: &'a mut MeasureBuffers<'b>,
@@ -346,12 +355,7 @@ impl<const C: usize> Kernel for Chunk<'_, '_, C> {
     #[inline(always)]
     fn run<P: Pack>(self) -> Result<()> {
         chunk_packed::<P, C>(
-            self.geo,
-            self.src,
-            self.constraint,
-            self.first,
-            self.n,
-            self.out,
+            self.geo, self.frame, self.line, self.src, self.first, self.n, self.out,
         )
     }
 }
@@ -413,10 +417,12 @@ pub fn read_block<P: Pack>(
 /// One chunk, `P`'s lane count of poses at a time; the last block is padded
 /// with copies of its last pose, whose results are dropped.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn chunk_packed<P: Pack, const C: usize>(
     geo: &Geometry,
+    frame: &Frame<ACTUATORS>,
+    line: &CasingLine,
     src: &dyn PoseSource,
-    constraint: Constraint,
     first: usize,
     n: usize,
     out: &mut MeasureBuffers<'_>,
@@ -427,7 +433,7 @@ fn chunk_packed<P: Pack, const C: usize>(
         .map(|sink| RangeLanes::<P>::new(sink.reachable_only));
     while done < n {
         let Block { trig: t, l5, m } = read_block::<P>(geo, src, first + done, n - done)?;
-        let r = pose_measures_of::<P, C>(geo, &t, l5, constraint);
+        let r = general::pose_measures::<P, C>(frame, line, &t, l5);
         if let Some(acc) = ranges.as_mut() {
             acc.add(&r);
         }
@@ -526,6 +532,7 @@ mod tests {
     use crate::core::numerics::dispatch::{run_on, Isa};
     use crate::core::numerics::real::Lanes;
     use crate::core::oscillator::measures::manipulability;
+    use crate::core::oscillator::own_kernel::manipulability_own;
     use crate::core::oscillator::pose::test_poses as poses;
 
     #[test]
@@ -592,13 +599,18 @@ mod tests {
         };
         let src = PoseList(&p);
         let c = Constraint::Paper;
-        let mut results = vec![run(&|o| chunk_packed::<f64x1, 4>(&geo, &src, c, 0, n, o))];
+        let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
+        let line = general::line(c);
+        let mut results = vec![run(&|o| {
+            chunk_packed::<f64x1, 4>(&geo, &frame, &line, &src, 0, n, o)
+        })];
         for isa in Isa::ALL {
             let on = |o: &mut MeasureBuffers<'_>| {
                 let chunk = Chunk::<4> {
                     geo: &geo,
+                    frame: &frame,
+                    line: &line,
                     src: &src,
-                    constraint: c,
                     first: 0,
                     n,
                     out: o,
@@ -610,10 +622,110 @@ mod tests {
             }
         }
         for (i, q) in p.iter().enumerate() {
-            let m = manipulability(&geo, &Pose::from_array(*q), c).unwrap();
+            // The oscillator's own kernel, which the general one replaced.
+            let pose = Pose::from_array(*q);
+            let m = manipulability_own(&geo, &pose, geo.default_l5(), c, Inputs::FixedL5).unwrap();
             for (vol, sv) in &results {
                 assert_eq!(vol[i].to_bits(), m.trans.volume.to_bits(), "pose {i}");
                 assert_eq!(sv[3 * i].to_bits(), m.rot.singular_values[0].to_bits());
+            }
+        }
+    }
+
+    /// The general kernel gives the oscillator's own kernel's every field
+    /// (up to the sign of a zero) on every instruction-set path, in both
+    /// constraint models, with and without l5's rate as an input, at an l5
+    /// per pose (some outside its stroke), a tail block included.
+    #[test]
+    fn the_general_kernel_is_the_own_kernel_on_every_path() {
+        let geo = Geometry::default_oscillator();
+        let p = poses(37);
+        let n = p.len();
+        let l5: Vec<f64> = (0..n).map(|i| 0.12 + 0.36 * i as f64 / n as f64).collect();
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        for c in [Constraint::Exact, Constraint::Paper] {
+            for inputs in [Inputs::FixedL5, Inputs::WithL5] {
+                let frame = general::frame(&geo, inputs).unwrap();
+                let line = general::line(c);
+                let list = PoseList(&p);
+                let src = WithL5 {
+                    src: &list,
+                    l5: &l5,
+                    strict: true,
+                };
+                for isa in Isa::ALL.into_iter().filter(|isa| isa.supported()) {
+                    let (mut lengths, mut reach, mut sing) =
+                        (vec![0.0; 4 * n], vec![false; n], vec![false; n]);
+                    let mut parts = [
+                        [vec![0.0; 3 * n], vec![0.0; n], vec![0.0; n]],
+                        [vec![0.0; 3 * n], vec![0.0; n], vec![0.0; n]],
+                    ];
+                    let [[t_sv, t_v, t_i], [r_sv, r_v, r_i]] = &mut parts;
+                    let mut out = MeasureBuffers {
+                        lengths: Some(&mut lengths),
+                        reachable: Some(&mut reach),
+                        singular: Some(&mut sing),
+                        trans: PartBuffers {
+                            singular_values: Some(t_sv),
+                            volume: Some(t_v),
+                            isotropy: Some(t_i),
+                        },
+                        rot: PartBuffers {
+                            singular_values: Some(r_sv),
+                            volume: Some(r_v),
+                            isotropy: Some(r_i),
+                        },
+                        ranges: None,
+                    };
+                    let r = match inputs {
+                        Inputs::FixedL5 => run_on(
+                            isa,
+                            Chunk::<4> {
+                                geo: &geo,
+                                frame: &frame,
+                                line: &line,
+                                src: &src,
+                                first: 0,
+                                n,
+                                out: &mut out,
+                            },
+                        )
+                        .ok(),
+                        Inputs::WithL5 => run_on(
+                            isa,
+                            Chunk::<5> {
+                                geo: &geo,
+                                frame: &frame,
+                                line: &line,
+                                src: &src,
+                                first: 0,
+                                n,
+                                out: &mut out,
+                            },
+                        )
+                        .ok(),
+                    };
+                    assert!(matches!(r, Some(Ok(()))), "{isa:?}");
+                    for (i, q) in p.iter().enumerate() {
+                        let pose = Pose::from_array(*q);
+                        let m = manipulability_own(&geo, &pose, l5[i], c, inputs).unwrap();
+                        let what = format!("{isa:?} {c:?} {inputs:?} pose {i}");
+                        for k in 0..4 {
+                            assert!(same(lengths[4 * i + k], m.lengths[k]), "{what}");
+                        }
+                        assert_eq!(reach[i], m.reachable, "{what}");
+                        assert_eq!(sing[i], m.singular, "{what}");
+                        for ([sv, v, iso], want) in parts.iter().zip([&m.trans, &m.rot]) {
+                            for k in 0..3 {
+                                assert!(same(sv[3 * i + k], want.singular_values[k]), "{what}");
+                            }
+                            assert!(same(v[i], want.volume), "{what}");
+                            assert!(same(iso[i], want.isotropy), "{what}");
+                        }
+                    }
+                    let reached = reach.iter().filter(|&&r| r).count();
+                    assert!(reached > 0 && reached < n, "{reached} of {n} reachable");
+                }
             }
         }
     }
@@ -643,11 +755,14 @@ mod tests {
             ..Default::default()
         };
         let src = PoseList(&p);
+        let frame = general::frame(&geo, Inputs::FixedL5).unwrap();
+        let line = general::line(Constraint::Exact);
         let before = alloc_count::allocations();
         dispatch(Chunk::<4> {
             geo: &geo,
+            frame: &frame,
+            line: &line,
             src: &src,
-            constraint: Constraint::Exact,
             first: 0,
             n,
             out: &mut out,
