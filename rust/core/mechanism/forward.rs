@@ -22,7 +22,7 @@
 //! with that at the start; `rcond` is `J_ω`'s at the solution.
 //!
 //! Guides: each pose may give every guide's position (its legs' base
-//! joints at `A + s·u`, [`Joints::with_guide`]); otherwise each is held
+//! joints at `A + s·u`, moved in a copy of the frame); otherwise each is held
 //! where the machine holds it.
 
 use super::frame::Frame;
@@ -151,35 +151,36 @@ struct Solver<'a, T, const N: usize> {
 }
 
 impl<T: Task<N>, const N: usize> Solver<'_, T, N> {
-    /// The base joints with guide `g` at `positions[g]` (every guide held
-    /// where `positions` is empty).
-    fn joints(&self, positions: &[f64]) -> Joints<One, N> {
-        let mut j = Joints::fixed(self.frame);
-        for (g, (&s, line)) in positions.iter().zip(&self.frame.guides).enumerate() {
-            let moved = Joints::with_guide(self.frame, g, One::splat(s));
-            for ((b, m), &on) in j.base.iter_mut().zip(&moved.base).zip(&line.carries) {
+    /// The frame with guide `g`'s legs' base joints at `A + s·u`,
+    /// `s = positions[g]` (the frame itself where `positions` is empty):
+    /// one pose is solved at a time, so its guides are moved in a copy.
+    fn frame_at(&self, positions: &[f64]) -> Frame<N> {
+        let mut frame = self.frame.clone();
+        for (&s, line) in positions.iter().zip(&self.frame.guides) {
+            let (a, u) = (line.anchor, line.direction);
+            for (b, &on) in frame.base.iter_mut().zip(&line.carries) {
                 if on {
-                    *b = *m;
+                    *b = [a[0] + s * u[0], a[1] + s * u[1], a[2] + s * u[2]];
                 }
             }
         }
-        j
+        frame
     }
 
     /// The iterate at `pose` against `target`.
-    fn evaluate(&self, pose: [f64; N], target: &[f64; N], joints: &Joints<One, N>) -> State<N> {
+    fn evaluate(&self, pose: [f64; N], target: &[f64; N], frame: &Frame<N>) -> State<N> {
         let c = Coords::of(pose, &T::ANGLES);
         let in_range = pose.iter().all(|x| x.abs() <= MAX_COORDINATE);
         if !in_range || self.task.check("poses", 0, &c).is_err() {
             return State::unplaced(pose);
         }
         let e = lanes_of::<One, N>(&[c], &T::ANGLES);
-        let st = state_of(self.frame, self.task, &e, joints);
+        let st = state_of(frame, self.task, &e, &Joints::fixed(frame));
         let lengths = st.legs.length.map(|l| l.0[0]);
         if lengths.iter().any(|&l| l < ZERO_LENGTH) {
             return State::unplaced(pose);
         }
-        let j_v = j_v_of::<One, N, N>(self.frame, &st).map(|row| row.map(|x| x.0[0]));
+        let j_v = j_v_of::<One, N, N>(frame, &st).map(|row| row.map(|x| x.0[0]));
         let mut f = [0.0; N];
         for ((r, &l), &t) in f.iter_mut().zip(&lengths).zip(target) {
             *r = l - t;
@@ -233,9 +234,9 @@ impl<T: Task<N>, const N: usize> Solver<'_, T, N> {
 
     /// Damped Newton from `start` (module docs).
     fn solve(&self, target: &[f64; N], start: [f64; N], positions: &[f64]) -> Solution<N> {
-        let joints = self.joints(positions);
+        let frame = self.frame_at(positions);
         let tol = self.settings.tol;
-        let mut state = self.evaluate(start, target, &joints);
+        let mut state = self.evaluate(start, target, &frame);
         let sign0 = state.sign;
         let mut iterations = 0;
         let mut polishing = state.norm <= tol;
@@ -254,7 +255,7 @@ impl<T: Task<N>, const N: usize> Solver<'_, T, N> {
                 for (x, d) in trial.iter_mut().zip(&step) {
                     *x += alpha * d;
                 }
-                let t = self.evaluate(trial, target, &joints);
+                let t = self.evaluate(trial, target, &frame);
                 let ok = if polishing && halving == 0 {
                     t.norm <= state.norm
                 } else {

@@ -45,11 +45,14 @@ pub struct Legs<P, const N: usize> {
 
 /// The base joints at a block of poses: the frame's, or with a guide's
 /// position given per pose, its legs' joints at `A + s·u`; and whether
-/// every such position is within its guide's stroke.
+/// every such position is within its guide's stroke. The joints themselves
+/// are computed where the legs are placed ([`Joints::base`]), so that a
+/// kernel does not hold them across the placement.
 #[derive(Debug, Clone, Copy)]
 pub struct Joints<P: Real, const N: usize> {
-    /// `B_i` (m).
-    pub base: [V3<P>; N],
+    /// The guide given per pose (an index into [`Frame::guides`]) and its
+    /// position `s` (m), if any.
+    guide: Option<(usize, P)>,
     /// Every per-pose guide position within its stroke (inclusive).
     pub within: P::Mask,
 }
@@ -57,13 +60,9 @@ pub struct Joints<P: Real, const N: usize> {
 impl<P: Pack, const N: usize> Joints<P, N> {
     /// The frame's joints (every guide at its held position).
     #[inline(always)]
-    pub fn fixed(frame: &Frame<N>) -> Self {
-        let mut base = [[P::splat(0.0); 3]; N];
-        for (b, f) in base.iter_mut().zip(&frame.base) {
-            *b = [P::splat(f[0]), P::splat(f[1]), P::splat(f[2])];
-        }
+    pub fn fixed(_frame: &Frame<N>) -> Self {
         Self {
-            base,
+            guide: None,
             within: <P::Mask as Mask>::splat(true),
         }
     }
@@ -72,24 +71,34 @@ impl<P: Pack, const N: usize> Joints<P, N> {
     /// for a guide the frame does not have.
     #[inline(always)]
     pub fn with_guide(frame: &Frame<N>, g: usize, s: P) -> Self {
-        let mut j = Self::fixed(frame);
-        if let Some(line) = frame.guides.get(g) {
-            let a = line.anchor;
-            let u = line.direction;
-            let e = [
-                P::splat(a[0]) + s * P::splat(u[0]),
-                P::splat(a[1]) + s * P::splat(u[1]),
-                P::splat(a[2]) + s * P::splat(u[2]),
-            ];
-            for (b, &on) in j.base.iter_mut().zip(&line.carries) {
-                if on {
-                    *b = e;
+        match frame.guides.get(g) {
+            Some(line) => {
+                let [lo, hi] = line.stroke;
+                Self {
+                    guide: Some((g, s)),
+                    within: P::splat(lo).le(s) & s.le(P::splat(hi)),
                 }
             }
-            let [lo, hi] = line.stroke;
-            j.within = P::splat(lo).le(s) & s.le(P::splat(hi));
+            None => Self::fixed(frame),
         }
-        j
+    }
+
+    /// `B_i` (m): leg `i`'s base joint.
+    #[inline(always)]
+    pub fn base(&self, frame: &Frame<N>, i: usize) -> V3<P> {
+        if let Some((g, s)) = self.guide {
+            if let Some(line) = frame.guides.get(g) {
+                if line.carries[i] {
+                    let (a, u) = (line.anchor, line.direction);
+                    return [
+                        P::splat(a[0]) + s * P::splat(u[0]),
+                        P::splat(a[1]) + s * P::splat(u[1]),
+                        P::splat(a[2]) + s * P::splat(u[2]),
+                    ];
+                }
+            }
+        }
+        frame.base[i].map(P::splat)
     }
 }
 
@@ -110,7 +119,7 @@ pub fn legs_of<P: Pack, const N: usize, const M: usize>(
             P::splat(frame.platform[i][1]),
             P::splat(frame.platform[i][2]),
         ];
-        let base = joints.base[i];
+        let base = joints.base(frame, i);
         rb[i] = rotate(&pl.r, &b);
         for k in 0..3 {
             l[i][k] = pl.p[k] + rb[i][k] - base[k];
@@ -242,6 +251,18 @@ pub fn state_of<P: Pack, const N: usize, T: Task<N>>(
 ) -> PoseState<P, N> {
     let pl = task.place(e);
     let legs = legs_of(frame, joints, &pl);
+    state_at(task, pl, legs, joints.within)
+}
+
+/// [`state_of`] at a placement whose legs are known, `within` as
+/// [`Joints::within`].
+#[inline(always)]
+pub fn state_at<P: Pack, const N: usize, T: Task<N>>(
+    task: &T,
+    pl: Placement<P, N>,
+    legs: Legs<P, N>,
+    within: P::Mask,
+) -> PoseState<P, N> {
     let j_b = j_b_of(&legs);
     let j_omega = task.j_omega(&j_b, &pl);
     let (inv, rcond) = inverse_rcond(&j_omega);
@@ -256,7 +277,7 @@ pub fn state_of<P: Pack, const N: usize, T: Task<N>>(
         rcond,
         singular,
         bad,
-        within: joints.within,
+        within,
     }
 }
 
@@ -328,15 +349,28 @@ pub fn measures_of<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     measures_from::<P, N, C, T>(frame, task, &state_of(frame, task, e, joints))
 }
 
-/// The measures from a pose's [`PoseState`] (as [`measures_of`]).
+/// The weighted Jacobians `J'_T`, `J'_R` (3×C, divided by the frame's
+/// rate factor) at one pose, zero where the pose is singular or unsolved.
+#[derive(Debug, Clone, Copy)]
+pub struct Weighted<P: Real, const C: usize> {
+    /// `J'_T / f`.
+    pub trans: M3C<P, C>,
+    /// `J'_R / f`.
+    pub rot: M3C<P, C>,
+    /// Singular or unsolved: the measures are NaN.
+    pub bad: P::Mask,
+}
+
+/// The [`Weighted`] Jacobians from a pose's [`PoseState`], the oscillator
+/// kernel's operations in its order: `J_v W = J_ω⁻¹ diag(L ∘ w)` (and the
+/// guides' columns `J_ω⁻¹ a_g w_g`), zero where singular, then `G`.
 #[inline(always)]
-pub fn measures_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
+pub fn weighted_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
     frame: &Frame<N>,
     task: &T,
     state: &PoseState<P, N>,
-) -> PoseMeasures<P, N> {
-    let (pl, legs, inv) = (&state.pl, &state.legs, &state.inv);
-    let (singular, bad) = (state.singular, state.bad);
+) -> Weighted<P, C> {
+    let (pl, legs, inv, bad) = (&state.pl, &state.legs, &state.inv, state.bad);
     let zero = P::splat(0.0);
     let mut scale = [zero; N];
     for (i, s) in scale.iter_mut().enumerate() {
@@ -355,25 +389,97 @@ pub fn measures_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
             row[c] = P::select(bad, zero, x * w);
         }
     }
-    let trans = task.g_rows(pl, 0, &jv_w);
-    let rot = task.g_rows(pl, 3, &jv_w);
-    let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([trans, rot]);
-    let rate = P::splat(frame.rate_factor);
-    let mut reachable = pl.solved & state.within;
+    Weighted {
+        trans: task.g_rows(pl, 0, &jv_w),
+        rot: task.g_rows(pl, 3, &jv_w),
+        bad,
+    }
+}
+
+/// Solved, every per-pose guide position within its stroke (`within`)
+/// and every length within its stroke; and some length below
+/// [`ZERO_LENGTH`].
+#[inline(always)]
+pub fn flags_of<P: Pack, const N: usize>(
+    frame: &Frame<N>,
+    within: P::Mask,
+    solved: P::Mask,
+    lengths: &[P; N],
+) -> (P::Mask, P::Mask) {
+    let mut reachable = solved & within;
     let mut zero_length = <P::Mask as Mask>::splat(false);
-    for (&l, &[lo, hi]) in legs.length.iter().zip(&frame.stroke) {
+    for (&l, &[lo, hi]) in lengths.iter().zip(&frame.stroke) {
         reachable = reachable & P::splat(lo).le(l) & l.le(P::splat(hi));
         zero_length = zero_length | l.lt(P::splat(ZERO_LENGTH));
     }
+    (reachable, zero_length)
+}
+
+/// The measures from a pose's [`PoseState`] (as [`measures_of`]):
+/// [`weighted_from`], then both parts' singular values.
+#[inline(always)]
+pub fn measures_from<P: Pack, const N: usize, const C: usize, T: Task<N>>(
+    frame: &Frame<N>,
+    task: &T,
+    state: &PoseState<P, N>,
+) -> PoseMeasures<P, N> {
+    let w = weighted_from::<P, N, C, T>(frame, task, state);
+    let [(st, _, ft), (sr, _, fr)] = svd3_scaled_many::<P, C, 2, false>([w.trans, w.rot]);
+    let rate = P::splat(frame.rate_factor);
+    let (pl, legs) = (&state.pl, &state.legs);
+    let (reachable, zero_length) = flags_of(frame, state.within, pl.solved, &legs.length);
     PoseMeasures {
         lengths: legs.length,
         reachable,
-        singular,
+        singular: state.singular,
         solved: pl.solved,
         zero_length,
-        trans: part_of(st, ft * rate, bad),
-        rot: part_of(sr, fr * rate, bad),
+        trans: part_of(st, ft * rate, w.bad),
+        rot: part_of(sr, fr * rate, w.bad),
     }
+}
+
+/// One part's measures (`rot`: of `J'_R`, else of `J'_T`) of a
+/// [`Weighted`]: one singular value decomposition.
+#[inline(always)]
+pub fn part_measures_of<P: Pack, const N: usize, const C: usize>(
+    frame: &Frame<N>,
+    w: &Weighted<P, C>,
+    rot: bool,
+) -> PartMeasures<P> {
+    let j = if rot { &w.rot } else { &w.trans };
+    let [(s, _, f)] = svd3_scaled_many::<P, C, 1, false>([*j]);
+    part_of(s, f * P::splat(frame.rate_factor), w.bad)
+}
+
+/// One part's ellipsoid (`rot`: of `J'_R`, else of `J'_T`) of a
+/// [`Weighted`]: its semi-axes (those of [`part_measures_of`], bitwise)
+/// and their unit directions (the columns of `U`), NaN where the pose is
+/// singular or unsolved.
+#[inline(always)]
+pub fn ellipsoid_of<P: Pack, const N: usize, const C: usize>(
+    frame: &Frame<N>,
+    w: &Weighted<P, C>,
+    rot: bool,
+) -> ([P; 3], [[P; 3]; 3]) {
+    let j = if rot { &w.rot } else { &w.trans };
+    // The semi-axes from the values-only decomposition; the directions
+    // from the one that rotates to the end.
+    let [(s, _, f)] = svd3_scaled_many::<P, C, 1, false>([*j]);
+    let [(_, u, _)] = svd3_scaled_many::<P, C, 1, true>([*j]);
+    let f = f * P::splat(frame.rate_factor);
+    let nan = P::splat(f64::NAN);
+    let mut axes = [nan; 3];
+    for (a, &x) in axes.iter_mut().zip(&s) {
+        *a = P::select(w.bad, nan, x * f);
+    }
+    let mut dirs = [[nan; 3]; 3];
+    for (d, row) in dirs.iter_mut().zip(&u) {
+        for (x, &y) in d.iter_mut().zip(row) {
+            *x = P::select(w.bad, nan, y);
+        }
+    }
+    (axes, dirs)
 }
 
 /// The measures from the singular values `s` of `J'/f` (the oscillator's).
