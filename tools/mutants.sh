@@ -4,6 +4,8 @@
 #
 #   tools/mutants.sh python python/casing/design            [TEST_FILE ...]
 #   tools/mutants.sh rust   rust/core/oscillator/forward.rs [CARGO_MUTANTS_ARG ...]
+#   SHARD=3/80 tools/mutants.sh rust rust/core/numerics,rust/core/capability
+#                      # one mutant in 80 of the files (round robin), a sample
 #   tools/mutants.sh score  python/casing/design   # the score of a (stopped) run
 #   tools/mutants.sh rerun  python/casing/design   [TEST_FILE ...]  # survivors again, with today's tests
 #   SAMPLE=40 tools/mutants.sh sample python/casing/design [TEST_FILE ...]
@@ -17,7 +19,8 @@
 # python/ copied as src/ (with the prebuilt native module, which is used, not
 # rebuilt), running only the test files that exercise the target (the table
 # below, or the TEST_FILEs given). Rust: cargo-mutants (cargo install
-# cargo-mutants) on the pure core, with its own `cargo test --lib` (no Python).
+# cargo-mutants) on the pure core, with its own `cargo test --lib` (no Python),
+# in a scratch copy of the crate with a cheap build profile (run_rust).
 #
 # Both run at nice 19 with one job by default (the machine is shared):
 # JOBS=2 for two. The scratch folder is $MUTANTS_DIR/<target> (default
@@ -26,7 +29,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 }
 [ $# -ge 2 ] || usage
@@ -311,21 +314,48 @@ PY
 
 run_rust() {
     command -v cargo-mutants >/dev/null || { echo "mutants.sh: cargo install cargo-mutants" >&2; exit 2; }
-    cd "$root"
-    local out=$scratch_root/$name
-    mkdir -p "$out"
-    local files=()
-    if [ -d "$target" ]; then files=(--file "$target/**/*.rs" --file "$target/*.rs"); else files=(--file "$target"); fi
-    echo "mutants.sh: cargo-mutants on $target (output in $out/mutants.out)"
+    # A scratch copy of the crate ($MUTANTS_DIR/rust-tree: rust/, benches/,
+    # the manifests; its target/ kept warm from run to run), mutated in
+    # place there, so the worktree is never touched and no copy of the tree
+    # is made per run. Its Cargo.toml gets a profile of its own, "mutants":
+    # the dev profile without debug information, the dependencies built once
+    # at opt-level 2 (the core's tests then run in 15 s, not minutes) and the
+    # crate itself at opt-level 0, so that a mutant's rebuild is an
+    # incremental debug build (about a minute at nice 19, one job).
+    local tree=$scratch_root/rust-tree out=$scratch_root/$name
+    mkdir -p "$tree" "$out"
+    rm -rf "$tree/rust" "$tree/benches"
+    (cd "$root" && tar cf - rust benches Cargo.toml Cargo.lock README.md clippy.toml) | (cd "$tree" && tar xf -)
+    cat >>"$tree/Cargo.toml" <<'TOML'
+
+[profile.mutants]
+inherits = "dev"
+debug = false
+
+[profile.mutants.package."*"]
+opt-level = 2
+TOML
+    local files=() t
+    for t in "${targets[@]}"; do
+        t=${t%/}
+        if [ -d "$root/$t" ]; then files+=(--file "$t/**/*.rs" --file "$t/*.rs"); else files+=(--file "$t"); fi
+    done
+    # SHARD=k/n: mutant i of the list runs if i % n == k (a sample of one
+    # in n, spread over the files; `cargo mutants --list` with the same
+    # options shows it).
+    local shard=()
+    [ -z "${SHARD:-}" ] || shard=(--shard "$SHARD" --sharding round-robin)
+    echo "mutants.sh: cargo-mutants on $target in $tree (output in $out/mutants.out)"
     # --lib: the core's unit tests only (no Python feature, no doctests);
-    # one mutant at a time, one compiler job, nice 19. Default profile
-    # (debug): an incremental rebuild per mutant.
-    # --in-place (the worktree's own warm target/, no copy; the source is
-    # mutated where it is, so commit nothing of rust/ meanwhile) takes no -j.
-    local parallel=(-j "$jobs") a
-    for a in "$@"; do [ "$a" != --in-place ] || parallel=(); done
-    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" "${parallel[@]}" -o "$out" \
-        --cargo-arg=--lib --no-shuffle "$@" || true
+    # one mutant at a time (in place), one compiler job, nice 19. The
+    # baseline is skipped (the tests pass on the branch; run `cargo test
+    # --lib` first): hence the explicit limits, a test run of 120 s (the
+    # tests take 15 s) and a build of 15 minutes. A test-name filter goes
+    # after `--`, e.g. `-- core::numerics`.
+    cd "$tree"
+    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" --in-place --profile mutants \
+        -o "$out" --cargo-arg=--lib --no-shuffle --baseline=skip --timeout 120 --build-timeout 900 \
+        "${shard[@]}" "$@" || true
     rust_score
 }
 

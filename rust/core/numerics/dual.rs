@@ -213,4 +213,43 @@ mod tests {
         assert!((f.eps[1] - dy).abs() < 1e-8, "{} vs {dy}", f.eps[1]);
         assert_eq!(Dual::<3>::variable(1.0, 7).eps, [0.0; 3]);
     }
+
+    /// Comparisons read the value alone, with `f64`'s answers (NaN compares
+    /// false); `min`/`max` keep the whole operand, a NaN one losing, as
+    /// `f64::min`/`f64::max`; `abs` flips the derivatives where the value is
+    /// negative; a NaN or infinite derivative is not finite.
+    #[test]
+    fn comparisons_and_selection_follow_f64() {
+        let d = |re: f64, e: f64| Dual::<1> { re, eps: [e] };
+        let (one, two, nan) = (d(1.0, 5.0), d(2.0, -3.0), d(f64::NAN, 0.0));
+        assert!(one.le(two) && one.le(d(1.0, -7.0)) && !two.le(one));
+        assert!(!nan.le(one) && !one.le(nan));
+        assert!(one.lt(two) && !one.lt(d(1.0, 9.0)) && !two.lt(one));
+        assert!(!nan.lt(one) && !one.lt(nan));
+        assert_eq!(one.max(two), two);
+        assert_eq!(two.max(one), two);
+        assert_eq!(one.min(two), one);
+        assert_eq!(two.min(one), one);
+        assert_eq!(nan.max(one), one);
+        assert_eq!(one.max(nan), one);
+        assert_eq!(nan.min(two), two);
+        assert_eq!(two.min(nan), two);
+        assert_eq!(d(-2.0, 4.0).abs(), d(2.0, -4.0));
+        assert_eq!(d(3.0, 4.0).abs(), d(3.0, 4.0));
+        assert!(one.is_finite());
+        assert!(!d(1.0, f64::INFINITY).is_finite() && !d(1.0, f64::NAN).is_finite());
+        assert!(!d(f64::INFINITY, 0.0).is_finite() && !nan.is_finite());
+        assert_eq!(Dual::select(true, one, two), one);
+        assert_eq!(Dual::select(false, one, two), two);
+        // d(x²)/dx at 3 is 6, d(√x)/dx at 4 is 1/4, d(1/x)/dx at 2 is −1/4.
+        let x = Dual::<1>::variable(3.0, 0);
+        assert_eq!(x * x, d(9.0, 6.0));
+        assert_eq!(Dual::<1>::variable(4.0, 0).sqrt(), d(2.0, 0.25));
+        assert_eq!(
+            Dual::constant(1.0) / Dual::<1>::variable(2.0, 0),
+            d(0.5, -0.25)
+        );
+        assert_eq!(x - Dual::constant(1.0), d(2.0, 1.0));
+        assert_eq!(-x, d(-3.0, -1.0));
+    }
 }

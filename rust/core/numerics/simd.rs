@@ -474,3 +474,71 @@ impl<P: Pack<Array = [f64; N]>, const N: usize> Pack for Two<P, N> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::numerics::real::Lanes;
+
+    fn halves(x: [f64; 8]) -> TwoArray<4> {
+        TwoArray([
+            std::array::from_fn(|k| x[k]),
+            std::array::from_fn(|k| x[k + 4]),
+        ])
+    }
+
+    /// `Two` of two blocks is one block of twice the lanes: every operation
+    /// and mask of `Two<Lanes<4>, 4>` lane by lane against `Lanes<8>`, whose
+    /// lanes are plain `f64`, so the composition that makes the AVX-512
+    /// type [`F64x16`] is checked on any CPU (this one may lack AVX-512).
+    #[test]
+    fn two_blocks_are_one_block_of_twice_the_lanes() {
+        type T = Two<Lanes<4>, 4>;
+        let a = [1.5, -2.0, 0.0, 9.0, -0.25, 4.0, f64::NAN, 3.0];
+        let b = [0.5, 3.0, 0.0, f64::NAN, -0.25, 2.0, 1.0, f64::INFINITY];
+        let (x, y) = (T::load(&halves(a)), T::load(&halves(b)));
+        let (p, q) = (Lanes(a), Lanes(b));
+        let bits = |v: &[f64]| v.iter().map(|z| z.to_bits()).collect::<Vec<_>>();
+        let same = |t: T, l: Lanes<8>, what: &str| {
+            assert_eq!(bits(t.store().as_ref()), bits(&l.0), "{what}");
+        };
+        same(x + y, p + q, "add");
+        same(x - y, p - q, "sub");
+        same(x * y, p * q, "mul");
+        same(x / y, p / q, "div");
+        same(-x, -p, "neg");
+        same(y.sqrt(), q.sqrt(), "sqrt");
+        same(x.abs(), p.abs(), "abs");
+        same(x.max(y), p.max(q), "max");
+        same(x.min(y), p.min(q), "min");
+        same(T::splat(0.5), Lanes::splat(0.5), "splat");
+        // Masks, lane by lane: lanes 2 and 4 (equal values, one in each
+        // half) tell lt from le, and the NaN lanes (3, 6) are false in both.
+        let masks = [
+            (x.lt(y), p.lt(q), "lt"),
+            (x.le(y), p.le(q), "le"),
+            (y.is_finite(), q.is_finite(), "is_finite"),
+            (x.lt(y) & x.le(y), p.lt(q) & p.le(q), "and"),
+            (x.lt(y) | y.lt(x), p.lt(q) | q.lt(p), "or"),
+            (!x.le(y), !p.le(q), "not"),
+        ];
+        for (m, l, what) in masks {
+            for k in 0..8 {
+                assert_eq!(T::mask_lane(m, k), l.lane(k), "{what} lane {k}");
+            }
+            same(T::select(m, x, y), Lanes::select(l, p, q), what);
+        }
+        assert_eq!(
+            (0..8).map(|k| T::mask_lane(x.lt(y), k)).collect::<Vec<_>>(),
+            [false, true, false, false, false, false, false, true]
+        );
+        // any: true from either half alone, false from neither.
+        let first = T::load(&halves([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]));
+        let second = T::load(&halves([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]));
+        let zero = T::splat(0.0);
+        assert!(zero.lt(first).any() && zero.lt(second).any());
+        assert!(!zero.lt(zero).any());
+        assert!(<<T as Real>::Mask as Mask>::splat(true).any());
+        assert!(!<<T as Real>::Mask as Mask>::splat(false).any());
+    }
+}

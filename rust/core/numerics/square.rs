@@ -155,6 +155,49 @@ mod tests {
         assert!(rcond < 1e-15, "{rcond}");
     }
 
+    /// `rcond` is `1 / (‖A‖₁ ‖A⁻¹‖₁)`, the largest column sums written out
+    /// by hand: `[[1, 2], [3, 4]]` has column sums 4 and 6, its inverse
+    /// `[[-2, 1], [1.5, -0.5]]` 3.5 and 1.5, so 1/21; `diag(2, 0.5, 1)` has
+    /// 2 and its inverse `diag(0.5, 2, 1)` 2, so 1/4; `diag(2, 0.5, 1, 4)`
+    /// (the 4×4 kernel's path) 4 and 2, so 1/8.
+    #[test]
+    fn rcond_is_the_reciprocal_one_norm_condition_number() {
+        let (inv, rcond) = inverse_rcond(&[[1.0, 2.0], [3.0, 4.0]]);
+        let want = [[-2.0, 1.0], [1.5, -0.5]];
+        for (row, want_row) in inv.iter().zip(&want) {
+            for (x, w) in row.iter().zip(want_row) {
+                assert!((x - w).abs() < 1e-14, "{inv:?}");
+            }
+        }
+        assert!((rcond - 1.0 / 21.0).abs() < 1e-15, "{rcond}");
+        let (_, rcond) = inverse_rcond(&[[2.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.0]]);
+        assert_eq!(rcond, 0.25);
+        let d4 = [
+            [2.0, 0.0, 0.0, 0.0],
+            [0.0, 0.5, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 4.0],
+        ];
+        let (inv, rcond) = inverse_rcond(&d4);
+        assert_eq!(rcond, 0.125);
+        assert_eq!(inv[3][3], 0.25);
+        // The 4×4 path is the kernel's, bit for bit.
+        let (inv4, rcond4) = inverse4_rcond(&d4);
+        assert_eq!((inv, rcond), (inv4, rcond4));
+    }
+
+    /// An inverse with an entry that is not finite has `rcond` 0, even
+    /// where its 1-norm is finite (`f64::max` drops a NaN column sum).
+    #[test]
+    fn a_non_finite_inverse_has_rcond_zero() {
+        let a = [[1.0, 0.0], [0.0, 1.0]];
+        assert_eq!(rcond_of(&a, &a), 1.0);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let inv = [[1.0, 0.0], [0.0, bad]];
+            assert_eq!(rcond_of(&a, &inv), 0.0, "{bad}");
+        }
+    }
+
     /// Row swaps needed (a zero leading entry) still give the inverse.
     #[test]
     fn pivoting_handles_a_zero_pivot() {

@@ -477,6 +477,26 @@ mod tests {
         ));
     }
 
+    /// The joint check is inclusive: a base point exactly
+    /// [`JOINT_TOLERANCE`] from `E(l5_mid)` is accepted, the next double
+    /// away refused. (The default's `B_1` is `E(0.3) = [1.5, 0, 0.3]`; a
+    /// shift along y from 0 is exact, and `√(t²) = t` in doubles.)
+    #[test]
+    fn a_base_point_exactly_the_tolerance_away_is_on_the_joint() {
+        let l5 = *Geometry::default_oscillator().l5().unwrap();
+        for (shift, ok) in [
+            (JOINT_TOLERANCE, true),
+            (f64::from_bits(JOINT_TOLERANCE.to_bits() + 1), false),
+        ] {
+            for i in [0, 3] {
+                let (mut b, p, s, w) = default_arrays();
+                b[i][1] = shift;
+                let got = Geometry::new(b, p, s, w).unwrap().with_l5(l5);
+                assert_eq!(got.is_ok(), ok, "actuator {i}, shift {shift:e}");
+            }
+        }
+    }
+
     #[test]
     fn bad_values_name_field_and_actuator() {
         let (b, p, mut s, w) = default_arrays();
