@@ -60,14 +60,14 @@ python_tests() {
         python/casing/design/family.py)
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_family_geometry.py ;;
         python/casing/design/machine.py | python/casing/design/machine_sweep.py)
-            echo tests/mechanism/test_mechanism_design.py ;;
+            echo tests/mechanism/test_mechanism_design.py tests/hardening/test_mutants_pass4.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
         python/casing/mechanism/forward.py)
             echo tests/mechanism/test_mechanism_forward.py ;;
         python/casing/capability_mechanism.py)
             echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py \
-                tests/capability/test_capability_reductions.py ;;
+                tests/capability/test_capability_reductions.py tests/hardening/test_mutants_pass4.py ;;
         python/casing/capability.py)
             echo tests/capability/test_force_capability.py tests/capability/test_stiffness.py \
                 tests/capability/test_limits.py tests/capability/test_actuator_data.py \
@@ -82,10 +82,12 @@ python_tests() {
             echo tests/oscillator/test_input_helpers.py tests/oscillator/test_inputs.py \
                 tests/hardening/test_error_types.py ;;
         python/casing/_out.py)
-            echo tests/oscillator/test_out.py tests/oscillator/test_out_batch.py ;;
+            echo tests/oscillator/test_out.py tests/oscillator/test_out_batch.py \
+                tests/mechanism/test_mechanism_out.py ;;
         python/casing/grid.py)
             echo tests/oscillator/test_grid.py tests/oscillator/test_out.py \
-                tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py ;;
+                tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py \
+                tests/hardening/test_mutants_pass4.py ;;
         python/casing/dask*)
             echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
                 tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py \
@@ -97,7 +99,7 @@ python_tests() {
             echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
                 tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \
                 tests/oscillator/test_report.py tests/mechanism/test_mechanism_cli.py \
-                tests/hardening/test_dynamics_estimate.py ;;
+                tests/hardening/test_dynamics_estimate.py tests/hardening/test_mutants_pass4.py ;;
         python/casing/report*)
             echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
                 tests/oscillator/test_report_l5.py tests/face/test_netcdf.py \

@@ -149,6 +149,11 @@ def test_design_sweep_of_a_hexapod(hex_file, tmp_path, capsys):
     args += ["--param", "legs.stroke.max=1.4:1.6:2", "--constraint", "reachable_fraction>=0.5"]
     assert main([*args, *FLAGS, "--out", str(out), "-q"]) == 0
     summary = json.loads((out / "summary.json").read_text())
+    # The swept ranges as given (mutation pass 4: a key of them renamed).
+    assert summary["params"] == [
+        {"name": "platform_radius", "low": 0.4, "high": 0.8, "count": 3},
+        {"name": "legs.stroke.max", "low": 1.4, "high": 1.6, "count": 2},
+    ]
     family = Family(hexapod(), ["platform_radius", "legs.stroke.max"])
     values = [
         [d["values"]["platform_radius"], d["values"]["legs.stroke.max"]] for d in summary["designs"]
