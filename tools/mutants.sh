@@ -71,7 +71,8 @@ python_tests() {
         python/casing/capability.py)
             echo tests/capability/test_force_capability.py tests/capability/test_stiffness.py \
                 tests/capability/test_limits.py tests/capability/test_actuator_data.py \
-                tests/capability/test_capability_reductions.py tests/capability/test_capability_sweep.py ;;
+                tests/capability/test_capability_reductions.py tests/capability/test_capability_sweep.py \
+                tests/hardening/test_mutants_pass4.py ;;
         python/casing/dask/mechanism.py)
             echo tests/dask/test_dask_mechanism.py tests/dask/test_dask_mechanism_defaults.py ;;
         python/casing/forward.py)

@@ -76,3 +76,21 @@ def test_a_two_dimensional_axis_of_a_mechanism_sweep_is_named_whole():
         ValueError, match=r"^z must be a scalar or a non-empty 1-D array, got \(1, 2\)$"
     ):
         design_sweep(family, [[0.6]], **axes)
+
+
+def test_a_leg_exactly_at_its_stroke_end_is_reachable():
+    # capability.limits mutant 289 (`stroke.margin > 0` for `>= 0`): the
+    # stroke limits are inclusive. l2's upper limit set to exactly its
+    # length at the pose (the same inverse kinematics): margin 0, reachable;
+    # one double shorter, not.
+    g = casing.Geometry.default()
+    b, p, s, w = g.arrays()
+    pose = np.array([0.8, 0.02, -0.03, 0.01])
+    length = casing.inverse_kinematics(g, pose)[1]
+    for top, reachable in [(length, True), (np.nextafter(length, 0.0), False)]:
+        s2 = s.copy()
+        s2[1, 1] = top
+        geo = casing.Geometry(b, p, s2, w, l5=g.l5, joint_limits=0.9, leg_diameter=0.05)
+        lim = casing.limits(geo, pose)
+        assert bool(lim.reachable) is reachable
+        assert bool(lim.stroke_margin == 0.0) is reachable
