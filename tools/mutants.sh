@@ -4,6 +4,8 @@
 #
 #   tools/mutants.sh python python/casing/design            [TEST_FILE ...]
 #   tools/mutants.sh rust   rust/core/oscillator/forward.rs [CARGO_MUTANTS_ARG ...]
+#   SHARD=3/80 tools/mutants.sh rust rust/core/numerics,rust/core/capability
+#                      # one mutant in 80 of the files (round robin), a sample
 #   tools/mutants.sh score  python/casing/design   # the score of a (stopped) run
 #   tools/mutants.sh rerun  python/casing/design   [TEST_FILE ...]  # survivors again, with today's tests
 #   SAMPLE=40 tools/mutants.sh sample python/casing/design [TEST_FILE ...]
@@ -17,7 +19,8 @@
 # python/ copied as src/ (with the prebuilt native module, which is used, not
 # rebuilt), running only the test files that exercise the target (the table
 # below, or the TEST_FILEs given). Rust: cargo-mutants (cargo install
-# cargo-mutants) on the pure core, with its own `cargo test --lib` (no Python).
+# cargo-mutants) on the pure core, with its own `cargo test --lib` (no Python),
+# in a scratch copy of the crate with a cheap build profile (run_rust).
 #
 # Both run at nice 19 with one job by default (the machine is shared):
 # JOBS=2 for two. The scratch folder is $MUTANTS_DIR/<target> (default
@@ -26,7 +29,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 }
 [ $# -ge 2 ] || usage
@@ -57,18 +60,19 @@ python_tests() {
         python/casing/design/family.py)
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_family_geometry.py ;;
         python/casing/design/machine.py | python/casing/design/machine_sweep.py)
-            echo tests/mechanism/test_mechanism_design.py ;;
+            echo tests/mechanism/test_mechanism_design.py tests/hardening/test_mutants_pass4.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
         python/casing/mechanism/forward.py)
             echo tests/mechanism/test_mechanism_forward.py ;;
         python/casing/capability_mechanism.py)
             echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py \
-                tests/capability/test_capability_reductions.py ;;
+                tests/capability/test_capability_reductions.py tests/hardening/test_mutants_pass4.py ;;
         python/casing/capability.py)
             echo tests/capability/test_force_capability.py tests/capability/test_stiffness.py \
                 tests/capability/test_limits.py tests/capability/test_actuator_data.py \
-                tests/capability/test_capability_reductions.py tests/capability/test_capability_sweep.py ;;
+                tests/capability/test_capability_reductions.py tests/capability/test_capability_sweep.py \
+                tests/hardening/test_mutants_pass4.py ;;
         python/casing/dask/mechanism.py)
             echo tests/dask/test_dask_mechanism.py tests/dask/test_dask_mechanism_defaults.py ;;
         python/casing/forward.py)
@@ -79,10 +83,12 @@ python_tests() {
             echo tests/oscillator/test_input_helpers.py tests/oscillator/test_inputs.py \
                 tests/hardening/test_error_types.py ;;
         python/casing/_out.py)
-            echo tests/oscillator/test_out.py tests/oscillator/test_out_batch.py ;;
+            echo tests/oscillator/test_out.py tests/oscillator/test_out_batch.py \
+                tests/mechanism/test_mechanism_out.py ;;
         python/casing/grid.py)
             echo tests/oscillator/test_grid.py tests/oscillator/test_out.py \
-                tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py ;;
+                tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py \
+                tests/hardening/test_mutants_pass4.py ;;
         python/casing/dask*)
             echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
                 tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py \
@@ -94,7 +100,7 @@ python_tests() {
             echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
                 tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \
                 tests/oscillator/test_report.py tests/mechanism/test_mechanism_cli.py \
-                tests/hardening/test_dynamics_estimate.py ;;
+                tests/hardening/test_dynamics_estimate.py tests/hardening/test_mutants_pass4.py ;;
         python/casing/report*)
             echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
                 tests/oscillator/test_report_l5.py tests/face/test_netcdf.py \
@@ -311,21 +317,48 @@ PY
 
 run_rust() {
     command -v cargo-mutants >/dev/null || { echo "mutants.sh: cargo install cargo-mutants" >&2; exit 2; }
-    cd "$root"
-    local out=$scratch_root/$name
-    mkdir -p "$out"
-    local files=()
-    if [ -d "$target" ]; then files=(--file "$target/**/*.rs" --file "$target/*.rs"); else files=(--file "$target"); fi
-    echo "mutants.sh: cargo-mutants on $target (output in $out/mutants.out)"
+    # A scratch copy of the crate ($MUTANTS_DIR/rust-tree: rust/, benches/,
+    # the manifests; its target/ kept warm from run to run), mutated in
+    # place there, so the worktree is never touched and no copy of the tree
+    # is made per run. Its Cargo.toml gets a profile of its own, "mutants":
+    # the dev profile without debug information, the dependencies built once
+    # at opt-level 2 (the core's tests then run in 15 s, not minutes) and the
+    # crate itself at opt-level 0, so that a mutant's rebuild is an
+    # incremental debug build (about a minute at nice 19, one job).
+    local tree=$scratch_root/rust-tree out=$scratch_root/$name
+    mkdir -p "$tree" "$out"
+    rm -rf "$tree/rust" "$tree/benches"
+    (cd "$root" && tar cf - rust benches Cargo.toml Cargo.lock README.md clippy.toml) | (cd "$tree" && tar xf -)
+    cat >>"$tree/Cargo.toml" <<'TOML'
+
+[profile.mutants]
+inherits = "dev"
+debug = false
+
+[profile.mutants.package."*"]
+opt-level = 2
+TOML
+    local files=() t
+    for t in "${targets[@]}"; do
+        t=${t%/}
+        if [ -d "$root/$t" ]; then files+=(--file "$t/**/*.rs" --file "$t/*.rs"); else files+=(--file "$t"); fi
+    done
+    # SHARD=k/n: mutant i of the list runs if i % n == k (a sample of one
+    # in n, spread over the files; `cargo mutants --list` with the same
+    # options shows it).
+    local shard=()
+    [ -z "${SHARD:-}" ] || shard=(--shard "$SHARD" --sharding round-robin)
+    echo "mutants.sh: cargo-mutants on $target in $tree (output in $out/mutants.out)"
     # --lib: the core's unit tests only (no Python feature, no doctests);
-    # one mutant at a time, one compiler job, nice 19. Default profile
-    # (debug): an incremental rebuild per mutant.
-    # --in-place (the worktree's own warm target/, no copy; the source is
-    # mutated where it is, so commit nothing of rust/ meanwhile) takes no -j.
-    local parallel=(-j "$jobs") a
-    for a in "$@"; do [ "$a" != --in-place ] || parallel=(); done
-    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" "${parallel[@]}" -o "$out" \
-        --cargo-arg=--lib --no-shuffle "$@" || true
+    # one mutant at a time (in place), one compiler job, nice 19. The
+    # baseline is skipped (the tests pass on the branch; run `cargo test
+    # --lib` first): hence the explicit limits, a test run of 120 s (the
+    # tests take 15 s) and a build of 15 minutes. A test-name filter goes
+    # after `--`, e.g. `-- core::numerics`.
+    cd "$tree"
+    CARGO_BUILD_JOBS=$jobs nice -n 19 cargo mutants "${files[@]}" --in-place --profile mutants \
+        -o "$out" --cargo-arg=--lib --no-shuffle --baseline=skip --timeout 120 --build-timeout 900 \
+        "${shard[@]}" "$@" || true
     rust_score
 }
 
