@@ -8,8 +8,8 @@
 use nalgebra::{Matrix3x4, Matrix3x5, Matrix4, Matrix4x5, Matrix4x6, Matrix6x4};
 
 use super::geometry::{Geometry, ACTUATORS, ON_L5};
-use super::jacobian::{Constraint, Jacobians};
-use super::measures::{Inputs, PartMeasures, PoseMeasures};
+use super::kernel_types::{Constraint, Jacobians};
+use super::kernel_types::{Inputs, PartMeasures, PoseMeasures};
 use super::pose::Trig;
 use crate::core::error::Result;
 use crate::core::mechanism::frame::Frame;

@@ -16,13 +16,11 @@
 //! `L_i L̇_i = J_b,i [V; ω] − (l_i·u) l̇5`: `J_a L̇ + a5 l̇5 = J_ω E` with
 //! `a5 = (l_1·u, 0, 0, l_4·u)`, and `J_v5 = J_ω⁻¹ [J_a | a5]` (4×5).
 
-use nalgebra::{Matrix3x4, Matrix3x5, Matrix4, Matrix4x5, Matrix4x6, Matrix6x4};
-
 use super::general;
 use super::geometry::{Geometry, ACTUATORS};
+pub use super::kernel_types::{Constraint, Jacobians};
 use super::kinematics::{check_l5, check_lengths, check_pose};
 use super::pose::Pose;
-use crate::core::choice::Choice;
 use crate::core::error::Result;
 use crate::core::mechanism::frame::Frame;
 
@@ -30,52 +28,6 @@ use crate::core::mechanism::frame::Frame;
 /// 1-norm, `1 / (‖J_ω‖₁ ‖J_ω⁻¹‖₁)`, is below this (or not a number). Its
 /// velocity Jacobians and measures are then NaN and its `singular` flag set.
 pub const SINGULAR_RCOND: f64 = 1e-12;
-
-/// The casing constraint model (docs/model.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Constraint {
-    /// C stays on the casing line through O: the derivative of the inverse kinematics.
-    #[default]
-    Exact,
-    /// The paper's two equations `ẋ = z ωy − y ωz`, `ẏ = x ωz − z ωx`.
-    Paper,
-}
-
-impl Choice for Constraint {
-    const ARGUMENT: &'static str = "constraint";
-    const CHOICES: &'static [(&'static str, Self)] =
-        &[("exact", Constraint::Exact), ("paper", Constraint::Paper)];
-}
-
-/// All the Jacobians at one pose (docs/model.md).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Jacobians {
-    /// `J_b` (4×6), row i = `[l_iᵀ, (R b_i × l_i)ᵀ]`.
-    pub j_b: Matrix4x6<f64>,
-    /// `G` (6×4): `[V; ω] = G·E`.
-    pub g: Matrix6x4<f64>,
-    /// `J_ω = J_b·G` (4×4).
-    pub j_omega: Matrix4<f64>,
-    /// `J_v = J_ω⁻¹·J_a` (4×4): `E = J_v·L̇`. NaN when singular.
-    pub j_v: Matrix4<f64>,
-    /// `J_T = G[0:3, :]·J_v` (3×4): `V = J_T·L̇`. NaN when singular.
-    pub j_t: Matrix3x4<f64>,
-    /// `J_R = J_v[1:4, :]` (3×4): `ω = J_R·L̇`. NaN when singular.
-    pub j_r: Matrix3x4<f64>,
-    /// Actuator lengths `L_i` (m), the diagonal of `J_a`.
-    pub lengths: [f64; ACTUATORS],
-    /// Reciprocal condition number of `J_ω` in the 1-norm.
-    pub rcond: f64,
-    /// `rcond < SINGULAR_RCOND` (or NaN).
-    pub singular: bool,
-    /// With an l5: `J_v5 = J_ω⁻¹ [J_a | a5]` (4×5), `E = J_v5 [L̇; l̇5]`. NaN
-    /// when singular. Its first four columns are `J_v`.
-    pub j_v5: Option<Matrix4x5<f64>>,
-    /// With an l5: `J_T5 = G[0:3, :]·J_v5` (3×5). NaN when singular.
-    pub j_t5: Option<Matrix3x5<f64>>,
-    /// With an l5: `J_R5 = J_v5[1:4, :]` (3×5). NaN when singular.
-    pub j_r5: Option<Matrix3x5<f64>>,
-}
 
 /// The Jacobians at one validated pose, with l5 at `l5` (not used without
 /// an l5), by the general kernel ([`general::one_jacobians`]).
@@ -120,6 +72,8 @@ pub fn jacobians(geo: &Geometry, pose: &Pose, constraint: Constraint) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::choice::Choice;
+    use nalgebra::Matrix4;
 
     #[test]
     fn j_omega_is_j_b_times_g() {

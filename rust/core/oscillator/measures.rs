@@ -13,8 +13,7 @@ use super::jacobian::Constraint;
 use super::kinematics::{check_l5, check_lengths, check_pose};
 use super::pose::Pose;
 use crate::core::choice::Choice;
-use crate::core::error::{Error, Result};
-use crate::core::numerics::real::Real;
+use crate::core::error::Result;
 
 /// Volume of the unit ball in `k` dimensions, `C_k` (docs/model.md):
 /// `(2π)^(k/2) / (2·4⋯k)` for even `k`, `2 (2π)^((k−1)/2) / (1·3⋯k)` for odd
@@ -47,58 +46,7 @@ impl Choice for Part {
     const CHOICES: &'static [(&'static str, Self)] = &[("trans", Part::Trans), ("rot", Part::Rot)];
 }
 
-/// Which actuator rates the measures take as inputs (docs/model.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Inputs {
-    /// l1 … l4, with l5 held fixed: `J' = J W`, 3×4, `W = diag(w_1 … w_4)`.
-    #[default]
-    FixedL5,
-    /// l1 … l4 and l5's rate: `J'5 = J5 W5`, 3×5, `W5 = diag(w_1 … w_4, w5)`.
-    WithL5,
-}
-
-impl Choice for Inputs {
-    const ARGUMENT: &'static str = "inputs";
-    const CHOICES: &'static [(&'static str, Self)] =
-        &[("fixed-l5", Inputs::FixedL5), ("with-l5", Inputs::WithL5)];
-}
-
-impl Inputs {
-    /// Checks that the geometry has what the inputs need: `"with-l5"` needs an l5.
-    pub fn check(self, geo: &Geometry) -> Result<Self> {
-        match (self, geo.l5()) {
-            (Inputs::WithL5, None) => Err(Error::Invalid {
-                argument: "inputs",
-                message: "'with-l5' needs a geometry with an l5 actuator".into(),
-            }),
-            _ => Ok(self),
-        }
-    }
-}
-
-/// Measures of one weighted Jacobian `J' = J W` (3×4, or 3×5 with l5's
-/// rate): the general model's (`σ_1 ≥ σ_2 ≥ σ_3`, the ellipsoid's
-/// semi-axes in m/s or rad/s per unit normalised input; `Mev = C_3 σ_1 σ_2
-/// σ_3`; `σ_3 / σ_1` in [0, 1]).
-pub use crate::core::mechanism::kernel::PartMeasures;
-
-/// Everything a grid stores about one pose.
-#[derive(Debug, Clone, Copy)]
-pub struct PoseMeasures<T: Real> {
-    /// Actuator lengths (m).
-    pub lengths: [T; ACTUATORS],
-    /// Every length within its stroke limits (and l5 within its own, where
-    /// the geometry has one).
-    pub reachable: T::Mask,
-    /// `J_ω` singular (see [`super::jacobian::SINGULAR_RCOND`]); measures are NaN.
-    pub singular: T::Mask,
-    /// Some actuator is shorter than [`ZERO_LENGTH`]: the pose is invalid.
-    pub zero_length: T::Mask,
-    /// Measures of `J'_T`.
-    pub trans: PartMeasures<T>,
-    /// Measures of `J'_R`.
-    pub rot: PartMeasures<T>,
-}
+pub use super::kernel_types::{Inputs, PartMeasures, PoseMeasures};
 
 /// The measures at one pose, l5 fixed at mid-stroke (errors name `"pose"`).
 pub fn manipulability(

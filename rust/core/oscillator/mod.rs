@@ -5,7 +5,8 @@
 //! - [`geometry`], [`pose`]: the machine (with its optional fifth actuator
 //!   l5) and its poses (and the defaults);
 //! - [`kinematics`]: rotation, leg vectors, inverse kinematics;
-//! - [`jacobian`]: `G`, `J_ω`, `J_v`, `J_T`, `J_R` for both constraint models;
+//! - [`jacobian`]: `G`, `J_ω`, `J_v`, `J_T`, `J_R` for both constraint models
+//!   ([`kernel_types`]: the records and choices the kernel's callers share);
 //! - [`measures`]: the weighted Jacobians' singular values, volume,
 //!   isotropy and ellipsoids — the per-pose kernel of every batch;
 //! - [`batched`]: inverse kinematics and Jacobians over a list of poses;
@@ -30,6 +31,7 @@ pub mod geometry;
 pub mod grid;
 pub mod grid_out;
 pub mod jacobian;
+pub mod kernel_types;
 pub mod kinematics;
 pub mod measures;
 /// The normalised measures moved to `batch::normalize` (shared by every machine).
