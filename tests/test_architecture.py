@@ -183,7 +183,7 @@ def test_core_files_use_each_other_without_a_cycle():
     assert find_cycle(pruned) is None, find_cycle(pruned)
     # The graph is not empty: the check reads what it should.
     assert "oscillator::fields" in graph["oscillator::grid_out"]
-    assert "numerics::real" in graph["oscillator::measures"]
+    assert "numerics::real" in graph["oscillator::kernel_types"]
 
 
 def test_the_mechanism_model_uses_no_machine_and_its_tasks_not_each_other():
