@@ -7,15 +7,7 @@
 //! loop would have left stays frozen), so every lane equals the scalar
 //! kernel's result bit for bit (tested against it below).
 
-use super::MAX_DIM;
 use crate::core::numerics::real::{Mask, Real};
-
-/// `x == 0` lane by lane (both zeros).
-#[inline(always)]
-fn is_zero<P: Real>(x: P) -> P::Mask {
-    let zero = P::splat(0.0);
-    x.le(zero) & zero.le(x)
-}
 
 /// `x` is NaN, lane by lane.
 #[inline(always)]
@@ -33,18 +25,48 @@ pub fn capability<P: Real, const M: usize, const C: usize>(
     pull: &[f64],
     d: &[P; M],
 ) -> (P, P) {
+    capability_of(&projections(jv, d), push, pull, false)
+}
+
+/// The input forces per unit generalised force along `d`: `c_j = Σ_i
+/// J_v[i][j] d_i` (the scalar kernel's sums, in its order).
+#[inline(always)]
+pub fn projections<P: Real, const M: usize, const C: usize>(
+    jv: &[[P; C]; M],
+    d: &[P; M],
+) -> [P; C] {
+    let mut out = [P::splat(0.0); C];
+    for (j, c) in out.iter_mut().enumerate() {
+        for i in 0..M {
+            *c = *c + jv[i][j] * d[i];
+        }
+    }
+    out
+}
+
+/// [`capability`] from the [`projections`] `c` of the direction, or with
+/// `negate` of its opposite (`−c`: the same bits as projecting `−d`, but
+/// for the sign of a zero, which counts for neither sense). One division
+/// per input: `select(c > 0, push, pull) / |c|` (the scalar kernel's
+/// `push / c` or `pull / −c`, the same bits).
+#[inline(always)]
+pub fn capability_of<P: Real, const C: usize>(
+    c: &[P; C],
+    push: &[f64],
+    pull: &[f64],
+    negate: bool,
+) -> (P, P) {
     let zero = P::splat(0.0);
     let mut alpha = P::splat(f64::INFINITY);
     let mut binding = P::splat(-1.0);
     let mut nan = <P::Mask as Mask>::splat(false);
-    for j in 0..C {
-        let mut c = zero;
-        for i in 0..M {
-            c = c + jv[i][j] * d[i];
-        }
-        let pos = zero.lt(c);
-        let neg = c.lt(zero);
-        let a = P::select(pos, P::splat(push[j]) / c, P::splat(pull[j]) / -c);
+    for (j, ((&c, &push), &pull)) in c.iter().zip(push).zip(pull).enumerate() {
+        let (pos, neg) = if negate {
+            (c.lt(zero), zero.lt(c))
+        } else {
+            (zero.lt(c), c.lt(zero))
+        };
+        let a = P::select(pos, P::splat(push), P::splat(pull)) / c.abs();
         nan = nan | is_nan(c);
         let better = (pos | neg) & a.lt(alpha) & !nan;
         alpha = P::select(better, a, alpha);
@@ -98,6 +120,7 @@ pub fn load_factor<P: Real, const M: usize, const C: usize>(
 /// [`stiffness::compliance`](super::stiffness::compliance) in lanes:
 /// `J_v diag(1/k) J_vᵀ` (`inv_k` the C reciprocals).
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // i, j name the matrix's rows and columns
 pub fn compliance<P: Real, const M: usize, const C: usize>(
     jv: &[[P; C]; M],
     inv_k: &[f64],
@@ -105,10 +128,7 @@ pub fn compliance<P: Real, const M: usize, const C: usize>(
     let mut out = [[P::splat(0.0); M]; M];
     for i in 0..M {
         for j in 0..=i {
-            let mut s = P::splat(0.0);
-            for (t, &ik) in inv_k.iter().enumerate().take(C) {
-                s = s + jv[i][t] * P::splat(ik) * jv[j][t];
-            }
+            let s = compliance_entry(jv, inv_k, i, j);
             out[i][j] = s;
             out[j][i] = s;
         }
@@ -116,70 +136,48 @@ pub fn compliance<P: Real, const M: usize, const C: usize>(
     out
 }
 
-/// [`small::largest_eigenvalue`](super::small::largest_eigenvalue) in
-/// lanes: of the symmetric `a` restricted to `idx` (cyclic Jacobi, each
-/// lane until its own convergence); NaN where it holds a NaN.
+/// Entry `(i, j)` of [`compliance`] (the same bits either way round).
 #[inline(always)]
-#[allow(clippy::needless_range_loop)] // p, q, r name the matrix's rows and columns
+fn compliance_entry<P: Real, const M: usize, const C: usize>(
+    jv: &[[P; C]; M],
+    inv_k: &[f64],
+    i: usize,
+    j: usize,
+) -> P {
+    let (i, j) = (i.max(j), i.min(j));
+    let mut s = P::splat(0.0);
+    for (t, &ik) in inv_k.iter().enumerate().take(C) {
+        s = s + jv[i][t] * P::splat(ik) * jv[j][t];
+    }
+    s
+}
+
+/// The block of [`compliance`] at rows and columns `idx` (`K` of them),
+/// without the rest.
+#[inline(always)]
+pub fn compliance_block<P: Real, const M: usize, const C: usize, const K: usize>(
+    jv: &[[P; C]; M],
+    inv_k: &[f64],
+    idx: &[usize],
+) -> [[P; K]; K] {
+    let mut out = [[P::splat(0.0); K]; K];
+    for (r, &i) in idx.iter().enumerate().take(K) {
+        for (c, &j) in idx.iter().enumerate().take(r + 1) {
+            let s = compliance_entry(jv, inv_k, i, j);
+            out[r][c] = s;
+            out[c][r] = s;
+        }
+    }
+    out
+}
+
+/// [`small::largest_eigenvalue`](super::small::largest_eigenvalue) in
+/// lanes: of the symmetric `a` restricted to `idx` (the kernel of
+/// [`eigen`](super::eigen), bitwise the scalar one); NaN where it holds a
+/// NaN.
+#[inline(always)]
 pub fn largest_eigenvalue<P: Real, const M: usize>(a: &[[P; M]; M], idx: &[usize]) -> P {
-    let k = idx.len().min(MAX_DIM).min(M);
-    let zero = P::splat(0.0);
-    let mut s = [[zero; M]; M];
-    let mut nan = <P::Mask as Mask>::splat(false);
-    for (r, &i) in idx.iter().enumerate().take(k) {
-        for (c, &j) in idx.iter().enumerate().take(k) {
-            s[r][c] = a[i][j];
-            nan = nan | is_nan(a[i][j]);
-        }
-    }
-    let tol = P::splat(f64::EPSILON);
-    let mut active = !nan;
-    for _sweep in 0..64 {
-        let mut off = zero;
-        let mut diag = zero;
-        for p in 0..k {
-            diag = diag + s[p][p] * s[p][p];
-            for q in p + 1..k {
-                off = off + s[p][q] * s[p][q];
-            }
-        }
-        let done = off.le(diag * tol * tol) | is_zero(off);
-        active = active & !done;
-        if !active.any() {
-            break;
-        }
-        for p in 0..k {
-            for q in p + 1..k {
-                let apq = s[p][q];
-                let turn = active & !is_zero(apq);
-                if !turn.any() {
-                    continue;
-                }
-                let one = P::splat(1.0);
-                let theta = (s[q][q] - s[p][p]) / (P::splat(2.0) * apq);
-                let sign = P::select(theta.lt(zero), -one, one);
-                let t = sign / (theta.abs() + (theta * theta + one).sqrt());
-                let t = P::select(is_zero(theta), one, t);
-                let c = one / (t * t + one).sqrt();
-                let sn = t * c;
-                for row in s.iter_mut().take(k) {
-                    let (srp, srq) = (row[p], row[q]);
-                    row[p] = P::select(turn, c * srp - sn * srq, srp);
-                    row[q] = P::select(turn, sn * srp + c * srq, srq);
-                }
-                for r in 0..k {
-                    let (spr, sqr) = (s[p][r], s[q][r]);
-                    s[p][r] = P::select(turn, c * spr - sn * sqr, spr);
-                    s[q][r] = P::select(turn, sn * spr + c * sqr, sqr);
-                }
-            }
-        }
-    }
-    let mut best = P::splat(f64::NEG_INFINITY);
-    for (i, row) in s.iter().enumerate().take(k) {
-        best = best.max(row[i]);
-    }
-    P::select(nan, P::splat(f64::NAN), best)
+    super::eigen::largest_eigenvalue(a, idx)
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@
 //! then the only solution. A pose whose `J_v` holds a NaN (a singular pose)
 //! gives NaN results and binding index −1, never an error.
 
+pub mod eigen;
 pub mod force;
 pub mod lanes;
 pub mod limits;

@@ -64,60 +64,15 @@ pub fn spd_inverse(a: &[f64], n: usize, out: &mut [f64]) -> bool {
     true
 }
 
-/// The largest eigenvalue of the symmetric `a` restricted to the rows and
-/// columns `idx` (cyclic Jacobi to convergence); NaN if it holds a NaN.
+/// The largest eigenvalue of the symmetric `a` (order `n`, row-major)
+/// restricted to the rows and columns `idx` ([`eigen`](super::eigen), the
+/// grid's kernel on one pose); NaN if it holds a NaN.
 pub fn largest_eigenvalue(a: &[f64], n: usize, idx: &[usize]) -> f64 {
-    let k = idx.len();
-    let mut s: Square = [0.0; MAX_DIM * MAX_DIM];
-    for (r, &i) in idx.iter().enumerate() {
-        for (c, &j) in idx.iter().enumerate() {
-            s[r * k + c] = a[i * n + j];
-        }
+    let mut m = [[0.0; MAX_DIM]; MAX_DIM];
+    for (i, row) in m.iter_mut().enumerate().take(n) {
+        row[..n].copy_from_slice(&a[i * n..(i + 1) * n]);
     }
-    if s[..k * k].iter().any(|x| x.is_nan()) {
-        return f64::NAN;
-    }
-    for _sweep in 0..64 {
-        let mut off = 0.0;
-        let mut diag = 0.0;
-        for p in 0..k {
-            diag += s[p * k + p] * s[p * k + p];
-            for q in p + 1..k {
-                off += s[p * k + q] * s[p * k + q];
-            }
-        }
-        if off <= diag * f64::EPSILON * f64::EPSILON || off == 0.0 {
-            break;
-        }
-        for p in 0..k {
-            for q in p + 1..k {
-                let apq = s[p * k + q];
-                if apq == 0.0 {
-                    continue;
-                }
-                let theta = (s[q * k + q] - s[p * k + p]) / (2.0 * apq);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let sn = t * c;
-                for r in 0..k {
-                    let srp = s[r * k + p];
-                    let srq = s[r * k + q];
-                    s[r * k + p] = c * srp - sn * srq;
-                    s[r * k + q] = sn * srp + c * srq;
-                }
-                for r in 0..k {
-                    let spr = s[p * k + r];
-                    let sqr = s[q * k + r];
-                    s[p * k + r] = c * spr - sn * sqr;
-                    s[q * k + r] = sn * spr + c * sqr;
-                }
-            }
-        }
-    }
-    (0..k)
-        .map(|i| s[i * k + i])
-        .fold(f64::NEG_INFINITY, f64::max)
+    super::eigen::largest_eigenvalue(&m, idx)
 }
 
 #[cfg(test)]

@@ -26,9 +26,9 @@ use super::table::{Flat, Op, Source, Table, Writer};
 use super::tasks::casing_line::LineModel;
 use crate::core::batch::normalize::NormalizeOver;
 use crate::core::capability::force::ForceLimits;
-use crate::core::capability::lanes;
 use crate::core::capability::limits::{leg_limits, Legs as LegSegments};
 use crate::core::capability::{check_finite, check_values, MAX_DIM};
+use crate::core::capability::{eigen, lanes};
 use crate::core::error::{Error, Result};
 use crate::core::numerics::real::Pack;
 
@@ -82,6 +82,9 @@ pub struct Capability {
 /// The [`Capability`] checked against a machine of `n` legs (task
 /// coordinates) and `c` inputs, with what the kernel reads.
 struct Prepared {
+    /// Per direction: the opposite of the one before it (its projections
+    /// negated), both without a platform axis.
+    opposite: Vec<bool>,
     push: Vec<f64>,
     pull: Vec<f64>,
     inv_k: Vec<f64>,
@@ -215,7 +218,20 @@ impl Capability {
                 }
             }
         }
-        Ok(Prepared { push, pull, inv_k })
+        let mut opposite = vec![false; self.directions.len()];
+        for k in 1..opposite.len() {
+            let (a, b) = (&self.directions[k - 1], &self.directions[k]);
+            opposite[k] = !opposite[k - 1]
+                && a.platform.is_none()
+                && b.platform.is_none()
+                && a.constant.iter().zip(&b.constant).all(|(x, y)| *x == -*y);
+        }
+        Ok(Prepared {
+            opposite,
+            push,
+            pull,
+            inv_k,
+        })
     }
 
     /// The value fields (name, tail) for `n` legs, in the order written.
@@ -375,21 +391,27 @@ impl<T: Task<N>, const N: usize, const C: usize> CapabilityOp<'_, T, N, C> {
         if needs_jv {
             let j_v = j_v_of::<P, N, C>(self.frame, st);
             let dn = spec.directions.len();
+            // the projections of the last direction, for its opposite
+            let mut last = [P::splat(0.0); C];
             for (k, d) in spec.directions.iter().enumerate() {
-                let mut v = [P::splat(0.0); N];
-                for (x, &c) in v.iter_mut().zip(&d.constant) {
-                    *x = P::splat(c);
-                }
-                if let Some((slot, a)) = d.platform {
-                    let turned = rotate(&st.pl.r, &a.map(P::splat));
-                    for (i, &t) in turned.iter().enumerate() {
-                        v[slot + i] = v[slot + i] + t;
+                let negate = pre.opposite[k];
+                if !negate {
+                    let mut v = [P::splat(0.0); N];
+                    for (x, &c) in v.iter_mut().zip(&d.constant) {
+                        *x = P::splat(c);
                     }
+                    if let Some((slot, a)) = d.platform {
+                        let turned = rotate(&st.pl.r, &a.map(P::splat));
+                        for (i, &t) in turned.iter().enumerate() {
+                            v[slot + i] = v[slot + i] + t;
+                        }
+                    }
+                    last = lanes::projections(&j_v, &v);
                 }
-                let (mut alpha, mut binding) = lanes::capability(&j_v, &pre.push, &pre.pull, &v);
+                let (mut alpha, mut binding) =
+                    lanes::capability_of(&last, &pre.push, &pre.pull, negate);
                 if d.both {
-                    let neg = v.map(|x| -x);
-                    let (a2, b2) = lanes::capability(&j_v, &pre.push, &pre.pull, &neg);
+                    let (a2, b2) = lanes::capability_of(&last, &pre.push, &pre.pull, !negate);
                     let second = a2.lt(alpha);
                     alpha = P::select(second, a2, alpha);
                     binding = P::select(second, b2, binding);
@@ -411,16 +433,69 @@ impl<T: Task<N>, const N: usize, const C: usize> CapabilityOp<'_, T, N, C> {
                 f += 2;
             }
             if spec.stiffness.is_some() {
-                let cm = lanes::compliance(&j_v, &pre.inv_k);
-                for (q, part) in spec.parts.iter().enumerate() {
-                    let one = P::splat(1.0);
-                    w.value(f, q, one / lanes::largest_eigenvalue(&cm, part));
-                }
+                self.write_stiffness(&j_v, w, f);
                 f += 1;
             }
         }
         if let Some(lim) = &spec.limits {
             self.write_limits::<P>(lim, st, reachable, w, f, g);
+        }
+    }
+
+    /// Field `min_stiffness` (index `f`): `1 / λ_max` of each part's
+    /// compliance block, formed alone; two parts of three solved together.
+    /// (Out of line in debug builds, whose frames would not share slots and
+    /// overflow a worker's stack; inlined, as every kernel, in release.)
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline(never))]
+    fn write_stiffness<P: Pack>(&self, j_v: &[[P; C]; N], w: &mut Writer<'_, '_>, f: usize) {
+        let inv_k = &self.prepared.inv_k;
+        let parts = &self.spec.parts;
+        let one = P::splat(1.0);
+        let mut q = 0;
+        while q < parts.len() {
+            let part = &parts[q];
+            match part.len() {
+                1 => {
+                    let [l] = eigen::largest_eigenvalues::<P, 1, 1>(
+                        [lanes::compliance_block(j_v, inv_k, part)],
+                        1,
+                    );
+                    w.value(f, q, one / l);
+                }
+                2 => {
+                    let [l] = eigen::largest_eigenvalues::<P, 2, 1>(
+                        [lanes::compliance_block(j_v, inv_k, part)],
+                        2,
+                    );
+                    w.value(f, q, one / l);
+                }
+                3 if parts.get(q + 1).is_some_and(|p| p.len() == 3) => {
+                    let next = &parts[q + 1];
+                    let [a, b] = eigen::largest_eigenvalues::<P, 3, 2>(
+                        [
+                            lanes::compliance_block(j_v, inv_k, part),
+                            lanes::compliance_block(j_v, inv_k, next),
+                        ],
+                        3,
+                    );
+                    w.value(f, q, one / a);
+                    w.value(f, q + 1, one / b);
+                    q += 1;
+                }
+                3 => {
+                    let [l] = eigen::largest_eigenvalues::<P, 3, 1>(
+                        [lanes::compliance_block(j_v, inv_k, part)],
+                        3,
+                    );
+                    w.value(f, q, one / l);
+                }
+                _ => {
+                    let cm = lanes::compliance(j_v, inv_k);
+                    w.value(f, q, one / lanes::largest_eigenvalue(&cm, part));
+                }
+            }
+            q += 1;
         }
     }
 
