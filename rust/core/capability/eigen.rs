@@ -15,8 +15,8 @@
 //! (exact), so that no square overflows or underflows to a wrong answer.
 //!
 //! Accuracy (tested against the previous Jacobi eigen solve, three
-//! divisions per rotation, and against `numpy.linalg.eigvalsh`): within
-//! `20 ε λ_max` over random, clustered, rank-deficient and scaled blocks.
+//! divisions per rotation): within `20 ε λ_max` over random, clustered,
+//! rank-deficient and scaled blocks.
 
 use super::MAX_DIM;
 use crate::core::numerics::linalg::pow2_scale;
