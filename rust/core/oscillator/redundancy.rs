@@ -22,13 +22,14 @@ use crate::core::batch::rows::{for_each_chunk, split_opt, Rows};
 use crate::core::choice::Choice;
 use crate::core::error::{Error, Result};
 use crate::core::mechanism::frame::Frame;
+use crate::core::mechanism::guide_search;
 use crate::core::mechanism::kernel::{
     flags_of, legs_of, part_measures_of, state_at, weighted_from,
 };
 use crate::core::mechanism::place::Task;
 use crate::core::mechanism::tasks::casing_line::CasingLine;
 use crate::core::numerics::dispatch::{dispatch, Kernel};
-use crate::core::numerics::real::{Mask, Pack, Real};
+use crate::core::numerics::real::{Pack, Real};
 
 /// Samples of l5's stroke before the refinement, both ends included.
 pub const DEFAULT_SAMPLES: usize = 33;
@@ -173,21 +174,26 @@ impl Search {
     }
 }
 
-/// Sample `k` of `samples` over `[lo, hi]`, both ends exact.
-#[inline(always)]
-fn sample(lo: f64, hi: f64, k: usize, samples: usize) -> f64 {
-    if k + 1 == samples {
-        hi
-    } else {
-        lo + (hi - lo) * (k as f64 / (samples - 1) as f64)
+/// The objective along l5 at poses `t`, as [`guide_search::maximise`]
+/// evaluates it.
+struct AlongL5<'a, T: Pack> {
+    frame: &'a Frame<ACTUATORS>,
+    line: &'a CasingLine,
+    j: &'a L5,
+    t: &'a Trig<T>,
+    objective: Objective,
+}
+
+impl<T: Pack> guide_search::Line<T> for AlongL5<'_, T> {
+    #[inline(always)]
+    fn at(&self, l5: T) -> T {
+        objective_of(self.frame, self.line, self.j, self.t, l5, self.objective)
     }
 }
 
-/// The best l5 at poses `t` (docs/model.md), lane by lane.
-///
-/// One loop of evaluations, so that the objective (an SVD for the measures)
-/// is inlined once: first the samples, then the two interior points of the
-/// bracket around the best sample, then the golden-section steps.
+/// The best l5 at poses `t` (docs/model.md), lane by lane: the search of
+/// every machine's guide ([`guide_search::maximise`]: the samples, the
+/// first winning a tie, then the golden-section steps) along l5.
 #[inline(always)]
 pub fn best_l5_of<T: Pack>(
     frame: &Frame<ACTUATORS>,
@@ -197,69 +203,25 @@ pub fn best_l5_of<T: Pack>(
     objective: Objective,
     search: Search,
 ) -> Best<T> {
-    let [lo, hi] = j.stroke();
-    let n = search.samples;
-    let g = T::splat(GOLDEN);
-    let mut best_v = T::splat(f64::NEG_INFINITY);
-    let mut best_x = T::splat(lo);
-    let mut best_k = T::splat(0.0);
-    // The golden-section state: bracket [a, b], interior points c < d.
-    let zero = T::splat(0.0);
-    let (mut a, mut b, mut c, mut d, mut fc, mut fd) = (zero, zero, zero, zero, zero, zero);
-    let mut left = <T::Mask as Mask>::splat(false);
-    for step in 0..n + 2 + search.steps {
-        let x = if step < n {
-            T::splat(sample(lo, hi, step, n))
-        } else if step == n {
-            // The bracket around the best sample: its neighbours, within
-            // the stroke.
-            let h = T::splat((hi - lo) / (n - 1) as f64);
-            let one = T::splat(1.0);
-            a = (T::splat(lo) + h * (best_k - one)).max(T::splat(lo));
-            b = (T::splat(lo) + h * (best_k + one)).min(T::splat(hi));
-            c = b - g * (b - a);
-            d = a + g * (b - a);
-            c
-        } else if step == n + 1 {
-            d
-        } else {
-            // The maximum is in [a, d] where f(c) > f(d), else in [c, b].
-            left = fd.lt(fc);
-            let (na, nb) = (T::select(left, a, c), T::select(left, d, b));
-            a = na;
-            b = nb;
-            T::select(left, nb - g * (nb - na), na + g * (nb - na))
-        };
-        let v = objective_of(frame, line, j, t, x, objective);
-        if step < n {
-            // Strictly better: the first sample wins a tie.
-            let better = best_v.lt(v);
-            best_v = T::select(better, v, best_v);
-            best_x = T::select(better, x, best_x);
-            best_k = T::select(better, T::splat(step as f64), best_k);
-            continue;
-        }
-        if step == n {
-            fc = v;
-        } else if step == n + 1 {
-            fd = v;
-        } else {
-            let (oc, od, ofc, ofd) = (c, d, fc, fd);
-            c = T::select(left, x, od);
-            d = T::select(left, oc, x);
-            fc = T::select(left, v, ofd);
-            fd = T::select(left, ofc, v);
-        }
-        let better = best_v.lt(v);
-        best_v = T::select(better, v, best_v);
-        best_x = T::select(better, x, best_x);
-    }
-    let reachable = T::splat(f64::NEG_INFINITY).lt(best_v);
-    let nan = T::splat(f64::NAN);
+    let along = AlongL5 {
+        frame,
+        line,
+        j,
+        t,
+        objective,
+    };
+    let best = guide_search::maximise(
+        &along,
+        guide_search::Search {
+            stroke: j.stroke(),
+            samples: search.samples,
+            steps: search.steps,
+        },
+    );
     Best {
-        l5: T::select(reachable, best_x, nan),
-        value: T::select(reachable, best_v, nan),
-        reachable,
+        l5: best.x,
+        value: best.value,
+        reachable: best.reachable,
     }
 }
 
