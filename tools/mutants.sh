@@ -14,6 +14,9 @@
 #                      # several Python targets in one run (commas): one copy, one
 #                      # generation and one test-statistics run for all, 8 drawn of each
 #                      # (scratch folder group_<hash of the list>)
+#   ONLY=python/casing/cli KEEP_STATS=1 SAMPLE=8 tools/mutants.sh sample python/casing/cli,python/casing/report
+#                      # of that draw, the mutants of cli/ alone, one target after another;
+#                      # KEEP_STATS: the statistics of the last run kept (no test file added)
 #
 # Python: mutmut (pip install mutmut) in a scratch copy of the package,
 # python/ copied as src/ (with the prebuilt native module, which is used, not
@@ -29,7 +32,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
 }
 [ $# -ge 2 ] || usage
@@ -65,6 +68,12 @@ python_tests() {
             echo tests/oscillator/test_design_studies.py ;;
         python/casing/mechanism/forward.py)
             echo tests/mechanism/test_mechanism_forward.py ;;
+        python/casing/mechanism/guide.py)
+            echo tests/mechanism/test_mechanism_best_guide.py tests/mechanism/test_mechanism_guide_native.py \
+                tests/mechanism/test_mechanism_best_l5.py ;;
+        python/casing/mechanism/summary.py)
+            echo tests/mechanism/test_mechanism_summary.py tests/capability/test_capability_reductions.py \
+                tests/oscillator/test_grid.py tests/face/test_repr_results.py ;;
         python/casing/capability_mechanism.py)
             echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py \
                 tests/capability/test_capability_reductions.py tests/hardening/test_mutants_pass4.py ;;
@@ -88,11 +97,13 @@ python_tests() {
         python/casing/grid.py)
             echo tests/oscillator/test_grid.py tests/oscillator/test_out.py \
                 tests/oscillator/test_design_studies.py tests/oscillator/test_grid_xarray_units.py \
-                tests/hardening/test_mutants_pass4.py ;;
+                tests/hardening/test_mutants_pass4.py tests/capability/test_grid_capability_fields.py \
+                tests/face/test_repr.py tests/oscillator/test_redundancy.py \
+                tests/hardening/test_mutants_pass5.py ;;
         python/casing/dask*)
             echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
                 tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py \
-                tests/dask/test_dask_mechanism_defaults.py ;;
+                tests/dask/test_dask_mechanism_defaults.py tests/dask/test_dask_capability.py ;;
         python/casing/parallel_drive*)
             echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
                 tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;
@@ -216,7 +227,9 @@ python_sample() {
     cd "$dir"
     rm -rf tests && cp -a "$root/tests" tests
     write_config "$dir" "$tests"
-    forget_stats
+    # KEEP_STATS=1: keep the tests-per-function statistics of the last run
+    # (the same test files, none added since: a later target of a group)
+    [ -n "${KEEP_STATS:-}" ] || forget_stats
     # Generates the mutants and the test-per-function statistics, then stops
     # (no mutant has that name).
     HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run "generate-only" >/dev/null 2>&1 || true
@@ -234,11 +247,14 @@ for t in sys.argv[1].split(','):
     names=$(mutmut results --all true 2>/dev/null | python -c "
 import sys
 sample = set(open('sample.txt').read().split())
+# ONLY=t1,t2: run the drawn mutants of these targets alone (of the group)
+only = [t.strip('/').removeprefix('python/').removesuffix('.py').replace('/', '.') + '.'
+        for t in sys.argv[1].split(',') if t]
 for line in sys.stdin:
     name, _, what = line.strip().rpartition(': ')
-    if name in sample and what not in ('killed',):
+    if name in sample and what not in ('killed',) and (not only or name.startswith(tuple(only))):
         print(name)
-")
+" "${ONLY:-}")
     echo "mutants.sh: mutmut on a sample of $(wc -l <sample.txt) mutants of $target with: $tests"
     # shellcheck disable=SC2086
     [ -z "$names" ] || HYPOTHESIS_PROFILE=ci nice -n 19 mutmut run --max-children "$jobs" $names | tail -n 3
