@@ -103,7 +103,8 @@ python_tests() {
         python/casing/dask*)
             echo tests/dask/test_dask_grid.py tests/dask/test_dask_inputs.py tests/dask/test_dask_summary.py \
                 tests/dask/test_dask_ranges.py tests/dask/test_dask_mechanism.py tests/dask/test_dask_study_local.py \
-                tests/dask/test_dask_mechanism_defaults.py tests/dask/test_dask_capability.py ;;
+                tests/dask/test_dask_mechanism_defaults.py tests/dask/test_dask_capability.py \
+                tests/dask/test_dask_graph_keys.py tests/hardening/test_mutants_pass5.py ;;
         python/casing/parallel_drive*)
             echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
                 tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;

@@ -116,3 +116,58 @@ def test_a_yaw_past_a_full_turn_warns_naming_yaw():
     geo, axes = one_singular_pose()
     with pytest.warns(casing.UnitWarning, match=r"^yaw reaches 400 rad \(2.292e\+04 degrees\)"):
         casing.manipulability_grid(geo, z=axes["z"], roll=0.0, pitch=0.0, yaw=[0.0, 400.0])
+
+
+# ------------------------------------------------------------------ dask/
+
+
+def test_an_empty_axis_of_a_lazy_grid_is_refused_by_name():
+    # Found while checking dask.reductions._summary_blocks mutant 72: an axis
+    # without values made a ZeroDivisionError in the block sizes.
+    cd = pytest.importorskip("casing.dask")
+    geo = casing.Geometry.default()
+    want = "yaw: the lazy grid needs at least one value on each axis, got none"
+    for chunks in (None, {"z": 1}):
+        with pytest.raises(ValueError, match=f"^{want}$"):
+            cd.manipulability_grid(geo, z=[0.6, 0.8], roll=0.0, pitch=0.0, yaw=[], chunks=chunks)
+
+
+def test_the_lazy_summary_of_a_grid_without_poses_is_nan():
+    # dask.reductions._summary_blocks mutant 72 (the block sizes of a z slice
+    # without poses given one entry, not none): an in-memory grid with an
+    # empty yaw axis has 0 poses, and every reduction of an empty set is NaN.
+    cd = pytest.importorskip("casing.dask")
+    g = casing.manipulability_grid(
+        casing.Geometry.default(), z=[0.6, 0.8], roll=0.0, pitch=0.0, yaw=np.array([])
+    )
+    s = cd.summary(g.to_xarray())
+    assert (s.poses, s.reachable_count, s.reachable_singular_count) == (0, 0, 0)
+    assert sorted(s.reductions) == sorted(design_ref.NAMES)
+    assert all(np.isnan(v) for v in s.reductions.values())
+
+
+@pytest.mark.parametrize("name", ["l5", "samples", "objective"])
+def test_an_oscillator_only_argument_of_a_lazy_mechanism_grid_is_named(name):
+    # dask.grid.manipulability_grid mutant 10 (the name "l5" of the check
+    # made "L5").
+    cd = pytest.importorskip("casing.dask")
+    value = {"l5": 0.3, "samples": 5, "objective": "rot.isotropy"}[name]
+    with pytest.raises(ValueError, match=f"^{name}: only for a casing.Geometry, not a Mechanism$"):
+        cd.manipulability_grid(hexapod(), **{name: value}, **HEX_AXES)
+
+
+@pytest.mark.parametrize("size", [2.5, True, 0, "2"])
+def test_a_block_size_that_is_not_a_positive_int_is_refused(size):
+    # dask.chunks.chunk_sizes mutant 29 (`or` made `and` in the type check: a
+    # float or a bool block size accepted).
+    cd = pytest.importorskip("casing.dask")
+    want = f"chunks['z'] must be a positive int, got {size!r}"
+    with pytest.raises(ValueError, match=f"^{re.escape(want)}$"):
+        cd.manipulability_grid(
+            casing.Geometry.default(),
+            z=[0.6, 0.8],
+            roll=0.0,
+            pitch=0.0,
+            yaw=0.0,
+            chunks={"z": size},
+        )

@@ -28,7 +28,19 @@ def chunk_sizes(
 ) -> tuple[int, ...]:
     """Block sizes along the axes ``names`` of ``shape``: ``chunks`` (axis
     name to size, an axis left out whole) checked, or without it
-    ``auto_chunks`` within ``poses`` poses per block."""
+    ``auto_chunks`` within ``poses`` poses per block.
+
+    Raises
+    ------
+    ValueError
+        An axis without values (the lazy grid has no empty blocks; the
+        in-memory grid takes one), or a block size that is not a positive int.
+    """
+    for name, n in zip(names, shape, strict=True):
+        if n == 0:
+            raise ValueError(
+                f"{name}: the lazy grid needs at least one value on each axis, got none"
+            )
     if chunks is None:
         return auto_chunks(shape, poses)
     if not isinstance(chunks, Mapping):

@@ -132,7 +132,8 @@ def manipulability_grid(
     ------
     ValueError, TypeError
         As ``casing.manipulability_grid`` for its arguments (checked now);
-        bad ``chunks``. A zero-length actuator at a grid point is reported
+        bad ``chunks``; an axis without values (the in-memory grid takes
+        one, the lazy grid has no empty blocks). A zero-length actuator at a grid point is reported
         when its block is computed.
     """
     if isinstance(geometry, Mechanism):
@@ -241,7 +242,7 @@ def _dataset(
             chunks=(*block_chunks, (k,)),
             dtype=np.float64,
             meta=np.empty((0,) * (len(names) + 1)),
-            name="casing-grid-raw",
+            token="casing-grid-raw",
         )
         if stacked
         else None
@@ -282,7 +283,7 @@ def _dataset(
             chunks=(*((1,) * len(c) for c in block_chunks), (STATS,)),
             dtype=np.float64,
             meta=np.empty((0,) * (len(names) + 1)),
-            name="casing-grid-stats",
+            token="casing-grid-stats",
         )
         ranges = stats.min(axis=tuple(range(len(names))))
         ranges_value = ranges.to_delayed().ravel()[0]
@@ -295,7 +296,7 @@ def _dataset(
             chunks=(*block_chunks, (len(wanted_norm),)),
             dtype=np.float64,
             meta=np.empty((0,) * (len(names) + 1)),
-            name="casing-grid-norm",
+            token="casing-grid-norm",
         )
         for j, name in enumerate(wanted_norm):
             part, f = name.split(".")

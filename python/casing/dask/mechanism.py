@@ -201,7 +201,7 @@ def _dataset(
         chunks=(*block_chunks, (width,)),
         dtype=np.float64,
         meta=meta,
-        name="casing-mechanism-grid-raw",
+        token="casing-mechanism-grid-raw",
     )
     one = {name: lo for name, (lo, _) in slots.items()}
     over_reachable = study.options["normalize_over"] == "reachable"
@@ -213,7 +213,7 @@ def _dataset(
         chunks=(*((1,) * len(c) for c in block_chunks), (STATS,)),
         dtype=np.float64,
         meta=meta,
-        name="casing-mechanism-grid-stats",
+        token="casing-mechanism-grid-stats",
     )
     ranges = stats.min(axis=tuple(range(len(dims)))).to_delayed().ravel()[0]
     norm = da.map_blocks(
@@ -223,7 +223,7 @@ def _dataset(
         chunks=(*block_chunks, (len(PARTS) * len(_NORMALISED),)),
         dtype=np.float64,
         meta=meta,
-        name="casing-mechanism-grid-norm",
+        token="casing-mechanism-grid-norm",
     )
     data: dict[str, Any] = {}
     for p, part in enumerate(PARTS):

@@ -89,7 +89,7 @@ def _stats(ds: xr.Dataset, parts: Sequence[str]) -> tuple[Any, Any, Any, int]:
         chunks=(*((1,) * len(c) for c in arrays[0].chunks), (width,)),
         dtype=np.float64,
         meta=np.empty((0,) * (reach.ndim + 1)),
-        name="casing-grid-summary",
+        token="casing-grid-summary",
     )
     axes = tuple(range(reach.ndim))
     return (
@@ -302,7 +302,7 @@ def summary(ds: xr.Dataset) -> GridSummary:
         chunks=(tuple(c * nb for c in z_chunks), (_WIDTH,)),
         dtype=np.float64,
         meta=np.empty((0, 0)),
-        name="casing-grid-summary-blocks",
+        token="casing-grid-summary-blocks",
     )
     return _with_capability(_merge(np.asarray(out.compute()), nb), ds, reach)
 
