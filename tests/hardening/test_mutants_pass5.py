@@ -6,6 +6,7 @@ the documentation, or are messages written out whole."""
 
 from __future__ import annotations
 
+import json
 import re
 
 import numpy as np
@@ -171,3 +172,94 @@ def test_a_block_size_that_is_not_a_positive_int_is_refused(size):
             yaw=0.0,
             chunks={"z": size},
         )
+
+
+# ------------------------------------------------------------------ cli/
+
+CLI_FLAGS = ["--z", "1.0:1.4:3", "--x", "-0.2:0.2:5", "--yaw", "-10:10:3"]
+
+
+def test_info_of_a_machine_file_names_its_legs_and_their_mid_stroke_lengths(tmp_path, capsys):
+    # cli.info.run_mechanism mutant 68 (the legs' names joined by "XX, XX"):
+    # the level pose at mid-stroke has every leg at (0.7 + 1.5) / 2 = 1.1 m.
+    from casing.cli import main
+
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.5), max_rate=0.1)
+    path = tmp_path / "hex.toml"
+    path.write_text(m.to_toml())
+    assert main(["info", "--geometry", str(path)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "leg lengths l1, l2, l3, l4, l5, l6 (m): [1.1 1.1 1.1 1.1 1.1 1.1]" in lines
+
+
+def test_design_of_a_machine_whose_base_design_is_invalid_records_it(tmp_path):
+    # cli.design.run_mechanism mutant 168 (the base design swept with
+    # invalid="raise"): legs.stroke.min's base value is leg 1's, 0.9 m, above
+    # the other legs' upper limits (0.85 m), so the base design is invalid;
+    # the swept designs (0.5, 0.6 m) are valid.
+    from casing.cli import main
+
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.5), max_rate=0.1)
+    stroke = np.array(m.stroke)
+    stroke[0], stroke[1:] = (0.9, 1.6), (0.6, 0.85)
+    path = tmp_path / "hex.toml"
+    path.write_text(casing.Mechanism(m.kind, m.base, m.platform, stroke, m.max_rate).to_toml())
+    out = tmp_path / "d"
+    args = ["design", "--geometry", str(path), "--param", "legs.stroke.min=0.5:0.6:2"]
+    assert main([*args, *CLI_FLAGS, "--out", str(out), "-q"]) == 0
+    rows = [r for r in (out / "summary.md").read_text().splitlines() if r.startswith("| base ")]
+    assert rows == ["| base | 0.9 | False | n/a |"]
+
+
+def test_design_compares_machine_files_by_what_they_deliver(tmp_path):
+    # cli.design.run_mechanism mutant 84 (the compared machines' capability
+    # reductions dropped): --objective min_push over two machine files, each
+    # design's min_push the machine's own capability summary.
+    from casing.cli import main
+
+    machines = [
+        casing.machines.stewart_radial(
+            1.0, r, 20 * DEG, 15 * DEG, stroke=(0.6, 1.6), max_rate=0.15, max_force=(2e5, 1.2e5)
+        )
+        for r in (0.5, 0.6)
+    ]
+    paths = []
+    for k, m in enumerate(machines):
+        paths.append(tmp_path / f"m{k}.toml")
+        paths[-1].write_text(m.to_toml())
+    out = tmp_path / "c"
+    flags = ["--x", "0", "--y", "0", "--z", "1.0:1.2:2", "--roll", "-5:5:2", "--pitch", "3"]
+    args = ["design", "--geometry", str(paths[0]), "--geometry", str(paths[1])]
+    args += ["--objective", "min_push", *flags, "--yaw", "0:10:2"]
+    assert main([*args, "--out", str(out), "-q"]) == 0
+    designs = json.loads((out / "summary.json").read_text())["designs"]
+    axes = {"x": 0.0, "y": 0.0, "z": [1.0, 1.2], "roll": np.deg2rad([-5.0, 5.0])}
+    for m, d in zip(machines, designs, strict=True):
+        want = casing.capability_summary(
+            m, pitch=np.deg2rad(3.0), yaw=np.deg2rad([0.0, 10.0]), **axes
+        )["min_push"]
+        assert want > 0
+        assert d["reductions"]["min_push"] == pytest.approx(want, rel=1e-12)
+
+
+def test_dynamics_states_its_duration_and_step(capsys):
+    # cli.dynamics.run mutant 54 (the RK4 step printed as STEP / 1e3 ms): 2 s
+    # at a 1 ms step (the module's DURATION and STEP, 1e-3 s).
+    from casing.cli import main
+
+    argv = ["dynamics", "--no-plot", "--trajectory", "point-to-point", "--controller", "pd"]
+    assert main(argv) == 0
+    assert "trajectory (2 s, RK4 step 1 ms; gains from omega" in capsys.readouterr().out
+
+
+def test_one_arms_tracking_panel_says_nothing_of_coinciding_curves():
+    # cli.dynamics.tracking_figure mutant 82 (`and` made `or`: a panel of one
+    # arm's curve said "the 1 arms' curves coincide").
+    from casing.cli import dynamics
+
+    arm = casing.ParallelDriveArm.realisable(I1a=0.5)
+    for arms, said in (({"realisable": arm}, False), ({"a": arm, "b": arm}, True)):
+        runs = dynamics.tracking(arms, ["pd"], dynamics.TRAJECTORIES["point-to-point"], 20.0, 1.0)
+        fig = dynamics.tracking_figure(runs, ["pd"], "title")
+        texts = [t.get_text() for ax in fig.axes for t in ax.texts]
+        assert any("curves coincide" in t for t in texts) is said, arms
