@@ -112,11 +112,14 @@ python_tests() {
             echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
                 tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \
                 tests/oscillator/test_report.py tests/mechanism/test_mechanism_cli.py \
-                tests/hardening/test_dynamics_estimate.py tests/hardening/test_mutants_pass4.py ;;
+                tests/hardening/test_dynamics_estimate.py tests/hardening/test_mutants_pass4.py \
+                tests/hardening/test_mutants_pass5.py ;;
         python/casing/report*)
             echo tests/oscillator/test_report.py tests/oscillator/test_report_parts.py \
                 tests/oscillator/test_report_l5.py tests/face/test_netcdf.py \
-                tests/mechanism/test_mechanism_cli.py tests/oscillator/test_report_sources.py ;;
+                tests/mechanism/test_mechanism_cli.py tests/oscillator/test_report_sources.py \
+                tests/mechanism/test_mechanism_report.py tests/capability/test_report_capability.py \
+                tests/hardening/test_mutants_pass5.py ;;
         *)
             echo "mutants.sh: no test files known for $1: give them after the target" >&2
             exit 2 ;;

@@ -263,3 +263,241 @@ def test_one_arms_tracking_panel_says_nothing_of_coinciding_curves():
         fig = dynamics.tracking_figure(runs, ["pd"], "title")
         texts = [t.get_text() for ax in fig.axes for t in ax.texts]
         assert any("curves coincide" in t for t in texts) is said, arms
+
+
+# ------------------------------------------------------------------ report/
+
+
+def test_the_machine_pages_tables_are_named_for_what_they_hold():
+    # report.machine_html.summary_html mutant 66 (the reductions table's id
+    # made "XXcasing-redXX"): each table's id, the reductions by their keys.
+    from casing.report.machine_html import summary_html
+
+    summary = {
+        "machine": {
+            "kind": "stewart",
+            "legs": ["l1", "l2"],
+            "guides": 0,
+            "source": "m.toml",
+            "coordinates": ["z", "roll"],
+            "units": ["m", "rad"],
+        },
+        "workspace": {"flags": "--z=1", "slice": {"z_m": 1.0}},
+        "poses": 3,
+        "reachable_fraction": 0.5,
+        "singular_count": 0,
+        "unsolved_count": 0,
+        "reductions": {"rot.gci": 0.25},
+        "trans": {"best": None, "worst": None},
+        "rot": {"best": None, "worst": None},
+        "not_shown": [],
+    }
+    page = summary_html(summary)
+    ids = re.findall(r'<table class="casing" id="([^"]+)">', page)
+    assert ids == [
+        "casing-summary",
+        "casing-red",
+        "casing-summary-trans",
+        "casing-summary-rot",
+        "casing-slice",
+    ]
+    red = page.split('id="casing-red">')[1].split("</table>")[0]
+    assert 'data-key="reductions.rot.gci" data-value="0.25"' in red
+
+
+def test_the_ellipsoid_panels_of_a_grid_without_a_reachable_pose_keep_their_titles():
+    # report.machine_ellipsoids.mechanism_panels mutant 11 (a panel without a
+    # pose given no title): at z = 2.5 m every leg is past its 1.5 m limit,
+    # so there is no best or worst pose.
+    from casing.report.machine_ellipsoids import mechanism_panels
+
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.5), max_rate=0.1)
+    axes = {"x": 0.0, "y": 0.0, "z": [2.5, 2.6], "roll": 0.0, "pitch": 0.0, "yaw": 0.0}
+    grid = casing.manipulability_grid(m, **axes)
+    assert not np.any(grid.reachable)
+    held = {"x": 0.0, "y": 0.0, "z": 2.5, "roll": 0.0, "pitch": 0.0, "yaw": 0.0}
+    panels = mechanism_panels(grid, "trans", held)
+    assert [p.title for p in panels] == [
+        "slice pose (outside a stroke limit)",
+        "best $M_T$",
+        "worst $M_T$",
+    ]
+    assert panels[1].pose is None and panels[2].pose is None
+
+
+def test_the_objective_figure_marks_the_best_design_red_and_the_base_black():
+    # cli.design.objective_figure mutants 175 (the best design's colour
+    # dropped from the map) and 189 (the legend's base-design marker given no
+    # colour): the colours the legend names.
+    pytest.importorskip("matplotlib")
+    from casing.cli.design import objective_figure
+    from casing.design import Family, design_sweep
+
+    axes = {"z": [0.8], "roll": [0.0], "pitch": [0.0], "yaw": [0.0]}
+    family = Family(casing.Geometry.default(), ["E.x", "E.z"])
+    grids = [np.linspace(1.4, 1.7, 3), np.linspace(0.2, 0.4, 3)]
+    x, z = np.meshgrid(*grids, indexing="ij")
+    two = objective_figure(
+        design_sweep(family, np.c_[x.ravel(), z.ravel()], **axes), grids, "rot.gci", {}, best=4
+    )
+    one = objective_figure(
+        design_sweep(Family(casing.Geometry.default(), ["E.x"]), [[1.4], [1.6]], **axes),
+        [np.array([1.4, 1.6])],
+        "rot.gci",
+        {},
+        best=1,
+    )
+    for fig in (one, two):
+        ax = fig.axes[0]
+        stars = [ln for ln in ax.get_lines() if ln.get_marker() == "*"]
+        assert len(stars) == 1 and stars[0].get_color() == "tab:red"
+    legend = {h.get_label(): h for h in two.axes[0].get_legend().legend_handles}
+    assert legend["base design"].get_color() == "k"
+    assert legend["best feasible design"].get_color() == "tab:red"
+
+
+class _Asked(Exception):
+    pass
+
+
+@pytest.mark.parametrize("scale", ["grid", "slice"])
+def test_a_machine_reports_maps_use_the_scale_asked_for(tmp_path, monkeypatch, scale):
+    # report.machine.write_mechanism_report mutant 189 (map_scale compared
+    # with "SLICE": every map on the grid's scale): the scale handed to the
+    # maps (a spy around grid_map, which stops the report there).
+    pytest.importorskip("matplotlib")
+    from casing.report import machine as report_machine
+    from casing.report.workspace import AxisSpec
+
+    asked = []
+
+    def spy(*args, **kwargs):
+        asked.append(kwargs["scale"])
+        raise _Asked
+
+    monkeypatch.setattr(report_machine, "grid_map", spy)
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.7), max_rate=0.1)
+    axes = {
+        "x": AxisSpec(0.0, 0.0, 1, "m"),
+        "y": AxisSpec(0.0, 0.0, 1, "m"),
+        "z": AxisSpec(1.0, 1.2, 3, "m"),
+        "roll": AxisSpec(-10.0, 10.0, 3, "deg"),
+        "pitch": AxisSpec(0.0, 0.0, 1, "deg"),
+        "yaw": AxisSpec(0.0, 0.0, 1, "deg"),
+    }
+    with pytest.raises(_Asked):
+        report_machine.write_mechanism_report(
+            tmp_path / "r", m, axes, source="m.toml", map_scale=scale, html=False
+        )
+    assert asked == [scale]
+
+
+def _workspace():
+    from casing.report.workspace import AxisSpec, Workspace
+
+    return Workspace(
+        z=AxisSpec(0.6, 1.0, 3, "m"),
+        roll=AxisSpec(-10.0, 10.0, 5, "deg"),
+        pitch=AxisSpec(-5.0, 5.0, 2, "deg"),
+        yaw=AxisSpec(0.0, 0.0, 1, "deg"),
+    )
+
+
+def test_the_optimisation_estimate_counts_each_member_of_a_generation():
+    # cli.size.check_design mutant 67 (the population's bytes divided, not
+    # multiplied, by the designs): a generation of max(5, 7 x 2) = 14 designs
+    # of 2 parameters, each 1024 + 2 x 128 bytes (OPTIMIZER_BYTES, written
+    # out), one record, 3 + 1 generations of history at 64 bytes.
+    from casing.cli.size import check_design
+    from casing.design.sweep import sweep_bytes
+
+    ws = _workspace()
+    params = [("E.x", 1.4, 1.7, 3), ("E.z", 0.2, 0.4, 3)]
+    got = check_design(
+        ws, params, optimize=True, population=7, generations=3, geometries=1, figures=False
+    )
+    counts = {"z": 3, "roll": 5, "pitch": 2, "yaw": 1}
+    sweep = sum(sweep_bytes(14, 2, counts).values())
+    want = sweep + 11 * 128 + (4096 + 2 * 272) + 14 * (1024 + 2 * 128) + 4 * 64
+    assert got == want
+
+
+def test_a_too_large_optimisation_says_what_is_too_large(monkeypatch):
+    # cli.size.check_design mutant 18 (the optimisation's name in the message
+    # made None).
+    from casing import _memory
+    from casing.cli.size import check_design
+    from casing.cli.usage import UsageError
+
+    monkeypatch.setattr(_memory, "available_memory", lambda: 1000)
+    with pytest.raises(
+        UsageError, match=r"^too large: the optimisation of 14 designs per generation needs"
+    ):
+        check_design(
+            _workspace(),
+            [("E.x", 1.4, 1.7, 3), ("E.z", 0.2, 0.4, 3)],
+            optimize=True,
+            population=7,
+            generations=3,
+            geometries=1,
+            figures=False,
+        )
+
+
+def test_the_comparison_maps_label_their_axes_in_degrees():
+    # cli.design.compare_figure mutant 174 (the roll label dropped).
+    pytest.importorskip("matplotlib")
+    from casing.cli.design import compare_figure
+
+    geo = casing.Geometry.default()
+    axes = {
+        "z": np.array([0.8]),
+        "roll": np.deg2rad([-5.0, 0.0, 5.0]),
+        "pitch": np.array([0.0]),
+        "yaw": np.deg2rad([-5.0, 0.0, 5.0]),
+    }
+    fig = compare_figure(geo, geo, axes)
+    maps = [ax for ax in fig.axes if ax.get_title().startswith("M_")]
+    assert len(maps) == 6
+    assert {(ax.get_xlabel(), ax.get_ylabel()) for ax in maps} == {("yaw (deg)", "roll (deg)")}
+
+
+def test_one_generation_of_one_member_is_a_valid_optimisation():
+    # cli.design._check_run_options mutant 14 (--generations 1 refused): the
+    # smallest positive counts pass, 0 of either is refused.
+    import argparse
+
+    from casing.cli.design import _check_run_options
+    from casing.cli.usage import UsageError
+
+    def args(generations, population):
+        return argparse.Namespace(
+            threads=None, objective="rot.gci", generations=generations, population=population
+        )
+
+    _check_run_options(args(1, 1))
+    for bad in ((0, 1), (1, 0)):
+        with pytest.raises(UsageError, match="^--generations and --population must be positive$"):
+            _check_run_options(args(*bad))
+
+
+def test_the_l5_figure_draws_the_pitch_limits_thin_and_dashed(tmp_path, monkeypatch):
+    # report.l5.plot_l5 mutant 60 (the upper pitch limit's line width
+    # dropped): both limits dashed at 1 point, thinner than the range's
+    # line (matplotlib's default, 1.5).
+    pytest.importorskip("matplotlib")
+    from matplotlib.figure import Figure
+
+    from casing.report.l5 import l5_study, plot_l5
+
+    saved = []
+    monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: saved.append(self))
+    axes = {"z": np.array([0.8]), "roll": np.array([0.0]), "pitch": np.deg2rad([-10.0, 0.0, 10.0])}
+    axes["yaw"] = np.array([0.0])
+    plot_l5(
+        l5_study(casing.Geometry.default(), np.linspace(0.15, 0.45, 4), axes), tmp_path / "l5.png"
+    )
+    (fig,) = saved
+    top = fig.axes[0]
+    dashed = [ln for ln in top.get_lines() if ln.get_linestyle() == "--"]
+    assert [ln.get_linewidth() for ln in dashed] == [1.0, 1.0]
