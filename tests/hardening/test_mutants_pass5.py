@@ -501,3 +501,99 @@ def test_the_l5_figure_draws_the_pitch_limits_thin_and_dashed(tmp_path, monkeypa
     top = fig.axes[0]
     dashed = [ln for ln in top.get_lines() if ln.get_linestyle() == "--"]
     assert [ln.get_linewidth() for ln in dashed] == [1.0, 1.0]
+
+
+def test_the_reports_markdown_rows_name_and_order_what_they_show():
+    # report.markdown._range mutant 6 (a range written "max – max") and
+    # to_markdown mutant 86 (the row "worst M" renamed "worst m"): the
+    # summary of a small grid, its normalisation ranges set by hand.
+    from casing.report.markdown import to_markdown
+    from casing.report.slices import slice_of_axes
+    from casing.report.summary import summarize
+    from casing.report.workspace import AxisSpec, Workspace
+
+    ws = Workspace(
+        z=AxisSpec(0.6, 1.0, 2, "m"),
+        roll=AxisSpec(-5.0, 5.0, 3, "deg"),
+        pitch=AxisSpec(-5.0, 5.0, 3, "deg"),
+        yaw=AxisSpec(0.0, 10.0, 2, "deg"),
+    )
+    axes = {n: getattr(ws, n).values() for n in ("z", "roll", "pitch", "yaw")}
+    geo = casing.Geometry.default()
+    summary = summarize(
+        casing.manipulability_grid(geo, **axes),
+        geo,
+        geometry_source="default",
+        workspace=ws,
+        slices=slice_of_axes(axes),
+        files=[],
+        seconds={"grid": 0.0, "total": 0.0},
+    )
+    summary["trans"]["volume_range"] = [0.25, 0.5]
+    summary["rot"]["isotropy_range"] = [0.125, 0.75]
+    rows = {
+        r.split(" | ")[0].removeprefix("| "): r
+        for r in to_markdown(summary).splitlines()
+        if r.startswith("| ")
+    }
+    assert rows["σ3/σ1 range (normalisation)"].endswith(" | 0.125 – 0.75 |")
+    assert "| 0.25 – 0.5 m³/s³ |" in rows["Mev range (normalisation)"]
+    assert {"best M", "worst M"} <= set(rows)
+
+
+def test_a_slice_value_that_is_not_a_number_is_named():
+    # cli.report.parse_at mutant 18 (the message made None).
+    from casing.cli.report import parse_at
+    from casing.cli.usage import UsageError
+
+    with pytest.raises(UsageError, match=r"^--at: z='abc' is not a number$"):
+        parse_at("roll=5,z=abc")
+    assert parse_at("z=1.2,pitch=90") == {"z": 1.2, "pitch": pytest.approx(np.pi / 2, rel=1e-15)}
+
+
+def test_the_pages_number_tables_have_a_row_per_number():
+    # report.html._table mutant 1 (the rows dropped).
+    from casing.report.html import _table
+
+    page = _table([("poses", "poses", 3), ("GCI", "rot.gci", 0.5)], "t")
+    assert page.startswith('<table class="casing" id="t"><tr><th>poses</th>')
+    assert page.count("<tr>") == 2 and "<tr><th>GCI</th>" in page
+
+
+def test_the_ellipsoid_pictures_are_one_figure_a_line(tmp_path):
+    # report.html.ellipsoids_html mutant 20 (the lines joined by "XX\nXX").
+    from casing.report import files
+    from casing.report.html import ellipsoids_html
+
+    for name in files.ELLIPSOIDS.values():
+        (tmp_path / name).write_bytes(b"png")
+    lines = ellipsoids_html(tmp_path).split("\n")
+    assert lines[0] == "<h2>Ellipsoids</h2>"
+    assert len(lines) == 1 + len(files.ELLIPSOIDS)
+    assert all(ln.startswith("<figure><img ") and ln.endswith("</figure>") for ln in lines[1:])
+
+
+@pytest.mark.parametrize(("over", "named"), [("reachable", "reachable"), ("all", "non-singular")])
+def test_a_reports_map_names_the_poses_it_is_normalised_over(tmp_path, monkeypatch, over, named):
+    # report.maps.plot_map mutant 17 (the label of a grid normalised over
+    # its non-singular poses made "XXnon-singularXX").
+    from casing.report import maps
+    from casing.report.slices import slice_of_axes
+
+    labels = []
+
+    def spy(*args, **kwargs):
+        labels.append(kwargs["label"])
+        raise _Asked
+
+    monkeypatch.setattr(maps, "grid_map", spy)
+    axes = {
+        "z": np.array([0.8]),
+        "roll": np.deg2rad([-5.0, 5.0]),
+        "pitch": np.deg2rad([-5.0, 5.0]),
+        "yaw": np.deg2rad([0.0, 10.0]),
+    }
+    grid = casing.manipulability_grid(casing.Geometry.default(), normalize_over=over, **axes)
+    with pytest.raises(_Asked):
+        maps.plot_map(grid, maps.MAPS[0], slice_of_axes(axes), tmp_path / "m.png")
+    assert labels[0].endswith(f"(normalised over the grid's {named} poses)")
