@@ -597,3 +597,37 @@ def test_a_reports_map_names_the_poses_it_is_normalised_over(tmp_path, monkeypat
     with pytest.raises(_Asked):
         maps.plot_map(grid, maps.MAPS[0], slice_of_axes(axes), tmp_path / "m.png")
     assert labels[0].endswith(f"(normalised over the grid's {named} poses)")
+
+
+def test_the_ellipsoid_panels_share_one_set_of_limits(tmp_path, monkeypatch):
+    # report.ellipsoids.draw_panels mutant 89 (a pose's ellipsoid drawn on
+    # its own limits, not the limits fitted to every ellipsoid, so that
+    # sizes no longer compare): two poses' ellipsoids of different sizes.
+    pytest.importorskip("matplotlib")
+    from matplotlib.figure import Figure
+
+    from casing.report.ellipsoids import Panel, draw_panels
+
+    saved = []
+    monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: saved.append(self))
+    geo = casing.Geometry.default()
+    poses = [np.array([0.6, 0.0, 0.0, 0.0]), np.array([1.0, 0.1, 0.1, 0.2])]
+    ells = [casing.ellipsoid(geo, p, "trans") for p in poses]
+    assert not np.allclose(ells[0].semi_axes, ells[1].semi_axes, rtol=0.05)
+    panels = [Panel(f"pose {k}", p, 0.5) for k, p in enumerate(poses)]
+    draw_panels("trans", panels, ells, lambda p: "pose", tmp_path / "e.png")
+    (fig,) = saved
+    lims = [(ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()) for ax in fig.axes]
+    assert len(lims) == 2 and np.allclose(lims[0], lims[1], rtol=1e-12, atol=0.0)
+
+
+def test_dynamics_help_names_the_controller_flags_value(capsys):
+    # cli.dynamics.add_parser mutant 101 (the controller's metavar "NAME"
+    # made "XXNAMEXX").
+    from casing.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["dynamics", "--help"])
+    out = capsys.readouterr().out
+    assert "[--controller NAME]" in out
+    assert re.search(r"\n  --controller NAME\s+a controller to compare", out)
