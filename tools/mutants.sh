@@ -63,17 +63,19 @@ python_tests() {
         python/casing/design/family.py)
             echo tests/oscillator/test_design_studies.py tests/oscillator/test_family_geometry.py ;;
         python/casing/design/machine.py | python/casing/design/machine_sweep.py)
-            echo tests/mechanism/test_mechanism_design.py tests/hardening/test_mutants_pass4.py ;;
+            echo tests/mechanism/test_mechanism_design.py tests/hardening/test_mutants_pass4.py \
+                tests/hardening/test_mutants_pass5.py ;;
         python/casing/design*)
             echo tests/oscillator/test_design_studies.py ;;
         python/casing/mechanism/forward.py)
-            echo tests/mechanism/test_mechanism_forward.py ;;
+            echo tests/mechanism/test_mechanism_forward.py tests/hardening/test_mutants_pass5.py ;;
         python/casing/mechanism/guide.py)
             echo tests/mechanism/test_mechanism_best_guide.py tests/mechanism/test_mechanism_guide_native.py \
-                tests/mechanism/test_mechanism_best_l5.py ;;
+                tests/mechanism/test_mechanism_best_l5.py tests/hardening/test_mutants_pass5.py ;;
         python/casing/mechanism/summary.py)
             echo tests/mechanism/test_mechanism_summary.py tests/capability/test_capability_reductions.py \
-                tests/oscillator/test_grid.py tests/face/test_repr_results.py ;;
+                tests/oscillator/test_grid.py tests/face/test_repr_results.py \
+                tests/hardening/test_mutants_pass5.py ;;
         python/casing/capability_mechanism.py)
             echo tests/mechanism/test_mechanism_capability.py tests/capability/test_grid_capability_fields.py \
                 tests/capability/test_capability_reductions.py tests/hardening/test_mutants_pass4.py ;;

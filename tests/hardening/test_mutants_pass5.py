@@ -631,3 +631,71 @@ def test_dynamics_help_names_the_controller_flags_value(capsys):
     out = capsys.readouterr().out
     assert "[--controller NAME]" in out
     assert re.search(r"\n  --controller NAME\s+a controller to compare", out)
+
+
+# ---------------------------------------------- the mechanism modules
+
+
+def test_non_numeric_leg_lengths_of_a_mechanism_are_named():
+    # mechanism.forward.forward_kinematics mutant 8 (the name "lengths"
+    # given to the input check made None).
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.5), max_rate=0.1)
+    with pytest.raises(TypeError, match="^lengths must be a real numeric array, got dtype <U1$"):
+        casing.forward_kinematics(m, [["a"] * 6])
+
+
+def test_the_capability_reductions_over_no_pose_are_nan():
+    # mechanism.summary.reduce_fields mutant 13 (the fraction of an empty set
+    # float("XXnanXX"), a ValueError): every reduction of an empty set is NaN.
+    from casing.mechanism.summary import DELIVERED, reduce_fields
+
+    out = reduce_fields({"push": np.array([1.0]), "feasible": np.array([True])}, np.zeros(0, bool))
+    assert sorted(out) == sorted(name for name, _, _ in DELIVERED)
+    assert all(np.isnan(v) for v in out.values())
+
+
+def _guided_hexapod() -> casing.Mechanism:
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.5), max_rate=0.1)
+    guide = casing.mechanism.Guide((1.0, 0.0, -0.2), (0.0, 0.0, 1.0), (0.0, 0.4), 0.05, (0,))
+    return casing.Mechanism("stewart", m.base, m.platform, m.stroke, m.max_rate, guides=[guide])
+
+
+def test_a_guides_position_parameter_moves_where_it_is_held():
+    # design.machine.design mutant 62 ("position" made "XXpositionXX": the
+    # parameter l7.position no longer set): held at the value given, its
+    # base value mid-stroke (0 to 0.4 m).
+    from casing.design import Family
+
+    family = Family(_guided_hexapod(), ["l7.position"])
+    assert family.base_values.tolist() == [0.2]
+    moved = family.geometry([0.1]).guides[0]
+    assert moved.position == 0.1 and moved.held() == 0.1
+
+
+def test_a_too_large_sweep_of_one_design_says_one_design(monkeypatch):
+    # design.machine_sweep.sweep mutant 61 (the plural always: "the sweep of
+    # 1 designs"). The memory available is one byte more than the designs'
+    # own (checked first, before the task axes are known), so that the
+    # refusal is the whole sweep's, grids included.
+    from casing import _memory
+    from casing.design import Family, design_sweep
+    from casing.design.sweep import sweep_bytes
+
+    family = Family(_guided_hexapod(), ["l7.position"])
+    for values, what in (([[0.1]], "1 design"), ([[0.1], [0.2]], "2 designs")):
+        own = sum(sweep_bytes(len(values), 1, {}, by_z=False).values())
+        monkeypatch.setattr(_memory, "available_memory", lambda own=own: own + 1)
+        with pytest.raises(MemoryError, match=f"^the sweep of {what} needs about ") as e:
+            design_sweep(family, values, **HEX_AXES)
+        assert "workspace axes" in str(e.value) or "grid" in str(e.value)
+
+
+def test_the_best_guide_of_a_machine_without_guides_says_how_to_add_one():
+    # mechanism.guide.chosen_guide mutant 6 (the message's end upper-cased).
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.5), max_rate=0.1)
+    want = (
+        "machine: this stewart machine has no guides, so no guide position to choose "
+        "(add a [[guide]] table)"
+    )
+    with pytest.raises(ValueError, match=f"^{re.escape(want)}$"):
+        casing.best_l5(m, np.zeros((1, 6)))
