@@ -109,7 +109,8 @@ python_tests() {
                 tests/dask/test_dask_graph_keys.py tests/hardening/test_mutants_pass5.py ;;
         python/casing/parallel_drive*)
             echo tests/parallel_drive/test_parallel_drive.py tests/parallel_drive/test_motion.py \
-                tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py ;;
+                tests/parallel_drive/test_design.py tests/parallel_drive/test_six_axis.py \
+                tests/hardening/test_mutants_pass5.py ;;
         python/casing/cli*)
             echo tests/face/test_cli_face.py tests/oscillator/test_cli_design.py \
                 tests/parallel_drive/test_parallel_drive_cli.py tests/hardening/test_cli_limits.py \

@@ -699,3 +699,40 @@ def test_the_best_guide_of_a_machine_without_guides_says_how_to_add_one():
     )
     with pytest.raises(ValueError, match=f"^{re.escape(want)}$"):
         casing.best_l5(m, np.zeros((1, 6)))
+
+
+# ------------------------------------------------------------------ parallel_drive/
+
+
+def test_an_arms_html_table_gives_every_columns_unit():
+    # parallel_drive.arms._Arm._repr_html_ mutant 18 (the key of the mass's
+    # unit made "M": the column shown without its unit).
+    arm = casing.ParallelDriveArm.realisable(I1a=0.5)
+    heads = re.findall(r"<th[^>]*>([^<]*)</th>", arm._repr_html_())
+    assert heads == [
+        "link",
+        "I_a (kg m²)",
+        "I_t1 (kg m²)",
+        "I_t2 (kg m²)",
+        "m (kg)",
+        "rho (m)",
+        "a (m)",
+    ]
+
+
+@pytest.mark.parametrize("shape", [(3,), (5, 2), (2, 5, 4)])
+def test_desired_joint_angles_of_the_wrong_shape_are_named(shape):
+    # parallel_drive.motion.simulate mutant 75 (`or` made `and` in the shape
+    # check: a 1-D q_desired an IndexError, a wrong last axis passed on).
+    arm = casing.ParallelDriveArm.realisable()
+    t = np.linspace(0.0, 0.1, shape[-2] if len(shape) > 1 else 3)
+    want = f"q_desired must have shape (..., T, 3) with T >= 2, got {shape}"
+    with pytest.raises(ValueError, match=f"^{re.escape(want)}$"):
+        arm.simulate(t, np.zeros(shape), 0.0, 0.0, kp=1.0, kd=1.0)
+
+
+def test_a_non_numeric_link_table_is_named():
+    # parallel_drive.arms._Arm.from_table mutants 6 and 7 (the name "table"
+    # given to the input check made "XXtableXX", "TABLE").
+    with pytest.raises(TypeError, match="^table must be a real numeric array, got dtype <U1$"):
+        casing.ParallelDriveArm.from_table([["a"] * 6] * 4, I1a=0.5)
