@@ -736,3 +736,45 @@ def test_a_non_numeric_link_table_is_named():
     # given to the input check made "XXtableXX", "TABLE").
     with pytest.raises(TypeError, match="^table must be a real numeric array, got dtype <U1$"):
         casing.ParallelDriveArm.from_table([["a"] * 6] * 4, I1a=0.5)
+
+
+def test_the_oscillator_as_a_mechanism_keeps_its_actuators_names():
+    # capability_mechanism.oscillator_mechanism mutant 44 (the names dropped:
+    # the default l1 ... l4 in their place).
+    from casing import capability_mechanism as cm
+
+    g = casing.Geometry.default()
+    named = casing.Geometry(*g.arrays(), l5=g.l5, names=("a", "b", "c", "d"))
+    assert cm.oscillator_mechanism(named).names == ("a", "b", "c", "d")
+
+
+def test_an_unknown_field_of_a_guide_parameter_is_named():
+    # design.machine._guide_slot mutant 36 (the machine not given to the
+    # message's builder: an AttributeError in place of the ValueError).
+    from casing.design import Family
+
+    with pytest.raises(
+        ValueError, match=r"^params: 'l7.bogus': unknown parameter of this stewart machine; "
+    ):
+        Family(_guided_hexapod(), ["l7.bogus"])
+
+
+def test_forward_kinematics_of_a_guided_machine_from_its_neutral_pose():
+    # mechanism.forward._neutral_rows mutants 17 (the base joints not
+    # repeated per pose: a TypeError) and 32 (the guide's direction
+    # multiplied by its norm, not divided): a guide of direction (0, 0, 2),
+    # the lengths of a chosen pose, solved from the default start.
+    # The guide's positions given (guides=), the machine's own held elsewhere.
+    m = casing.machines.stewart_radial(1.0, 0.6, 0.3, 0.25, stroke=(0.7, 1.5), max_rate=0.1)
+
+    def guided(position):
+        guide = casing.mechanism.Guide(
+            (1.0, 0.0, -0.2), (0.0, 0.0, 2.0), (0.0, 0.4), 0.05, (0,), position=position
+        )
+        return casing.Mechanism("stewart", m.base, m.platform, m.stroke, m.max_rate, guides=[guide])
+
+    pose = np.array([0.01, -0.02, 0.9, 0.02, -0.01, 0.03])
+    lengths = casing.inverse_kinematics(guided(0.3), pose)
+    fk = casing.forward_kinematics(guided(0.1), lengths, guides=[0.3])
+    assert bool(fk.converged)
+    np.testing.assert_allclose(fk.poses, pose, rtol=0, atol=1e-9)
