@@ -304,7 +304,7 @@ impl Visit for BestGuide<'_> {
             objective: self.objective,
             search: self.search,
         };
-        fill::<N, _, _, _>(self.source, task, &op, &mut t, self.chunk)?;
+        fill::<N, _, _>(self.source, task, &op, &mut t, self.chunk)?;
         Ok(t)
     }
 }

@@ -201,7 +201,7 @@ impl Rows for Flat<'_> {
         table: &mut Table,
         chunk: usize,
     ) -> Result<()> {
-        fill::<N, _, _, _>(self, task, op, table, chunk)
+        fill::<N, _, _>(self, task, op, table, chunk)
     }
 }
 

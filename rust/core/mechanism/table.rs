@@ -263,17 +263,19 @@ pub trait Op<const N: usize>: Sync {
     fn run<P: Pack>(&self, first: usize, e: &Coords<P, N>, w: &mut Writer<'_, '_>) -> Result<()>;
 }
 
-struct ChunkKernel<'s, 'c, 'a, const N: usize, S, T, O> {
-    source: &'s S,
+/// One chunk's kernel. The source is a trait object: it is read once per
+/// block of lanes, so the virtual call costs nothing measurable, and every
+/// source (flat rows, grids) shares one compiled copy of each kernel
+/// instead of one per source.
+struct ChunkKernel<'s, 'c, 'a, const N: usize, T, O> {
+    source: &'s dyn Source<N>,
     task: &'s T,
     op: &'s O,
     first: usize,
     chunk: &'c mut Chunk<'a>,
 }
 
-impl<const N: usize, S: Source<N>, T: Task<N>, O: Op<N>> Kernel
-    for ChunkKernel<'_, '_, '_, N, S, T, O>
-{
+impl<const N: usize, T: Task<N>, O: Op<N>> Kernel for ChunkKernel<'_, '_, '_, N, T, O> {
     type Output = Result<()>;
     #[inline(always)]
     fn run<P: Pack>(self) -> Result<()> {
@@ -346,8 +348,8 @@ pub fn lanes_of<P: Pack, const N: usize>(
 
 /// Fills `table` (rows of `source`) by `op`, in chunks of `chunk` rows on
 /// the current rayon pool; each row checked by `task` first.
-pub fn fill<const N: usize, S: Source<N>, T: Task<N>, O: Op<N>>(
-    source: &S,
+pub fn fill<const N: usize, T: Task<N>, O: Op<N>>(
+    source: &dyn Source<N>,
     task: &T,
     op: &O,
     table: &mut Table,

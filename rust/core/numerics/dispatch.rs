@@ -122,11 +122,8 @@ pub const MAX_LANES: usize = 16;
 /// [`ISA_ENV`] forces).
 #[inline]
 pub fn dispatch<K: Kernel>(kernel: K) -> K::Output {
-    match run_on(Isa::active(), kernel) {
-        Ok(out) => out,
-        // `active()` only returns supported paths, and Portable always is.
-        Err(kernel) => kernel.run::<Lanes<4>>(),
-    }
+    // SAFETY: `active()` only returns paths this CPU supports.
+    unsafe { run_supported(Isa::active(), kernel) }
 }
 
 /// Runs `kernel` on path `isa`, or gives it back if this CPU lacks it.
@@ -134,15 +131,35 @@ pub fn run_on<K: Kernel>(isa: Isa, kernel: K) -> Result<K::Output, K> {
     if !isa.supported() {
         return Err(kernel);
     }
-    Ok(match isa {
+    // SAFETY: checked just above.
+    Ok(unsafe { run_supported(isa, kernel) })
+}
+
+/// Runs `kernel` on path `isa`. Each path's copy of the kernel is compiled
+/// once, here: [`dispatch`] and [`run_on`] both come through this function,
+/// so neither carries a second inlined copy of the portable path (which
+/// was a fifth of the library's machine code and of its build time).
+///
+/// # Safety
+///
+/// This CPU must support `isa` ([`Isa::supported`]).
+#[inline(never)]
+unsafe fn run_supported<K: Kernel>(isa: Isa, kernel: K) -> K::Output {
+    match isa {
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: AVX-512F is supported, checked above.
+        // SAFETY: AVX-512F is supported (the caller's contract).
         Isa::Avx512 => unsafe { avx512(kernel) },
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: AVX2 and FMA are supported, checked above.
+        // SAFETY: AVX2 and FMA are supported (the caller's contract).
         Isa::Avx2 => unsafe { avx2(kernel) },
-        _ => kernel.run::<Lanes<4>>(),
-    })
+        _ => portable(kernel),
+    }
+}
+
+/// The portable path: four lanes in plain Rust.
+#[inline(never)]
+fn portable<K: Kernel>(kernel: K) -> K::Output {
+    kernel.run::<Lanes<4>>()
 }
 
 /// AVX-512: two blocks of eight lanes in flight give the divider's long
