@@ -40,4 +40,22 @@ impl Task<6> for SixAxis {
             solved: <P::Mask as Mask>::splat(true),
         }
     }
+
+    /// `J_ω = J_b`: `G = I`, so the product is skipped (its terms are
+    /// exact zeros and ones; it would change at most the sign of a zero).
+    #[inline(always)]
+    fn j_omega<P: Pack>(&self, j_b: &[[P; 6]; 6], _pl: &Placement<P, 6>) -> [[P; 6]; 6] {
+        *j_b
+    }
+
+    /// Rows `first..first + 3` of `J` itself (`G = I`).
+    #[inline(always)]
+    fn g_rows<P: Pack, const C: usize>(
+        &self,
+        _pl: &Placement<P, 6>,
+        first: usize,
+        j: &[[P; C]; 6],
+    ) -> [[P; C]; 3] {
+        [j[first], j[first + 1], j[first + 2]]
+    }
 }
